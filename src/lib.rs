@@ -1,0 +1,13 @@
+//! PlanetaryGear: nonlinear torsional dynamics of a 1.5 MW wind-turbine planetary
+//! gear stage under random Weibull wind, as an FMI 2.0 Co-Simulation FMU.
+//!
+//! Layers, from the bottom up (see `docs/ARCHITECTURE.md`):
+//! - [`model`]: parameters, mesh excitation and the equations of motion;
+//! - [`load`]: Weibull wind, turbine curve and the load sources;
+//! - [`solver`]: Runge–Kutta integrators on a states/derivatives interface;
+//! - [`simulation`]: model + load + solver, advanced to communication points.
+
+pub mod load;
+pub mod model;
+pub mod simulation;
+pub mod solver;

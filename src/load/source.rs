@@ -1,0 +1,144 @@
+//! The seven load sources (spec §2): carrier torque `Tc`, nominal carrier speed
+//! `ωc` and sun load `Ts` at time `t`.
+//!
+//! | source | Tc | nominal ωc | Ts |
+//! |---|---|---|---|
+//! | 1 weibull_wind | curve(v(seed, t)) | curve | Tc / i |
+//! | 2 wind_input | curve(v_wind) | curve | Tc / i |
+//! | 3 torque_input | T_in | ω_rated √(Tc/T_rated), capped | Tc / i |
+//! | 4 speed_input | T_rated (ωc/ω_rated)², capped | omega_in | Tc / i |
+//! | 5 torque_speed_input | T_in | omega_in | Tc / i |
+//! | 6 cyclic | T_mean (1 + a sin 2πft) | omega_const | Tc / i |
+//! | 7 coupled | T_in | the reference speed (initial omega_in) | T_gen |
+//!
+//! Inputs are held constant over a communication step (FMI Co-Simulation without
+//! input derivatives).
+
+use std::f64::consts::PI;
+
+use super::turbine::TurbineCurve;
+use super::wind::WindField;
+use crate::model::params::{LoadSource, Params};
+
+/// The FMU's continuous inputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoadInputs {
+    /// Carrier (rotor) torque [N·m].
+    pub t_in: f64,
+    /// Carrier speed [rad/s].
+    pub omega_in: f64,
+    /// Wind speed [m/s].
+    pub v_wind: f64,
+    /// Generator (sun) load torque [N·m].
+    pub t_gen: f64,
+}
+
+impl Default for LoadInputs {
+    /// The FMU's start values: rated torque and speed, rated-region wind.
+    fn default() -> Self {
+        LoadInputs {
+            t_in: 700e3,
+            omega_in: 2.1428,
+            v_wind: 12.0,
+            t_gen: 700e3 / (1.0 + 99.0 / 21.0),
+        }
+    }
+}
+
+/// The load at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LoadPoint {
+    /// Carrier torque Tc [N·m].
+    pub t_c: f64,
+    /// Sun load torque Ts [N·m].
+    pub t_s: f64,
+    /// Nominal carrier speed [rad/s].
+    pub omega_c: f64,
+    /// Wind speed in use [m/s] (0 when the source has no wind).
+    pub v: f64,
+}
+
+/// A load source with everything it needs.
+#[derive(Clone, Debug)]
+pub struct Load {
+    source: LoadSource,
+    wind: WindField,
+    turbine: TurbineCurve,
+    ratio: f64,
+    t_mean: f64,
+    cyclic_amplitude: f64,
+    cyclic_frequency: f64,
+    omega_const: f64,
+}
+
+impl Load {
+    /// The load of a validated parameter set with transmission ratio `ratio`.
+    pub fn new(p: &Params, ratio: f64) -> Self {
+        Load {
+            source: p.load_source,
+            wind: WindField::new(
+                p.seed as u32 as u64,
+                p.weibull_k,
+                p.weibull_c,
+                p.wind_sample_period,
+            ),
+            turbine: TurbineCurve::new(p),
+            ratio,
+            t_mean: p.t_mean,
+            cyclic_amplitude: p.cyclic_amplitude,
+            cyclic_frequency: p.cyclic_frequency,
+            omega_const: p.omega_const,
+        }
+    }
+
+    /// The load source.
+    pub fn source(&self) -> LoadSource {
+        self.source
+    }
+
+    /// The turbine curve.
+    pub fn turbine(&self) -> &TurbineCurve {
+        &self.turbine
+    }
+
+    /// The Weibull wind field.
+    pub fn wind(&self) -> &WindField {
+        &self.wind
+    }
+
+    /// The load at time `t` for inputs `u`; `omega_ref` is the coupled source's
+    /// reference speed (ignored by the others).
+    #[inline]
+    pub fn at(&self, t: f64, u: &LoadInputs, omega_ref: f64) -> LoadPoint {
+        let curve = &self.turbine;
+        let (t_c, omega_c, v) = match self.source {
+            LoadSource::WeibullWind => {
+                let v = self.wind.speed(t);
+                (curve.torque(v), curve.speed(v), v)
+            }
+            LoadSource::WindInput => (curve.torque(u.v_wind), curve.speed(u.v_wind), u.v_wind),
+            LoadSource::TorqueInput => (u.t_in, curve.speed_from_torque(u.t_in), 0.0),
+            LoadSource::SpeedInput => (curve.torque_from_speed(u.omega_in), u.omega_in, 0.0),
+            LoadSource::TorqueSpeedInput => (u.t_in, u.omega_in, 0.0),
+            LoadSource::Cyclic => {
+                let fluctuation = (2.0 * PI * self.cyclic_frequency * t).sin();
+                let torque = self.t_mean * (1.0 + self.cyclic_amplitude * fluctuation);
+                (torque, self.omega_const, 0.0)
+            }
+            LoadSource::Coupled => {
+                return LoadPoint {
+                    t_c: u.t_in,
+                    t_s: u.t_gen,
+                    omega_c: omega_ref,
+                    v: 0.0,
+                }
+            }
+        };
+        LoadPoint {
+            t_c,
+            t_s: t_c / self.ratio,
+            omega_c,
+            v,
+        }
+    }
+}

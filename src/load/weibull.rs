@@ -1,0 +1,1 @@
+//! Weibull parameters from the wind's mean and variance (to be completed).

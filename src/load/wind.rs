@@ -1,0 +1,89 @@
+//! Two-parameter Weibull wind `v(seed, t)`: a pure function of the seed and time.
+//!
+//! Samples `v_j` at `t_j = j·Δ` (`Δ` = `wind_sample_period`, j = 0, 1, …) are drawn by
+//! the inverse CDF
+//!
+//! ```text
+//! v_j = c (−ln(1 − U_j))^(1/k)
+//! ```
+//!
+//! and `v(t)` interpolates linearly between them (`v(t) = v_0` for `t < 0`).
+//!
+//! `U_j` comes from a counter-addressable generator, so any sample can be computed
+//! without its predecessors: the ChaCha20 block function (20 rounds; the original
+//! Bernstein layout with a 64-bit block counter and a 64-bit stream id, as in the
+//! `rand_chacha` crate) with key = the seed as a little-endian `u64` padded with
+//! zeros to 32 bytes and stream id 0. Sample `j` takes keystream words `2j` and
+//! `2j + 1` as a little-endian `u64` `w`, and `U_j = (w >> 11) · 2⁻⁵³ ∈ [0, 1)`.
+//! The result is identical whatever the order, pattern or platform of evaluation.
+
+use std::cell::Cell;
+
+use rand::{RngCore, SeedableRng};
+use rand_chacha::ChaCha20Rng;
+
+/// Uniform number `U_j ∈ [0, 1)` of sample `j` for `seed`.
+pub fn uniform(seed: u64, j: u64) -> f64 {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    let mut rng = ChaCha20Rng::from_seed(key);
+    rng.set_word_pos(2 * j as u128);
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Inverse Weibull CDF: the wind speed of probability `u`.
+pub fn weibull_quantile(u: f64, shape_k: f64, scale_c: f64) -> f64 {
+    scale_c * (-(1.0 - u).ln()).powf(1.0 / shape_k)
+}
+
+/// Interpolated Weibull wind of one seed.
+#[derive(Clone, Debug)]
+pub struct WindField {
+    seed: u64,
+    shape_k: f64,
+    scale_c: f64,
+    period: f64,
+    /// The last interval used: (j, v_j, v_{j+1}); a transparent cache.
+    interval: Cell<(u64, f64, f64)>,
+}
+
+impl WindField {
+    /// The wind of `seed` with Weibull shape `shape_k`, scale `scale_c` [m/s] and
+    /// sample period `period` [s].
+    pub fn new(seed: u64, shape_k: f64, scale_c: f64, period: f64) -> Self {
+        let field = WindField {
+            seed,
+            shape_k,
+            scale_c,
+            period,
+            interval: Cell::new((0, 0.0, 0.0)),
+        };
+        field.interval.set((0, field.sample(0), field.sample(1)));
+        field
+    }
+
+    /// Sample `j` [m/s].
+    pub fn sample(&self, j: u64) -> f64 {
+        weibull_quantile(uniform(self.seed, j), self.shape_k, self.scale_c)
+    }
+
+    /// Wind speed at time `t` [m/s].
+    #[inline]
+    pub fn speed(&self, t: f64) -> f64 {
+        let s = (t / self.period).max(0.0);
+        let j = s.floor();
+        let frac = s - j;
+        let j = j as u64;
+        let (cached, mut v0, mut v1) = self.interval.get();
+        if cached != j {
+            if j == cached + 1 {
+                v0 = v1;
+            } else {
+                v0 = self.sample(j);
+            }
+            v1 = self.sample(j + 1);
+            self.interval.set((j, v0, v1));
+        }
+        v0 + frac * (v1 - v0)
+    }
+}

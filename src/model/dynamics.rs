@@ -1,0 +1,276 @@
+//! Right-hand side of the 5-DOF torsional model, its quasi-static initial state and
+//! its outputs.
+//!
+//! Physical coordinates: carrier `θc`, sun `θs`, planets `θpi` (positive opposite to
+//! the carrier). The state uses elastic line-of-action coordinates relative to the
+//! rigid-body motion, so that mesh deflections are differences of small numbers:
+//!
+//! ```text
+//! wpi = rbp θpi − rbc θc        ws = rbs θs − 2 rbc θc
+//! δspi = rbc θc + rbp θpi − rbs θs = wpi − ws        δrpi = rbc θc − rbp θpi = −wpi
+//! xspi = δspi − espi(Φ)         xrpi = δrpi − erpi(Φ)
+//! Fspi = kspi(Φ) g(xspi; bsp) + csp ẋspi       Frpi = krpi(Φ) g(xrpi; brp) + crp ẋrpi
+//! ```
+//!
+//! The carrier angle is `θc = θnom + θdev`: `θ̇nom` is the load's nominal speed
+//! (sources 1–6) or the constant reference speed (source 7), and the mesh phase is
+//! `Φ = zr θc`. Equations of motion (rigid-body acceleration of the nominal motion
+//! neglected, spec §2):
+//!
+//! ```text
+//! Ic θ̈dev = Tc − rbc Σ(Fspi + Frpi)
+//! ẅpi = rbp² (Frpi − Fspi)/Jp − rbc θ̈dev
+//! ẅs  = rbs (rbs ΣFspi − Ts)/Js − 2 rbc θ̈dev
+//! ```
+//!
+//! State vector `y = [θnom, θdev, ws, wp1, wp2, wp3, θ̇dev, ẇs, ẇp1, ẇp2, ẇp3]`.
+
+use super::derived::Derived;
+use super::mesh::{backlash, MeshState, Meshes};
+use super::params::{LoadSource, ParamError, Params, PLANETS};
+use crate::load::{Load, LoadInputs, LoadPoint};
+use crate::solver::{OdeSystem, Vector};
+
+/// Dimension of the state vector.
+pub const STATES: usize = 5 + 2 * PLANETS;
+
+/// The state vector.
+pub type State = Vector<STATES>;
+
+/// Indices into the state vector.
+pub mod index {
+    use super::PLANETS;
+    /// Nominal carrier angle θnom [rad].
+    pub const THETA_NOM: usize = 0;
+    /// Carrier angle deviation θdev [rad].
+    pub const THETA_DEV: usize = 1;
+    /// Sun elastic coordinate ws [m].
+    pub const W_S: usize = 2;
+    /// Planet elastic coordinates wpi [m] start here.
+    pub const W_P: usize = 3;
+    /// Rates: θ̇dev [rad/s], ẇs, ẇpi [m/s].
+    pub const OMEGA_DEV: usize = W_P + PLANETS;
+    pub const DW_S: usize = OMEGA_DEV + 1;
+    pub const DW_P: usize = DW_S + 1;
+}
+
+use index::*;
+
+/// Everything the model reports at one instant (spec §4 outputs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// Relative mesh displacements (dynamic transmission errors) [m].
+    pub x_sp: [f64; PLANETS],
+    pub x_rp: [f64; PLANETS],
+    /// Their rates [m/s].
+    pub dx_sp: [f64; PLANETS],
+    pub dx_rp: [f64; PLANETS],
+    /// Dynamic mesh forces [N].
+    pub f_sp: [f64; PLANETS],
+    pub f_rp: [f64; PLANETS],
+    /// Carrier and sun torque [N·m].
+    pub t_c: f64,
+    pub t_s: f64,
+    /// Carrier and sun speed [rad/s].
+    pub omega_c: f64,
+    pub omega_s: f64,
+    /// Wind speed in use [m/s].
+    pub v: f64,
+    /// Mesh frequency zr ωc / 2π [Hz].
+    pub f_mesh: f64,
+    /// Stiffness of the first sun–planet and ring–planet meshes [N/m].
+    pub k_sp1: f64,
+    pub k_rp1: f64,
+}
+
+/// Mesh kinematics and forces at one instant.
+struct MeshResponse {
+    load: LoadPoint,
+    mesh: MeshState,
+    omega_c: f64,
+    x_sp: [f64; PLANETS],
+    x_rp: [f64; PLANETS],
+    dx_sp: [f64; PLANETS],
+    dx_rp: [f64; PLANETS],
+    f_sp: [f64; PLANETS],
+    f_rp: [f64; PLANETS],
+}
+
+/// The gear stage with its load: an ODE system of dimension [`STATES`].
+#[derive(Clone, Debug)]
+pub struct GearModel {
+    params: Params,
+    derived: Derived,
+    meshes: Meshes,
+    load: Load,
+    inputs: LoadInputs,
+    /// Reference carrier speed of the coupled source (initial `omega_in`).
+    omega_ref: f64,
+}
+
+impl GearModel {
+    /// Validates `params` and builds the model with inputs `inputs`.
+    pub fn new(params: Params, inputs: LoadInputs) -> Result<GearModel, ParamError> {
+        let derived = Derived::new(&params)?;
+        let meshes = Meshes::new(&params, derived.d_sp, derived.d_rp, derived.k_rp);
+        let load = Load::new(&params, derived.ratio);
+        Ok(GearModel {
+            omega_ref: inputs.omega_in,
+            params,
+            derived,
+            meshes,
+            load,
+            inputs,
+        })
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn derived(&self) -> &Derived {
+        &self.derived
+    }
+
+    pub fn meshes(&self) -> &Meshes {
+        &self.meshes
+    }
+
+    pub fn load(&self) -> &Load {
+        &self.load
+    }
+
+    pub fn inputs(&self) -> &LoadInputs {
+        &self.inputs
+    }
+
+    /// Sets the inputs, held until the next call.
+    pub fn set_inputs(&mut self, inputs: LoadInputs) {
+        self.inputs = inputs;
+    }
+
+    /// The coupled source's reference speed [rad/s].
+    pub fn omega_ref(&self) -> f64 {
+        self.omega_ref
+    }
+
+    /// Sets the coupled source's reference speed (taken from `omega_in` when the
+    /// simulation starts, restored with an FMU state).
+    pub fn set_omega_ref(&mut self, omega_ref: f64) {
+        self.omega_ref = omega_ref;
+    }
+
+    /// Quasi-static equilibrium of the load at `t0` under mean stiffness: every mesh
+    /// carries `Tc/(2N rbc)` through the mean stiffness plus the backlash, errors
+    /// ignored, rates zero, θc = 0 and Φ(0) = 0. For the coupled source the carrier
+    /// starts at the reference speed.
+    pub fn initial_state(&self, t0: f64) -> State {
+        let d = &self.derived;
+        let load = self.load.at(t0, &self.inputs, self.omega_ref);
+        let force = load.t_c / (2.0 * PLANETS as f64 * d.rb_c);
+        let static_deflection = |k: f64, b: f64| {
+            if force == 0.0 {
+                0.0
+            } else {
+                force / k + b * force.signum()
+            }
+        };
+        let x_sp = static_deflection(self.params.k_sp, self.params.b_sp);
+        let x_rp = static_deflection(d.k_rp, self.params.b_rp);
+        let mut y = State::zeros();
+        for i in 0..PLANETS {
+            y[W_P + i] = -x_rp;
+        }
+        y[W_S] = -x_rp - x_sp;
+        y
+    }
+
+    /// Mesh kinematics and forces at `(t, y)`.
+    #[inline(always)]
+    fn respond(&self, t: f64, y: &State) -> MeshResponse {
+        let p = &self.params;
+        let d = &self.derived;
+        let load = self.load.at(t, &self.inputs, self.omega_ref);
+        let omega_c = load.omega_c + y[OMEGA_DEV];
+        let z_r = p.z_r as f64;
+        let mesh = self
+            .meshes
+            .at(z_r * (y[THETA_NOM] + y[THETA_DEV]), z_r * omega_c);
+        let mut r = MeshResponse {
+            load,
+            mesh,
+            omega_c,
+            x_sp: [0.0; PLANETS],
+            x_rp: [0.0; PLANETS],
+            dx_sp: [0.0; PLANETS],
+            dx_rp: [0.0; PLANETS],
+            f_sp: [0.0; PLANETS],
+            f_rp: [0.0; PLANETS],
+        };
+        for i in 0..PLANETS {
+            let (w, dw) = (y[W_P + i], y[DW_P + i]);
+            r.x_sp[i] = w - y[W_S] - mesh.e_sp[i];
+            r.dx_sp[i] = dw - y[DW_S] - mesh.de_sp[i];
+            r.x_rp[i] = -w - mesh.e_rp[i];
+            r.dx_rp[i] = -dw - mesh.de_rp[i];
+            r.f_sp[i] = mesh.k_sp[i] * backlash(r.x_sp[i], p.b_sp) + d.c_sp * r.dx_sp[i];
+            r.f_rp[i] = mesh.k_rp[i] * backlash(r.x_rp[i], p.b_rp) + d.c_rp * r.dx_rp[i];
+        }
+        r
+    }
+
+    /// The outputs of spec §4 at `(t, y)`.
+    pub fn outputs(&self, t: f64, y: &State) -> Outputs {
+        let d = &self.derived;
+        let r = self.respond(t, y);
+        let omega_s = (y[DW_S] + 2.0 * d.rb_c * r.omega_c) / d.rb_s;
+        Outputs {
+            x_sp: r.x_sp,
+            x_rp: r.x_rp,
+            dx_sp: r.dx_sp,
+            dx_rp: r.dx_rp,
+            f_sp: r.f_sp,
+            f_rp: r.f_rp,
+            t_c: r.load.t_c,
+            t_s: r.load.t_s,
+            omega_c: r.omega_c,
+            omega_s,
+            v: r.load.v,
+            f_mesh: self.params.z_r as f64 * r.omega_c / (2.0 * std::f64::consts::PI),
+            k_sp1: r.mesh.k_sp[0],
+            k_rp1: r.mesh.k_rp[0],
+        }
+    }
+
+    /// Whether the source integrates the full rigid-body motion (source 7).
+    pub fn is_coupled(&self) -> bool {
+        self.params.load_source == LoadSource::Coupled
+    }
+}
+
+impl OdeSystem<STATES> for GearModel {
+    #[inline]
+    fn derivatives(&self, t: f64, y: &State) -> State {
+        let d = &self.derived;
+        let p = &self.params;
+        let r = self.respond(t, y);
+        let (mut sum_sp, mut sum_all) = (0.0, 0.0);
+        for i in 0..PLANETS {
+            sum_sp += r.f_sp[i];
+            sum_all += r.f_sp[i] + r.f_rp[i];
+        }
+        let carrier_acc = (r.load.t_c - d.rb_c * sum_all) / d.i_c;
+        let mut dy = State::zeros();
+        dy[THETA_NOM] = r.load.omega_c;
+        dy[THETA_DEV] = y[OMEGA_DEV];
+        dy[W_S] = y[DW_S];
+        dy[OMEGA_DEV] = carrier_acc;
+        dy[DW_S] = d.rb_s * (d.rb_s * sum_sp - r.load.t_s) / p.j_s - 2.0 * d.rb_c * carrier_acc;
+        let planet_gain = d.rb_p * d.rb_p / p.j_p;
+        for i in 0..PLANETS {
+            dy[W_P + i] = y[DW_P + i];
+            dy[DW_P + i] = planet_gain * (r.f_rp[i] - r.f_sp[i]) - d.rb_c * carrier_acc;
+        }
+        dy
+    }
+}

@@ -1,0 +1,274 @@
+//! Mesh excitation: per-mesh phases, time-varying stiffness, mesh errors and the
+//! backlash function.
+//!
+//! With the mesh phase `Φ = zr θc` each mesh `j` has its own phase
+//! `φj = Φ + 2π γj` (Parker & Lin 2004), `ψi = 2π(i−1)/N`:
+//!
+//! ```text
+//! γsi = frac(zs ψi / 2π)            γri = frac(−zr ψi / 2π + γrs)
+//! k(φ) = k̄ [1 + κ Σn=1..H ( sin(2πnd) cos nφ + (1 − cos 2πnd) sin nφ ) / (nπ)]
+//! e(φ) = E sin φ,   ė = E cos φ · Φ̇
+//! g(x; b) = x − b (x > b),  0 (|x| ≤ b),  x + b (x < −b)
+//! ```
+//!
+//! The series is the rectangular wave that is `k̄(1 + κ(1 − d))` for the
+//! double-contact fraction `d` of each cycle (starting at φ = 0) and `k̄(1 − κd)`
+//! otherwise. Hot path: one `sin_cos(Φ)` per evaluation; each mesh phase is a
+//! rotation of `(cos Φ, sin Φ)` by a precomputed offset and the harmonics follow
+//! from the rotation recurrence `e^{i(n+1)φ} = e^{inφ} e^{iφ}`, so there is no
+//! trigonometric call per harmonic or per mesh.
+
+use std::f64::consts::PI;
+
+use super::params::{Params, MAX_HARMONICS, PLANETS};
+
+/// Fourier coefficients of one truncated stiffness wave: `k̄ κ sin(2πnd)/(nπ)`
+/// and `k̄ κ (1 − cos 2πnd)/(nπ)` for n = 1..H, and the mean `k̄`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StiffnessSeries {
+    mean: f64,
+    cos_coeff: [f64; MAX_HARMONICS as usize],
+    sin_coeff: [f64; MAX_HARMONICS as usize],
+    harmonics: usize,
+}
+
+impl StiffnessSeries {
+    /// The series of mean `mean`, fluctuation `kappa` and double-contact fraction `d`.
+    pub fn new(mean: f64, kappa: f64, d: f64, harmonics: usize) -> Self {
+        let mut cos_coeff = [0.0; MAX_HARMONICS as usize];
+        let mut sin_coeff = [0.0; MAX_HARMONICS as usize];
+        for n in 1..=harmonics {
+            let nf = n as f64;
+            let (s, c) = (2.0 * PI * nf * d).sin_cos();
+            cos_coeff[n - 1] = mean * kappa * s / (nf * PI);
+            sin_coeff[n - 1] = mean * kappa * (1.0 - c) / (nf * PI);
+        }
+        StiffnessSeries {
+            mean,
+            cos_coeff,
+            sin_coeff,
+            harmonics,
+        }
+    }
+
+    /// The mean stiffness k̄.
+    pub fn mean(&self) -> f64 {
+        self.mean
+    }
+
+    /// k(φ) from `(cos φ, sin φ)`.
+    #[inline]
+    pub fn at(&self, cos_phi: f64, sin_phi: f64) -> f64 {
+        let (mut c, mut s) = (cos_phi, sin_phi);
+        let mut k = self.mean;
+        for n in 0..self.harmonics {
+            k += self.cos_coeff[n] * c + self.sin_coeff[n] * s;
+            (c, s) = (c * cos_phi - s * sin_phi, s * cos_phi + c * sin_phi);
+        }
+        k
+    }
+
+    /// k(φ) for an angle (convenience for analysis and tests; not the hot path).
+    pub fn at_angle(&self, phi: f64) -> f64 {
+        let (s, c) = phi.sin_cos();
+        self.at(c, s)
+    }
+}
+
+/// The backlash function g(x; b).
+#[inline]
+pub fn backlash(x: f64, b: f64) -> f64 {
+    if x > b {
+        x - b
+    } else if x < -b {
+        x + b
+    } else {
+        0.0
+    }
+}
+
+/// Excitation of all 2N meshes at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MeshState {
+    /// Stiffness of sun–planet i and ring–planet i [N/m].
+    pub k_sp: [f64; PLANETS],
+    pub k_rp: [f64; PLANETS],
+    /// Mesh errors [m] and their rates [m/s].
+    pub e_sp: [f64; PLANETS],
+    pub e_rp: [f64; PLANETS],
+    pub de_sp: [f64; PLANETS],
+    pub de_rp: [f64; PLANETS],
+}
+
+/// Phases, stiffness waves and error amplitudes of the 2N meshes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Meshes {
+    sun: StiffnessSeries,
+    ring: StiffnessSeries,
+    /// (cos, sin) of 2πγsi and 2πγri.
+    sun_offset: [(f64, f64); PLANETS],
+    ring_offset: [(f64, f64); PLANETS],
+    e_sp: f64,
+    e_rp: f64,
+}
+
+/// frac(x) in [0, 1).
+fn frac(x: f64) -> f64 {
+    x - x.floor()
+}
+
+impl Meshes {
+    /// Meshes of a parameter set with contact fractions `d_sp`, `d_rp` and ring
+    /// stiffness `k_rp`.
+    pub fn new(p: &Params, d_sp: f64, d_rp: f64, k_rp: f64) -> Self {
+        let h = p.harmonics as usize;
+        let mut sun_offset = [(1.0, 0.0); PLANETS];
+        let mut ring_offset = [(1.0, 0.0); PLANETS];
+        for i in 0..PLANETS {
+            let psi_turns = i as f64 / PLANETS as f64;
+            let gamma_s = frac(p.z_s as f64 * psi_turns);
+            let gamma_r = frac(-(p.z_r as f64) * psi_turns + p.gamma_rs);
+            let (s, c) = (2.0 * PI * gamma_s).sin_cos();
+            sun_offset[i] = (c, s);
+            let (s, c) = (2.0 * PI * gamma_r).sin_cos();
+            ring_offset[i] = (c, s);
+        }
+        Meshes {
+            sun: StiffnessSeries::new(p.k_sp, p.k_fluct, d_sp, h),
+            ring: StiffnessSeries::new(k_rp, p.k_fluct, d_rp, h),
+            sun_offset,
+            ring_offset,
+            e_sp: p.e_sp,
+            e_rp: p.e_rp,
+        }
+    }
+
+    /// The sun–planet and ring–planet stiffness series.
+    pub fn series(&self) -> (&StiffnessSeries, &StiffnessSeries) {
+        (&self.sun, &self.ring)
+    }
+
+    /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.
+    #[inline]
+    pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
+        let (s0, c0) = phi.sin_cos();
+        let mut out = MeshState::default();
+        for i in 0..PLANETS {
+            let (co, so) = self.sun_offset[i];
+            let (c, s) = (c0 * co - s0 * so, s0 * co + c0 * so);
+            out.k_sp[i] = self.sun.at(c, s);
+            out.e_sp[i] = self.e_sp * s;
+            out.de_sp[i] = self.e_sp * c * phi_dot;
+            let (co, so) = self.ring_offset[i];
+            let (c, s) = (c0 * co - s0 * so, s0 * co + c0 * so);
+            out.k_rp[i] = self.ring.at(c, s);
+            out.e_rp[i] = self.e_rp * s;
+            out.de_rp[i] = self.e_rp * c * phi_dot;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rectangular(phi: f64, mean: f64, kappa: f64, d: f64) -> f64 {
+        let cycle = frac(phi / (2.0 * PI));
+        if cycle < d {
+            mean * (1.0 + kappa * (1.0 - d))
+        } else {
+            mean * (1.0 - kappa * d)
+        }
+    }
+
+    #[test]
+    fn series_mean_is_the_mean_stiffness() {
+        let s = StiffnessSeries::new(1.21e9, 0.4, 0.639, 5);
+        let n = 4096;
+        let mean: f64 = (0..n)
+            .map(|j| s.at_angle(2.0 * PI * j as f64 / n as f64))
+            .sum::<f64>()
+            / n as f64;
+        assert!((mean / 1.21e9 - 1.0).abs() < 1e-12, "mean = {mean}");
+    }
+
+    #[test]
+    fn series_approaches_the_rectangular_wave() {
+        let (mean, kappa, d) = (1.0, 0.4, 0.639);
+        let n = 2000;
+        let l2_error = |h: usize| {
+            let s = StiffnessSeries::new(mean, kappa, d, h);
+            let sum: f64 = (0..n)
+                .map(|j| {
+                    let phi = 2.0 * PI * (j as f64 + 0.5) / n as f64;
+                    (s.at_angle(phi) - rectangular(phi, mean, kappa, d)).powi(2)
+                })
+                .sum();
+            (sum / n as f64).sqrt()
+        };
+        let errors: Vec<f64> = [1, 5, 20, 60].iter().map(|&h| l2_error(h)).collect();
+        for w in errors.windows(2) {
+            assert!(w[1] < w[0], "L2 error does not fall with H: {errors:?}");
+        }
+        // Parseval: the L2 error of a jump function decays like 1/sqrt(H).
+        assert!(errors[3] < 0.02 * kappa * 2.0, "{errors:?}");
+        // Away from the jumps the pointwise error is small too.
+        let s = StiffnessSeries::new(mean, kappa, d, 64);
+        for phi in [0.3 * 2.0 * PI * d, 2.0 * PI * (d + 0.5 * (1.0 - d))] {
+            let diff = (s.at_angle(phi) - rectangular(phi, mean, kappa, d)).abs();
+            assert!(diff < 0.01 * kappa, "phi = {phi}: {diff}");
+        }
+    }
+
+    #[test]
+    fn recurrence_equals_direct_harmonics() {
+        let (mean, kappa, d, h) = (2.0, 0.3, 0.9, 12);
+        let s = StiffnessSeries::new(mean, kappa, d, h);
+        for phi in [-7.0, 0.0, 1.1, 250.3, 1.0e5] {
+            let direct: f64 = mean
+                + (1..=h)
+                    .map(|n| {
+                        let nf = n as f64;
+                        mean * kappa
+                            * ((2.0 * PI * nf * d).sin() * (nf * phi).cos()
+                                + (1.0 - (2.0 * PI * nf * d).cos()) * (nf * phi).sin())
+                            / (nf * PI)
+                    })
+                    .sum::<f64>();
+            assert!((s.at_angle(phi) - direct).abs() < 1e-12 * mean, "phi = {phi}");
+        }
+    }
+
+    #[test]
+    fn backlash_is_zero_inside_the_gap() {
+        assert_eq!(backlash(0.5e-4, 1e-4), 0.0);
+        assert_eq!(backlash(-1e-4, 1e-4), 0.0);
+        assert!((backlash(3e-4, 1e-4) - 2e-4).abs() < 1e-18);
+        assert!((backlash(-3e-4, 1e-4) + 2e-4).abs() < 1e-18);
+        assert_eq!(backlash(1e-6, 0.0), 1e-6);
+    }
+
+    #[test]
+    fn mesh_phases_follow_the_planet_positions() {
+        // z_s = 22, z_r = 98 (N = 3: (22+98)/3 = 40) gives non-trivial phases.
+        let p = Params {
+            z_s: 22,
+            z_p: 38,
+            z_r: 98,
+            e_sp: 1.0,
+            e_rp: 1.0,
+            gamma_rs: 0.25,
+            ..Params::default()
+        };
+        let meshes = Meshes::new(&p, 0.6, 0.9, 1.0);
+        let phi = 0.7;
+        let state = meshes.at(phi, 0.0);
+        for i in 0..PLANETS {
+            let gs = frac(22.0 * i as f64 / 3.0);
+            let gr = frac(-98.0 * i as f64 / 3.0 + 0.25);
+            assert!((state.e_sp[i] - (phi + 2.0 * PI * gs).sin()).abs() < 1e-14);
+            assert!((state.e_rp[i] - (phi + 2.0 * PI * gr).sin()).abs() < 1e-14);
+        }
+    }
+}

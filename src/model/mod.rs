@@ -1,0 +1,11 @@
+//! The physics of the planetary stage, independent of FMI and of any solver:
+//! parameters and derived quantities, mesh excitation, and the equations of motion.
+
+pub mod derived;
+pub mod dynamics;
+pub mod mesh;
+pub mod params;
+
+pub use derived::Derived;
+pub use dynamics::{GearModel, Outputs, State, STATES};
+pub use params::{LoadSource, ParamError, Params, PLANETS};

@@ -1,0 +1,304 @@
+//! The parameter set of the gear stage and its load, with the defaults of the
+//! model specification (§3) and the validation that refuses impossible sets.
+//!
+//! Every field is named after its FMU variable (lower-cased: `J_s` → `j_s`,
+//! `R` → `rotor_radius`). Validation reports the first offending parameter with its
+//! value and the allowed range; the derived quantities are in [`super::geometry`].
+
+use std::fmt;
+
+/// Which load drives the stage (spec §2, FMU Enumeration `load_source`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoadSource {
+    /// Carrier torque and speed from the turbine curve of the Weibull wind `v(seed, t)`.
+    WeibullWind = 1,
+    /// Turbine curve of the input `v_wind`.
+    WindInput = 2,
+    /// Input torque `T_in`; nominal speed from the turbine curve.
+    TorqueInput = 3,
+    /// Input speed `omega_in`; torque from the turbine curve.
+    SpeedInput = 4,
+    /// Input torque `T_in` and input speed `omega_in`.
+    TorqueSpeedInput = 5,
+    /// `T_mean (1 + a sin 2πft)` at the constant speed `omega_const`.
+    Cyclic = 6,
+    /// Carrier torque `T_in` and sun torque `T_gen` as inputs; rigid-body motion integrated.
+    Coupled = 7,
+}
+
+impl LoadSource {
+    /// All sources in the order of their FMU values.
+    pub const ALL: [LoadSource; 7] = [
+        LoadSource::WeibullWind,
+        LoadSource::WindInput,
+        LoadSource::TorqueInput,
+        LoadSource::SpeedInput,
+        LoadSource::TorqueSpeedInput,
+        LoadSource::Cyclic,
+        LoadSource::Coupled,
+    ];
+
+    /// The source with FMU value `value`, if there is one.
+    pub fn from_value(value: i32) -> Option<LoadSource> {
+        Self::ALL.into_iter().find(|s| *s as i32 == value)
+    }
+
+    /// The FMU enumeration item name.
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadSource::WeibullWind => "weibull_wind",
+            LoadSource::WindInput => "wind_input",
+            LoadSource::TorqueInput => "torque_input",
+            LoadSource::SpeedInput => "speed_input",
+            LoadSource::TorqueSpeedInput => "torque_speed_input",
+            LoadSource::Cyclic => "cyclic",
+            LoadSource::Coupled => "coupled",
+        }
+    }
+
+    /// The source with enumeration item name `name`.
+    pub fn from_name(name: &str) -> Option<LoadSource> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// Physical parameters of the stage and its load. SI units, angles in rad.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Sun, planet and ring tooth numbers.
+    pub z_s: i32,
+    pub z_p: i32,
+    pub z_r: i32,
+    /// Module m [m].
+    pub module: f64,
+    /// Pressure angle α [rad].
+    pub pressure_angle: f64,
+    /// Moments of inertia of sun, one planet and carrier [kg·m²].
+    pub j_s: f64,
+    pub j_p: f64,
+    pub j_c: f64,
+    /// Mass of one planet [kg] (its translation adds N m_p a² to the carrier inertia).
+    pub m_p: f64,
+    /// Mean sun–planet mesh stiffness k̄sp [N/m].
+    pub k_sp: f64,
+    /// Stiffness ratio ki = k̄rp / k̄sp.
+    pub ki: f64,
+    /// Relative stiffness fluctuation κ = (kmax − kmin)/k̄.
+    pub k_fluct: f64,
+    /// Harmonics H of the truncated stiffness series.
+    pub harmonics: i32,
+    /// Mesh damping ratio ζ.
+    pub zeta: f64,
+    /// Half backlashes [m].
+    pub b_sp: f64,
+    pub b_rp: f64,
+    /// Mesh error amplitudes [m].
+    pub e_sp: f64,
+    pub e_rp: f64,
+    /// Ring–sun mesh phase γrs (fraction of a mesh cycle).
+    pub gamma_rs: f64,
+    /// Weibull shape k and scale c [m/s] of the wind.
+    pub weibull_k: f64,
+    pub weibull_c: f64,
+    /// Time between Weibull wind samples [s].
+    pub wind_sample_period: f64,
+    /// Air density [kg/m³], rotor radius R [m], power coefficient Cp.
+    pub rho: f64,
+    pub rotor_radius: f64,
+    pub cp: f64,
+    /// Rated power [W] and rated rotor (carrier) speed [rad/s].
+    pub p_rated: f64,
+    pub omega_rated: f64,
+    /// Cut-in and cut-out wind speeds [m/s].
+    pub v_cut_in: f64,
+    pub v_cut_out: f64,
+    /// Cyclic load: mean torque [N·m], relative amplitude, frequency [Hz], speed [rad/s].
+    pub t_mean: f64,
+    pub cyclic_amplitude: f64,
+    pub cyclic_frequency: f64,
+    pub omega_const: f64,
+    /// Seed of the Weibull wind.
+    pub seed: i32,
+    /// The load source.
+    pub load_source: LoadSource,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            z_s: 21,
+            z_p: 39,
+            z_r: 99,
+            module: 0.015,
+            pressure_angle: 20f64.to_radians(),
+            j_s: 3.64,
+            j_p: 18.7,
+            j_c: 417.0,
+            m_p: 287.0,
+            k_sp: 1.21e9,
+            ki: 1.5,
+            k_fluct: 0.4,
+            harmonics: 5,
+            zeta: 0.05,
+            b_sp: 100e-6,
+            b_rp: 100e-6,
+            e_sp: 20e-6,
+            e_rp: 20e-6,
+            gamma_rs: 0.0,
+            weibull_k: 4.5065,
+            weibull_c: 13.1485,
+            wind_sample_period: 1.0,
+            rho: 1.225,
+            rotor_radius: 35.0,
+            cp: 0.55,
+            p_rated: 1.5e6,
+            omega_rated: 2.1428,
+            v_cut_in: 3.0,
+            v_cut_out: 25.0,
+            t_mean: 700e3,
+            cyclic_amplitude: 0.1,
+            cyclic_frequency: 1.0,
+            omega_const: 2.1428,
+            seed: 1,
+            load_source: LoadSource::WeibullWind,
+        }
+    }
+}
+
+/// A parameter outside its allowed range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// FMU name of the parameter (or of the first of a violated relation).
+    pub name: &'static str,
+    /// Its value, formatted.
+    pub value: String,
+    /// The allowed range or relation, in words.
+    pub allowed: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid parameter {} = {}: allowed {}",
+            self.name, self.value, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+fn refuse(name: &'static str, value: impl fmt::Display, allowed: impl Into<String>) -> ParamError {
+    ParamError {
+        name,
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(refuse(name, value, "range (0, inf)"))
+    }
+}
+
+fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(refuse(name, value, "range [0, inf)"))
+    }
+}
+
+fn within(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(refuse(name, value, format!("range [{lo}, {hi}]")))
+    }
+}
+
+/// Number of planets (the model is built for three equally spaced planets).
+pub const PLANETS: usize = 3;
+
+/// Highest number of stiffness harmonics accepted.
+pub const MAX_HARMONICS: i32 = 64;
+
+impl Params {
+    /// Checks every parameter and relation that does not need the derived geometry.
+    /// Geometry checks (contact ratios) follow in [`super::geometry::Geometry::new`].
+    pub fn check_ranges(&self) -> Result<(), ParamError> {
+        for (name, z, min) in [("z_s", self.z_s, 8), ("z_p", self.z_p, 8), ("z_r", self.z_r, 20)] {
+            if z < min {
+                return Err(refuse(name, z, format!("integer >= {min}")));
+            }
+        }
+        if self.z_r != self.z_s + 2 * self.z_p {
+            return Err(refuse(
+                "z_r",
+                self.z_r,
+                format!(
+                    "z_r = z_s + 2 z_p = {} (coaxial sun, planets and ring)",
+                    self.z_s + 2 * self.z_p
+                ),
+            ));
+        }
+        if (self.z_s + self.z_r) % PLANETS as i32 != 0 {
+            return Err(refuse(
+                "z_s",
+                self.z_s,
+                format!(
+                    "(z_s + z_r) divisible by the {PLANETS} planets for equal spacing, \
+                     but z_s + z_r = {}",
+                    self.z_s + self.z_r
+                ),
+            ));
+        }
+        positive("module", self.module)?;
+        within("pressure_angle", self.pressure_angle, 0.1745, 0.6109)?; // 10°..35°
+        positive("J_s", self.j_s)?;
+        positive("J_p", self.j_p)?;
+        positive("J_c", self.j_c)?;
+        non_negative("m_p", self.m_p)?;
+        positive("k_sp", self.k_sp)?;
+        positive("ki", self.ki)?;
+        non_negative("k_fluct", self.k_fluct)?;
+        if !(0..=MAX_HARMONICS).contains(&self.harmonics) {
+            return Err(refuse(
+                "harmonics",
+                self.harmonics,
+                format!("integer in [0, {MAX_HARMONICS}]"),
+            ));
+        }
+        non_negative("zeta", self.zeta)?;
+        non_negative("b_sp", self.b_sp)?;
+        non_negative("b_rp", self.b_rp)?;
+        non_negative("E_sp", self.e_sp)?;
+        non_negative("E_rp", self.e_rp)?;
+        within("gamma_rs", self.gamma_rs, 0.0, 1.0)?;
+        positive("weibull_k", self.weibull_k)?;
+        positive("weibull_c", self.weibull_c)?;
+        positive("wind_sample_period", self.wind_sample_period)?;
+        positive("rho", self.rho)?;
+        positive("R", self.rotor_radius)?;
+        within("Cp", self.cp, f64::MIN_POSITIVE, 16.0 / 27.0)?; // Betz limit
+        positive("P_rated", self.p_rated)?;
+        positive("omega_rated", self.omega_rated)?;
+        non_negative("v_cut_in", self.v_cut_in)?;
+        positive("v_cut_out", self.v_cut_out)?;
+        if self.v_cut_in >= self.v_cut_out {
+            return Err(refuse(
+                "v_cut_in",
+                self.v_cut_in,
+                format!("v_cut_in < v_cut_out = {}", self.v_cut_out),
+            ));
+        }
+        non_negative("T_mean", self.t_mean)?;
+        within("cyclic_amplitude", self.cyclic_amplitude, 0.0, 1.0)?;
+        non_negative("cyclic_frequency", self.cyclic_frequency)?;
+        non_negative("omega_const", self.omega_const)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,106 @@
+//! Explicit Runge–Kutta integrators for `ẏ = f(t, y)`, `y ∈ ℝᴺ`.
+//!
+//! The solver knows nothing of gears or of FMI: it reaches the model only through
+//! [`OdeSystem::derivatives`]. State vectors are nalgebra static vectors
+//! (`SVector<f64, N>`), so a step allocates nothing on the heap.
+//!
+//! Two integrators share the [`Integrator`] interface:
+//! - [`Rk4`]: classical fourth-order Runge–Kutta with a fixed step `h`;
+//! - [`DormandPrince`]: the embedded Dormand–Prince 5(4) pair with step-size control
+//!   and dense output (the default in the FMU).
+//!
+//! Both advance *exactly* to a requested `t_end` (the last step is shortened, never
+//! overshoots), can be snapshotted and restored as plain data, and count steps,
+//! rejected steps and right-hand-side calls.
+
+mod dopri5;
+mod rk4;
+pub mod tableau;
+
+pub use dopri5::{DormandPrince, Tolerances};
+pub use rk4::Rk4;
+
+use nalgebra::SVector;
+
+/// A state or derivative vector of dimension `N`.
+pub type Vector<const N: usize> = SVector<f64, N>;
+
+/// A first-order ODE system `ẏ = f(t, y)` of dimension `N`.
+pub trait OdeSystem<const N: usize> {
+    /// The derivative `f(t, y)`.
+    fn derivatives(&self, t: f64, y: &Vector<N>) -> Vector<N>;
+}
+
+/// Work counters of an integrator since its last reset.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolverStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (adaptive solver only).
+    pub rejected: u64,
+    /// Calls of [`OdeSystem::derivatives`].
+    pub rhs_calls: u64,
+}
+
+/// Why an integration could not reach its target time.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolverError {
+    /// The state or its derivative became NaN or infinite at time `t`.
+    NonFinite { t: f64 },
+    /// The step-size controller asked for a step smaller than the round-off limit.
+    StepTooSmall { t: f64, h: f64 },
+    /// `advance_to` was asked to go backwards.
+    TargetBehind { t: f64, t_end: f64 },
+}
+
+impl std::fmt::Display for SolverError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SolverError::NonFinite { t } => {
+                write!(f, "the state became NaN or infinite at t = {t} s")
+            }
+            SolverError::StepTooSmall { t, h } => {
+                write!(f, "step size {h:e} s too small at t = {t} s")
+            }
+            SolverError::TargetBehind { t, t_end } => {
+                write!(f, "cannot integrate backwards from t = {t} s to {t_end} s")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}
+
+/// The complete, plain-data state of an integrator: restoring it continues the
+/// integration bit-identically.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Snapshot<const N: usize> {
+    /// Current time.
+    pub t: f64,
+    /// Current state.
+    pub y: [f64; N],
+    /// Step size the integrator will try next (RK4: its fixed step).
+    pub h: f64,
+    /// Derivative at `(t, y)` if the integrator keeps it (first-same-as-last).
+    pub dydt: Option<[f64; N]>,
+    /// Work counters.
+    pub stats: SolverStats,
+}
+
+/// The interface both integrators implement.
+pub trait Integrator<const N: usize> {
+    /// Current time.
+    fn time(&self) -> f64;
+    /// Current state.
+    fn state(&self) -> &Vector<N>;
+    /// Start again from `(t0, y0)`, clearing the counters.
+    fn reset(&mut self, t0: f64, y0: Vector<N>);
+    /// Integrate from the current time exactly to `t_end` (no overshoot).
+    fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError>;
+    /// Work counters since the last reset.
+    fn stats(&self) -> SolverStats;
+    /// Everything needed to continue later from this point.
+    fn snapshot(&self) -> Snapshot<N>;
+    /// Continue from a snapshot taken by [`Integrator::snapshot`].
+    fn restore(&mut self, snapshot: &Snapshot<N>);
+}

@@ -1,0 +1,1 @@
+//! Butcher tableaux (to be implemented).
