@@ -165,7 +165,8 @@ mod tests {
 
     #[test]
     fn impossible_sets_are_refused_by_name() {
-        let cases: Vec<(fn(&mut Params), &str)> = vec![
+        type Spoil = fn(&mut Params);
+        let cases: Vec<(Spoil, &str)> = vec![
             (|p| p.j_s = 0.0, "J_s"),
             (|p| p.k_sp = -1.0, "k_sp"),
             (|p| p.module = 0.0, "module"),
@@ -196,16 +197,18 @@ mod tests {
     }
 
     #[test]
-    fn contact_ratio_below_one_is_refused() {
-        // A very coarse pressure angle with few teeth gives ε < 1.
+    fn contact_ratio_outside_single_double_alternation_is_refused() {
+        // A 14.5° pressure angle gives the ring mesh ε ≈ 2.64: more than two pairs in
+        // contact, which the rectangular stiffness wave cannot describe.
         let p = Params {
-            z_s: 9,
-            z_p: 9,
-            z_r: 27,
-            pressure_angle: 0.6,
+            pressure_angle: 14.5f64.to_radians(),
             ..Params::default()
         };
         let err = Derived::new(&p).unwrap_err();
-        assert!(err.allowed.contains("contact ratio"), "{err}");
+        assert!(
+            err.allowed.contains("ring-planet contact ratio in [1, 2)"),
+            "{err}"
+        );
+        assert!(err.allowed.contains("2.64"), "{err}");
     }
 }

@@ -196,7 +196,7 @@ mod tests {
     #[test]
     fn series_approaches_the_rectangular_wave() {
         let (mean, kappa, d) = (1.0, 0.4, 0.639);
-        let n = 2000;
+        let n = 20_000;
         let l2_error = |h: usize| {
             let s = StiffnessSeries::new(mean, kappa, d, h);
             let sum: f64 = (0..n)
@@ -207,12 +207,28 @@ mod tests {
                 .sum();
             (sum / n as f64).sqrt()
         };
-        let errors: Vec<f64> = [1, 5, 20, 60].iter().map(|&h| l2_error(h)).collect();
-        for w in errors.windows(2) {
-            assert!(w[1] < w[0], "L2 error does not fall with H: {errors:?}");
+        // Parseval: the squared L2 error of the truncated series is the energy of the
+        // dropped harmonics, Σn>H (an² + bn²)/2 with an, bn the wave's coefficients.
+        let parseval = |h: usize| {
+            let tail: f64 = (h + 1..200_000)
+                .map(|n| {
+                    let nf = n as f64;
+                    let (s, c) = (2.0 * PI * nf * d).sin_cos();
+                    (s * s + (1.0 - c) * (1.0 - c)) / (nf * PI).powi(2)
+                })
+                .sum();
+            mean * kappa * (tail / 2.0).sqrt()
+        };
+        let mut previous = f64::INFINITY;
+        for h in [1, 5, 20, 60] {
+            let (numeric, exact) = (l2_error(h), parseval(h));
+            assert!(numeric < previous, "L2 error does not fall with H = {h}");
+            assert!(
+                (numeric / exact - 1.0).abs() < 0.05,
+                "H = {h}: {numeric} vs {exact}"
+            );
+            previous = numeric;
         }
-        // Parseval: the L2 error of a jump function decays like 1/sqrt(H).
-        assert!(errors[3] < 0.02 * kappa * 2.0, "{errors:?}");
         // Away from the jumps the pointwise error is small too.
         let s = StiffnessSeries::new(mean, kappa, d, 64);
         for phi in [0.3 * 2.0 * PI * d, 2.0 * PI * (d + 0.5 * (1.0 - d))] {
@@ -236,7 +252,10 @@ mod tests {
                             / (nf * PI)
                     })
                     .sum::<f64>();
-            assert!((s.at_angle(phi) - direct).abs() < 1e-12 * mean, "phi = {phi}");
+            assert!(
+                (s.at_angle(phi) - direct).abs() < 1e-12 * mean,
+                "phi = {phi}"
+            );
         }
     }
 

@@ -4,6 +4,7 @@
 pub mod derived;
 pub mod dynamics;
 pub mod mesh;
+pub mod modes;
 pub mod params;
 
 pub use derived::Derived;

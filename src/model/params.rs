@@ -230,7 +230,11 @@ impl Params {
     /// Checks every parameter and relation that does not need the derived geometry.
     /// Geometry checks (contact ratios) follow in [`super::geometry::Geometry::new`].
     pub fn check_ranges(&self) -> Result<(), ParamError> {
-        for (name, z, min) in [("z_s", self.z_s, 8), ("z_p", self.z_p, 8), ("z_r", self.z_r, 20)] {
+        for (name, z, min) in [
+            ("z_s", self.z_s, 8),
+            ("z_p", self.z_p, 8),
+            ("z_r", self.z_r, 20),
+        ] {
             if z < min {
                 return Err(refuse(name, z, format!("integer >= {min}")));
             }

@@ -24,16 +24,49 @@ pub struct DormandPrince<const N: usize> {
 impl<const N: usize> DormandPrince<N> {
     /// Starts at `(t0, y0)` with tolerances `tol` and largest step `h_max`.
     pub fn new(t0: f64, y0: Vector<N>, tol: Tolerances<N>, h_max: f64) -> Self {
-        DormandPrince { t: t0, y: y0, h: 0.0, h_max, tol, stats: SolverStats::default() }
+        DormandPrince {
+            t: t0,
+            y: y0,
+            h: 0.0,
+            h_max,
+            tol,
+            stats: SolverStats::default(),
+        }
     }
 }
 
 impl<const N: usize> Integrator<N> for DormandPrince<N> {
-    fn time(&self) -> f64 { self.t }
-    fn state(&self) -> &Vector<N> { &self.y }
-    fn reset(&mut self, t0: f64, y0: Vector<N>) { self.t = t0; self.y = y0; self.stats = SolverStats::default(); }
-    fn advance_to<S: OdeSystem<N>>(&mut self, _system: &S, _t_end: f64) -> Result<(), SolverError> { let _ = (self.h_max, self.tol); todo!() }
-    fn stats(&self) -> SolverStats { self.stats }
-    fn snapshot(&self) -> Snapshot<N> { Snapshot { t: self.t, y: self.y.into(), h: self.h, dydt: None, stats: self.stats } }
-    fn restore(&mut self, s: &Snapshot<N>) { self.t = s.t; self.y = Vector::from(s.y); self.h = s.h; self.stats = s.stats; }
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn state(&self) -> &Vector<N> {
+        &self.y
+    }
+    fn reset(&mut self, t0: f64, y0: Vector<N>) {
+        self.t = t0;
+        self.y = y0;
+        self.stats = SolverStats::default();
+    }
+    fn advance_to<S: OdeSystem<N>>(&mut self, _system: &S, _t_end: f64) -> Result<(), SolverError> {
+        let _ = (self.h_max, self.tol);
+        todo!()
+    }
+    fn stats(&self) -> SolverStats {
+        self.stats
+    }
+    fn snapshot(&self) -> Snapshot<N> {
+        Snapshot {
+            t: self.t,
+            y: self.y.into(),
+            h: self.h,
+            dydt: None,
+            stats: self.stats,
+        }
+    }
+    fn restore(&mut self, s: &Snapshot<N>) {
+        self.t = s.t;
+        self.y = Vector::from(s.y);
+        self.h = s.h;
+        self.stats = s.stats;
+    }
 }
