@@ -1,0 +1,237 @@
+//! Behaviour of the equations of motion against physical laws: energy
+//! conservation and dissipation, static load sharing, contact loss in the backlash,
+//! and two independent integrators agreeing on a nonlinear case.
+
+use planetary_gear::load::LoadInputs;
+use planetary_gear::model::dynamics::index::*;
+use planetary_gear::model::{GearModel, LoadSource, Params, State, PLANETS};
+use planetary_gear::simulation::{Simulation, SolverKind, SolverSettings};
+use planetary_gear::solver::{DormandPrince, Integrator, Rk4, Tolerances};
+
+/// Cyclic source with a constant torque `torque` at carrier speed `omega`.
+fn steady(torque: f64, omega: f64) -> Params {
+    Params {
+        load_source: LoadSource::Cyclic,
+        t_mean: torque,
+        cyclic_amplitude: 0.0,
+        omega_const: omega,
+        ..Params::default()
+    }
+}
+
+fn conservative(b: f64) -> Params {
+    Params {
+        k_fluct: 0.0,
+        e_sp: 0.0,
+        e_rp: 0.0,
+        zeta: 0.0,
+        b_sp: b,
+        b_rp: b,
+        ..steady(0.0, 2.0)
+    }
+}
+
+/// Kinetic energy of the elastic motion plus the mesh potential ½ k g(x)².
+fn energy(model: &GearModel, y: &State) -> f64 {
+    let p = model.params();
+    let d = model.derived();
+    let w_c = y[OMEGA_DEV];
+    let w_s = (y[DW_S] + 2.0 * d.rb_c * w_c) / d.rb_s;
+    let mut kinetic = 0.5 * (d.i_c * w_c * w_c + p.j_s * w_s * w_s);
+    let mut potential = 0.0;
+    let out = model.outputs(0.0, y);
+    for i in 0..PLANETS {
+        let w_p = (y[DW_P + i] + d.rb_c * w_c) / d.rb_p;
+        kinetic += 0.5 * p.j_p * w_p * w_p;
+        let g = |x: f64, b: f64| planetary_gear::model::mesh::backlash(x, b);
+        potential += 0.5 * p.k_sp * g(out.x_sp[i], p.b_sp).powi(2);
+        potential += 0.5 * d.k_rp * g(out.x_rp[i], p.b_rp).powi(2);
+    }
+    kinetic + potential
+}
+
+fn displaced(model: &GearModel) -> State {
+    let mut y = model.initial_state(0.0);
+    y[W_S] = 3e-4;
+    y[W_P] = -2e-4;
+    y[W_P + 1] = 1e-4;
+    y[DW_P + 2] = 0.3;
+    y
+}
+
+#[test]
+fn undamped_energy_is_conserved_over_ten_thousand_periods() {
+    // The lowest elastic mode is ≈ 447 Hz: 10⁴ of its periods take 22.4 s.
+    for b in [0.0, 100e-6] {
+        let model = GearModel::new(conservative(b), LoadInputs::default()).unwrap();
+        let y0 = displaced(&model);
+        let e0 = energy(&model, &y0);
+        let atol = [1e-13; planetary_gear::model::STATES];
+        let mut solver = DormandPrince::new(0.0, y0, Tolerances { rtol: 1e-10, atol }, 1e-3);
+        let mut worst: f64 = 0.0;
+        for k in 1..=224 {
+            solver.advance_to(&model, 0.1 * k as f64).unwrap();
+            let e = energy(&model, solver.state());
+            worst = worst.max((e / e0 - 1.0).abs());
+        }
+        // DP5 is not symplectic: the drift grows with the number of steps, ≈ rtol per
+        // period of the fastest mode, here 1e-10 · 1.9e4 periods ≈ 2e-6.
+        assert!(worst < 2e-6, "b = {b}: relative energy drift {worst:e}");
+    }
+}
+
+#[test]
+fn damped_energy_never_increases() {
+    let p = Params {
+        zeta: 0.05,
+        ..conservative(100e-6)
+    };
+    let model = GearModel::new(p, LoadInputs::default()).unwrap();
+    let mut solver = Rk4::new(0.0, displaced(&model), 2e-5);
+    let mut previous = energy(&model, solver.state());
+    let first = previous;
+    for k in 1..=2000 {
+        solver.advance_to(&model, 1e-4 * k as f64).unwrap();
+        let e = energy(&model, solver.state());
+        // Round-off allowance far below the dissipation per sample.
+        assert!(e <= previous * (1.0 + 1e-9), "energy rose at sample {k}: {previous} -> {e}");
+        previous = e;
+    }
+    assert!(previous < 0.01 * first, "damping dissipated too little: {first} -> {previous}");
+}
+
+#[test]
+fn constant_load_settles_to_equal_static_load_sharing() {
+    let torque = 500e3;
+    let p = Params {
+        k_fluct: 0.0,
+        e_sp: 0.0,
+        e_rp: 0.0,
+        ..steady(torque, 1.5)
+    };
+    let mut sim = Simulation::new(p, SolverSettings::default(), LoadInputs::default(), 0.0).unwrap();
+    let d = sim.model().derived().clone();
+    sim.advance_to(0.5).unwrap();
+    let out = sim.outputs();
+    let expected = torque / (2.0 * PLANETS as f64 * d.rb_c);
+    for i in 0..PLANETS {
+        assert!((out.f_sp[i] / expected - 1.0).abs() < 1e-6, "F_sp{i} = {}", out.f_sp[i]);
+        assert!((out.f_rp[i] / expected - 1.0).abs() < 1e-6, "F_rp{i} = {}", out.f_rp[i]);
+    }
+    assert!((out.t_s - torque / d.ratio).abs() < 1e-9 * torque);
+    assert!((out.omega_s / (d.ratio * 1.5) - 1.0).abs() < 1e-6, "omega_s = {}", out.omega_s);
+    // Torque balance through the meshes: Ts = rbs Σ Fsp.
+    let sun_torque: f64 = out.f_sp.iter().sum::<f64>() * d.rb_s;
+    assert!((sun_torque / out.t_s - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn starting_state_is_the_quasi_static_equilibrium() {
+    let model = GearModel::new(
+        Params {
+            k_fluct: 0.0,
+            e_sp: 0.0,
+            e_rp: 0.0,
+            ..steady(700e3, 2.0)
+        },
+        LoadInputs::default(),
+    )
+    .unwrap();
+    let y0 = model.initial_state(0.0);
+    let dy = planetary_gear::solver::OdeSystem::derivatives(&model, 0.0, &y0);
+    for i in OMEGA_DEV..planetary_gear::model::STATES {
+        let scale = model.derived().rated_mesh_force / model.params().j_s;
+        assert!(dy[i].abs() < 1e-9 * scale, "acceleration {i} = {}", dy[i]);
+    }
+}
+
+/// Light load and strong excitation near resonance make the teeth separate; inside
+/// the gap the elastic force vanishes and only damping acts.
+#[test]
+fn light_load_and_strong_excitation_make_the_teeth_separate() {
+    let omega_n = 3488.5;
+    let p = Params {
+        e_sp: 80e-6,
+        e_rp: 80e-6,
+        k_fluct: 0.5,
+        ..steady(20e3, 0.9 * omega_n / 99.0)
+    };
+    let mut sim = Simulation::new(p.clone(), SolverSettings::default(), LoadInputs::default(), 0.0)
+        .unwrap();
+    let c_sp = sim.model().derived().c_sp;
+    let (mut inside, mut total) = (0, 0);
+    for k in 1..=4000 {
+        sim.advance_to(2e-5 * k as f64).unwrap();
+        let out = sim.outputs();
+        total += 1;
+        if out.x_sp[0].abs() <= p.b_sp {
+            inside += 1;
+            let spring = out.f_sp[0] - c_sp * out.dx_sp[0];
+            assert!(spring.abs() < 1e-6, "spring force {spring} N inside the gap");
+        }
+    }
+    assert!(inside > total / 50, "teeth never separated ({inside} of {total})");
+}
+
+/// RK4 at a small step and DP5 at a tight tolerance on a backlash-active case.
+#[test]
+fn rk4_and_dormand_prince_agree_on_a_nonlinear_case() {
+    let p = Params {
+        e_sp: 80e-6,
+        e_rp: 80e-6,
+        k_fluct: 0.5,
+        ..steady(20e3, 0.9 * 3488.5 / 99.0)
+    };
+    let rk4 = SolverSettings {
+        kind: SolverKind::Rk4,
+        rk4_step: 2e-6,
+        ..SolverSettings::default()
+    };
+    let dp5 = SolverSettings {
+        rtol: 1e-10,
+        ..SolverSettings::default()
+    };
+    let mut a = Simulation::new(p.clone(), rk4, LoadInputs::default(), 0.0).unwrap();
+    let mut b = Simulation::new(p.clone(), dp5, LoadInputs::default(), 0.0).unwrap();
+    let f_ref = a.model().derived().rated_mesh_force;
+    let mut worst: f64 = 0.0;
+    for k in 1..=500 {
+        let t = 1e-4 * k as f64;
+        a.advance_to(t).unwrap();
+        b.advance_to(t).unwrap();
+        let (oa, ob) = (a.outputs(), b.outputs());
+        for i in 0..PLANETS {
+            worst = worst.max((oa.f_sp[i] - ob.f_sp[i]).abs() / f_ref);
+            worst = worst.max((oa.f_rp[i] - ob.f_rp[i]).abs() / f_ref);
+        }
+    }
+    // Bound: 1e-5 of the rated mesh force (≈ 3 N) over 50 ms of impacting motion.
+    assert!(worst < 1e-5, "max force difference {worst:e} of the rated mesh force");
+}
+
+/// The default tolerance keeps mesh forces within 0.1 % of the rated static mesh
+/// force of a tight-tolerance reference, under the default Weibull wind.
+#[test]
+fn default_tolerance_is_accurate_to_a_tenth_of_a_percent() {
+    let p = Params::default();
+    let tight = SolverSettings {
+        rtol: 1e-10,
+        ..SolverSettings::default()
+    };
+    let mut a = Simulation::new(p.clone(), SolverSettings::default(), LoadInputs::default(), 0.0)
+        .unwrap();
+    let mut b = Simulation::new(p, tight, LoadInputs::default(), 0.0).unwrap();
+    let f_ref = a.model().derived().rated_mesh_force;
+    let mut worst: f64 = 0.0;
+    for k in 1..=10_000 {
+        let t = 1e-3 * k as f64;
+        a.advance_to(t).unwrap();
+        b.advance_to(t).unwrap();
+        let (oa, ob) = (a.outputs(), b.outputs());
+        for i in 0..PLANETS {
+            worst = worst.max((oa.f_sp[i] - ob.f_sp[i]).abs() / f_ref);
+            worst = worst.max((oa.f_rp[i] - ob.f_rp[i]).abs() / f_ref);
+        }
+    }
+    assert!(worst < 1e-3, "max force difference {worst:e} of the rated mesh force");
+}
