@@ -1,0 +1,170 @@
+//! Benchmark of the physics core: `cargo bench --bench core`.
+//!
+//! Prints medians (and the spread) of several repetitions, all in this process:
+//! - ns per right-hand-side call of the gear model (target ≤ 60 ns);
+//! - the mesh excitation against a baseline that calls sin/cos for every harmonic
+//!   of every mesh (what the rotation recurrence avoids);
+//! - ns per RK4 step and per Dormand–Prince step;
+//! - wall time of 600 s of the default Weibull wind at the default accuracy
+//!   (target ≤ 3 s, i.e. ≥ 200× faster than real time).
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::time::Instant;
+
+use planetary_gear::load::LoadInputs;
+use planetary_gear::model::{GearModel, Params, State, PLANETS};
+use planetary_gear::simulation::{Simulation, SolverSettings};
+use planetary_gear::solver::{Integrator, OdeSystem, Rk4};
+
+const REPEATS: usize = 7;
+
+/// Median, minimum and maximum of `REPEATS` runs of `f`, each returning one figure.
+fn measure(mut f: impl FnMut() -> f64) -> (f64, f64, f64) {
+    let mut v: Vec<f64> = (0..REPEATS).map(|_| f()).collect();
+    v.sort_by(f64::total_cmp);
+    (v[REPEATS / 2], v[0], v[REPEATS - 1])
+}
+
+fn report(name: &str, unit: &str, (median, lo, hi): (f64, f64, f64)) {
+    println!(
+        "{name:<46} median {median:>10.3} {unit:<4} (min {lo:.3}, max {hi:.3}, {REPEATS} runs)"
+    );
+}
+
+/// Mesh stiffness of all 2N meshes with one sin/cos per harmonic and mesh.
+fn baseline_stiffness(p: &Params, d_sp: f64, d_rp: f64, phi: f64) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..PLANETS {
+        let turns = i as f64 / PLANETS as f64;
+        for (mean, d, gamma) in [
+            (p.k_sp, d_sp, (p.z_s as f64 * turns).fract()),
+            (
+                p.ki * p.k_sp,
+                d_rp,
+                (-(p.z_r as f64) * turns + p.gamma_rs).rem_euclid(1.0),
+            ),
+        ] {
+            let phase = phi + 2.0 * PI * gamma;
+            let mut k = mean;
+            for n in 1..=p.harmonics as usize {
+                let nf = n as f64;
+                k += mean
+                    * p.k_fluct
+                    * ((2.0 * PI * nf * d).sin() * (nf * phase).cos()
+                        + (1.0 - (2.0 * PI * nf * d).cos()) * (nf * phase).sin())
+                    / (nf * PI);
+            }
+            sum += k;
+        }
+    }
+    sum
+}
+
+fn main() {
+    let params = Params::default();
+    let model = GearModel::new(params.clone(), LoadInputs::default()).expect("default parameters");
+    let y0: State = model.initial_state(0.0);
+    let d = model.derived().clone();
+
+    let calls = 2_000_000;
+    report(
+        "right-hand side (default wind, 11 states)",
+        "ns",
+        measure(|| {
+            let start = Instant::now();
+            let mut acc = 0.0;
+            for k in 0..calls {
+                let t = black_box(1e-5 * k as f64);
+                acc += model.derivatives(t, black_box(&y0))[7];
+            }
+            black_box(acc);
+            start.elapsed().as_nanos() as f64 / calls as f64
+        }),
+    );
+    report(
+        "mesh excitation, rotation recurrence",
+        "ns",
+        measure(|| {
+            let start = Instant::now();
+            let mut acc = 0.0;
+            for k in 0..calls {
+                let s = model.meshes().at(black_box(1e-3 * k as f64), 200.0);
+                acc += s.k_sp.iter().sum::<f64>() + s.k_rp.iter().sum::<f64>();
+            }
+            black_box(acc);
+            start.elapsed().as_nanos() as f64 / calls as f64
+        }),
+    );
+    report(
+        "mesh excitation, baseline: sin/cos per harmonic",
+        "ns",
+        measure(|| {
+            let start = Instant::now();
+            let mut acc = 0.0;
+            for k in 0..calls {
+                acc += baseline_stiffness(&params, d.d_sp, d.d_rp, black_box(1e-3 * k as f64));
+            }
+            black_box(acc);
+            start.elapsed().as_nanos() as f64 / calls as f64
+        }),
+    );
+
+    let steps = 200_000;
+    report(
+        "RK4 step (h = 1e-4 s)",
+        "ns",
+        measure(|| {
+            let mut rk4 = Rk4::new(0.0, y0, 1e-4);
+            let start = Instant::now();
+            rk4.advance_to(&model, steps as f64 * 1e-4)
+                .expect("RK4 run");
+            black_box(rk4.state());
+            start.elapsed().as_nanos() as f64 / rk4.stats().steps as f64
+        }),
+    );
+    report(
+        "Dormand-Prince step (default tolerances)",
+        "ns",
+        measure(|| {
+            let mut sim = Simulation::new(
+                params.clone(),
+                SolverSettings::default(),
+                LoadInputs::default(),
+                0.0,
+            )
+            .expect("default simulation");
+            let start = Instant::now();
+            sim.advance_to(20.0).expect("DP5 run");
+            start.elapsed().as_nanos() as f64 / sim.stats().steps as f64
+        }),
+    );
+
+    let mut stats = None;
+    report(
+        "600 s of default Weibull wind, default accuracy",
+        "s",
+        measure(|| {
+            let mut sim = Simulation::new(
+                params.clone(),
+                SolverSettings::default(),
+                LoadInputs::default(),
+                0.0,
+            )
+            .expect("default simulation");
+            let start = Instant::now();
+            for k in 1..=60_000 {
+                sim.advance_to(0.01 * k as f64).expect("wind run");
+                black_box(sim.outputs());
+            }
+            stats = Some(sim.stats());
+            start.elapsed().as_secs_f64()
+        }),
+    );
+    if let Some(s) = stats {
+        println!(
+            "  (600 s run: {} steps, {} rejected, {} RHS calls; 10 ms communication step)",
+            s.steps, s.rejected, s.rhs_calls
+        );
+    }
+}
