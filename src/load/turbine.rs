@@ -60,16 +60,19 @@ impl TurbineCurve {
         self.omega_rated
     }
 
-    /// The operating region at wind speed `v`.
+    /// The operating region at wind speed `v`. The cut-out is tested before the
+    /// rated speed, so that a parameter set with `v_rated > v_cut_out` (the turbine
+    /// never reaches rated power) still shuts down above the cut-out speed. A NaN
+    /// wind speed counts as above cut-out (no load).
     pub fn region(&self, v: f64) -> Region {
         if v < self.v_cut_in {
             Region::BelowCutIn
+        } else if v > self.v_cut_out || v.is_nan() {
+            Region::AboveCutOut
         } else if v < self.v_rated {
             Region::PartialLoad
-        } else if v <= self.v_cut_out {
-            Region::Rated
         } else {
-            Region::AboveCutOut
+            Region::Rated
         }
     }
 
