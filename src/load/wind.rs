@@ -7,20 +7,33 @@
 //! v_j = c (−ln(1 − U_j))^(1/k)
 //! ```
 //!
-//! and `v(t)` interpolates linearly between them (`v(t) = v_0` for `t < 0`).
+//! and `v(t)` interpolates linearly between them (`v(t) = v_0` for `t < 0` and for a
+//! NaN `t`; beyond `2⁵²` sample periods, where `f64` times no longer resolve a
+//! period, `v(t)` holds the sample there).
 //!
 //! `U_j` comes from a counter-addressable generator, so any sample can be computed
 //! without its predecessors: the ChaCha20 block function (20 rounds; the original
 //! Bernstein layout with a 64-bit block counter and a 64-bit stream id, as in the
 //! `rand_chacha` crate) with key = the seed as a little-endian `u64` padded with
 //! zeros to 32 bytes and stream id 0. Sample `j` takes keystream words `2j` and
-//! `2j + 1` as a little-endian `u64` `w`, and `U_j = (w >> 11) · 2⁻⁵³ ∈ [0, 1)`.
-//! The result is identical whatever the order, pattern or platform of evaluation.
+//! `2j + 1` as a little-endian `u64` `w` (word `2j` is the low half), and
+//! `U_j = (w >> 11) · 2⁻⁵³ ∈ [0, 1)`. With stream id 0 this is the layout of
+//! RFC 8439 §2.3 with the block counter widened into the first nonce word: for the
+//! all-zero key `U_0 = (0x903df1a0ade0b876 >> 11) · 2⁻⁵³`, from the keystream
+//! `76 b8 e0 ad a0 f1 3d 90 …` of RFC 8439 A.1 test vector #1.
+//!
+//! `U_j` is bit-identical whatever the order, pattern or platform of evaluation,
+//! and so is `v(t)` on one platform; across platforms `v_j` inherits the (at most
+//! about one ulp) differences of the system `ln` and `powf`.
 
 use std::cell::Cell;
 
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
+
+/// Largest sample index `v(t)` interpolates from: `2⁵²`, where the spacing of
+/// `f64` reaches one sample period.
+const LAST_INDEX: f64 = 4_503_599_627_370_496.0;
 
 /// Uniform number `U_j ∈ [0, 1)` of sample `j` for `seed`.
 pub fn uniform(seed: u64, j: u64) -> f64 {
@@ -70,7 +83,8 @@ impl WindField {
     /// Wind speed at time `t` [m/s].
     #[inline]
     pub fn speed(&self, t: f64) -> f64 {
-        let s = (t / self.period).max(0.0);
+        // `max` also maps a NaN time to 0; the upper bound keeps `j + 1` in range.
+        let s = (t / self.period).max(0.0).min(LAST_INDEX);
         let j = s.floor();
         let frac = s - j;
         let j = j as u64;
