@@ -2,6 +2,9 @@
 //! keystream, golden samples from an independent Python implementation, the
 //! Weibull moments and CDF, and its own purity in `(seed, t)`.
 
+// Reference values are quoted with all the digits they were computed to.
+#![allow(clippy::excessive_precision)]
+
 use planetary_gear::load::weibull::{gamma, weibull_mean, weibull_variance};
 use planetary_gear::load::wind::{self, WindField};
 use planetary_gear::model::params::Params;

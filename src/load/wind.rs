@@ -83,8 +83,13 @@ impl WindField {
     /// Wind speed at time `t` [m/s].
     #[inline]
     pub fn speed(&self, t: f64) -> f64 {
-        // `max` also maps a NaN time to 0; the upper bound keeps `j + 1` in range.
-        let s = (t / self.period).max(0.0).min(LAST_INDEX);
+        // A NaN time counts as 0; the upper bound keeps `j + 1` in range.
+        let s = t / self.period;
+        let s = if s.is_nan() {
+            0.0
+        } else {
+            s.clamp(0.0, LAST_INDEX)
+        };
         let j = s.floor();
         let frac = s - j;
         let j = j as u64;
