@@ -35,8 +35,9 @@
 //! ```
 //!
 //! with the reflection `Γ(x) = π / (sin(πx) Γ(1 − x))` for `x < 1/2`. Its relative
-//! error is below 3·10⁻¹⁵ on `[1/2, 3]` (the range the Weibull helpers use) and a
-//! few 10⁻¹⁵ elsewhere up to overflow at `x ≈ 171.6`.
+//! error is below 3·10⁻¹⁵ on `[1/2, 3]` (checked against 30-digit values; this
+//! holds the arguments `1 + 1/k`, `1 + 2/k` of every shape `k ≥ 1`); spot checks at
+//! 0.1, 0.25, 10.3 and −1.5 are within 10⁻¹⁴. `Γ` overflows beyond `x ≈ 171.6`.
 
 use std::f64::consts::PI;
 
