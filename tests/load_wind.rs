@@ -53,9 +53,9 @@ fn generator_is_chacha20_with_the_documented_layout() {
 
 /// Seed 1, k = 4.5065, c = 13.1485: `(U_j, v_j)` for j = 0..8, from
 /// `tests/golden/wind_seed1.py` (an independent ChaCha20 written from RFC 8439
-/// §2.3, printed with 17 significant digits). `U_j` must agree bit for bit; `v_j`
-/// to 1e-12 relative, since Python's `math.log` and `**` and Rust's `ln` and `powf`
-/// may round differently by an ulp on some platforms.
+/// §2.3, printed with 17 significant digits). Both must agree bit for bit: the
+/// wind uses the pure-Rust `libm`, and the reference values are correctly rounded
+/// here (Python's `math.log` and `**` from glibc agree with it on these samples).
 const GOLDEN_SEED1: [(f64, f64); 8] = [
     (0.57449226860994007, 12.697547984682332),
     (0.52091166313795079, 12.283416693928338),
@@ -74,10 +74,7 @@ fn golden_samples_of_seed_1() {
         let j = j as u64;
         assert_eq!(wind::uniform(1, j).to_bits(), u.to_bits(), "U_{j}");
         let got = field.sample(j);
-        assert!(
-            (got - v).abs() <= 1e-12 * v,
-            "v_{j} = {got:?}, golden {v:?}"
-        );
+        assert_eq!(got.to_bits(), v.to_bits(), "v_{j} = {got:?}, golden {v:?}");
         assert_eq!(field.speed(j as f64).to_bits(), got.to_bits());
     }
 }

@@ -22,9 +22,9 @@
 //! all-zero key `U_0 = (0x903df1a0ade0b876 >> 11) · 2⁻⁵³`, from the keystream
 //! `76 b8 e0 ad a0 f1 3d 90 …` of RFC 8439 A.1 test vector #1.
 //!
-//! `U_j` is bit-identical whatever the order, pattern or platform of evaluation,
-//! and so is `v(t)` on one platform; across platforms `v_j` inherits the (at most
-//! about one ulp) differences of the system `ln` and `powf`.
+//! `ln` and `pow` come from the pure-Rust `libm` crate (a port of musl's libm), not
+//! from the platform's C library, so `U_j`, `v_j` and `v(t)` are bit-identical
+//! whatever the order, pattern or platform of evaluation.
 
 use std::cell::Cell;
 
@@ -46,7 +46,7 @@ pub fn uniform(seed: u64, j: u64) -> f64 {
 
 /// Inverse Weibull CDF: the wind speed of probability `u`.
 pub fn weibull_quantile(u: f64, shape_k: f64, scale_c: f64) -> f64 {
-    scale_c * (-(1.0 - u).ln()).powf(1.0 / shape_k)
+    scale_c * libm::pow(-libm::log(1.0 - u), 1.0 / shape_k)
 }
 
 /// Interpolated Weibull wind of one seed.
