@@ -1,0 +1,134 @@
+//! Classification of a steady motion from its stroboscopic Poincaré samples.
+//!
+//! Inputs: the Poincaré points `p_k ∈ ℝᴰ` taken once per forcing period `T` after the
+//! transient, and optionally the largest Lyapunov exponent expressed **per forcing
+//! period**, `Λ = λ₁ T` (a continuous-time `λ₁` from
+//! [`largest_lyapunov`](super::lyapunov::largest_lyapunov) must be multiplied by `T`).
+//!
+//! Decision rule, in order (all thresholds in [`ClassifyParams`]):
+//!
+//! 1. **Periodic.** If the points repeat with period `n ≤ n_max` to a relative
+//!    tolerance `period_tol` of the attractor size ([`detect_period`]), the motion is
+//!    `Periodic(n)` with the smallest such `n`. A fixed point is `Periodic(1)`.
+//! 2. **Chaotic** if `Λ > lyapunov_tol`.
+//! 3. If `|Λ| ≤ lyapunov_tol` (a zero exponent, as on a torus), the point set decides:
+//!    the neighbour stretching `σ` ([`neighbour_stretching`]) is ≈ 0 on the closed
+//!    invariant curve of a quasi-periodic orbit and clearly positive on a chaotic
+//!    cloud. `σ ≤ stretching_tol` ⇒ `QuasiPeriodic`, else `Chaotic`.
+//! 4. If `Λ < −lyapunov_tol` the attractor is a stable periodic orbit that either has
+//!    a period above `n_max` or has not settled to `period_tol`: `Periodic(n)` with the
+//!    `n ≤ n_max` of smallest residual ([`period_residual`]), a best guess.
+//! 5. Without `Λ`, the point set alone decides as in 3.
+//!
+//! Default thresholds: `n_max = 16`, `period_tol = 1e-3`, `lyapunov_tol = 0.01` per
+//! forcing period (about the accuracy of a Benettin estimate over a few hundred
+//! periods), `stretching_tol = 0.1` per iterate (quasi-periodic curves give
+//! `|σ| ≲ 0.02`; chaotic sets of interest `σ ≳ 0.2`), `max_points = 2000`.
+//!
+//! Scalar samples should go through [`classify_scalar`], which delay-embeds them
+//! (period detection is unaffected by the embedding; the stretching needs it).
+
+use super::poincare::{delay_embed, detect_period, neighbour_stretching, period_residual};
+
+/// The kind of steady motion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Motion {
+    /// Period-`n` motion: the Poincaré map has `n` points.
+    Periodic(usize),
+    /// Quasi-periodic motion: the Poincaré points fill a closed curve.
+    QuasiPeriodic,
+    /// Chaotic motion: positive largest Lyapunov exponent, fractal point cloud.
+    Chaotic,
+}
+
+impl Motion {
+    /// Stable text label for CSV files: `period-1`, `period-3`, `quasi-periodic`,
+    /// `chaotic`.
+    pub fn label(&self) -> String {
+        match self {
+            Motion::Periodic(n) => format!("period-{n}"),
+            Motion::QuasiPeriodic => "quasi-periodic".to_string(),
+            Motion::Chaotic => "chaotic".to_string(),
+        }
+    }
+
+    /// Parses a label written by [`Motion::label`].
+    pub fn from_label(label: &str) -> Option<Motion> {
+        match label {
+            "quasi-periodic" => Some(Motion::QuasiPeriodic),
+            "chaotic" => Some(Motion::Chaotic),
+            _ => label
+                .strip_prefix("period-")
+                .and_then(|n| n.parse().ok())
+                .filter(|&n: &usize| n > 0)
+                .map(Motion::Periodic),
+        }
+    }
+}
+
+impl std::fmt::Display for Motion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.label())
+    }
+}
+
+/// Thresholds of [`classify`] (see the module documentation for their meaning).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClassifyParams {
+    /// Largest period searched.
+    pub n_max: usize,
+    /// Relative repeat tolerance (fraction of the attractor size).
+    pub period_tol: f64,
+    /// `|Λ|` below this (per forcing period) counts as zero; above it, chaos.
+    pub lyapunov_tol: f64,
+    /// Neighbour stretching per iterate above which a zero-exponent set is chaotic.
+    pub stretching_tol: f64,
+    /// Points used by the `O(M²)` stretching measure (the last ones).
+    pub max_points: usize,
+}
+
+impl Default for ClassifyParams {
+    fn default() -> Self {
+        ClassifyParams {
+            n_max: 16,
+            period_tol: 1e-3,
+            lyapunov_tol: 0.01,
+            stretching_tol: 0.1,
+            max_points: 2000,
+        }
+    }
+}
+
+/// Classifies the motion from Poincaré points and, optionally, the largest Lyapunov
+/// exponent per forcing period `lyapunov = λ₁ T`.
+pub fn classify<const D: usize>(
+    points: &[[f64; D]],
+    lyapunov: Option<f64>,
+    params: &ClassifyParams,
+) -> Motion {
+    if let Some(n) = detect_period(points, params.n_max, params.period_tol) {
+        return Motion::Periodic(n);
+    }
+    let by_point_set = || match neighbour_stretching(points, params.max_points) {
+        Some(s) if s <= params.stretching_tol => Motion::QuasiPeriodic,
+        Some(_) => Motion::Chaotic,
+        // All pairs degenerate: the points coincide, i.e. a (settling) fixed point.
+        None => Motion::Periodic(1),
+    };
+    match lyapunov {
+        Some(l) if l > params.lyapunov_tol => Motion::Chaotic,
+        Some(l) if l < -params.lyapunov_tol => {
+            let best = (1..=params.n_max)
+                .filter_map(|n| period_residual(points, n).map(|r| (n, r)))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map_or(1, |(n, _)| n);
+            Motion::Periodic(best)
+        }
+        _ => by_point_set(),
+    }
+}
+
+/// [`classify`] for scalar samples (delay-embedded as `(x_k, x_{k+1})`).
+pub fn classify_scalar(samples: &[f64], lyapunov: Option<f64>, params: &ClassifyParams) -> Motion {
+    classify(&delay_embed(samples), lyapunov, params)
+}

@@ -1,0 +1,345 @@
+//! Largest Lyapunov exponent by Benettin's two-trajectory renormalisation.
+//!
+//! # Method
+//!
+//! A fiducial trajectory `y(t)` and a perturbed trajectory `ỹ(t)` are integrated side
+//! by side from `ỹ(t₀) = y(t₀) + δ₀`, where `δ₀` has size `d₀` in the chosen metric.
+//! The distance is measured on a chosen subset `C` of the state components, each
+//! divided by its own scale `sᵢ` (so that angles and velocities of very different
+//! magnitude weigh alike):
+//!
+//! ```text
+//! d(y, ỹ) = sqrt( Σ_{i ∈ C} ((ỹᵢ − yᵢ) / sᵢ)² )
+//! ```
+//!
+//! Every renormalisation interval `τ_r` the distance `d_k` is measured and the whole
+//! difference vector is rescaled back to length `d₀` along its current direction,
+//! `ỹ ← y + (d₀ / d_k)(ỹ − y)`, so that the separation always stays in the linear
+//! régime and never saturates at the attractor size. After a transient `t_trans`
+//! (during which the renormalisation already runs, so that `δ` aligns with the most
+//! expanding direction, but nothing is recorded), the estimate over `K` intervals is
+//!
+//! ```text
+//! λ₁ ≈ (1 / (K τ_r)) Σ_{k=1..K} ln(d_k / d₀).
+//! ```
+//!
+//! For maps (e.g. a Poincaré map) the same scheme with one iterate as the interval
+//! gives λ per iterate: [`largest_lyapunov_map`].
+//!
+//! # Why two trajectories rather than the variational equations
+//!
+//! The backlash force of a gear mesh is piecewise linear in the relative
+//! displacement: its Jacobian jumps at the edges of the gap. The variational
+//! equations `δ̇ = J(t, y) δ` are then not enough: at every contact transition
+//! (entering or leaving the gap, or crossing into back-side contact) the perturbation
+//! must be corrected by a saltation (jump) matrix that depends on the event surface
+//! and on the vector fields on both sides, which in turn requires locating every
+//! event accurately. The two-trajectory method needs only the right-hand side `f` that
+//! the integrator already uses, and it is robust to the non-smoothness: the two
+//! trajectories cross the gap edges at slightly different times and the finite
+//! difference captures the jump automatically. The only requirement is that `d₀` be
+//! small compared with the attractor (and the gap) so that the separation stays
+//! linear over one interval, yet far above the round-off and integration-error level
+//! of the state components in the metric; `d₀ ≈ 1e-8` in scaled units, with a relative
+//! integrator tolerance well below that, is a sound default.
+//!
+//! The estimate converges like `1/(K τ_r)`; the standard error reported assumes
+//! independent intervals and is therefore only indicative.
+
+use crate::solver::{Integrator, OdeSystem, SolverError, Vector};
+
+/// Which state components enter the distance, and with which scale each.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DistanceMetric {
+    /// Indices of the measured components (must be `< N`).
+    pub components: Vec<usize>,
+    /// Scale of each measured component (same length as `components`, each `> 0`).
+    pub scales: Vec<f64>,
+}
+
+impl DistanceMetric {
+    /// Every component of an `n`-dimensional state with unit scale.
+    pub fn all(n: usize) -> Self {
+        DistanceMetric {
+            components: (0..n).collect(),
+            scales: vec![1.0; n],
+        }
+    }
+
+    /// The chosen components with the given scales.
+    ///
+    /// # Panics
+    /// If the lengths differ, the list is empty, or a scale is not positive and finite.
+    pub fn new(components: Vec<usize>, scales: Vec<f64>) -> Self {
+        assert_eq!(components.len(), scales.len(), "one scale per component");
+        assert!(!components.is_empty(), "at least one component");
+        assert!(
+            scales.iter().all(|s| s.is_finite() && *s > 0.0),
+            "scales must be positive and finite"
+        );
+        DistanceMetric { components, scales }
+    }
+
+    /// Scaled distance between two states.
+    pub fn distance<const N: usize>(&self, a: &Vector<N>, b: &Vector<N>) -> f64 {
+        self.components
+            .iter()
+            .zip(&self.scales)
+            .map(|(&i, &s)| ((b[i] - a[i]) / s).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// An initial perturbation of scaled length `d0`, spread equally over the measured
+    /// components (each by `d0 sᵢ / √|C|`).
+    pub fn initial_perturbation<const N: usize>(&self, d0: f64) -> Vector<N> {
+        let mut delta = Vector::<N>::zeros();
+        let per = d0 / (self.components.len() as f64).sqrt();
+        for (&i, &s) in self.components.iter().zip(&self.scales) {
+            delta[i] = per * s;
+        }
+        delta
+    }
+}
+
+/// Settings of a continuous-time Lyapunov run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LyapunovParams {
+    /// Scaled initial (and renormalised) separation `d₀`.
+    pub d0: f64,
+    /// Renormalisation interval `τ_r` (time units of the system).
+    pub renorm_interval: f64,
+    /// Transient time before the averaging starts (renormalising, not recording).
+    pub transient: f64,
+    /// Averaging time after the transient (rounded up to whole intervals).
+    pub duration: f64,
+    /// The distance metric.
+    pub metric: DistanceMetric,
+}
+
+/// Result of a Lyapunov run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LyapunovEstimate {
+    /// The largest Lyapunov exponent (per time unit for flows, per iterate for maps).
+    pub exponent: f64,
+    /// Standard error of the mean over intervals, assuming independent intervals.
+    pub std_error: f64,
+    /// Number of averaged renormalisation intervals.
+    pub intervals: usize,
+}
+
+/// Why a Lyapunov run failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LyapunovError<E> {
+    /// The integrator (or step closure) failed.
+    Step(E),
+    /// The two trajectories coincided exactly (distance 0) or separated to a
+    /// non-finite distance at time `t`; ln(d/d0) is undefined.
+    Degenerate { t: f64, distance: f64 },
+    /// Invalid settings.
+    InvalidParams(&'static str),
+}
+
+impl<E: std::fmt::Display> std::fmt::Display for LyapunovError<E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LyapunovError::Step(e) => write!(f, "integration failed: {e}"),
+            LyapunovError::Degenerate { t, distance } => {
+                write!(f, "degenerate separation {distance} at t = {t}")
+            }
+            LyapunovError::InvalidParams(m) => write!(f, "invalid Lyapunov settings: {m}"),
+        }
+    }
+}
+
+impl<E: std::fmt::Debug + std::fmt::Display> std::error::Error for LyapunovError<E> {}
+
+/// Running mean / variance of ln(d/d0).
+#[derive(Default)]
+struct Accumulator {
+    n: usize,
+    sum: f64,
+    sum_sq: f64,
+}
+
+impl Accumulator {
+    fn push(&mut self, v: f64) {
+        self.n += 1;
+        self.sum += v;
+        self.sum_sq += v * v;
+    }
+
+    fn finish(&self, unit: f64) -> LyapunovEstimate {
+        let n = self.n.max(1) as f64;
+        let mean = self.sum / n;
+        let var = if self.n > 1 {
+            ((self.sum_sq - n * mean * mean) / (n - 1.0)).max(0.0)
+        } else {
+            0.0
+        };
+        LyapunovEstimate {
+            exponent: mean / unit,
+            std_error: (var / n).sqrt() / unit,
+            intervals: self.n,
+        }
+    }
+}
+
+fn check_params(p: &LyapunovParams) -> Result<(usize, usize), &'static str> {
+    if !(p.d0.is_finite() && p.d0 > 0.0) {
+        return Err("d0 must be positive");
+    }
+    if !(p.renorm_interval.is_finite() && p.renorm_interval > 0.0) {
+        return Err("renorm_interval must be positive");
+    }
+    if !(p.transient.is_finite() && p.transient >= 0.0) {
+        return Err("transient must be non-negative");
+    }
+    if !(p.duration.is_finite() && p.duration > 0.0) {
+        return Err("duration must be positive");
+    }
+    if p.metric.components.is_empty() || p.metric.components.len() != p.metric.scales.len() {
+        return Err("metric needs one scale per component");
+    }
+    let transient = (p.transient / p.renorm_interval).ceil() as usize;
+    let recorded = ((p.duration / p.renorm_interval).ceil() as usize).max(1);
+    Ok((transient, recorded))
+}
+
+/// The shared renormalisation loop. `advance(k)` moves both trajectories to the end
+/// of interval `k` and returns them; `set_perturbed` restarts the perturbed one.
+fn benettin<const N: usize, E>(
+    t0: f64,
+    y0: &Vector<N>,
+    params: &LyapunovParams,
+    mut advance: impl FnMut(f64) -> Result<(Vector<N>, Vector<N>), E>,
+    mut set_perturbed: impl FnMut(f64, Vector<N>),
+) -> Result<LyapunovEstimate, LyapunovError<E>> {
+    let (n_transient, n_recorded) = check_params(params).map_err(LyapunovError::InvalidParams)?;
+    if params.metric.components.iter().any(|&i| i >= N) {
+        return Err(LyapunovError::InvalidParams("metric component out of range"));
+    }
+    let metric = &params.metric;
+    let d0 = params.d0;
+    set_perturbed(t0, y0 + metric.initial_perturbation::<N>(d0));
+    let mut acc = Accumulator::default();
+    for k in 1..=(n_transient + n_recorded) {
+        let t = t0 + k as f64 * params.renorm_interval;
+        let (y, y_p) = advance(t).map_err(LyapunovError::Step)?;
+        let d = metric.distance(&y, &y_p);
+        if !(d.is_finite() && d > 0.0) {
+            return Err(LyapunovError::Degenerate { t, distance: d });
+        }
+        if k > n_transient {
+            acc.push((d / d0).ln());
+        }
+        set_perturbed(t, y + (y_p - y) * (d0 / d));
+    }
+    Ok(acc.finish(params.renorm_interval))
+}
+
+/// Largest Lyapunov exponent of `system` with two integrators of any kind.
+///
+/// The fiducial trajectory starts from `fiducial`'s current time and state; `perturbed`
+/// is reset (via [`Integrator::reset`]) to the fiducial plus `δ₀` and again at every
+/// renormalisation. Both should be configured alike (same step or tolerances). On
+/// return `fiducial` sits at the end of the run.
+pub fn largest_lyapunov<const N: usize, S, I>(
+    system: &S,
+    fiducial: &mut I,
+    perturbed: &mut I,
+    params: &LyapunovParams,
+) -> Result<LyapunovEstimate, LyapunovError<SolverError>>
+where
+    S: OdeSystem<N>,
+    I: Integrator<N>,
+{
+    let t0 = fiducial.time();
+    let y0 = *fiducial.state();
+    let perturbed = std::cell::RefCell::new(perturbed);
+    benettin(
+        t0,
+        &y0,
+        params,
+        |t| {
+            fiducial.advance_to(system, t)?;
+            let mut p = perturbed.borrow_mut();
+            p.advance_to(system, t)?;
+            Ok((*fiducial.state(), *p.state()))
+        },
+        |t, y| perturbed.borrow_mut().reset(t, y),
+    )
+}
+
+/// Largest Lyapunov exponent with a stateless step closure
+/// `step(&mut y, t_from, t_to)` that advances a state from `t_from` to `t_to`
+/// (e.g. a fixed-step scheme or a wrapper around a fresh integrator).
+pub fn largest_lyapunov_with<const N: usize, E, F>(
+    mut step: F,
+    t0: f64,
+    y0: Vector<N>,
+    params: &LyapunovParams,
+) -> Result<LyapunovEstimate, LyapunovError<E>>
+where
+    F: FnMut(&mut Vector<N>, f64, f64) -> Result<(), E>,
+{
+    let state = std::cell::RefCell::new((t0, y0, y0));
+    benettin(
+        t0,
+        &y0,
+        params,
+        |t| {
+            let mut s = state.borrow_mut();
+            let (t_prev, mut y, mut y_p) = *s;
+            step(&mut y, t_prev, t)?;
+            step(&mut y_p, t_prev, t)?;
+            *s = (t, y, y_p);
+            Ok((y, y_p))
+        },
+        |_, y_p| state.borrow_mut().2 = y_p,
+    )
+}
+
+/// Settings of a discrete-map Lyapunov run (renormalised after every iterate).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapLyapunovParams {
+    /// Scaled initial (and renormalised) separation `d₀`.
+    pub d0: f64,
+    /// Iterates discarded before averaging (renormalising, not recording).
+    pub transient: usize,
+    /// Averaged iterates.
+    pub iterations: usize,
+    /// The distance metric.
+    pub metric: DistanceMetric,
+}
+
+/// Largest Lyapunov exponent (per iterate) of the map `y ↦ map(y)` by the same
+/// two-trajectory renormalisation, renormalising after every iterate.
+pub fn largest_lyapunov_map<const N: usize, F>(
+    mut map: F,
+    y0: Vector<N>,
+    params: &MapLyapunovParams,
+) -> Result<LyapunovEstimate, LyapunovError<std::convert::Infallible>>
+where
+    F: FnMut(&Vector<N>) -> Vector<N>,
+{
+    if params.iterations == 0 {
+        return Err(LyapunovError::InvalidParams("iterations must be positive"));
+    }
+    let continuous = LyapunovParams {
+        d0: params.d0,
+        renorm_interval: 1.0,
+        transient: params.transient as f64,
+        duration: params.iterations as f64,
+        metric: params.metric.clone(),
+    };
+    largest_lyapunov_with(
+        |y: &mut Vector<N>, _, _| {
+            *y = map(y);
+            Ok(())
+        },
+        0.0,
+        y0,
+        &continuous,
+    )
+}

@@ -1,0 +1,472 @@
+//! Small PNG chart helpers on plotters' bitmap backend.
+//!
+//! Text is drawn with the DejaVu Sans font embedded in the crate (see
+//! `assets/DejaVuSans-LICENSE.txt`), registered once with plotters as `sans-serif`, so
+//! no system fonts are needed.
+//!
+//! A figure is a grid of [`Panel`]s (`rows × cols`, filled row by row):
+//! - [`Panel::Lines`]: several named series `y(x)` with a legend;
+//! - [`Panel::Scatter`]: points, optionally coloured by an integer class with a legend
+//!   of class names (e.g. a bifurcation diagram coloured by the kind of motion);
+//! - [`Panel::HeatMap`]: values on an `x × y` grid with a logarithmic colour scale over
+//!   a given number of decades below the maximum (e.g. a waterfall spectrum) and a
+//!   colour bar. The cell of grid point `(x_i, y_j)` extends half-way to its
+//!   neighbours.
+//!
+//! Axis ranges are the finite data ranges padded by 3 %. Non-finite values are
+//! skipped. [`save_png`] writes a PNG; [`render`] returns the RGB pixels instead.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+static FONT_INIT: Once = Once::new();
+const FONT: &str = "sans-serif";
+
+fn ensure_font() {
+    FONT_INIT.call_once(|| {
+        // The font is a compile-time constant known to parse.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
+    });
+}
+
+/// A plotting failure (backend or font), as text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PlotError(pub String);
+
+impl std::fmt::Display for PlotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "plot failed: {}", self.0)
+    }
+}
+
+impl std::error::Error for PlotError {}
+
+impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotError {
+    fn from(e: DrawingAreaErrorKind<E>) -> Self {
+        PlotError(e.to_string())
+    }
+}
+
+/// Title and axis labels of a panel.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Labels<'a> {
+    /// Panel title.
+    pub title: &'a str,
+    /// x-axis label.
+    pub x: &'a str,
+    /// y-axis label.
+    pub y: &'a str,
+}
+
+/// A named series `y(x)` (equal lengths).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Series<'a> {
+    /// Legend entry (empty: none).
+    pub name: &'a str,
+    /// Abscissae.
+    pub x: &'a [f64],
+    /// Ordinates.
+    pub y: &'a [f64],
+}
+
+/// Scatter points, optionally classed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Points<'a> {
+    /// Abscissae.
+    pub x: &'a [f64],
+    /// Ordinates.
+    pub y: &'a [f64],
+    /// Class index of each point (`None`: one class). Indices `≥ class_names.len()`
+    /// are drawn but get no legend entry.
+    pub class: Option<&'a [usize]>,
+    /// Legend names of the classes, by index.
+    pub class_names: &'a [&'a str],
+    /// Point radius in pixels (0: single pixels).
+    pub radius: u32,
+}
+
+/// Values on a grid for a heat map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid<'a> {
+    /// Grid abscissae (increasing), `nx` of them.
+    pub x: &'a [f64],
+    /// Grid ordinates (increasing), `ny` of them.
+    pub y: &'a [f64],
+    /// Values, row-major by `y`: `values[j * nx + i]` at `(x[i], y[j])`.
+    pub values: &'a [f64],
+    /// Decades of the logarithmic colour scale below the maximum (e.g. 4).
+    pub decades: f64,
+    /// Label of the colour bar.
+    pub value_label: &'a str,
+}
+
+/// One subplot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Panel<'a> {
+    /// Line chart of several series.
+    Lines {
+        /// Title and axis labels.
+        labels: Labels<'a>,
+        /// The series.
+        series: &'a [Series<'a>],
+    },
+    /// Scatter chart.
+    Scatter {
+        /// Title and axis labels.
+        labels: Labels<'a>,
+        /// The points.
+        points: Points<'a>,
+    },
+    /// Heat map with a logarithmic colour scale.
+    HeatMap {
+        /// Title and axis labels.
+        labels: Labels<'a>,
+        /// The grid.
+        grid: Grid<'a>,
+    },
+}
+
+/// Distinguishable colours for series and classes, cycled.
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn palette(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// Viridis-like colour for `t ∈ [0, 1]`.
+fn colour_map(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let s = t * (STOPS.len() - 1) as f64;
+    let i = (s.floor() as usize).min(STOPS.len() - 2);
+    let f = s - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |p: f64, q: f64| (p + f * (q - p)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    if !lo.is_finite() {
+        return 0.0..1.0;
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.03 * span
+    } else {
+        0.5 * lo.abs().max(1.0)
+    };
+    (lo - pad)..(hi + pad)
+}
+
+fn check_len(what: &str, a: usize, b: usize) -> Result<(), PlotError> {
+    if a == b {
+        Ok(())
+    } else {
+        Err(PlotError(format!("{what}: lengths {a} and {b} differ")))
+    }
+}
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+fn axes<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    labels: &Labels,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<Chart<'a, DB>, PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .caption(labels.title, (FONT, 20))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc(labels.x)
+        .y_desc(labels.y)
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    Ok(chart)
+}
+
+fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 13))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}
+
+fn draw_lines<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    labels: &Labels,
+    series: &[Series],
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    for s in series {
+        check_len(s.name, s.x.len(), s.y.len())?;
+    }
+    let xr = range(series.iter().flat_map(|s| s.x.iter().copied()));
+    let yr = range(series.iter().flat_map(|s| s.y.iter().copied()));
+    let mut chart = axes(area, labels, xr, yr)?;
+    let mut named = false;
+    for (i, s) in series.iter().enumerate() {
+        let colour = palette(i);
+        let pts = s
+            .x
+            .iter()
+            .zip(s.y)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|(&x, &y)| (x, y));
+        let anno = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
+        if !s.name.is_empty() {
+            named = true;
+            anno.label(s.name).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        }
+    }
+    if named {
+        legend(&mut chart)?;
+    }
+    Ok(())
+}
+
+fn draw_scatter<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    labels: &Labels,
+    p: &Points,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    check_len("scatter x/y", p.x.len(), p.y.len())?;
+    if let Some(c) = p.class {
+        check_len("scatter classes", p.x.len(), c.len())?;
+    }
+    let mut chart = axes(area, labels, range(p.x.iter().copied()), range(p.y.iter().copied()))?;
+    let n_classes = p
+        .class
+        .map_or(1, |c| c.iter().max().map_or(0, |m| m + 1))
+        .max(p.class_names.len());
+    let radius = p.radius;
+    for k in 0..n_classes {
+        let colour = palette(k);
+        let pts = (0..p.x.len())
+            .filter(|&i| p.class.map_or(0, |c| c[i]) == k)
+            .map(|i| (p.x[i], p.y[i]))
+            .filter(|(x, y)| x.is_finite() && y.is_finite());
+        let anno = if radius == 0 {
+            chart.draw_series(pts.map(|q| Pixel::new(q, colour)))?
+        } else {
+            chart.draw_series(pts.map(|q| Circle::new(q, radius, colour.filled())))?
+        };
+        if let Some(name) = p.class_names.get(k) {
+            anno.label(*name)
+                .legend(move |c| Circle::new(c, 4, colour.filled()));
+        }
+    }
+    if !p.class_names.is_empty() {
+        legend(&mut chart)?;
+    }
+    Ok(())
+}
+
+/// Cell edges around increasing grid coordinates (midpoints, extrapolated at the ends).
+fn edges(c: &[f64]) -> Vec<f64> {
+    match c.len() {
+        0 => Vec::new(),
+        1 => vec![c[0] - 0.5, c[0] + 0.5],
+        n => {
+            let mut e = Vec::with_capacity(n + 1);
+            e.push(c[0] - 0.5 * (c[1] - c[0]));
+            e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+            e.push(c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]));
+            e
+        }
+    }
+}
+
+fn draw_heat_map<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    labels: &Labels,
+    g: &Grid,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let (nx, ny) = (g.x.len(), g.y.len());
+    check_len("heat map values", g.values.len(), nx * ny)?;
+    if nx == 0 || ny == 0 {
+        return Err(PlotError("heat map: empty grid".into()));
+    }
+    let decades = if g.decades.is_finite() && g.decades > 0.0 { g.decades } else { 4.0 };
+    let vmax = g
+        .values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, |m, &v| m.max(v));
+    let top = if vmax > 0.0 { vmax.log10() } else { 0.0 };
+    let bottom = top - decades;
+    let scale = |v: f64| {
+        if v > 0.0 && v.is_finite() {
+            (v.log10() - bottom) / decades
+        } else {
+            0.0
+        }
+    };
+    let (ex, ey) = (edges(g.x), edges(g.y));
+    let bar_width = (area.dim_in_pixel().0 / 8).clamp(60, 110);
+    let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 - bar_width);
+    let mut chart = axes(&main, labels, ex[0]..ex[nx], ey[0]..ey[ny])?;
+    chart.draw_series((0..ny).flat_map(|j| {
+        let (ex, ey) = (&ex, &ey);
+        (0..nx).map(move |i| {
+            let colour = colour_map(scale(g.values[j * nx + i]));
+            Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour.filled())
+        })
+    }))?;
+    // Colour bar in log10 units.
+    let mut cb = ChartBuilder::on(&bar)
+        .caption(" ", (FONT, 20))
+        .margin_top(10)
+        .margin_bottom(10)
+        .x_label_area_size(40)
+        .y_label_area_size(0)
+        .right_y_label_area_size(45)
+        .build_cartesian_2d(0.0..1.0, bottom..top)?
+        .set_secondary_coord(0.0..1.0, bottom..top);
+    let steps = 100;
+    cb.draw_series((0..steps).map(|s| {
+        let (a, b) = (
+            bottom + decades * s as f64 / steps as f64,
+            bottom + decades * (s + 1) as f64 / steps as f64,
+        );
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            colour_map((s as f64 + 0.5) / steps as f64).filled(),
+        )
+    }))?;
+    cb.configure_secondary_axes()
+        .y_desc(format!("log10 {}", g.value_label))
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 13))
+        .x_labels(0)
+        .draw()?;
+    Ok(())
+}
+
+/// Draws one panel into any plotters drawing area (e.g. one cell of a split area).
+pub fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    ensure_font();
+    match panel {
+        Panel::Lines { labels, series } => draw_lines(area, labels, series),
+        Panel::Scatter { labels, points } => draw_scatter(area, labels, points),
+        Panel::HeatMap { labels, grid } => draw_heat_map(area, labels, grid),
+    }
+}
+
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: (usize, usize),
+    panels: &[Panel],
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let (rows, cols) = layout;
+    if rows == 0 || cols == 0 || panels.len() > rows * cols {
+        return Err(PlotError(format!(
+            "{} panels do not fit a {rows}×{cols} layout",
+            panels.len()
+        )));
+    }
+    root.fill(&WHITE)?;
+    for (area, panel) in root.split_evenly(layout).iter().zip(panels) {
+        draw_panel(area, panel)?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Writes the panels, laid out `rows × cols` (row by row), as a PNG of `size` pixels.
+pub fn save_png(
+    path: &Path,
+    size: (u32, u32),
+    layout: (usize, usize),
+    panels: &[Panel],
+) -> Result<(), PlotError> {
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    draw_figure(&root, layout, panels)
+}
+
+/// Renders the panels into RGB pixels (`3 · width · height` bytes, row-major).
+pub fn render(size: (u32, u32), layout: (usize, usize), panels: &[Panel]) -> Result<Vec<u8>, PlotError> {
+    let mut buffer = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, size).into_drawing_area();
+        draw_figure(&root, layout, panels)?;
+    }
+    Ok(buffer)
+}
+
+/// A line chart of several named series, as a PNG.
+pub fn line_chart(path: &Path, size: (u32, u32), labels: Labels, series: &[Series]) -> Result<(), PlotError> {
+    save_png(path, size, (1, 1), &[Panel::Lines { labels, series }])
+}
+
+/// A scatter chart (optionally coloured by class, with a legend), as a PNG.
+pub fn scatter_chart(path: &Path, size: (u32, u32), labels: Labels, points: Points) -> Result<(), PlotError> {
+    save_png(path, size, (1, 1), &[Panel::Scatter { labels, points }])
+}
+
+/// A heat map with a logarithmic colour scale, as a PNG.
+pub fn heat_map(path: &Path, size: (u32, u32), labels: Labels, grid: Grid) -> Result<(), PlotError> {
+    save_png(path, size, (1, 1), &[Panel::HeatMap { labels, grid }])
+}

@@ -1,0 +1,132 @@
+//! Measures on stroboscopic Poincaré samples.
+//!
+//! The samples are taken once per forcing period `T` after the transient, as points
+//! `p_k ∈ ℝᴰ` (a scalar `X` with `D = 1`, or `(X, dX/dτ)` with `D = 2`).
+//!
+//! - **Attractor size** `S`: the Euclidean norm of the per-component ranges
+//!   (the diagonal of the bounding box).
+//! - **Period detection**: the sequence has period `n` to relative tolerance `ε` if
+//!   `max_k |p_{k+n} − p_k| ≤ ε S` over all available `k`; the period is the smallest
+//!   such `n ≤ n_max`, and at least two full cycles (`len ≥ 2n`) are required. A set
+//!   with `S` below `1e-12` (relative to the largest coordinate magnitude, or
+//!   absolutely if all are zero) is a fixed point, i.e. period 1.
+//! - **Neighbour stretching** `σ`: for every point `p_i` take its nearest neighbour
+//!   `p_j` (`j ≠ i`, both with a successor) and average the one-step growth of their
+//!   distance,
+//!
+//!   ```text
+//!   σ = ⟨ ln( |p_{i+1} − p_{j+1}| / |p_i − p_j| ) ⟩_i .
+//!   ```
+//!
+//!   On a quasi-periodic orbit the Poincaré map restricted to the invariant closed
+//!   curve is conjugate to a rigid rotation: neighbours stay neighbours and `σ ≈ 0`.
+//!   On a chaotic attractor (a fractal cloud or a folded interval) neighbours separate
+//!   and `σ` approximates the largest exponent per iterate (`> 0`). This is a
+//!   data-only check that complements a Lyapunov exponent computed from the model.
+//!   Scalar samples should be delay-embedded first ([`delay_embed`]): a scalar
+//!   projection of a closed curve folds it onto itself, which would pair points on
+//!   different branches.
+
+/// Euclidean norm of the per-component ranges (bounding-box diagonal) of `points`;
+/// 0 for an empty set.
+pub fn attractor_size<const D: usize>(points: &[[f64; D]]) -> f64 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let mut lo = [f64::INFINITY; D];
+    let mut hi = [f64::NEG_INFINITY; D];
+    for p in points {
+        for c in 0..D {
+            lo[c] = lo[c].min(p[c]);
+            hi[c] = hi[c].max(p[c]);
+        }
+    }
+    (0..D).map(|c| (hi[c] - lo[c]).powi(2)).sum::<f64>().sqrt()
+}
+
+fn dist<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
+    (0..D).map(|c| (a[c] - b[c]).powi(2)).sum::<f64>().sqrt()
+}
+
+fn is_fixed_point<const D: usize>(points: &[[f64; D]], size: f64) -> bool {
+    let magnitude = points
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    size <= 1e-12 * magnitude.max(1.0)
+}
+
+/// Largest deviation `max_k |p_{k+n} − p_k|` divided by the attractor size, or
+/// `None` if there are fewer than `2n` points or `n == 0`. A fixed point gives 0 for
+/// every `n`.
+pub fn period_residual<const D: usize>(points: &[[f64; D]], n: usize) -> Option<f64> {
+    if n == 0 || points.len() < 2 * n {
+        return None;
+    }
+    let size = attractor_size(points);
+    if is_fixed_point(points, size) {
+        return Some(0.0);
+    }
+    let worst = points
+        .iter()
+        .zip(&points[n..])
+        .map(|(a, b)| dist(a, b))
+        .fold(0.0_f64, f64::max);
+    Some(worst / size)
+}
+
+/// The smallest period `n ≤ n_max` with [`period_residual`] `≤ rel_tol`, if any.
+pub fn detect_period<const D: usize>(
+    points: &[[f64; D]],
+    n_max: usize,
+    rel_tol: f64,
+) -> Option<usize> {
+    (1..=n_max).find(|&n| period_residual(points, n).is_some_and(|r| r <= rel_tol))
+}
+
+/// Delay embedding `x_k ↦ (x_k, x_{k+1})` of a scalar sequence (one point fewer).
+pub fn delay_embed(samples: &[f64]) -> Vec<[f64; 2]> {
+    samples.windows(2).map(|w| [w[0], w[1]]).collect()
+}
+
+/// Scalar samples as one-dimensional points.
+pub fn as_points(samples: &[f64]) -> Vec<[f64; 1]> {
+    samples.iter().map(|&x| [x]).collect()
+}
+
+/// Mean one-step log growth of nearest-neighbour distances, `σ` (see the module
+/// documentation), over at most the last `max_points` points (the search is
+/// `O(M²)`). `None` if fewer than 3 usable pairs exist (e.g. all points coincide).
+pub fn neighbour_stretching<const D: usize>(points: &[[f64; D]], max_points: usize) -> Option<f64> {
+    let start = points.len().saturating_sub(max_points.max(3));
+    let pts = &points[start..];
+    if pts.len() < 4 {
+        return None;
+    }
+    let m = pts.len() - 1; // points with a successor
+    let mut sum = 0.0;
+    let mut count = 0usize;
+    for i in 0..m {
+        let mut best = f64::INFINITY;
+        let mut best_j = usize::MAX;
+        for j in 0..m {
+            if j == i {
+                continue;
+            }
+            let d = dist(&pts[i], &pts[j]);
+            if d > 0.0 && d < best {
+                best = d;
+                best_j = j;
+            }
+        }
+        if best_j == usize::MAX {
+            continue;
+        }
+        let d1 = dist(&pts[i + 1], &pts[best_j + 1]);
+        if d1 > 0.0 && d1.is_finite() {
+            sum += (d1 / best).ln();
+            count += 1;
+        }
+    }
+    (count >= 3).then(|| sum / count as f64)
+}

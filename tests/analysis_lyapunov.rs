@@ -1,0 +1,173 @@
+//! Largest Lyapunov exponent against known references.
+
+use planetary_gear::analysis::lyapunov::{
+    largest_lyapunov, largest_lyapunov_map, largest_lyapunov_with, DistanceMetric, LyapunovParams,
+    MapLyapunovParams,
+};
+use planetary_gear::solver::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
+
+/// Fixed-step classical RK4 from `t0` to `t1` (last step shortened).
+fn rk4_step<const N: usize>(f: impl Fn(f64, &Vector<N>) -> Vector<N>, y: &mut Vector<N>, t0: f64, t1: f64, h: f64) {
+    let mut t = t0;
+    while t < t1 {
+        let dt = h.min(t1 - t);
+        let k1 = f(t, y);
+        let k2 = f(t + 0.5 * dt, &(*y + k1 * (0.5 * dt)));
+        let k3 = f(t + 0.5 * dt, &(*y + k2 * (0.5 * dt)));
+        let k4 = f(t + dt, &(*y + k3 * dt));
+        *y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+        t = if t1 - (t + dt) < 1e-12 * h { t1 } else { t + dt };
+    }
+}
+
+/// A minimal fixed-step RK4 behind the `Integrator` trait, to exercise the
+/// integrator-generic entry point.
+struct TestRk4<const N: usize> {
+    t: f64,
+    y: Vector<N>,
+    h: f64,
+}
+
+impl<const N: usize> Integrator<N> for TestRk4<N> {
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn state(&self) -> &Vector<N> {
+        &self.y
+    }
+    fn reset(&mut self, t0: f64, y0: Vector<N>) {
+        self.t = t0;
+        self.y = y0;
+    }
+    fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
+        if t_end < self.t {
+            return Err(SolverError::TargetBehind { t: self.t, t_end });
+        }
+        rk4_step(|t, y| system.derivatives(t, y), &mut self.y, self.t, t_end, self.h);
+        self.t = t_end;
+        Ok(())
+    }
+    fn stats(&self) -> SolverStats {
+        SolverStats::default()
+    }
+    fn snapshot(&self) -> Snapshot<N> {
+        Snapshot { t: self.t, y: self.y.into(), h: self.h, dydt: None, stats: SolverStats::default() }
+    }
+    fn restore(&mut self, s: &Snapshot<N>) {
+        self.t = s.t;
+        self.y = Vector::from(s.y);
+        self.h = s.h;
+    }
+}
+
+struct Lorenz;
+
+impl OdeSystem<3> for Lorenz {
+    fn derivatives(&self, _t: f64, y: &Vector<3>) -> Vector<3> {
+        let (sigma, rho, beta) = (10.0, 28.0, 8.0 / 3.0);
+        Vector::<3>::new(sigma * (y[1] - y[0]), y[0] * (rho - y[2]) - y[1], y[0] * y[1] - beta * y[2])
+    }
+}
+
+/// Lorenz (σ = 10, ρ = 28, β = 8/3): λ₁ ≈ 0.9056 (Sprott, Chaos and Time-Series Analysis).
+#[test]
+fn lorenz_largest_exponent() {
+    let params = LyapunovParams {
+        d0: 1e-8,
+        renorm_interval: 0.5,
+        transient: 10.0,
+        duration: 1000.0,
+        metric: DistanceMetric::all(3),
+    };
+    let y0 = Vector::<3>::new(1.0, 1.0, 20.0);
+    let mut fiducial = TestRk4 { t: 0.0, y: y0, h: 0.01 };
+    let mut perturbed = TestRk4 { t: 0.0, y: y0, h: 0.01 };
+    let est = largest_lyapunov(&Lorenz, &mut fiducial, &mut perturbed, &params).unwrap();
+    println!("Lorenz: {est:?}");
+    assert!((est.exponent - 0.906).abs() < 0.05, "λ₁ = {}", est.exponent);
+    assert_eq!(est.intervals, 2000);
+    assert!((fiducial.time() - 1010.0).abs() < 1e-9);
+}
+
+/// ẍ + 2ζω ẋ + ω² x = 0, underdamped: both exponents equal −ζω.
+#[test]
+fn damped_oscillator_exponent() {
+    let (zeta, omega) = (0.05, 2.0 * std::f64::consts::PI);
+    let f = move |_t: f64, y: &Vector<2>| Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0]);
+    let params = LyapunovParams {
+        d0: 1e-6,
+        renorm_interval: 0.25,
+        transient: 2.0,
+        duration: 60.0,
+        metric: DistanceMetric::new(vec![0, 1], vec![1.0, omega]),
+    };
+    let est = largest_lyapunov_with(
+        |y: &mut Vector<2>, t0, t1| {
+            rk4_step(f, y, t0, t1, 1e-3);
+            Ok::<(), ()>(())
+        },
+        0.0,
+        Vector::<2>::new(1.0, 0.0),
+        &params,
+    )
+    .unwrap();
+    let exact = -zeta * omega;
+    println!("oscillator: {est:?}, exact {exact}");
+    assert!(((est.exponent - exact) / exact).abs() < 0.02, "λ₁ = {}", est.exponent);
+}
+
+/// A metric on a single component still converges for the oscillator (the
+/// direction rotates into the measured component).
+#[test]
+fn damped_oscillator_single_component_metric() {
+    let (zeta, omega) = (0.1, 3.0);
+    let f = move |_t: f64, y: &Vector<2>| Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0]);
+    let params = LyapunovParams {
+        d0: 1e-7,
+        renorm_interval: 2.0 * std::f64::consts::PI / omega,
+        transient: 5.0,
+        duration: 40.0,
+        metric: DistanceMetric::new(vec![0], vec![1.0]),
+    };
+    let est = largest_lyapunov_with(
+        |y: &mut Vector<2>, t0, t1| {
+            rk4_step(f, y, t0, t1, 1e-3);
+            Ok::<(), ()>(())
+        },
+        0.0,
+        Vector::<2>::new(0.3, 0.0),
+        &params,
+    )
+    .unwrap();
+    let exact = -zeta * omega;
+    assert!(((est.exponent - exact) / exact).abs() < 0.03, "λ₁ = {}", est.exponent);
+}
+
+/// Logistic map at r = 4: λ = ln 2 per iterate.
+#[test]
+fn logistic_map_exponent() {
+    let params = MapLyapunovParams { d0: 1e-9, transient: 100, iterations: 100_000, metric: DistanceMetric::all(1) };
+    let est = largest_lyapunov_map(|y: &Vector<1>| Vector::<1>::new(4.0 * y[0] * (1.0 - y[0])), Vector::<1>::new(0.3), &params).unwrap();
+    println!("logistic: {est:?}");
+    assert!((est.exponent - std::f64::consts::LN_2).abs() < 0.02, "λ = {}", est.exponent);
+}
+
+/// Hénon map (a = 1.4, b = 0.3): λ₁ ≈ 0.419 per iterate.
+#[test]
+fn henon_map_exponent() {
+    let params = MapLyapunovParams { d0: 1e-9, transient: 1000, iterations: 100_000, metric: DistanceMetric::all(2) };
+    let henon = |y: &Vector<2>| Vector::<2>::new(1.0 - 1.4 * y[0] * y[0] + y[1], 0.3 * y[0]);
+    let est = largest_lyapunov_map(henon, Vector::<2>::new(0.1, 0.1), &params).unwrap();
+    println!("Hénon: {est:?}");
+    assert!((est.exponent - 0.419).abs() < 0.02, "λ₁ = {}", est.exponent);
+}
+
+#[test]
+fn invalid_settings_are_rejected() {
+    let params = LyapunovParams { d0: 0.0, renorm_interval: 1.0, transient: 0.0, duration: 1.0, metric: DistanceMetric::all(1) };
+    let r = largest_lyapunov_with(|_y: &mut Vector<1>, _, _| Ok::<(), ()>(()), 0.0, Vector::<1>::new(1.0), &params);
+    assert!(r.is_err());
+    let params = LyapunovParams { d0: 1e-8, metric: DistanceMetric::new(vec![3], vec![1.0]), ..params };
+    let r = largest_lyapunov_with(|_y: &mut Vector<1>, _, _| Ok::<(), ()>(()), 0.0, Vector::<1>::new(1.0), &params);
+    assert!(r.is_err());
+}
