@@ -8,8 +8,10 @@
 //! Decision rule, in order (all thresholds in [`ClassifyParams`]):
 //!
 //! 1. **Periodic.** If the points repeat with period `n ≤ n_max` to a relative
-//!    tolerance `period_tol` of the attractor size ([`detect_period`]), the motion is
-//!    `Periodic(n)` with the smallest such `n`. A fixed point is `Periodic(1)`.
+//!    tolerance `period_tol` of the attractor size ([`detect_period`]; the size is
+//!    at least `reference_size`, which should be the extent of the whole trajectory so
+//!    that a period-1 orbit, whose Poincaré set has almost no extent, is judged against
+//!    the orbit), the motion is `Periodic(n)` with the smallest such `n`.
 //! 2. **Chaotic** if `Λ > lyapunov_tol`.
 //! 3. If `|Λ| ≤ lyapunov_tol` (a zero exponent, as on a torus), the point set decides:
 //!    the neighbour stretching `σ` ([`neighbour_stretching`]) is ≈ 0 on the closed
@@ -17,10 +19,13 @@
 //!    cloud. `σ ≤ stretching_tol` ⇒ `QuasiPeriodic`, else `Chaotic`.
 //! 4. If `Λ < −lyapunov_tol` the attractor is a stable periodic orbit that either has
 //!    a period above `n_max` or has not settled to `period_tol`: `Periodic(n)` with the
-//!    `n ≤ n_max` of smallest residual ([`period_residual`]), a best guess.
+//!    smallest `n ≤ n_max` whose residual ([`period_residual`]) is within a factor 3 of
+//!    the smallest residual (multiples of the true period have similar residuals), a
+//!    best guess.
 //! 5. Without `Λ`, the point set alone decides as in 3.
 //!
-//! Default thresholds: `n_max = 16`, `period_tol = 1e-3`, `lyapunov_tol = 0.01` per
+//! Default thresholds: `n_max = 16`, `period_tol = 1e-3`, `reference_size = 0`
+//! (only the Poincaré set's own extent), `lyapunov_tol = 0.01` per
 //! forcing period (about the accuracy of a Benettin estimate over a few hundred
 //! periods), `stretching_tol = 0.1` per iterate (quasi-periodic curves give
 //! `|σ| ≲ 0.02`; chaotic sets of interest `σ ≳ 0.2`), `max_points = 2000`.
@@ -79,6 +84,9 @@ pub struct ClassifyParams {
     pub n_max: usize,
     /// Relative repeat tolerance (fraction of the attractor size).
     pub period_tol: f64,
+    /// Lower bound of the attractor size used by the repeat test, e.g. the extent of
+    /// the whole trajectory in the same coordinates (0: none).
+    pub reference_size: f64,
     /// `|Λ|` below this (per forcing period) counts as zero; above it, chaos.
     pub lyapunov_tol: f64,
     /// Neighbour stretching per iterate above which a zero-exponent set is chaotic.
@@ -92,6 +100,7 @@ impl Default for ClassifyParams {
         ClassifyParams {
             n_max: 16,
             period_tol: 1e-3,
+            reference_size: 0.0,
             lyapunov_tol: 0.01,
             stretching_tol: 0.1,
             max_points: 2000,
@@ -106,7 +115,7 @@ pub fn classify<const D: usize>(
     lyapunov: Option<f64>,
     params: &ClassifyParams,
 ) -> Motion {
-    if let Some(n) = detect_period(points, params.n_max, params.period_tol) {
+    if let Some(n) = detect_period(points, params.n_max, params.period_tol, params.reference_size) {
         return Motion::Periodic(n);
     }
     let by_point_set = || match neighbour_stretching(points, params.max_points) {
@@ -118,10 +127,14 @@ pub fn classify<const D: usize>(
     match lyapunov {
         Some(l) if l > params.lyapunov_tol => Motion::Chaotic,
         Some(l) if l < -params.lyapunov_tol => {
-            let best = (1..=params.n_max)
-                .filter_map(|n| period_residual(points, n).map(|r| (n, r)))
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map_or(1, |(n, _)| n);
+            let residuals: Vec<(usize, f64)> = (1..=params.n_max)
+                .filter_map(|n| period_residual(points, n, params.reference_size).map(|r| (n, r)))
+                .collect();
+            let r_min = residuals.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+            let best = residuals
+                .iter()
+                .find(|r| r.1 <= 3.0 * r_min)
+                .map_or(1, |r| r.0);
             Motion::Periodic(best)
         }
         _ => by_point_set(),

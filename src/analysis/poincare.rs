@@ -6,10 +6,14 @@
 //! - **Attractor size** `S`: the Euclidean norm of the per-component ranges
 //!   (the diagonal of the bounding box).
 //! - **Period detection**: the sequence has period `n` to relative tolerance `ε` if
-//!   `max_k |p_{k+n} − p_k| ≤ ε S` over all available `k`; the period is the smallest
-//!   such `n ≤ n_max`, and at least two full cycles (`len ≥ 2n`) are required. A set
-//!   with `S` below `1e-12` (relative to the largest coordinate magnitude, or
-//!   absolutely if all are zero) is a fixed point, i.e. period 1.
+//!   `max_k |p_{k+n} − p_k| ≤ ε max(S, S_ref)` over all available `k`; the period is
+//!   the smallest such `n ≤ n_max`, and at least two full cycles (`len ≥ 2n`) are
+//!   required. `S_ref` is an optional reference size supplied by the caller, typically
+//!   the extent of the whole trajectory (not just its Poincaré points): the Poincaré
+//!   set of a period-1 orbit has almost no extent of its own, so its residual spread
+//!   (integration error, a transient not quite settled) must be judged against the
+//!   size of the orbit. Without it (`S_ref = 0`), a set whose extent is below
+//!   `1e-6` of its largest coordinate magnitude counts as a fixed point (period 1).
 //! - **Neighbour stretching** `σ`: for every point `p_i` take its nearest neighbour
 //!   `p_j` (`j ≠ i`, both with a successor) and average the one-step growth of their
 //!   distance,
@@ -48,23 +52,31 @@ fn dist<const D: usize>(a: &[f64; D], b: &[f64; D]) -> f64 {
     (0..D).map(|c| (a[c] - b[c]).powi(2)).sum::<f64>().sqrt()
 }
 
+/// Relative extent below which a set without a reference size is a fixed point.
+const FIXED_POINT_EXTENT: f64 = 1e-6;
+
 fn is_fixed_point<const D: usize>(points: &[[f64; D]], size: f64) -> bool {
     let magnitude = points
         .iter()
         .flat_map(|p| p.iter())
         .fold(0.0_f64, |m, v| m.max(v.abs()));
-    size <= 1e-12 * magnitude.max(1.0)
+    size <= FIXED_POINT_EXTENT * magnitude
 }
 
-/// Largest deviation `max_k |p_{k+n} − p_k|` divided by the attractor size, or
-/// `None` if there are fewer than `2n` points or `n == 0`. A fixed point gives 0 for
-/// every `n`.
-pub fn period_residual<const D: usize>(points: &[[f64; D]], n: usize) -> Option<f64> {
+/// Largest deviation `max_k |p_{k+n} − p_k|` divided by `max(S, reference_size)`
+/// (`S` the attractor size), or `None` if there are fewer than `2n` points or
+/// `n == 0`. Without a reference size (`0`), a fixed point gives 0 for every `n`.
+pub fn period_residual<const D: usize>(
+    points: &[[f64; D]],
+    n: usize,
+    reference_size: f64,
+) -> Option<f64> {
     if n == 0 || points.len() < 2 * n {
         return None;
     }
     let size = attractor_size(points);
-    if is_fixed_point(points, size) {
+    let scale = size.max(reference_size);
+    if !(reference_size > 0.0) && is_fixed_point(points, size) {
         return Some(0.0);
     }
     let worst = points
@@ -72,7 +84,7 @@ pub fn period_residual<const D: usize>(points: &[[f64; D]], n: usize) -> Option<
         .zip(&points[n..])
         .map(|(a, b)| dist(a, b))
         .fold(0.0_f64, f64::max);
-    Some(worst / size)
+    Some(if scale > 0.0 { worst / scale } else { 0.0 })
 }
 
 /// The smallest period `n ≤ n_max` with [`period_residual`] `≤ rel_tol`, if any.
@@ -80,8 +92,11 @@ pub fn detect_period<const D: usize>(
     points: &[[f64; D]],
     n_max: usize,
     rel_tol: f64,
+    reference_size: f64,
 ) -> Option<usize> {
-    (1..=n_max).find(|&n| period_residual(points, n).is_some_and(|r| r <= rel_tol))
+    (1..=n_max).find(|&n| {
+        period_residual(points, n, reference_size).is_some_and(|r| r <= rel_tol)
+    })
 }
 
 /// Delay embedding `x_k ↦ (x_k, x_{k+1})` of a scalar sequence (one point fewer).
