@@ -94,7 +94,7 @@ impl Spectrum {
 
     /// The `count` largest local maxima (bins strictly above the left neighbour and
     /// not below the right one, DC excluded), largest first, each refined by Hann
-    /// interpolation. Peaks below `min_amplitude` are skipped.
+    /// interpolation. Peaks whose bin amplitude is below `min_amplitude` are skipped.
     pub fn peaks(&self, count: usize, min_amplitude: f64) -> Vec<Peak> {
         let a = &self.amplitudes;
         if a.len() < 3 {
