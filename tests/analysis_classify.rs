@@ -1,7 +1,9 @@
 //! Period detection and motion classification on synthetic Poincaré sequences.
 
 use planetary_gear::analysis::lyapunov::{largest_lyapunov_map, DistanceMetric, MapLyapunovParams};
-use planetary_gear::analysis::poincare::{as_points, delay_embed, detect_period, neighbour_stretching, period_residual};
+use planetary_gear::analysis::poincare::{
+    as_points, delay_embed, detect_period, neighbour_stretching, period_residual,
+};
 use planetary_gear::analysis::{classify, classify_scalar, ClassifyParams, Motion};
 use planetary_gear::solver::Vector;
 
@@ -10,14 +12,19 @@ struct Noise(u64);
 
 impl Noise {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }
 
 fn cycle(values: &[f64], len: usize, noise: f64, seed: u64) -> Vec<f64> {
     let mut rng = Noise(seed);
-    (0..len).map(|k| values[k % values.len()] + noise * rng.next()).collect()
+    (0..len)
+        .map(|k| values[k % values.len()] + noise * rng.next())
+        .collect()
 }
 
 fn logistic(len: usize) -> Vec<f64> {
@@ -35,13 +42,18 @@ fn logistic(len: usize) -> Vec<f64> {
 
 fn golden_rotation(len: usize) -> Vec<f64> {
     let alpha = (5.0_f64.sqrt() - 1.0) / 2.0;
-    (0..len).map(|n| (2.0 * std::f64::consts::PI * n as f64 * alpha).cos()).collect()
+    (0..len)
+        .map(|n| (2.0 * std::f64::consts::PI * n as f64 * alpha).cos())
+        .collect()
 }
 
 #[test]
 fn detects_periods_with_small_noise() {
     // Reference size: the extent of the (notional) whole trajectory.
-    let p = ClassifyParams { reference_size: 2.0, ..ClassifyParams::default() };
+    let p = ClassifyParams {
+        reference_size: 2.0,
+        ..ClassifyParams::default()
+    };
     let cases: [(&[f64], usize); 4] = [
         (&[0.37], 1),
         (&[0.2, -0.9], 2),
@@ -50,10 +62,18 @@ fn detects_periods_with_small_noise() {
     ];
     for (values, n) in cases {
         let s = cycle(values, 200, 1e-5, n as u64);
-        assert_eq!(detect_period(&as_points(&s), 16, 1e-3, 2.0), Some(n), "period-{n}");
+        assert_eq!(
+            detect_period(&as_points(&s), 16, 1e-3, 2.0),
+            Some(n),
+            "period-{n}"
+        );
         if n > 1 {
             // The Poincaré set's own extent suffices when it has several points.
-            assert_eq!(detect_period(&as_points(&s), 16, 1e-3, 0.0), Some(n), "period-{n}");
+            assert_eq!(
+                detect_period(&as_points(&s), 16, 1e-3, 0.0),
+                Some(n),
+                "period-{n}"
+            );
         }
         // Whatever the exponent says, a repeating set is periodic.
         assert_eq!(classify_scalar(&s, Some(0.5), &p), Motion::Periodic(n));
@@ -104,21 +124,32 @@ fn too_few_samples_for_a_period() {
 #[test]
 fn fixed_point_is_period_one() {
     let s = vec![[2.5, -1.0]; 50];
-    assert_eq!(classify(&s, Some(-0.3), &ClassifyParams::default()), Motion::Periodic(1));
+    assert_eq!(
+        classify(&s, Some(-0.3), &ClassifyParams::default()),
+        Motion::Periodic(1)
+    );
 }
 
 #[test]
 fn two_dimensional_period_two() {
     // Same X on both points, different velocity: only the 2-D point shows period 2.
-    let pts: Vec<[f64; 2]> = (0..100).map(|k| if k % 2 == 0 { [0.5, 1.0] } else { [0.5, -1.0] }).collect();
-    assert_eq!(classify(&pts, Some(-0.1), &ClassifyParams::default()), Motion::Periodic(2));
+    let pts: Vec<[f64; 2]> = (0..100)
+        .map(|k| if k % 2 == 0 { [0.5, 1.0] } else { [0.5, -1.0] })
+        .collect();
+    assert_eq!(
+        classify(&pts, Some(-0.1), &ClassifyParams::default()),
+        Motion::Periodic(2)
+    );
 }
 
 #[test]
 fn golden_mean_rotation_is_quasi_periodic() {
     let s = golden_rotation(1500);
     let p = ClassifyParams::default();
-    assert_eq!(detect_period(&as_points(&s), p.n_max, p.period_tol, 0.0), None);
+    assert_eq!(
+        detect_period(&as_points(&s), p.n_max, p.period_tol, 0.0),
+        None
+    );
     let sigma = neighbour_stretching(&delay_embed(&s), 2000).unwrap();
     println!("rotation stretching {sigma}");
     assert!(sigma.abs() < 0.05, "σ = {sigma}");
@@ -143,11 +174,19 @@ fn logistic_map_is_chaotic() {
     let lambda = largest_lyapunov_map(
         |y: &Vector<1>| Vector::<1>::new(4.0 * y[0] * (1.0 - y[0])),
         Vector::<1>::new(0.3),
-        &MapLyapunovParams { d0: 1e-9, transient: 100, iterations: 20_000, metric: DistanceMetric::all(1) },
+        &MapLyapunovParams {
+            d0: 1e-9,
+            transient: 100,
+            iterations: 20_000,
+            metric: DistanceMetric::all(1),
+        },
     )
     .unwrap()
     .exponent;
-    assert_eq!(detect_period(&as_points(&s), p.n_max, p.period_tol, 0.0), None);
+    assert_eq!(
+        detect_period(&as_points(&s), p.n_max, p.period_tol, 0.0),
+        None
+    );
     assert_eq!(classify_scalar(&s, Some(lambda), &p), Motion::Chaotic);
     // The point set alone also says chaos, even against a (wrong) zero exponent.
     let sigma = neighbour_stretching(&delay_embed(&s), 2000).unwrap();
@@ -162,10 +201,15 @@ fn negative_exponent_without_repetition_is_best_period() {
     // A period-3 orbit still settling (decaying deviation): not periodic to 1e-3 over
     // the window, but λ < 0 says a stable periodic orbit.
     let s: Vec<f64> = (0..120)
-        .map(|k| [0.1, 0.7, -0.4][k % 3] + 0.05 * (-0.02 * k as f64).exp() * [1.0, -1.0, 0.5][k % 3])
+        .map(|k| {
+            [0.1, 0.7, -0.4][k % 3] + 0.05 * (-0.02 * k as f64).exp() * [1.0, -1.0, 0.5][k % 3]
+        })
         .collect();
     let p = ClassifyParams::default();
-    assert_eq!(detect_period(&as_points(&s), p.n_max, p.period_tol, 0.0), None);
+    assert_eq!(
+        detect_period(&as_points(&s), p.n_max, p.period_tol, 0.0),
+        None
+    );
     assert_eq!(classify_scalar(&s, Some(-0.2), &p), Motion::Periodic(3));
 }
 
@@ -175,7 +219,12 @@ fn labels_are_stable() {
     assert_eq!(Motion::Periodic(3).label(), "period-3");
     assert_eq!(Motion::QuasiPeriodic.label(), "quasi-periodic");
     assert_eq!(Motion::Chaotic.label(), "chaotic");
-    for m in [Motion::Periodic(1), Motion::Periodic(12), Motion::QuasiPeriodic, Motion::Chaotic] {
+    for m in [
+        Motion::Periodic(1),
+        Motion::Periodic(12),
+        Motion::QuasiPeriodic,
+        Motion::Chaotic,
+    ] {
         assert_eq!(Motion::from_label(&m.to_string()), Some(m));
     }
     assert_eq!(Motion::from_label("period-0"), None);

@@ -7,7 +7,13 @@ use planetary_gear::analysis::lyapunov::{
 use planetary_gear::solver::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
 
 /// Fixed-step classical RK4 from `t0` to `t1` (last step shortened).
-fn rk4_step<const N: usize>(f: impl Fn(f64, &Vector<N>) -> Vector<N>, y: &mut Vector<N>, t0: f64, t1: f64, h: f64) {
+fn rk4_step<const N: usize>(
+    f: impl Fn(f64, &Vector<N>) -> Vector<N>,
+    y: &mut Vector<N>,
+    t0: f64,
+    t1: f64,
+    h: f64,
+) {
     let mut t = t0;
     while t < t1 {
         let dt = h.min(t1 - t);
@@ -16,7 +22,11 @@ fn rk4_step<const N: usize>(f: impl Fn(f64, &Vector<N>) -> Vector<N>, y: &mut Ve
         let k3 = f(t + 0.5 * dt, &(*y + k2 * (0.5 * dt)));
         let k4 = f(t + dt, &(*y + k3 * dt));
         *y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
-        t = if t1 - (t + dt) < 1e-12 * h { t1 } else { t + dt };
+        t = if t1 - (t + dt) < 1e-12 * h {
+            t1
+        } else {
+            t + dt
+        };
     }
 }
 
@@ -43,7 +53,13 @@ impl<const N: usize> Integrator<N> for TestRk4<N> {
         if t_end < self.t {
             return Err(SolverError::TargetBehind { t: self.t, t_end });
         }
-        rk4_step(|t, y| system.derivatives(t, y), &mut self.y, self.t, t_end, self.h);
+        rk4_step(
+            |t, y| system.derivatives(t, y),
+            &mut self.y,
+            self.t,
+            t_end,
+            self.h,
+        );
         self.t = t_end;
         Ok(())
     }
@@ -51,7 +67,13 @@ impl<const N: usize> Integrator<N> for TestRk4<N> {
         SolverStats::default()
     }
     fn snapshot(&self) -> Snapshot<N> {
-        Snapshot { t: self.t, y: self.y.into(), h: self.h, dydt: None, stats: SolverStats::default() }
+        Snapshot {
+            t: self.t,
+            y: self.y.into(),
+            h: self.h,
+            dydt: None,
+            stats: SolverStats::default(),
+        }
     }
     fn restore(&mut self, s: &Snapshot<N>) {
         self.t = s.t;
@@ -65,7 +87,11 @@ struct Lorenz;
 impl OdeSystem<3> for Lorenz {
     fn derivatives(&self, _t: f64, y: &Vector<3>) -> Vector<3> {
         let (sigma, rho, beta) = (10.0, 28.0, 8.0 / 3.0);
-        Vector::<3>::new(sigma * (y[1] - y[0]), y[0] * (rho - y[2]) - y[1], y[0] * y[1] - beta * y[2])
+        Vector::<3>::new(
+            sigma * (y[1] - y[0]),
+            y[0] * (rho - y[2]) - y[1],
+            y[0] * y[1] - beta * y[2],
+        )
     }
 }
 
@@ -80,8 +106,16 @@ fn lorenz_largest_exponent() {
         metric: DistanceMetric::all(3),
     };
     let y0 = Vector::<3>::new(1.0, 1.0, 20.0);
-    let mut fiducial = TestRk4 { t: 0.0, y: y0, h: 0.01 };
-    let mut perturbed = TestRk4 { t: 0.0, y: y0, h: 0.01 };
+    let mut fiducial = TestRk4 {
+        t: 0.0,
+        y: y0,
+        h: 0.01,
+    };
+    let mut perturbed = TestRk4 {
+        t: 0.0,
+        y: y0,
+        h: 0.01,
+    };
     let est = largest_lyapunov(&Lorenz, &mut fiducial, &mut perturbed, &params).unwrap();
     println!("Lorenz: {est:?}");
     assert!((est.exponent - 0.906).abs() < 0.05, "λ₁ = {}", est.exponent);
@@ -93,7 +127,9 @@ fn lorenz_largest_exponent() {
 #[test]
 fn damped_oscillator_exponent() {
     let (zeta, omega) = (0.05, 2.0 * std::f64::consts::PI);
-    let f = move |_t: f64, y: &Vector<2>| Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0]);
+    let f = move |_t: f64, y: &Vector<2>| {
+        Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0])
+    };
     let params = LyapunovParams {
         d0: 1e-6,
         renorm_interval: 0.25,
@@ -113,7 +149,11 @@ fn damped_oscillator_exponent() {
     .unwrap();
     let exact = -zeta * omega;
     println!("oscillator: {est:?}, exact {exact}");
-    assert!(((est.exponent - exact) / exact).abs() < 0.02, "λ₁ = {}", est.exponent);
+    assert!(
+        ((est.exponent - exact) / exact).abs() < 0.02,
+        "λ₁ = {}",
+        est.exponent
+    );
 }
 
 /// A metric on a single component still converges for the oscillator (the
@@ -121,7 +161,9 @@ fn damped_oscillator_exponent() {
 #[test]
 fn damped_oscillator_single_component_metric() {
     let (zeta, omega) = (0.1, 3.0);
-    let f = move |_t: f64, y: &Vector<2>| Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0]);
+    let f = move |_t: f64, y: &Vector<2>| {
+        Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0])
+    };
     let params = LyapunovParams {
         d0: 1e-7,
         renorm_interval: 2.0 * std::f64::consts::PI / omega,
@@ -140,22 +182,45 @@ fn damped_oscillator_single_component_metric() {
     )
     .unwrap();
     let exact = -zeta * omega;
-    assert!(((est.exponent - exact) / exact).abs() < 0.03, "λ₁ = {}", est.exponent);
+    assert!(
+        ((est.exponent - exact) / exact).abs() < 0.03,
+        "λ₁ = {}",
+        est.exponent
+    );
 }
 
 /// Logistic map at r = 4: λ = ln 2 per iterate.
 #[test]
 fn logistic_map_exponent() {
-    let params = MapLyapunovParams { d0: 1e-9, transient: 100, iterations: 100_000, metric: DistanceMetric::all(1) };
-    let est = largest_lyapunov_map(|y: &Vector<1>| Vector::<1>::new(4.0 * y[0] * (1.0 - y[0])), Vector::<1>::new(0.3), &params).unwrap();
+    let params = MapLyapunovParams {
+        d0: 1e-9,
+        transient: 100,
+        iterations: 100_000,
+        metric: DistanceMetric::all(1),
+    };
+    let est = largest_lyapunov_map(
+        |y: &Vector<1>| Vector::<1>::new(4.0 * y[0] * (1.0 - y[0])),
+        Vector::<1>::new(0.3),
+        &params,
+    )
+    .unwrap();
     println!("logistic: {est:?}");
-    assert!((est.exponent - std::f64::consts::LN_2).abs() < 0.02, "λ = {}", est.exponent);
+    assert!(
+        (est.exponent - std::f64::consts::LN_2).abs() < 0.02,
+        "λ = {}",
+        est.exponent
+    );
 }
 
 /// Hénon map (a = 1.4, b = 0.3): λ₁ ≈ 0.419 per iterate.
 #[test]
 fn henon_map_exponent() {
-    let params = MapLyapunovParams { d0: 1e-9, transient: 1000, iterations: 100_000, metric: DistanceMetric::all(2) };
+    let params = MapLyapunovParams {
+        d0: 1e-9,
+        transient: 1000,
+        iterations: 100_000,
+        metric: DistanceMetric::all(2),
+    };
     let henon = |y: &Vector<2>| Vector::<2>::new(1.0 - 1.4 * y[0] * y[0] + y[1], 0.3 * y[0]);
     let est = largest_lyapunov_map(henon, Vector::<2>::new(0.1, 0.1), &params).unwrap();
     println!("Hénon: {est:?}");
@@ -164,10 +229,30 @@ fn henon_map_exponent() {
 
 #[test]
 fn invalid_settings_are_rejected() {
-    let params = LyapunovParams { d0: 0.0, renorm_interval: 1.0, transient: 0.0, duration: 1.0, metric: DistanceMetric::all(1) };
-    let r = largest_lyapunov_with(|_y: &mut Vector<1>, _, _| Ok::<(), ()>(()), 0.0, Vector::<1>::new(1.0), &params);
+    let params = LyapunovParams {
+        d0: 0.0,
+        renorm_interval: 1.0,
+        transient: 0.0,
+        duration: 1.0,
+        metric: DistanceMetric::all(1),
+    };
+    let r = largest_lyapunov_with(
+        |_y: &mut Vector<1>, _, _| Ok::<(), ()>(()),
+        0.0,
+        Vector::<1>::new(1.0),
+        &params,
+    );
     assert!(r.is_err());
-    let params = LyapunovParams { d0: 1e-8, metric: DistanceMetric::new(vec![3], vec![1.0]), ..params };
-    let r = largest_lyapunov_with(|_y: &mut Vector<1>, _, _| Ok::<(), ()>(()), 0.0, Vector::<1>::new(1.0), &params);
+    let params = LyapunovParams {
+        d0: 1e-8,
+        metric: DistanceMetric::new(vec![3], vec![1.0]),
+        ..params
+    };
+    let r = largest_lyapunov_with(
+        |_y: &mut Vector<1>, _, _| Ok::<(), ()>(()),
+        0.0,
+        Vector::<1>::new(1.0),
+        &params,
+    );
     assert!(r.is_err());
 }

@@ -7,7 +7,9 @@ const FS: f64 = 1000.0;
 const N: usize = 4096;
 
 fn tone(a: f64, f: f64, phase: f64, n: usize) -> Vec<f64> {
-    (0..n).map(|i| a * (2.0 * PI * f * i as f64 / FS + phase).cos()).collect()
+    (0..n)
+        .map(|i| a * (2.0 * PI * f * i as f64 / FS + phase).cos())
+        .collect()
 }
 
 fn argmax(v: &[f64]) -> usize {
@@ -24,7 +26,11 @@ fn sinusoid_on_a_bin() {
     assert!((s.resolution - df).abs() < 1e-12);
     let k = argmax(&s.amplitudes);
     assert_eq!(k, 123);
-    assert!((s.amplitudes[k] - 2.5).abs() < 1e-3 * 2.5, "raw peak {}", s.amplitudes[k]);
+    assert!(
+        (s.amplitudes[k] - 2.5).abs() < 1e-3 * 2.5,
+        "raw peak {}",
+        s.amplitudes[k]
+    );
     // Mean removed.
     assert!(s.amplitudes[0] < 1e-9);
     let p = s.peaks(1, 0.0)[0];
@@ -42,8 +48,16 @@ fn sinusoid_between_bins() {
         // Hann scalloping: between 0.85 A and A before correction.
         assert!(raw > 0.84 * 1.3 && raw < 1.3, "raw {raw} at +{frac} bin");
         let p = s.peaks(1, 0.0)[0];
-        assert!((p.frequency - f).abs() < 0.05 * df, "f {} vs {f}", p.frequency);
-        assert!((p.amplitude - 1.3).abs() < 0.01 * 1.3, "A {} at +{frac} bin", p.amplitude);
+        assert!(
+            (p.frequency - f).abs() < 0.05 * df,
+            "f {} vs {f}",
+            p.frequency
+        );
+        assert!(
+            (p.amplitude - 1.3).abs() < 0.01 * 1.3,
+            "A {} at +{frac} bin",
+            p.amplitude
+        );
     }
 }
 
@@ -61,30 +75,52 @@ fn odd_length_signal() {
 #[test]
 fn two_close_tones_are_resolved() {
     // 3 Hz apart = 12 bins; the weaker one 6 dB down.
-    let sig: Vec<f64> = tone(1.0, 50.0, 0.0, N).iter().zip(tone(0.5, 53.0, 1.0, N)).map(|(a, b)| a + b).collect();
+    let sig: Vec<f64> = tone(1.0, 50.0, 0.0, N)
+        .iter()
+        .zip(tone(0.5, 53.0, 1.0, N))
+        .map(|(a, b)| a + b)
+        .collect();
     let s = amplitude_spectrum(&sig, FS);
     let peaks = s.peaks(2, 0.0);
     assert_eq!(peaks.len(), 2);
-    assert!((peaks[0].frequency - 50.0).abs() < s.resolution, "{:?}", peaks[0]);
-    assert!((peaks[1].frequency - 53.0).abs() < s.resolution, "{:?}", peaks[1]);
+    assert!(
+        (peaks[0].frequency - 50.0).abs() < s.resolution,
+        "{:?}",
+        peaks[0]
+    );
+    assert!(
+        (peaks[1].frequency - 53.0).abs() < s.resolution,
+        "{:?}",
+        peaks[1]
+    );
     assert!((peaks[0].amplitude - 1.0).abs() < 0.03);
     assert!((peaks[1].amplitude - 0.5).abs() < 0.03 * 0.5 + 0.01);
     // Between them the spectrum dips well below the weaker tone.
     let (k0, k1) = (peaks[0].bin, peaks[1].bin);
-    let dip = s.amplitudes[k0.min(k1)..=k0.max(k1)].iter().cloned().fold(f64::INFINITY, f64::min);
+    let dip = s.amplitudes[k0.min(k1)..=k0.max(k1)]
+        .iter()
+        .cloned()
+        .fold(f64::INFINITY, f64::min);
     assert!(dip < 0.1 * 0.5, "dip {dip}");
 }
 
 #[test]
 fn orders_of_a_mesh_frequency() {
     let mesh = 25.0;
-    let sig: Vec<f64> = tone(1.0, mesh, 0.0, N).iter().zip(tone(0.3, 2.0 * mesh, 0.5, N)).map(|(a, b)| a + b).collect();
+    let sig: Vec<f64> = tone(1.0, mesh, 0.0, N)
+        .iter()
+        .zip(tone(0.3, 2.0 * mesh, 0.5, N))
+        .map(|(a, b)| a + b)
+        .collect();
     let s = amplitude_spectrum(&sig, FS);
     let orders = s.orders(mesh);
     assert_eq!(orders.len(), s.frequencies.len());
     let peaks = s.peaks(2, 0.1);
     let o: Vec<f64> = to_orders(&peaks.iter().map(|p| p.frequency).collect::<Vec<_>>(), mesh);
-    assert!((o[0] - 1.0).abs() < 0.01 && (o[1] - 2.0).abs() < 0.01, "{o:?}");
+    assert!(
+        (o[0] - 1.0).abs() < 0.01 && (o[1] - 2.0).abs() < 0.01,
+        "{o:?}"
+    );
     // The min_amplitude filter removes everything below it.
     assert!(s.peaks(10, 0.5).iter().all(|p| p.amplitude >= 0.5));
     assert_eq!(s.peaks(10, 0.5).len(), 1);

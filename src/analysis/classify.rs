@@ -115,7 +115,12 @@ pub fn classify<const D: usize>(
     lyapunov: Option<f64>,
     params: &ClassifyParams,
 ) -> Motion {
-    if let Some(n) = detect_period(points, params.n_max, params.period_tol, params.reference_size) {
+    if let Some(n) = detect_period(
+        points,
+        params.n_max,
+        params.period_tol,
+        params.reference_size,
+    ) {
         return Motion::Periodic(n);
     }
     let by_point_set = || match neighbour_stretching(points, params.max_points) {
@@ -144,4 +149,30 @@ pub fn classify<const D: usize>(
 /// [`classify`] for scalar samples (delay-embedded as `(x_k, x_{k+1})`).
 pub fn classify_scalar(samples: &[f64], lyapunov: Option<f64>, params: &ClassifyParams) -> Motion {
     classify(&delay_embed(samples), lyapunov, params)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn label_round_trip() {
+        assert_eq!(Motion::Periodic(3).label(), "period-3");
+        assert_eq!(Motion::from_label("period-3"), Some(Motion::Periodic(3)));
+        assert_eq!(Motion::from_label("chaotic"), Some(Motion::Chaotic));
+        assert_eq!(
+            Motion::from_label("quasi-periodic"),
+            Some(Motion::QuasiPeriodic)
+        );
+        assert_eq!(Motion::from_label("period-x"), None);
+    }
+
+    #[test]
+    fn positive_exponent_wins_over_point_set() {
+        let pts: Vec<[f64; 1]> = (0..100).map(|k| [(k as f64 * 0.618_034).fract()]).collect();
+        assert_eq!(
+            classify(&pts, Some(0.5), &ClassifyParams::default()),
+            Motion::Chaotic
+        );
+    }
 }

@@ -76,7 +76,10 @@ impl<W: Write> CsvWriter<W> {
     /// Wraps `writer` and writes the header line.
     pub fn new(writer: W, header: &[&str]) -> io::Result<Self> {
         if header.is_empty() {
-            return Err(io::Error::new(io::ErrorKind::InvalidInput, "empty CSV header"));
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "empty CSV header",
+            ));
         }
         let mut w = CsvWriter {
             out: BufWriter::new(writer),
@@ -93,7 +96,11 @@ impl<W: Write> CsvWriter<W> {
         if fields.len() != self.columns {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidInput,
-                format!("CSV row has {} fields, header has {}", fields.len(), self.columns),
+                format!(
+                    "CSV row has {} fields, header has {}",
+                    fields.len(),
+                    self.columns
+                ),
             ));
         }
         self.write_fields(fields)?;

@@ -217,7 +217,9 @@ fn benettin<const N: usize, E>(
 ) -> Result<LyapunovEstimate, LyapunovError<E>> {
     let (n_transient, n_recorded) = check_params(params).map_err(LyapunovError::InvalidParams)?;
     if params.metric.components.iter().any(|&i| i >= N) {
-        return Err(LyapunovError::InvalidParams("metric component out of range"));
+        return Err(LyapunovError::InvalidParams(
+            "metric component out of range",
+        ));
     }
     let metric = &params.metric;
     let d0 = params.d0;
@@ -342,4 +344,61 @@ where
         y0,
         &continuous,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaled_distance_uses_only_chosen_components() {
+        let m = DistanceMetric::new(vec![0, 2], vec![2.0, 0.5]);
+        let a = Vector::<3>::new(0.0, 0.0, 0.0);
+        let b = Vector::<3>::new(2.0, 100.0, 0.5);
+        assert!((m.distance(&a, &b) - 2f64.sqrt()).abs() < 1e-15);
+        let d = m.initial_perturbation::<3>(1e-6);
+        assert_eq!(d[1], 0.0);
+        assert!((m.distance(&a, &d) - 1e-6).abs() < 1e-20);
+    }
+
+    #[test]
+    fn pure_exponential_growth_is_exact() {
+        // ẏ = 0.7 y: ln(d/d0) = 0.7 τ_r in every interval.
+        let params = LyapunovParams {
+            d0: 1e-6,
+            renorm_interval: 0.5,
+            transient: 1.0,
+            duration: 3.0,
+            metric: DistanceMetric::all(1),
+        };
+        let est = largest_lyapunov_with(
+            |y: &mut Vector<1>, t0, t1| {
+                y[0] *= (0.7 * (t1 - t0)).exp();
+                Ok::<(), ()>(())
+            },
+            0.0,
+            Vector::<1>::new(1.0),
+            &params,
+        )
+        .unwrap();
+        assert!((est.exponent - 0.7).abs() < 1e-6, "{est:?}");
+        assert_eq!(est.intervals, 6);
+    }
+
+    #[test]
+    fn coinciding_trajectories_are_degenerate() {
+        let params = MapLyapunovParams {
+            d0: 1e-9,
+            transient: 0,
+            iterations: 5,
+            metric: DistanceMetric::all(1),
+        };
+        // A constant map collapses both trajectories onto one point.
+        let r = largest_lyapunov_map(
+            |_y: &Vector<1>| Vector::<1>::new(0.5),
+            Vector::<1>::new(0.1),
+            &params,
+        );
+        assert!(matches!(r, Err(LyapunovError::Degenerate { .. })));
+    }
 }

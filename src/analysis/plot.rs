@@ -156,7 +156,11 @@ fn colour_map(t: f64) -> RGBColor {
         (94.0, 201.0, 98.0),
         (253.0, 231.0, 37.0),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let s = t * (STOPS.len() - 1) as f64;
     let i = (s.floor() as usize).min(STOPS.len() - 2);
     let f = s - i as f64;
@@ -168,7 +172,9 @@ fn colour_map(t: f64) -> RGBColor {
 fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
     if !lo.is_finite() {
         return 0.0..1.0;
     }
@@ -216,7 +222,8 @@ where
         .y_desc(labels.y)
         .label_style((FONT, 13))
         .axis_desc_style((FONT, 15))
-        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .light_line_style(RGBColor(246, 246, 246))
         .draw()?;
     Ok(chart)
 }
@@ -252,12 +259,11 @@ where
     let mut named = false;
     for (i, s) in series.iter().enumerate() {
         let colour = palette(i);
-        let pts = s
-            .x
-            .iter()
-            .zip(s.y)
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .map(|(&x, &y)| (x, y));
+        let pts =
+            s.x.iter()
+                .zip(s.y)
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+                .map(|(&x, &y)| (x, y));
         let anno = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
         if !s.name.is_empty() {
             named = true;
@@ -284,7 +290,12 @@ where
     if let Some(c) = p.class {
         check_len("scatter classes", p.x.len(), c.len())?;
     }
-    let mut chart = axes(area, labels, range(p.x.iter().copied()), range(p.y.iter().copied()))?;
+    let mut chart = axes(
+        area,
+        labels,
+        range(p.x.iter().copied()),
+        range(p.y.iter().copied()),
+    )?;
     let n_classes = p
         .class
         .map_or(1, |c| c.iter().max().map_or(0, |m| m + 1))
@@ -340,7 +351,11 @@ where
     if nx == 0 || ny == 0 {
         return Err(PlotError("heat map: empty grid".into()));
     }
-    let decades = if g.decades.is_finite() && g.decades > 0.0 { g.decades } else { 4.0 };
+    let decades = if g.decades.is_finite() && g.decades > 0.0 {
+        g.decades
+    } else {
+        4.0
+    };
     let vmax = g
         .values
         .iter()
@@ -356,7 +371,7 @@ where
         }
     };
     let (ex, ey) = (edges(g.x), edges(g.y));
-    let bar_width = (area.dim_in_pixel().0 / 8).clamp(60, 110);
+    let bar_width = (area.dim_in_pixel().0 / 8).clamp(90, 130);
     let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 - bar_width);
     let mut chart = axes(&main, labels, ex[0]..ex[nx], ey[0]..ey[ny])?;
     chart.draw_series((0..ny).flat_map(|j| {
@@ -387,10 +402,15 @@ where
             colour_map((s as f64 + 0.5) / steps as f64).filled(),
         )
     }))?;
-    cb.configure_secondary_axes()
-        .y_desc(format!("log10 {}", g.value_label))
-        .label_style((FONT, 12))
+    cb.configure_mesh()
+        .disable_mesh()
+        .x_labels(0)
+        .y_labels(0)
+        .x_desc(format!("log10 {}", g.value_label))
         .axis_desc_style((FONT, 13))
+        .draw()?;
+    cb.configure_secondary_axes()
+        .label_style((FONT, 12))
         .x_labels(0)
         .draw()?;
     Ok(())
@@ -447,7 +467,11 @@ pub fn save_png(
 }
 
 /// Renders the panels into RGB pixels (`3 · width · height` bytes, row-major).
-pub fn render(size: (u32, u32), layout: (usize, usize), panels: &[Panel]) -> Result<Vec<u8>, PlotError> {
+pub fn render(
+    size: (u32, u32),
+    layout: (usize, usize),
+    panels: &[Panel],
+) -> Result<Vec<u8>, PlotError> {
     let mut buffer = vec![0u8; 3 * size.0 as usize * size.1 as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buffer, size).into_drawing_area();
@@ -457,16 +481,69 @@ pub fn render(size: (u32, u32), layout: (usize, usize), panels: &[Panel]) -> Res
 }
 
 /// A line chart of several named series, as a PNG.
-pub fn line_chart(path: &Path, size: (u32, u32), labels: Labels, series: &[Series]) -> Result<(), PlotError> {
+pub fn line_chart(
+    path: &Path,
+    size: (u32, u32),
+    labels: Labels,
+    series: &[Series],
+) -> Result<(), PlotError> {
     save_png(path, size, (1, 1), &[Panel::Lines { labels, series }])
 }
 
 /// A scatter chart (optionally coloured by class, with a legend), as a PNG.
-pub fn scatter_chart(path: &Path, size: (u32, u32), labels: Labels, points: Points) -> Result<(), PlotError> {
+pub fn scatter_chart(
+    path: &Path,
+    size: (u32, u32),
+    labels: Labels,
+    points: Points,
+) -> Result<(), PlotError> {
     save_png(path, size, (1, 1), &[Panel::Scatter { labels, points }])
 }
 
 /// A heat map with a logarithmic colour scale, as a PNG.
-pub fn heat_map(path: &Path, size: (u32, u32), labels: Labels, grid: Grid) -> Result<(), PlotError> {
+pub fn heat_map(
+    path: &Path,
+    size: (u32, u32),
+    labels: Labels,
+    grid: Grid,
+) -> Result<(), PlotError> {
     save_png(path, size, (1, 1), &[Panel::HeatMap { labels, grid }])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colour_map_ends_and_clamps() {
+        assert_eq!(colour_map(0.0), RGBColor(68, 1, 84));
+        assert_eq!(colour_map(1.0), RGBColor(253, 231, 37));
+        assert_eq!(colour_map(-3.0), colour_map(0.0));
+        assert_eq!(colour_map(7.0), colour_map(1.0));
+        assert_eq!(colour_map(f64::NAN), colour_map(0.0));
+    }
+
+    #[test]
+    fn cell_edges_are_midpoints() {
+        assert_eq!(edges(&[0.0, 1.0, 3.0]), vec![-0.5, 0.5, 2.0, 4.0]);
+        assert_eq!(edges(&[2.0]), vec![1.5, 2.5]);
+        assert!(edges(&[]).is_empty());
+    }
+
+    #[test]
+    fn ranges_skip_non_finite_and_pad() {
+        let r = range([0.0, f64::NAN, 10.0, f64::INFINITY].into_iter());
+        assert!((r.start + 0.3).abs() < 1e-12 && (r.end - 10.3).abs() < 1e-12);
+        let r = range([2.0, 2.0].into_iter());
+        assert!(r.start < 2.0 && r.end > 2.0);
+        assert_eq!(range(std::iter::empty()), 0.0..1.0);
+    }
+
+    #[test]
+    fn embedded_font_parses() {
+        ensure_font();
+        let style = TextStyle::from((FONT, 20).into_font());
+        let (w, h) = style.font.box_size("period-1").unwrap();
+        assert!(w > 40 && h > 10, "{w}×{h}");
+    }
 }

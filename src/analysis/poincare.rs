@@ -76,7 +76,8 @@ pub fn period_residual<const D: usize>(
     }
     let size = attractor_size(points);
     let scale = size.max(reference_size);
-    if !(reference_size > 0.0) && is_fixed_point(points, size) {
+    let has_reference = reference_size > 0.0;
+    if !has_reference && is_fixed_point(points, size) {
         return Some(0.0);
     }
     let worst = points
@@ -94,9 +95,7 @@ pub fn detect_period<const D: usize>(
     rel_tol: f64,
     reference_size: f64,
 ) -> Option<usize> {
-    (1..=n_max).find(|&n| {
-        period_residual(points, n, reference_size).is_some_and(|r| r <= rel_tol)
-    })
+    (1..=n_max).find(|&n| period_residual(points, n, reference_size).is_some_and(|r| r <= rel_tol))
 }
 
 /// Delay embedding `x_k ↦ (x_k, x_{k+1})` of a scalar sequence (one point fewer).

@@ -66,7 +66,11 @@ pub fn amplitude_spectrum(signal: &[f64], sample_rate: f64) -> Spectrum {
     let resolution = sample_rate / n as f64;
     let amplitudes = (0..=half)
         .map(|k| {
-            let one_sided = if k == 0 || (n % 2 == 0 && k == half) { 1.0 } else { 2.0 };
+            let one_sided = if k == 0 || (n % 2 == 0 && k == half) {
+                1.0
+            } else {
+                2.0
+            };
             one_sided * buffer[k].norm() / gain
         })
         .collect();
@@ -115,7 +119,11 @@ impl Spectrum {
         let a = &self.amplitudes;
         let left = if k > 0 { a[k - 1] } else { 0.0 };
         let right = a.get(k + 1).copied().unwrap_or(0.0);
-        let (neighbour, sign) = if right >= left { (right, 1.0) } else { (left, -1.0) };
+        let (neighbour, sign) = if right >= left {
+            (right, 1.0)
+        } else {
+            (left, -1.0)
+        };
         let delta = if a[k] > 0.0 {
             let r = (neighbour / a[k]).min(1.0);
             ((2.0 * r - 1.0) / (1.0 + r)).clamp(0.0, 0.5)
@@ -133,4 +141,22 @@ impl Spectrum {
 /// `frequencies / reference`, element-wise.
 pub fn to_orders(frequencies: &[f64], reference: f64) -> Vec<f64> {
     frequencies.iter().map(|f| f / reference).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hann_interpolation_formulas() {
+        // Neighbour ratio for an offset δ is (1 + δ)/(2 − δ); the formula inverts it.
+        for delta in [0.0, 0.1, 0.3, 0.5] {
+            let r: f64 = (1.0 + delta) / (2.0 - delta);
+            assert!(((2.0 * r - 1.0) / (1.0 + r) - delta).abs() < 1e-12);
+        }
+        // Scalloping at half a bin is −1.42 dB.
+        let loss = sinc(0.5) / (1.0 - 0.25);
+        assert!((20.0 * loss.log10() + 1.4236).abs() < 1e-3);
+        assert_eq!(to_orders(&[10.0, 25.0], 5.0), vec![2.0, 5.0]);
+    }
 }
