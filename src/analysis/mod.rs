@@ -5,7 +5,7 @@
 //!
 //! - [`lyapunov`]: Benettin two-trajectory estimate for flows and maps;
 //! - [`poincare`]: attractor size, period detection, neighbour stretching;
-//! - [`classify`]: [`Motion`] (period-n, quasi-periodic, chaotic) from Poincaré points;
+//! - [`classify`](mod@classify): [`Motion`] (period-n, quasi-periodic, chaotic) from Poincaré points;
 //! - [`spectrum`]: Hann-windowed one-sided amplitude spectrum and peaks;
 //! - [`plot`]: line, scatter and heat-map PNGs, several panels per figure;
 //! - [`csv`]: streaming CSV writer.
