@@ -5,8 +5,10 @@
 //! - [`model`]: parameters, mesh excitation and the equations of motion;
 //! - [`load`]: Weibull wind, turbine curve and the load sources;
 //! - [`solver`]: Runge–Kutta integrators on a states/derivatives interface;
-//! - [`simulation`]: model + load + solver, advanced to communication points.
+//! - [`simulation`]: model + load + solver, advanced to communication points;
+//! - [`fmi`]: the FMI 2.0 interface, declared once in `modelDescription/`.
 
+pub mod fmi;
 pub mod load;
 pub mod model;
 pub mod simulation;
