@@ -596,7 +596,8 @@ fn units(root: &Element) -> Result<HashMap<String, Vec<String>>, String> {
     Ok(units)
 }
 
-/// A `SimpleType`: its base type, unit, display unit and enumeration items.
+/// A `SimpleType`: its base type, unit and display unit (enumeration items are kept
+/// in [`EnumerationType`]).
 struct SimpleType {
     var_type: VarType,
     unit: Option<String>,
