@@ -6,9 +6,11 @@
 //! - [`load`]: Weibull wind, turbine curve and the load sources;
 //! - [`solver`]: Runge–Kutta integrators on a states/derivatives interface;
 //! - [`simulation`]: model + load + solver, advanced to communication points;
-//! - [`analysis`]: Lyapunov exponents, Poincaré classification, spectra, plots, CSV.
+//! - [`analysis`]: Lyapunov exponents, Poincaré classification, spectra, plots, CSV;
+//! - [`fmi`]: the FMI 2.0 interface, declared once in `modelDescription/`.
 
 pub mod analysis;
+pub mod fmi;
 pub mod load;
 pub mod model;
 pub mod simulation;
