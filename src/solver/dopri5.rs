@@ -1,6 +1,102 @@
-//! Dormand–Prince 5(4) (to be implemented).
+//! Adaptive Dormand–Prince 5(4) with step-size control and dense output.
+//!
+//! # Method
+//!
+//! One trial step of size `h` from `(t, y)` ([`tableau::DOPRI5`](super::tableau::DOPRI5)):
+//!
+//! ```text
+//! k_1 = f(t, y)                                   (reused: first same as last)
+//! k_i = f(t + c_i h, y + h Σ_{j<i} a_ij k_j),       i = 2..6
+//! y_new = y + h Σ_i b_i k_i                        (order 5, propagated)
+//! k_7 = f(t + h, y_new)                            (= k_1 of the next step)
+//! err = h Σ_i e_i k_i,   e = b − b̂                 (y5 − y4, b̂ of order 4)
+//! ```
+//!
+//! so an accepted step costs six evaluations of `f`. The step is accepted when the
+//! scaled RMS error
+//!
+//! ```text
+//! E = sqrt( (1/N) Σ_i ( err_i / (atol_i + rtol·max(|y_i|, |y_new,i|)) )² ) ≤ 1.
+//! ```
+//!
+//! # Step-size controller
+//!
+//! Hairer's PI controller (Gustafsson), with `α = 1/5 − 0.75 β`, `β = 0.04`,
+//! safety `s = 0.9` and `E_prev` the error of the last accepted unshortened step
+//! (floored at `1e-4`, initially `1e-4`):
+//!
+//! ```text
+//! accepted:  h_next = h · clamp(s · E^(−α) · E_prev^β, 0.2, g)
+//!            g = 10, or g = 1 if the previous trial was rejected
+//! rejected:  h_next = h · max(s · E^(−α), 0.2)
+//! ```
+//!
+//! and always `h_next ≤ h_max`. A trial whose error, new state or `k_7` is NaN or
+//! infinite is rejected with `h_next = 0.2 h`.
+//!
+//! # Landing rule
+//!
+//! With `h` the controller's proposal and `r = t_end − t` the remaining interval:
+//! if `r ≤ h (1 + 1e-9)` the step is shortened to exactly `r` and ends exactly at
+//! `t_end`; if `h < r < 2h` the step is `r/2` (no sliver step is ever left over);
+//! otherwise the step is `h`. No stage is evaluated beyond `t_end`. A shortened step
+//! does not feed the controller: after it, `h_next = min(h, h_used · s · E^(−α) ·
+//! E_prev^β)` (the unshortened proposal, unless the error asks for less) and
+//! `E_prev` is left unchanged, so the communication points do not throttle the step
+//! size. A remaining interval `r ≤ 16 ε max(|t|, |t_end|)` (ε the machine epsilon)
+//! is below the round-off limit: the time is set to `t_end` without a step.
+//!
+//! # Derivative at the start of a call, initial step
+//!
+//! Each `advance_to` evaluates `k_1 = f(t, y)` afresh: the system may have changed
+//! since the last call (in co-simulation its inputs change at every communication
+//! point), and a derivative carried over from before would then be stale. Within a
+//! call, `k_7` of an accepted step is reused as the next `k_1`. If the proposed step
+//! is `0` (a new integrator, unless [`DormandPrince::with_initial_step`] set one) it
+//! is chosen by Hairer's starting-step algorithm (one more evaluation of `f`), with
+//! `‖·‖` the RMS norm scaled by `atol_i + rtol·|y_i|`:
+//!
+//! ```text
+//! h0 = 0.01 ‖y‖/‖f(t, y)‖  (1e-6 if either norm ≤ 1e-5),  h0 ≤ min(h_max, t_end − t)
+//! d2 = ‖f(t + h0, y + h0 f(t, y)) − f(t, y)‖ / h0
+//! h  = min(100 h0, (0.01 / max(‖f(t, y)‖, d2))^(1/5), h_max)
+//!      (max(1e-6, 1e-3 h0) in place of the root if that max is ≤ 1e-15)
+//! ```
+//!
+//! Hence the right-hand-side count is `6·(steps + rejected)` plus one per call that
+//! integrates (the fresh `k_1`) plus one per automatic initial step.
+//!
+//! # Errors, snapshots, dense output
+//!
+//! [`SolverError::StepTooSmall`] when the proposal falls below `16 ε max(|t|, |t_end|)`
+//! ([`SolverError::NonFinite`] instead if the last trial was non-finite, or at once if
+//! the state or `f(t, y)` is); the integrator then stays at its last accepted point.
+//! A [`Snapshot`] holds `t`, `y`, the proposal `h`, `E_prev` (`err_prev`) and the
+//! counters — all the state a continuation depends on, so restoring it continues
+//! bit-identically; `dydt` is `None`, as `k_1` is recomputed at the start of a call.
+//! [`DormandPrince::dense`] evaluates the order-4 continuous extension
+//! ([`tableau::DOPRI5_DENSE`](super::tableau::DOPRI5_DENSE)) within the last accepted
+//! step; it is cleared by `reset` and `restore`.
 
+use super::tableau::{weighted_sum, DOPRI5, DOPRI5_DENSE, DOPRI5_E};
 use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
+
+/// Safety factor `s` of the controller.
+const SAFETY: f64 = 0.9;
+/// Smallest factor by which one step can shrink the next.
+const FAC_MIN: f64 = 0.2;
+/// Largest factor by which one step can grow the next.
+const FAC_MAX: f64 = 10.0;
+/// Exponent `β` of the previous error in the PI controller.
+const BETA: f64 = 0.04;
+/// Exponent `α` of the current error in the PI controller.
+const ALPHA: f64 = 0.2 - 0.75 * BETA;
+/// Floor of the controller memory `E_prev` (also its initial value).
+const ERR_FLOOR: f64 = 1e-4;
+/// A remaining interval up to `h (1 + LANDING_FRACTION)` is taken in one step.
+const LANDING_FRACTION: f64 = 1e-9;
+/// Round-off limit of a step, relative to the magnitude of the time.
+const ROUND_OFF: f64 = 16.0 * f64::EPSILON;
 
 /// Error tolerances: a step is accepted when the scaled RMS error
 /// `sqrt(mean(((y5 − y4)_i / (atol_i + rtol·max(|y_i|, |y_new,i|)))²)) ≤ 1`.
@@ -10,30 +106,304 @@ pub struct Tolerances<const N: usize> {
     pub atol: [f64; N],
 }
 
+/// The continuous extension of the last accepted step: `u(t0 + θh) = r1 + θ (r2 +
+/// θ' (r3 + θ (r4 + θ' r5)))`, `θ' = 1 − θ`.
+#[derive(Clone, Copy, Debug)]
+struct DenseStep<const N: usize> {
+    t0: f64,
+    t1: f64,
+    h: f64,
+    r: [Vector<N>; 5],
+}
+
 /// Adaptive embedded Dormand–Prince 5(4) with dense output.
 #[derive(Clone, Debug)]
 pub struct DormandPrince<const N: usize> {
     t: f64,
     y: Vector<N>,
+    /// The proposal for the next step (`0`: choose automatically).
     h: f64,
+    /// The proposal after `new`/`reset`.
+    h_init: f64,
     h_max: f64,
     tol: Tolerances<N>,
+    /// Controller memory `E_prev`.
+    err_prev: f64,
     stats: SolverStats,
+    /// The last accepted step's continuous extension. Boxed (allocated once, by `new`,
+    /// and overwritten in place) to keep the integrator small to move.
+    dense: Box<Option<DenseStep<N>>>,
 }
 
 impl<const N: usize> DormandPrince<N> {
-    /// Starts at `(t0, y0)` with tolerances `tol` and largest step `h_max`.
+    /// Starts at `(t0, y0)` with tolerances `tol` and largest step `h_max`; the first
+    /// step is chosen automatically.
+    ///
+    /// # Panics
+    /// If `h_max` is not positive, `rtol` is negative or not finite, or an `atol_i`
+    /// is not positive and finite.
     pub fn new(t0: f64, y0: Vector<N>, tol: Tolerances<N>, h_max: f64) -> Self {
-        DormandPrince { t: t0, y: y0, h: 0.0, h_max, tol, stats: SolverStats::default() }
+        assert!(h_max > 0.0, "h_max must be positive, got {h_max}");
+        assert!(
+            tol.rtol >= 0.0 && tol.rtol.is_finite(),
+            "rtol must be non-negative and finite, got {}",
+            tol.rtol
+        );
+        assert!(
+            tol.atol.iter().all(|a| *a > 0.0 && a.is_finite()),
+            "atol must be positive and finite, got {:?}",
+            tol.atol
+        );
+        DormandPrince {
+            t: t0,
+            y: y0,
+            h: 0.0,
+            h_init: 0.0,
+            h_max,
+            tol,
+            err_prev: ERR_FLOOR,
+            stats: SolverStats::default(),
+            dense: Box::new(None),
+        }
+    }
+
+    /// Uses `h0` (capped by `h_max`) as the first trial step, now and after every
+    /// `reset`, instead of the automatic choice; `h0 = 0` restores the automatic
+    /// choice.
+    ///
+    /// # Panics
+    /// If `h0` is negative or not finite.
+    pub fn with_initial_step(mut self, h0: f64) -> Self {
+        assert!(
+            h0 >= 0.0 && h0.is_finite(),
+            "initial step must be non-negative and finite, got {h0}"
+        );
+        self.h_init = h0.min(self.h_max);
+        self.h = self.h_init;
+        self
+    }
+
+    /// The dense output at `t`, if `t` lies within the last accepted step (order-4
+    /// continuous extension; exact at both ends of the step up to round-off).
+    pub fn dense(&self, t: f64) -> Option<Vector<N>> {
+        let d = self.dense.as_ref().as_ref()?;
+        if !(t >= d.t0 && t <= d.t1) {
+            return None;
+        }
+        let theta = (t - d.t0) / d.h;
+        let theta1 = 1.0 - theta;
+        let [r1, r2, r3, r4, r5] = &d.r;
+        Some(r1 + (r2 + (r3 + (r4 + r5 * theta1) * theta) * theta1) * theta)
+    }
+
+    /// The scaled RMS norm of `err` for a step from `self.y` to `y_new`.
+    fn error_norm(&self, y_new: &Vector<N>, err: &Vector<N>) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..N {
+            let scale = self.tol.atol[i] + self.tol.rtol * self.y[i].abs().max(y_new[i].abs());
+            sum += (err[i] / scale).powi(2);
+        }
+        (sum / N.max(1) as f64).sqrt()
+    }
+
+    /// The RMS norm of `v` scaled by `atol_i + rtol·|y_i|`.
+    fn start_norm(&self, v: &Vector<N>) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..N {
+            let scale = self.tol.atol[i] + self.tol.rtol * self.y[i].abs();
+            sum += (v[i] / scale).powi(2);
+        }
+        (sum / N.max(1) as f64).sqrt()
+    }
+
+    /// Hairer's starting step for a call ending at `t_end`, given `f0 = f(t, y)`.
+    fn initial_step<S: OdeSystem<N>>(&mut self, system: &S, f0: &Vector<N>, t_end: f64) -> f64 {
+        let d0 = self.start_norm(&self.y);
+        let d1 = self.start_norm(f0);
+        let h0 = if d0 <= 1e-5 || d1 <= 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
+        let h0 = h0.min(self.h_max).min(t_end - self.t);
+        let mut y1 = self.y;
+        y1.axpy(h0, f0, 1.0);
+        let f1 = system.derivatives((self.t + h0).min(t_end), &y1);
+        self.stats.rhs_calls += 1;
+        let d2 = self.start_norm(&(f1 - f0)) / h0;
+        // `f64::max` ignores a NaN `d2`: a non-finite `f1` falls back on `d1`.
+        let der12 = d1.max(d2);
+        let h1 = if der12 <= 1e-15 {
+            (1e-3 * h0).max(1e-6)
+        } else {
+            (0.01 / der12).powf(0.2)
+        };
+        (100.0 * h0).min(h1).min(self.h_max)
     }
 }
 
+fn all_finite<const N: usize>(v: &Vector<N>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
 impl<const N: usize> Integrator<N> for DormandPrince<N> {
-    fn time(&self) -> f64 { self.t }
-    fn state(&self) -> &Vector<N> { &self.y }
-    fn reset(&mut self, t0: f64, y0: Vector<N>) { self.t = t0; self.y = y0; self.stats = SolverStats::default(); }
-    fn advance_to<S: OdeSystem<N>>(&mut self, _system: &S, _t_end: f64) -> Result<(), SolverError> { let _ = (self.h_max, self.tol); todo!() }
-    fn stats(&self) -> SolverStats { self.stats }
-    fn snapshot(&self) -> Snapshot<N> { Snapshot { t: self.t, y: self.y.into(), h: self.h, dydt: None, stats: self.stats } }
-    fn restore(&mut self, s: &Snapshot<N>) { self.t = s.t; self.y = Vector::from(s.y); self.h = s.h; self.stats = s.stats; }
+    fn time(&self) -> f64 {
+        self.t
+    }
+
+    fn state(&self) -> &Vector<N> {
+        &self.y
+    }
+
+    fn reset(&mut self, t0: f64, y0: Vector<N>) {
+        self.t = t0;
+        self.y = y0;
+        self.h = self.h_init;
+        self.err_prev = ERR_FLOOR;
+        self.stats = SolverStats::default();
+        *self.dense = None;
+    }
+
+    /// Integrates to `t_end` by the landing rule of the module documentation.
+    ///
+    /// Errors: [`SolverError::TargetBehind`] if `t_end < t` or `t_end` is not finite
+    /// (nothing changes); [`SolverError::NonFinite`] and
+    /// [`SolverError::StepTooSmall`] as in the module documentation (the integrator
+    /// stays at its last accepted point).
+    fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
+        if !(t_end >= self.t && t_end.is_finite()) {
+            return Err(SolverError::TargetBehind { t: self.t, t_end });
+        }
+        if !all_finite(&self.y) {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        let h_min = ROUND_OFF * self.t.abs().max(t_end.abs());
+        if t_end - self.t <= h_min {
+            self.t = t_end;
+            return Ok(());
+        }
+        let mut k = [Vector::<N>::zeros(); 7];
+        k[0] = system.derivatives(self.t, &self.y);
+        self.stats.rhs_calls += 1;
+        if !all_finite(&k[0]) {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        if self.h == 0.0 {
+            self.h = self.initial_step(system, &k[0], t_end);
+        }
+        let mut after_rejection = false;
+        let mut after_non_finite = false;
+        loop {
+            if self.h < h_min {
+                return Err(if after_non_finite {
+                    SolverError::NonFinite { t: self.t }
+                } else {
+                    SolverError::StepTooSmall {
+                        t: self.t,
+                        h: self.h,
+                    }
+                });
+            }
+            let remaining = t_end - self.t;
+            let (h, lands) = if remaining <= self.h * (1.0 + LANDING_FRACTION) {
+                (remaining, true)
+            } else if remaining < 2.0 * self.h {
+                (0.5 * remaining, false)
+            } else {
+                (self.h, false)
+            };
+            let shortened = h < self.h;
+            let t_new = if lands { t_end } else { self.t + h };
+
+            for i in 1..6 {
+                let y_stage = weighted_sum(&self.y, h, &DOPRI5.a[i], &k);
+                // Nodes c = 1 are evaluated at the end time itself.
+                let t_stage = if DOPRI5.c[i] == 1.0 {
+                    t_new
+                } else {
+                    self.t + DOPRI5.c[i] * h
+                };
+                k[i] = system.derivatives(t_stage, &y_stage);
+            }
+            // FSAL: the seventh stage (a_7j = b_j, c_7 = 1) is f at the new point.
+            let y_new = weighted_sum(&self.y, h, &DOPRI5.b, &k);
+            k[6] = system.derivatives(t_new, &y_new);
+            self.stats.rhs_calls += 6;
+
+            let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, &k);
+            let err = self.error_norm(&y_new, &err_vec);
+            if !(err.is_finite() && all_finite(&y_new) && all_finite(&k[6])) {
+                self.stats.rejected += 1;
+                self.h = h * FAC_MIN;
+                after_rejection = true;
+                after_non_finite = true;
+                continue;
+            }
+            after_non_finite = false;
+            if err > 1.0 {
+                self.stats.rejected += 1;
+                self.h = h * (SAFETY * err.powf(-ALPHA)).max(FAC_MIN);
+                after_rejection = true;
+                continue;
+            }
+
+            let factor = SAFETY * err.powf(-ALPHA) * self.err_prev.powf(BETA);
+            let h_next = if shortened {
+                self.h.min(h * factor)
+            } else {
+                self.err_prev = err.max(ERR_FLOOR);
+                let growth = if after_rejection { 1.0 } else { FAC_MAX };
+                h * factor.clamp(FAC_MIN, growth)
+            };
+            let ydiff = y_new - self.y;
+            let bspl = k[0] * h - ydiff;
+            *self.dense = Some(DenseStep {
+                t0: self.t,
+                t1: t_new,
+                h,
+                r: [
+                    self.y,
+                    ydiff,
+                    bspl,
+                    ydiff - k[6] * h - bspl,
+                    weighted_sum(&Vector::zeros(), h, &DOPRI5_DENSE, &k),
+                ],
+            });
+            self.t = t_new;
+            self.y = y_new;
+            self.h = h_next.min(self.h_max);
+            self.stats.steps += 1;
+            k[0] = k[6];
+            after_rejection = false;
+            if lands {
+                return Ok(());
+            }
+        }
+    }
+
+    fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    fn snapshot(&self) -> Snapshot<N> {
+        Snapshot {
+            t: self.t,
+            y: self.y.into(),
+            h: self.h,
+            dydt: None,
+            err_prev: self.err_prev,
+            stats: self.stats,
+        }
+    }
+
+    /// Continues from a snapshot of a [`DormandPrince`]. (`err_prev` is floored at
+    /// `1e-4`, as the controller keeps it, so an RK4 snapshot's `0` is harmless.)
+    fn restore(&mut self, s: &Snapshot<N>) {
+        self.t = s.t;
+        self.y = Vector::from(s.y);
+        self.h = s.h;
+        self.err_prev = s.err_prev.max(ERR_FLOOR);
+        self.stats = s.stats;
+        *self.dense = None;
+    }
 }

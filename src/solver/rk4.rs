@@ -1,8 +1,46 @@
-//! Classical fourth-order Runge–Kutta with a fixed step (to be implemented).
+//! Classical fourth-order Runge–Kutta with a fixed step.
+//!
+//! One step from `t` to `t + h` ([`tableau::RK4`]):
+//!
+//! ```text
+//! k1 = f(t, y)
+//! k2 = f(t + h/2, y + h/2 k1)
+//! k3 = f(t + h/2, y + h/2 k2)
+//! k4 = f(t + h, y + h k3)
+//! y_new = y + h/6 (k1 + 2 k2 + 2 k3 + k4)
+//! ```
+//!
+//! # Step grid and landing rule
+//!
+//! The steps run on the fixed grid `T_n = n·h` (the multiples of `h`, computed as
+//! `n·h`, never by accumulating `h`). A time `t` lies *on the grid* if
+//! `|t − T_n| ≤ τ(t)` for the nearest `n`, with the landing tolerance
+//! `τ(t) = 1e-9·h + 16·ε·|t|` (ε the machine epsilon). `advance_to(t_end)`
+//!
+//! 1. does nothing but set the time to `t_end` if `t_end − t ≤ τ(t_end)`;
+//! 2. otherwise steps from grid point to grid point, starting from the grid point at
+//!    `t` (if `t` is on the grid) or from `t` to the next grid point (if not);
+//! 3. if `t_end` is on the grid, it stops at that grid point `T_m`; otherwise it takes
+//!    a final shortened step from the last grid point before `t_end` to `t_end`;
+//! 4. sets the time to `t_end` exactly.
+//!
+//! Hence every step and every right-hand-side evaluation depends only on the grid
+//! index, not on where the communication points fall: for communication points on
+//! the grid, any sequence of calls gives bit-identically the result of one long call.
+//! An off-grid communication point costs one extra (shortened) step and does not
+//! shift the grid. The right-hand side is never evaluated beyond `t_end`, except by
+//! at most `τ(t_end)` when `t_end` is identified with a grid point that lies just beyond it.
+//! The grid is anchored at `t = 0`, so a start time `t0` that is not a multiple of
+//! `h` makes the first step shorter; restoring a snapshot recovers the grid position
+//! from the snapshot's time alone.
 
+use super::tableau::{weighted_sum, RK4};
 use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
 
-/// Fixed-step classical RK4.
+/// Relative part `τ/h` of the landing tolerance `τ` (see the module documentation).
+const LANDING_FRACTION: f64 = 1e-9;
+
+/// Fixed-step classical RK4 on the grid of multiples of `h`.
 #[derive(Clone, Debug)]
 pub struct Rk4<const N: usize> {
     t: f64,
@@ -13,17 +51,140 @@ pub struct Rk4<const N: usize> {
 
 impl<const N: usize> Rk4<N> {
     /// Starts at `(t0, y0)` with step `h > 0`.
+    ///
+    /// # Panics
+    /// If `h` is not positive and finite.
     pub fn new(t0: f64, y0: Vector<N>, h: f64) -> Self {
-        Rk4 { t: t0, y: y0, h, stats: SolverStats::default() }
+        assert!(
+            h > 0.0 && h.is_finite(),
+            "RK4 step must be positive and finite, got {h}"
+        );
+        Rk4 {
+            t: t0,
+            y: y0,
+            h,
+            stats: SolverStats::default(),
+        }
+    }
+
+    /// The landing tolerance `τ(t)` at time `t`.
+    fn tolerance(&self, t: f64) -> f64 {
+        LANDING_FRACTION * self.h + 16.0 * f64::EPSILON * t.abs()
+    }
+
+    /// The grid index `n` of `t` and whether `t` is on the grid (within `τ(t)` of
+    /// `n·h`); off the grid, `n` is the index of the grid point just before `t`.
+    fn locate(&self, t: f64) -> (f64, bool) {
+        let nearest = (t / self.h).round();
+        if (t - nearest * self.h).abs() <= self.tolerance(t) {
+            (nearest, true)
+        } else {
+            ((t / self.h).floor(), false)
+        }
+    }
+
+    /// One RK4 step from `(t, self.y)` to `t_next`. On a non-finite result the state
+    /// is kept, the time set to `t` and the error returned.
+    fn step<S: OdeSystem<N>>(
+        &mut self,
+        system: &S,
+        t: f64,
+        t_next: f64,
+    ) -> Result<(), SolverError> {
+        let h = t_next - t;
+        let mut k = [Vector::<N>::zeros(); 4];
+        for i in 0..4 {
+            let y_stage = weighted_sum(&self.y, h, &RK4.a[i], &k);
+            // The last node is c = 1: evaluate at the grid time itself.
+            let t_stage = if RK4.c[i] == 1.0 {
+                t_next
+            } else {
+                t + RK4.c[i] * h
+            };
+            k[i] = system.derivatives(t_stage, &y_stage);
+        }
+        self.stats.rhs_calls += 4;
+        let y_new = weighted_sum(&self.y, h, &RK4.b, &k);
+        if !y_new.iter().all(|v| v.is_finite()) {
+            self.t = t;
+            return Err(SolverError::NonFinite { t });
+        }
+        self.y = y_new;
+        self.stats.steps += 1;
+        Ok(())
     }
 }
 
 impl<const N: usize> Integrator<N> for Rk4<N> {
-    fn time(&self) -> f64 { self.t }
-    fn state(&self) -> &Vector<N> { &self.y }
-    fn reset(&mut self, t0: f64, y0: Vector<N>) { self.t = t0; self.y = y0; self.stats = SolverStats::default(); }
-    fn advance_to<S: OdeSystem<N>>(&mut self, _system: &S, _t_end: f64) -> Result<(), SolverError> { todo!() }
-    fn stats(&self) -> SolverStats { self.stats }
-    fn snapshot(&self) -> Snapshot<N> { Snapshot { t: self.t, y: self.y.into(), h: self.h, dydt: None, stats: self.stats } }
-    fn restore(&mut self, s: &Snapshot<N>) { self.t = s.t; self.y = Vector::from(s.y); self.h = s.h; self.stats = s.stats; }
+    fn time(&self) -> f64 {
+        self.t
+    }
+
+    fn state(&self) -> &Vector<N> {
+        &self.y
+    }
+
+    fn reset(&mut self, t0: f64, y0: Vector<N>) {
+        self.t = t0;
+        self.y = y0;
+        self.stats = SolverStats::default();
+    }
+
+    /// Integrates to `t_end` by the landing rule of the module documentation.
+    ///
+    /// Errors: [`SolverError::TargetBehind`] if `t_end < t` or `t_end` is not finite
+    /// (nothing changes); [`SolverError::NonFinite`] if the state is or becomes NaN or
+    /// infinite (the integrator stays at the last finite state, at the start of the
+    /// failing step).
+    fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
+        if !(t_end >= self.t && t_end.is_finite()) {
+            return Err(SolverError::TargetBehind { t: self.t, t_end });
+        }
+        if !self.y.iter().all(|v| v.is_finite()) {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        if t_end - self.t <= self.tolerance(t_end) {
+            self.t = t_end;
+            return Ok(());
+        }
+        let (mut n, start_on_grid) = self.locate(self.t);
+        let mut t = if start_on_grid { n * self.h } else { self.t };
+        let (n_end, end_on_grid) = self.locate(t_end);
+        while n < n_end {
+            let t_next = (n + 1.0) * self.h;
+            self.step(system, t, t_next)?;
+            n += 1.0;
+            t = t_next;
+        }
+        // (`t_end ≤ t` is possible here only for negative times, within `τ` of the
+        // grid point `t`: that counts as landed.)
+        if !end_on_grid && t_end > t {
+            self.step(system, t, t_end)?;
+        }
+        self.t = t_end;
+        Ok(())
+    }
+
+    fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    fn snapshot(&self) -> Snapshot<N> {
+        Snapshot {
+            t: self.t,
+            y: self.y.into(),
+            h: self.h,
+            dydt: None,
+            err_prev: 0.0,
+            stats: self.stats,
+        }
+    }
+
+    /// Continues from a snapshot of an [`Rk4`]: the grid position follows from `t`.
+    fn restore(&mut self, s: &Snapshot<N>) {
+        self.t = s.t;
+        self.y = Vector::from(s.y);
+        self.h = s.h;
+        self.stats = s.stats;
+    }
 }
