@@ -37,14 +37,19 @@
 //! # Landing rule
 //!
 //! With `h` the controller's proposal and `r = t_end − t` the remaining interval:
-//! if `r ≤ h (1 + 1e-9)` the step is shortened to exactly `r` and ends exactly at
-//! `t_end`; if `h < r < 2h` the step is `r/2` (no sliver step is ever left over);
-//! otherwise the step is `h`. No stage is evaluated beyond `t_end`. A shortened step
-//! does not feed the controller: after it, `h_next = min(h, h_used · s · E^(−α) ·
-//! E_prev^β)` (the unshortened proposal, unless the error asks for less) and
-//! `E_prev` is left unchanged, so the communication points do not throttle the step
-//! size. A remaining interval `r ≤ 16 ε max(|t|, |t_end|)` (ε the machine epsilon)
-//! is below the round-off limit: the time is set to `t_end` without a step.
+//! if `r ≤ h (1 + 1e-9)` the step is `r` and ends exactly at `t_end`; if
+//! `h < r < 2h` the step is `r/2` (so no sliver step is ever left over); otherwise
+//! the step is `h`. No stage is evaluated beyond `t_end`.
+//!
+//! A step shorter than the proposal does not feed the controller, whose growth
+//! limits would otherwise tie the next proposal to the shortened length: after it,
+//! with `q = s · E^(−α) · E_prev^β`, `h_next = h` (the unshortened proposal) if
+//! `q ≥ 1`, and `h_next = q · h_used` only if even the shortened step was too long
+//! (`q < 1`); `E_prev` is left unchanged. So communication points do not throttle
+//! the step size.
+//!
+//! A remaining interval `r ≤ 16 ε max(|t|, |t_end|)` (ε the machine epsilon) is
+//! below the round-off limit: the time is set to `t_end` without a step.
 //!
 //! # Derivative at the start of a call, initial step
 //!
@@ -76,7 +81,8 @@
 //! bit-identically; `dydt` is `None`, as `k_1` is recomputed at the start of a call.
 //! [`DormandPrince::dense`] evaluates the order-4 continuous extension
 //! ([`tableau::DOPRI5_DENSE`](super::tableau::DOPRI5_DENSE)) within the last accepted
-//! step; it is cleared by `reset` and `restore`.
+//! step; it is cleared by `reset` and `restore`. A step allocates nothing on the
+//! heap (the dense-output buffer is allocated once, by `new`).
 
 use super::tableau::{weighted_sum, DOPRI5, DOPRI5_DENSE, DOPRI5_E};
 use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
@@ -349,7 +355,12 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
 
             let factor = SAFETY * err.powf(-ALPHA) * self.err_prev.powf(BETA);
             let h_next = if shortened {
-                self.h.min(h * factor)
+                // Keep the proposal unless even the shortened step was too large.
+                if factor >= 1.0 {
+                    self.h
+                } else {
+                    h * factor
+                }
             } else {
                 self.err_prev = err.max(ERR_FLOOR);
                 let growth = if after_rejection { 1.0 } else { FAC_MAX };

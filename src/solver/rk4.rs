@@ -1,6 +1,6 @@
 //! Classical fourth-order Runge–Kutta with a fixed step.
 //!
-//! One step from `t` to `t + h` ([`tableau::RK4`]):
+//! One step from `t` to `t + h` ([`tableau::RK4`](super::tableau::RK4)):
 //!
 //! ```text
 //! k1 = f(t, y)
@@ -32,7 +32,7 @@
 //! at most `τ(t_end)` when `t_end` is identified with a grid point that lies just beyond it.
 //! The grid is anchored at `t = 0`, so a start time `t0` that is not a multiple of
 //! `h` makes the first step shorter; restoring a snapshot recovers the grid position
-//! from the snapshot's time alone.
+//! from the snapshot's time alone. A step allocates nothing on the heap.
 
 use super::tableau::{weighted_sum, RK4};
 use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
