@@ -87,7 +87,11 @@ fn assert_order<const S: usize>(a: &[[f64; S]; S], w: &[f64; S], order: usize) -
     for (n, trees) in trees_by_order(order).iter().enumerate() {
         for tree in trees {
             let r = residual(a, w, tree, 1.0);
-            assert!(r.abs() < 1e-14, "order {} tree {tree:?}: residual {r:e}", n + 1);
+            assert!(
+                r.abs() < 1e-14,
+                "order {} tree {tree:?}: residual {r:e}",
+                n + 1
+            );
             count += 1;
         }
     }
@@ -96,9 +100,16 @@ fn assert_order<const S: usize>(a: &[[f64; S]; S], w: &[f64; S], order: usize) -
 
 fn assert_consistent_explicit<const S: usize>(tab: &ButcherTableau<S>) {
     for (i, row) in tab.a.iter().enumerate() {
-        assert!(row[i..].iter().all(|x| *x == 0.0), "row {i} is not explicit");
+        assert!(
+            row[i..].iter().all(|x| *x == 0.0),
+            "row {i} is not explicit"
+        );
         let sum: f64 = row.iter().sum();
-        assert!((sum - tab.c[i]).abs() < 1e-15, "row {i}: Σ a = {sum} ≠ c = {}", tab.c[i]);
+        assert!(
+            (sum - tab.c[i]).abs() < 1e-15,
+            "row {i}: Σ a = {sum} ≠ c = {}",
+            tab.c[i]
+        );
     }
 }
 
@@ -119,7 +130,10 @@ fn rk4_has_order_4_exactly() {
     assert_eq!(assert_order(&RK4.a, &RK4.b, 4), 8);
     let (r5, n5) = worst(&RK4.a, &RK4.b, 5);
     assert_eq!(n5, 9);
-    assert!(r5 > 1e-3, "RK4 satisfies all order-5 conditions? worst {r5:e}");
+    assert!(
+        r5 > 1e-3,
+        "RK4 satisfies all order-5 conditions? worst {r5:e}"
+    );
 }
 
 #[test]
@@ -127,23 +141,36 @@ fn dopri5_solution_weights_have_order_5_exactly() {
     assert_eq!(assert_order(&DOPRI5.a, &DOPRI5.b, 5), 17);
     let (r6, n6) = worst(&DOPRI5.a, &DOPRI5.b, 6);
     assert_eq!(n6, 20);
-    assert!(r6 > 1e-4, "DOPRI5 satisfies all order-6 conditions? worst {r6:e}");
+    assert!(
+        r6 > 1e-4,
+        "DOPRI5 satisfies all order-6 conditions? worst {r6:e}"
+    );
 }
 
 #[test]
 fn dopri5_embedded_weights_have_order_4_exactly() {
     assert_eq!(assert_order(&DOPRI5.a, &DOPRI5_B_HAT, 4), 8);
     let (r5, _) = worst(&DOPRI5.a, &DOPRI5_B_HAT, 5);
-    assert!(r5 > 1e-4, "b̂ satisfies all order-5 conditions? worst {r5:e}");
+    assert!(
+        r5 > 1e-4,
+        "b̂ satisfies all order-5 conditions? worst {r5:e}"
+    );
 }
 
 #[test]
 fn dopri5_is_first_same_as_last_and_error_weights_are_b_minus_b_hat() {
-    assert_eq!(DOPRI5.a[6], DOPRI5.b, "last row of A must equal b bit for bit");
+    assert_eq!(
+        DOPRI5.a[6], DOPRI5.b,
+        "last row of A must equal b bit for bit"
+    );
     assert_eq!(DOPRI5.c[6], 1.0);
     for i in 0..7 {
         let diff = DOPRI5.b[i] - DOPRI5_B_HAT[i];
-        assert!((DOPRI5_E[i] - diff).abs() < 1e-16, "e[{i}] = {} ≠ {diff}", DOPRI5_E[i]);
+        assert!(
+            (DOPRI5_E[i] - diff).abs() < 1e-16,
+            "e[{i}] = {} ≠ {diff}",
+            DOPRI5_E[i]
+        );
     }
     let b_sum: f64 = DOPRI5.b.iter().sum();
     let e_sum: f64 = DOPRI5_E.iter().sum();
@@ -176,15 +203,17 @@ fn dopri5_dense_output_has_order_4_for_all_theta() {
         for tree in trees[..4].iter().flatten() {
             let scale = theta.powi(tree.order() as i32);
             let r = residual(&DOPRI5.a, &w, tree, scale);
-            assert!(r.abs() < 1e-14, "θ = {theta}, tree {tree:?}: residual {r:e}");
+            assert!(
+                r.abs() < 1e-14,
+                "θ = {theta}, tree {tree:?}: residual {r:e}"
+            );
         }
         for tree in &trees[4] {
             worst5 = worst5.max(residual(&DOPRI5.a, &w, tree, theta.powi(5)).abs());
         }
     }
     assert!(worst5 > 1e-5, "dense output of order 5? worst {worst5:e}");
-    let at_end = dense_weights(1.0);
-    for i in 0..7 {
-        assert!((at_end[i] - DOPRI5.b[i]).abs() < 1e-15, "b_{i}(1) ≠ b_{i}");
+    for (i, (w, b)) in dense_weights(1.0).iter().zip(&DOPRI5.b).enumerate() {
+        assert!((w - b).abs() < 1e-15, "b_{i}(1) = {w} ≠ b_{i} = {b}");
     }
 }
