@@ -261,7 +261,7 @@
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="max_step" valueReference="37" description="Largest step of the adaptive solver" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" start="1e-3"/>
+      <Real declaredType="Time" start="2.5e-4"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="rk4_step" valueReference="38" description="Fixed step of the RK4 solver" causality="parameter" variability="fixed" initial="exact">

@@ -9,6 +9,11 @@
 //! where `s_i` is the natural scale of component `i`: a mesh cycle `2π/zr` for the
 //! carrier angles, `ℓ = max(b_sp, F_rated/k̄sp)` for the elastic line-of-action
 //! coordinates, and those times `ωn` for the rates.
+//!
+//! The default largest step, 0.25 ms, keeps `h·ω` of the stiffest mode (856 Hz for
+//! the defaults) at 1.3, inside Dormand–Prince's stability region (|hλ| ≲ 3.3):
+//! with larger steps round-off in a steady state grows until the error control
+//! catches it, leaving tolerance-level chatter in the mesh forces.
 
 use std::f64::consts::PI;
 
@@ -56,7 +61,7 @@ impl Default for SolverSettings {
         SolverSettings {
             kind: SolverKind::Adaptive,
             rtol: 1e-6,
-            max_step: 1e-3,
+            max_step: 2.5e-4,
             rk4_step: 1e-4,
         }
     }

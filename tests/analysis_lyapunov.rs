@@ -72,6 +72,7 @@ impl<const N: usize> Integrator<N> for TestRk4<N> {
             y: self.y.into(),
             h: self.h,
             dydt: None,
+            err_prev: 0.0,
             stats: SolverStats::default(),
         }
     }
