@@ -13,17 +13,19 @@
 //!
 //! The series is the rectangular wave that is `k̄(1 + κ(1 − d))` for the
 //! double-contact fraction `d` of each cycle (starting at φ = 0) and `k̄(1 − κd)`
-//! otherwise. Hot path: one `sin_cos(Φ)` per evaluation; each mesh phase is a
-//! rotation of `(cos Φ, sin Φ)` by a precomputed offset and the harmonics follow
-//! from the rotation recurrence `e^{i(n+1)φ} = e^{inφ} e^{iφ}`, so there is no
-//! trigonometric call per harmonic or per mesh.
+//! otherwise. Hot path: one `sin_cos(Φ)` per evaluation; the harmonics follow from
+//! the rotation recurrence `e^{i(n+1)Φ} = e^{inΦ} e^{iΦ}`, and each mesh's phase
+//! offset is folded into its coefficients once, at construction
+//! (`cos n(Φ + g) = cos nΦ cos ng − sin nΦ sin ng`), so there is no trigonometric
+//! call per harmonic or per mesh, and the harmonics are shared by all 2N meshes.
 
 use std::f64::consts::PI;
 
 use super::params::{Params, MAX_HARMONICS, PLANETS};
 
-/// Fourier coefficients of one truncated stiffness wave: `k̄ κ sin(2πnd)/(nπ)`
-/// and `k̄ κ (1 − cos 2πnd)/(nπ)` for n = 1..H, and the mean `k̄`.
+/// Fourier coefficients of one truncated stiffness wave `k(φ) = k̄ + Σn (αn cos nφ +
+/// βn sin nφ)`; for the rectangular wave `αn = k̄ κ sin(2πnd)/(nπ)` and
+/// `βn = k̄ κ (1 − cos 2πnd)/(nπ)`, n = 1..H.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StiffnessSeries {
     mean: f64,
@@ -51,27 +53,34 @@ impl StiffnessSeries {
         }
     }
 
+    /// The same wave as a series in `Φ` when its argument is `φ = Φ + 2π·turns`:
+    /// `cos n(Φ + g) = cos nΦ cos ng − sin nΦ sin ng`, likewise for the sine.
+    pub fn shifted(&self, turns: f64) -> Self {
+        let mut shifted = self.clone();
+        for n in 1..=self.harmonics {
+            let (s, c) = (2.0 * PI * n as f64 * turns).sin_cos();
+            let (a, b) = (self.cos_coeff[n - 1], self.sin_coeff[n - 1]);
+            shifted.cos_coeff[n - 1] = a * c + b * s;
+            shifted.sin_coeff[n - 1] = b * c - a * s;
+        }
+        shifted
+    }
+
     /// The mean stiffness k̄.
     pub fn mean(&self) -> f64 {
         self.mean
     }
 
-    /// k(φ) from `(cos φ, sin φ)`.
-    #[inline]
-    pub fn at(&self, cos_phi: f64, sin_phi: f64) -> f64 {
-        let (mut c, mut s) = (cos_phi, sin_phi);
+    /// k(φ) for an angle (for analysis and tests; the model goes through [`Meshes`]).
+    pub fn at_angle(&self, phi: f64) -> f64 {
+        let (s1, c1) = phi.sin_cos();
+        let (mut c, mut s) = (c1, s1);
         let mut k = self.mean;
         for n in 0..self.harmonics {
             k += self.cos_coeff[n] * c + self.sin_coeff[n] * s;
-            (c, s) = (c * cos_phi - s * sin_phi, s * cos_phi + c * sin_phi);
+            (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
         }
         k
-    }
-
-    /// k(φ) for an angle (convenience for analysis and tests; not the hot path).
-    pub fn at_angle(&self, phi: f64) -> f64 {
-        let (s, c) = phi.sin_cos();
-        self.at(c, s)
     }
 }
 
@@ -100,16 +109,19 @@ pub struct MeshState {
     pub de_rp: [f64; PLANETS],
 }
 
-/// Phases, stiffness waves and error amplitudes of the 2N meshes.
+/// Number of meshes: sun–planet 1..N, then ring–planet 1..N.
+const MESHES: usize = 2 * PLANETS;
+
+/// The 2N meshes, each with its stiffness written as a series in the common phase
+/// Φ (its offset folded into the coefficients) and its error
+/// `E sin(Φ + 2πγ) = (E cos 2πγ) sin Φ + (E sin 2πγ) cos Φ`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Meshes {
-    sun: StiffnessSeries,
-    ring: StiffnessSeries,
-    /// (cos, sin) of 2πγsi and 2πγri.
-    sun_offset: [(f64, f64); PLANETS],
-    ring_offset: [(f64, f64); PLANETS],
-    e_sp: f64,
-    e_rp: f64,
+    mean: [f64; MESHES],
+    /// Per harmonic n = 1..H: the coefficients of cos nΦ and of sin nΦ of every mesh.
+    coefficients: Vec<[[f64; MESHES]; 2]>,
+    error_sin: [f64; MESHES],
+    error_cos: [f64; MESHES],
 }
 
 /// frac(x) in [0, 1).
@@ -122,48 +134,56 @@ impl Meshes {
     /// stiffness `k_rp`.
     pub fn new(p: &Params, d_sp: f64, d_rp: f64, k_rp: f64) -> Self {
         let h = p.harmonics as usize;
-        let mut sun_offset = [(1.0, 0.0); PLANETS];
-        let mut ring_offset = [(1.0, 0.0); PLANETS];
+        let sun_wave = StiffnessSeries::new(p.k_sp, p.k_fluct, d_sp, h);
+        let ring_wave = StiffnessSeries::new(k_rp, p.k_fluct, d_rp, h);
+        let mut meshes = Meshes {
+            mean: [0.0; MESHES],
+            coefficients: vec![[[0.0; MESHES]; 2]; h],
+            error_sin: [0.0; MESHES],
+            error_cos: [0.0; MESHES],
+        };
         for i in 0..PLANETS {
-            let psi_turns = i as f64 / PLANETS as f64;
-            let gamma_s = frac(p.z_s as f64 * psi_turns);
-            let gamma_r = frac(-(p.z_r as f64) * psi_turns + p.gamma_rs);
-            let (s, c) = (2.0 * PI * gamma_s).sin_cos();
-            sun_offset[i] = (c, s);
-            let (s, c) = (2.0 * PI * gamma_r).sin_cos();
-            ring_offset[i] = (c, s);
+            let turns = i as f64 / PLANETS as f64;
+            let gamma_s = frac(p.z_s as f64 * turns);
+            let gamma_r = frac(-(p.z_r as f64) * turns + p.gamma_rs);
+            meshes.set(i, &sun_wave.shifted(gamma_s), p.e_sp, gamma_s);
+            meshes.set(PLANETS + i, &ring_wave.shifted(gamma_r), p.e_rp, gamma_r);
         }
-        Meshes {
-            sun: StiffnessSeries::new(p.k_sp, p.k_fluct, d_sp, h),
-            ring: StiffnessSeries::new(k_rp, p.k_fluct, d_rp, h),
-            sun_offset,
-            ring_offset,
-            e_sp: p.e_sp,
-            e_rp: p.e_rp,
-        }
+        meshes
     }
 
-    /// The sun–planet and ring–planet stiffness series.
-    pub fn series(&self) -> (&StiffnessSeries, &StiffnessSeries) {
-        (&self.sun, &self.ring)
+    fn set(&mut self, m: usize, series: &StiffnessSeries, amplitude: f64, gamma: f64) {
+        self.mean[m] = series.mean;
+        for (n, c) in self.coefficients.iter_mut().enumerate() {
+            c[0][m] = series.cos_coeff[n];
+            c[1][m] = series.sin_coeff[n];
+        }
+        let (s, c) = (2.0 * PI * gamma).sin_cos();
+        self.error_sin[m] = amplitude * c;
+        self.error_cos[m] = amplitude * s;
     }
 
     /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.
     #[inline]
     pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
-        let (s0, c0) = phi.sin_cos();
+        let (s1, c1) = phi.sin_cos();
+        let mut k = self.mean;
+        let (mut c, mut s) = (c1, s1);
+        for [cos_coeff, sin_coeff] in &self.coefficients {
+            for m in 0..MESHES {
+                k[m] += cos_coeff[m] * c + sin_coeff[m] * s;
+            }
+            (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
+        }
         let mut out = MeshState::default();
         for i in 0..PLANETS {
-            let (co, so) = self.sun_offset[i];
-            let (c, s) = (c0 * co - s0 * so, s0 * co + c0 * so);
-            out.k_sp[i] = self.sun.at(c, s);
-            out.e_sp[i] = self.e_sp * s;
-            out.de_sp[i] = self.e_sp * c * phi_dot;
-            let (co, so) = self.ring_offset[i];
-            let (c, s) = (c0 * co - s0 * so, s0 * co + c0 * so);
-            out.k_rp[i] = self.ring.at(c, s);
-            out.e_rp[i] = self.e_rp * s;
-            out.de_rp[i] = self.e_rp * c * phi_dot;
+            let r = PLANETS + i;
+            out.k_sp[i] = k[i];
+            out.k_rp[i] = k[r];
+            out.e_sp[i] = self.error_sin[i] * s1 + self.error_cos[i] * c1;
+            out.e_rp[i] = self.error_sin[r] * s1 + self.error_cos[r] * c1;
+            out.de_sp[i] = (self.error_sin[i] * c1 - self.error_cos[i] * s1) * phi_dot;
+            out.de_rp[i] = (self.error_sin[r] * c1 - self.error_cos[r] * s1) * phi_dot;
         }
         out
     }
@@ -283,11 +303,17 @@ mod tests {
         let meshes = Meshes::new(&p, 0.6, 0.9, 1.0);
         let phi = 0.7;
         let state = meshes.at(phi, 0.0);
+        let sun = StiffnessSeries::new(p.k_sp, p.k_fluct, 0.6, p.harmonics as usize);
+        let ring = StiffnessSeries::new(1.0, p.k_fluct, 0.9, p.harmonics as usize);
         for i in 0..PLANETS {
             let gs = frac(22.0 * i as f64 / 3.0);
             let gr = frac(-98.0 * i as f64 / 3.0 + 0.25);
             assert!((state.e_sp[i] - (phi + 2.0 * PI * gs).sin()).abs() < 1e-14);
             assert!((state.e_rp[i] - (phi + 2.0 * PI * gr).sin()).abs() < 1e-14);
+            let k_sp = sun.at_angle(phi + 2.0 * PI * gs);
+            assert!((state.k_sp[i] / k_sp - 1.0).abs() < 1e-13, "k_sp{i}");
+            let k_rp = ring.at_angle(phi + 2.0 * PI * gr);
+            assert!((state.k_rp[i] / k_rp - 1.0).abs() < 1e-13, "k_rp{i}");
         }
     }
 }
