@@ -7,6 +7,7 @@
 //! - [`solver`]: Runge–Kutta integrators on a states/derivatives interface;
 //! - [`simulation`]: model + load + solver, advanced to communication points.
 
+pub mod fmi;
 pub mod load;
 pub mod model;
 pub mod simulation;

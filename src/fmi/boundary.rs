@@ -1,0 +1,251 @@
+//! The one boundary between the C caller and Rust.
+//!
+//! Every exported function reaches its instance through [`with_instance`], which
+//! 1. refuses a null component with fmi2Error (nothing can be logged without an
+//!    instance);
+//! 2. runs everything else inside `std::panic::catch_unwind`: a panic never unwinds
+//!    into the host, it becomes fmi2Fatal with a logged message, and the instance is
+//!    marked fatal so that every later call but fmi2FreeInstance is refused;
+//! 3. checks the call against the state table ([`Call::is_allowed_in`]); an illegal
+//!    call returns fmi2Error and logs "fmi2Xxx: illegal call sequence in state yyy";
+//! 4. logs the call with its arguments (category logCalls);
+//! 5. logs the reason of a refused call (a [`Refusal`]) and applies the standard's
+//!    rule that an instance that returned fmi2Error is in the state error (only
+//!    fmi2GetXxx, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance remain) and one that
+//!    returned fmi2Fatal in the state fatal.
+//!
+//! Calls without an instance use [`guard`]. Array and pointer arguments are turned
+//! into slices and references by [`input`], [`output`] and [`target`], which refuse
+//! null (when the length is not zero) and misaligned pointers.
+//!
+//! A caught panic is still reported by the process's panic hook (on stderr by
+//! default); the FMU installs no hook of its own, as that would be process-global.
+
+use std::any::Any;
+use std::fmt;
+use std::mem::MaybeUninit;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::abi::{fmi2Component, fmi2Error, fmi2Fatal, fmi2OK, fmi2Status};
+use super::instance::Instance;
+use super::logger::Category;
+use super::state_machine::{Call, State};
+
+/// Why a call did not succeed: the status it returns and the reason, which the
+/// boundary logs prefixed with the function's name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refusal {
+    pub status: fmi2Status,
+    pub message: String,
+}
+
+impl Refusal {
+    /// A call refused with fmi2Error.
+    pub fn error(message: impl Into<String>) -> Refusal {
+        Refusal {
+            status: fmi2Error,
+            message: message.into(),
+        }
+    }
+
+    /// A call answered with fmi2Discard (the status information is not available).
+    pub fn discard(message: impl Into<String>) -> Refusal {
+        Refusal {
+            status: super::abi::fmi2Discard,
+            message: message.into(),
+        }
+    }
+}
+
+/// What the body of a call returns: the status of a successful call or the refusal.
+pub type Outcome = Result<fmi2Status, Refusal>;
+
+/// Runs `f`, a call without an instance; a panic returns `fallback`.
+pub fn guard<R>(fallback: R, f: impl FnOnce() -> R) -> R {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or(fallback)
+}
+
+/// Runs `body` for the instance `c` as the call `call` with arguments `args` (for the
+/// log), following the numbered steps of the module documentation.
+///
+/// # Safety
+/// `c` is null or a pointer returned by `fmi2Instantiate` and not yet passed to
+/// `fmi2FreeInstance`, and no other call on the same instance runs at the same time
+/// (FMI 2.0 §2.1.5: calls on one instance are serialised by the host).
+pub unsafe fn with_instance(
+    c: fmi2Component,
+    call: Call,
+    args: fmt::Arguments<'_>,
+    body: impl FnOnce(&mut Instance) -> Outcome,
+) -> fmi2Status {
+    if c.is_null() {
+        return fmi2Error;
+    }
+    // SAFETY: by the contract above, `c` is a live instance used by this call only.
+    let instance = unsafe { &mut *c.cast::<Instance>() };
+    match catch_unwind(AssertUnwindSafe(|| run(instance, call, args, body))) {
+        Ok(status) => status,
+        Err(payload) => {
+            instance.state = State::Fatal;
+            let message = format!(
+                "{}: internal error, the instance is unusable: {}",
+                call.name(),
+                panic_message(payload.as_ref())
+            );
+            // A panicking logger must not escape either.
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                instance
+                    .logger
+                    .log(fmi2Fatal, Category::StatusFatal, &message)
+            }));
+            fmi2Fatal
+        }
+    }
+}
+
+fn run(
+    instance: &mut Instance,
+    call: Call,
+    args: fmt::Arguments<'_>,
+    body: impl FnOnce(&mut Instance) -> Outcome,
+) -> fmi2Status {
+    if instance.logger.is_enabled(Category::Calls) {
+        let message = format!("{}({args})", call.name());
+        instance.logger.log(fmi2OK, Category::Calls, &message);
+    }
+    let outcome = if call.is_allowed_in(instance.state) {
+        body(instance)
+    } else {
+        Err(Refusal::error(format!(
+            "illegal call sequence in state {}",
+            instance.state
+        )))
+    };
+    match outcome {
+        Ok(status) => status,
+        Err(refusal) => {
+            let category = if refusal.status == fmi2Error {
+                Category::StatusError
+            } else if refusal.status == fmi2Fatal {
+                Category::StatusFatal
+            } else {
+                Category::StatusWarning
+            };
+            let message = format!("{}: {}", call.name(), refusal.message);
+            instance.logger.log(refusal.status, category, &message);
+            if refusal.status == fmi2Fatal {
+                instance.state = State::Fatal;
+            } else if refusal.status == fmi2Error && instance.state != State::Fatal {
+                instance.state = State::Error;
+            }
+            refusal.status
+        }
+    }
+}
+
+fn panic_message(payload: &(dyn Any + Send)) -> &str {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s
+    } else {
+        "panic with a non-string payload"
+    }
+}
+
+fn check_pointer<T>(ptr: *const T, len: usize, name: &str) -> Result<(), Refusal> {
+    if ptr.is_null() {
+        return Err(Refusal::error(format!(
+            "argument {name} is a null pointer but its length is {len}"
+        )));
+    }
+    if !ptr.is_aligned() {
+        return Err(Refusal::error(format!(
+            "argument {name} is not aligned for its type"
+        )));
+    }
+    if len
+        .checked_mul(size_of::<T>())
+        .is_none_or(|n| n > isize::MAX as usize)
+    {
+        return Err(Refusal::error(format!(
+            "argument {name}: length {len} too large"
+        )));
+    }
+    Ok(())
+}
+
+/// The array argument `name` of `len` elements, read-only. Null is accepted for
+/// `len = 0`.
+///
+/// # Safety
+/// If `len > 0`, `ptr` points to `len` initialised elements that stay valid and
+/// unmodified for `'a`.
+pub unsafe fn input<'a, T>(ptr: *const T, len: usize, name: &str) -> Result<&'a [T], Refusal> {
+    if len == 0 {
+        return Ok(&[]);
+    }
+    check_pointer(ptr, len, name)?;
+    // SAFETY: checked non-null, aligned and of a valid size; the rest is the contract.
+    Ok(unsafe { std::slice::from_raw_parts(ptr, len) })
+}
+
+/// The array argument `name` of `len` elements the call writes (possibly
+/// uninitialised memory of the host). Null is accepted for `len = 0`.
+///
+/// # Safety
+/// If `len > 0`, `ptr` points to `len` writable elements not otherwise accessed
+/// during `'a`.
+pub unsafe fn output<'a, T>(
+    ptr: *mut T,
+    len: usize,
+    name: &str,
+) -> Result<&'a mut [MaybeUninit<T>], Refusal> {
+    if len == 0 {
+        return Ok(&mut []);
+    }
+    check_pointer(ptr, len, name)?;
+    // SAFETY: checked non-null, aligned and of a valid size; the rest is the contract.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr.cast(), len) })
+}
+
+/// The single-value output argument `name`.
+///
+/// # Safety
+/// `ptr` is null or points to a writable `T` not otherwise accessed during `'a`.
+pub unsafe fn target<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut MaybeUninit<T>, Refusal> {
+    check_pointer(ptr, 1, name)?;
+    // SAFETY: checked non-null and aligned; the rest is the contract.
+    Ok(unsafe { &mut *ptr.cast() })
+}
+
+/// The in-out argument `name` (read, then written).
+///
+/// # Safety
+/// `ptr` is null or points to an initialised, writable `T` not otherwise accessed
+/// during `'a`.
+pub unsafe fn in_out<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Refusal> {
+    check_pointer(ptr, 1, name)?;
+    // SAFETY: checked non-null and aligned; the rest is the contract.
+    Ok(unsafe { &mut *ptr })
+}
+
+/// fmi2FreeInstance: releases the instance `c` (null is ignored); a panic while doing
+/// so is caught and the rest of the instance leaked.
+///
+/// # Safety
+/// `c` is null or a pointer returned by `fmi2Instantiate` and not yet released, and
+/// no other call on it runs at the same time; it must not be used afterwards.
+pub unsafe fn release(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(|| {
+        // SAFETY: by the contract, `c` came from `Box::into_raw` in fmi2Instantiate
+        // and is released exactly once.
+        let instance = unsafe { Box::from_raw(c.cast::<Instance>()) };
+        let message = format!("{}()", Call::FreeInstance.name());
+        instance.logger.log(fmi2OK, Category::Calls, &message);
+        drop(instance);
+    });
+}

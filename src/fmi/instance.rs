@@ -1,0 +1,486 @@
+//! One FMU instance: what `fmi2Instantiate` creates and `fmi2FreeInstance` releases.
+//!
+//! The instance holds the variable values, the simulation once initialisation has
+//! ended, the experiment's time frame, the state of the state machine and the
+//! logger. Its methods are the bodies of the FMI calls; they run behind the boundary
+//! (which has already checked the call sequence and the pointers) and answer with an
+//! [`Outcome`]. The core (`Simulation`) knows nothing of FMI.
+//!
+//! Time: the instance keeps its own time `t`. fmi2DoStep accepts a
+//! `currentCommunicationPoint` within [`TIME_RTOL`]·max(|t|, |tc|) + [`TIME_ATOL`] of
+//! `t` and then continues from `t` itself, so that host round-off
+//! (0.009999999999999998 for 0.01) does not drift the simulation; the step ends at
+//! `t + h`, or at the stop time if that is within the same tolerance.
+//!
+//! Inputs set in the state stepComplete are used from the next fmi2DoStep on; outputs
+//! read before it are those at the end of the last step.
+
+use std::ffi::{CStr, CString};
+use std::mem::MaybeUninit;
+
+use super::abi::{
+    fmi2Boolean, fmi2CallbackFunctions, fmi2CoSimulation, fmi2DoStepStatus, fmi2Error, fmi2False,
+    fmi2Integer, fmi2LastSuccessfulTime, fmi2ModelExchange, fmi2OK, fmi2PendingStatus, fmi2Real,
+    fmi2StatusKind, fmi2String, fmi2Terminated, fmi2True, fmi2Type, fmi2ValueReference,
+};
+use super::boundary::{Outcome, Refusal};
+use super::interim_variables::{Phase, Variables, GUID};
+use super::logger::{Category, Logger};
+use super::state_machine::State;
+use crate::simulation::Simulation;
+
+/// Relative tolerance when comparing communication points.
+pub const TIME_RTOL: f64 = 1e-9;
+/// Absolute tolerance when comparing communication points [s].
+pub const TIME_ATOL: f64 = 1e-12;
+
+/// Whether two instants are the same communication point.
+pub fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIME_ATOL + TIME_RTOL * a.abs().max(b.abs())
+}
+
+/// One instance of the FMU.
+#[derive(Debug)]
+pub struct Instance {
+    pub(super) logger: Logger,
+    pub(super) state: State,
+    pub(super) variables: Variables,
+    /// The running simulation, from fmi2ExitInitializationMode on.
+    pub(super) simulation: Option<Simulation>,
+    pub(super) start_time: f64,
+    pub(super) stop_time: Option<f64>,
+    /// Current time [s].
+    pub(super) time: f64,
+    /// End of the last successful communication step (the start time before one).
+    pub(super) last_successful_time: f64,
+    /// The strings handed out by the last fmi2GetString.
+    strings: Vec<CString>,
+}
+
+fn refuse_variable(vr: fmi2ValueReference, error: impl std::fmt::Display) -> Refusal {
+    Refusal::error(format!("value reference {vr}: {error}"))
+}
+
+impl Instance {
+    /// A new instance in the state instantiated, with the start values.
+    pub fn new(logger: Logger) -> Instance {
+        Instance {
+            logger,
+            state: State::Instantiated,
+            variables: Variables::default(),
+            simulation: None,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            strings: Vec::new(),
+        }
+    }
+
+    /// The state of the state machine.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The phase that decides which variables may be set now.
+    fn phase(&self) -> Phase {
+        match self.state {
+            State::Instantiated => Phase::Instantiated,
+            State::InitializationMode => Phase::Initialization,
+            _ => Phase::Running,
+        }
+    }
+
+    /// A simulation of the current variable values at the current time.
+    fn build_simulation(&self) -> Result<Simulation, Refusal> {
+        let v = &self.variables;
+        Simulation::new(v.params.clone(), v.settings, v.inputs, self.time)
+            .map_err(|e| Refusal::error(e.to_string()))
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&CStr]) -> Outcome {
+        self.logger
+            .set_debug_logging(on, categories)
+            .map_err(Refusal::error)?;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2SetupExperiment. The tolerance is not used: the integrator's accuracy is
+    /// the parameter `rtol`.
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Outcome {
+        if !start_time.is_finite() {
+            return Err(Refusal::error(format!(
+                "startTime = {start_time} is not finite"
+            )));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(Refusal::error(format!(
+                    "stopTime = {stop} is not a finite time at or after startTime = {start_time}"
+                )));
+            }
+        }
+        self.start_time = start_time;
+        self.stop_time = stop_time;
+        self.time = start_time;
+        self.last_successful_time = start_time;
+        Ok(fmi2OK)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.state = State::InitializationMode;
+        Ok(fmi2OK)
+    }
+
+    /// Builds the simulation from the variables; an invalid parameter set is refused
+    /// with the name, value and allowed range of the offending parameter.
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        let simulation = self
+            .build_simulation()
+            .map_err(|r| Refusal::error(format!("cannot start the simulation: {}", r.message)))?;
+        self.simulation = Some(simulation);
+        self.last_successful_time = self.time;
+        self.state = State::StepComplete;
+        Ok(fmi2OK)
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.state = State::Terminated;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2Reset: back to the state instantiated with the start values (the logging
+    /// settings are kept).
+    pub fn reset(&mut self) -> Outcome {
+        self.state = State::Instantiated;
+        self.variables = Variables::default();
+        self.simulation = None;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.time = 0.0;
+        self.last_successful_time = 0.0;
+        self.strings.clear();
+        Ok(fmi2OK)
+    }
+
+    /// Runs `read` with the outputs and calculated parameters of the current state: of
+    /// the simulation, or, in initialisation mode (initial unknowns), of a provisional
+    /// simulation built from the current values.
+    fn with_view<R>(
+        &self,
+        read: impl FnOnce(&crate::model::Outputs, &crate::model::Derived) -> Result<R, Refusal>,
+    ) -> Result<R, Refusal> {
+        match &self.simulation {
+            Some(sim) => read(&sim.outputs(), sim.model().derived()),
+            None => {
+                let sim = self.build_simulation().map_err(|r| {
+                    Refusal::error(format!(
+                        "outputs and calculated parameters cannot be computed: {}",
+                        r.message
+                    ))
+                })?;
+                read(&sim.outputs(), sim.model().derived())
+            }
+        }
+    }
+
+    pub fn get_real(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2Real>],
+    ) -> Outcome {
+        self.with_view(|outputs, derived| {
+            for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+                let x = self
+                    .variables
+                    .get_real(r, outputs, derived)
+                    .map_err(|e| refuse_variable(r, e))?;
+                slot.write(x);
+            }
+            Ok(fmi2OK)
+        })
+    }
+
+    pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {
+        let phase = self.phase();
+        for (&r, &x) in vr.iter().zip(value) {
+            if !x.is_finite() {
+                return Err(refuse_variable(r, format!("value {x} is not finite")));
+            }
+            self.variables
+                .set_real(r, x, phase)
+                .map_err(|e| refuse_variable(r, e))?;
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn get_integer(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2Integer>],
+    ) -> Outcome {
+        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+            let x = self
+                .variables
+                .get_integer(r)
+                .map_err(|e| refuse_variable(r, e))?;
+            slot.write(x);
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn set_integer(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Integer]) -> Outcome {
+        let phase = self.phase();
+        for (&r, &x) in vr.iter().zip(value) {
+            self.variables
+                .set_integer(r, x, phase)
+                .map_err(|e| refuse_variable(r, e))?;
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn get_boolean(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2Boolean>],
+    ) -> Outcome {
+        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+            let x = self
+                .variables
+                .get_boolean(r)
+                .map_err(|e| refuse_variable(r, e))?;
+            slot.write(if x { fmi2True } else { fmi2False });
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn set_boolean(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Boolean]) -> Outcome {
+        let phase = self.phase();
+        for (&r, &x) in vr.iter().zip(value) {
+            self.variables
+                .set_boolean(r, x != fmi2False, phase)
+                .map_err(|e| refuse_variable(r, e))?;
+        }
+        Ok(fmi2OK)
+    }
+
+    /// fmi2GetString: the strings stay valid until the next fmi2GetString on this
+    /// instance, or its release.
+    pub fn get_string(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2String>],
+    ) -> Outcome {
+        let mut strings = Vec::with_capacity(vr.len());
+        for &r in vr {
+            let s = self
+                .variables
+                .get_string(r)
+                .map_err(|e| refuse_variable(r, e))?;
+            strings.push(CString::new(s.replace('\0', "")).unwrap_or_default());
+        }
+        for (slot, s) in value.iter_mut().zip(&strings) {
+            slot.write(s.as_ptr());
+        }
+        self.strings = strings;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2SetString; `value` holds NUL-terminated strings (null is refused).
+    ///
+    /// # Safety
+    /// Every non-null pointer in `value` points to a NUL-terminated string.
+    pub unsafe fn set_string(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &[fmi2String],
+    ) -> Outcome {
+        let phase = self.phase();
+        for (&r, &p) in vr.iter().zip(value) {
+            if p.is_null() {
+                return Err(refuse_variable(r, "value is a null pointer"));
+            }
+            // SAFETY: non-null, NUL-terminated by the contract.
+            let s = unsafe { CStr::from_ptr(p) }
+                .to_str()
+                .map_err(|_| refuse_variable(r, "value is not UTF-8"))?;
+            self.variables
+                .set_string(r, s, phase)
+                .map_err(|e| refuse_variable(r, e))?;
+        }
+        Ok(fmi2OK)
+    }
+
+    /// fmi2DoStep from `t_c` over `h`.
+    pub fn do_step(&mut self, t_c: f64, h: f64) -> Outcome {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Refusal::error(format!(
+                "communicationStepSize = {h} must be finite and > 0"
+            )));
+        }
+        if !same_time(t_c, self.time) {
+            return Err(Refusal::error(format!(
+                "currentCommunicationPoint = {t_c} differs from the instance's time {}",
+                self.time
+            )));
+        }
+        let mut target = self.time + h;
+        if let Some(stop) = self.stop_time {
+            if same_time(target, stop) {
+                target = stop;
+            } else if target > stop {
+                return Err(Refusal::error(format!(
+                    "the step from {} by {h} ends at {target}, after the stop time {stop}",
+                    self.time
+                )));
+            }
+        }
+        let inputs = self.variables.inputs;
+        let Some(sim) = self.simulation.as_mut() else {
+            return Err(Refusal::error("no simulation (initialization did not end)"));
+        };
+        let before = sim.snapshot();
+        let stats_before = sim.stats();
+        sim.set_inputs(inputs);
+        if let Err(e) = sim.advance_to(target) {
+            sim.restore(&before);
+            return Err(Refusal::error(format!(
+                "the integration from t = {} to {target} failed: {e}; the instance keeps \
+                 the state at t = {}",
+                self.time, self.time
+            )));
+        }
+        let stats = sim.stats();
+        if self.logger.is_enabled(Category::Events) {
+            let message = format!(
+                "fmi2DoStep: t = {} -> {target}: {} steps, {} rejected, {} right-hand-side \
+                 calls (total {} / {} / {})",
+                self.time,
+                stats.steps - stats_before.steps,
+                stats.rejected - stats_before.rejected,
+                stats.rhs_calls - stats_before.rhs_calls,
+                stats.steps,
+                stats.rejected,
+                stats.rhs_calls
+            );
+            self.logger.log(fmi2OK, Category::Events, &message);
+        }
+        self.time = target;
+        self.last_successful_time = target;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2GetXxxStatus for a kind this FMU cannot answer: fmi2Discard.
+    fn no_status(&self, kind: fmi2StatusKind) -> Refusal {
+        let what = if kind == fmi2DoStepStatus || kind == fmi2PendingStatus {
+            "is only available after fmi2DoStep returned fmi2Pending, and this FMU does not \
+             run asynchronous steps"
+        } else if kind == fmi2LastSuccessfulTime {
+            "is a Real status (use fmi2GetRealStatus)"
+        } else if kind == fmi2Terminated {
+            "is a Boolean status (use fmi2GetBooleanStatus)"
+        } else {
+            "is not a status kind of FMI 2.0"
+        };
+        Refusal::discard(format!("status kind {kind} {what}"))
+    }
+
+    pub fn get_status(&self, kind: fmi2StatusKind) -> Outcome {
+        Err(self.no_status(kind))
+    }
+
+    pub fn get_real_status(
+        &self,
+        kind: fmi2StatusKind,
+        value: &mut MaybeUninit<fmi2Real>,
+    ) -> Outcome {
+        if kind != fmi2LastSuccessfulTime {
+            return Err(self.no_status(kind));
+        }
+        value.write(self.last_successful_time);
+        Ok(fmi2OK)
+    }
+
+    pub fn get_integer_status(&self, kind: fmi2StatusKind) -> Outcome {
+        Err(self.no_status(kind))
+    }
+
+    /// fmi2Terminated: the FMU never asks the master to end the simulation.
+    pub fn get_boolean_status(
+        &self,
+        kind: fmi2StatusKind,
+        value: &mut MaybeUninit<fmi2Boolean>,
+    ) -> Outcome {
+        if kind != fmi2Terminated {
+            return Err(self.no_status(kind));
+        }
+        value.write(fmi2False);
+        Ok(fmi2OK)
+    }
+
+    pub fn get_string_status(&self, kind: fmi2StatusKind) -> Outcome {
+        Err(self.no_status(kind))
+    }
+}
+
+/// fmi2Instantiate: a new instance, or null (with the reason logged if the host gave
+/// a logger) when the arguments are not for this FMU.
+///
+/// # Safety
+/// `instance_name` and `guid` are null or NUL-terminated strings; `functions` is null
+/// or points to valid callbacks, whose logger and environment stay valid for the
+/// instance's lifetime.
+pub unsafe fn instantiate(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    logging_on: bool,
+) -> Option<Box<Instance>> {
+    // SAFETY: null or valid by the contract.
+    let callbacks = unsafe { functions.as_ref() };
+    let (callback, environment) = callbacks.map_or((None, std::ptr::null_mut()), |f| {
+        (f.logger, f.componentEnvironment)
+    });
+    // SAFETY: null or NUL-terminated by the contract.
+    let name = (!instance_name.is_null()).then(|| unsafe { CStr::from_ptr(instance_name) });
+    let logger = Logger::new(
+        callback,
+        environment,
+        name.map(CStr::to_owned).unwrap_or_default(),
+        logging_on,
+    );
+    let refuse = |message: String| {
+        logger.log(
+            fmi2Error,
+            Category::StatusError,
+            &format!("fmi2Instantiate: {message}"),
+        );
+        None
+    };
+    if name.is_none() {
+        return refuse("instanceName is a null pointer".into());
+    }
+    if fmu_type != fmi2CoSimulation {
+        return refuse(format!(
+            "fmuType = {fmu_type}{}, but this FMU implements Co-Simulation only (fmuType = {fmi2CoSimulation})",
+            if fmu_type == fmi2ModelExchange { " (ModelExchange)" } else { "" }
+        ));
+    }
+    // SAFETY: null or NUL-terminated by the contract.
+    let given = (!guid.is_null()).then(|| unsafe { CStr::from_ptr(guid) });
+    if given.map(CStr::to_bytes) != Some(GUID.as_bytes()) {
+        return refuse(format!(
+            "fmuGUID = {} does not match this FMU's GUID {GUID}",
+            given.map_or("(null)".into(), CStr::to_string_lossy)
+        ));
+    }
+    if logger.is_enabled(Category::Calls) {
+        let message = format!(
+            "fmi2Instantiate(instanceName = \"{}\", fmuType = {fmu_type}, fmuGUID = {GUID}, loggingOn = {logging_on})",
+            logger.instance_name().to_string_lossy()
+        );
+        logger.log(fmi2OK, Category::Calls, &message);
+    }
+    Some(Box::new(Instance::new(logger)))
+}

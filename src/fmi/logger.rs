@@ -1,0 +1,163 @@
+//! Messages to the host through its `fmi2CallbackLogger`.
+//!
+//! Every message is formatted in Rust and handed to the host as the single argument
+//! of the format `"%s"`: text that reaches the logger (instance names, parameter
+//! values, …) is never interpreted as a printf format.
+//!
+//! Categories (declared in the modelDescription's `LogCategories`):
+//! `logStatusError`, `logStatusWarning`, `logStatusFatal`, `logCalls`, `logEvents`.
+//! `fmi2SetDebugLogging(loggingOn, n, categories)` switches the listed categories on
+//! or off (all of them when `n = 0`); the instance starts with all of them set to
+//! fmi2Instantiate's `loggingOn`.
+//!
+//! Choice: messages with status fmi2Error or fmi2Fatal are always passed to the
+//! logger, whatever the debug-logging settings (the standard expects the logger to
+//! have shown the reason of an error to the user; as in the Reference FMUs). The
+//! categories filter the debug messages: warnings, calls and step statistics.
+//! A host that passes no logger (a null function pointer) gets no messages.
+
+use std::ffi::{CStr, CString};
+
+use super::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Error, fmi2Fatal, fmi2Status};
+
+/// A log category of the FMU.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    /// Calls and values that were refused (fmi2Error).
+    StatusError,
+    /// Questionable but accepted calls and values (fmi2Warning).
+    StatusWarning,
+    /// Failures that leave the instance unusable (fmi2Fatal).
+    StatusFatal,
+    /// Every FMI function call with its arguments.
+    Calls,
+    /// Solver statistics of every communication step.
+    Events,
+}
+
+impl Category {
+    /// Every category, in the order of the modelDescription.
+    pub const ALL: [Category; 5] = [
+        Category::StatusError,
+        Category::StatusWarning,
+        Category::StatusFatal,
+        Category::Calls,
+        Category::Events,
+    ];
+
+    /// The category's name, as declared in the modelDescription.
+    pub fn name(self) -> &'static CStr {
+        match self {
+            Category::StatusError => c"logStatusError",
+            Category::StatusWarning => c"logStatusWarning",
+            Category::StatusFatal => c"logStatusFatal",
+            Category::Calls => c"logCalls",
+            Category::Events => c"logEvents",
+        }
+    }
+
+    /// The category named `name`.
+    pub fn from_name(name: &CStr) -> Option<Category> {
+        Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    fn bit(self) -> u8 {
+        1 << self as u8
+    }
+}
+
+const ALL_CATEGORIES: u8 = (1 << Category::ALL.len()) - 1;
+
+/// The host's logger of one instance and the instance's logging settings.
+#[derive(Debug)]
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    /// One bit per [`Category`]: whether its debug messages are passed on.
+    enabled: u8,
+}
+
+impl Logger {
+    /// A logger calling `callback` (if any) with `environment` for the instance
+    /// `instance_name`, every category on or off as `logging_on`.
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Logger {
+        Logger {
+            callback,
+            environment,
+            instance_name,
+            enabled: if logging_on { ALL_CATEGORIES } else { 0 },
+        }
+    }
+
+    /// The instance name given to fmi2Instantiate.
+    pub fn instance_name(&self) -> &CStr {
+        &self.instance_name
+    }
+
+    /// fmi2SetDebugLogging: switches `categories` (all when empty) on or off. An unknown
+    /// name refuses the whole call and changes nothing.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&CStr]) -> Result<(), String> {
+        let mut bits = 0;
+        for name in categories {
+            match Category::from_name(name) {
+                Some(c) => bits |= c.bit(),
+                None => {
+                    let known: Vec<_> = Category::ALL
+                        .iter()
+                        .map(|c| c.name().to_string_lossy())
+                        .collect();
+                    return Err(format!(
+                        "unknown log category \"{}\" (known: {})",
+                        name.to_string_lossy(),
+                        known.join(", ")
+                    ));
+                }
+            }
+        }
+        if categories.is_empty() {
+            bits = ALL_CATEGORIES;
+        }
+        if on {
+            self.enabled |= bits;
+        } else {
+            self.enabled &= !bits;
+        }
+        Ok(())
+    }
+
+    /// Whether debug messages of `category` are passed to the host.
+    pub fn is_enabled(&self, category: Category) -> bool {
+        self.callback.is_some() && self.enabled & category.bit() != 0
+    }
+
+    /// Passes `message` to the host if `category` is enabled or `status` is fmi2Error
+    /// or fmi2Fatal.
+    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+        let Some(callback) = self.callback else {
+            return;
+        };
+        if !(status == fmi2Error || status == fmi2Fatal || self.is_enabled(category)) {
+            return;
+        }
+        let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+        // SAFETY: the host promised a valid logger in fmi2Instantiate; every pointer
+        // passed is a NUL-terminated string that outlives the call, and the format
+        // "%s" consumes exactly the one string argument given.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.name().as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+}
