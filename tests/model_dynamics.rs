@@ -94,10 +94,16 @@ fn damped_energy_never_increases() {
         solver.advance_to(&model, 1e-4 * k as f64).unwrap();
         let e = energy(&model, solver.state());
         // Round-off allowance far below the dissipation per sample.
-        assert!(e <= previous * (1.0 + 1e-9), "energy rose at sample {k}: {previous} -> {e}");
+        assert!(
+            e <= previous * (1.0 + 1e-9),
+            "energy rose at sample {k}: {previous} -> {e}"
+        );
         previous = e;
     }
-    assert!(previous < 0.01 * first, "damping dissipated too little: {first} -> {previous}");
+    assert!(
+        previous < 0.01 * first,
+        "damping dissipated too little: {first} -> {previous}"
+    );
 }
 
 #[test]
@@ -109,17 +115,30 @@ fn constant_load_settles_to_equal_static_load_sharing() {
         e_rp: 0.0,
         ..steady(torque, 1.5)
     };
-    let mut sim = Simulation::new(p, SolverSettings::default(), LoadInputs::default(), 0.0).unwrap();
+    let mut sim =
+        Simulation::new(p, SolverSettings::default(), LoadInputs::default(), 0.0).unwrap();
     let d = sim.model().derived().clone();
     sim.advance_to(0.5).unwrap();
     let out = sim.outputs();
     let expected = torque / (2.0 * PLANETS as f64 * d.rb_c);
     for i in 0..PLANETS {
-        assert!((out.f_sp[i] / expected - 1.0).abs() < 1e-6, "F_sp{i} = {}", out.f_sp[i]);
-        assert!((out.f_rp[i] / expected - 1.0).abs() < 1e-6, "F_rp{i} = {}", out.f_rp[i]);
+        assert!(
+            (out.f_sp[i] / expected - 1.0).abs() < 1e-6,
+            "F_sp{i} = {}",
+            out.f_sp[i]
+        );
+        assert!(
+            (out.f_rp[i] / expected - 1.0).abs() < 1e-6,
+            "F_rp{i} = {}",
+            out.f_rp[i]
+        );
     }
     assert!((out.t_s - torque / d.ratio).abs() < 1e-9 * torque);
-    assert!((out.omega_s / (d.ratio * 1.5) - 1.0).abs() < 1e-6, "omega_s = {}", out.omega_s);
+    assert!(
+        (out.omega_s / (d.ratio * 1.5) - 1.0).abs() < 1e-6,
+        "omega_s = {}",
+        out.omega_s
+    );
     // Torque balance through the meshes: Ts = rbs Σ Fsp.
     let sun_torque: f64 = out.f_sp.iter().sum::<f64>() * d.rb_s;
     assert!((sun_torque / out.t_s - 1.0).abs() < 1e-6);
@@ -156,8 +175,13 @@ fn light_load_and_strong_excitation_make_the_teeth_separate() {
         k_fluct: 0.5,
         ..steady(20e3, 0.9 * omega_n / 99.0)
     };
-    let mut sim = Simulation::new(p.clone(), SolverSettings::default(), LoadInputs::default(), 0.0)
-        .unwrap();
+    let mut sim = Simulation::new(
+        p.clone(),
+        SolverSettings::default(),
+        LoadInputs::default(),
+        0.0,
+    )
+    .unwrap();
     let c_sp = sim.model().derived().c_sp;
     let (mut inside, mut total) = (0, 0);
     for k in 1..=4000 {
@@ -167,10 +191,16 @@ fn light_load_and_strong_excitation_make_the_teeth_separate() {
         if out.x_sp[0].abs() <= p.b_sp {
             inside += 1;
             let spring = out.f_sp[0] - c_sp * out.dx_sp[0];
-            assert!(spring.abs() < 1e-6, "spring force {spring} N inside the gap");
+            assert!(
+                spring.abs() < 1e-6,
+                "spring force {spring} N inside the gap"
+            );
         }
     }
-    assert!(inside > total / 50, "teeth never separated ({inside} of {total})");
+    assert!(
+        inside > total / 50,
+        "teeth never separated ({inside} of {total})"
+    );
 }
 
 /// RK4 at a small step and DP5 at a tight tolerance on a backlash-active case.
@@ -206,7 +236,10 @@ fn rk4_and_dormand_prince_agree_on_a_nonlinear_case() {
         }
     }
     // Bound: 1e-5 of the rated mesh force (≈ 3 N) over 50 ms of impacting motion.
-    assert!(worst < 1e-5, "max force difference {worst:e} of the rated mesh force");
+    assert!(
+        worst < 1e-5,
+        "max force difference {worst:e} of the rated mesh force"
+    );
 }
 
 /// The default tolerance keeps mesh forces within 0.1 % of the rated static mesh
@@ -218,8 +251,13 @@ fn default_tolerance_is_accurate_to_a_tenth_of_a_percent() {
         rtol: 1e-10,
         ..SolverSettings::default()
     };
-    let mut a = Simulation::new(p.clone(), SolverSettings::default(), LoadInputs::default(), 0.0)
-        .unwrap();
+    let mut a = Simulation::new(
+        p.clone(),
+        SolverSettings::default(),
+        LoadInputs::default(),
+        0.0,
+    )
+    .unwrap();
     let mut b = Simulation::new(p, tight, LoadInputs::default(), 0.0).unwrap();
     let f_ref = a.model().derived().rated_mesh_force;
     let mut worst: f64 = 0.0;
@@ -233,5 +271,8 @@ fn default_tolerance_is_accurate_to_a_tenth_of_a_percent() {
             worst = worst.max((oa.f_rp[i] - ob.f_rp[i]).abs() / f_ref);
         }
     }
-    assert!(worst < 1e-3, "max force difference {worst:e} of the rated mesh force");
+    assert!(
+        worst < 1e-3,
+        "max force difference {worst:e} of the rated mesh force"
+    );
 }

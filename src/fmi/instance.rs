@@ -163,42 +163,42 @@ impl Instance {
         Ok(fmi2OK)
     }
 
-    /// Runs `read` with the outputs and calculated parameters of the current state: of
-    /// the simulation, or, in initialisation mode (initial unknowns), of a provisional
-    /// simulation built from the current values.
-    fn with_view<R>(
-        &self,
-        read: impl FnOnce(&crate::model::Outputs, &crate::model::Derived) -> Result<R, Refusal>,
-    ) -> Result<R, Refusal> {
-        match &self.simulation {
-            Some(sim) => read(&sim.outputs(), sim.model().derived()),
-            None => {
-                let sim = self.build_simulation().map_err(|r| {
-                    Refusal::error(format!(
-                        "outputs and calculated parameters cannot be computed: {}",
-                        r.message
-                    ))
-                })?;
-                read(&sim.outputs(), sim.model().derived())
-            }
-        }
-    }
-
+    /// fmi2GetReal. Outputs and calculated parameters come from the simulation or, in
+    /// initialisation mode (initial unknowns), from a provisional simulation of the
+    /// current values; if the values are invalid, reading those variables is refused
+    /// with the reason (parameters and inputs can still be read).
     pub fn get_real(
         &mut self,
         vr: &[fmi2ValueReference],
         value: &mut [MaybeUninit<fmi2Real>],
     ) -> Outcome {
-        self.with_view(|outputs, derived| {
-            for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-                let x = self
-                    .variables
-                    .get_real(r, outputs, derived)
-                    .map_err(|e| refuse_variable(r, e))?;
-                slot.write(x);
-            }
-            Ok(fmi2OK)
-        })
+        let provisional = match self.simulation {
+            Some(_) => None,
+            None => Some(self.build_simulation()),
+        };
+        let sim = match &provisional {
+            Some(built) => built.as_ref().ok(),
+            None => self.simulation.as_ref(),
+        };
+        let outputs = sim.map(Simulation::outputs);
+        let derived = sim.map(|s| s.model().derived());
+        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+            let x = self
+                .variables
+                .get_real(r, outputs.as_ref(), derived)
+                .map_err(|e| match &provisional {
+                    Some(Err(why)) => refuse_variable(
+                        r,
+                        format!(
+                            "{e} (the current values cannot be simulated: {})",
+                            why.message
+                        ),
+                    ),
+                    _ => refuse_variable(r, e),
+                })?;
+            slot.write(x);
+        }
+        Ok(fmi2OK)
     }
 
     pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {

@@ -8,6 +8,14 @@ use crate::simulation::{SolverKind, SolverSettings};
 
 pub const GUID: &str = "{interim-guid}";
 
+pub mod log_category {
+    pub const LOG_STATUS_ERROR: &str = "logStatusError";
+    pub const LOG_STATUS_WARNING: &str = "logStatusWarning";
+    pub const LOG_STATUS_FATAL: &str = "logStatusFatal";
+    pub const LOG_CALLS: &str = "logCalls";
+    pub const LOG_EVENTS: &str = "logEvents";
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
     Instantiated,
@@ -43,9 +51,10 @@ impl Variables {
     pub fn get_real(
         &self,
         vr: u32,
-        outputs: &Outputs,
-        derived: &Derived,
+        outputs: Option<&Outputs>,
+        derived: Option<&Derived>,
     ) -> Result<f64, VariableError> {
+        let na = || VariableError::Invalid("not available", String::new());
         Ok(match vr {
             9 => self.params.k_sp,
             36 => self.settings.rtol,
@@ -55,19 +64,19 @@ impl Variables {
             101 => self.inputs.omega_in,
             102 => self.inputs.v_wind,
             103 => self.inputs.t_gen,
-            200..=202 => outputs.x_sp[(vr - 200) as usize],
-            203..=205 => outputs.x_rp[(vr - 203) as usize],
-            206..=208 => outputs.f_sp[(vr - 206) as usize],
-            209..=211 => outputs.f_rp[(vr - 209) as usize],
-            212 => outputs.t_c,
-            213 => outputs.t_s,
-            214 => outputs.omega_c,
-            215 => outputs.omega_s,
-            216 => outputs.v,
-            217 => outputs.f_mesh,
-            218 => outputs.k_sp1,
-            219 => outputs.k_rp1,
-            306 => derived.rated_mesh_force,
+            200..=202 => outputs.ok_or_else(na)?.x_sp[(vr - 200) as usize],
+            203..=205 => outputs.ok_or_else(na)?.x_rp[(vr - 203) as usize],
+            206..=208 => outputs.ok_or_else(na)?.f_sp[(vr - 206) as usize],
+            209..=211 => outputs.ok_or_else(na)?.f_rp[(vr - 209) as usize],
+            212 => outputs.ok_or_else(na)?.t_c,
+            213 => outputs.ok_or_else(na)?.t_s,
+            214 => outputs.ok_or_else(na)?.omega_c,
+            215 => outputs.ok_or_else(na)?.omega_s,
+            216 => outputs.ok_or_else(na)?.v,
+            217 => outputs.ok_or_else(na)?.f_mesh,
+            218 => outputs.ok_or_else(na)?.k_sp1,
+            219 => outputs.ok_or_else(na)?.k_rp1,
+            306 => derived.ok_or_else(na)?.rated_mesh_force,
             _ => return Err(VariableError::Unknown(vr)),
         })
     }

@@ -19,6 +19,7 @@
 use std::ffi::{CStr, CString};
 
 use super::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Error, fmi2Fatal, fmi2Status};
+use super::interim_variables::log_category;
 
 /// A log category of the FMU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,19 +47,21 @@ impl Category {
     ];
 
     /// The category's name, as declared in the modelDescription.
-    pub fn name(self) -> &'static CStr {
+    pub fn name(self) -> &'static str {
         match self {
-            Category::StatusError => c"logStatusError",
-            Category::StatusWarning => c"logStatusWarning",
-            Category::StatusFatal => c"logStatusFatal",
-            Category::Calls => c"logCalls",
-            Category::Events => c"logEvents",
+            Category::StatusError => log_category::LOG_STATUS_ERROR,
+            Category::StatusWarning => log_category::LOG_STATUS_WARNING,
+            Category::StatusFatal => log_category::LOG_STATUS_FATAL,
+            Category::Calls => log_category::LOG_CALLS,
+            Category::Events => log_category::LOG_EVENTS,
         }
     }
 
     /// The category named `name`.
     pub fn from_name(name: &CStr) -> Option<Category> {
-        Category::ALL.into_iter().find(|c| c.name() == name)
+        Category::ALL
+            .into_iter()
+            .find(|c| c.name().as_bytes() == name.to_bytes())
     }
 
     fn bit(self) -> u8 {
@@ -74,6 +77,8 @@ pub struct Logger {
     callback: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
+    /// The category names, NUL-terminated for the host, indexed by [`Category`].
+    category_names: [CString; Category::ALL.len()],
     /// One bit per [`Category`]: whether its debug messages are passed on.
     enabled: u8,
 }
@@ -91,6 +96,7 @@ impl Logger {
             callback,
             environment,
             instance_name,
+            category_names: Category::ALL.map(|c| CString::new(c.name()).unwrap_or_default()),
             enabled: if logging_on { ALL_CATEGORIES } else { 0 },
         }
     }
@@ -108,10 +114,7 @@ impl Logger {
             match Category::from_name(name) {
                 Some(c) => bits |= c.bit(),
                 None => {
-                    let known: Vec<_> = Category::ALL
-                        .iter()
-                        .map(|c| c.name().to_string_lossy())
-                        .collect();
+                    let known: Vec<_> = Category::ALL.iter().map(|c| c.name()).collect();
                     return Err(format!(
                         "unknown log category \"{}\" (known: {})",
                         name.to_string_lossy(),
@@ -146,6 +149,9 @@ impl Logger {
             return;
         }
         let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+        let Some(category_name) = self.category_names.get(category as usize) else {
+            return;
+        };
         // SAFETY: the host promised a valid logger in fmi2Instantiate; every pointer
         // passed is a NUL-terminated string that outlives the call, and the format
         // "%s" consumes exactly the one string argument given.
@@ -154,7 +160,7 @@ impl Logger {
                 self.environment,
                 self.instance_name.as_ptr(),
                 status,
-                category.name().as_ptr(),
+                category_name.as_ptr(),
                 c"%s".as_ptr(),
                 text.as_ptr(),
             );

@@ -16,6 +16,6 @@ pub mod boundary;
 pub mod exports;
 pub mod fmu_state;
 pub mod instance;
-mod interim_variables;
+pub mod interim_variables;
 pub mod logger;
 pub mod state_machine;

@@ -1,0 +1,398 @@
+//! The FMI calls that do not integrate: instantiation, call sequences, pointer and
+//! value checks, parameters, logging, the panic boundary.
+
+mod fmi_support;
+
+use std::ptr;
+
+use fmi_support::{vr, Fmu, GUID};
+use planetary_gear::fmi::abi::*;
+use planetary_gear::fmi::boundary::with_instance;
+use planetary_gear::fmi::exports::*;
+use planetary_gear::fmi::state_machine::Call;
+
+#[test]
+fn version_and_platform() {
+    unsafe {
+        assert_eq!(std::ffi::CStr::from_ptr(fmi2GetVersion()), c"2.0");
+        assert_eq!(std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()), c"default");
+    }
+}
+
+#[test]
+fn instantiate_refuses_wrong_guid_type_and_name() {
+    let wrong = Fmu::try_new(Some("a"), fmi2CoSimulation, "{not-this-fmu}", false);
+    assert!(wrong.c.is_null());
+    assert!(wrong.logged(&["fmi2Instantiate", "{not-this-fmu}", GUID]));
+    assert_eq!(wrong.messages()[0].status, fmi2Error);
+    assert_eq!(wrong.messages()[0].category, "logStatusError");
+
+    let me = Fmu::try_new(Some("a"), fmi2ModelExchange, GUID, false);
+    assert!(me.c.is_null());
+    assert!(me.logged(&["fmi2Instantiate", "ModelExchange", "Co-Simulation only"]));
+
+    let unnamed = Fmu::try_new(None, fmi2CoSimulation, GUID, false);
+    assert!(unnamed.c.is_null());
+    assert!(unnamed.logged(&["instanceName is a null pointer"]));
+}
+
+#[test]
+fn instantiate_without_callbacks_or_logger() {
+    unsafe {
+        let c = fmi2Instantiate(
+            c"x".as_ptr(),
+            fmi2CoSimulation,
+            ptr::null(),
+            ptr::null(),
+            ptr::null(),
+            0,
+            1,
+        );
+        assert!(c.is_null(), "null GUID refused, silently (no logger)");
+        let callbacks = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: ptr::null_mut(),
+        };
+        let guid = std::ffi::CString::new(GUID).unwrap();
+        let c = fmi2Instantiate(
+            c"x".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            &callbacks,
+            0,
+            1,
+        );
+        assert!(!c.is_null());
+        // Errors with no logger to report them to.
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), fmi2Error);
+        assert_eq!(fmi2SetDebugLogging(c, 1, 0, ptr::null()), fmi2OK);
+        fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn null_component_is_refused() {
+    let c: fmi2Component = ptr::null_mut();
+    let mut x = 0.0;
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    unsafe {
+        assert_eq!(fmi2SetDebugLogging(c, 1, 0, ptr::null()), fmi2Error);
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Error);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Error);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), fmi2Error);
+        assert_eq!(fmi2GetReal(c, &vr::T_C, 1, &mut x), fmi2Error);
+        assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2Error);
+        assert_eq!(
+            fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut x),
+            fmi2Error
+        );
+        assert_eq!(fmi2Terminate(c), fmi2Error);
+        assert_eq!(fmi2Reset(c), fmi2Error);
+        fmi2FreeInstance(c); // ignored
+    }
+}
+
+#[test]
+fn null_arrays_are_refused_unless_empty() {
+    let fmu = Fmu::new("nulls");
+    assert_eq!(fmu.setup(0.0, None), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    let mut x = 0.0;
+    unsafe {
+        assert_eq!(fmi2GetReal(fmu.c, ptr::null(), 0, ptr::null_mut()), fmi2OK);
+        assert_eq!(fmi2SetReal(fmu.c, ptr::null(), 0, ptr::null()), fmi2OK);
+        assert_eq!(
+            fmi2GetBoolean(fmu.c, ptr::null(), 0, ptr::null_mut()),
+            fmi2OK
+        );
+        assert_eq!(
+            fmi2GetString(fmu.c, ptr::null(), 0, ptr::null_mut()),
+            fmi2OK
+        );
+        assert_eq!(fmi2GetReal(fmu.c, ptr::null(), 2, &mut x), fmi2Error);
+    }
+    assert!(fmu.logged(&["fmi2GetReal", "argument vr is a null pointer", "2"]));
+    assert_eq!(unsafe { fmi2Reset(fmu.c) }, fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    unsafe {
+        assert_eq!(fmi2SetReal(fmu.c, &vr::T_IN, 1, ptr::null()), fmi2Error);
+    }
+    assert!(fmu.logged(&["fmi2SetReal", "argument value is a null pointer"]));
+}
+
+#[test]
+fn do_step_before_initialisation_is_an_illegal_call() {
+    let fmu = Fmu::new("early");
+    assert_eq!(fmu.do_step(0.0, 1e-3), fmi2Error);
+    assert!(fmu.logged(&["fmi2DoStep", "illegal call sequence", "instantiated"]));
+    // The standard's error state: only reading, restoring, reset and free remain.
+    assert_eq!(fmu.setup(0.0, None), fmi2Error);
+    assert!(fmu.logged(&[
+        "fmi2SetupExperiment",
+        "illegal call sequence in state error"
+    ]));
+    assert_eq!(fmu.reset(), fmi2OK);
+    assert_eq!(fmu.setup(0.0, None), fmi2OK);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, fmi2Error);
+    assert!(fmu.logged(&[
+        "fmi2ExitInitializationMode",
+        "illegal call sequence in state instantiated"
+    ]));
+}
+
+#[test]
+fn other_illegal_sequences() {
+    let fmu = Fmu::new("seq");
+    let mut x = 0.0;
+    assert_eq!(
+        unsafe { fmi2GetReal(fmu.c, &vr::T_C, 1, &mut x) },
+        fmi2Error
+    );
+    assert!(fmu.logged(&["fmi2GetReal: illegal call sequence in state instantiated"]));
+    fmu.reset();
+    assert_eq!(unsafe { fmi2CancelStep(fmu.c) }, fmi2Error);
+    assert!(fmu.logged(&["fmi2CancelStep: illegal call sequence"]));
+    fmu.reset();
+    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, fmi2Error);
+    assert!(fmu.logged(&["fmi2Terminate: illegal call sequence"]));
+}
+
+#[test]
+fn fixed_parameter_cannot_be_set_after_initialisation() {
+    let fmu = Fmu::new("fixed");
+    fmu.start(0.0, None);
+    assert_eq!(fmu.set_real(vr::K_SP, 2e9), fmi2Error);
+    assert!(fmu.logged(&["fmi2SetReal", "value reference 9"]));
+    assert_eq!(fmu.set_integer(vr::SEED, 7), fmi2Error);
+}
+
+#[test]
+fn parameters_set_before_initialisation_are_used() {
+    let fmu = Fmu::new("params");
+    assert_eq!(fmu.set_real(vr::K_SP, 2.0e9), fmi2OK);
+    fmu.start(0.0, None);
+    assert_eq!(fmu.real(vr::K_SP), 2.0e9);
+}
+
+#[test]
+fn nan_and_infinite_values_are_refused() {
+    let fmu = Fmu::new("nan");
+    assert_eq!(fmu.set_real(vr::T_IN, f64::NAN), fmi2Error);
+    assert!(fmu.logged(&["fmi2SetReal", "value reference 100", "NaN", "not finite"]));
+    fmu.reset();
+    assert_eq!(fmu.set_real(vr::K_SP, f64::INFINITY), fmi2Error);
+    assert!(fmu.logged(&["inf", "not finite"]));
+}
+
+#[test]
+fn invalid_parameter_is_refused_when_initialisation_ends() {
+    let fmu = Fmu::new("invalid");
+    assert_eq!(fmu.set_real(vr::K_SP, -1.0), fmi2OK);
+    assert_eq!(fmu.setup(0.0, None), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    // Parameters can be read; initial unknowns cannot be computed from an invalid set.
+    assert_eq!(fmu.real(vr::K_SP), -1.0);
+    assert_eq!(fmu.exit_init(), fmi2Error);
+    let m = fmu.messages();
+    assert_eq!(m.len(), 1, "{m:?}");
+    assert_eq!(m[0].status, fmi2Error);
+    for part in ["fmi2ExitInitializationMode", "k_sp", "-1", "(0, inf)"] {
+        assert!(
+            m[0].text.contains(part),
+            "{part:?} missing in {:?}",
+            m[0].text
+        );
+    }
+}
+
+#[test]
+fn unknown_value_references_are_refused() {
+    let fmu = Fmu::new("unknown");
+    fmu.start(0.0, None);
+    let mut b = 0;
+    let r = 12345;
+    assert_eq!(unsafe { fmi2GetBoolean(fmu.c, &r, 1, &mut b) }, fmi2Error);
+    assert!(fmu.logged(&["fmi2GetBoolean", "12345"]));
+}
+
+#[test]
+fn initial_unknowns_in_initialisation_mode() {
+    let fmu = Fmu::new("initial");
+    assert_eq!(fmu.setup(0.0, None), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    let provisional = fmu.reals(&vr::OUTPUTS);
+    let rated = fmu.real(vr::F_MESH_RATED);
+    assert!(rated > 2.7e5 && rated < 2.8e5, "{rated}");
+    assert_eq!(fmu.exit_init(), fmi2OK);
+    assert_eq!(
+        fmi_support::bits(&fmu.reals(&vr::OUTPUTS)),
+        fmi_support::bits(&provisional)
+    );
+}
+
+#[test]
+fn reset_restores_start_values() {
+    let fmu = Fmu::new("reset");
+    assert_eq!(fmu.set_real(vr::K_SP, 2.0e9), fmi2OK);
+    fmu.start(0.0, None);
+    assert_eq!(fmu.reset(), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    assert_eq!(fmu.real(vr::K_SP), 1.21e9);
+}
+
+#[test]
+fn status_inquiries() {
+    let fmu = Fmu::new("status");
+    fmu.start(0.5, None);
+    let mut s = fmi2OK;
+    assert_eq!(
+        unsafe { fmi2GetStatus(fmu.c, fmi2DoStepStatus, &mut s) },
+        fmi2Discard
+    );
+    assert_eq!(fmu.last_successful_time(), 0.5);
+    let mut b = 1;
+    assert_eq!(
+        unsafe { fmi2GetBooleanStatus(fmu.c, fmi2Terminated, &mut b) },
+        fmi2OK
+    );
+    assert_eq!(b, fmi2False);
+    let mut i = 0;
+    assert_eq!(
+        unsafe { fmi2GetIntegerStatus(fmu.c, fmi2DoStepStatus, &mut i) },
+        fmi2Discard
+    );
+    let mut text: fmi2String = ptr::null();
+    assert_eq!(
+        unsafe { fmi2GetStringStatus(fmu.c, fmi2PendingStatus, &mut text) },
+        fmi2Discard
+    );
+    // fmi2Discard does not change the state.
+    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, fmi2OK);
+    assert_eq!(
+        unsafe { fmi2GetStatus(fmu.c, fmi2DoStepStatus, &mut s) },
+        fmi2Discard
+    );
+}
+
+#[test]
+fn unsupported_derivatives_are_errors() {
+    let fmu = Fmu::new("derivatives");
+    fmu.start(0.0, None);
+    let (mut dv, known) = (0.0, 1.0);
+    let order = 1;
+    unsafe {
+        let s = fmi2GetDirectionalDerivative(fmu.c, &vr::T_C, 1, &vr::T_IN, 1, &known, &mut dv);
+        assert_eq!(s, fmi2Error);
+    }
+    assert!(fmu.logged(&[
+        "fmi2GetDirectionalDerivative",
+        "providesDirectionalDerivative"
+    ]));
+    fmu.reset();
+    unsafe {
+        assert_eq!(
+            fmi2SetRealInputDerivatives(fmu.c, &vr::T_IN, 1, &order, &known),
+            fmi2Error
+        );
+    }
+    assert!(fmu.logged(&["fmi2SetRealInputDerivatives", "canInterpolateInputs"]));
+    fmu.reset();
+    fmu.start(0.0, None);
+    unsafe {
+        assert_eq!(
+            fmi2GetRealOutputDerivatives(fmu.c, &vr::T_C, 1, &order, &mut dv),
+            fmi2Error
+        );
+    }
+    assert!(fmu.logged(&["fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder"]));
+}
+
+#[test]
+fn logging_categories() {
+    let fmu = Fmu::new("logging");
+    // Logging off: calls are not logged, errors are.
+    assert_eq!(fmu.setup(0.0, None), fmi2OK);
+    assert!(fmu.messages().is_empty());
+    let calls = [c"logCalls".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 1, calls.as_ptr()) },
+        fmi2OK
+    );
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    let m = fmu.messages();
+    assert!(
+        m.iter()
+            .any(|m| m.category == "logCalls" && m.text == "fmi2EnterInitializationMode()"),
+        "{m:?}"
+    );
+    // Switched off again.
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(fmu.c, fmi2False, 1, calls.as_ptr()) },
+        fmi2OK
+    );
+    fmu.clear_log();
+    assert_eq!(fmu.exit_init(), fmi2OK);
+    assert!(fmu.messages().is_empty());
+    // Unknown category.
+    let bad = [c"logEverything".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 1, bad.as_ptr()) },
+        fmi2Error
+    );
+    assert!(fmu.logged(&[
+        "fmi2SetDebugLogging",
+        "unknown log category \"logEverything\"",
+        "logCalls"
+    ]));
+    // A message with a printf directive is passed through "%s" unchanged.
+    fmu.reset();
+    assert_eq!(fmu.set_real(12345, 1.0), fmi2Error);
+    assert!(fmu
+        .messages()
+        .iter()
+        .all(|m| !m.text.starts_with("unexpected format")));
+}
+
+#[test]
+fn all_categories_with_empty_list() {
+    let fmu = Fmu::try_new(Some("%s%n"), fmi2CoSimulation, GUID, true);
+    assert!(!fmu.c.is_null());
+    assert_eq!(fmu.setup(0.0, None), fmi2OK);
+    assert!(fmu.logged(&["fmi2SetupExperiment(", "startTime = 0"]));
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(fmu.c, fmi2False, 0, ptr::null()) },
+        fmi2OK
+    );
+    fmu.clear_log();
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    assert!(fmu.messages().is_empty());
+}
+
+#[test]
+fn panic_inside_the_boundary_is_fatal() {
+    let fmu = Fmu::new("panic");
+    fmu.start(0.0, None);
+    let status = unsafe {
+        with_instance(fmu.c, Call::DoStep, format_args!("test"), |_| {
+            panic!("deliberate test panic")
+        })
+    };
+    assert_eq!(status, fmi2Fatal);
+    let m = fmu.messages();
+    let fatal = m
+        .iter()
+        .find(|m| m.status == fmi2Fatal)
+        .expect("fatal logged");
+    assert_eq!(fatal.category, "logStatusFatal");
+    assert!(fatal.text.contains("fmi2DoStep") && fatal.text.contains("deliberate test panic"));
+    // Every later call is refused; the instance can still be released.
+    assert_eq!(fmu.do_step(0.0, 1e-3), fmi2Error);
+    assert!(fmu.logged(&["fmi2DoStep: illegal call sequence in state fatal"]));
+    assert!(fmu.try_reals(&[vr::T_C]).is_err());
+    assert_eq!(fmu.reset(), fmi2Error);
+}
