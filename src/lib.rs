@@ -5,8 +5,11 @@
 //! - [`model`]: parameters, mesh excitation and the equations of motion;
 //! - [`load`]: Weibull wind, turbine curve and the load sources;
 //! - [`solver`]: Runge–Kutta integrators on a states/derivatives interface;
-//! - [`simulation`]: model + load + solver, advanced to communication points.
+//! - [`simulation`]: model + load + solver, advanced to communication points;
+//! - [`analysis`]: Lyapunov exponents, Poincaré classification, spectra, plots, CSV;
+//! - [`fmi`]: the FMI 2.0 interface, declared once in `modelDescription/`.
 
+pub mod analysis;
 pub mod fmi;
 pub mod load;
 pub mod model;

@@ -167,7 +167,11 @@ fn fixed_parameter_cannot_be_set_after_initialisation() {
     let fmu = Fmu::new("fixed");
     fmu.start(0.0, None);
     assert_eq!(fmu.set_real(vr::K_SP, 2e9), fmi2Error);
-    assert!(fmu.logged(&["fmi2SetReal", "value reference 9"]));
+    assert!(fmu.logged(&[
+        "fmi2SetReal",
+        "`k_sp`",
+        "cannot be set after initialisation"
+    ]));
     assert_eq!(fmu.set_integer(vr::SEED, 7), fmi2Error);
 }
 
@@ -183,10 +187,10 @@ fn parameters_set_before_initialisation_are_used() {
 fn nan_and_infinite_values_are_refused() {
     let fmu = Fmu::new("nan");
     assert_eq!(fmu.set_real(vr::T_IN, f64::NAN), fmi2Error);
-    assert!(fmu.logged(&["fmi2SetReal", "value reference 100", "NaN", "not finite"]));
+    assert!(fmu.logged(&["fmi2SetReal", "`T_in`", "non-finite value NaN"]));
     fmu.reset();
     assert_eq!(fmu.set_real(vr::K_SP, f64::INFINITY), fmi2Error);
-    assert!(fmu.logged(&["inf", "not finite"]));
+    assert!(fmu.logged(&["`k_sp`", "non-finite value inf"]));
 }
 
 #[test]

@@ -27,8 +27,8 @@ use super::abi::{
 use super::boundary::{guard, in_out, input, output, target, with_instance, Refusal};
 use super::fmu_state::{deserialize, serialize, FmuState};
 use super::instance::instantiate;
-use super::interim_variables::GUID;
 use super::state_machine::Call;
+use super::variables::GUID;
 
 /// Returns `"default"`, a static string owned by the FMU (never freed).
 ///

@@ -19,7 +19,7 @@
 //! | state-machine state ([`State::code`]) | u32 |
 //! | start time | f64 |
 //! | stop time defined, stop time (0 if not) | bool, f64 |
-//! | time, last successful time | f64, f64 |
+//! | time as `hi`, `lo` of its [`Clock`], last successful time | 3 × f64 |
 //! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value) | 36 × i32/f64 |
 //! | solver settings: kind (FMU value), rtol, max_step, rk4_step | i32, 3 × f64 |
 //! | inputs: T_in, omega_in, v_wind, T_gen | 4 × f64 |
@@ -27,6 +27,7 @@
 //! | if present: inputs in use (as above), omega_ref | 5 × f64 |
 //! | integrator: state count N, t, y, h | u32, f64, N × f64, f64 |
 //! | derivative kept, derivative (zeros if not) | bool, N × f64 |
+//! | step-size controller memory `err_prev` | f64 |
 //! | counters: steps, rejected, rhs_calls | 3 × u64 |
 //! | FNV-1a 64 checksum of all bytes before it | u64 |
 //!
@@ -40,9 +41,9 @@ use crate::simulation::{Simulation, SimulationSnapshot, SolverKind, SolverSettin
 use crate::solver::{Snapshot, SolverStats};
 
 use super::boundary::Refusal;
-use super::instance::Instance;
-use super::interim_variables::Variables;
+use super::instance::{Clock, Instance};
 use super::state_machine::State;
+use super::variables::Variables;
 
 /// The first bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"PGEARFMU";
@@ -56,7 +57,7 @@ pub struct FmuState {
     simulation: Option<SimulationSnapshot>,
     start_time: f64,
     stop_time: Option<f64>,
-    time: f64,
+    clock: Clock,
     last_successful_time: f64,
     state: State,
 }
@@ -70,7 +71,7 @@ impl Instance {
             simulation: self.simulation.as_ref().map(Simulation::snapshot),
             start_time: self.start_time,
             stop_time: self.stop_time,
-            time: self.time,
+            clock: self.clock,
             last_successful_time: self.last_successful_time,
             state: self.state,
         }
@@ -97,7 +98,7 @@ impl Instance {
         self.simulation = simulation;
         self.start_time = saved.start_time;
         self.stop_time = saved.stop_time;
-        self.time = saved.time;
+        self.clock = saved.clock;
         self.last_successful_time = saved.last_successful_time;
         self.state = saved.state;
         Ok(())
@@ -346,7 +347,8 @@ pub fn serialize(state: &FmuState, guid: &str) -> Vec<u8> {
     w.f64(state.start_time);
     w.bool(state.stop_time.is_some());
     w.f64(state.stop_time.unwrap_or(0.0));
-    w.f64(state.time);
+    w.f64(state.clock.hi);
+    w.f64(state.clock.lo);
     w.f64(state.last_successful_time);
     let v = &state.variables;
     write_params(&mut w, &v.params);
@@ -370,6 +372,7 @@ pub fn serialize(state: &FmuState, guid: &str) -> Vec<u8> {
             y,
             h,
             dydt,
+            err_prev,
             stats,
         } = s.integrator;
         w.u32(STATES as u32);
@@ -378,6 +381,7 @@ pub fn serialize(state: &FmuState, guid: &str) -> Vec<u8> {
         w.f64(h);
         w.bool(dydt.is_some());
         dydt.unwrap_or([0.0; STATES]).iter().for_each(|&x| w.f64(x));
+        w.f64(err_prev);
         let SolverStats {
             steps,
             rejected,
@@ -430,7 +434,10 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
     let start_time = r.f64()?;
     let stop_defined = r.bool()?;
     let stop = r.f64()?;
-    let time = r.f64()?;
+    let clock = Clock {
+        hi: r.f64()?,
+        lo: r.f64()?,
+    };
     let last_successful_time = r.f64()?;
     let params = read_params(&mut r)?;
     let kind = r.i32()?;
@@ -453,6 +460,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
         let h = r.f64()?;
         let has_dydt = r.bool()?;
         let dydt = r.states()?;
+        let err_prev = r.f64()?;
         let stats = SolverStats {
             steps: r.u64()?,
             rejected: r.u64()?,
@@ -466,6 +474,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
                 y,
                 h,
                 dydt: has_dydt.then_some(dydt),
+                err_prev,
                 stats,
             },
         })
@@ -503,7 +512,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
         simulation,
         start_time,
         stop_time: stop_defined.then_some(stop),
-        time,
+        clock,
         last_successful_time,
         state,
     })

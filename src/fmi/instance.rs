@@ -6,11 +6,14 @@
 //! (which has already checked the call sequence and the pointers) and answer with an
 //! [`Outcome`]. The core (`Simulation`) knows nothing of FMI.
 //!
-//! Time: the instance keeps its own time `t`. fmi2DoStep accepts a
+//! Time: the instance keeps its own time `t` in a [`Clock`]. fmi2DoStep accepts a
 //! `currentCommunicationPoint` within [`TIME_RTOL`]·max(|t|, |tc|) + [`TIME_ATOL`] of
 //! `t` and then continues from `t` itself, so that host round-off
 //! (0.009999999999999998 for 0.01) does not drift the simulation; the step ends at
-//! `t + h`, or at the stop time if that is within the same tolerance.
+//! `t + h`, or at the stop time if that is within the same tolerance. The clock sums
+//! the step sizes without intermediate rounding, so ten steps of 0.001 end at the
+//! same double as one step of 0.01, and outputs at common communication points of
+//! different step sizes are evaluated at bit-identical times.
 //!
 //! Inputs set in the state stepComplete are used from the next fmi2DoStep on; outputs
 //! read before it are those at the end of the last step.
@@ -24,9 +27,9 @@ use super::abi::{
     fmi2StatusKind, fmi2String, fmi2Terminated, fmi2True, fmi2Type, fmi2ValueReference,
 };
 use super::boundary::{Outcome, Refusal};
-use super::interim_variables::{Phase, Variables, GUID};
 use super::logger::{Category, Logger};
 use super::state_machine::State;
+use super::variables::{Phase, VariableError, VariableErrorKind, Variables, GUID};
 use crate::simulation::Simulation;
 
 /// Relative tolerance when comparing communication points.
@@ -39,6 +42,40 @@ pub fn same_time(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_ATOL + TIME_RTOL * a.abs().max(b.abs())
 }
 
+/// A time as the unevaluated sum `hi + lo` of two doubles: steps added to it are
+/// summed exactly (to about 2⁻¹⁰⁶ relative) and [`Clock::now`] is that sum rounded
+/// once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clock {
+    pub hi: f64,
+    pub lo: f64,
+}
+
+impl Clock {
+    /// The clock at `t`.
+    pub fn at(t: f64) -> Clock {
+        Clock { hi: t, lo: 0.0 }
+    }
+
+    /// The time, rounded to a double.
+    pub fn now(self) -> f64 {
+        self.hi
+    }
+
+    /// The clock `h` later (Knuth's two-sum, then renormalised).
+    pub fn after(self, h: f64) -> Clock {
+        let s = self.hi + h;
+        let v = s - self.hi;
+        let error = (self.hi - (s - v)) + (h - v);
+        let lo = self.lo + error;
+        let hi = s + lo;
+        Clock {
+            hi,
+            lo: lo - (hi - s),
+        }
+    }
+}
+
 /// One instance of the FMU.
 #[derive(Debug)]
 pub struct Instance {
@@ -49,16 +86,16 @@ pub struct Instance {
     pub(super) simulation: Option<Simulation>,
     pub(super) start_time: f64,
     pub(super) stop_time: Option<f64>,
-    /// Current time [s].
-    pub(super) time: f64,
+    /// Current time.
+    pub(super) clock: Clock,
     /// End of the last successful communication step (the start time before one).
     pub(super) last_successful_time: f64,
     /// The strings handed out by the last fmi2GetString.
     strings: Vec<CString>,
 }
 
-fn refuse_variable(vr: fmi2ValueReference, error: impl std::fmt::Display) -> Refusal {
-    Refusal::error(format!("value reference {vr}: {error}"))
+fn refuse_variable(error: VariableError) -> Refusal {
+    Refusal::error(error.to_string())
 }
 
 impl Instance {
@@ -71,7 +108,7 @@ impl Instance {
             simulation: None,
             start_time: 0.0,
             stop_time: None,
-            time: 0.0,
+            clock: Clock::at(0.0),
             last_successful_time: 0.0,
             strings: Vec::new(),
         }
@@ -94,7 +131,7 @@ impl Instance {
     /// A simulation of the current variable values at the current time.
     fn build_simulation(&self) -> Result<Simulation, Refusal> {
         let v = &self.variables;
-        Simulation::new(v.params.clone(), v.settings, v.inputs, self.time)
+        Simulation::new(v.params.clone(), v.settings, v.inputs, self.clock.now())
             .map_err(|e| Refusal::error(e.to_string()))
     }
 
@@ -122,7 +159,7 @@ impl Instance {
         }
         self.start_time = start_time;
         self.stop_time = stop_time;
-        self.time = start_time;
+        self.clock = Clock::at(start_time);
         self.last_successful_time = start_time;
         Ok(fmi2OK)
     }
@@ -139,7 +176,7 @@ impl Instance {
             .build_simulation()
             .map_err(|r| Refusal::error(format!("cannot start the simulation: {}", r.message)))?;
         self.simulation = Some(simulation);
-        self.last_successful_time = self.time;
+        self.last_successful_time = self.clock.now();
         self.state = State::StepComplete;
         Ok(fmi2OK)
     }
@@ -157,7 +194,7 @@ impl Instance {
         self.simulation = None;
         self.start_time = 0.0;
         self.stop_time = None;
-        self.time = 0.0;
+        self.clock = Clock::at(0.0);
         self.last_successful_time = 0.0;
         self.strings.clear();
         Ok(fmi2OK)
@@ -165,51 +202,48 @@ impl Instance {
 
     /// fmi2GetReal. Outputs and calculated parameters come from the simulation or, in
     /// initialisation mode (initial unknowns), from a provisional simulation of the
-    /// current values; if the values are invalid, reading those variables is refused
-    /// with the reason (parameters and inputs can still be read).
+    /// current values, built when the first of them is asked for; if the values
+    /// cannot be simulated, reading those variables is refused with the reason
+    /// (parameters and inputs can still be read).
     pub fn get_real(
         &mut self,
         vr: &[fmi2ValueReference],
         value: &mut [MaybeUninit<fmi2Real>],
     ) -> Outcome {
-        let provisional = match self.simulation {
-            Some(_) => None,
-            None => Some(self.build_simulation()),
-        };
-        let sim = match &provisional {
-            Some(built) => built.as_ref().ok(),
-            None => self.simulation.as_ref(),
-        };
-        let outputs = sim.map(Simulation::outputs);
-        let derived = sim.map(|s| s.model().derived());
+        let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = self
-                .variables
-                .get_real(r, outputs.as_ref(), derived)
-                .map_err(|e| match &provisional {
-                    Some(Err(why)) => refuse_variable(
-                        r,
-                        format!(
-                            "{e} (the current values cannot be simulated: {})",
-                            why.message
-                        ),
-                    ),
-                    _ => refuse_variable(r, e),
-                })?;
+            let x = match &self.simulation {
+                Some(sim) => self.read_real(r, sim),
+                None => match self.variables.get_real(r, None, None) {
+                    Err(e) if e.kind == VariableErrorKind::NotAvailable => {
+                        match provisional.get_or_insert_with(|| self.build_simulation()) {
+                            Ok(sim) => self.read_real(r, sim),
+                            Err(why) => Err(Refusal::error(format!(
+                                "{e}: the current values cannot be simulated: {}",
+                                why.message
+                            ))),
+                        }
+                    }
+                    other => other.map_err(refuse_variable),
+                },
+            }?;
             slot.write(x);
         }
         Ok(fmi2OK)
     }
 
+    fn read_real(&self, vr: fmi2ValueReference, sim: &Simulation) -> Result<f64, Refusal> {
+        self.variables
+            .get_real(vr, Some(&sim.outputs()), Some(sim.model().derived()))
+            .map_err(refuse_variable)
+    }
+
     pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {
         let phase = self.phase();
         for (&r, &x) in vr.iter().zip(value) {
-            if !x.is_finite() {
-                return Err(refuse_variable(r, format!("value {x} is not finite")));
-            }
             self.variables
                 .set_real(r, x, phase)
-                .map_err(|e| refuse_variable(r, e))?;
+                .map_err(refuse_variable)?;
         }
         Ok(fmi2OK)
     }
@@ -220,10 +254,7 @@ impl Instance {
         value: &mut [MaybeUninit<fmi2Integer>],
     ) -> Outcome {
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = self
-                .variables
-                .get_integer(r)
-                .map_err(|e| refuse_variable(r, e))?;
+            let x = self.variables.get_integer(r).map_err(refuse_variable)?;
             slot.write(x);
         }
         Ok(fmi2OK)
@@ -234,7 +265,7 @@ impl Instance {
         for (&r, &x) in vr.iter().zip(value) {
             self.variables
                 .set_integer(r, x, phase)
-                .map_err(|e| refuse_variable(r, e))?;
+                .map_err(refuse_variable)?;
         }
         Ok(fmi2OK)
     }
@@ -245,10 +276,7 @@ impl Instance {
         value: &mut [MaybeUninit<fmi2Boolean>],
     ) -> Outcome {
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = self
-                .variables
-                .get_boolean(r)
-                .map_err(|e| refuse_variable(r, e))?;
+            let x = self.variables.get_boolean(r).map_err(refuse_variable)?;
             slot.write(if x { fmi2True } else { fmi2False });
         }
         Ok(fmi2OK)
@@ -259,7 +287,7 @@ impl Instance {
         for (&r, &x) in vr.iter().zip(value) {
             self.variables
                 .set_boolean(r, x != fmi2False, phase)
-                .map_err(|e| refuse_variable(r, e))?;
+                .map_err(refuse_variable)?;
         }
         Ok(fmi2OK)
     }
@@ -273,10 +301,7 @@ impl Instance {
     ) -> Outcome {
         let mut strings = Vec::with_capacity(vr.len());
         for &r in vr {
-            let s = self
-                .variables
-                .get_string(r)
-                .map_err(|e| refuse_variable(r, e))?;
+            let s = self.variables.get_string(r).map_err(refuse_variable)?;
             strings.push(CString::new(s.replace('\0', "")).unwrap_or_default());
         }
         for (slot, s) in value.iter_mut().zip(&strings) {
@@ -298,15 +323,17 @@ impl Instance {
         let phase = self.phase();
         for (&r, &p) in vr.iter().zip(value) {
             if p.is_null() {
-                return Err(refuse_variable(r, "value is a null pointer"));
+                return Err(Refusal::error(format!(
+                    "value reference {r}: the value is a null pointer"
+                )));
             }
             // SAFETY: non-null, NUL-terminated by the contract.
-            let s = unsafe { CStr::from_ptr(p) }
-                .to_str()
-                .map_err(|_| refuse_variable(r, "value is not UTF-8"))?;
+            let s = unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| {
+                Refusal::error(format!("value reference {r}: the value is not UTF-8"))
+            })?;
             self.variables
                 .set_string(r, s, phase)
-                .map_err(|e| refuse_variable(r, e))?;
+                .map_err(refuse_variable)?;
         }
         Ok(fmi2OK)
     }
@@ -318,23 +345,24 @@ impl Instance {
                 "communicationStepSize = {h} must be finite and > 0"
             )));
         }
-        if !same_time(t_c, self.time) {
+        let now = self.clock.now();
+        if !same_time(t_c, now) {
             return Err(Refusal::error(format!(
-                "currentCommunicationPoint = {t_c} differs from the instance's time {}",
-                self.time
+                "currentCommunicationPoint = {t_c} differs from the instance's time {now}"
             )));
         }
-        let mut target = self.time + h;
+        let mut next = self.clock.after(h);
         if let Some(stop) = self.stop_time {
-            if same_time(target, stop) {
-                target = stop;
-            } else if target > stop {
+            if same_time(next.now(), stop) {
+                next = Clock::at(stop);
+            } else if next.now() > stop {
                 return Err(Refusal::error(format!(
-                    "the step from {} by {h} ends at {target}, after the stop time {stop}",
-                    self.time
+                    "the step from {now} by {h} ends at {}, after the stop time {stop}",
+                    next.now()
                 )));
             }
         }
+        let target = next.now();
         let inputs = self.variables.inputs;
         let Some(sim) = self.simulation.as_mut() else {
             return Err(Refusal::error("no simulation (initialization did not end)"));
@@ -345,17 +373,15 @@ impl Instance {
         if let Err(e) = sim.advance_to(target) {
             sim.restore(&before);
             return Err(Refusal::error(format!(
-                "the integration from t = {} to {target} failed: {e}; the instance keeps \
-                 the state at t = {}",
-                self.time, self.time
+                "the integration from t = {now} to {target} failed: {e}; the instance \
+                 keeps the state at t = {now}"
             )));
         }
         let stats = sim.stats();
         if self.logger.is_enabled(Category::Events) {
             let message = format!(
-                "fmi2DoStep: t = {} -> {target}: {} steps, {} rejected, {} right-hand-side \
-                 calls (total {} / {} / {})",
-                self.time,
+                "fmi2DoStep: t = {now} -> {target}: {} steps, {} rejected, {} \
+                 right-hand-side calls (total {} / {} / {})",
                 stats.steps - stats_before.steps,
                 stats.rejected - stats_before.rejected,
                 stats.rhs_calls - stats_before.rhs_calls,
@@ -365,7 +391,7 @@ impl Instance {
             );
             self.logger.log(fmi2OK, Category::Events, &message);
         }
-        self.time = target;
+        self.clock = next;
         self.last_successful_time = target;
         Ok(fmi2OK)
     }

@@ -19,7 +19,7 @@
 use std::ffi::{CStr, CString};
 
 use super::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Error, fmi2Fatal, fmi2Status};
-use super::interim_variables::log_category;
+use super::variables::log_category;
 
 /// A log category of the FMU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,6 +1,10 @@
-//! The FMI 2.0 Co-Simulation interface around the core.
+//! The FMI 2.0 Co-Simulation layer of the FMU.
 //!
-//! - [`exports`]: the 32 exported C functions, each one line into the boundary;
+//! - [`variables`]: the interface generated from `modelDescription/modelDescription.xml`
+//!   (GUID, value references, variable table) and the mapping of value references to
+//!   the core's parameters, settings, inputs, outputs and derived quantities;
+//! - [`exports`]: the 34 exported C functions (the complete FMI 2.0 common and
+//!   Co-Simulation sets), each one line into the boundary;
 //! - [`boundary`]: the one panic boundary and pointer check every call goes through;
 //! - [`state_machine`]: the Co-Simulation states and the table of allowed calls;
 //! - [`instance`]: one FMU instance, the bodies of the calls;
@@ -16,6 +20,6 @@ pub mod boundary;
 pub mod exports;
 pub mod fmu_state;
 pub mod instance;
-pub mod interim_variables;
 pub mod logger;
 pub mod state_machine;
+pub mod variables;

@@ -17,31 +17,21 @@ use std::sync::Mutex;
 
 use planetary_gear::fmi::abi::*;
 use planetary_gear::fmi::exports::*;
-pub use planetary_gear::fmi::interim_variables::GUID;
+pub use planetary_gear::fmi::variables::GUID;
 
-/// Value references of the model description.
+/// Value references, from the generated interface.
 pub mod vr {
-    pub const K_SP: u32 = 9;
-    pub const SEED: u32 = 33;
-    pub const LOAD_SOURCE: u32 = 34;
-    pub const SOLVER: u32 = 35;
-    pub const RTOL: u32 = 36;
-    pub const T_IN: u32 = 100;
-    pub const OMEGA_IN: u32 = 101;
-    pub const V_WIND: u32 = 102;
-    pub const F_SP1: u32 = 206;
-    pub const F_RP1: u32 = 209;
-    pub const T_C: u32 = 212;
-    pub const OMEGA_C: u32 = 214;
-    pub const V: u32 = 216;
-    pub const F_MESH_RATED: u32 = 306;
+    #[allow(unused_imports)] // not every test file uses them
+    pub use planetary_gear::fmi::variables::vr::enumeration::{LOAD_SOURCE, SOLVER};
+    pub use planetary_gear::fmi::variables::vr::integer::SEED;
+    pub use planetary_gear::fmi::variables::vr::real::*;
     /// All outputs x_sp1 … k_rp1.
     pub const OUTPUTS: [u32; 20] = [
-        200, 201, 202, 203, 204, 205, 206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217,
-        218, 219,
+        X_SP1, X_SP2, X_SP3, X_RP1, X_RP2, X_RP3, F_SP1, F_SP2, F_SP3, F_RP1, F_RP2, F_RP3, T_C,
+        T_S, OMEGA_C, OMEGA_S, V, F_MESH, K_SP1, K_RP1,
     ];
     /// The six mesh forces F_sp1..3, F_rp1..3.
-    pub const FORCES: [u32; 6] = [206, 207, 208, 209, 210, 211];
+    pub const FORCES: [u32; 6] = [F_SP1, F_SP2, F_SP3, F_RP1, F_RP2, F_RP3];
 }
 
 /// One logged message.
