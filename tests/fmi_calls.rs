@@ -400,3 +400,65 @@ fn panic_inside_the_boundary_is_fatal() {
     assert!(fmu.try_reals(&[vr::T_C]).is_err());
     assert_eq!(fmu.reset(), fmi2Error);
 }
+
+#[test]
+fn log_categories_are_those_of_the_model_description() {
+    use planetary_gear::fmi::logger::Category;
+    let declared: Vec<&str> = planetary_gear::fmi::variables::LOG_CATEGORIES
+        .iter()
+        .map(|c| c.name)
+        .collect();
+    let ours: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
+    assert_eq!(ours, declared);
+}
+
+#[test]
+fn state_table_rows() {
+    use planetary_gear::fmi::state_machine::State;
+    for s in State::ALL {
+        assert_eq!(
+            Call::DoStep.is_allowed_in(s),
+            s == State::StepComplete,
+            "{s}"
+        );
+        assert_eq!(
+            Call::CancelStep.is_allowed_in(s),
+            s == State::StepInProgress,
+            "{s}"
+        );
+        assert_eq!(
+            Call::ExitInitializationMode.is_allowed_in(s),
+            s == State::InitializationMode
+        );
+        assert_eq!(
+            Call::SetupExperiment.is_allowed_in(s),
+            s == State::Instantiated
+        );
+        assert_eq!(
+            Call::GetReal.is_allowed_in(s),
+            !matches!(
+                s,
+                State::Instantiated | State::StepInProgress | State::Fatal
+            ),
+            "{s}"
+        );
+        assert_eq!(
+            Call::SetReal.is_allowed_in(s),
+            matches!(
+                s,
+                State::Instantiated | State::InitializationMode | State::StepComplete
+            )
+        );
+        assert_eq!(
+            Call::Terminate.is_allowed_in(s),
+            matches!(s, State::StepComplete | State::StepFailed)
+        );
+        assert_eq!(
+            Call::SetFmuState.is_allowed_in(s),
+            !matches!(s, State::StepInProgress | State::Fatal)
+        );
+        assert_eq!(State::from_code(s.code()), Some(s));
+    }
+    assert!(Call::FreeInstance.is_allowed_in(State::Fatal));
+    assert!(!Call::Reset.is_allowed_in(State::Fatal));
+}

@@ -188,3 +188,23 @@ fn instances_on_two_threads_match_the_serial_run() {
     assert_eq!(parallel, serial);
     assert_ne!(serial[0], serial[1]);
 }
+
+#[test]
+fn solver_failure_is_an_error_and_keeps_the_last_state() {
+    let fmu = Fmu::new("diverge");
+    assert_eq!(fmu.set_integer(vr::LOAD_SOURCE, 7), fmi2OK); // coupled
+    fmu.start(0.0, None);
+    fmu.steps(0.0, 1e-3, 2);
+    let before = fmu.reals(&vr::OUTPUTS);
+    assert_eq!(fmu.set_real(vr::T_IN, 1e308), fmi2OK);
+    assert_eq!(fmu.do_step(2e-3, 1.0), fmi2Error);
+    assert!(
+        fmu.logged(&["fmi2DoStep", "the integration from t = 0.002", "failed"]),
+        "{:?}",
+        fmu.messages()
+    );
+    // State error: values can be read, they are those of the last communication point.
+    assert_eq!(bits(&fmu.reals(&vr::OUTPUTS)), bits(&before));
+    assert_eq!(fmu.do_step(2e-3, 1e-3), fmi2Error);
+    assert_eq!(fmu.reset(), fmi2OK);
+}

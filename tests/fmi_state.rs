@@ -199,3 +199,51 @@ fn serialize_checks_the_size() {
     fmu.free_state(saved);
     assert_eq!(fmu.reset(), fmi2OK);
 }
+
+/// Runs the continuation of a serialized state in a child process (this test binary
+/// again, selected by an environment variable) and compares its trace bit by bit.
+#[test]
+fn serialized_state_continues_bit_identically_in_another_process() {
+    const CHILD: &str = "PLANETARY_GEAR_FMU_STATE_FILE";
+    if let Some(path) = std::env::var_os(CHILD) {
+        let path = std::path::PathBuf::from(path);
+        let bytes = std::fs::read(&path).unwrap();
+        let fmu = Fmu::new("child");
+        let state = fmu.deserialize(&bytes).expect("deserialized in the child");
+        assert_eq!(fmu.set_state(state), fmi2OK);
+        fmu.free_state(state);
+        let out: Vec<u8> = trace(&fmu, 0.025, 40)
+            .iter()
+            .flat_map(|b| b.to_le_bytes())
+            .collect();
+        std::fs::write(path.with_extension("trace"), out).unwrap();
+        return;
+    }
+    let fmu = started("parent");
+    trace(&fmu, 0.0, 25);
+    let saved = fmu.get_state();
+    let bytes = fmu.serialize(saved);
+    fmu.free_state(saved);
+    let expected = trace(&fmu, 0.025, 40);
+
+    let path =
+        std::env::temp_dir().join(format!("planetary-gear-state-{}.bin", std::process::id()));
+    std::fs::write(&path, &bytes).unwrap();
+    let status = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "serialized_state_continues_bit_identically_in_another_process",
+        ])
+        .env(CHILD, &path)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = std::fs::read(path.with_extension("trace")).unwrap();
+    let _ = std::fs::remove_file(&path);
+    let _ = std::fs::remove_file(path.with_extension("trace"));
+    let got: Vec<u64> = out
+        .chunks_exact(8)
+        .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    assert_eq!(got, expected);
+}

@@ -1,5 +1,5 @@
-//! The exported FMI 2.0 functions: the common and Co-Simulation sets, 32 symbols and
-//! nothing else.
+//! The exported FMI 2.0 functions: the complete common and Co-Simulation sets (34
+//! symbols) and nothing else.
 //!
 //! Each function is one line into the boundary ([`with_instance`], or [`guard`] for
 //! the calls without an instance), which catches panics, checks the component and

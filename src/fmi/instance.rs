@@ -382,9 +382,9 @@ impl Instance {
             let message = format!(
                 "fmi2DoStep: t = {now} -> {target}: {} steps, {} rejected, {} \
                  right-hand-side calls (total {} / {} / {})",
-                stats.steps - stats_before.steps,
-                stats.rejected - stats_before.rejected,
-                stats.rhs_calls - stats_before.rhs_calls,
+                stats.steps.saturating_sub(stats_before.steps),
+                stats.rejected.saturating_sub(stats_before.rejected),
+                stats.rhs_calls.saturating_sub(stats_before.rhs_calls),
                 stats.steps,
                 stats.rejected,
                 stats.rhs_calls

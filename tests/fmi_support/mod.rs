@@ -110,9 +110,6 @@ pub struct Fmu {
     _name: CString,
 }
 
-// The tests move instances to other threads only as a whole (one thread at a time).
-unsafe impl Send for Fmu {}
-
 impl Fmu {
     /// Instantiates with the given arguments; `c` may be null.
     pub fn try_new(name: Option<&str>, fmu_type: fmi2Type, guid: &str, logging_on: bool) -> Fmu {
