@@ -118,21 +118,20 @@ fn step_past_the_stop_time_is_refused() {
 }
 
 #[test]
-fn inputs_set_between_steps_act_from_the_next_step() {
+fn inputs_set_between_steps_feed_through_and_act_over_the_next_step() {
     let fmu = Fmu::new("inputs");
     assert_eq!(fmu.set_integer(vr::LOAD_SOURCE, 3), fmi2OK); // torque_input
     fmu.start(0.0, None);
     fmu.steps(0.0, 1e-3, 10);
-    let before = fmu.real(vr::T_C);
-    assert_eq!(before, 700e3);
+    assert_eq!(fmu.real(vr::T_C), 700e3);
+    let x_before = fmu.real(vr::X_SP1);
     assert_eq!(fmu.set_real(vr::T_IN, 350e3), fmi2OK);
-    assert_eq!(
-        fmu.real(vr::T_C),
-        before,
-        "outputs of the last step until the next one"
-    );
+    // Direct feedthrough of the load; the state is unchanged until the step.
+    assert_eq!(fmu.real(vr::T_C), 350e3);
+    assert_eq!(fmu.real(vr::X_SP1).to_bits(), x_before.to_bits());
     assert_eq!(fmu.do_step(0.01, 1e-3), fmi2OK);
     assert_eq!(fmu.real(vr::T_C), 350e3);
+    assert_ne!(fmu.real(vr::X_SP1), x_before);
 }
 
 #[test]
@@ -195,8 +194,9 @@ fn solver_failure_is_an_error_and_keeps_the_last_state() {
     assert_eq!(fmu.set_integer(vr::LOAD_SOURCE, 7), fmi2OK); // coupled
     fmu.start(0.0, None);
     fmu.steps(0.0, 1e-3, 2);
-    let before = fmu.reals(&vr::OUTPUTS);
     assert_eq!(fmu.set_real(vr::T_IN, 1e308), fmi2OK);
+    let before = fmu.reals(&vr::OUTPUTS);
+    assert_eq!(fmu.real(vr::T_C), 1e308);
     assert_eq!(fmu.do_step(2e-3, 1.0), fmi2Error);
     assert!(
         fmu.logged(&["fmi2DoStep", "the integration from t = 0.002", "failed"]),

@@ -15,8 +15,9 @@
 //! same double as one step of 0.01, and outputs at common communication points of
 //! different step sizes are evaluated at bit-identical times.
 //!
-//! Inputs set in the state stepComplete are used from the next fmi2DoStep on; outputs
-//! read before it are those at the end of the last step.
+//! Inputs set in the state stepComplete are held over the next fmi2DoStep; outputs
+//! with direct feedthrough (the load terms) reflect them at once, the state-dependent
+//! part of the outputs changes with the step.
 
 use std::ffi::{CStr, CString};
 use std::mem::MaybeUninit;
@@ -238,14 +239,21 @@ impl Instance {
             .map_err(refuse_variable)
     }
 
+    /// fmi2SetReal. After initialisation only inputs can be set; they are handed to
+    /// the simulation at once, so that outputs with direct feedthrough (declared in
+    /// the ModelStructure) reflect them at the current communication point, and they
+    /// are held over the next step.
     pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {
         let phase = self.phase();
-        for (&r, &x) in vr.iter().zip(value) {
+        let result = vr.iter().zip(value).try_for_each(|(&r, &x)| {
             self.variables
                 .set_real(r, x, phase)
-                .map_err(refuse_variable)?;
+                .map_err(refuse_variable)
+        });
+        if let Some(sim) = self.simulation.as_mut() {
+            sim.set_inputs(self.variables.inputs);
         }
-        Ok(fmi2OK)
+        result.map(|()| fmi2OK)
     }
 
     pub fn get_integer(
