@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 
 have_libclang() {
     ldconfig -p 2>/dev/null | grep -qE 'libclang(-[0-9.]+)?\.so' ||
-        ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1
+        ls /usr/lib/llvm-*/lib/libclang.so* /usr/lib/llvm-*/lib/libclang-[0-9]*.so* >/dev/null 2>&1
 }
 
 [ "${1:-}" = "--test" ] || exit 0
