@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
 cargo test --release
 cargo run --release --quiet -- fmu
-.venv/bin/python -m pytest -q tests/python
+# -s: the tests print the wall time of the default experiment in fmpy.
+.venv/bin/python -m pytest -q -s tests/python

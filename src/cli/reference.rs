@@ -177,7 +177,10 @@ impl InputSignals {
                 .into());
             }
             let time = values[0];
-            if rows.last().is_some_and(|(last, _)| !(time > *last)) {
+            if !time.is_finite() {
+                return Err(format!("inputs file, line {row}: time {time} is not finite").into());
+            }
+            if rows.last().is_some_and(|(last, _)| time <= *last) {
                 return Err(
                     format!("inputs file, line {row}: times must increase ({time})").into(),
                 );

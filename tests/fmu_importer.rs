@@ -1,0 +1,169 @@
+//! The packaged `.fmu` imported and run by the `fmi` crate's FMI 2.0 importer (an
+//! independent host: it unpacks the archive, reads the model description with its
+//! own schema and loads the binary).
+//!
+//! The FMU is packaged first by running this crate's executable with `fmu` (the
+//! executable and the `cdylib` it packages are built by `cargo test` itself), so the
+//! tests work from a clean checkout. Each instance is owned by the importer, which
+//! frees its saved FMU states and the instance when dropped.
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::sync::OnceLock;
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
+use planetary_gear::fmi::variables::{vr, Causality, GUID, VARIABLES};
+
+const STEP: f64 = 0.01;
+
+/// Packages the FMU once per test binary and returns its path.
+fn fmu() -> &'static PathBuf {
+    static FMU: OnceLock<PathBuf> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let exe = PathBuf::from(env!("CARGO_BIN_EXE_planetary-gear"));
+        let output = Command::new(&exe)
+            .arg("fmu")
+            .output()
+            .expect("run the planetary-gear executable");
+        assert!(
+            output.status.success(),
+            "`planetary-gear fmu` failed: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let target = exe.parent().and_then(|p| p.parent()).expect("target dir");
+        let path = target.join("fmu").join("PlanetaryGear.fmu");
+        assert!(path.is_file(), "{} was not written", path.display());
+        path
+    })
+}
+
+fn import_fmu() -> Fmi2Import {
+    fmi::import::from_path::<Fmi2Import>(fmu()).expect("import the FMU")
+}
+
+/// The value references of all outputs, in the model description's order.
+fn outputs() -> Vec<u32> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+/// An initialised Co-Simulation instance at t = 0.
+fn start(import: &Fmi2Import, name: &str, stop: f64) -> InstanceCS {
+    let mut instance = import
+        .instantiate_cs(name, false, false)
+        .expect("instantiate");
+    FmiInstance::enter_initialization_mode(&mut instance, Some(1e-6), 0.0, Some(stop))
+        .expect("setup and enter initialization mode");
+    FmiInstance::exit_initialization_mode(&mut instance).expect("exit initialization mode");
+    instance
+}
+
+/// Steps `n` times from communication point `k0`, returning the outputs after each.
+fn run(instance: &mut InstanceCS, k0: usize, n: usize) -> Vec<Vec<f64>> {
+    let vrs = outputs();
+    (k0..k0 + n)
+        .map(|k| {
+            let t = k as f64 * STEP;
+            let next = (k + 1) as f64 * STEP;
+            instance.do_step(t, next - t, true).expect("fmi2DoStep");
+            let mut values = vec![0.0; vrs.len()];
+            instance.get_real(&vrs, &mut values).expect("fmi2GetReal");
+            values
+        })
+        .collect()
+}
+
+fn bits(rows: &[Vec<f64>]) -> Vec<Vec<u64>> {
+    rows.iter()
+        .map(|r| r.iter().map(|x| x.to_bits()).collect())
+        .collect()
+}
+
+#[test]
+fn the_importer_reads_the_packaged_description() {
+    let import = import_fmu();
+    let description = import.model_description();
+    assert_eq!(description.guid, GUID);
+    assert_eq!(
+        description
+            .co_simulation
+            .as_ref()
+            .map(|cs| cs.model_identifier.as_str()),
+        Some("PlanetaryGear")
+    );
+}
+
+#[test]
+fn a_few_hundred_steps_give_finite_plausible_outputs() {
+    let import = import_fmu();
+    let mut instance = start(&import, "steps", 10.0);
+    let rows = run(&mut instance, 0, 300);
+    let vrs = outputs();
+    let index = |r: u32| vrs.iter().position(|&x| x == r).unwrap();
+    for row in &rows {
+        assert!(row.iter().all(|x| x.is_finite()));
+        let v = row[index(vr::real::V)];
+        assert!(v > 0.0 && v < 40.0, "v = {v}");
+        assert!(row[index(vr::real::F_MESH)] >= 0.0);
+    }
+    let mut rated = [0.0];
+    instance
+        .get_real(&[vr::real::F_MESH_RATED], &mut rated)
+        .expect("calculated parameter");
+    assert!(rated[0] > 1e5, "F_mesh_rated = {}", rated[0]);
+    assert_eq!(instance.last_successful_time().unwrap(), 300.0 * STEP);
+    FmiInstance::terminate(&mut instance).expect("fmi2Terminate");
+}
+
+#[test]
+fn a_restored_fmu_state_reruns_bit_identically() {
+    let import = import_fmu();
+    let mut instance = start(&import, "state", 10.0);
+    run(&mut instance, 0, 50);
+    let saved = instance.get_fmu_state().expect("fmi2GetFMUstate");
+    let first = run(&mut instance, 50, 100);
+    instance
+        .set_fmu_state(&saved)
+        .ok()
+        .expect("fmi2SetFMUstate");
+    let again = run(&mut instance, 50, 100);
+    assert_eq!(bits(&first), bits(&again));
+
+    // Through the serialized form as well.
+    let bytes = instance
+        .serialize_fmu_state(&saved)
+        .expect("serialize the state");
+    assert!(!bytes.is_empty());
+    let restored = instance
+        .deserialize_fmu_state(&bytes)
+        .expect("deserialize the state");
+    instance
+        .set_fmu_state(&restored)
+        .ok()
+        .expect("fmi2SetFMUstate");
+    let third = run(&mut instance, 50, 100);
+    assert_eq!(bits(&first), bits(&third));
+}
+
+#[test]
+fn two_instances_at_once_give_identical_results() {
+    let import = import_fmu();
+    let mut a = start(&import, "a", 10.0);
+    let mut b = start(&import, "b", 10.0);
+    let mut rows_a = Vec::new();
+    let mut rows_b = Vec::new();
+    for k in 0..200 {
+        rows_a.extend(run(&mut a, k, 1));
+        rows_b.extend(run(&mut b, k, 1));
+    }
+    assert_eq!(bits(&rows_a), bits(&rows_b));
+    // And a second import (another unpacked copy, the same library) agrees too.
+    let other = import_fmu();
+    let mut c = start(&other, "c", 10.0);
+    assert_eq!(bits(&run(&mut c, 0, 200)), bits(&rows_a));
+}

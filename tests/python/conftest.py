@@ -1,0 +1,71 @@
+"""Shared fixtures of the FMI host tests.
+
+The FMU is the packaged ``<target>/fmu/PlanetaryGear.fmu`` and the native reference
+is ``<target>/release/planetary-gear reference``, where ``<target>`` is
+``$CARGO_TARGET_DIR`` (relative to the repository root) or ``target``.
+``scripts/test.sh`` builds both before it runs pytest.
+"""
+
+import csv
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+FMU = TARGET / "fmu" / "PlanetaryGear.fmu"
+BINARY = TARGET / "release" / "planetary-gear"
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    if not FMU.is_file():
+        pytest.fail(f"{FMU} is missing: build it with `cargo run --release -- fmu`")
+    return str(FMU)
+
+
+@pytest.fixture(scope="session")
+def reference(tmp_path_factory):
+    """Runs the native core like an FMI host (the `reference` subcommand) and returns
+    its outputs as a structured array with the column names of its header."""
+    if not BINARY.is_file():
+        pytest.fail(f"{BINARY} is missing: build it with `cargo build --release`")
+    directory = tmp_path_factory.mktemp("reference")
+    runs = iter(range(1_000_000))
+
+    def run(source, stop, step, inputs=None, settings=()):
+        n = next(runs)
+        out = directory / f"run{n}.csv"
+        command = [str(BINARY), "reference", "--source", source, "--stop", repr(stop),
+                   "--step", repr(step), "--out", str(out)]
+        for name, value in settings:
+            command += ["--set", f"{name}={value}"]
+        if inputs is not None:
+            path = directory / f"inputs{n}.csv"
+            write_csv(path, inputs)
+            command += ["--inputs", str(path)]
+        subprocess.run(command, check=True, capture_output=True, text=True)
+        return read_csv(out)
+
+    return run
+
+
+def write_csv(path, table):
+    """Writes a structured array as CSV with round-trip numbers (repr)."""
+    names = table.dtype.names
+    with open(path, "w", newline="") as f:
+        f.write(",".join(names) + "\n")
+        for row in table:
+            f.write(",".join(repr(float(row[n])) for n in names) + "\n")
+
+
+def read_csv(path):
+    """Reads a CSV of numbers into a structured float64 array (exact parsing)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    names = rows[0]
+    values = [tuple(float(x) for x in row) for row in rows[1:]]
+    return np.array(values, dtype=[(n, np.float64) for n in names])

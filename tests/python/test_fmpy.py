@@ -1,0 +1,173 @@
+"""The packaged FMU in fmpy: validation, every load source against the native core
+bit for bit, seeds, communication-step independence and the default experiment.
+
+Inputs are piecewise constant: a step signal whose value changes exactly at the
+communication points ``t_k = k·h`` (duplicated time points, computed as fmpy computes
+its communication points), so fmpy applies ``u_k`` for the step starting at ``t_k``
+without interpolating. The inputs are also recorded (``output=``) to check what the
+FMU actually held: after the step from ``t_k`` it reports ``u_k``.
+"""
+
+import time
+
+import fmpy
+from fmpy.validation import validate_fmu
+import numpy as np
+import pytest
+from fmpy import read_model_description
+
+H = 0.01
+STOP = 3.0
+
+SOURCES = ["weibull_wind", "wind_input", "torque_input", "speed_input",
+           "torque_speed_input", "cyclic", "coupled"]
+
+RATIO = 1 + 99 / 21  # carrier-to-sun ratio at the start values (z_r = 99, z_s = 21)
+
+
+@pytest.fixture(scope="module")
+def description(fmu_path):
+    return read_model_description(fmu_path)
+
+
+@pytest.fixture(scope="module")
+def outputs(description):
+    return [v.name for v in description.modelVariables if v.causality == "output"]
+
+
+def input_values(source, t):
+    """The input signals a load source needs, as functions of the step start times."""
+    torque = 700e3 * (1 + 0.1 * np.sin(2 * np.pi * 0.8 * t))
+    speed = 2.1428 * (1 + 0.05 * np.sin(2 * np.pi * 0.5 * t))
+    return {
+        "weibull_wind": {},
+        "wind_input": {"v_wind": 10.0 + 3.0 * np.sin(2 * np.pi * 0.4 * t)},
+        "torque_input": {"T_in": torque},
+        "speed_input": {"omega_in": speed},
+        "torque_speed_input": {"T_in": torque, "omega_in": speed},
+        "cyclic": {},
+        # The generator load balances the carrier torque through the ratio, with a
+        # small offset, so the free rigid-body motion does not run away.
+        "coupled": {"T_in": torque, "T_gen": torque / RATIO - 50.0},
+    }[source]
+
+
+def step_signal(values, stop, h):
+    """A signal for fmpy whose value u_k holds from t_k = k·h to t_{k+1}."""
+    n = int(round(stop / h))
+    t = np.arange(n) * h
+    names = list(values)
+    times = [t[0]]
+    rows = [[values[name][0] for name in names]]
+    for k in range(1, n):
+        times += [t[k], t[k]]
+        rows += [[values[name][k - 1] for name in names], [values[name][k] for name in names]]
+    times.append(n * h)
+    rows.append([values[name][n - 1] for name in names])
+    signal = np.array([(tk, *row) for tk, row in zip(times, rows)],
+                      dtype=[("time", np.float64)] + [(name, np.float64) for name in names])
+    steps = np.array([(tk, *(values[name][k] for name in names)) for k, tk in enumerate(t)],
+                     dtype=signal.dtype)
+    return signal, steps
+
+
+def simulate(fmu_path, outputs, source, stop=STOP, h=H, values=None, start_values=None,
+             extra=()):
+    start = {"load_source": SOURCES.index(source) + 1}
+    start.update(start_values or {})
+    signal = None
+    steps = None
+    if values:
+        signal, steps = step_signal(values, stop, h)
+    result = fmpy.simulate_fmu(fmu_path, start_time=0.0, stop_time=stop, output_interval=h,
+                               start_values=start, input=signal,
+                               output=list(outputs) + list(values or {}) + list(extra))
+    return result, steps
+
+
+def assert_bit_identical(result, ref, names):
+    assert len(result) == len(ref)
+    np.testing.assert_allclose(result["time"], ref["time"], rtol=1e-12, atol=0)
+    for name in names:
+        a, b = result[name], ref[name]
+        mismatch = np.flatnonzero(a.view(np.uint64) != b.view(np.uint64))
+        assert mismatch.size == 0, (
+            f"{name}: {mismatch.size} values differ, first at t = {result['time'][mismatch[0]]}: "
+            f"{a[mismatch[0]]!r} (fmpy) vs {b[mismatch[0]]!r} (native)")
+
+
+def test_validate_fmu_reports_no_problem(fmu_path):
+    assert validate_fmu(fmu_path) == []
+
+
+@pytest.mark.parametrize("source", SOURCES)
+def test_every_load_source_matches_the_native_core_bit_for_bit(fmu_path, outputs, reference,
+                                                               source):
+    t = np.arange(int(round(STOP / H))) * H
+    values = input_values(source, t)
+    result, steps = simulate(fmu_path, outputs, source, values=values)
+    for name in values:
+        # What the FMU held: the initial value, then u_k after the step from t_k.
+        held = result[name]
+        assert held[0] == steps[name][0]
+        assert np.array_equal(held[1:], steps[name]), f"{name} was not applied as given"
+    ref = reference(source, STOP, H, inputs=steps if values else None)
+    assert_bit_identical(result, ref, outputs)
+    for name in outputs:
+        assert np.all(np.isfinite(result[name])), name
+
+
+def test_same_seed_gives_identical_results_and_another_seed_differs(fmu_path, outputs):
+    a, _ = simulate(fmu_path, outputs, "weibull_wind", start_values={"seed": 1})
+    b, _ = simulate(fmu_path, outputs, "weibull_wind", start_values={"seed": 1})
+    c, _ = simulate(fmu_path, outputs, "weibull_wind", start_values={"seed": 2})
+    for name in outputs:
+        assert np.array_equal(a[name], b[name]), name
+    assert not np.array_equal(a["v"], c["v"])
+    assert not np.array_equal(a["F_sp1"], c["F_sp1"])
+
+
+def test_other_seed_matches_the_native_core(fmu_path, outputs, reference):
+    result, _ = simulate(fmu_path, outputs, "weibull_wind", start_values={"seed": 7})
+    ref = reference("weibull_wind", STOP, H, settings=[("seed", 7)])
+    assert_bit_identical(result, ref, outputs)
+
+
+def test_communication_step_1_ms_and_10_ms_agree(fmu_path, outputs):
+    forces = [name for name in outputs if name.startswith("F_")]
+    fine, _ = simulate(fmu_path, outputs, "weibull_wind", h=0.001, extra=["F_mesh_rated"])
+    coarse, _ = simulate(fmu_path, outputs, "weibull_wind", h=0.01)
+    rated = fine["F_mesh_rated"][-1]
+    assert rated > 0
+    common = fine[::10]
+    assert len(common) == len(coarse)
+    np.testing.assert_allclose(common["time"], coarse["time"], rtol=1e-12, atol=1e-15)
+    # The wind is a pure function of time: identical wherever the times are.
+    same_time = common["time"] == coarse["time"]
+    assert same_time.mean() > 0.5
+    assert np.array_equal(common["v"][same_time], coarse["v"][same_time])
+    np.testing.assert_allclose(common["v"], coarse["v"], rtol=1e-12)
+    for name in forces:
+        worst = np.max(np.abs(common[name] - coarse[name]))
+        assert worst <= 1e-3 * rated, f"{name}: {worst} N > 0.1 % of {rated} N"
+
+
+def test_default_experiment_with_fmpy_defaults(fmu_path, outputs, description):
+    experiment = description.defaultExperiment
+    began = time.perf_counter()
+    result = fmpy.simulate_fmu(fmu_path, output=outputs)
+    defaults_wall = time.perf_counter() - began
+    assert result["time"][0] == float(experiment.startTime)
+    assert result["time"][-1] == pytest.approx(float(experiment.stopTime))
+    for name in outputs:
+        assert np.all(np.isfinite(result[name])), name
+    step = float(experiment.stepSize)
+    began = time.perf_counter()
+    full = fmpy.simulate_fmu(fmu_path, output_interval=step, output=outputs)
+    full_wall = time.perf_counter() - began
+    assert len(full) == int(round(float(experiment.stopTime) / step)) + 1
+    assert np.all(np.isfinite(full["F_sp1"]))
+    print(f"\nfmpy, default experiment ({experiment.stopTime} s): fmpy's defaults "
+          f"(communication step {result['time'][1] - result['time'][0]:g} s, "
+          f"{len(result) - 1} steps) {defaults_wall:.2f} s wall; "
+          f"stepSize {step:g} s ({len(full) - 1} steps) {full_wall:.2f} s wall")
