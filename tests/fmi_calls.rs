@@ -130,13 +130,7 @@ fn do_step_before_initialisation_is_an_illegal_call() {
     let fmu = Fmu::new("early");
     assert_eq!(fmu.do_step(0.0, 1e-3), fmi2Error);
     assert!(fmu.logged(&["fmi2DoStep", "illegal call sequence", "instantiated"]));
-    // The standard's error state: only reading, restoring, reset and free remain.
-    assert_eq!(fmu.setup(0.0, None), fmi2Error);
-    assert!(fmu.logged(&[
-        "fmi2SetupExperiment",
-        "illegal call sequence in state error"
-    ]));
-    assert_eq!(fmu.reset(), fmi2OK);
+    // A rejected call changes nothing: the instance is still instantiated.
     assert_eq!(fmu.setup(0.0, None), fmi2OK);
     assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, fmi2Error);
     assert!(fmu.logged(&[
@@ -212,6 +206,10 @@ fn invalid_parameter_is_refused_when_initialisation_ends() {
             m[0].text
         );
     }
+    // Nothing is lost: still in initialisation mode, the parameter can be corrected.
+    assert_eq!(fmu.set_real(vr::K_SP, 1.0e9), fmi2OK);
+    assert_eq!(fmu.exit_init(), fmi2OK);
+    assert_eq!(fmu.do_step(0.0, 1e-3), fmi2OK);
 }
 
 #[test]

@@ -50,11 +50,19 @@ fn restoring_a_state_repeats_the_run_bit_identically() {
 
 #[test]
 fn restoring_recovers_from_the_error_state() {
-    let fmu = started("recover");
-    trace(&fmu, 0.0, 5);
+    let fmu = Fmu::new("recover");
+    assert_eq!(fmu.set_integer(vr::LOAD_SOURCE, 7), fmi2OK); // coupled
+    fmu.start(0.0, None);
+    fmu.steps(0.0, 1e-3, 5);
     let saved = fmu.get_state();
+    // A wrong communication point is only rejected: the instance goes on.
     assert_eq!(fmu.do_step(0.5, 1e-3), fmi2Error);
-    assert_eq!(fmu.do_step(0.005, 1e-3), fmi2Error); // state error
+    assert_eq!(fmu.do_step(0.005, 1e-3), fmi2OK);
+    // A diverging integration fails: the instance enters the state error.
+    assert_eq!(fmu.set_real(vr::T_IN, 1e308), fmi2OK);
+    assert_eq!(fmu.do_step(0.006, 1.0), fmi2Error);
+    assert_eq!(fmu.do_step(0.006, 1e-3), fmi2Error);
+    assert!(fmu.logged(&["fmi2DoStep", "illegal call sequence in state error"]));
     assert_eq!(fmu.set_state(saved), fmi2OK);
     assert_eq!(fmu.do_step(0.005, 1e-3), fmi2OK);
     fmu.free_state(saved);
@@ -190,12 +198,8 @@ fn serialize_checks_the_size() {
     assert!(fmu.logged(&["fmi2SerializeFMUstate", "fmi2SerializedFMUstateSize"]));
     assert_eq!(fmu.set_state(std::ptr::null_mut()), fmi2Error);
     assert!(fmu.logged(&["fmi2SetFMUstate", "null pointer"]));
-    // In the state error, FMU states can still be used and freed.
-    assert_eq!(
-        fmu.do_step(0.0, 1e-3),
-        fmi2Error,
-        "illegal in the state error"
-    );
+    // After rejected calls the instance is unchanged and its states can be freed.
+    assert_eq!(fmu.do_step(0.0, 1e-3), fmi2OK);
     fmu.free_state(saved);
     assert_eq!(fmu.reset(), fmi2OK);
 }

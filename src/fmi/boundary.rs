@@ -9,10 +9,13 @@
 //! 3. checks the call against the state table ([`Call::is_allowed_in`]); an illegal
 //!    call returns fmi2Error and logs "fmi2Xxx: illegal call sequence in state yyy";
 //! 4. logs the call with its arguments (category logCalls);
-//! 5. logs the reason of a refused call (a [`Refusal`]) and applies the standard's
-//!    rule that an instance that returned fmi2Error is in the state error (only
-//!    fmi2GetXxx, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance remain) and one that
-//!    returned fmi2Fatal in the state fatal.
+//! 5. logs the reason of a refused call (a [`Refusal`]). A *rejected* call (an
+//!    illegal call sequence, a bad argument or value, an invalid parameter set at the
+//!    exit from initialisation) returns fmi2Error and changes nothing, so the host
+//!    loses nothing and may correct the call. A *failed* call (the integration of a
+//!    step failed) puts the instance in the standard's state error, where only
+//!    fmi2GetXxx, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance remain; one that
+//!    returned fmi2Fatal is in the state fatal.
 //!
 //! Calls without an instance use [`guard`]. Array and pointer arguments are turned
 //! into slices and references by [`input`], [`output`] and [`target`], which refuse
@@ -37,14 +40,25 @@ use super::state_machine::{Call, State};
 pub struct Refusal {
     pub status: fmi2Status,
     pub message: String,
+    /// Whether the instance enters the state error (a failure, not a rejection).
+    pub failed: bool,
 }
 
 impl Refusal {
-    /// A call refused with fmi2Error.
+    /// A call rejected with fmi2Error; the instance is left as it was.
     pub fn error(message: impl Into<String>) -> Refusal {
         Refusal {
             status: fmi2Error,
             message: message.into(),
+            failed: false,
+        }
+    }
+
+    /// A call that failed with fmi2Error; the instance enters the state error.
+    pub fn failure(message: impl Into<String>) -> Refusal {
+        Refusal {
+            failed: true,
+            ..Refusal::error(message)
         }
     }
 
@@ -53,6 +67,7 @@ impl Refusal {
         Refusal {
             status: super::abi::fmi2Discard,
             message: message.into(),
+            failed: false,
         }
     }
 }
@@ -135,7 +150,7 @@ fn run(
             instance.logger.log(refusal.status, category, &message);
             if refusal.status == fmi2Fatal {
                 instance.state = State::Fatal;
-            } else if refusal.status == fmi2Error && instance.state != State::Fatal {
+            } else if refusal.failed && instance.state != State::Fatal {
                 instance.state = State::Error;
             }
             refusal.status

@@ -380,7 +380,7 @@ impl Instance {
         sim.set_inputs(inputs);
         if let Err(e) = sim.advance_to(target) {
             sim.restore(&before);
-            return Err(Refusal::error(format!(
+            return Err(Refusal::failure(format!(
                 "the integration from t = {now} to {target} failed: {e}; the instance \
                  keeps the state at t = {now}"
             )));
