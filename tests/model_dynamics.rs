@@ -317,3 +317,80 @@ fn default_tolerance_is_accurate_to_a_tenth_of_a_percent() {
         "max force difference {worst:e} of the rated mesh force"
     );
 }
+
+/// Coupled source: with unbalanced torques the whole stage accelerates as one rigid
+/// body, `ω̇c = (T_in − i T_gen) / (Ic + Js i² + N Jp (a/rp)²)`, while the meshes keep
+/// the static load sharing of the sun torque.
+#[test]
+fn coupled_source_accelerates_as_a_rigid_body() {
+    let p = Params {
+        load_source: LoadSource::Coupled,
+        k_fluct: 0.0,
+        e_sp: 0.0,
+        e_rp: 0.0,
+        ..Params::default()
+    };
+    let d = Derived::new(&p).unwrap();
+    let (t_in, t_gen, omega0) = (600e3, 90e3, 2.0);
+    let inputs = LoadInputs {
+        t_in,
+        t_gen,
+        omega_in: omega0,
+        ..LoadInputs::default()
+    };
+    let mut sim = Simulation::new(p.clone(), SolverSettings::default(), inputs, 0.0).unwrap();
+    let n = PLANETS as f64;
+    let inertia = d.i_c + p.j_s * d.ratio * d.ratio + n * p.j_p * (d.a / d.r_p).powi(2);
+    let acceleration = (t_in - d.ratio * t_gen) / inertia;
+    // Let the start-up transient (the static state of T_in, not of the mix) decay.
+    sim.advance_to(1.0).unwrap();
+    let w1 = sim.outputs().omega_c;
+    sim.advance_to(2.0).unwrap();
+    let out = sim.outputs();
+    let measured = out.omega_c - w1;
+    assert!(
+        (measured / acceleration - 1.0).abs() < 1e-4,
+        "{measured} vs {acceleration} rad/s²"
+    );
+    assert!((out.omega_c - (omega0 + 2.0 * acceleration)).abs() < 1e-3 * acceleration);
+    assert!((out.omega_s / (d.ratio * out.omega_c) - 1.0).abs() < 1e-6);
+    // The sun mesh forces carry the sun torque plus the sun's own inertia load.
+    let sun_torque = t_gen + p.j_s * d.ratio * acceleration;
+    let f_sun = sun_torque / (n * d.rb_s);
+    for f in out.f_sp {
+        assert!(
+            (f / f_sun - 1.0).abs() < 1e-4,
+            "F_sp = {f}, expected {f_sun}"
+        );
+    }
+}
+
+/// Coupled source with balanced torques keeps the reference speed. (With stiffness
+/// fluctuation and mesh errors the meshes also exchange power with the rigid-body
+/// motion: the vibration they dissipate (measured ≈ 1 W for the defaults) is drawn from
+/// it, so there the speed slowly falls.)
+#[test]
+fn coupled_source_with_balanced_torques_keeps_its_speed() {
+    let p = Params {
+        load_source: LoadSource::Coupled,
+        k_fluct: 0.0,
+        e_sp: 0.0,
+        e_rp: 0.0,
+        ..Params::default()
+    };
+    let d = Derived::new(&p).unwrap();
+    let inputs = LoadInputs {
+        t_in: 700e3,
+        t_gen: 700e3 / d.ratio,
+        omega_in: 2.1428,
+        ..LoadInputs::default()
+    };
+    let mut sim = Simulation::new(p, SolverSettings::default(), inputs, 0.0).unwrap();
+    sim.advance_to(5.0).unwrap();
+    let out = sim.outputs();
+    assert!(
+        (out.omega_c / 2.1428 - 1.0).abs() < 1e-9,
+        "omega_c = {}",
+        out.omega_c
+    );
+}
