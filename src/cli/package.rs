@@ -21,8 +21,8 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use planetary_gear::fmi::variables::{
-    default_experiment, enumeration, Causality, Start, VariableInfo, VariableType, ENUMERATIONS,
-    GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
+    default_experiment, enumeration, Causality, Start, VariableInfo, GUID, MODEL_DESCRIPTION,
+    MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
 };
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
@@ -333,15 +333,9 @@ fn documentation() -> String {
         }
         html.push_str("</table>\n");
     }
-    let enumerations = ENUMERATIONS.len();
-    let types = VARIABLES
-        .iter()
-        .filter(|v| v.var_type == VariableType::Enumeration)
-        .count();
     let _ = write!(
         html,
-        "<p class=\"meta\">{} variables ({types} of enumeration type, {enumerations} \
-         enumeration types). Generated from <code>modelDescription.xml</code>.</p>\n\
+        "<p class=\"meta\">{} variables, generated from <code>modelDescription.xml</code>.</p>\n\
          </body>\n</html>\n",
         VARIABLES.len()
     );
