@@ -7,9 +7,11 @@
 //! - [`solver`]: Runge–Kutta integrators on a states/derivatives interface;
 //! - [`simulation`]: model + load + solver, advanced to communication points;
 //! - [`analysis`]: Lyapunov exponents, Poincaré classification, spectra, plots, CSV;
+//! - [`cli`]: the analysis command line (simulate, bifurcation, spectrum3d, orbit);
 //! - [`fmi`]: the FMI 2.0 interface, declared once in `modelDescription/`.
 
 pub mod analysis;
+pub mod cli;
 pub mod fmi;
 pub mod load;
 pub mod model;

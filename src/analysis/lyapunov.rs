@@ -24,7 +24,9 @@
 //! ```
 //!
 //! For maps (e.g. a Poincaré map) the same scheme with one iterate as the interval
-//! gives λ per iterate: [`largest_lyapunov_map`].
+//! gives λ per iterate: [`largest_lyapunov_map`]. [`largest_lyapunov_tracked`] tells its
+//! step closure which trajectory it advances, so that the fiducial can be recorded
+//! in the same pass.
 //!
 //! # Why two trajectories rather than the variational equations
 //!
@@ -285,6 +287,33 @@ pub fn largest_lyapunov_with<const N: usize, E, F>(
 where
     F: FnMut(&mut Vector<N>, f64, f64) -> Result<(), E>,
 {
+    largest_lyapunov_tracked(|y, t_from, t_to, _| step(y, t_from, t_to), t0, y0, params)
+}
+
+/// Which of the two trajectories a step closure of [`largest_lyapunov_tracked`] advances.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Trajectory {
+    /// The reference trajectory, continuous from `y0`.
+    Fiducial,
+    /// The perturbed trajectory, restarted at every renormalisation.
+    Perturbed,
+}
+
+/// [`largest_lyapunov_with`] whose step closure `step(&mut y, t_from, t_to, which)` is
+/// also told which trajectory it advances. In every renormalisation interval the
+/// fiducial is advanced first, then the perturbed one, both from the same `t_from`;
+/// the fiducial states the closure sees form one continuous trajectory, so it can
+/// record that trajectory while the exponent is estimated, or treat the perturbed
+/// state differently (e.g. project it onto an invariant of the fiducial).
+pub fn largest_lyapunov_tracked<const N: usize, E, F>(
+    mut step: F,
+    t0: f64,
+    y0: Vector<N>,
+    params: &LyapunovParams,
+) -> Result<LyapunovEstimate, LyapunovError<E>>
+where
+    F: FnMut(&mut Vector<N>, f64, f64, Trajectory) -> Result<(), E>,
+{
     let state = std::cell::RefCell::new((t0, y0, y0));
     benettin(
         t0,
@@ -293,8 +322,8 @@ where
         |t| {
             let mut s = state.borrow_mut();
             let (t_prev, mut y, mut y_p) = *s;
-            step(&mut y, t_prev, t)?;
-            step(&mut y_p, t_prev, t)?;
+            step(&mut y, t_prev, t, Trajectory::Fiducial)?;
+            step(&mut y_p, t_prev, t, Trajectory::Perturbed)?;
             *s = (t, y, y_p);
             Ok((y, y_p))
         },
@@ -383,6 +412,41 @@ mod tests {
         .unwrap();
         assert!((est.exponent - 0.7).abs() < 1e-6, "{est:?}");
         assert_eq!(est.intervals, 6);
+    }
+
+    #[test]
+    fn tracked_steps_see_the_continuous_fiducial_first() {
+        // ẏ = −y: the fiducial seen by the closure is e^{−t} at every interval end.
+        let params = LyapunovParams {
+            d0: 1e-6,
+            renorm_interval: 0.25,
+            transient: 0.5,
+            duration: 1.0,
+            metric: DistanceMetric::all(1),
+        };
+        let mut seen = Vec::new();
+        let mut last = None;
+        let est = largest_lyapunov_tracked(
+            |y: &mut Vector<1>, t0, t1, which| {
+                if which == Trajectory::Fiducial {
+                    seen.push((t1, y[0] * (-(t1 - t0)).exp()));
+                } else {
+                    assert_eq!(last, Some(Trajectory::Fiducial), "fiducial first");
+                }
+                last = Some(which);
+                y[0] *= (-(t1 - t0)).exp();
+                Ok::<(), ()>(())
+            },
+            0.0,
+            Vector::<1>::new(1.0),
+            &params,
+        )
+        .unwrap();
+        assert!((est.exponent + 1.0).abs() < 1e-9, "{est:?}");
+        assert_eq!(seen.len(), 6);
+        for (t, y) in seen {
+            assert!((y - (-t).exp()).abs() < 1e-12, "y({t}) = {y}");
+        }
     }
 
     #[test]

@@ -1,0 +1,360 @@
+//! `simulate`: time histories of any load source, and the turbine curves.
+//!
+//! Writes `simulate.csv` (one row per output step: time, wind speed in use, carrier
+//! and sun torque and speed, mesh frequency, the six relative mesh displacements and
+//! the six mesh forces) with `simulate.png` (wind speed, carrier torque, carrier
+//! speed, first sun– and ring–planet displacement and force), and `turbine.csv` /
+//! `turbine.png` (carrier torque, speed and power against the wind speed). With
+//! `--duration 600` and `--duration 120` these are the paper's Figures 2, 4 and 6;
+//! the turbine curves are Figure 5.
+//!
+//! Sources with inputs are driven the way a host would drive the FMU, from the same
+//! seeded Weibull wind `v(seed, t)` through the turbine curve, the inputs held over
+//! each output step: `wind_input` gets `v_wind = v`, `torque_input` / `speed_input`
+//! / `torque_speed_input` the curve's torque and/or speed, `coupled` the curve's
+//! torque as `T_in` and `T_in / i` as `T_gen` (starting at the curve's speed of
+//! `v(0)`). The solver is the FMU's (`--set solver=rk4`, `rtol`, `max_step`,
+//! `rk4_step`).
+//!
+//! The chart is drawn from a bounded buffer: per output step beyond
+//! [`PLOT_BUCKETS`] buckets, each bucket keeps its minimum and maximum, so a long
+//! run draws its envelope.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use crate::analysis::csv::CsvWriter;
+use crate::analysis::plot::{save_png, Labels, Panel, Series};
+use crate::load::{LoadInputs, TurbineCurve, WindField};
+use crate::model::{LoadSource, Outputs, PLANETS};
+use crate::simulation::Simulation;
+
+use super::common::CommonArgs;
+use super::{io_error, CliError};
+
+/// Buckets of the plotted envelope (each contributes its minimum and maximum).
+pub const PLOT_BUCKETS: usize = 4000;
+
+/// Options of `simulate`.
+#[derive(Args, Clone, Debug, PartialEq)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Load source by its FMU name: weibull_wind, wind_input, torque_input,
+    /// speed_input, torque_speed_input, cyclic, coupled.
+    #[arg(long, default_value = "weibull_wind")]
+    pub source: String,
+    /// Simulated time [s].
+    #[arg(long, default_value_t = 120.0)]
+    pub duration: f64,
+    /// Output sampling interval [s].
+    #[arg(long, default_value_t = 0.01)]
+    pub dt: f64,
+}
+
+/// What `simulate` wrote.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulateReport {
+    pub source: LoadSource,
+    pub rows: u64,
+    pub duration: f64,
+    pub files: Vec<PathBuf>,
+}
+
+impl std::fmt::Display for SimulateReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let files: Vec<String> = self.files.iter().map(|p| p.display().to_string()).collect();
+        write!(
+            f,
+            "simulate: {} s of {} in {} rows; wrote {}",
+            self.duration,
+            self.source.name(),
+            self.rows,
+            files.join(", ")
+        )
+    }
+}
+
+/// The inputs of `source` at time `t`, from the wind through the turbine curve.
+fn inputs_at(
+    source: LoadSource,
+    wind: &WindField,
+    curve: &TurbineCurve,
+    ratio: f64,
+    t: f64,
+) -> LoadInputs {
+    let v = wind.speed(t);
+    let torque = curve.torque(v);
+    let defaults = LoadInputs::default();
+    match source {
+        LoadSource::WindInput => LoadInputs {
+            v_wind: v,
+            ..defaults
+        },
+        LoadSource::TorqueInput | LoadSource::SpeedInput | LoadSource::TorqueSpeedInput => {
+            LoadInputs {
+                t_in: torque,
+                omega_in: curve.speed(v),
+                ..defaults
+            }
+        }
+        LoadSource::Coupled => LoadInputs {
+            t_in: torque,
+            t_gen: torque / ratio,
+            omega_in: curve.speed(v),
+            v_wind: v,
+        },
+        LoadSource::WeibullWind | LoadSource::Cyclic => defaults,
+    }
+}
+
+/// Plotted quantities, in the chart's units.
+const PLOTTED: usize = 7;
+
+fn plotted(o: &Outputs) -> [f64; PLOTTED] {
+    [
+        o.v,
+        o.t_c / 1e3,
+        o.omega_c * 30.0 / std::f64::consts::PI,
+        o.x_sp[0] * 1e6,
+        o.x_rp[0] * 1e6,
+        o.f_sp[0] / 1e3,
+        o.f_rp[0] / 1e3,
+    ]
+}
+
+/// Min/max envelope of the plotted quantities in fixed buckets of output steps.
+struct Envelope {
+    per_bucket: usize,
+    count: usize,
+    t: Vec<f64>,
+    values: [Vec<f64>; PLOTTED],
+    lo: [f64; PLOTTED],
+    hi: [f64; PLOTTED],
+}
+
+impl Envelope {
+    fn new(total: usize) -> Self {
+        Envelope {
+            per_bucket: total.div_ceil(PLOT_BUCKETS).max(1),
+            count: 0,
+            t: Vec::new(),
+            values: Default::default(),
+            lo: [f64::INFINITY; PLOTTED],
+            hi: [f64::NEG_INFINITY; PLOTTED],
+        }
+    }
+
+    fn push(&mut self, t: f64, v: [f64; PLOTTED]) {
+        for c in 0..PLOTTED {
+            self.lo[c] = self.lo[c].min(v[c]);
+            self.hi[c] = self.hi[c].max(v[c]);
+        }
+        self.count += 1;
+        if self.count == self.per_bucket {
+            self.flush(t);
+        }
+    }
+
+    fn flush(&mut self, t: f64) {
+        if self.count == 0 {
+            return;
+        }
+        if self.per_bucket == 1 {
+            self.t.push(t);
+            for c in 0..PLOTTED {
+                self.values[c].push(self.lo[c]);
+            }
+        } else {
+            self.t.extend([t, t]);
+            for c in 0..PLOTTED {
+                self.values[c].extend([self.lo[c], self.hi[c]]);
+            }
+        }
+        self.count = 0;
+        self.lo = [f64::INFINITY; PLOTTED];
+        self.hi = [f64::NEG_INFINITY; PLOTTED];
+    }
+}
+
+/// Runs `simulate`.
+pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
+    let source = LoadSource::from_name(&args.source).ok_or_else(|| {
+        let names: Vec<&str> = LoadSource::ALL.iter().map(|s| s.name()).collect();
+        CliError::Usage(format!(
+            "unknown --source '{}'; sources are: {}",
+            args.source,
+            names.join(", ")
+        ))
+    })?;
+    if !(args.duration.is_finite() && args.duration > 0.0 && args.dt > 0.0 && args.dt.is_finite()) {
+        return Err(CliError::Usage(format!(
+            "--duration and --dt must be positive, got {} and {}",
+            args.duration, args.dt
+        )));
+    }
+    let mut config = args.common.config()?;
+    config.params.load_source = source;
+    let derived = config.validate()?;
+    let out = &args.common.out;
+    let steps = (args.duration / args.dt).round().max(1.0) as usize;
+
+    let probe_wind = WindField::new(
+        config.params.seed as u32 as u64,
+        config.params.weibull_k,
+        config.params.weibull_c,
+        config.params.wind_sample_period,
+    );
+    let curve = TurbineCurve::new(&config.params);
+    let inputs = |t: f64| inputs_at(source, &probe_wind, &curve, derived.ratio, t);
+    let mut sim = Simulation::new(config.params.clone(), config.solver, inputs(0.0), 0.0)?;
+
+    let csv_path = out.join("simulate.csv");
+    let mut header = vec!["t", "v", "T_c", "omega_c", "T_s", "omega_s", "f_mesh"];
+    let names: Vec<String> = ["x_sp", "x_rp", "F_sp", "F_rp"]
+        .iter()
+        .flat_map(|q| (1..=PLANETS).map(move |i| format!("{q}{i}")))
+        .collect();
+    header.extend(names.iter().map(String::as_str));
+    let mut csv = CsvWriter::create(&csv_path, &header).map_err(io_error(&csv_path))?;
+    let mut envelope = Envelope::new(steps + 1);
+    for n in 0..=steps {
+        let t = n as f64 * args.dt;
+        if n > 0 {
+            sim.set_inputs(inputs((n - 1) as f64 * args.dt));
+            sim.advance_to(t)
+                .map_err(|e| CliError::Solver(format!("simulate: {e}")))?;
+        }
+        let o = sim.outputs();
+        let mut row = vec![t, o.v, o.t_c, o.omega_c, o.t_s, o.omega_s, o.f_mesh];
+        for q in [o.x_sp, o.x_rp, o.f_sp, o.f_rp] {
+            row.extend(q);
+        }
+        csv.write_values(&row).map_err(io_error(&csv_path))?;
+        envelope.push(t, plotted(&o));
+    }
+    envelope.flush(steps as f64 * args.dt);
+    let rows = csv.rows();
+    csv.finish().map_err(io_error(&csv_path))?;
+
+    let png_path = out.join("simulate.png");
+    let e = &envelope;
+    let series = |c: usize, name: &'static str| Series {
+        name,
+        x: &e.t,
+        y: &e.values[c],
+    };
+    let (wind, torque, speed) = ([series(0, "")], [series(1, "")], [series(2, "")]);
+    let displacement = [series(3, "x_sp1"), series(4, "x_rp1")];
+    let force = [series(5, "F_sp1"), series(6, "F_rp1")];
+    let title = format!("Wind speed ({} s, source {})", args.duration, source.name());
+    let panels = [
+        Panel::Lines {
+            labels: Labels {
+                title: &title,
+                x: "t [s]",
+                y: "v [m/s]",
+            },
+            series: &wind,
+        },
+        Panel::Lines {
+            labels: Labels {
+                title: "Carrier torque",
+                x: "t [s]",
+                y: "T_c [kN·m]",
+            },
+            series: &torque,
+        },
+        Panel::Lines {
+            labels: Labels {
+                title: "Carrier speed",
+                x: "t [s]",
+                y: "ω_c [rpm]",
+            },
+            series: &speed,
+        },
+        Panel::Lines {
+            labels: Labels {
+                title: "Relative mesh displacements",
+                x: "t [s]",
+                y: "x [µm]",
+            },
+            series: &displacement,
+        },
+        Panel::Lines {
+            labels: Labels {
+                title: "Mesh forces",
+                x: "t [s]",
+                y: "F [kN]",
+            },
+            series: &force,
+        },
+    ];
+    save_png(&png_path, (1400, 1200), (3, 2), &panels)?;
+
+    let (turbine_csv, turbine_png) = turbine_curves(&curve, &args.common.out)?;
+    Ok(SimulateReport {
+        source,
+        rows,
+        duration: args.duration,
+        files: vec![csv_path, png_path, turbine_csv, turbine_png],
+    })
+}
+
+/// Writes `turbine.csv` (v, T_c, omega_c, P, region from 0 to 30 m/s in 0.05 m/s
+/// steps) and `turbine.png` (torque and speed against wind speed).
+fn turbine_curves(
+    curve: &TurbineCurve,
+    out: &std::path::Path,
+) -> Result<(PathBuf, PathBuf), CliError> {
+    let csv_path = out.join("turbine.csv");
+    let mut csv = CsvWriter::create(&csv_path, &["v", "T_c", "omega_c", "P", "region"])
+        .map_err(io_error(&csv_path))?;
+    let (mut v, mut torque, mut speed) = (Vec::new(), Vec::new(), Vec::new());
+    for j in 0..=600 {
+        let w = j as f64 * 0.05;
+        let (t_c, omega_c) = (curve.torque(w), curve.speed(w));
+        csv.write_values(&[
+            w,
+            t_c,
+            omega_c,
+            t_c * omega_c,
+            curve.region(w) as i32 as f64,
+        ])
+        .map_err(io_error(&csv_path))?;
+        v.push(w);
+        torque.push(t_c / 1e3);
+        speed.push(omega_c * 30.0 / std::f64::consts::PI);
+    }
+    csv.finish().map_err(io_error(&csv_path))?;
+    let png_path = out.join("turbine.png");
+    let panels = [
+        Panel::Lines {
+            labels: Labels {
+                title: "(a) Input torque and wind speed",
+                x: "v [m/s]",
+                y: "T_c [kN·m]",
+            },
+            series: &[Series {
+                name: "",
+                x: &v,
+                y: &torque,
+            }],
+        },
+        Panel::Lines {
+            labels: Labels {
+                title: "(b) Input speed and wind speed",
+                x: "v [m/s]",
+                y: "ω_c [rpm]",
+            },
+            series: &[Series {
+                name: "",
+                x: &v,
+                y: &speed,
+            }],
+        },
+    ];
+    save_png(&png_path, (1200, 500), (1, 2), &panels)?;
+    Ok((csv_path, png_path))
+}

@@ -1,0 +1,543 @@
+//! Integration at given dimensionless mesh frequencies Ω: stroboscopic (Poincaré)
+//! samples, largest Lyapunov exponent and motion class, run in parallel over Ω and
+//! streamed in Ω order.
+//!
+//! # Dimensionless quantities
+//!
+//! Characteristic length `b_c = b_sp`, `ωn = √(k̄sp/me)` ([`Derived::omega_n`]),
+//! `τ = ωn t`, `X = x_sp1/b_c`, `dX/dτ = ẋ_sp1/(b_c ωn)` and the mesh frequency
+//! `Ω = zr ωc/ωn`. A point Ω runs at the constant carrier speed `ωc = Ω ωn/zr`;
+//! the mesh period is `T = 2π/(zr ωc) = 2π/(Ω ωn)`.
+//!
+//! # Loads
+//!
+//! - *cyclic*: `Tc = T_mean (1 + a sin 2πft)` (source `cyclic`, `omega_const = ωc`)
+//!   with `f = r/T`, `r` the option `--fluct-ratio` (1 by default, so that sampling
+//!   at `t = kT` is a true Poincaré section of the periodically forced system);
+//! - *wind*: source `torque_speed_input` with the inputs updated once per mesh
+//!   period, `T_in = curve torque of v(seed, kT)` and `omega_in = ωc`. The wind is
+//!   piecewise constant per period; as it varies on the scale of its sample period
+//!   (1 s by default), the error is `|dv/dt|·T`. The Weibull sample period may be
+//!   set in mesh periods instead (`--wind-sample-periods`).
+//!
+//! # Per Ω
+//!
+//! From the quasi-static equilibrium at `t = 0`, `transient` mesh periods are
+//! discarded and `sampled` periods recorded: `(X, dX/dτ)` exactly at `t = kT` (via
+//! `advance_to`), and `samples_per_period` samples per period for the orbit's extent,
+//! phase portraits and spectra. RK4 takes a whole number of steps per period, at
+//! least the requested number, no step longer than `rk4_step`, and a multiple of the
+//! samples per period, so that every sample lies on the step grid.
+//!
+//! The largest Lyapunov exponent is estimated by the two-trajectory (Benettin)
+//! method over the sampled window, renormalised once per mesh period, after an
+//! alignment of [`LYAPUNOV_ALIGN`] periods taken from the end of the transient. The
+//! distance is measured on the elastic coordinates `ws, wpi` (scale
+//! `ℓ = max(b_sp, F_rated/k̄sp)`) and their rates (scale `ℓ ωn`), `d₀ = 1e-8` (RK4;
+//! `max(1e-8, 100 rtol)` for the adaptive solver, whose step sequences differ between
+//! the two trajectories). The rigid-body rotation is excluded: for sources 1–6
+//! (`Ts = Tc/i`) the momentum `P = M θ̇dev + rbc (mp,eq Σ ẇpi + 2 ms,eq ẇs)`,
+//! `M = Ic + rbc² (N mp,eq + 4 ms,eq)`, is conserved and its conjugate
+//! `C = M θdev + rbc (mp,eq Σ wpi + 2 ms,eq ws)` grows as `C₀ + P t`; a perturbation
+//! of either is neutral (a different carrier phase or speed, not an instability) and
+//! would pin the estimate at 0. The perturbed state is therefore projected onto the
+//! fiducial's `C` and `P` at every renormalisation (its `θdev` and `θ̇dev` are set
+//! from them). The exponent is reported per mesh period (`λT`) and per second.
+//!
+//! The motion is classified by [`classify`] from the Poincaré points `(X, dX/dτ)`
+//! and `λT`, with the orbit's extent (bounding-box diagonal of all samples in the
+//! window) as the reference size.
+
+use std::f64::consts::PI;
+use std::io::IsTerminal;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::analysis::classify::{classify, ClassifyParams, Motion};
+use crate::analysis::lyapunov::{
+    largest_lyapunov_tracked, DistanceMetric, LyapunovError, LyapunovParams, Trajectory,
+};
+use crate::load::{Load, LoadInputs};
+use crate::model::dynamics::index;
+use crate::model::{Derived, LoadSource, Params, State, PLANETS};
+use crate::simulation::{Simulation, SolverKind, SolverSettings};
+
+use super::CliError;
+
+/// Mesh periods of the Lyapunov alignment, taken from the end of the transient.
+pub const LYAPUNOV_ALIGN: usize = 20;
+
+/// The load of a sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LoadKind {
+    /// Cyclic torque with fluctuation frequency `ratio` times the mesh frequency.
+    Cyclic { ratio: f64 },
+    /// Weibull wind torque, updated every mesh period; optionally the wind's sample
+    /// period in mesh periods.
+    Wind { sample_periods: Option<f64> },
+}
+
+/// The integrator of a sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integration {
+    /// RK4 with at least `steps_per_period` steps per mesh period of at most
+    /// `max_step` seconds.
+    Rk4 {
+        steps_per_period: usize,
+        max_step: f64,
+    },
+    /// Dormand–Prince 5(4).
+    Adaptive { rtol: f64, max_step: f64 },
+}
+
+/// Everything a point Ω needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSetup {
+    /// Validated base parameters (load source, speed and cyclic frequency are set per Ω).
+    pub params: Params,
+    pub load: LoadKind,
+    pub integration: Integration,
+    /// Mesh periods discarded.
+    pub transient: usize,
+    /// Mesh periods recorded.
+    pub sampled: usize,
+    /// Samples per mesh period within the recorded window.
+    pub samples_per_period: usize,
+    /// Whether to estimate the Lyapunov exponent and classify.
+    pub lyapunov: bool,
+    /// Whether to keep the per-period samples in [`PointResult::series`].
+    pub keep_series: bool,
+}
+
+/// The result at one Ω.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointResult {
+    /// Dimensionless mesh frequency.
+    pub omega: f64,
+    /// Carrier speed [rad/s].
+    pub omega_c: f64,
+    /// Mesh period [s].
+    pub period: f64,
+    /// `(X, dX/dτ)` at `t = kT`, one per sampled period.
+    pub poincare: Vec<[f64; 2]>,
+    /// `(X, dX/dτ)` at `samples_per_period` instants per sampled period (empty
+    /// unless [`SweepSetup::keep_series`]); the first at the window's start + T/m.
+    pub series: Vec<[f64; 2]>,
+    /// Bounding-box diagonal of all samples of the window in `(X, dX/dτ)`.
+    pub extent: f64,
+    /// Largest Lyapunov exponent per mesh period, `λT` (if requested).
+    pub lyapunov_per_period: Option<f64>,
+    /// Motion class (if the exponent was requested).
+    pub motion: Option<Motion>,
+}
+
+impl PointResult {
+    /// Largest Lyapunov exponent per second.
+    pub fn lyapunov_per_second(&self) -> Option<f64> {
+        self.lyapunov_per_period.map(|l| l / self.period)
+    }
+}
+
+/// Ω values equally spaced from `min` to `max` (`points ≥ 1`; one point is `min`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OmegaGrid {
+    pub min: f64,
+    pub max: f64,
+    pub points: usize,
+}
+
+impl OmegaGrid {
+    /// Checks the range (`0 < min ≤ max`, at least one point).
+    pub fn new(min: f64, max: f64, points: usize) -> Result<OmegaGrid, CliError> {
+        if !(min.is_finite() && max.is_finite() && min > 0.0 && max >= min) {
+            return Err(CliError::Usage(format!(
+                "need 0 < --omega-min <= --omega-max, got {min} and {max}"
+            )));
+        }
+        if points == 0 {
+            return Err(CliError::Usage("--points must be at least 1".into()));
+        }
+        Ok(OmegaGrid { min, max, points })
+    }
+
+    /// The `i`-th value.
+    pub fn at(&self, i: usize) -> f64 {
+        if self.points == 1 {
+            self.min
+        } else {
+            self.min + (self.max - self.min) * i as f64 / (self.points - 1) as f64
+        }
+    }
+}
+
+/// Scales of the dimensionless displacement.
+#[derive(Clone, Copy, Debug)]
+struct Scales {
+    b_c: f64,
+    omega_n: f64,
+}
+
+impl Scales {
+    fn point(&self, x: f64, dx: f64) -> [f64; 2] {
+        [x / self.b_c, dx / (self.b_c * self.omega_n)]
+    }
+}
+
+/// The rigid-body invariants `C` (position) and `P` (momentum) of the module docs.
+#[derive(Clone, Copy, Debug)]
+struct RigidBody {
+    mass: f64,
+    rb_c: f64,
+    m_p: f64,
+    m_s: f64,
+}
+
+impl RigidBody {
+    fn new(d: &Derived) -> Self {
+        RigidBody {
+            mass: d.i_c + d.rb_c * d.rb_c * (PLANETS as f64 * d.m_p_eq + 4.0 * d.m_s_eq),
+            rb_c: d.rb_c,
+            m_p: d.m_p_eq,
+            m_s: d.m_s_eq,
+        }
+    }
+
+    /// The elastic part of `C` (`at = W_S`) or of `P` (`at = DW_S`).
+    fn elastic(&self, y: &State, w_s: usize, w_p: usize) -> f64 {
+        let planets: f64 = (0..PLANETS).map(|i| y[w_p + i]).sum();
+        self.rb_c * (self.m_p * planets + 2.0 * self.m_s * y[w_s])
+    }
+
+    /// `(C, P)` of `y`.
+    fn invariants(&self, y: &State) -> (f64, f64) {
+        (
+            self.mass * y[index::THETA_DEV] + self.elastic(y, index::W_S, index::W_P),
+            self.mass * y[index::OMEGA_DEV] + self.elastic(y, index::DW_S, index::DW_P),
+        )
+    }
+
+    /// Sets `θdev` and `θ̇dev` of `y` so that its invariants are `(c, p)`.
+    fn project(&self, y: &mut State, c: f64, p: f64) {
+        y[index::THETA_DEV] = (c - self.elastic(y, index::W_S, index::W_P)) / self.mass;
+        y[index::OMEGA_DEV] = (p - self.elastic(y, index::DW_S, index::DW_P)) / self.mass;
+    }
+}
+
+/// Puts the simulation at `(t, y)` (keeping its step size and inputs).
+fn set_state(sim: &mut Simulation, t: f64, y: &State) {
+    let mut s = sim.snapshot();
+    s.integrator.t = t;
+    s.integrator.y = (*y).into();
+    s.integrator.dydt = None;
+    sim.restore(&s);
+}
+
+/// Samples of the recorded window.
+struct Recorder {
+    poincare: Vec<[f64; 2]>,
+    series: Vec<[f64; 2]>,
+    keep_series: bool,
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl Recorder {
+    fn new(sampled: usize, per_period: usize, keep_series: bool) -> Self {
+        Recorder {
+            poincare: Vec::with_capacity(sampled),
+            series: Vec::with_capacity(if keep_series { sampled * per_period } else { 0 }),
+            keep_series,
+            lo: [f64::INFINITY; 2],
+            hi: [f64::NEG_INFINITY; 2],
+        }
+    }
+
+    fn sample(&mut self, p: [f64; 2]) {
+        for c in 0..2 {
+            self.lo[c] = self.lo[c].min(p[c]);
+            self.hi[c] = self.hi[c].max(p[c]);
+        }
+        if self.keep_series {
+            self.series.push(p);
+        }
+    }
+
+    fn extent(&self) -> f64 {
+        ((self.hi[0] - self.lo[0]).powi(2) + (self.hi[1] - self.lo[1]).powi(2)).sqrt()
+    }
+}
+
+/// One point Ω: the simulation and what it needs per period.
+struct Point<'a> {
+    setup: &'a SweepSetup,
+    sim: Simulation,
+    period: f64,
+    scales: Scales,
+    omega: f64,
+}
+
+impl Point<'_> {
+    fn time(&self, k: usize) -> f64 {
+        k as f64 * self.period
+    }
+
+    /// Sets the wind inputs of period `k` (wind load only).
+    fn set_period_inputs(&mut self, k: usize) {
+        if let LoadKind::Wind { .. } = self.setup.load {
+            let load = self.sim.model().load();
+            let torque = load.turbine().torque(load.wind().speed(self.time(k)));
+            let inputs = LoadInputs {
+                t_in: torque,
+                ..*self.sim.model().inputs()
+            };
+            self.sim.set_inputs(inputs);
+        }
+    }
+
+    fn fail(&self, e: impl std::fmt::Display) -> CliError {
+        CliError::Solver(format!("at Ω = {}: {e}", self.omega))
+    }
+
+    /// Advances from the start of period `k` (the simulation's current state) to its
+    /// end, recording samples into `rec` if given.
+    fn advance_period(&mut self, k: usize, rec: Option<&mut Recorder>) -> Result<(), CliError> {
+        self.set_period_inputs(k);
+        let t0 = self.time(k);
+        match rec {
+            None => self
+                .sim
+                .advance_to(self.time(k + 1))
+                .map_err(|e| self.fail(e))?,
+            Some(rec) => {
+                let m = self.setup.samples_per_period;
+                for j in 1..=m {
+                    let t = if j == m {
+                        self.time(k + 1)
+                    } else {
+                        t0 + self.period * j as f64 / m as f64
+                    };
+                    self.sim.advance_to(t).map_err(|e| self.fail(e))?;
+                    let o = self.sim.outputs();
+                    let p = self.scales.point(o.x_sp[0], o.dx_sp[0]);
+                    rec.sample(p);
+                    if j == m {
+                        rec.poincare.push(p);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl SweepSetup {
+    /// Integrates at `omega` and returns its samples (and exponent and class).
+    pub fn run_point(&self, omega: f64) -> Result<PointResult, CliError> {
+        if self.params.b_sp <= 0.0 {
+            return Err(CliError::Usage(
+                "the dimensionless displacement X = x/b_sp needs b_sp > 0".into(),
+            ));
+        }
+        let derived = Derived::new(&self.params)?;
+        let omega_c = omega * derived.omega_n / self.params.z_r as f64;
+        let period = 2.0 * PI / (omega * derived.omega_n);
+        let mut params = self.params.clone();
+        params.omega_const = omega_c;
+        let mut inputs = LoadInputs {
+            omega_in: omega_c,
+            ..LoadInputs::default()
+        };
+        match self.load {
+            LoadKind::Cyclic { ratio } => {
+                params.load_source = LoadSource::Cyclic;
+                params.cyclic_frequency = ratio / period;
+            }
+            LoadKind::Wind { sample_periods } => {
+                params.load_source = LoadSource::TorqueSpeedInput;
+                if let Some(n) = sample_periods {
+                    params.wind_sample_period = n * period;
+                }
+                // The torque of period 0, so that the start is its equilibrium.
+                let load = Load::new(&params, derived.ratio);
+                inputs.t_in = load.turbine().torque(load.wind().speed(0.0));
+            }
+        }
+        let m = self.samples_per_period;
+        let settings = match self.integration {
+            Integration::Rk4 {
+                steps_per_period,
+                max_step,
+            } => {
+                let steps = steps_per_period.max((period / max_step).ceil() as usize);
+                SolverSettings {
+                    kind: SolverKind::Rk4,
+                    rk4_step: period / steps.div_ceil(m).saturating_mul(m) as f64,
+                    ..SolverSettings::default()
+                }
+            }
+            Integration::Adaptive { rtol, max_step } => SolverSettings {
+                kind: SolverKind::Adaptive,
+                rtol,
+                max_step,
+                ..SolverSettings::default()
+            },
+        };
+        let d0 = match self.integration {
+            Integration::Rk4 { .. } => 1e-8,
+            Integration::Adaptive { rtol, .. } => (100.0 * rtol).max(1e-8),
+        };
+        let mut point = Point {
+            setup: self,
+            sim: Simulation::new(params, settings, inputs, 0.0)?,
+            period,
+            scales: Scales {
+                b_c: self.params.b_sp,
+                omega_n: derived.omega_n,
+            },
+            omega,
+        };
+        let align = if self.lyapunov {
+            LYAPUNOV_ALIGN.min(self.transient)
+        } else {
+            0
+        };
+        for k in 0..self.transient - align {
+            point.advance_period(k, None)?;
+        }
+        let mut rec = Recorder::new(self.sampled, m, self.keep_series);
+        let mut lyapunov_per_period = None;
+        if self.lyapunov {
+            let rigid = RigidBody::new(&derived);
+            let start = self.transient - align;
+            let y0 = *point.sim.state();
+            let (c0, p0) = rigid.invariants(&y0);
+            let t_start = point.time(start);
+            let length = self
+                .params
+                .b_sp
+                .max(derived.rated_mesh_force / self.params.k_sp);
+            let mut components = vec![index::W_S];
+            components.extend((0..PLANETS).map(|i| index::W_P + i));
+            components.push(index::DW_S);
+            components.extend((0..PLANETS).map(|i| index::DW_P + i));
+            let scales = (0..components.len())
+                .map(|c| {
+                    if c <= PLANETS {
+                        length
+                    } else {
+                        length * derived.omega_n
+                    }
+                })
+                .collect();
+            let lp = LyapunovParams {
+                d0,
+                renorm_interval: period,
+                // Half a period short of the whole numbers, so that the helper's
+                // rounding up gives exactly `align` and `sampled` intervals.
+                transient: if align == 0 {
+                    0.0
+                } else {
+                    (align as f64 - 0.5) * period
+                },
+                duration: (self.sampled as f64 - 0.5) * period,
+                metric: DistanceMetric::new(components, scales),
+            };
+            let estimate = largest_lyapunov_tracked(
+                |y: &mut State, t_from, _t_to, which| {
+                    let k = (t_from / period).round() as usize;
+                    if which == Trajectory::Perturbed {
+                        rigid.project(y, c0 + p0 * (t_from - t_start), p0);
+                    }
+                    let t = point.time(k);
+                    set_state(&mut point.sim, t, y);
+                    let record = which == Trajectory::Fiducial && k >= self.transient;
+                    point.advance_period(k, if record { Some(&mut rec) } else { None })?;
+                    *y = *point.sim.state();
+                    Ok::<(), CliError>(())
+                },
+                t_start,
+                y0,
+                &lp,
+            )
+            .map_err(|e| match e {
+                LyapunovError::Step(e) => e,
+                e => CliError::Solver(format!("Lyapunov exponent at Ω = {omega}: {e}")),
+            })?;
+            lyapunov_per_period = Some(estimate.exponent * period);
+        } else {
+            for k in self.transient..self.transient + self.sampled {
+                point.advance_period(k, Some(&mut rec))?;
+            }
+        }
+        let extent = rec.extent();
+        let motion = lyapunov_per_period.map(|l| {
+            let cp = ClassifyParams {
+                reference_size: extent,
+                ..ClassifyParams::default()
+            };
+            classify(&rec.poincare, Some(l), &cp)
+        });
+        Ok(PointResult {
+            omega,
+            omega_c,
+            period,
+            poincare: rec.poincare,
+            series: rec.series,
+            extent,
+            lyapunov_per_period,
+            motion,
+        })
+    }
+}
+
+/// A progress bar over `len` Ω values on stderr, hidden when stderr is not a terminal.
+fn progress(len: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len as u64);
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} Ω  {elapsed_precise} (eta {eta})")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Runs `setup` at every Ω of `grid` on `threads` worker threads (all cores if
+/// `None`), in chunks of a few Ω per thread: each chunk is integrated in parallel,
+/// `map`ped (in parallel, e.g. to a spectrum) and handed to `consume` in Ω order
+/// with its index, then dropped, so memory is bounded whatever the grid size.
+pub fn sweep<T: Send>(
+    setup: &SweepSetup,
+    grid: &OmegaGrid,
+    threads: Option<usize>,
+    map: impl Fn(PointResult) -> T + Sync,
+    mut consume: impl FnMut(usize, T) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
+    let chunk = 8 * pool.current_num_threads();
+    let bar = progress(grid.points);
+    for start in (0..grid.points).step_by(chunk) {
+        let end = (start + chunk).min(grid.points);
+        let results: Vec<Result<T, CliError>> = pool.install(|| {
+            (start..end)
+                .into_par_iter()
+                .map(|i| {
+                    let r = setup.run_point(grid.at(i)).map(&map);
+                    bar.inc(1);
+                    r
+                })
+                .collect()
+        });
+        for (i, r) in (start..end).zip(results) {
+            consume(i, r?)?;
+        }
+    }
+    bar.finish_and_clear();
+    Ok(())
+}

@@ -1,0 +1,228 @@
+//! Small-grid runs of every subcommand through the library: well-formed CSV
+//! (header, column counts, numbers, row counts) and valid PNG files.
+
+mod cli_common;
+
+use clap::Parser;
+use cli_common::{check_png, column, out_dir, read_csv};
+use planetary_gear::analysis::classify::Motion;
+use planetary_gear::cli::{bifurcation, orbit, simulate, spectrum3d};
+
+/// Parses subcommand arguments as the binary would.
+#[derive(Parser)]
+struct Wrap<T: clap::Args> {
+    #[command(flatten)]
+    args: T,
+}
+
+fn parse<T: clap::Args>(args: &[&str]) -> T {
+    Wrap::<T>::try_parse_from(std::iter::once("test").chain(args.iter().copied()))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .args
+}
+
+#[test]
+fn simulate_writes_histories_and_turbine_curves() {
+    let dir = out_dir("simulate");
+    let out = dir.to_str().unwrap();
+    for source in ["weibull_wind", "torque_speed_input", "cyclic", "coupled"] {
+        let args: simulate::SimulateArgs = parse(&[
+            "--out",
+            out,
+            "--source",
+            source,
+            "--duration",
+            "2",
+            "--dt",
+            "0.01",
+        ]);
+        let report = simulate::run(&args).unwrap();
+        assert_eq!(report.rows, 201, "{source}");
+        let (header, rows) = read_csv(&dir.join("simulate.csv"));
+        assert_eq!(header.len(), 19);
+        assert_eq!(header[..4], ["t", "v", "T_c", "omega_c"]);
+        assert_eq!(rows.len(), 201);
+        for c in 0..header.len() {
+            assert!(
+                column(&rows, c).iter().all(|v| v.is_finite()),
+                "{source} {}",
+                header[c]
+            );
+        }
+        let t = column(&rows, 0);
+        assert!((t[200] - 2.0).abs() < 1e-12);
+        check_png(&dir.join("simulate.png"), (1000, 800));
+    }
+    let (header, rows) = read_csv(&dir.join("turbine.csv"));
+    assert_eq!(header, ["v", "T_c", "omega_c", "P", "region"]);
+    assert_eq!(rows.len(), 601);
+    let torque = column(&rows, 1);
+    assert!(
+        (torque[300] - 700e3).abs() < 200.0,
+        "rated torque at 15 m/s"
+    );
+    check_png(&dir.join("turbine.png"), (1000, 400));
+}
+
+#[test]
+fn bifurcation_small_grid() {
+    let dir = out_dir("bifurcation");
+    let args: bifurcation::BifurcationArgs = parse(&[
+        "--out",
+        dir.to_str().unwrap(),
+        "--omega-min",
+        "0.5",
+        "--omega-max",
+        "2.5",
+        "--points",
+        "5",
+        "--transient",
+        "60",
+        "--sampled",
+        "40",
+        "--threads",
+        "1",
+    ]);
+    let report = bifurcation::run(&args).unwrap();
+    assert_eq!(report.points, 5);
+    assert_eq!(report.rows, 200);
+    assert_eq!(report.counts().iter().sum::<usize>(), 5);
+    let (header, rows) = read_csv(&dir.join("bifurcation.csv"));
+    assert_eq!(header, ["Omega", "k", "X", "dX_dtau"]);
+    assert_eq!(rows.len(), 200);
+    let omega = column(&rows, 0);
+    assert!(omega.windows(2).all(|w| w[0] <= w[1]), "rows in Ω order");
+    assert_eq!((omega[0], omega[199]), (0.5, 2.5));
+    for c in 1..4 {
+        assert!(column(&rows, c).iter().all(|v| v.is_finite()));
+    }
+    let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
+    assert_eq!(
+        header,
+        [
+            "Omega",
+            "lambda_per_period",
+            "lambda_per_second",
+            "class",
+            "period"
+        ]
+    );
+    assert_eq!(rows.len(), 5);
+    for r in &rows {
+        assert!(Motion::from_label(&r[3]).is_some(), "{r:?}");
+        let (per_period, per_second): (f64, f64) = (r[1].parse().unwrap(), r[2].parse().unwrap());
+        assert!(per_period.is_finite() && per_second.is_finite());
+    }
+    check_png(&dir.join("bifurcation.png"), (1000, 600));
+}
+
+#[test]
+fn bifurcation_under_wind_load() {
+    let dir = out_dir("bifurcation-wind");
+    let args: bifurcation::BifurcationArgs = parse(&[
+        "--out",
+        dir.to_str().unwrap(),
+        "--load",
+        "wind",
+        "--wind-sample-periods",
+        "10",
+        "--omega-min",
+        "1",
+        "--omega-max",
+        "2",
+        "--points",
+        "2",
+        "--transient",
+        "30",
+        "--sampled",
+        "30",
+        "--threads",
+        "1",
+    ]);
+    let report = bifurcation::run(&args).unwrap();
+    assert_eq!(report.rows, 60);
+    let (_, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
+    assert_eq!(rows.len(), 2);
+}
+
+#[test]
+fn spectrum3d_long_and_wide() {
+    let dir = out_dir("spectrum3d");
+    let out = dir.to_str().unwrap();
+    let common = [
+        "--out",
+        out,
+        "--omega-min",
+        "0.5",
+        "--omega-max",
+        "1.5",
+        "--points",
+        "3",
+        "--transient",
+        "40",
+        "--sampled",
+        "50",
+        "--threads",
+        "1",
+    ];
+    let args: spectrum3d::Spectrum3dArgs = parse(&common);
+    let report = spectrum3d::run(&args).unwrap();
+    assert_eq!(report.bins, 251);
+    assert_eq!(report.rows, 3 * 251);
+    let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
+    assert_eq!(header, ["Omega", "order", "amplitude"]);
+    assert_eq!(rows.len(), 3 * 251);
+    let amplitude = column(&rows, 2);
+    assert!(amplitude.iter().all(|a| a.is_finite() && *a >= 0.0));
+    check_png(&dir.join("spectrum3d.png"), (1000, 600));
+
+    let mut wide: Vec<&str> = common.to_vec();
+    wide.extend([
+        "--format",
+        "wide",
+        "--max-order",
+        "3",
+        "--order-step",
+        "0.05",
+    ]);
+    let args: spectrum3d::Spectrum3dArgs = parse(&wide);
+    let report = spectrum3d::run(&args).unwrap();
+    assert_eq!(report.bins, 61);
+    let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
+    assert_eq!(header.len(), 62);
+    assert_eq!(header[0], "Omega");
+    assert_eq!(rows.len(), 3);
+    for c in 0..62 {
+        assert!(column(&rows, c).iter().all(|v| v.is_finite()));
+    }
+}
+
+#[test]
+fn orbit_files() {
+    let dir = out_dir("orbit");
+    let args: orbit::OrbitArgs = parse(&[
+        "--out",
+        dir.to_str().unwrap(),
+        "--omega",
+        "1.5",
+        "--transient",
+        "100",
+        "--sampled",
+        "64",
+    ]);
+    let report = orbit::run(&args).unwrap();
+    let (header, rows) = read_csv(&dir.join("orbit_phase.csv"));
+    assert_eq!(header, ["tau", "X", "dX_dtau"]);
+    assert_eq!(rows.len(), 64 * 32);
+    let tau = column(&rows, 0);
+    assert!(tau.windows(2).all(|w| w[1] > w[0]));
+    let (header, rows) = read_csv(&dir.join("orbit_poincare.csv"));
+    assert_eq!(header, ["k", "X", "dX_dtau"]);
+    assert_eq!(rows.len(), 64);
+    let (header, rows) = read_csv(&dir.join("orbit_spectrum.csv"));
+    assert_eq!(header, ["order", "amplitude"]);
+    let order = column(&rows, 0);
+    assert!(*order.last().unwrap() <= 5.0 && order.len() > 300);
+    check_png(&dir.join("orbit.png"), (1500, 500));
+    assert!(report.lyapunov_per_period.is_finite());
+}

@@ -1,0 +1,58 @@
+//! Helpers shared by the command-line tests: CSV and PNG checks, temporary output
+//! directories and argument parsing.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+/// A fresh, empty output directory for one test.
+pub fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("planetary-gear-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Reads a CSV file: header and rows of fields, checking every row has the header's
+/// number of columns.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), header.len(), "{} row {i}: {r:?}", path.display());
+    }
+    (header, rows)
+}
+
+/// Parses column `c` of every row as a number.
+pub fn column(rows: &[Vec<String>], c: usize) -> Vec<f64> {
+    rows.iter()
+        .map(|r| {
+            r[c].parse::<f64>()
+                .unwrap_or_else(|_| panic!("not a number: {}", r[c]))
+        })
+        .collect()
+}
+
+/// Checks the PNG signature and the image size in the IHDR chunk.
+pub fn check_png(path: &Path, min_size: (u32, u32)) {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert!(
+        w >= min_size.0 && h >= min_size.1,
+        "{}: {w}×{h}",
+        path.display()
+    );
+}

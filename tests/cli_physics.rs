@@ -1,0 +1,107 @@
+//! Physical checks of the analyses: the quasi-static spectrum sits on the mesh
+//! harmonics set by the excitation, and a known periodic case is period-1 with a
+//! negative exponent.
+
+mod cli_common;
+
+use cli_common::{column, out_dir, read_csv};
+use planetary_gear::analysis::classify::Motion;
+use planetary_gear::cli::common::{CommonArgs, LoadChoice, SolverChoice, SweepArgs};
+use planetary_gear::cli::orbit::{self, OrbitArgs, OrbitReport};
+
+fn sweep_args() -> SweepArgs {
+    SweepArgs {
+        load: LoadChoice::Cyclic,
+        fluct_ratio: 1.0,
+        wind_sample_periods: None,
+        transient: 100,
+        sampled: 100,
+        solver: SolverChoice::Rk4,
+        steps_per_period: 128,
+        samples_per_period: 32,
+        threads: Some(1),
+    }
+}
+
+fn orbit_with(name: &str, omega: f64, set: &[&str]) -> (OrbitReport, Vec<f64>, Vec<f64>) {
+    let out = out_dir(name);
+    let args = OrbitArgs {
+        common: CommonArgs {
+            out: out.clone(),
+            ki: None,
+            seed: None,
+            set: set.iter().map(|s| s.to_string()).collect(),
+        },
+        sweep: sweep_args(),
+        omega,
+        max_order: 5.0,
+    };
+    let report = orbit::run(&args).unwrap();
+    let (_, rows) = read_csv(&out.join("orbit_spectrum.csv"));
+    (report, column(&rows, 0), column(&rows, 1))
+}
+
+/// Checks that the largest peak is at `order` and that nothing above `fraction` of
+/// it lies more than 0.05 orders away from an integer order.
+fn assert_on_harmonics(orders: &[f64], amplitudes: &[f64], order: f64, fraction: f64) {
+    let (i_max, a_max) = amplitudes
+        .iter()
+        .enumerate()
+        .skip(1)
+        .fold((0, 0.0), |b, (i, &a)| if a > b.1 { (i, a) } else { b });
+    assert!(
+        (orders[i_max] - order).abs() < 1e-9,
+        "peak at {}",
+        orders[i_max]
+    );
+    for (o, a) in orders.iter().zip(amplitudes).skip(1) {
+        if (o - o.round()).abs() > 0.05 {
+            assert!(*a < fraction * a_max, "{a} at order {o} (peak {a_max})");
+        }
+    }
+}
+
+#[test]
+fn quasi_static_mesh_error_gives_the_mesh_frequency() {
+    // Ω = 0.05, constant stiffness and torque: the mesh error E sin Φ is the only
+    // excitation, so the response is at 1× f_mesh.
+    let (report, orders, amplitudes) = orbit_with(
+        "quasi-static-error",
+        0.05,
+        &["k_fluct=0", "cyclic_amplitude=0"],
+    );
+    assert_on_harmonics(&orders, &amplitudes, 1.0, 0.01);
+    // Quasi-static: the gears follow the error, so the deflection x = δ − e that the
+    // spring carries hardly changes; only inertia makes it respond, at about
+    // (Ω/Ω₁)² E/b ≪ E/b = 0.2.
+    assert!(
+        report.peak_amplitude > 0.0 && report.peak_amplitude < 0.01,
+        "{report}"
+    );
+}
+
+#[test]
+fn quasi_static_stiffness_gives_stiffness_harmonics() {
+    // Errors zero, κ > 0: the deflection follows F/k(Φ), peaks at integer orders.
+    let (_, orders, amplitudes) = orbit_with(
+        "quasi-static-stiffness",
+        0.05,
+        &["E_sp=0", "E_rp=0", "cyclic_amplitude=0"],
+    );
+    assert_on_harmonics(&orders, &amplitudes, 1.0, 0.01);
+    let at = |k: f64| {
+        let i = orders.iter().position(|o| (o - k).abs() < 1e-9).unwrap();
+        amplitudes[i]
+    };
+    assert!(at(2.0) > 1e-3 * at(1.0), "stiffness harmonics present");
+}
+
+#[test]
+fn heavy_load_far_from_resonance_is_period_one_and_stable() {
+    // Twice rated torque keeps every mesh in contact; Ω = 2.5 lies above the primary
+    // resonances (Ω ≈ 0.81, 1.0, 1.54) and between the parametric ones.
+    let (report, _, _) = orbit_with("period-one", 2.5, &["T_mean=1.4e6"]);
+    assert_eq!(report.motion, Motion::Periodic(1), "{report}");
+    assert!(report.lyapunov_per_period < 0.0, "{report}");
+    assert!(report.lyapunov_per_second < 0.0, "{report}");
+}

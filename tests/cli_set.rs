@@ -1,0 +1,71 @@
+//! `--set` through the binary: unknown names and invalid values are refused with a
+//! message naming them; no subcommand prints the help.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let dir = std::env::temp_dir().join(format!("planetary-gear-set-{}", std::process::id()));
+    let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .args(args)
+        .args(["--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn unknown_parameter_is_named() {
+    let (ok, _, err) = run(&["orbit", "--set", "stiffness=3"]);
+    assert!(!ok);
+    assert!(err.contains("unknown parameter 'stiffness'"), "{err}");
+    assert!(err.contains("k_sp"), "lists the known names: {err}");
+}
+
+#[test]
+fn unparsable_value_is_named() {
+    let (ok, _, err) = run(&["orbit", "--set", "zeta=lots"]);
+    assert!(!ok);
+    assert!(err.contains("'lots'") && err.contains("zeta"), "{err}");
+}
+
+#[test]
+fn out_of_range_value_names_parameter_value_and_range() {
+    let (ok, _, err) = run(&["simulate", "--duration", "0.1", "--set", "k_sp=-5"]);
+    assert!(!ok);
+    assert!(
+        err.contains("k_sp") && err.contains("-5") && err.contains("(0, inf)"),
+        "{err}"
+    );
+    let (ok, _, err) = run(&["bifurcation", "--set", "k_fluct=3"]);
+    assert!(!ok);
+    assert!(
+        err.contains("k_fluct = 3") && err.contains("allowed"),
+        "{err}"
+    );
+    let (ok, _, err) = run(&["orbit", "--set", "rk4_step=1"]);
+    assert!(!ok);
+    assert!(err.contains("rk4_step"), "{err}");
+}
+
+#[test]
+fn malformed_assignment_is_refused() {
+    let (ok, _, err) = run(&["orbit", "--set", "zeta"]);
+    assert!(!ok);
+    assert!(err.contains("name=value"), "{err}");
+}
+
+#[test]
+fn no_subcommand_prints_help() {
+    let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for cmd in ["simulate", "bifurcation", "spectrum3d", "orbit"] {
+        assert!(text.contains(cmd), "{text}");
+    }
+}
