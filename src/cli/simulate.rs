@@ -34,7 +34,7 @@ use super::common::CommonArgs;
 use super::{io_error, CliError};
 
 /// Buckets of the plotted envelope (each contributes its minimum and maximum).
-pub const PLOT_BUCKETS: usize = 4000;
+pub const PLOT_BUCKETS: usize = 600;
 
 /// Options of `simulate`.
 #[derive(Args, Clone, Debug, PartialEq)]
@@ -291,7 +291,7 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
             series: &force,
         },
     ];
-    save_png(&png_path, (1400, 1200), (3, 2), &panels)?;
+    save_png(&png_path, (1000, 900), (3, 2), &panels)?;
 
     let (turbine_csv, turbine_png) = turbine_curves(&curve, &args.common.out)?;
     Ok(SimulateReport {
