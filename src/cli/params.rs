@@ -15,19 +15,10 @@ use crate::simulation::{SolverKind, SolverSettings};
 use super::CliError;
 
 /// Model parameters and solver settings, as the FMU's parameters.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Config {
     pub params: Params,
     pub solver: SolverSettings,
-}
-
-impl Default for Config {
-    fn default() -> Self {
-        Config {
-            params: Params::default(),
-            solver: SolverSettings::default(),
-        }
-    }
 }
 
 /// All FMU parameter names accepted by [`Config::set`].

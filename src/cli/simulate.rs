@@ -147,9 +147,9 @@ impl Envelope {
     }
 
     fn push(&mut self, t: f64, v: [f64; PLOTTED]) {
-        for c in 0..PLOTTED {
-            self.lo[c] = self.lo[c].min(v[c]);
-            self.hi[c] = self.hi[c].max(v[c]);
+        for ((lo, hi), x) in self.lo.iter_mut().zip(&mut self.hi).zip(v) {
+            *lo = lo.min(x);
+            *hi = hi.max(x);
         }
         self.count += 1;
         if self.count == self.per_bucket {

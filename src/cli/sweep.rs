@@ -254,9 +254,9 @@ impl Recorder {
     }
 
     fn sample(&mut self, p: [f64; 2]) {
-        for c in 0..2 {
-            self.lo[c] = self.lo[c].min(p[c]);
-            self.hi[c] = self.hi[c].max(p[c]);
+        for ((lo, hi), x) in self.lo.iter_mut().zip(&mut self.hi).zip(p) {
+            *lo = lo.min(x);
+            *hi = hi.max(x);
         }
         if self.keep_series {
             self.series.push(p);
