@@ -42,11 +42,10 @@ fn simulate_writes_histories_and_turbine_curves() {
         assert_eq!(header.len(), 19);
         assert_eq!(header[..4], ["t", "v", "T_c", "omega_c"]);
         assert_eq!(rows.len(), 201);
-        for c in 0..header.len() {
+        for (c, name) in header.iter().enumerate() {
             assert!(
                 column(&rows, c).iter().all(|v| v.is_finite()),
-                "{source} {}",
-                header[c]
+                "{source} {name}"
             );
         }
         let t = column(&rows, 0);
