@@ -1,45 +1,67 @@
-//! The `planetary-gear` command line.
-//!
-//! Without a subcommand it packages the FMU and runs its default experiment through
-//! the FMU's C interface (see [`cli::default_experiment`]); the subcommands are
-//! listed by `--help`. Each subcommand lives in its own module of [`cli`].
-
-mod cli;
+//! The `planetary-gear` command line: analyses that reproduce the source paper's
+//! figures (see `docs/REPRODUCTION.md`), packaging of the FMU (`fmu`) and the native
+//! reference run (`reference`). Without a subcommand it packages the FMU and runs its
+//! default experiment through the FMU's C interface.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use planetary_gear::cli::{
+    bifurcation, default_experiment, orbit, package, reference, simulate, spectrum3d, BoxError,
+};
 
-/// Nonlinear torsional dynamics of a wind-turbine planetary gear stage, as an FMI 2.0
-/// Co-Simulation FMU. Without a subcommand: package the FMU and run its default
-/// experiment through its C interface.
-#[derive(Parser)]
-#[command(version)]
-struct Command {
+/// Nonlinear torsional dynamics of a 1.5 MW wind-turbine planetary gear stage.
+/// Without a subcommand: package the FMU and run its default experiment through its
+/// C interface.
+#[derive(Parser, Debug)]
+#[command(name = "planetary-gear", version, about)]
+struct Cli {
     #[command(subcommand)]
     action: Option<Action>,
 }
 
-#[derive(Subcommand)]
+#[derive(Subcommand, Debug)]
 enum Action {
-    /// Package the FMU as target/fmu/PlanetaryGear.fmu.
+    /// Time histories of wind, torque, speed, mesh displacements and forces; turbine curves.
+    Simulate(simulate::SimulateArgs),
+    /// Bifurcation diagram over Ω with Lyapunov exponent and motion class.
+    Bifurcation(bifurcation::BifurcationArgs),
+    /// Amplitude spectra over Ω in orders of the mesh frequency.
+    Spectrum3d(spectrum3d::Spectrum3dArgs),
+    /// Phase portrait, Poincaré map and spectrum at one Ω.
+    Orbit(orbit::OrbitArgs),
+    /// Package the FMU as <target>/fmu/PlanetaryGear.fmu.
     Fmu,
-    /// Run the native core (no FMI) the way an FMI host drives the FMU, writing every
-    /// output at every communication point.
-    Reference(cli::reference::Args),
+    /// Run the native core (no FMI) as an FMI host drives the FMU; all outputs at every
+    /// communication point.
+    Reference(reference::Args),
+}
+
+/// Runs one action and returns its summary.
+fn run(action: &Action) -> Result<String, BoxError> {
+    Ok(match action {
+        Action::Simulate(a) => simulate::run(a)?.to_string(),
+        Action::Bifurcation(a) => bifurcation::run(a)?.to_string(),
+        Action::Spectrum3d(a) => spectrum3d::run(a)?.to_string(),
+        Action::Orbit(a) => orbit::run(a)?.to_string(),
+        Action::Fmu => package::run()?,
+        Action::Reference(a) => reference::run(a)?,
+    })
 }
 
 fn main() -> ExitCode {
-    let command = Command::parse();
-    let result = match command.action {
-        None => cli::default_experiment::run(),
-        Some(Action::Fmu) => cli::package::run(),
-        Some(Action::Reference(args)) => cli::reference::run(&args),
+    let cli = Cli::parse();
+    let result = match &cli.action {
+        None => default_experiment::run(),
+        Some(action) => run(action),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(error) => {
-            eprintln!("error: {error}");
+        Ok(summary) => {
+            println!("{summary}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
             ExitCode::FAILURE
         }
     }

@@ -29,24 +29,25 @@
 //! summary.
 
 use std::ffi::{c_char, c_void, CStr, CString};
+use std::fmt::Write as _;
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use libloading::Library;
-use planetary_gear::analysis::csv::CsvWriter;
-use planetary_gear::analysis::plot::{save_png, Labels, Panel, Points, Series};
-use planetary_gear::fmi::abi::{
+use crate::analysis::csv::CsvWriter;
+use crate::analysis::plot::{save_png, Labels, Panel, Points, Series};
+use crate::fmi::abi::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLogger, fmi2CoSimulation, fmi2Component,
     fmi2ComponentEnvironment, fmi2False, fmi2Real, fmi2Status, fmi2String, fmi2True, fmi2Type,
     fmi2ValueReference,
 };
-use planetary_gear::fmi::variables::{default_experiment, vr, Variables, GUID, VARIABLES};
-use planetary_gear::load::{Region, TurbineCurve};
+use crate::fmi::variables::{default_experiment, vr, Variables, GUID, VARIABLES};
+use crate::load::{Region, TurbineCurve};
+use libloading::Library;
 
 use super::package::{self, MODEL_DESCRIPTION_ENTRY};
 use super::reference::communication_points;
-use super::CliError;
+use super::BoxError;
 
 /// Columns of `out/default_experiment.csv` after `time`: FMU output names.
 const COLUMNS: [&str; 18] = [
@@ -55,7 +56,7 @@ const COLUMNS: [&str; 18] = [
 ];
 
 // The function types of `fmi2FunctionTypes.h` that are called here, in the C types of
-// `planetary_gear::fmi::abi` (the unit tests check them against the FMU's exports).
+// `crate::fmi::abi` (the unit tests check them against the FMU's exports).
 type Instantiate = unsafe extern "C" fn(
     fmi2String,
     fmi2Type,
@@ -105,11 +106,11 @@ impl Api {
     /// # Safety
     /// `path` is an FMI 2.0 binary whose exported `fmi2…` symbols have the types of
     /// the standard's headers (loading runs its initialisers).
-    pub unsafe fn load(path: &Path) -> Result<Api, CliError> {
+    pub unsafe fn load(path: &Path) -> Result<Api, BoxError> {
         // SAFETY: by the contract.
         let library = unsafe { Library::new(path) }
             .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
-        unsafe fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, CliError> {
+        unsafe fn symbol<T: Copy>(library: &Library, name: &str) -> Result<T, BoxError> {
             let c_name = format!("{name}\0");
             // SAFETY: the caller states the symbol's type.
             let symbol = unsafe { library.get::<T>(c_name.as_bytes()) }
@@ -231,7 +232,7 @@ impl Drop for Instance<'_> {
 }
 
 /// Refuses a status other than OK or Warning.
-fn check(status: fmi2Status, call: &str) -> Result<(), CliError> {
+fn check(status: fmi2Status, call: &str) -> Result<(), BoxError> {
     match status {
         0 | 1 => Ok(()),
         _ => Err(format!(
@@ -257,7 +258,7 @@ fn file_uri(path: &Path) -> String {
 
 /// Unpacks the FMU into `dir` (replacing what was there) and checks that its model
 /// description is the one this executable knows.
-fn unpack(fmu: &Path, dir: &Path) -> Result<(), CliError> {
+fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
     if dir.exists() {
         fs::remove_dir_all(dir).map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
     }
@@ -266,7 +267,7 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), CliError> {
         .extract(dir)
         .map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
     let description = fs::read_to_string(dir.join(MODEL_DESCRIPTION_ENTRY))?;
-    if description != planetary_gear::fmi::variables::MODEL_DESCRIPTION {
+    if description != crate::fmi::variables::MODEL_DESCRIPTION {
         return Err(format!(
             "{} holds another model description than this executable's",
             fmu.display()
@@ -285,7 +286,7 @@ struct Run {
 }
 
 /// Runs the default experiment on the FMU binary at `binary`, writing the CSV.
-fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, CliError> {
+fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, BoxError> {
     // SAFETY: the binary is the FMU packaged from this crate's cdylib.
     let api = unsafe { Api::load(binary)? };
     let vrs = COLUMNS
@@ -333,7 +334,7 @@ fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, Cli
     };
     let c = instance.component;
     let mut rows = Vec::new();
-    let mut read = |t: f64| -> Result<(), CliError> {
+    let mut read = |t: f64| -> Result<(), BoxError> {
         let mut row = [0.0; 19];
         row[0] = t;
         // SAFETY: `vrs` and `row[1..]` have the same length.
@@ -415,7 +416,7 @@ fn column(run: &Run, name: &str) -> Vec<f64> {
 /// displacements of the first sun–planet and ring–planet meshes (as points: they
 /// oscillate at the mesh frequency, above the sampling rate's Nyquist limit); the
 /// forces of those meshes.
-fn plot(run: &Run, path: &Path) -> Result<(), CliError> {
+fn plot(run: &Run, path: &Path) -> Result<(), BoxError> {
     let time = column(run, "time");
     let scaled = |name: &str, factor: f64| -> Vec<f64> {
         column(run, name).iter().map(|x| x * factor).collect()
@@ -487,23 +488,27 @@ fn min_mean_max(values: &[f64]) -> (f64, f64, f64) {
     (min, mean, max)
 }
 
-/// Prints the summary of the run.
-fn summarise(run: &Run, fmu: &Path) {
+/// The summary of the run.
+fn summarise(run: &Run, fmu: &Path) -> String {
+    let mut out = String::new();
     let simulated = default_experiment::STOP_TIME - default_experiment::START_TIME;
-    println!("FMU        {}", fmu.display());
-    println!("GUID       {GUID}");
-    println!(
+    let _ = writeln!(out, "FMU        {}", fmu.display());
+    let _ = writeln!(out, "GUID       {GUID}");
+    let _ = writeln!(
+        out,
         "run        {simulated} s of simulated time, {} communication points of {} s, \
          through the FMU's C interface",
         run.rows.len(),
         default_experiment::STEP_SIZE
     );
-    println!(
+    let _ = writeln!(
+        out,
         "wall time  {:.3} s (realtime factor {:.1}: simulated / wall time)",
         run.wall_seconds,
         simulated / run.wall_seconds
     );
-    println!(
+    let _ = writeln!(
+        out,
         "{:<10} {:>14} {:>14} {:>14}",
         "output", "min", "mean", "max"
     );
@@ -514,7 +519,8 @@ fn summarise(run: &Run, fmu: &Path) {
         ("F_rp1", "kN", 1e-3),
     ] {
         let (min, mean, max) = min_mean_max(&column(run, name));
-        println!(
+        let _ = writeln!(
+            out,
             "{:<10} {:>14.3} {:>14.3} {:>14.3}",
             format!("{name} [{unit}]"),
             min * factor,
@@ -537,7 +543,7 @@ fn summarise(run: &Run, fmu: &Path) {
         let count = v.iter().filter(|&&v| curve.region(v) == region).count();
         format!("{name} {:.1} %", share(count, v.len()))
     });
-    println!("regions    {}", regions.join(", "));
+    let _ = writeln!(out, "regions    {}", regions.join(", "));
     let in_gap = |prefix: &str, b: f64| {
         let mut count = 0;
         let mut total = 0;
@@ -548,18 +554,19 @@ fn summarise(run: &Run, fmu: &Path) {
         }
         share(count, total)
     };
-    println!(
+    let _ = writeln!(
+        out,
         "contact    loss (|x| <= b, inside the backlash) at {:.2} % of the sun-planet and \
          {:.2} % of the ring-planet mesh samples",
         in_gap("x_sp", params.b_sp),
         in_gap("x_rp", params.b_rp)
     );
+    out
 }
 
-/// `planetary-gear` without a subcommand.
-pub fn run() -> Result<(), CliError> {
+/// `planetary-gear` without a subcommand: returns what it wrote and the summary.
+pub fn run() -> Result<String, BoxError> {
     let packaged = package::package()?;
-    package::print_packaged(&packaged);
     let unpacked = packaged.path.with_extension("");
     unpack(&packaged.path, &unpacked)?;
     let binary: PathBuf = unpacked.join(&packaged.binary_entry);
@@ -569,15 +576,19 @@ pub fn run() -> Result<(), CliError> {
     let png = out.join("default_experiment.png");
     let run = simulate(&binary, &unpacked.join("resources"), &csv)?;
     plot(&run, &png)?;
-    println!("wrote {} and {}", csv.display(), png.display());
-    summarise(&run, &packaged.path);
-    Ok(())
+    Ok(format!(
+        "{}\nwrote {} and {}\n{}",
+        package::describe(&packaged),
+        csv.display(),
+        png.display(),
+        summarise(&run, &packaged.path).trim_end()
+    ))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use planetary_gear::fmi::exports;
+    use crate::fmi::exports;
 
     #[test]
     fn the_function_types_are_those_of_the_exports() {

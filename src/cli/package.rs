@@ -20,14 +20,14 @@ use std::fs::{self, File};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use planetary_gear::fmi::variables::{
+use crate::fmi::variables::{
     default_experiment, enumeration, Causality, Start, VariableInfo, GUID, MODEL_DESCRIPTION,
     MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
 };
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
-use super::CliError;
+use super::BoxError;
 
 /// The archive's path of the model description.
 pub const MODEL_DESCRIPTION_ENTRY: &str = "modelDescription.xml";
@@ -46,7 +46,7 @@ pub struct Packaged {
 }
 
 /// The cargo target directory of the running executable (its grandparent).
-pub fn target_dir() -> Result<PathBuf, CliError> {
+pub fn target_dir() -> Result<PathBuf, BoxError> {
     let exe = std::env::current_exe()
         .map_err(|e| format!("cannot locate the running executable: {e}"))?;
     exe.parent()
@@ -56,7 +56,7 @@ pub fn target_dir() -> Result<PathBuf, CliError> {
 }
 
 /// The FMI 2.0 platform folder of this build (`binaries/<folder>`).
-fn platform_folder() -> Result<&'static str, CliError> {
+fn platform_folder() -> Result<&'static str, BoxError> {
     use std::env::consts::{ARCH, OS};
     match (OS, ARCH) {
         ("linux", "x86_64") => Ok("linux64"),
@@ -69,7 +69,7 @@ fn platform_folder() -> Result<&'static str, CliError> {
 }
 
 /// The archive's path of the binary for this platform.
-pub fn binary_entry() -> Result<String, CliError> {
+pub fn binary_entry() -> Result<String, BoxError> {
     Ok(format!(
         "binaries/{}/{MODEL_IDENTIFIER}{}",
         platform_folder()?,
@@ -78,7 +78,7 @@ pub fn binary_entry() -> Result<String, CliError> {
 }
 
 /// The crate's `cdylib` next to the running executable.
-fn cdylib() -> Result<PathBuf, CliError> {
+fn cdylib() -> Result<PathBuf, BoxError> {
     use std::env::consts::{DLL_PREFIX, DLL_SUFFIX};
     let exe = std::env::current_exe()
         .map_err(|e| format!("cannot locate the running executable: {e}"))?;
@@ -104,7 +104,7 @@ fn cdylib() -> Result<PathBuf, CliError> {
 }
 
 /// Writes `<target>/fmu/PlanetaryGear.fmu`.
-pub fn package() -> Result<Packaged, CliError> {
+pub fn package() -> Result<Packaged, BoxError> {
     let binary = cdylib()?;
     let library =
         fs::read(&binary).map_err(|e| format!("cannot read {}: {e}", binary.display()))?;
@@ -120,7 +120,7 @@ pub fn package() -> Result<Packaged, CliError> {
         (&binary_entry, &library, 0o755),
         (DOCUMENTATION_ENTRY, documentation.as_bytes(), 0o644),
     ];
-    let write = || -> Result<(), CliError> {
+    let write = || -> Result<(), BoxError> {
         let mut zip = ZipWriter::new(File::create(&partial)?);
         for (name, bytes, mode) in contents {
             let options = SimpleFileOptions::default()
@@ -144,23 +144,22 @@ pub fn package() -> Result<Packaged, CliError> {
     })
 }
 
-/// `planetary-gear fmu`.
-pub fn run() -> Result<(), CliError> {
-    let packaged = package()?;
-    print_packaged(&packaged);
-    Ok(())
+/// `planetary-gear fmu`: packages the FMU and describes what it wrote.
+pub fn run() -> Result<String, BoxError> {
+    Ok(describe(&package()?))
 }
 
-/// Prints the archive and its entries.
-pub fn print_packaged(packaged: &Packaged) {
+/// The archive and its entries, one line each.
+pub fn describe(packaged: &Packaged) -> String {
     let size = fs::metadata(&packaged.path).map(|m| m.len()).unwrap_or(0);
-    println!(
+    let mut text = format!(
         "wrote {} ({size} bytes, FMI 2.0 Co-Simulation, GUID {GUID})",
         packaged.path.display()
     );
     for (name, bytes) in &packaged.entries {
-        println!("  {name} ({bytes} bytes)");
+        let _ = write!(text, "\n  {name} ({bytes} bytes)");
     }
+    text
 }
 
 /// `text` with the HTML special characters escaped.

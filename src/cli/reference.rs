@@ -31,14 +31,14 @@
 use std::fs;
 use std::path::PathBuf;
 
-use planetary_gear::analysis::csv::CsvWriter;
-use planetary_gear::fmi::instance::{same_time, Clock};
-use planetary_gear::fmi::variables::{
+use crate::analysis::csv::CsvWriter;
+use crate::fmi::instance::{same_time, Clock};
+use crate::fmi::variables::{
     enumeration, Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES,
 };
-use planetary_gear::simulation::Simulation;
+use crate::simulation::Simulation;
 
-use super::CliError;
+use super::BoxError;
 
 /// Command-line arguments of `reference`.
 #[derive(clap::Args, Debug)]
@@ -89,7 +89,7 @@ pub fn communication_points(start: f64, step: f64, stop: f64) -> impl Iterator<I
 }
 
 /// The variable called `name`.
-fn variable(name: &str) -> Result<&'static VariableInfo, CliError> {
+fn variable(name: &str) -> Result<&'static VariableInfo, BoxError> {
     VARIABLES
         .iter()
         .find(|v| v.name == name)
@@ -102,7 +102,7 @@ pub fn set_by_name(
     name: &str,
     text: &str,
     phase: Phase,
-) -> Result<(), CliError> {
+) -> Result<(), BoxError> {
     let v = variable(name)?;
     let bad = |e: &dyn std::fmt::Display| format!("`{name}={text}`: {e}");
     match v.var_type {
@@ -144,7 +144,7 @@ pub struct InputSignals {
 
 impl InputSignals {
     /// Parses `time,<input>,…` CSV text.
-    pub fn parse(text: &str) -> Result<InputSignals, CliError> {
+    pub fn parse(text: &str) -> Result<InputSignals, BoxError> {
         let mut lines = text.lines().filter(|l| !l.trim().is_empty());
         let header = lines.next().ok_or("the inputs file is empty")?;
         let mut names = header.split(',').map(str::trim);
@@ -159,7 +159,7 @@ impl InputSignals {
                 }
                 Ok(v)
             })
-            .collect::<Result<Vec<_>, CliError>>()?;
+            .collect::<Result<Vec<_>, BoxError>>()?;
         let mut rows: Vec<(f64, Vec<f64>)> = Vec::new();
         for (i, line) in lines.enumerate() {
             let row = i + 2;
@@ -200,7 +200,7 @@ impl InputSignals {
         t: f64,
         variables: &mut Variables,
         phase: Phase,
-    ) -> Result<(), CliError> {
+    ) -> Result<(), BoxError> {
         let mut current = None;
         while let Some((time, values)) = self.rows.get(self.next) {
             if !(*time <= t || same_time(*time, t)) {
@@ -231,8 +231,8 @@ pub fn simulate(
     mut inputs: InputSignals,
     stop: f64,
     step: f64,
-    mut record: impl FnMut(f64, &[f64]) -> Result<(), CliError>,
-) -> Result<(), CliError> {
+    mut record: impl FnMut(f64, &[f64]) -> Result<(), BoxError>,
+) -> Result<(), BoxError> {
     if !(step.is_finite() && step > 0.0) {
         return Err(format!("the step size must be > 0, not {step}").into());
     }
@@ -255,7 +255,7 @@ pub fn simulate(
         for (slot, &vr) in row.iter_mut().zip(&vrs) {
             *slot = variables.get_real(vr, Some(&outputs), Some(derived))?;
         }
-        Ok::<(), CliError>(())
+        Ok::<(), BoxError>(())
     };
     read(&variables, &simulation, &mut row)?;
     record(start, &row)?;
@@ -271,8 +271,8 @@ pub fn simulate(
     Ok(())
 }
 
-/// `planetary-gear reference`.
-pub fn run(args: &Args) -> Result<(), CliError> {
+/// `planetary-gear reference`: runs and returns what it wrote.
+pub fn run(args: &Args) -> Result<String, BoxError> {
     let mut variables = Variables::default();
     if let Some(source) = &args.source {
         set_by_name(&mut variables, "load_source", source, Phase::Instantiated)?;
@@ -304,8 +304,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let rows = csv.rows();
     csv.finish()
         .map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
-    println!("wrote {} ({rows} communication points)", args.out.display());
-    Ok(())
+    Ok(format!(
+        "wrote {} ({rows} communication points)",
+        args.out.display()
+    ))
 }
 
 #[cfg(test)]
