@@ -59,13 +59,22 @@ fn malformed_assignment_is_refused() {
 }
 
 #[test]
-fn no_subcommand_prints_help() {
+fn help_lists_the_subcommands() {
+    // Without a subcommand the executable runs the FMU's default experiment instead.
     let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .arg("--help")
         .output()
         .unwrap();
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    for cmd in ["simulate", "bifurcation", "spectrum3d", "orbit"] {
+    for cmd in [
+        "simulate",
+        "bifurcation",
+        "spectrum3d",
+        "orbit",
+        "fmu",
+        "reference",
+    ] {
         assert!(text.contains(cmd), "{text}");
     }
 }
