@@ -15,18 +15,18 @@
 //! - the logger: `fmi2CallbackLogger` is C-variadic, which stable Rust cannot define.
 //!   [`log_message`] is a non-variadic `extern "C"` function with one extra
 //!   `*const c_char` parameter, transmuted to the variadic type. This FMU calls its
-//!   logger with the format `"%s"` and exactly one `const char*` argument, and on the
-//!   x86-64 System V ABI (Linux, the only platform this is packaged for besides those
-//!   with the same calling convention for variadic pointer arguments) a variadic
-//!   pointer argument is passed in the same register as a sixth non-variadic pointer
+//!   logger with the format `"%s"` and exactly one `const char*` argument; on the
+//!   x86-64 System V ABI (linux64, the platform packaged here) a variadic pointer
+//!   argument travels in the same register as a sixth non-variadic pointer
 //!   parameter, so the call is ABI-compatible. Any other format is printed verbatim
 //!   without reading the argument;
 //! - communication points as [`super::reference::communication_points`] computes
 //!   them, with step sizes `t_{k+1} − t_k`, so the run matches the `reference`
 //!   subcommand bit for bit.
 //!
-//! Writes `out/default_experiment.csv` and `out/default_experiment.png` and prints a
-//! summary.
+//! Writes `out/default_experiment.csv` and `out/default_experiment.png` and returns
+//! a summary (FMU, GUID, wall time, realtime factor, output ranges, turbine regions,
+//! contact loss) for the executable to print.
 
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::fmt::Write as _;
