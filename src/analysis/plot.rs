@@ -187,6 +187,40 @@ fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
+/// The min/max envelope of a polyline sorted by x, in `columns` equal bins of x:
+/// each bin contributes its minimum and maximum (in the order they occur), so every
+/// extreme of the data is kept.
+fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
+    let (x0, x1) = (points[0].0, points[points.len() - 1].0);
+    let width = (x1 - x0) / columns as f64;
+    if !(width > 0.0) {
+        return points.to_vec();
+    }
+    let mut out = Vec::with_capacity(2 * columns + 2);
+    let mut start = 0;
+    while start < points.len() {
+        let bin = ((points[start].0 - x0) / width).floor();
+        let mut end = start;
+        let (mut lo, mut hi) = (start, start);
+        while end < points.len() && ((points[end].0 - x0) / width).floor() == bin {
+            if points[end].1 < points[lo].1 {
+                lo = end;
+            }
+            if points[end].1 > points[hi].1 {
+                hi = end;
+            }
+            end += 1;
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push(points[a]);
+        if b != a {
+            out.push(points[b]);
+        }
+        start = end;
+    }
+    out
+}
+
 fn check_len(what: &str, a: usize, b: usize) -> Result<(), PlotError> {
     if a == b {
         Ok(())
@@ -257,14 +291,24 @@ where
     let yr = range(series.iter().flat_map(|s| s.y.iter().copied()));
     let mut chart = axes(area, labels, xr, yr)?;
     let mut named = false;
+    let columns = area.dim_in_pixel().0.max(1) as usize;
     for (i, s) in series.iter().enumerate() {
         let colour = palette(i);
-        let pts =
+        let pts: Vec<(f64, f64)> =
             s.x.iter()
                 .zip(s.y)
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
-                .map(|(&x, &y)| (x, y));
-        let anno = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?;
+                .map(|(&x, &y)| (x, y))
+                .collect();
+        // A series denser than the pixels is drawn as its min/max envelope per pixel
+        // column with thin lines: thick polylines that reverse at every point grow
+        // miter spikes far beyond the data.
+        let (pts, width) = if pts.len() > 2 * columns {
+            (envelope(&pts, columns), 1)
+        } else {
+            (pts, 2)
+        };
+        let anno = chart.draw_series(LineSeries::new(pts, colour.stroke_width(width)))?;
         if !s.name.is_empty() {
             named = true;
             anno.label(s.name).legend(move |(x, y)| {
@@ -528,6 +572,23 @@ mod tests {
         assert_eq!(edges(&[0.0, 1.0, 3.0]), vec![-0.5, 0.5, 2.0, 4.0]);
         assert_eq!(edges(&[2.0]), vec![1.5, 2.5]);
         assert!(edges(&[]).is_empty());
+    }
+
+    #[test]
+    fn envelope_keeps_every_extreme() {
+        let points: Vec<(f64, f64)> = (0..10_000)
+            .map(|k| {
+                (
+                    k as f64,
+                    ((k * 7919) % 1000) as f64 - if k == 4321 { 5000.0 } else { 0.0 },
+                )
+            })
+            .collect();
+        let e = envelope(&points, 100);
+        assert!(e.len() <= 2 * (100 + 1), "{}", e.len());
+        let extreme = |p: &[(f64, f64)]| p.iter().map(|q| q.1).fold(f64::INFINITY, f64::min);
+        assert_eq!(extreme(&e), extreme(&points));
+        assert!(e.windows(2).all(|w| w[0].0 <= w[1].0), "x order kept");
     }
 
     #[test]
