@@ -193,7 +193,7 @@ fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
     let (x0, x1) = (points[0].0, points[points.len() - 1].0);
     let width = (x1 - x0) / columns as f64;
-    if !(width > 0.0) {
+    if width.is_nan() || width <= 0.0 {
         return points.to_vec();
     }
     let mut out = Vec::with_capacity(2 * columns + 2);
