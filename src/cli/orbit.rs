@@ -153,12 +153,12 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         .motion
         .expect("the sweep classifies when it estimates the exponent");
     let lyapunov = r.lyapunov_per_period.unwrap_or(f64::NAN);
-    let heading = format!(
-        "Ω = {}, {}: {motion}, λT = {lyapunov:.3}",
+    let phase_title = format!(
+        "(a) Phase portrait, Ω = {}, {}",
         args.omega,
         describe(&args.sweep, config.params.ki)
     );
-    let phase_title = format!("(a) Phase portrait — {heading}");
+    let map_title = format!("(b) Poincaré map (t = kT): {motion}, λT = {lyapunov:.3}");
     let png_path = out.join("orbit.png");
     save_png(
         &png_path,
@@ -179,7 +179,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
             },
             Panel::Scatter {
                 labels: Labels {
-                    title: "(b) Poincaré map (t = kT) on the orbit",
+                    title: &map_title,
                     x: "X",
                     y: "dX/dτ",
                 },
