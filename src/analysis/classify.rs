@@ -17,11 +17,14 @@
 //!    the neighbour stretching `σ` ([`neighbour_stretching`]) is ≈ 0 on the closed
 //!    invariant curve of a quasi-periodic orbit and clearly positive on a chaotic
 //!    cloud. `σ ≤ stretching_tol` ⇒ `QuasiPeriodic`, else `Chaotic`.
-//! 4. If `Λ < −lyapunov_tol` the attractor is a stable periodic orbit that either has
-//!    a period above `n_max` or has not settled to `period_tol`: `Periodic(n)` with the
-//!    smallest `n ≤ n_max` whose residual ([`period_residual`]) is within a factor 3 of
-//!    the smallest residual (multiples of the true period have similar residuals), a
-//!    best guess.
+//! 4. If `Λ < −lyapunov_tol` and the forcing is periodic, the attractor is a stable
+//!    periodic orbit that either has a period above `n_max` or has not settled to
+//!    `period_tol`: `Periodic(n)` with the smallest `n ≤ n_max` whose residual
+//!    ([`period_residual`]) is within a factor 3 of the smallest residual (multiples of
+//!    the true period have similar residuals), a best guess. If the forcing is random
+//!    (`random_forcing`), a contracting motion whose points do not repeat is the
+//!    stable response to that forcing (the trajectories synchronise with the noise):
+//!    `RandomStable`.
 //! 5. Without `Λ`, the point set alone decides as in 3.
 //!
 //! Default thresholds: `n_max = 16`, `period_tol = 1e-3`, `reference_size = 0`
@@ -44,16 +47,20 @@ pub enum Motion {
     QuasiPeriodic,
     /// Chaotic motion: positive largest Lyapunov exponent, fractal point cloud.
     Chaotic,
+    /// Stable response to a random forcing: negative exponent, Poincaré points that
+    /// follow the forcing instead of repeating.
+    RandomStable,
 }
 
 impl Motion {
     /// Stable text label for CSV files: `period-1`, `period-3`, `quasi-periodic`,
-    /// `chaotic`.
+    /// `chaotic`, `random-stable`.
     pub fn label(&self) -> String {
         match self {
             Motion::Periodic(n) => format!("period-{n}"),
             Motion::QuasiPeriodic => "quasi-periodic".to_string(),
             Motion::Chaotic => "chaotic".to_string(),
+            Motion::RandomStable => "random-stable".to_string(),
         }
     }
 
@@ -62,6 +69,7 @@ impl Motion {
         match label {
             "quasi-periodic" => Some(Motion::QuasiPeriodic),
             "chaotic" => Some(Motion::Chaotic),
+            "random-stable" => Some(Motion::RandomStable),
             _ => label
                 .strip_prefix("period-")
                 .and_then(|n| n.parse().ok())
@@ -93,6 +101,8 @@ pub struct ClassifyParams {
     pub stretching_tol: f64,
     /// Points used by the `O(M²)` stretching measure (the last ones).
     pub max_points: usize,
+    /// Whether the forcing is random (not periodic in the forcing period).
+    pub random_forcing: bool,
 }
 
 impl Default for ClassifyParams {
@@ -104,6 +114,7 @@ impl Default for ClassifyParams {
             lyapunov_tol: 0.01,
             stretching_tol: 0.1,
             max_points: 2000,
+            random_forcing: false,
         }
     }
 }
@@ -131,6 +142,7 @@ pub fn classify<const D: usize>(
     };
     match lyapunov {
         Some(l) if l > params.lyapunov_tol => Motion::Chaotic,
+        Some(l) if l < -params.lyapunov_tol && params.random_forcing => Motion::RandomStable,
         Some(l) if l < -params.lyapunov_tol => {
             let residuals: Vec<(usize, f64)> = (1..=params.n_max)
                 .filter_map(|n| period_residual(points, n, params.reference_size).map(|r| (n, r)))
@@ -164,7 +176,35 @@ mod tests {
             Motion::from_label("quasi-periodic"),
             Some(Motion::QuasiPeriodic)
         );
+        assert_eq!(
+            Motion::from_label("random-stable"),
+            Some(Motion::RandomStable)
+        );
         assert_eq!(Motion::from_label("period-x"), None);
+    }
+
+    #[test]
+    fn contracting_response_to_random_forcing_is_not_called_periodic() {
+        // A stable linear map driven by noise: x_{k+1} = 0.5 x_k + ξ_k.
+        let mut x = 0.0;
+        let pts: Vec<[f64; 1]> = (0..200u64)
+            .map(|k| {
+                x = 0.5 * x + ((k * 2_654_435_761) % 1000) as f64 / 1000.0;
+                [x]
+            })
+            .collect();
+        let random = ClassifyParams {
+            random_forcing: true,
+            ..ClassifyParams::default()
+        };
+        assert_eq!(classify(&pts, Some(-0.69), &random), Motion::RandomStable);
+        assert!(matches!(
+            classify(&pts, Some(-0.69), &ClassifyParams::default()),
+            Motion::Periodic(_)
+        ));
+        // A forced motion that does repeat is still periodic.
+        let fixed = vec![[1.0]; 50];
+        assert_eq!(classify(&fixed, Some(-0.69), &random), Motion::Periodic(1));
     }
 
     #[test]

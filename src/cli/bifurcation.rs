@@ -29,12 +29,13 @@ use super::{io_error, CliError};
 pub const PLOT_BUDGET: usize = 400_000;
 
 /// Class groups of the chart and of the summary windows.
-pub const CLASS_NAMES: [&str; 5] = [
+pub const CLASS_NAMES: [&str; 6] = [
     "period-1",
     "period-2",
     "period-n (n ≥ 3)",
     "quasi-periodic",
     "chaotic",
+    "random, stable",
 ];
 
 /// The chart's class group of a motion.
@@ -45,6 +46,7 @@ pub fn class_group(m: Motion) -> usize {
         Motion::Periodic(_) => 2,
         Motion::QuasiPeriodic => 3,
         Motion::Chaotic => 4,
+        Motion::RandomStable => 5,
     }
 }
 
@@ -87,8 +89,8 @@ pub struct BifurcationReport {
 
 impl BifurcationReport {
     /// Number of Ω values in each class group.
-    pub fn counts(&self) -> [usize; 5] {
-        let mut c = [0; 5];
+    pub fn counts(&self) -> [usize; CLASS_NAMES.len()] {
+        let mut c = [0; CLASS_NAMES.len()];
         for w in &self.windows {
             c[w.group] += w.count;
         }

@@ -474,6 +474,7 @@ impl SweepSetup {
         let motion = lyapunov_per_period.map(|l| {
             let cp = ClassifyParams {
                 reference_size: extent,
+                random_forcing: matches!(self.load, LoadKind::Wind { .. }),
                 ..ClassifyParams::default()
             };
             classify(&rec.poincare, Some(l), &cp)
