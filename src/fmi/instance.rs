@@ -31,6 +31,7 @@ use super::boundary::{Outcome, Refusal};
 use super::logger::{Category, Logger};
 use super::state_machine::State;
 use super::variables::{Phase, VariableError, VariableErrorKind, Variables, GUID};
+use crate::model::Outputs;
 use crate::simulation::Simulation;
 
 /// Relative tolerance when comparing communication points.
@@ -211,14 +212,21 @@ impl Instance {
         vr: &[fmi2ValueReference],
         value: &mut [MaybeUninit<fmi2Real>],
     ) -> Outcome {
+        // Outputs are evaluated once per call, not once per value reference.
+        let current = self.simulation.as_ref().map(|sim| (sim, sim.outputs()));
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = match &self.simulation {
-                Some(sim) => self.read_real(r, sim),
+            let x = match &current {
+                Some((sim, outputs)) => self.read_real(r, sim, outputs),
                 None => match self.variables.get_real(r, None, None) {
                     Err(e) if e.kind == VariableErrorKind::NotAvailable => {
-                        match provisional.get_or_insert_with(|| self.build_simulation()) {
-                            Ok(sim) => self.read_real(r, sim),
+                        match provisional.get_or_insert_with(|| {
+                            self.build_simulation().map(|sim| {
+                                let outputs = sim.outputs();
+                                (sim, outputs)
+                            })
+                        }) {
+                            Ok((sim, outputs)) => self.read_real(r, sim, outputs),
                             Err(why) => Err(Refusal::error(format!(
                                 "{e}: the current values cannot be simulated: {}",
                                 why.message
@@ -233,9 +241,14 @@ impl Instance {
         Ok(fmi2OK)
     }
 
-    fn read_real(&self, vr: fmi2ValueReference, sim: &Simulation) -> Result<f64, Refusal> {
+    fn read_real(
+        &self,
+        vr: fmi2ValueReference,
+        sim: &Simulation,
+        outputs: &Outputs,
+    ) -> Result<f64, Refusal> {
         self.variables
-            .get_real(vr, Some(&sim.outputs()), Some(sim.model().derived()))
+            .get_real(vr, Some(outputs), Some(sim.model().derived()))
             .map_err(refuse_variable)
     }
 
