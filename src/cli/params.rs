@@ -1,18 +1,21 @@
-//! The one mapping of FMU parameter names to the model's parameters and solver
-//! settings, for `--set name=value`.
+//! `--set name=value`: FMU variables by name, through the generated variable table
+//! of the model description (`fmi::variables`), the same mapping `fmi2SetXxx` uses;
+//! there is no second table of names.
 //!
-//! Names are the FMU variable names of the model specification (§3, §4):
-//! `z_s`, `J_s`, `E_sp`, `R`, `Cp`, `T_mean`, `load_source`, `solver`, … Reals take
-//! any `f64` literal (`1.2e9`), Integers a whole number, Enumerations their item name
-//! or value (`load_source=cyclic` or `load_source=6`, `solver=rk4` or `solver=2`).
-//! Angles are in rad and all values in the FMU's SI units. After all assignments the
-//! whole set is validated by [`Derived::new`] and [`SolverSettings::check`], whose
-//! error names the parameter, its value and the allowed range.
+//! Reals take any `f64` literal (`1.2e9`), Integers a whole number, Enumerations
+//! their item name or value (`load_source=cyclic` or `load_source=6`, `solver=rk4`
+//! or `solver=2`). Angles are in rad and all values in the FMU's SI units. After all
+//! assignments the whole set is validated by [`Derived::new`] and
+//! [`SolverSettings::check`], whose error names the parameter, its value and the
+//! allowed range.
 
-use crate::model::{Derived, LoadSource, Params};
-use crate::simulation::{SolverKind, SolverSettings};
+use crate::fmi::variables::{
+    enumeration, Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES,
+};
+use crate::model::{Derived, Params};
+use crate::simulation::SolverSettings;
 
-use super::CliError;
+use super::{BoxError, CliError};
 
 /// Model parameters and solver settings, as the FMU's parameters.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -21,152 +24,81 @@ pub struct Config {
     pub solver: SolverSettings,
 }
 
-/// All FMU parameter names accepted by [`Config::set`].
-pub const PARAMETER_NAMES: [&str; 39] = [
-    "z_s",
-    "z_p",
-    "z_r",
-    "module",
-    "pressure_angle",
-    "J_s",
-    "J_p",
-    "J_c",
-    "m_p",
-    "k_sp",
-    "ki",
-    "k_fluct",
-    "harmonics",
-    "zeta",
-    "b_sp",
-    "b_rp",
-    "E_sp",
-    "E_rp",
-    "gamma_rs",
-    "weibull_k",
-    "weibull_c",
-    "wind_sample_period",
-    "rho",
-    "R",
-    "Cp",
-    "P_rated",
-    "omega_rated",
-    "v_cut_in",
-    "v_cut_out",
-    "T_mean",
-    "cyclic_amplitude",
-    "cyclic_frequency",
-    "omega_const",
-    "seed",
-    "load_source",
-    "solver",
-    "rtol",
-    "max_step",
-    "rk4_step",
-];
-
-fn bad_value(name: &str, value: &str, expected: &str) -> CliError {
-    CliError::Usage(format!(
-        "invalid value '{value}' for parameter {name}: expected {expected}"
-    ))
+/// The variable called `name`.
+pub(super) fn variable(name: &str) -> Result<&'static VariableInfo, BoxError> {
+    VARIABLES
+        .iter()
+        .find(|v| v.name == name)
+        .ok_or_else(|| format!("the FMU has no variable `{name}`").into())
 }
 
-fn real(name: &str, value: &str) -> Result<f64, CliError> {
-    value
-        .trim()
-        .parse::<f64>()
-        .map_err(|_| bad_value(name, value, "a real number"))
-}
-
-fn integer(name: &str, value: &str) -> Result<i32, CliError> {
-    value
-        .trim()
-        .parse::<i32>()
-        .map_err(|_| bad_value(name, value, "an integer"))
-}
-
-fn load_source(value: &str) -> Result<LoadSource, CliError> {
-    let v = value.trim();
-    LoadSource::from_name(v)
-        .or_else(|| v.parse().ok().and_then(LoadSource::from_value))
-        .ok_or_else(|| {
-            let names: Vec<String> = LoadSource::ALL
-                .iter()
-                .map(|s| format!("{} ({})", s.name(), *s as i32))
-                .collect();
-            bad_value(
-                "load_source",
-                value,
-                &format!("one of {}", names.join(", ")),
-            )
-        })
-}
-
-fn solver_kind(value: &str) -> Result<SolverKind, CliError> {
-    match value.trim() {
-        "adaptive" => Ok(SolverKind::Adaptive),
-        "rk4" => Ok(SolverKind::Rk4),
-        v => v
-            .parse()
-            .ok()
-            .and_then(SolverKind::from_value)
-            .ok_or_else(|| bad_value("solver", value, "adaptive (1) or rk4 (2)")),
+/// Sets the variable called `name` from its text, as an FMI host would in `phase`.
+pub fn set_by_name(
+    variables: &mut Variables,
+    name: &str,
+    text: &str,
+    phase: Phase,
+) -> Result<(), BoxError> {
+    let v = variable(name)?;
+    let bad = |e: &dyn std::fmt::Display| format!("`{name}={text}`: {e}");
+    match v.var_type {
+        VariableType::Real => {
+            let x: f64 = text.trim().parse().map_err(|e| bad(&e))?;
+            variables
+                .set_real(v.value_reference, x, phase)
+                .map_err(|e| bad(&e))?;
+        }
+        VariableType::Integer | VariableType::Enumeration => {
+            let item = v
+                .declared_type
+                .and_then(enumeration)
+                .and_then(|e| e.items.iter().find(|i| i.name == text.trim()));
+            let x = match item {
+                Some(item) => item.value,
+                None => text.trim().parse().map_err(|e| bad(&e))?,
+            };
+            variables
+                .set_integer(v.value_reference, x, phase)
+                .map_err(|e| bad(&e))?;
+        }
+        VariableType::Boolean | VariableType::String => {
+            return Err(bad(&"only Real, Integer and Enumeration variables can be set").into())
+        }
     }
+    Ok(())
+}
+
+/// The names of the FMU's parameters, in the model description's order.
+pub fn parameter_names() -> impl Iterator<Item = &'static str> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+        .map(|v| v.name)
 }
 
 impl Config {
-    /// Sets the parameter of FMU name `name` from its text `value` (not yet validated
-    /// as a whole: see [`Config::validate`]).
+    /// Sets the parameter called `name` from its text `value` (not yet validated as
+    /// a whole: see [`Config::validate`]).
     pub fn set(&mut self, name: &str, value: &str) -> Result<(), CliError> {
-        let p = &mut self.params;
-        let s = &mut self.solver;
-        let n = name;
-        match name {
-            "z_s" => p.z_s = integer(n, value)?,
-            "z_p" => p.z_p = integer(n, value)?,
-            "z_r" => p.z_r = integer(n, value)?,
-            "module" => p.module = real(n, value)?,
-            "pressure_angle" => p.pressure_angle = real(n, value)?,
-            "J_s" => p.j_s = real(n, value)?,
-            "J_p" => p.j_p = real(n, value)?,
-            "J_c" => p.j_c = real(n, value)?,
-            "m_p" => p.m_p = real(n, value)?,
-            "k_sp" => p.k_sp = real(n, value)?,
-            "ki" => p.ki = real(n, value)?,
-            "k_fluct" => p.k_fluct = real(n, value)?,
-            "harmonics" => p.harmonics = integer(n, value)?,
-            "zeta" => p.zeta = real(n, value)?,
-            "b_sp" => p.b_sp = real(n, value)?,
-            "b_rp" => p.b_rp = real(n, value)?,
-            "E_sp" => p.e_sp = real(n, value)?,
-            "E_rp" => p.e_rp = real(n, value)?,
-            "gamma_rs" => p.gamma_rs = real(n, value)?,
-            "weibull_k" => p.weibull_k = real(n, value)?,
-            "weibull_c" => p.weibull_c = real(n, value)?,
-            "wind_sample_period" => p.wind_sample_period = real(n, value)?,
-            "rho" => p.rho = real(n, value)?,
-            "R" => p.rotor_radius = real(n, value)?,
-            "Cp" => p.cp = real(n, value)?,
-            "P_rated" => p.p_rated = real(n, value)?,
-            "omega_rated" => p.omega_rated = real(n, value)?,
-            "v_cut_in" => p.v_cut_in = real(n, value)?,
-            "v_cut_out" => p.v_cut_out = real(n, value)?,
-            "T_mean" => p.t_mean = real(n, value)?,
-            "cyclic_amplitude" => p.cyclic_amplitude = real(n, value)?,
-            "cyclic_frequency" => p.cyclic_frequency = real(n, value)?,
-            "omega_const" => p.omega_const = real(n, value)?,
-            "seed" => p.seed = integer(n, value)?,
-            "load_source" => p.load_source = load_source(value)?,
-            "solver" => s.kind = solver_kind(value)?,
-            "rtol" => s.rtol = real(n, value)?,
-            "max_step" => s.max_step = real(n, value)?,
-            "rk4_step" => s.rk4_step = real(n, value)?,
-            _ => {
-                return Err(CliError::Usage(format!(
-                    "unknown parameter '{name}'; parameters are: {}",
-                    PARAMETER_NAMES.join(", ")
-                )))
-            }
+        let is_parameter = VARIABLES
+            .iter()
+            .any(|v| v.name == name && v.causality == Causality::Parameter);
+        if !is_parameter {
+            let names: Vec<&str> = parameter_names().collect();
+            return Err(CliError::Usage(format!(
+                "unknown parameter '{name}'; parameters are: {}",
+                names.join(", ")
+            )));
         }
+        let mut variables = Variables {
+            params: self.params.clone(),
+            settings: self.solver,
+            ..Variables::default()
+        };
+        set_by_name(&mut variables, name, value, Phase::Instantiated)
+            .map_err(|e| CliError::Usage(format!("invalid value '{value}' for parameter {e}")))?;
+        self.params = variables.params;
+        self.solver = variables.settings;
         Ok(())
     }
 
@@ -188,11 +120,13 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::LoadSource;
+    use crate::simulation::SolverKind;
 
     #[test]
-    fn every_listed_name_is_accepted() {
+    fn every_parameter_of_the_model_description_is_accepted() {
         let mut c = Config::default();
-        for name in PARAMETER_NAMES {
+        for name in parameter_names() {
             let value = match name {
                 "load_source" => "cyclic",
                 "solver" => "rk4",
@@ -207,6 +141,7 @@ mod tests {
         assert_eq!(c.params.load_source, LoadSource::Cyclic);
         assert_eq!(c.solver.kind, SolverKind::Rk4);
         assert_eq!(c.params.rotor_radius, 0.5);
+        assert_eq!(parameter_names().count(), 39);
     }
 
     #[test]
@@ -217,5 +152,21 @@ mod tests {
         c.assign("solver=1").unwrap();
         assert_eq!(c.solver.kind, SolverKind::Adaptive);
         assert!(c.assign("load_source=gusty").is_err());
+        // Inputs and outputs are not parameters.
+        assert!(c.assign("T_in=1").is_err());
+        assert!(c.assign("F_sp1=1").is_err());
+    }
+
+    #[test]
+    fn set_by_name_takes_enumeration_items_and_numbers() {
+        let mut v = Variables::default();
+        set_by_name(&mut v, "load_source", "cyclic", Phase::Instantiated).unwrap();
+        assert_eq!(v.params.load_source, LoadSource::Cyclic);
+        set_by_name(&mut v, "seed", "7", Phase::Instantiated).unwrap();
+        assert_eq!(v.params.seed, 7);
+        set_by_name(&mut v, "k_sp", "2e9", Phase::Instantiated).unwrap();
+        assert_eq!(v.params.k_sp, 2e9);
+        assert!(set_by_name(&mut v, "no_such", "1", Phase::Instantiated).is_err());
+        assert!(set_by_name(&mut v, "load_source", "8", Phase::Instantiated).is_err());
     }
 }

@@ -33,11 +33,10 @@ use std::path::PathBuf;
 
 use crate::analysis::csv::CsvWriter;
 use crate::fmi::instance::{same_time, Clock};
-use crate::fmi::variables::{
-    enumeration, Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES,
-};
+use crate::fmi::variables::{Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES};
 use crate::simulation::Simulation;
 
+use super::params::{set_by_name, variable};
 use super::BoxError;
 
 /// Command-line arguments of `reference`.
@@ -86,50 +85,6 @@ pub fn communication_points(start: f64, step: f64, stop: f64) -> impl Iterator<I
         };
         Some(clock.now())
     })
-}
-
-/// The variable called `name`.
-fn variable(name: &str) -> Result<&'static VariableInfo, BoxError> {
-    VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .ok_or_else(|| format!("the FMU has no variable `{name}`").into())
-}
-
-/// Sets the variable called `name` from its text, as an FMI host would in `phase`.
-pub fn set_by_name(
-    variables: &mut Variables,
-    name: &str,
-    text: &str,
-    phase: Phase,
-) -> Result<(), BoxError> {
-    let v = variable(name)?;
-    let bad = |e: &dyn std::fmt::Display| format!("`{name}={text}`: {e}");
-    match v.var_type {
-        VariableType::Real => {
-            let x: f64 = text.trim().parse().map_err(|e| bad(&e))?;
-            variables
-                .set_real(v.value_reference, x, phase)
-                .map_err(|e| bad(&e))?;
-        }
-        VariableType::Integer | VariableType::Enumeration => {
-            let item = v
-                .declared_type
-                .and_then(enumeration)
-                .and_then(|e| e.items.iter().find(|i| i.name == text.trim()));
-            let x = match item {
-                Some(item) => item.value,
-                None => text.trim().parse().map_err(|e| bad(&e))?,
-            };
-            variables
-                .set_integer(v.value_reference, x, phase)
-                .map_err(|e| bad(&e))?;
-        }
-        VariableType::Boolean | VariableType::String => {
-            return Err(bad(&"only Real, Integer and Enumeration variables can be set").into())
-        }
-    }
-    Ok(())
 }
 
 /// Piecewise-constant input signals read from a CSV file.
@@ -348,18 +303,5 @@ mod tests {
         assert!(InputSignals::parse("time,k_sp\n0,1\n").is_err());
         assert!(InputSignals::parse("time,v_wind\n0,1\n0,2\n").is_err());
         assert!(InputSignals::parse("time,v_wind\n0\n").is_err());
-    }
-
-    #[test]
-    fn set_by_name_takes_enumeration_items_and_numbers() {
-        let mut v = Variables::default();
-        set_by_name(&mut v, "load_source", "cyclic", Phase::Instantiated).unwrap();
-        assert_eq!(v.params.load_source as i32, 6);
-        set_by_name(&mut v, "seed", "7", Phase::Instantiated).unwrap();
-        assert_eq!(v.params.seed, 7);
-        set_by_name(&mut v, "k_sp", "2e9", Phase::Instantiated).unwrap();
-        assert_eq!(v.params.k_sp, 2e9);
-        assert!(set_by_name(&mut v, "no_such", "1", Phase::Instantiated).is_err());
-        assert!(set_by_name(&mut v, "load_source", "8", Phase::Instantiated).is_err());
     }
 }
