@@ -18,11 +18,21 @@ use planetary_gear::fmi::variables::{vr, Causality, GUID, VARIABLES};
 
 const STEP: f64 = 0.01;
 
-/// Packages the FMU once per test binary and returns its path.
+/// Builds the cdylib and packages the FMU once per test binary; returns its path.
+/// (`cargo test` builds the library only as an rlib, so from a clean checkout the
+/// FMU binary is built here, in the profile of the executable.)
 fn fmu() -> &'static PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
         let exe = PathBuf::from(env!("CARGO_BIN_EXE_planetary-gear"));
+        let mut build = Command::new(env!("CARGO"));
+        build.args(["build", "--quiet", "--lib", "--manifest-path"]);
+        build.arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
+        if exe.parent().and_then(|p| p.file_name()) == Some("release".as_ref()) {
+            build.arg("--release");
+        }
+        let status = build.status().expect("run cargo build --lib");
+        assert!(status.success(), "cargo build --lib failed");
         let output = Command::new(&exe)
             .arg("fmu")
             .output()
