@@ -55,105 +55,6 @@ fn option_str(value: Option<&str>) -> String {
 }
 
 const PRELUDE: &str = r#"
-/// Base type of a variable, as declared in the model description. Enumerations are
-/// read and written with the Integer functions and share their value references.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum VariableType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-    Enumeration,
-}
-
-impl VariableType {
-    /// The XML element name.
-    pub const fn name(self) -> &'static str {
-        match self {
-            VariableType::Real => "Real",
-            VariableType::Integer => "Integer",
-            VariableType::Boolean => "Boolean",
-            VariableType::String => "String",
-            VariableType::Enumeration => "Enumeration",
-        }
-    }
-
-    /// The fmi2Get/fmi2Set family that accesses this type (Enumeration → Integer).
-    pub const fn access(self) -> VariableType {
-        match self {
-            VariableType::Enumeration => VariableType::Integer,
-            other => other,
-        }
-    }
-}
-
-/// FMI 2.0 `causality`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-impl Causality {
-    /// The XML spelling.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::CalculatedParameter => "calculatedParameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-            Causality::Independent => "independent",
-        }
-    }
-}
-
-/// FMI 2.0 `variability`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-impl Variability {
-    /// The XML spelling.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
-
-/// FMI 2.0 `initial` (with the standard's default filled in).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-}
-
-impl Initial {
-    /// The XML spelling.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Approx => "approx",
-            Initial::Calculated => "calculated",
-        }
-    }
-}
-
 /// A start value (an Enumeration start is an Integer).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Start {
@@ -308,20 +209,16 @@ pub fn rust_source(md: &ModelDescription) -> String {
             Some(Start::Boolean(x)) => format!("Some(Start::Boolean({x}))"),
             Some(Start::String(x)) => format!("Some(Start::String({x:?}))"),
         };
-        let initial = v.initial.map_or("None".to_string(), |i| {
-            format!("Some(Initial::{})", i.rust())
-        });
+        let initial = v
+            .initial
+            .map_or("None".to_string(), |i| format!("Some(Initial::{i:?})"));
         let _ = writeln!(w, "    VariableInfo {{");
         let _ = writeln!(w, "        name: {:?},", v.name);
         let _ = writeln!(w, "        var_type: VariableType::{},", v.var_type.name());
         let _ = writeln!(w, "        value_reference: {},", v.value_reference);
         let _ = writeln!(w, "        index: {},", v.index);
-        let _ = writeln!(w, "        causality: Causality::{},", v.causality.rust());
-        let _ = writeln!(
-            w,
-            "        variability: Variability::{},",
-            v.variability.rust()
-        );
+        let _ = writeln!(w, "        causality: Causality::{:?},", v.causality);
+        let _ = writeln!(w, "        variability: Variability::{:?},", v.variability);
         let _ = writeln!(w, "        initial: {initial},");
         let _ = writeln!(w, "        start: {start},");
         let _ = writeln!(

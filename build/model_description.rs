@@ -13,7 +13,8 @@
 //!
 //! Every refusal is an `Err` whose text starts with `error:` and names the offending
 //! variable or element. This module depends only on `quick-xml` and `sha2`, so the
-//! generator tests can include it with `#[path]`.
+//! generator tests can include it with `#[path]` (together with `build/fmi_types.rs`,
+//! which it expects as the crate-level module `fmi_types`).
 
 use std::collections::{HashMap, HashSet};
 
@@ -41,165 +42,11 @@ const ROOT_ORDER: [&str; 9] = [
 /// Children of `ModelStructure` in schema order.
 const STRUCTURE_ORDER: [&str; 3] = ["Outputs", "Derivatives", "InitialUnknowns"];
 
-/// Base type of a variable: the element inside `ScalarVariable`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-    Enumeration,
-}
+pub use crate::fmi_types::{Causality, Initial, Variability, VariableType as VarType};
 
-impl VarType {
-    /// The XML element name.
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-            VarType::Enumeration => "Enumeration",
-        }
-    }
-
-    /// The fmi2Get/fmi2Set family, which also scopes value references.
-    pub fn access(self) -> VarType {
-        match self {
-            VarType::Enumeration => VarType::Integer,
-            other => other,
-        }
-    }
-
-    fn from_element(name: &str) -> Option<VarType> {
-        [
-            VarType::Real,
-            VarType::Integer,
-            VarType::Boolean,
-            VarType::String,
-            VarType::Enumeration,
-        ]
-        .into_iter()
-        .find(|t| t.name() == name)
-    }
-}
-
-/// `causality` attribute.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-impl Causality {
-    const ALL: [Causality; 6] = [
-        Causality::Parameter,
-        Causality::CalculatedParameter,
-        Causality::Input,
-        Causality::Output,
-        Causality::Local,
-        Causality::Independent,
-    ];
-
-    /// The XML spelling.
-    pub fn name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::CalculatedParameter => "calculatedParameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-            Causality::Local => "local",
-            Causality::Independent => "independent",
-        }
-    }
-
-    /// The variant name of the generated Rust enum.
-    pub fn rust(self) -> &'static str {
-        match self {
-            Causality::Parameter => "Parameter",
-            Causality::CalculatedParameter => "CalculatedParameter",
-            Causality::Input => "Input",
-            Causality::Output => "Output",
-            Causality::Local => "Local",
-            Causality::Independent => "Independent",
-        }
-    }
-}
-
-/// `variability` attribute.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-impl Variability {
-    const ALL: [Variability; 5] = [
-        Variability::Constant,
-        Variability::Fixed,
-        Variability::Tunable,
-        Variability::Discrete,
-        Variability::Continuous,
-    ];
-
-    /// The XML spelling.
-    pub fn name(self) -> &'static str {
-        match self {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-
-    /// The variant name of the generated Rust enum.
-    pub fn rust(self) -> &'static str {
-        match self {
-            Variability::Constant => "Constant",
-            Variability::Fixed => "Fixed",
-            Variability::Tunable => "Tunable",
-            Variability::Discrete => "Discrete",
-            Variability::Continuous => "Continuous",
-        }
-    }
-}
-
-/// `initial` attribute.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-}
-
-impl Initial {
-    const ALL: [Initial; 3] = [Initial::Exact, Initial::Approx, Initial::Calculated];
-
-    /// The XML spelling.
-    pub fn name(self) -> &'static str {
-        match self {
-            Initial::Exact => "exact",
-            Initial::Approx => "approx",
-            Initial::Calculated => "calculated",
-        }
-    }
-
-    /// The variant name of the generated Rust enum.
-    pub fn rust(self) -> &'static str {
-        match self {
-            Initial::Exact => "Exact",
-            Initial::Approx => "Approx",
-            Initial::Calculated => "Calculated",
-        }
-    }
+/// The base type named by an element of `ScalarVariable`.
+fn var_type_of(element: &str) -> Option<VarType> {
+    VarType::ALL.into_iter().find(|t| t.name() == element)
 }
 
 /// A start value, typed (an Enumeration start is an Integer).
@@ -660,7 +507,7 @@ fn type_definitions(
         let [elem] = simple.children.as_slice() else {
             return Err(format!("error: {what}: needs exactly one type element"));
         };
-        let var_type = VarType::from_element(&elem.name)
+        let var_type = var_type_of(&elem.name)
             .ok_or_else(|| format!("error: {what}: <{}> is not an FMI 2.0 type", elem.name))?;
         let (mut unit, mut display_unit) = (None, None);
         match var_type {
@@ -894,7 +741,7 @@ fn scalar_variable(
     let [elem] = elements.as_slice() else {
         return Err(format!("error: {what} needs exactly one type element"));
     };
-    let var_type = VarType::from_element(&elem.name)
+    let var_type = var_type_of(&elem.name)
         .ok_or_else(|| format!("error: {what}: <{}> is not an FMI 2.0 type", elem.name))?;
     match var_type {
         VarType::Real => {

@@ -4,6 +4,8 @@
 
 #[path = "../build/codegen.rs"]
 mod codegen;
+#[path = "../build/fmi_types.rs"]
+mod fmi_types;
 #[path = "../build/model_description.rs"]
 mod model_description;
 

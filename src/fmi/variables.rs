@@ -25,6 +25,10 @@ use crate::load::LoadInputs;
 use crate::model::{Derived, LoadSource, Outputs, Params};
 use crate::simulation::{SolverKind, SolverSettings};
 
+#[path = "../../build/fmi_types.rs"]
+mod fmi_types;
+pub use fmi_types::{Causality, Initial, Variability, VariableType};
+
 include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 
 /// The state of an instance, as far as setting variables is concerned (FMI 2.0
