@@ -105,3 +105,45 @@ fn heavy_load_far_from_resonance_is_period_one_and_stable() {
     assert!(report.lyapunov_per_period < 0.0, "{report}");
     assert!(report.lyapunov_per_second < 0.0, "{report}");
 }
+
+/// The adaptive solver path of the sweeps gives the same orbit as fixed-step RK4:
+/// same class, the same spectral peak, and an exponent equal to the decay rate
+/// ζω₁ = 0.05 · 2π · 447.3 Hz = 140.5 1/s of the lowest elastic mode, at the
+/// default tolerance. (The two trajectories take different adaptive steps, so the
+/// separation d₀ = max(1e-8, 100 rtol) must stay well above their independent
+/// integration errors: with tighter tolerances, and so smaller d₀, the adaptive
+/// estimate was measured 6 % (rtol 1e-9) to 23 % (rtol 1e-12) low; RK4 takes the
+/// same steps on both and has no such floor.)
+#[test]
+fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
+    let run = |name: &str, solver: SolverChoice| {
+        let args = OrbitArgs {
+            common: CommonArgs {
+                out: out_dir(name),
+                ki: None,
+                seed: None,
+                set: vec!["T_mean=1.4e6".to_string()],
+            },
+            sweep: SweepArgs {
+                solver,
+                ..sweep_args()
+            },
+            omega: 2.5,
+            max_order: 5.0,
+        };
+        orbit::run(&args).unwrap()
+    };
+    let (rk4, adaptive) = (
+        run("solver-rk4", SolverChoice::Rk4),
+        run("solver-adaptive", SolverChoice::Adaptive),
+    );
+    assert_eq!(adaptive.motion, Motion::Periodic(1), "{adaptive}");
+    assert_eq!(adaptive.motion, rk4.motion);
+    let decay = -0.05 * 2.0 * std::f64::consts::PI * 447.3;
+    for r in [&rk4, &adaptive] {
+        assert!((r.lyapunov_per_second / decay - 1.0).abs() < 0.02, "{r}");
+    }
+    assert_eq!(adaptive.peak_order, rk4.peak_order);
+    let amplitude = adaptive.peak_amplitude / rk4.peak_amplitude;
+    assert!((amplitude - 1.0).abs() < 1e-4, "{adaptive} vs {rk4}");
+}
