@@ -43,6 +43,8 @@ use crate::fmi::abi::{
 };
 use crate::fmi::variables::{default_experiment, vr, Variables, GUID, VARIABLES};
 use crate::load::{Region, TurbineCurve};
+use crate::model::modes::natural_frequencies;
+use crate::model::{Derived, PLANETS};
 use libloading::Library;
 
 use super::package::{self, MODEL_DESCRIPTION_ENTRY};
@@ -561,6 +563,19 @@ fn summarise(run: &Run, fmu: &Path) -> String {
         in_gap("x_sp", params.b_sp),
         in_gap("x_rp", params.b_rp)
     );
+    if let Ok(derived) = Derived::new(&params) {
+        let modes: Vec<String> = natural_frequencies(&params, &derived, PLANETS)[1..]
+            .iter()
+            .map(|f| format!("{f:.1}"))
+            .collect();
+        let _ = writeln!(
+            out,
+            "modes      elastic natural frequencies (mean stiffness, no backlash): {} Hz; \
+             the mesh frequency ran up to {:.1} Hz",
+            modes.join(", "),
+            column(run, "f_mesh").iter().copied().fold(0.0, f64::max)
+        );
+    }
     out
 }
 

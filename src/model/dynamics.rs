@@ -27,7 +27,7 @@
 
 use super::derived::Derived;
 use super::mesh::{backlash, MeshState, Meshes};
-use super::params::{LoadSource, ParamError, Params, PLANETS};
+use super::params::{ParamError, Params, PLANETS};
 use crate::load::{Load, LoadInputs, LoadPoint};
 use crate::solver::{OdeSystem, Vector};
 
@@ -240,11 +240,6 @@ impl GearModel {
             k_sp1: r.mesh.k_sp[0],
             k_rp1: r.mesh.k_rp[0],
         }
-    }
-
-    /// Whether the source integrates the full rigid-body motion (source 7).
-    pub fn is_coupled(&self) -> bool {
-        self.params.load_source == LoadSource::Coupled
     }
 }
 
