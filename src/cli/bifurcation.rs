@@ -21,8 +21,8 @@ use crate::analysis::classify::Motion;
 use crate::analysis::csv::{CsvWriter, Field};
 use crate::analysis::plot::{scatter_chart, Labels, Points};
 
-use super::common::{CommonArgs, LoadChoice, SweepArgs};
-use super::sweep::{sweep, OmegaGrid, PointResult};
+use super::common::{CommonArgs, GridArgs, LoadChoice, SweepArgs};
+use super::sweep::{sweep, PointResult};
 use super::{io_error, CliError};
 
 /// Largest number of points the chart keeps.
@@ -57,15 +57,8 @@ pub struct BifurcationArgs {
     pub common: CommonArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
-    /// Smallest Ω.
-    #[arg(long, default_value_t = 0.1)]
-    pub omega_min: f64,
-    /// Largest Ω.
-    #[arg(long, default_value_t = 4.0)]
-    pub omega_max: f64,
-    /// Number of Ω values (equally spaced).
-    #[arg(long, default_value_t = 400)]
-    pub points: usize,
+    #[command(flatten)]
+    pub grid: GridArgs,
 }
 
 /// A run of consecutive Ω values in one class group.
@@ -149,7 +142,7 @@ pub fn describe(sweep: &SweepArgs, ki: f64) -> String {
 pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
     let config = args.common.config()?;
     let setup = args.sweep.setup(&config, true)?;
-    let grid = OmegaGrid::new(args.omega_min, args.omega_max, args.points)?;
+    let grid = args.grid.grid()?;
     let out = &args.common.out;
     let points_path = out.join("bifurcation.csv");
     let summary_path = out.join("bifurcation_summary.csv");

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use super::params::Config;
-use super::sweep::{Integration, LoadKind, SweepSetup};
+use super::sweep::{Integration, LoadKind, OmegaGrid, SweepSetup};
 use super::{io_error, CliError};
 
 /// Output directory and parameters, for every subcommand.
@@ -157,5 +157,26 @@ impl SweepArgs {
             lyapunov,
             keep_series: false,
         })
+    }
+}
+
+/// The Ω grid of a sweep (`bifurcation`, `spectrum3d`).
+#[derive(Args, Clone, Debug, PartialEq)]
+pub struct GridArgs {
+    /// Smallest Ω.
+    #[arg(long, default_value_t = 0.1)]
+    pub omega_min: f64,
+    /// Largest Ω.
+    #[arg(long, default_value_t = 4.0)]
+    pub omega_max: f64,
+    /// Number of Ω values (equally spaced).
+    #[arg(long, default_value_t = 400)]
+    pub points: usize,
+}
+
+impl GridArgs {
+    /// The validated grid.
+    pub fn grid(&self) -> Result<OmegaGrid, CliError> {
+        OmegaGrid::new(self.omega_min, self.omega_max, self.points)
     }
 }

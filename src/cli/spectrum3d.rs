@@ -24,8 +24,8 @@ use crate::analysis::plot::{heat_map, Grid, Labels};
 use crate::analysis::spectrum::amplitude_spectrum;
 
 use super::bifurcation::describe;
-use super::common::{CommonArgs, SweepArgs};
-use super::sweep::{sweep, OmegaGrid, PointResult};
+use super::common::{CommonArgs, GridArgs, SweepArgs};
+use super::sweep::{sweep, PointResult};
 use super::{io_error, CliError};
 
 /// Largest number of Ω columns of the heat map.
@@ -47,15 +47,8 @@ pub struct Spectrum3dArgs {
     pub common: CommonArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
-    /// Smallest Ω.
-    #[arg(long, default_value_t = 0.1)]
-    pub omega_min: f64,
-    /// Largest Ω.
-    #[arg(long, default_value_t = 4.0)]
-    pub omega_max: f64,
-    /// Number of Ω values (equally spaced).
-    #[arg(long, default_value_t = 400)]
-    pub points: usize,
+    #[command(flatten)]
+    pub grid: GridArgs,
     /// Highest order of the mesh frequency shown.
     #[arg(long, default_value_t = 5.0)]
     pub max_order: f64,
@@ -113,7 +106,7 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     let config = args.common.config()?;
     let mut setup = args.sweep.setup(&config, false)?;
     setup.keep_series = true;
-    let grid = OmegaGrid::new(args.omega_min, args.omega_max, args.points)?;
+    let grid = args.grid.grid()?;
     if !(args.order_step > 0.0 && args.max_order >= args.order_step) {
         return Err(CliError::Usage(format!(
             "need 0 < --order-step <= --max-order, got {} and {}",
