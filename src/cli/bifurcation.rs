@@ -93,13 +93,12 @@ impl BifurcationReport {
 
 impl std::fmt::Display for BifurcationReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let files: Vec<String> = self.files.iter().map(|p| p.display().to_string()).collect();
         write!(
             f,
             "bifurcation: {} Ω values, {} Poincaré rows; wrote {}",
             self.points,
             self.rows,
-            files.join(", ")
+            super::file_list(&self.files)
         )?;
         let counts = self.counts();
         for (g, name) in CLASS_NAMES.iter().enumerate() {

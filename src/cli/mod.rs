@@ -97,3 +97,9 @@ pub(crate) fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> CliError +
         source,
     }
 }
+
+/// The paths a command wrote, comma-separated, for its report line.
+pub(crate) fn file_list(files: &[std::path::PathBuf]) -> String {
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    names.join(", ")
+}

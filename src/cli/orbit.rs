@@ -55,7 +55,6 @@ pub struct OrbitReport {
 
 impl std::fmt::Display for OrbitReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let files: Vec<String> = self.files.iter().map(|p| p.display().to_string()).collect();
         write!(
             f,
             "orbit at Ω = {} (ωc = {:.4} rad/s, f_mesh = {:.2} Hz): {}, λ = {:.4} per mesh \
@@ -68,7 +67,7 @@ impl std::fmt::Display for OrbitReport {
             self.lyapunov_per_second,
             self.peak_amplitude,
             self.peak_order,
-            files.join(", ")
+            super::file_list(&self.files)
         )
     }
 }

@@ -64,14 +64,13 @@ pub struct SimulateReport {
 
 impl std::fmt::Display for SimulateReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let files: Vec<String> = self.files.iter().map(|p| p.display().to_string()).collect();
         write!(
             f,
             "simulate: {} s of {} in {} rows; wrote {}",
             self.duration,
             self.source.name(),
             self.rows,
-            files.join(", ")
+            super::file_list(&self.files)
         )
     }
 }

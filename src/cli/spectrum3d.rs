@@ -74,14 +74,13 @@ pub struct Spectrum3dReport {
 
 impl std::fmt::Display for Spectrum3dReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let files: Vec<String> = self.files.iter().map(|p| p.display().to_string()).collect();
         write!(
             f,
             "spectrum3d: {} Ω values × {} order bins, {} rows; wrote {}",
             self.points,
             self.bins,
             self.rows,
-            files.join(", ")
+            super::file_list(&self.files)
         )
     }
 }
