@@ -4,83 +4,32 @@ use planetary_gear::analysis::lyapunov::{
     largest_lyapunov, largest_lyapunov_map, largest_lyapunov_with, DistanceMetric, LyapunovParams,
     MapLyapunovParams,
 };
-use planetary_gear::solver::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
+use planetary_gear::solver::{Integrator, OdeSystem, Rk4, Vector};
 
-/// Fixed-step classical RK4 from `t0` to `t1` (last step shortened).
+/// The damped oscillator ẍ + 2ζω ẋ + ω² x = 0 as a first-order system.
+struct Oscillator {
+    zeta: f64,
+    omega: f64,
+}
+
+impl OdeSystem<2> for Oscillator {
+    fn derivatives(&self, _t: f64, y: &Vector<2>) -> Vector<2> {
+        let (z, w) = (self.zeta, self.omega);
+        Vector::<2>::new(y[1], -2.0 * z * w * y[1] - w * w * y[0])
+    }
+}
+
+/// Advances `y` from `t0` to `t1` with the crate's RK4 at step `h`.
 fn rk4_step<const N: usize>(
-    f: impl Fn(f64, &Vector<N>) -> Vector<N>,
+    system: &impl OdeSystem<N>,
     y: &mut Vector<N>,
     t0: f64,
     t1: f64,
     h: f64,
 ) {
-    let mut t = t0;
-    while t < t1 {
-        let dt = h.min(t1 - t);
-        let k1 = f(t, y);
-        let k2 = f(t + 0.5 * dt, &(*y + k1 * (0.5 * dt)));
-        let k3 = f(t + 0.5 * dt, &(*y + k2 * (0.5 * dt)));
-        let k4 = f(t + dt, &(*y + k3 * dt));
-        *y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
-        t = if t1 - (t + dt) < 1e-12 * h {
-            t1
-        } else {
-            t + dt
-        };
-    }
-}
-
-/// A minimal fixed-step RK4 behind the `Integrator` trait, to exercise the
-/// integrator-generic entry point.
-struct TestRk4<const N: usize> {
-    t: f64,
-    y: Vector<N>,
-    h: f64,
-}
-
-impl<const N: usize> Integrator<N> for TestRk4<N> {
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn state(&self) -> &Vector<N> {
-        &self.y
-    }
-    fn reset(&mut self, t0: f64, y0: Vector<N>) {
-        self.t = t0;
-        self.y = y0;
-    }
-    fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
-        if t_end < self.t {
-            return Err(SolverError::TargetBehind { t: self.t, t_end });
-        }
-        rk4_step(
-            |t, y| system.derivatives(t, y),
-            &mut self.y,
-            self.t,
-            t_end,
-            self.h,
-        );
-        self.t = t_end;
-        Ok(())
-    }
-    fn stats(&self) -> SolverStats {
-        SolverStats::default()
-    }
-    fn snapshot(&self) -> Snapshot<N> {
-        Snapshot {
-            t: self.t,
-            y: self.y.into(),
-            h: self.h,
-            dydt: None,
-            err_prev: 0.0,
-            stats: SolverStats::default(),
-        }
-    }
-    fn restore(&mut self, s: &Snapshot<N>) {
-        self.t = s.t;
-        self.y = Vector::from(s.y);
-        self.h = s.h;
-    }
+    let mut rk4 = Rk4::new(t0, *y, h);
+    rk4.advance_to(system, t1).unwrap();
+    *y = *rk4.state();
 }
 
 struct Lorenz;
@@ -107,16 +56,8 @@ fn lorenz_largest_exponent() {
         metric: DistanceMetric::all(3),
     };
     let y0 = Vector::<3>::new(1.0, 1.0, 20.0);
-    let mut fiducial = TestRk4 {
-        t: 0.0,
-        y: y0,
-        h: 0.01,
-    };
-    let mut perturbed = TestRk4 {
-        t: 0.0,
-        y: y0,
-        h: 0.01,
-    };
+    let mut fiducial = Rk4::new(0.0, y0, 0.01);
+    let mut perturbed = Rk4::new(0.0, y0, 0.01);
     let est = largest_lyapunov(&Lorenz, &mut fiducial, &mut perturbed, &params).unwrap();
     println!("Lorenz: {est:?}");
     assert!((est.exponent - 0.906).abs() < 0.05, "λ₁ = {}", est.exponent);
@@ -128,9 +69,7 @@ fn lorenz_largest_exponent() {
 #[test]
 fn damped_oscillator_exponent() {
     let (zeta, omega) = (0.05, 2.0 * std::f64::consts::PI);
-    let f = move |_t: f64, y: &Vector<2>| {
-        Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0])
-    };
+    let f = Oscillator { zeta, omega };
     let params = LyapunovParams {
         d0: 1e-6,
         renorm_interval: 0.25,
@@ -140,7 +79,7 @@ fn damped_oscillator_exponent() {
     };
     let est = largest_lyapunov_with(
         |y: &mut Vector<2>, t0, t1| {
-            rk4_step(f, y, t0, t1, 1e-3);
+            rk4_step(&f, y, t0, t1, 1e-3);
             Ok::<(), ()>(())
         },
         0.0,
@@ -162,9 +101,7 @@ fn damped_oscillator_exponent() {
 #[test]
 fn damped_oscillator_single_component_metric() {
     let (zeta, omega) = (0.1, 3.0);
-    let f = move |_t: f64, y: &Vector<2>| {
-        Vector::<2>::new(y[1], -2.0 * zeta * omega * y[1] - omega * omega * y[0])
-    };
+    let f = Oscillator { zeta, omega };
     let params = LyapunovParams {
         d0: 1e-7,
         renorm_interval: 2.0 * std::f64::consts::PI / omega,
@@ -174,7 +111,7 @@ fn damped_oscillator_single_component_metric() {
     };
     let est = largest_lyapunov_with(
         |y: &mut Vector<2>, t0, t1| {
-            rk4_step(f, y, t0, t1, 1e-3);
+            rk4_step(&f, y, t0, t1, 1e-3);
             Ok::<(), ()>(())
         },
         0.0,
