@@ -5,7 +5,8 @@
   the variable table from it; the FMI layer maps value references through that table.
 
   Value references are assigned here, unique across all types: parameters 0-38,
-  inputs 100-103, outputs 200-219, calculated parameters 300-309.
+  inputs 100-103, outputs 200-219, calculated parameters 300-309; the load-sharing
+  block at the end (indices 74-78): parameters 39-41, outputs 220-221.
 
   Variability: every parameter is "fixed". The core builds its geometry, mesh
   excitation, wind field, turbine curve and integrator once, when initialisation ends,
@@ -406,6 +407,27 @@
     <ScalarVariable name="I_c" valueReference="309" description="Carrier inertia including the planets' translation, J_c + N m_p a^2" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Inertia"/>
     </ScalarVariable>
+    <!-- Load sharing (spec section 5.1): planet position errors and load-sharing factors -->
+    <!-- index 74 -->
+    <ScalarVariable name="e_pos1" valueReference="39" description="Tangential position error of planet 1's pin, positive in the direction of carrier rotation; enters both meshes of planet 1 as e_pos1 cos(alpha)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Displacement" start="0"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="e_pos2" valueReference="40" description="Tangential position error of planet 2's pin, positive in the direction of carrier rotation; enters both meshes of planet 2 as e_pos2 cos(alpha)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Displacement" start="0"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="e_pos3" valueReference="41" description="Tangential position error of planet 3's pin, positive in the direction of carrier rotation; enters both meshes of planet 3 as e_pos3 cos(alpha)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Displacement" start="0"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="K_gamma_sp" valueReference="220" description="Instantaneous load-sharing factor of the sun-planet meshes, N max_i F_spi / sum_i F_spi (0 where the sum is not positive)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="K_gamma_rp" valueReference="221" description="Instantaneous load-sharing factor of the ring-planet meshes, N max_i F_rpi / sum_i F_rpi (0 where the sum is not positive)" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -432,6 +454,8 @@
       <Unknown index="61" dependencies="40 41 42"/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
+      <Unknown index="77" dependencies="40 41 42"/>
+      <Unknown index="78" dependencies="40 41 42"/>
     </Outputs>
     <!-- Outputs start in the quasi-static equilibrium of the initial load: they depend
          on (nearly) every parameter and input, so their dependencies are left unspecified. -->
@@ -466,6 +490,8 @@
       <Unknown index="71" dependencies="1 2 4 5 6 7 10 14"/>
       <Unknown index="72" dependencies="2 4 5 7 10 11 14"/>
       <Unknown index="73" dependencies="1 2 4 8 9"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -138,8 +138,9 @@ fn bad_bytes_are_refused_with_a_message() {
         ("magic", [b"XXXXXXXX", &bytes[8..]].concat(), "wrong magic"),
         (
             "version",
-            reseal([&bytes[..8], &2u32.to_le_bytes(), &bytes[12..]].concat()),
-            "format version 2",
+            // Version 1 (before the planet position errors) is no longer read.
+            reseal([&bytes[..8], &1u32.to_le_bytes(), &bytes[12..]].concat()),
+            "format version 1",
         ),
         (
             "flipped",

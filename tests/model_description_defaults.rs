@@ -179,7 +179,7 @@ fn every_parameter_and_input_round_trips_alone() {
             }
         }
     }
-    assert_eq!(settable, 43);
+    assert_eq!(settable, 46);
 }
 
 /// The Rust fields the test expects for each output and calculated parameter,
@@ -205,6 +205,8 @@ fn outputs_and_calculated_parameters_read_their_own_fields() {
         &mut o.f_mesh,
         &mut o.k_sp1,
         &mut o.k_rp1,
+        &mut o.k_gamma_sp,
+        &mut o.k_gamma_rp,
     ] {
         fill(x);
     }
@@ -230,6 +232,8 @@ fn outputs_and_calculated_parameters_read_their_own_fields() {
         ("f_mesh", o.f_mesh),
         ("k_sp1", o.k_sp1),
         ("k_rp1", o.k_rp1),
+        ("K_gamma_sp", o.k_gamma_sp),
+        ("K_gamma_rp", o.k_gamma_rp),
         ("eps_sp", d.eps_sp),
         ("eps_rp", d.eps_rp),
         ("ratio", d.ratio),

@@ -141,7 +141,7 @@ mod tests {
         assert_eq!(c.params.load_source, LoadSource::Cyclic);
         assert_eq!(c.solver.kind, SolverKind::Rk4);
         assert_eq!(c.params.rotor_radius, 0.5);
-        assert_eq!(parameter_names().count(), 39);
+        assert_eq!(parameter_names().count(), 42);
     }
 
     #[test]

@@ -7,20 +7,20 @@
 //! simulation from the parameters and continues bit-identically, in this process or,
 //! after serialization, in another one.
 //!
-//! # Serialized format, version 1
+//! # Serialized format, version 2
 //!
 //! All numbers little-endian; `f64` as its IEEE-754 bits, `bool` as one byte 0 or 1.
 //!
 //! | field | type |
 //! |---|---|
 //! | magic `"PGEARFMU"` | 8 bytes |
-//! | format version (1) | u32 |
+//! | format version (2) | u32 |
 //! | GUID length n, GUID (UTF-8) | u32, n bytes |
 //! | state-machine state ([`State::code`]) | u32 |
 //! | start time | f64 |
 //! | stop time defined, stop time (0 if not) | bool, f64 |
 //! | time as `hi`, `lo` of its [`Clock`], last successful time | 3 × f64 |
-//! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value) | 36 × i32/f64 |
+//! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value, then `e_pos1..3`) | 39 × i32/f64 |
 //! | solver settings: kind (FMU value), rtol, max_step, rk4_step | i32, 3 × f64 |
 //! | inputs: T_in, omega_in, v_wind, T_gen | 4 × f64 |
 //! | simulation present | bool |
@@ -48,7 +48,7 @@ use super::variables::Variables;
 /// The first bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"PGEARFMU";
 /// The version of the serialized format written.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// A saved FMU state.
 #[derive(Clone, Debug, PartialEq)]
@@ -246,6 +246,7 @@ fn write_params(w: &mut Writer, p: &Params) {
         omega_const,
         seed,
         load_source,
+        e_pos,
     } = *p;
     for z in [z_s, z_p, z_r] {
         w.i32(z);
@@ -290,6 +291,9 @@ fn write_params(w: &mut Writer, p: &Params) {
     }
     w.i32(seed);
     w.i32(load_source as i32);
+    for x in e_pos {
+        w.f64(x);
+    }
 }
 
 fn read_params(r: &mut Reader<'_>) -> Result<Params, String> {
@@ -333,6 +337,7 @@ fn read_params(r: &mut Reader<'_>) -> Result<Params, String> {
             let value = r.i32()?;
             LoadSource::from_value(value).ok_or_else(|| format!("load_source {value} unknown"))?
         },
+        e_pos: [r.f64()?, r.f64()?, r.f64()?],
     })
 }
 

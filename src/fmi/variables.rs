@@ -246,18 +246,20 @@ impl Default for Variables {
 /// Maps value references of one type to fields of [`Variables`], once, for both
 /// reading and writing.
 macro_rules! field_map {
-    ($read:ident, $write:ident, $ty:ty, $module:ident { $($vr:ident => $($field:ident).+;)* }) => {
+    ($read:ident, $write:ident, $ty:ty, $module:ident {
+        $($vr:ident => $($field:ident).+ $([$index:literal])?;)*
+    }) => {
         impl Variables {
             fn $read(&self, value_reference: u32) -> Option<$ty> {
                 match value_reference {
-                    $(vr::$module::$vr => Some(self $(.$field)+),)*
+                    $(vr::$module::$vr => Some(self $(.$field)+ $([$index])?),)*
                     _ => None,
                 }
             }
 
             fn $write(&mut self, value_reference: u32) -> Option<&mut $ty> {
                 match value_reference {
-                    $(vr::$module::$vr => Some(&mut self $(.$field)+),)*
+                    $(vr::$module::$vr => Some(&mut self $(.$field)+ $([$index])?),)*
                     _ => None,
                 }
             }
@@ -302,6 +304,9 @@ field_map!(real_field, real_field_mut, f64, real {
     OMEGA_IN => inputs.omega_in;
     V_WIND => inputs.v_wind;
     T_GEN => inputs.t_gen;
+    E_POS1 => params.e_pos[0];
+    E_POS2 => params.e_pos[1];
+    E_POS3 => params.e_pos[2];
 });
 
 field_map!(integer_field, integer_field_mut, i32, integer {
@@ -336,6 +341,8 @@ fn output(outputs: &Outputs, value_reference: u32) -> Option<f64> {
         r::F_MESH => outputs.f_mesh,
         r::K_SP1 => outputs.k_sp1,
         r::K_RP1 => outputs.k_rp1,
+        r::K_GAMMA_SP => outputs.k_gamma_sp,
+        r::K_GAMMA_RP => outputs.k_gamma_rp,
         _ => return None,
     })
 }

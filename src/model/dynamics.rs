@@ -8,7 +8,7 @@
 //! ```text
 //! wpi = rbp θpi − rbc θc        ws = rbs θs − 2 rbc θc
 //! δspi = rbc θc + rbp θpi − rbs θs = wpi − ws        δrpi = rbc θc − rbp θpi = −wpi
-//! xspi = δspi − espi(Φ)         xrpi = δrpi − erpi(Φ)
+//! xspi = δspi + pi − espi(Φ)    xrpi = δrpi + pi − erpi(Φ)     pi = e_pos_i cos α
 //! Fspi = kspi(Φ) g(xspi; bsp) + csp ẋspi       Frpi = krpi(Φ) g(xrpi; brp) + crp ẋrpi
 //! ```
 //!
@@ -22,6 +22,28 @@
 //! ẅpi = rbp² (Frpi − Fspi)/Jp − rbc θ̈dev
 //! ẅs  = rbs (rbs ΣFspi − Ts)/Js − 2 rbc θ̈dev
 //! ```
+//!
+//! `pi` is planet i's pin position error `e_pos_i` (tangential, positive in the
+//! direction of carrier rotation) projected onto the lines of action (spec §5.1):
+//! an extra carrier rotation seen by that planet only, in both of its meshes.
+//! Load-sharing factors (outputs), `N max_i Fi / Σi Fi` where `Σi Fi > 0`, else 0
+//! (undefined: the stage carries no load in that direction):
+//!
+//! ```text
+//! Kγ,sp = N max_i Fspi / Σi Fspi        Kγ,rp = N max_i Frpi / Σi Frpi
+//! ```
+//!
+//! Quasi-static initial state (mean stiffness, mesh errors ignored, no gap open,
+//! θc = 0): planet i's two meshes in series, `k_eq = k̄sp k̄rp/(k̄sp + k̄rp)`, carry
+//!
+//! ```text
+//! Fi = F + 2 k_eq (pi − p̄),   F = Tc/(2N rbc),   p̄ = Σi pi / N
+//! ```
+//!
+//! (`Σ Fi = N F` balances the carrier and the sun; a common error is a carrier
+//! rotation and shares nothing out). With the deflections `x(F) = F/k + b sgn F`:
+//! `wpi = pi − xrp(Fi)` and `ws = 2p̄ − xsp(F) − xrp(F)`. Without load every mesh
+//! sits in its backlash: `wpi = pi`, `ws = 2p̄` (so `xrpi = 0`, `xspi = 2(pi − p̄)`).
 //!
 //! State vector `y = [θnom, θdev, ws, wp1, wp2, wp3, θ̇dev, ẇs, ẇp1, ẇp2, ẇp3]`.
 
@@ -81,6 +103,21 @@ pub struct Outputs {
     /// Stiffness of the first sun–planet and ring–planet meshes [N/m].
     pub k_sp1: f64,
     pub k_rp1: f64,
+    /// Load-sharing factors of the sun–planet and ring–planet meshes (0 where the
+    /// summed force is not positive).
+    pub k_gamma_sp: f64,
+    pub k_gamma_rp: f64,
+}
+
+/// Load-sharing factor `N max_i Fi / Σi Fi`, or 0 where `Σi Fi ≤ 0`.
+pub fn load_sharing(forces: &[f64; PLANETS]) -> f64 {
+    let sum: f64 = forces.iter().sum();
+    if sum > 0.0 {
+        let max = forces.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        PLANETS as f64 * max / sum
+    } else {
+        0.0
+    }
 }
 
 /// Mesh kinematics and forces at one instant.
@@ -106,6 +143,8 @@ pub struct GearModel {
     inputs: LoadInputs,
     /// Reference carrier speed of the coupled source (initial `omega_in`).
     omega_ref: f64,
+    /// Planet position errors on the lines of action, `e_pos_i cos α` [m].
+    position_offset: [f64; PLANETS],
 }
 
 impl GearModel {
@@ -114,8 +153,10 @@ impl GearModel {
         let derived = Derived::new(&params)?;
         let meshes = Meshes::new(&params, derived.d_sp, derived.d_rp, derived.k_rp);
         let load = Load::new(&params, derived.ratio);
+        let cos_alpha = params.pressure_angle.cos();
         Ok(GearModel {
             omega_ref: inputs.omega_in,
+            position_offset: params.e_pos.map(|e| e * cos_alpha),
             params,
             derived,
             meshes,
@@ -160,28 +201,37 @@ impl GearModel {
         self.omega_ref = omega_ref;
     }
 
-    /// Quasi-static equilibrium of the load at `t0` under mean stiffness: every mesh
-    /// carries `Tc/(2N rbc)` through the mean stiffness plus the backlash, errors
-    /// ignored, rates zero, θc = 0 and Φ(0) = 0. For the coupled source the carrier
-    /// starts at the reference speed.
+    /// Quasi-static equilibrium of the load at `t0` under mean stiffness (see the
+    /// module docs): the meshes carry `Tc/(2N rbc)` shared out by the planet position
+    /// errors, through the mean stiffness plus the backlash, mesh errors ignored,
+    /// rates zero, θc = 0 and Φ(0) = 0. For the coupled source the carrier starts at
+    /// the reference speed.
     pub fn initial_state(&self, t0: f64) -> State {
         let d = &self.derived;
+        let p = &self.params;
         let load = self.load.at(t0, &self.inputs, self.omega_ref);
         let force = load.t_c / (2.0 * PLANETS as f64 * d.rb_c);
-        let static_deflection = |k: f64, b: f64| {
+        let deflection = |f: f64, k: f64, b: f64| {
             if force == 0.0 {
                 0.0
             } else {
-                force / k + b * force.signum()
+                f / k + b * force.signum()
             }
         };
-        let x_sp = static_deflection(self.params.k_sp, self.params.b_sp);
-        let x_rp = static_deflection(d.k_rp, self.params.b_rp);
+        let offset = &self.position_offset;
+        let mean_offset = offset.iter().sum::<f64>() / PLANETS as f64;
+        let k_eq = p.k_sp * d.k_rp / (p.k_sp + d.k_rp);
         let mut y = State::zeros();
         for i in 0..PLANETS {
-            y[W_P + i] = -x_rp;
+            let share = if force == 0.0 {
+                0.0
+            } else {
+                force + 2.0 * k_eq * (offset[i] - mean_offset)
+            };
+            y[W_P + i] = offset[i] - deflection(share, d.k_rp, p.b_rp);
         }
-        y[W_S] = -x_rp - x_sp;
+        y[W_S] = 2.0 * mean_offset
+            - (deflection(force, p.k_sp, p.b_sp) + deflection(force, d.k_rp, p.b_rp));
         y
     }
 
@@ -209,9 +259,10 @@ impl GearModel {
         };
         for i in 0..PLANETS {
             let (w, dw) = (y[W_P + i], y[DW_P + i]);
-            r.x_sp[i] = w - y[W_S] - mesh.e_sp[i];
+            let offset = self.position_offset[i];
+            r.x_sp[i] = w - y[W_S] + offset - mesh.e_sp[i];
             r.dx_sp[i] = dw - y[DW_S] - mesh.de_sp[i];
-            r.x_rp[i] = -w - mesh.e_rp[i];
+            r.x_rp[i] = -w + offset - mesh.e_rp[i];
             r.dx_rp[i] = -dw - mesh.de_rp[i];
             r.f_sp[i] = mesh.k_sp[i] * backlash(r.x_sp[i], p.b_sp) + d.c_sp * r.dx_sp[i];
             r.f_rp[i] = mesh.k_rp[i] * backlash(r.x_rp[i], p.b_rp) + d.c_rp * r.dx_rp[i];
@@ -239,6 +290,8 @@ impl GearModel {
             f_mesh: self.params.z_r as f64 * r.omega_c / (2.0 * std::f64::consts::PI),
             k_sp1: r.mesh.k_sp[0],
             k_rp1: r.mesh.k_rp[0],
+            k_gamma_sp: load_sharing(&r.f_sp),
+            k_gamma_rp: load_sharing(&r.f_rp),
         }
     }
 }

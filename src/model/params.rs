@@ -121,6 +121,9 @@ pub struct Params {
     pub seed: i32,
     /// The load source.
     pub load_source: LoadSource,
+    /// Tangential position errors of the planet pins [m], positive in the direction
+    /// of carrier rotation (spec §5.1, FMU `e_pos1..3`).
+    pub e_pos: [f64; PLANETS],
 }
 
 impl Default for Params {
@@ -161,6 +164,7 @@ impl Default for Params {
             omega_const: 2.1428,
             seed: 1,
             load_source: LoadSource::WeibullWind,
+            e_pos: [0.0; PLANETS],
         }
     }
 }
@@ -222,6 +226,14 @@ fn within(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), ParamE
 
 /// Number of planets (the model is built for three equally spaced planets).
 pub const PLANETS: usize = 3;
+
+/// Largest planet position error accepted [m]: 1 mm, twenty times the largest
+/// typical error of a stage this size (10–50 µm, spec §5.1) and ten times the
+/// default half backlash.
+pub const MAX_POSITION_ERROR: f64 = 1e-3;
+
+/// FMU names of the planet position errors.
+pub const POSITION_ERROR_NAMES: [&str; PLANETS] = ["e_pos1", "e_pos2", "e_pos3"];
 
 /// Highest number of stiffness harmonics accepted.
 pub const MAX_HARMONICS: i32 = 64;
@@ -303,6 +315,9 @@ impl Params {
         within("cyclic_amplitude", self.cyclic_amplitude, 0.0, 1.0)?;
         non_negative("cyclic_frequency", self.cyclic_frequency)?;
         non_negative("omega_const", self.omega_const)?;
+        for (name, e) in POSITION_ERROR_NAMES.into_iter().zip(self.e_pos) {
+            within(name, e, -MAX_POSITION_ERROR, MAX_POSITION_ERROR)?;
+        }
         Ok(())
     }
 }

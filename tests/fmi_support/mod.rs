@@ -25,10 +25,10 @@ pub mod vr {
     pub use planetary_gear::fmi::variables::vr::enumeration::{LOAD_SOURCE, SOLVER};
     pub use planetary_gear::fmi::variables::vr::integer::SEED;
     pub use planetary_gear::fmi::variables::vr::real::*;
-    /// All outputs x_sp1 … k_rp1.
-    pub const OUTPUTS: [u32; 20] = [
+    /// All outputs x_sp1 … k_rp1, K_gamma_sp, K_gamma_rp.
+    pub const OUTPUTS: [u32; 22] = [
         X_SP1, X_SP2, X_SP3, X_RP1, X_RP2, X_RP3, F_SP1, F_SP2, F_SP3, F_RP1, F_RP2, F_RP3, T_C,
-        T_S, OMEGA_C, OMEGA_S, V, F_MESH, K_SP1, K_RP1,
+        T_S, OMEGA_C, OMEGA_S, V, F_MESH, K_SP1, K_RP1, K_GAMMA_SP, K_GAMMA_RP,
     ];
     /// The six mesh forces F_sp1..3, F_rp1..3.
     pub const FORCES: [u32; 6] = [F_SP1, F_SP2, F_SP3, F_RP1, F_RP2, F_RP3];

@@ -171,3 +171,31 @@ def test_default_experiment_with_fmpy_defaults(fmu_path, outputs, description):
           f"(communication step {result['time'][1] - result['time'][0]:g} s, "
           f"{len(result) - 1} steps) {defaults_wall:.2f} s wall; "
           f"stepSize {step:g} s ({len(full) - 1} steps) {full_wall:.2f} s wall")
+
+
+def test_planet_position_errors_and_load_sharing_factors(fmu_path, outputs, description,
+                                                         reference):
+    """fmpy sees e_pos1..3 and K_gamma_sp/rp; a positive error on planet 1 makes it
+    carry more, the factors follow their definition N max_i F_i / sum_i F_i, and the
+    run equals the native core bit for bit."""
+    variables = {v.name: v for v in description.modelVariables}
+    for i in (1, 2, 3):
+        v = variables[f"e_pos{i}"]
+        assert (v.causality, v.variability, v.unit or v.declaredType.unit) == \
+            ("parameter", "fixed", "m")
+        assert float(v.start) == 0.0
+    for mesh in ("sp", "rp"):
+        assert variables[f"K_gamma_{mesh}"].causality == "output"
+    start = {"e_pos1": 30e-6}
+    result, _ = simulate(fmu_path, outputs, "weibull_wind", start_values=start)
+    ref = reference("weibull_wind", STOP, H, settings=list(start.items()))
+    assert_bit_identical(result, ref, outputs)
+    for mesh in ("sp", "rp"):
+        forces = np.stack([result[f"F_{mesh}{i}"] for i in (1, 2, 3)])
+        assert np.all(forces[0] > forces[1]) and np.all(forces[0] > forces[2])
+        expected = 3 * forces.max(axis=0) / forces.sum(axis=0)
+        np.testing.assert_allclose(result[f"K_gamma_{mesh}"], expected, rtol=1e-14)
+        assert np.all(result[f"K_gamma_{mesh}"] > 1.05)
+    # Without errors (the default) the in-phase planets share perfectly.
+    plain, _ = simulate(fmu_path, outputs, "weibull_wind")
+    np.testing.assert_allclose(plain["K_gamma_sp"], 1.0, rtol=1e-14)

@@ -1,0 +1,304 @@
+//! Planet position errors and load sharing (spec §5.1), and the mesh phasing of the
+//! planets: the static load sharing against the small linear static problem solved
+//! here independently (physical coordinates, nalgebra), the quasi-static start, a
+//! common error as a carrier rotation, and in-phase against sequentially phased
+//! tooth numbers.
+
+use nalgebra::{Matrix4, Vector4};
+use planetary_gear::load::LoadInputs;
+use planetary_gear::model::dynamics::{index::*, load_sharing};
+use planetary_gear::model::{modes, Derived, GearModel, LoadSource, Params, PLANETS};
+use planetary_gear::simulation::{Simulation, SolverKind, SolverSettings};
+use planetary_gear::solver::OdeSystem;
+
+const TORQUE: f64 = 500e3;
+
+/// Constant carrier torque at the constant speed `omega_rated`, mean stiffness
+/// (no fluctuation, no mesh errors): the static problem of spec §5.1.
+fn mean_stiffness(e_pos: [f64; PLANETS]) -> Params {
+    Params {
+        load_source: LoadSource::Cyclic,
+        t_mean: TORQUE,
+        cyclic_amplitude: 0.0,
+        k_fluct: 0.0,
+        e_sp: 0.0,
+        e_rp: 0.0,
+        e_pos,
+        ..Params::default()
+    }
+}
+
+/// Mesh forces `[Fsp1..3, Frp1..3]` of the static problem, solved in the physical
+/// coordinates `q = [θs, θp1, θp2, θp3]` with θc = 0 and every mesh in drive-side
+/// contact, `F = k (δ + e_pos cos α − b)`:
+/// planet equilibrium `Frpi = Fspi`, sun equilibrium `rbs Σ Fspi = Tc / i`.
+fn static_forces(p: &Params) -> [f64; 6] {
+    let d = Derived::new(p).unwrap();
+    let (ksp, krp) = (p.k_sp, d.k_rp);
+    let offset = p.e_pos.map(|e| e * p.pressure_angle.cos());
+    // δspi = rbp θpi − rbs θs,  δrpi = −rbp θpi  (θc = 0); rows: planets, then sun.
+    let mut a = Matrix4::zeros();
+    let mut rhs = Vector4::zeros();
+    for i in 0..PLANETS {
+        // Frpi − Fspi = krp(−rbp θpi + oi − brp) − ksp(rbp θpi − rbs θs + oi − bsp) = 0
+        a[(i, 1 + i)] = -krp * d.rb_p - ksp * d.rb_p;
+        a[(i, 0)] = ksp * d.rb_s;
+        rhs[i] = -krp * (offset[i] - p.b_rp) + ksp * (offset[i] - p.b_sp);
+        // rbs Σ ksp(rbp θpi − rbs θs + oi − bsp) = Tc / i
+        a[(3, 1 + i)] = d.rb_s * ksp * d.rb_p;
+        a[(3, 0)] -= d.rb_s * ksp * d.rb_s;
+        rhs[3] -= d.rb_s * ksp * (offset[i] - p.b_sp);
+    }
+    rhs[3] += TORQUE / d.ratio;
+    let q = a.lu().solve(&rhs).expect("regular static problem");
+    let mut f = [0.0; 6];
+    for i in 0..PLANETS {
+        f[i] = ksp * (d.rb_p * q[1 + i] - d.rb_s * q[0] + offset[i] - p.b_sp);
+        f[3 + i] = krp * (-d.rb_p * q[1 + i] + offset[i] - p.b_rp);
+    }
+    f
+}
+
+fn forces_of(out: &planetary_gear::model::Outputs) -> [f64; 6] {
+    [
+        out.f_sp[0],
+        out.f_sp[1],
+        out.f_sp[2],
+        out.f_rp[0],
+        out.f_rp[1],
+        out.f_rp[2],
+    ]
+}
+
+fn rk4() -> SolverSettings {
+    SolverSettings {
+        kind: SolverKind::Rk4,
+        ..SolverSettings::default()
+    }
+}
+
+#[test]
+fn static_load_sharing_matches_the_linear_static_solution() {
+    for e_pos in [
+        [30e-6, 0.0, 0.0],
+        [25e-6, -10e-6, 40e-6],
+        [0.0, 0.0, -35e-6],
+    ] {
+        let p = mean_stiffness(e_pos);
+        let expected = static_forces(&p);
+        let mut sim = Simulation::new(p.clone(), rk4(), LoadInputs::default(), 0.0).unwrap();
+        // The start is that equilibrium, and it holds: no motion over 0.2 s.
+        for t in [0.0, 0.2] {
+            sim.advance_to(t).unwrap();
+            let out = sim.outputs();
+            let got = forces_of(&out);
+            for (g, e) in got.iter().zip(expected) {
+                assert!(
+                    (g - e).abs() < 1e-6 * e.abs(),
+                    "{e_pos:?} t {t}: {g} vs {e}"
+                );
+            }
+            let k_sp = 3.0 * expected[..3].iter().copied().fold(f64::MIN, f64::max)
+                / expected[..3].iter().sum::<f64>();
+            assert!((out.k_gamma_sp - k_sp).abs() < 1e-9, "{}", out.k_gamma_sp);
+            assert!((out.k_gamma_rp - k_sp).abs() < 1e-9, "{}", out.k_gamma_rp);
+            assert!(out.k_gamma_sp > 1.01, "errors this size share unequally");
+        }
+        // The quasi-static start is an equilibrium of the full right-hand side.
+        let model = sim.model();
+        let dy = model.derivatives(0.0, &model.initial_state(0.0));
+        let d = model.derived();
+        for i in [OMEGA_DEV, DW_S, DW_P, DW_P + 1, DW_P + 2] {
+            // Accelerations against the scale F_rated rbp²/Jp of one mesh force.
+            let scale = d.rated_mesh_force * d.rb_p * d.rb_p / p.j_p;
+            assert!(dy[i].abs() < 1e-9 * scale, "state {i}: {}", dy[i]);
+        }
+    }
+}
+
+#[test]
+fn a_positive_error_makes_its_planet_carry_more() {
+    let p = mean_stiffness([30e-6, 0.0, 0.0]);
+    let sim = Simulation::new(p, rk4(), LoadInputs::default(), 0.0).unwrap();
+    let out = sim.outputs();
+    assert!(out.f_sp[0] > 1.2 * out.f_sp[1], "{:?}", out.f_sp);
+    assert!(out.f_rp[0] > 1.2 * out.f_rp[1], "{:?}", out.f_rp);
+    assert!((out.f_sp[1] - out.f_sp[2]).abs() < 1e-9 * out.f_sp[1]);
+    // Statically (no gap open) planet 1 carries more by 2 k_eq e_pos1 cos α in each
+    // mesh, whatever the load (k_eq: its two meshes in series). Under the full
+    // dynamics (fluctuating stiffness, mesh errors, wind) the mean over the run
+    // keeps that excess (measured within 0.7 %).
+    let p = Params {
+        e_pos: [30e-6, 0.0, 0.0],
+        ..Params::default()
+    };
+    let d = Derived::new(&p).unwrap();
+    let k_eq = p.k_sp * d.k_rp / (p.k_sp + d.k_rp);
+    let excess = 2.0 * k_eq * p.e_pos[0] * p.pressure_angle.cos();
+    let mut sim = Simulation::new(p, rk4(), LoadInputs::default(), 0.0).unwrap();
+    let steps = 2000;
+    let (mut sp, mut rp) = (0.0, 0.0);
+    for n in 1..=steps {
+        sim.advance_to(n as f64 * 1e-3).unwrap();
+        let out = sim.outputs();
+        assert!(out.f_sp[0] > out.f_sp[1] && out.f_rp[0] > out.f_rp[1]);
+        sp += (out.f_sp[0] - out.f_sp[1]) / steps as f64;
+        rp += (out.f_rp[0] - out.f_rp[1]) / steps as f64;
+    }
+    assert!((sp / excess - 1.0).abs() < 0.02, "{sp} vs {excess}");
+    assert!((rp / excess - 1.0).abs() < 0.02, "{rp} vs {excess}");
+}
+
+#[test]
+fn equal_errors_on_all_planets_share_perfectly_like_a_carrier_rotation() {
+    let common = [30e-6; PLANETS];
+    let expected = static_forces(&mean_stiffness(common));
+    let f = expected[0];
+    for e in expected {
+        assert!((e - f).abs() < 1e-9 * f, "{expected:?}");
+    }
+    // Full dynamics: a common error changes nothing but the planet coordinates'
+    // offset; forces follow the error-free run and the sharing stays perfect.
+    let base = Params {
+        load_source: LoadSource::Cyclic,
+        ..Params::default()
+    };
+    let shifted = Params {
+        e_pos: common,
+        ..base.clone()
+    };
+    let mut a = Simulation::new(base, rk4(), LoadInputs::default(), 0.0).unwrap();
+    let mut b = Simulation::new(shifted, rk4(), LoadInputs::default(), 0.0).unwrap();
+    let rated = a.model().derived().rated_mesh_force;
+    for n in 1..=500 {
+        let t = n as f64 * 1e-3;
+        a.advance_to(t).unwrap();
+        b.advance_to(t).unwrap();
+        let (oa, ob) = (a.outputs(), b.outputs());
+        for (fa, fb) in forces_of(&oa).iter().zip(forces_of(&ob)) {
+            assert!((fa - fb).abs() < 1e-6 * rated, "t {t}: {fa} vs {fb}");
+        }
+        assert!((ob.k_gamma_sp - 1.0).abs() < 1e-12, "{}", ob.k_gamma_sp);
+        assert!((ob.k_gamma_rp - 1.0).abs() < 1e-12, "{}", ob.k_gamma_rp);
+    }
+}
+
+#[test]
+fn zero_errors_start_exactly_where_the_error_free_model_did() {
+    // The documented start for zero errors: every mesh carries Tc/(2N rbc) through
+    // the mean stiffness plus the backlash.
+    let p = mean_stiffness([0.0; PLANETS]);
+    let model = GearModel::new(p.clone(), LoadInputs::default()).unwrap();
+    let d = model.derived();
+    let force = TORQUE / (2.0 * PLANETS as f64 * d.rb_c);
+    let x_sp = force / p.k_sp + p.b_sp;
+    let x_rp = force / d.k_rp + p.b_rp;
+    let y = model.initial_state(0.0);
+    for i in 0..PLANETS {
+        assert_eq!(y[W_P + i].to_bits(), (-x_rp).to_bits());
+    }
+    assert_eq!(y[W_S].to_bits(), (-x_rp - x_sp).to_bits());
+}
+
+#[test]
+fn load_sharing_factor_is_zero_where_the_stage_carries_no_load() {
+    assert_eq!(load_sharing(&[0.0; PLANETS]), 0.0);
+    assert_eq!(load_sharing(&[-1.0, -2.0, 0.5]), 0.0);
+    assert_eq!(load_sharing(&[1.0, 1.0, 1.0]), 1.0);
+    assert_eq!(load_sharing(&[2.0, 1.0, 0.0]), 2.0);
+    // Unloaded start with errors: every mesh inside its backlash, no force.
+    let p = Params {
+        t_mean: 0.0,
+        ..mean_stiffness([20e-6, -10e-6, 0.0])
+    };
+    let sim = Simulation::new(p, rk4(), LoadInputs::default(), 0.0).unwrap();
+    let out = sim.outputs();
+    assert_eq!(forces_of(&out), [0.0; 6]);
+    assert_eq!((out.k_gamma_sp, out.k_gamma_rp), (0.0, 0.0));
+}
+
+/// Sequentially phased tooth numbers documented beside the in-phase default.
+fn sequential() -> Params {
+    Params {
+        z_s: 22,
+        z_p: 38,
+        z_r: 98,
+        ..Params::default()
+    }
+}
+
+#[test]
+fn sequentially_phased_example_is_a_valid_stage_with_unequal_mesh_phases() {
+    let p = sequential();
+    assert_eq!(p.z_r, p.z_s + 2 * p.z_p);
+    assert_eq!((p.z_s + p.z_r) % PLANETS as i32, 0);
+    assert_ne!(p.z_s % PLANETS as i32, 0, "z_s ψ/2π not an integer");
+    let d = Derived::new(&p).unwrap();
+    for eps in [d.eps_sp, d.eps_rp] {
+        assert!((1.0..2.0).contains(&eps), "{eps}");
+    }
+    // Same centre distance as the default, so the stage keeps its size.
+    let d0 = Derived::new(&Params::default()).unwrap();
+    assert!((d.a - d0.a).abs() < 1e-12);
+    assert_eq!(
+        Params::default().z_s % PLANETS as i32,
+        0,
+        "default is in phase"
+    );
+}
+
+/// Planet i's elastic coordinate `wpi` over 1 s of the default wind, every 1 ms.
+fn planet_coordinates(p: Params) -> Vec<[f64; PLANETS]> {
+    let mut sim = Simulation::new(p, rk4(), LoadInputs::default(), 0.0).unwrap();
+    (1..=1000)
+        .map(|n| {
+            sim.advance_to(n as f64 * 1e-3).unwrap();
+            let y = sim.state();
+            [y[W_P], y[W_P + 1], y[W_P + 2]]
+        })
+        .collect()
+}
+
+#[test]
+fn sequential_phasing_excites_the_planet_modes_in_phase_does_not() {
+    // Only the (N−1)-fold planet modes move the planets differently (Kahraman
+    // 1994): every other mode of the linearised model has θp1 = θp2 = θp3. So
+    // differential planet motion is planet-mode content.
+    for p in [Params::default(), sequential()] {
+        let d = Derived::new(&p).unwrap();
+        let (mass, stiffness) = modes::mass_and_stiffness(&p, &d, PLANETS);
+        let scale = mass.map(|m| 1.0 / m.sqrt());
+        let k = nalgebra::DMatrix::from_fn(5, 5, |r, c| scale[r] * stiffness[(r, c)] * scale[c]);
+        let eig = k.symmetric_eigen();
+        for (j, lambda) in eig.eigenvalues.iter().enumerate() {
+            let v = eig.eigenvectors.column(j);
+            let spread = (v[2] - v[3]).abs().max((v[3] - v[4]).abs());
+            let f = lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI);
+            let planet_mode = (v[0].abs() + v[1].abs()) < 1e-9;
+            assert_eq!(spread > 1e-9, planet_mode, "mode {f} Hz: {v:?}");
+        }
+    }
+    let in_phase = planet_coordinates(Params::default());
+    for w in &in_phase {
+        assert_eq!(w[0].to_bits(), w[1].to_bits());
+        assert_eq!(w[0].to_bits(), w[2].to_bits());
+    }
+    let phased = planet_coordinates(sequential());
+    let rms = |f: &dyn Fn(&[f64; PLANETS]) -> f64| {
+        (phased.iter().map(|w| f(w).powi(2)).sum::<f64>() / phased.len() as f64).sqrt()
+    };
+    let differential = rms(&|w| w[0] - w[1]);
+    let common = rms(&|w| w[0]);
+    // The differential motion is of the order of the mesh errors (20 µm), not a
+    // rounding effect.
+    assert!(differential > 1e-6, "{differential}");
+    assert!(differential > 1e-3 * common, "{differential} vs {common}");
+    let p = sequential();
+    let forces = {
+        let mut sim = Simulation::new(p, rk4(), LoadInputs::default(), 0.0).unwrap();
+        sim.advance_to(0.5).unwrap();
+        sim.outputs()
+    };
+    assert_ne!(forces.f_sp[0], forces.f_sp[1]);
+    assert!(forces.k_gamma_sp > 1.0);
+}
