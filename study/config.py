@@ -1,0 +1,219 @@
+"""The study description: a small TOML file (see ``examples/study.toml``), its
+defaults and its validation.
+
+Defaults and their sources:
+
+- wind-speed bins from cut-in 3 m/s to cut-out 25 m/s (the FMU's ``v_cut_in``,
+  ``v_cut_out``), 2 m/s wide, 6 seeds per bin, 600 s per run (the IEC 61400-1
+  10-minute series);
+- wind: IEC 61400-1 normal turbulence model with the Kaimal spectrum, class B
+  (I_ref = 0.14), see ``study.wind``;
+- climate: the Weibull distribution of the FMU's defaults (k = 4.5065,
+  c = 13.1485 m/s, the source paper's E(v) = 12 m/s, D(v) = 9 m²/s²), 20 years;
+- output interval 0.5 ms (2 kHz): 59 samples per mesh cycle at rated speed
+  (f_mesh = 33.8 Hz), 12 per period of the 5th stiffness harmonic (169 Hz), and a
+  Nyquist frequency (1 kHz) above the highest natural frequency (856 Hz);
+- Wöhler exponents on the mesh force 6.6 (pitting: contact stress ∝ √F, and the
+  ISO 6336-2 life factor of case-hardened steel Z_N = (5e7/N)^0.0756, slope
+  1/0.0756 = 13.2 on stress) and 8.7 (tooth-root bending: ISO 6336-3
+  Y_NT = (3e6/N)^0.115, slope 8.7, stress ∝ F); ISO 6336-6 and IEC 61400-4 use
+  these curves with Palmgren–Miner. Reference cycle count 1e7 (between the knees
+  3e6 and 5e7; DELs at another N_ref scale by (N_ref/N)^(1/m));
+- force bins 5 kN from −100 kN to 800 kN, torque bins 10 kN·m from −100 kN·m to
+  1.2 MN·m, rainflow ranges 5 kN up to 600 kN and means 10 kN from −100 kN to 800 kN.
+
+Every refused value names its key, its value and the allowed range.
+"""
+
+import hashlib
+import json
+import tomllib
+from dataclasses import asdict, dataclass, field
+
+WIND_MODELS = ("kaimal", "constant")
+TURBULENCE_CLASSES = {"A": 0.16, "B": 0.14, "C": 0.12}  # IEC 61400-1 ed. 3, I_ref
+
+
+class StudyError(ValueError):
+    """An invalid study description."""
+
+
+@dataclass(frozen=True)
+class Study:
+    name: str = "study"
+    v_min: float = 3.0
+    v_max: float = 25.0
+    bin_width: float = 2.0
+    seeds: int = 6
+    base_seed: int = 1
+    duration: float = 600.0
+    output_interval: float = 5e-4
+    wind_model: str = "kaimal"
+    turbulence_class: str = "B"
+    wind_dt: float = 0.05
+    weibull_k: float = 4.5065
+    weibull_c: float = 13.1485
+    lifetime_years: float = 20.0
+    wohler_exponents: tuple = (6.6, 8.7)
+    reference_cycles: float = 1e7
+    force_bins: tuple = (-100e3, 800e3, 5e3)
+    torque_bins: tuple = (-100e3, 1.2e6, 10e3)
+    range_bins: tuple = (0.0, 600e3, 5e3)
+    mean_bins: tuple = (-100e3, 800e3, 10e3)
+    torque_range_bins: tuple = (0.0, 1.2e6, 10e3)
+    parameters: dict = field(default_factory=dict)
+    variants: tuple = (("base", ()),)
+
+    def bins(self):
+        """Wind-speed bins as (low, high, centre)."""
+        n = int(round((self.v_max - self.v_min) / self.bin_width))
+        out = []
+        for b in range(n):
+            lo = self.v_min + b * self.bin_width
+            hi = self.v_max if b == n - 1 else lo + self.bin_width
+            out.append((lo, hi, 0.5 * (lo + hi)))
+        return out
+
+    def digest(self):
+        """A hash of everything that determines the results (a task result written
+        under another description is not reused)."""
+        text = json.dumps(asdict(self), sort_keys=True, default=list)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _number(section, key, value, low, high, integer=False, open_low=False):
+    kind = int if integer else (int, float)
+    ok = isinstance(value, kind) and not isinstance(value, bool)
+    if ok:
+        ok = (value > low if open_low else value >= low) and value <= high
+    if not ok:
+        bracket = "(" if open_low else "["
+        what = "integer" if integer else "number"
+        raise StudyError(f"invalid {section}.{key} = {value!r}: allowed {what} in "
+                         f"{bracket}{low}, {high}]")
+    return value
+
+
+def _bins(section, key, value):
+    if (not isinstance(value, list) or len(value) != 3
+            or not all(isinstance(v, (int, float)) for v in value)
+            or not value[0] < value[1] or not value[2] > 0):
+        raise StudyError(f"invalid {section}.{key} = {value!r}: allowed [low, high, width] "
+                         f"with low < high and width > 0")
+    return tuple(float(v) for v in value)
+
+
+def _known(section, table, keys):
+    for key in table:
+        if key not in keys:
+            raise StudyError(f"unknown key {section}.{key}: allowed {', '.join(sorted(keys))}")
+
+
+def parse(text):
+    """The study described by TOML ``text``."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise StudyError(f"study description is not valid TOML: {e}") from e
+    _known("", doc, {"name", "wind", "run", "climate", "results", "fmu", "variants"})
+    d = Study()
+    kw = {}
+    if "name" in doc:
+        if not isinstance(doc["name"], str) or not doc["name"]:
+            raise StudyError(f"invalid name = {doc['name']!r}: allowed a non-empty string")
+        kw["name"] = doc["name"]
+    wind = doc.get("wind", {})
+    _known("wind", wind, {"v_min", "v_max", "bin_width", "seeds", "base_seed", "model",
+                          "turbulence_class", "dt"})
+    kw["v_min"] = float(_number("wind", "v_min", wind.get("v_min", d.v_min), 0.0, 50.0))
+    kw["v_max"] = float(_number("wind", "v_max", wind.get("v_max", d.v_max), kw["v_min"],
+                                50.0, open_low=True))
+    kw["bin_width"] = float(_number("wind", "bin_width", wind.get("bin_width", d.bin_width),
+                                    0.0, kw["v_max"] - kw["v_min"], open_low=True))
+    kw["seeds"] = _number("wind", "seeds", wind.get("seeds", d.seeds), 1, 10_000, integer=True)
+    kw["base_seed"] = _number("wind", "base_seed", wind.get("base_seed", d.base_seed), 0,
+                              2**63 - 1, integer=True)
+    model = wind.get("model", d.wind_model)
+    if model not in WIND_MODELS:
+        raise StudyError(f"invalid wind.model = {model!r}: allowed {', '.join(WIND_MODELS)}")
+    kw["wind_model"] = model
+    tclass = wind.get("turbulence_class", d.turbulence_class)
+    if tclass not in TURBULENCE_CLASSES:
+        raise StudyError(f"invalid wind.turbulence_class = {tclass!r}: allowed A, B, C")
+    kw["turbulence_class"] = tclass
+    kw["wind_dt"] = float(_number("wind", "dt", wind.get("dt", d.wind_dt), 0.0, 10.0,
+                                  open_low=True))
+    run = doc.get("run", {})
+    _known("run", run, {"duration", "output_interval"})
+    kw["duration"] = float(_number("run", "duration", run.get("duration", d.duration), 0.0,
+                                   36_000.0, open_low=True))
+    kw["output_interval"] = float(_number("run", "output_interval",
+                                          run.get("output_interval", d.output_interval),
+                                          0.0, 0.1, open_low=True))
+    if kw["wind_dt"] < kw["output_interval"]:
+        raise StudyError(f"invalid wind.dt = {kw['wind_dt']}: allowed >= run.output_interval "
+                         f"= {kw['output_interval']}")
+    climate = doc.get("climate", {})
+    _known("climate", climate, {"weibull_k", "weibull_c", "lifetime_years"})
+    kw["weibull_k"] = float(_number("climate", "weibull_k",
+                                    climate.get("weibull_k", d.weibull_k), 0.0, 20.0,
+                                    open_low=True))
+    kw["weibull_c"] = float(_number("climate", "weibull_c",
+                                    climate.get("weibull_c", d.weibull_c), 0.0, 50.0,
+                                    open_low=True))
+    kw["lifetime_years"] = float(_number("climate", "lifetime_years",
+                                         climate.get("lifetime_years", d.lifetime_years),
+                                         0.0, 100.0, open_low=True))
+    res = doc.get("results", {})
+    _known("results", res, {"wohler_exponents", "reference_cycles", "force_bins",
+                            "torque_bins", "range_bins", "mean_bins", "torque_range_bins"})
+    exps = res.get("wohler_exponents", list(d.wohler_exponents))
+    if not isinstance(exps, list) or not exps:
+        raise StudyError(f"invalid results.wohler_exponents = {exps!r}: allowed a non-empty "
+                         f"list of numbers in (0, 50]")
+    kw["wohler_exponents"] = tuple(float(_number("results", "wohler_exponents", m, 0.0, 50.0,
+                                                 open_low=True)) for m in exps)
+    kw["reference_cycles"] = float(_number("results", "reference_cycles",
+                                           res.get("reference_cycles", d.reference_cycles),
+                                           0.0, 1e15, open_low=True))
+    for key in ("force_bins", "torque_bins", "range_bins", "mean_bins", "torque_range_bins"):
+        if key in res:
+            kw[key] = _bins("results", key, res[key])
+    fmu = doc.get("fmu", {})
+    _known("fmu", fmu, {"parameters"})
+    kw["parameters"] = _parameters("fmu.parameters", fmu.get("parameters", {}))
+    variants = doc.get("variants", [])
+    if variants:
+        out, names = [], set()
+        for j, v in enumerate(variants):
+            _known(f"variants[{j}]", v, {"name", "parameters"})
+            name = v.get("name")
+            if not isinstance(name, str) or not name.isidentifier() or name in names:
+                raise StudyError(f"invalid variants[{j}].name = {name!r}: allowed a unique "
+                                 f"identifier")
+            names.add(name)
+            params = _parameters(f"variants[{j}].parameters", v.get("parameters", {}))
+            out.append((name, tuple(sorted(params.items()))))
+        kw["variants"] = tuple(out)
+    study = Study(**kw)
+    if not study.bins():
+        raise StudyError("the wind-speed range holds no bin")
+    return study
+
+
+def _parameters(section, table):
+    if not isinstance(table, dict):
+        raise StudyError(f"invalid {section}: allowed a table of FMU parameters")
+    for key, value in table.items():
+        if key in ("load_source", "v_wind"):
+            raise StudyError(f"invalid {section}.{key}: the study drives the FMU through "
+                             f"load_source wind_input and sets v_wind itself")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise StudyError(f"invalid {section}.{key} = {value!r}: allowed a number")
+    return dict(sorted(table.items()))
+
+
+def load(path):
+    """The study described in the TOML file ``path``."""
+    with open(path, "rb") as f:
+        return parse(f.read().decode())

@@ -1,0 +1,84 @@
+"""One run of the packaged FMU in fmpy: load source ``wind_input`` driven by a wind
+signal, communication step = output interval ``h``, outputs read after every step.
+
+The wind ``v(t_k)`` at each communication point ``t_k = k h`` (linear interpolation
+of the signal) is set before the step from ``t_k`` and held over it, as the FMU
+holds its inputs. The sample after that step stands for the interval
+``(t_k, t_k + h]``, so ``n = T/h`` samples cover the run exactly once.
+
+The extracted FMU is cached per process by the SHA-256 of its bytes, so a worker
+extracts it once however many tasks it runs.
+"""
+
+import hashlib
+import os
+import tempfile
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
+
+from study import wind
+
+OUTPUTS = ("F_sp1", "F_sp2", "F_sp3", "F_rp1", "F_rp2", "F_rp3", "T_c", "f_mesh",
+           "K_gamma_sp", "K_gamma_rp", "v")
+WIND_INPUT = 2  # load_source item wind_input
+
+_extracted = {}
+
+
+def _unpacked(fmu_bytes):
+    key = hashlib.sha256(fmu_bytes).hexdigest()
+    if key not in _extracted:
+        directory = tempfile.mkdtemp(prefix="planetary-gear-study-")
+        path = os.path.join(directory, "PlanetaryGear.fmu")
+        with open(path, "wb") as f:
+            f.write(fmu_bytes)
+        md = read_model_description(path)
+        _extracted[key] = (md, extract(path, unzipdir=os.path.join(directory, "fmu")))
+    return _extracted[key]
+
+
+def simulate(fmu_bytes, study, parameters, v_mean, seed):
+    """Outputs (dict of arrays, one sample per step) of one run."""
+    md, unzipped = _unpacked(fmu_bytes)
+    variables = {v.name: v for v in md.modelVariables}
+    h = study.output_interval
+    n = int(round(study.duration / h))
+    dt, samples = wind.signal(study, v_mean, seed)
+    v_in = wind.at(dt, samples, h * np.arange(n))
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="study")
+    fmu.instantiate()
+    try:
+        fmu.setupExperiment(startTime=0.0, stopTime=n * h)
+        fmu.setInteger([variables["load_source"].valueReference], [WIND_INPUT])
+        for name, value in parameters:
+            v = variables.get(name)
+            if v is None or v.causality != "parameter":
+                raise ValueError(f"the FMU has no parameter `{name}`")
+            if v.type == "Real":
+                fmu.setReal([v.valueReference], [float(value)])
+            else:
+                fmu.setInteger([v.valueReference], [int(value)])
+        fmu.enterInitializationMode()
+        fmu.setReal([variables["v_wind"].valueReference], [float(v_in[0])])
+        fmu.exitInitializationMode()
+        out_vr = (fmi2ValueReference * len(OUTPUTS))(
+            *[variables[name].valueReference for name in OUTPUTS])
+        in_vr = (fmi2ValueReference * 1)(variables["v_wind"].valueReference)
+        value = (fmi2Real * 1)()
+        row = (fmi2Real * len(OUTPUTS))()
+        result = np.empty((n, len(OUTPUTS)))
+        set_real, get_real, do_step = fmu.fmi2SetReal, fmu.fmi2GetReal, fmu.fmi2DoStep
+        c, m = fmu.component, len(OUTPUTS)
+        for k in range(n):
+            value[0] = v_in[k]
+            set_real(c, in_vr, 1, value)
+            do_step(c, k * h, h, 1)
+            get_real(c, out_vr, m, row)
+            result[k] = row
+        fmu.terminate()
+    finally:
+        fmu.freeInstance()
+    return {name: result[:, j].copy() for j, name in enumerate(OUTPUTS)}

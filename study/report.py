@@ -1,0 +1,238 @@
+"""Tables (CSV) and plots (PNG) of a study, written atomically into ``<out>``.
+
+Tables (numbers as Python ``repr``, round-trip exact, so two runs of a study can
+be compared byte for byte):
+
+- ``runs.csv``: per task, mean wind, mean and maximum of each signal and its
+  short-term DEL (1 Hz equivalent) for each Wöhler exponent;
+- ``ldd.csv``: lifetime load-duration distribution, per variant and signal and
+  load bin: time [h] and load cycles (mesh cycles; carrier revolutions for
+  ``T_c``); the under- and overflow bins have an open end;
+- ``rainflow.csv``: lifetime rainflow matrix (non-zero cells) per variant and
+  signal: range and mean bin, cycles;
+- ``del.csv``: DEL per variant, signal, exponent: lifetime at N_ref, and per wind
+  bin the 1 Hz equivalent of one run;
+- ``load_sharing.csv``: per variant and bin and over the lifetime: mean and
+  maximum of K_gamma_sp, K_gamma_rp (where defined) and the lifetime share of the
+  time above 1.05, 1.1, 1.25;
+- ``summary.txt``: the study, operating share of the climate, task count.
+
+Plots: ``ldd.png``, ``rainflow_F_sp1.png``, ``rainflow_F_rp1.png``,
+``del_vs_wind.png``.
+"""
+
+import io
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from study import aggregate, loads, task
+from study.task import MESHES, SHARING, SIGNALS
+
+HOUR = 3600.0
+
+
+def atomic_write(path, data):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data if isinstance(data, bytes) else data.encode())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _csv(header, rows):
+    buf = io.StringIO()
+    buf.write(",".join(header) + "\n")
+    for row in rows:
+        buf.write(",".join(x if isinstance(x, str) else repr(float(x)) if not isinstance(x, int)
+                           else str(x) for x in row) + "\n")
+    return buf.getvalue()
+
+
+def _bounds(edges):
+    """(low, high) of each bin including the open under- and overflow bins."""
+    e = np.concatenate(([-np.inf], edges, [np.inf]))
+    return list(zip(e[:-1], e[1:]))
+
+
+def short_term_del(damage, study, exponent):
+    return loads.damage_equivalent_load(damage, exponent, study.duration * 1.0)
+
+
+def write(study, out):
+    """Aggregates the task results of ``out`` and writes every table and plot."""
+    out = Path(out)
+    variants = [v[0] for v in study.variants]
+    bins = study.bins()
+    exps = study.wohler_exponents
+    header = ["task", "variant", "v_bin", "seed", "mean_wind"]
+    for s in SIGNALS:
+        header += [f"{s}_mean", f"{s}_max"] + [f"{s}_DEL1Hz_m{m:g}" for m in exps]
+    out.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=out, prefix=".tmp-runs-")
+    try:
+        with os.fdopen(fd, "w") as runs:
+            runs.write(_csv(header, []))
+
+            def each(r):
+                # One row per run, written at once: the spectra are then dropped.
+                row = [r["key"], variants[r["variant"]], bins[r["bin"]][2], r["seed"],
+                       r["mean_wind"]]
+                for s in SIGNALS:
+                    row += [r[f"{s}/mean"], r[f"{s}/max"]]
+                    row += [short_term_del(d, study, m) for d, m in zip(r[f"{s}/damage"], exps)]
+                runs.write(_csv([], [row]).lstrip("\n"))
+
+            acc = aggregate.accumulate(study, out, each)
+        os.replace(tmp, out / "runs.csv")
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    totals = aggregate.lifetime(acc)
+
+    rows = []
+    for v, name in enumerate(variants):
+        for s in SIGNALS:
+            edges = task.signal_bins(study, s)["load"]
+            t, c = totals[v][f"{s}/time"], totals[v][f"{s}/cycles"]
+            for j, (lo, hi) in enumerate(_bounds(edges)):
+                if t[j] > 0.0:
+                    rows.append([name, s, lo, hi, t[j] / HOUR, c[j]])
+    atomic_write(out / "ldd.csv", _csv(["variant", "signal", "load_low", "load_high",
+                                        "time_h", "cycles"], rows))
+
+    rows = []
+    for v, name in enumerate(variants):
+        for s in SIGNALS:
+            b = task.signal_bins(study, s)
+            matrix = totals[v][f"{s}/rainflow"]
+            for i, (rlo, rhi) in enumerate(_bounds(b["range"])):
+                for j, (mlo, mhi) in enumerate(_bounds(b["mean"])):
+                    if matrix[i, j] > 0.0:
+                        rows.append([name, s, rlo, rhi, mlo, mhi, matrix[i, j]])
+    atomic_write(out / "rainflow.csv", _csv(["variant", "signal", "range_low", "range_high",
+                                             "mean_low", "mean_high", "cycles"], rows))
+
+    rows = []
+    for v, name in enumerate(variants):
+        for s in SIGNALS:
+            for k, m in enumerate(exps):
+                life = loads.damage_equivalent_load(totals[v][f"{s}/damage"][k], m,
+                                                    study.reference_cycles)
+                rows.append([name, s, m, "lifetime", study.reference_cycles, life])
+                for b, (_, _, centre) in enumerate(bins):
+                    mean_damage = acc.sums[(v, b)][f"{s}/damage"][k] / acc.count[(v, b)]
+                    rows.append([name, s, m, repr(centre), study.duration,
+                                 short_term_del(mean_damage, study, m)])
+    atomic_write(out / "del.csv", _csv(["variant", "signal", "wohler_exponent", "wind_bin",
+                                        "reference_cycles", "DEL"], rows))
+
+    rows = []
+    for v, name in enumerate(variants):
+        cells = [(repr(c), acc.sums[(v, b)], [acc.maxima[((v, b), f"{k}/max")]
+                                              for k in SHARING])
+                 for b, (_, _, c) in enumerate(bins)]
+        cells.append(("lifetime", totals[v],
+                      [max(acc.maxima[((v, b), f"{k}/max")] for b in range(len(bins)))
+                       for k in SHARING]))
+        for label, sums, maxima in cells:
+            row = [name, label]
+            for k, mx in zip(SHARING, maxima):
+                t = sums[f"{k}/time"]
+                defined = float(np.sum(t))
+                row += [sums[f"{k}/sum"] / defined if defined > 0 else 0.0, mx]
+                lows = np.concatenate(([-np.inf], task.SHARING_EDGES))
+                row += [float(np.sum(t[lows >= x])) / defined if defined > 0 else 0.0
+                        for x in (1.05, 1.1, 1.25)]
+            rows.append(row)
+    header = ["variant", "wind_bin"]
+    for k in SHARING:
+        header += [f"{k}_mean", f"{k}_max", f"{k}_share_above_1.05", f"{k}_share_above_1.1",
+                   f"{k}_share_above_1.25"]
+    atomic_write(out / "load_sharing.csv", _csv(header, rows))
+
+    summary = [f"study {study.name} (digest {study.digest()})",
+               f"variants: {', '.join(variants)}",
+               f"wind bins: {len(bins)} from {study.v_min} to {study.v_max} m/s, "
+               f"{study.seeds} seeds, {study.duration} s per run, model {study.wind_model}",
+               f"tasks: {len(task.tasks(study))}",
+               f"climate: Weibull k = {study.weibull_k}, c = {study.weibull_c} m/s, "
+               f"{study.lifetime_years} years; share of time in the bins "
+               f"{aggregate.operating_share(study):.4f}"]
+    atomic_write(out / "summary.txt", "\n".join(summary) + "\n")
+    plot(study, out, acc, totals)
+
+
+def plot(study, out, acc, totals):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    variants = [v[0] for v in study.variants]
+    title = f"{study.name}: {study.lifetime_years:g} years, Weibull k={study.weibull_k:g} " \
+            f"c={study.weibull_c:g} m/s"
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for v, name in enumerate(variants):
+        for s in MESHES:
+            edges = task.signal_bins(study, s)["load"]
+            t = totals[v][f"{s}/time"][1:-1] / HOUR
+            ax.step(edges[:-1] / 1e3, np.where(t > 0, t, np.nan), where="post",
+                    label=f"{name} {s}", linestyle="-" if "sp" in s else "--")
+    ax.set_yscale("log")
+    ax.set_xlabel("mesh force [kN]")
+    ax.set_ylabel("time per 5 kN bin over the lifetime [h]")
+    ax.set_title(f"Load-duration distribution\n{title}", fontsize=9)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    _save(fig, out / "ldd.png")
+
+    for s in ("F_sp1", "F_rp1"):
+        b = task.signal_bins(study, s)
+        matrix = totals[0][f"{s}/rainflow"][1:-1, 1:-1]
+        fig, ax = plt.subplots(figsize=(7, 5))
+        shown = np.where(matrix > 0, matrix, np.nan)
+        mesh = ax.pcolormesh(b["mean"] / 1e3, b["range"] / 1e3, np.log10(shown),
+                             shading="flat")
+        fig.colorbar(mesh, ax=ax, label="log10 cycles over the lifetime")
+        ax.set_xlabel("cycle mean [kN]")
+        ax.set_ylabel("cycle range [kN]")
+        ax.set_title(f"Rainflow matrix {s} ({variants[0]})\n{title}", fontsize=9)
+        fig.tight_layout()
+        _save(fig, out / f"rainflow_{s}.png")
+
+    bins = study.bins()
+    centres = [c for _, _, c in bins]
+    fig, axes = plt.subplots(1, len(study.wohler_exponents), figsize=(11, 4.5), squeeze=False)
+    for k, m in enumerate(study.wohler_exponents):
+        ax = axes[0][k]
+        for v, name in enumerate(variants):
+            for s in MESHES:
+                dels = [short_term_del(acc.sums[(v, b)][f"{s}/damage"][k]
+                                       / acc.count[(v, b)], study, m) / 1e3
+                        for b in range(len(bins))]
+                ax.plot(centres, dels, marker="o", markersize=4,
+                        linestyle="-" if "sp" in s else "--", label=f"{name} {s}")
+        ax.set_xlabel("wind-speed bin [m/s]")
+        ax.set_ylabel("DEL, 1 Hz equivalent of a run [kN]")
+        ax.set_title(f"Wöhler exponent m = {m:g}", fontsize=9)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"Damage-equivalent mesh force against wind speed\n{title}", fontsize=9)
+    fig.tight_layout()
+    _save(fig, out / "del_vs_wind.png")
+
+
+def _save(fig, path):
+    import matplotlib.pyplot as plt
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    atomic_write(path, buf.getvalue())

@@ -1,0 +1,77 @@
+"""Runs a study's tasks on Dask and writes each result as it finishes.
+
+One Dask task per (variant, bin, seed), submitted under the key
+``<study digest>-<task key>``. The client is a ``LocalCluster`` (worker processes,
+one thread each; embedded, nothing to start) unless a scheduler address is given,
+in which case the existing cluster is used as it is: the ``study`` package is
+uploaded to its workers and the FMU travels as bytes (scattered once to every
+worker), so the workers need neither this repository nor a shared file system.
+
+Results come back to the client, which writes each one atomically
+(``study.store``) the moment it completes, and prints the progress. Tasks whose
+result is already on disk for the same study description are not submitted
+again: a killed study resumes where it stopped. A worker that dies is replaced by
+its nanny and the scheduler reruns its task (tasks are pure functions of their
+inputs, so a rerun gives the same bits).
+"""
+
+import os
+import sys
+import tempfile
+import time
+import zipfile
+from pathlib import Path
+
+from study import store, task
+
+
+def _upload_package(client):
+    package = Path(__file__).resolve().parent
+    directory = tempfile.mkdtemp(prefix="study-upload-")
+    archive = os.path.join(directory, "study.zip")
+    with zipfile.ZipFile(archive, "w") as z:
+        for source in sorted(package.glob("*.py")):
+            z.write(source, f"study/{source.name}")
+    client.upload_file(archive)
+
+
+def run(study, out, fmu_path, workers=None, scheduler=None, log=print):
+    """Computes every unfinished task of ``study`` into ``out``; returns the number
+    of tasks computed now and the number found finished."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    all_tasks = task.tasks(study)
+    digest = study.digest()
+    todo = [t for t in all_tasks if not store.finished(out, t[0], digest)]
+    done_before = len(all_tasks) - len(todo)
+    log(f"study {study.name}: {len(all_tasks)} tasks, {done_before} already finished, "
+        f"{len(todo)} to compute")
+    if not todo:
+        return 0, done_before
+    fmu_bytes = Path(fmu_path).read_bytes()
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+        _upload_package(client)
+    else:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1,
+                               processes=True, dashboard_address=None)
+        client = Client(cluster)
+    try:
+        fmu = client.scatter(fmu_bytes, broadcast=True)
+        futures = [client.submit(task.compute, t, study, fmu, key=f"{digest}-{t[0]}",
+                                 pure=False, retries=2)
+                   for t in todo]
+        began = time.perf_counter()
+        for n, future in enumerate(as_completed(futures), start=1):
+            result = future.result()
+            store.write(out, result)
+            log(f"[{done_before + n}/{len(all_tasks)}] {result['key']} "
+                f"({result['wall_total']:.1f} s, elapsed {time.perf_counter() - began:.1f} s)")
+            future.release()
+        sys.stdout.flush()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return len(todo), done_before
