@@ -106,7 +106,8 @@ def _bins(section, key, value):
 def _known(section, table, keys):
     for key in table:
         if key not in keys:
-            raise StudyError(f"unknown key {section}.{key}: allowed {', '.join(sorted(keys))}")
+            name = f"{section}.{key}" if section else key
+            raise StudyError(f"unknown key {name}: allowed {', '.join(sorted(keys))}")
 
 
 def parse(text):
@@ -150,6 +151,10 @@ def parse(text):
     kw["output_interval"] = float(_number("run", "output_interval",
                                           run.get("output_interval", d.output_interval),
                                           0.0, 0.1, open_low=True))
+    steps = kw["duration"] / kw["output_interval"]
+    if abs(steps - round(steps)) > 1e-9 * steps:
+        raise StudyError(f"invalid run.duration = {kw['duration']}: allowed a whole number of "
+                         f"output intervals ({kw['output_interval']} s)")
     if kw["wind_dt"] < kw["output_interval"]:
         raise StudyError(f"invalid wind.dt = {kw['wind_dt']}: allowed >= run.output_interval "
                          f"= {kw['output_interval']}")

@@ -1,0 +1,137 @@
+"""The study's load spectra against independent references: rainflow counting
+against the ``rainflow`` package (an independent ASTM E1049-85 implementation) and
+the standard's own example, the DEL of a pure sine, the Kaimal wind signal against
+the closed-form variance of its spectrum, the LDD of a real FMU run against the
+simulated time, and the refusal of invalid study descriptions."""
+
+import math
+
+import numpy as np
+import pytest
+import rainflow as reference
+
+from study import config, loads, task, wind
+from study import rainflow
+
+
+def as_multiset(ranges, means, counts):
+    return sorted(zip(np.round(ranges, 12), np.round(means, 12), counts))
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_rainflow_matches_the_rainflow_package_on_random_sequences(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 3000))
+    # Mixed signals: white noise, random walks, and repeated values (plateaus).
+    x = [rng.normal(size=n), np.cumsum(rng.normal(size=n)),
+         np.round(rng.normal(size=n) * 3)][seed % 3]
+    ours = as_multiset(*rainflow.cycles(x))
+    theirs = as_multiset(*np.array([(r, m, c) for r, m, c, *_ in reference.extract_cycles(x)]
+                                   ).reshape(-1, 3).T)
+    assert ours == theirs
+
+
+def test_rainflow_of_the_astm_e1049_example():
+    # ASTM E1049-85 (reapproved 2017), Fig. 6 and its table of counts: load
+    # sequence -2, 1, -3, 5, -1, 3, -4, 4, -2 gives ranges 3 (0.5 cycle), 4 (1.5),
+    # 6 (0.5), 8 (1.0), 9 (0.5).
+    ranges, _, counts = rainflow.cycles([-2, 1, -3, 5, -1, 3, -4, 4, -2])
+    table = {}
+    for r, c in zip(ranges, counts):
+        table[r] = table.get(r, 0.0) + c
+    assert table == {3.0: 0.5, 4.0: 1.5, 6.0: 0.5, 8.0: 1.0, 9.0: 0.5}
+
+
+@pytest.mark.parametrize("exponent", [3.0, 6.6, 8.7])
+def test_del_of_a_pure_sine_equals_its_range(exponent):
+    amplitude, periods, per_period = 123.4e3, 50, 64
+    t = np.arange(periods * per_period + 1) / per_period
+    x = 2e5 + amplitude * np.cos(2 * np.pi * t)
+    ranges, _, counts = rainflow.cycles(x)
+    assert math.isclose(counts.sum(), periods, rel_tol=1e-12)
+    damage = loads.damage_sums(ranges, counts, [exponent])[0]
+    got = loads.damage_equivalent_load(damage, exponent, periods)
+    assert math.isclose(got, 2 * amplitude, rel_tol=1e-12)
+
+
+def test_turning_points_drop_plateaus_and_monotone_runs():
+    x = [0, 1, 1, 2, 2, 1, 0, 0, 3]
+    assert rainflow.turning_points(x).tolist() == [0, 2, 0, 3]
+
+
+def test_kaimal_signal_has_the_bin_mean_and_the_variance_of_its_spectrum():
+    study = config.Study(duration=600.0, wind_dt=0.05)
+    for v_mean in (6.0, 12.0, 20.0):
+        dt, v = wind.signal(study, v_mean, [1, 0, 0, 7])
+        assert dt == 0.05 and v.size == 12001 and v[0] == v[-1]
+        assert abs(np.mean(v[:-1]) - v_mean) < 1e-12 * v_mean
+        # Closed form: ∫ S df over the resolved band, the components j Δf standing
+        # for [(j − ½)Δf, (j + ½)Δf], j = 1 … m/2 − 1:
+        # σ² [(1 + 6 f1 L/V)^(-2/3) − (1 + 6 f2 L/V)^(-2/3)].
+        sigma = wind.turbulence_sigma(study, v_mean)
+        s = 8.1 * wind.LAMBDA_1 / v_mean
+        f1, f2 = 0.5 / 600.0, 0.5 / dt - 0.5 / 600.0
+        expected = sigma**2 * ((1 + 6 * f1 * s) ** (-2 / 3) - (1 + 6 * f2 * s) ** (-2 / 3))
+        # One 600 s realisation of a spectrum dominated by its lowest frequencies
+        # scatters by tens of per cent about it (the many-seed test below is the
+        # tight check).
+        assert 0.6 * expected < np.var(v) < 1.4 * expected, (v_mean, np.var(v), expected)
+    # Deterministic and seed-dependent.
+    a = wind.signal(study, 12.0, [1, 0, 0, 7])[1]
+    assert np.array_equal(a, wind.signal(study, 12.0, [1, 0, 0, 7])[1])
+    assert not np.array_equal(a, wind.signal(study, 12.0, [1, 0, 0, 8])[1])
+
+
+def test_kaimal_variance_over_many_seeds_is_the_spectral_variance():
+    # The mean of 400 sample variances: a few per cent of statistical scatter; the
+    # discrete sum of S Δf is within 0.3 % of the integral.
+    study = config.Study(duration=600.0, wind_dt=0.05)
+    v_mean = 12.0
+    sigma = wind.turbulence_sigma(study, v_mean)
+    s = 8.1 * wind.LAMBDA_1 / v_mean
+    f1, f2 = 0.5 / 600.0, 0.5 / 0.05 - 0.5 / 600.0
+    expected = sigma**2 * ((1 + 6 * f1 * s) ** (-2 / 3) - (1 + 6 * f2 * s) ** (-2 / 3))
+    var = np.mean([np.var(wind.signal(study, v_mean, [3, 0, 0, k])[1]) for k in range(400)])
+    assert abs(var / expected - 1) < 0.03, (var, expected)
+
+
+def test_ldd_of_an_fmu_run_sums_to_the_simulated_time(fmu_path):
+    study = config.parse("""
+        [wind]
+        v_min = 9.0
+        v_max = 11.0
+        seeds = 1
+        [run]
+        duration = 1.0
+        [fmu.parameters]
+        e_pos1 = 30e-6
+    """)
+    with open(fmu_path, "rb") as f:
+        result = task.compute(task.tasks(study)[0], study, f.read())
+    assert result["duration"] == 1.0
+    for signal in task.SIGNALS:
+        assert math.isclose(result[f"{signal}/time"].sum(), 1.0, rel_tol=1e-12), signal
+        assert result[f"{signal}/time"][[0, -1]].sum() == 0.0, "no load outside the bins"
+    # Load cycles: mesh cycles ∫ f_mesh dt ≈ 33.8 Hz · 1 s near rated speed (10 m/s).
+    cycles = result["F_sp1/cycles"].sum()
+    assert 25.0 < cycles < 34.0, cycles
+    assert math.isclose(result["T_c/cycles"].sum(), cycles / 99, rel_tol=1e-12)
+    # With planet 1's pin ahead the load sharing is unequal all the time.
+    assert result["K_gamma_sp/max"] > 1.05
+    assert math.isclose(result["K_gamma_sp/time"].sum(), 1.0, rel_tol=1e-12)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("[wind]\nseeds = 0", "invalid wind.seeds = 0: allowed integer in [1, 10000]"),
+    ("[wind]\nbin_width = -2.0", "invalid wind.bin_width = -2.0"),
+    ("[wind]\nmodel = 'gusty'", "invalid wind.model = 'gusty': allowed kaimal, constant"),
+    ("[run]\nduration = 0", "invalid run.duration = 0: allowed number in (0.0, 36000.0]"),
+    ("[run]\nduration = 1.0001", "a whole number of output intervals"),
+    ("[results]\nwohler_exponents = []", "invalid results.wohler_exponents"),
+    ("[fmu.parameters]\nload_source = 1", "load_source wind_input"),
+    ("[colour]\nx = 1", "unknown key colour"),
+])
+def test_invalid_study_descriptions_are_refused_naming_key_value_and_range(text, message):
+    with pytest.raises(config.StudyError, match=None) as e:
+        config.parse(text)
+    assert message in str(e.value)

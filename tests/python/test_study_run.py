@@ -1,0 +1,151 @@
+"""The study command end to end on Dask, at test size (2 wind bins × 2 seeds × a
+few seconds): tables and plots, bit-identical tables with 1 and 2 workers, a
+worker process killed mid-study, and a killed study resumed without recomputing
+what had finished."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+TABLES = ("runs.csv", "ldd.csv", "rainflow.csv", "del.csv", "load_sharing.csv")
+PLOTS = ("ldd.png", "rainflow_F_sp1.png", "rainflow_F_rp1.png", "del_vs_wind.png")
+
+STUDY = """
+name = "test"
+[wind]
+v_min = 8.0
+v_max = 12.0
+seeds = 2
+[run]
+duration = {duration}
+[fmu.parameters]
+e_pos2 = -20e-6
+"""
+
+
+def command(study, out, fmu_path, workers):
+    return [sys.executable, "-m", "study", str(study), "--out", str(out), "--fmu", fmu_path,
+            "--workers", str(workers)]
+
+
+def write_study(tmp_path, duration):
+    path = tmp_path / "study.toml"
+    path.write_text(STUDY.format(duration=duration))
+    return path
+
+
+def run_study(study, out, fmu_path, workers):
+    done = subprocess.run(command(study, out, fmu_path, workers), cwd=ROOT,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def tables(out):
+    return {name: (out / name).read_bytes() for name in TABLES}
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory, fmu_path):
+    """The test study on one worker."""
+    tmp = tmp_path_factory.mktemp("one-worker")
+    study = write_study(tmp, 3.0)
+    out = tmp / "out"
+    log = run_study(study, out, fmu_path, 1)
+    assert "4 tasks, 0 already finished, 4 to compute" in log
+    return study, out
+
+
+def test_study_writes_tables_and_plots(reference):
+    _, out = reference
+    for name in TABLES + PLOTS:
+        assert (out / name).stat().st_size > 0, name
+    assert (out / "ldd.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    runs = (out / "runs.csv").read_text().splitlines()
+    assert len(runs) == 1 + 4
+    # Planet 2's pin behind: planets 1 and 3 carry more than planet 2.
+    header = runs[0].split(",")
+    row = dict(zip(header, runs[1].split(",")))
+    assert float(row["F_sp1_mean"]) > float(row["F_sp2_mean"])
+    sharing = (out / "load_sharing.csv").read_text().splitlines()
+    life = dict(zip(sharing[0].split(","), sharing[-1].split(",")))
+    assert life["wind_bin"] == "lifetime" and float(life["K_gamma_sp_mean"]) > 1.02
+
+
+def test_two_workers_give_bit_identical_tables(reference, tmp_path, fmu_path):
+    study, out = reference
+    two = tmp_path / "two"
+    run_study(study, two, fmu_path, 2)
+    assert tables(two) == tables(out)
+
+
+def worker_processes(parent):
+    """The live Dask worker processes the study command spawned."""
+    workers = []
+    for p in psutil.Process(parent).children(recursive=True):
+        try:
+            line = " ".join(p.cmdline())
+        except psutil.Error:  # exited meanwhile
+            continue
+        if "spawn_main" in line and "resource_tracker" not in line:
+            workers.append(p)
+    return workers
+
+
+def wait_for(predicate, timeout=120.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.05)
+    raise TimeoutError
+
+
+def test_killed_worker_is_replaced_and_the_tables_are_unchanged(reference, tmp_path,
+                                                                fmu_path):
+    study, out = reference
+    killed = tmp_path / "killed-worker"
+    process = subprocess.Popen(command(study, killed, fmu_path, 2), cwd=ROOT,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Mid-study: one task has finished, the two workers are busy with the next.
+    task_dir = killed / "tasks"
+    wait_for(lambda: task_dir.is_dir() and len(list(task_dir.glob("v*.pkl"))) >= 1)
+    victim = worker_processes(process.pid)[0]
+    victim.send_signal(signal.SIGKILL)
+    assert len(list(task_dir.glob("v*.pkl"))) < 4, "killed before the study ended"
+    stdout, stderr = process.communicate(timeout=300)
+    assert process.returncode == 0, stderr
+    assert not victim.is_running() or victim.status() == psutil.STATUS_ZOMBIE
+    assert tables(killed) == tables(out)
+
+
+def test_killed_study_resumes_without_recomputing_finished_tasks(reference, tmp_path,
+                                                                 fmu_path):
+    study, out = reference
+    resumed = tmp_path / "resumed"
+    process = subprocess.Popen(command(study, resumed, fmu_path, 1), cwd=ROOT,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               start_new_session=True)
+    task_dir = resumed / "tasks"
+    wait_for(lambda: task_dir.is_dir() and len(list(task_dir.glob("v*.pkl"))) >= 1)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait(timeout=60)
+    finished = {p.name: p.stat().st_mtime_ns for p in task_dir.glob("v*.pkl")}
+    assert 1 <= len(finished) < 4, finished
+    log = run_study(study, resumed, fmu_path, 2)
+    assert f"4 tasks, {len(finished)} already finished, {4 - len(finished)} to compute" in log
+    for name, mtime in finished.items():
+        assert (task_dir / name).stat().st_mtime_ns == mtime, f"{name} was recomputed"
+    assert tables(resumed) == tables(out)
+    # Nothing left to do: a third run computes nothing and writes the same tables.
+    log = run_study(study, resumed, fmu_path, 1)
+    assert "4 tasks, 4 already finished, 0 to compute" in log
+    assert tables(resumed) == tables(out)
