@@ -9,12 +9,14 @@ is ``<target>/release/planetary-gear reference``, where ``<target>`` is
 import csv
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))  # the `study` package of the design-load tests
 TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 FMU = TARGET / "fmu" / "PlanetaryGear.fmu"
 BINARY = TARGET / "release" / "planetary-gear"
