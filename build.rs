@@ -2,7 +2,9 @@
 //! generates the Rust side of the FMU interface (see `build/codegen.rs`).
 //!
 //! Writes to `OUT_DIR`: `modelDescription.xml` (the description to package, GUID filled
-//! in) and `model_description.rs` (included by `src/fmi/variables.rs`). An inconsistent
+//! in), `model_description.rs` (included by `src/fmi/variables.rs`) and
+//! `parameter_ranges.rs` (the declared parameter ranges, included by
+//! `src/model/ranges.rs`). An inconsistent
 //! description stops the build with an `error:` message naming the problem.
 
 #[path = "build/codegen.rs"]
@@ -19,6 +21,9 @@ const SOURCE: &str = "modelDescription/modelDescription.xml";
 
 /// File name of the generated Rust source in `OUT_DIR` (see `src/fmi/variables.rs`).
 const RUST_FILE: &str = "model_description.rs";
+
+/// File name of the generated parameter ranges in `OUT_DIR` (see `src/model/ranges.rs`).
+const RANGES_FILE: &str = "parameter_ranges.rs";
 
 fn main() {
     println!("cargo:rerun-if-changed={SOURCE}");
@@ -40,6 +45,7 @@ fn main() {
     for (file, text) in [
         (codegen::XML_FILE, &generated.xml),
         (RUST_FILE, &generated.rust),
+        (RANGES_FILE, &generated.ranges),
     ] {
         let path = out_dir.join(file);
         fs::write(&path, text)

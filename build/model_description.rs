@@ -77,6 +77,28 @@ pub struct Variable {
     /// Unit and display unit, from the variable or else from its declared type.
     pub unit: Option<String>,
     pub display_unit: Option<String>,
+    /// `min` and `max` of a Real or Integer, from the variable or else from its
+    /// declared type (typed like `start`).
+    pub min: Option<Start>,
+    pub max: Option<Start>,
+    /// The named codes of an Integer declared in the variable's annotation
+    /// `<Tool name="{CODES_TOOL}">` (see [`Code`]); empty for other variables.
+    pub codes: Vec<Code>,
+}
+
+/// The vendor annotation tool that names the values of a coded Integer parameter.
+pub const CODES_TOOL: &str = "planetary-gear.codes";
+
+/// A named value of a coded Integer parameter: an Integer (not an Enumeration, which
+/// some hosts ignore) whose admissible values `min..=max` each carry a name, declared as
+/// `<Annotations><Tool name="planetary-gear.codes"><Code value=".." name=".."
+/// description=".."/>…</Tool></Annotations>` and repeated as `value = name` in the
+/// variable's description, so that every host shows them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Code {
+    pub value: i32,
+    pub name: String,
+    pub description: Option<String>,
 }
 
 /// An item of an enumeration type.
@@ -449,6 +471,9 @@ struct SimpleType {
     var_type: VarType,
     unit: Option<String>,
     display_unit: Option<String>,
+    /// `min` and `max` as written (typed when a variable uses them).
+    min: Option<String>,
+    max: Option<String>,
 }
 
 fn check_unit(
@@ -567,6 +592,8 @@ fn type_definitions(
             var_type,
             unit,
             display_unit,
+            min: elem.attr("min").map(str::to_string),
+            max: elem.attr("max").map(str::to_string),
         };
         if types.insert(name.clone(), simple_type).is_some() {
             return Err(format!("error: duplicate type name `{name}`"));
@@ -851,6 +878,23 @@ fn scalar_variable(
             ));
         }
     }
+    let bound = |attr: &str| -> Result<Option<Start>, String> {
+        let text = elem.attr(attr).or_else(|| match attr {
+            "min" => simple_type.and_then(|s| s.min.as_deref()),
+            _ => simple_type.and_then(|s| s.max.as_deref()),
+        });
+        text.map(|t| match var_type {
+            VarType::Real => parse_f64(&what, attr, t).map(Start::Real),
+            _ => parse_i32(&what, attr, t).map(Start::Integer),
+        })
+        .transpose()
+    };
+    let (min, max) = match var_type {
+        VarType::Real | VarType::Integer => (bound("min")?, bound("max")?),
+        _ => (None, None),
+    };
+    check_range(&what, &start, &min, &max)?;
+    let codes = codes(&what, sv, var_type, &description, &start, &min, &max)?;
     Ok(Variable {
         index,
         name,
@@ -864,7 +908,120 @@ fn scalar_variable(
         declared_type,
         unit,
         display_unit,
+        min,
+        max,
+        codes,
     })
+}
+
+/// A start value or bound as a number (Reals and Integers only).
+fn numeric(value: &Start) -> Option<f64> {
+    match value {
+        Start::Real(x) => Some(*x),
+        Start::Integer(x) => Some(f64::from(*x)),
+        _ => None,
+    }
+}
+
+/// `min <= max` and the start value inside them.
+fn check_range(
+    what: &str,
+    start: &Option<Start>,
+    min: &Option<Start>,
+    max: &Option<Start>,
+) -> Result<(), String> {
+    let lo = min.as_ref().and_then(numeric);
+    let hi = max.as_ref().and_then(numeric);
+    if let (Some(lo), Some(hi)) = (lo, hi) {
+        if lo > hi {
+            return Err(format!("error: {what}: min = {lo} exceeds max = {hi}"));
+        }
+    }
+    if let Some(x) = start.as_ref().and_then(numeric) {
+        if lo.is_some_and(|lo| x < lo) || hi.is_some_and(|hi| x > hi) {
+            return Err(format!(
+                "error: {what}: start = {x} lies outside [{}, {}]",
+                lo.map_or("-inf".to_string(), |v| v.to_string()),
+                hi.map_or("inf".to_string(), |v| v.to_string())
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The named codes of a coded Integer (see [`Code`]): unique, exactly the values
+/// `min..=max`, the start value among them, and each listed as `value = name` in the
+/// description.
+fn codes(
+    what: &str,
+    sv: &Element,
+    var_type: VarType,
+    description: &str,
+    start: &Option<Start>,
+    min: &Option<Start>,
+    max: &Option<Start>,
+) -> Result<Vec<Code>, String> {
+    let Some(annotations) = sv.child("Annotations") else {
+        return Ok(Vec::new());
+    };
+    annotations.only_children(what, &["Tool"])?;
+    let Some(tool) = annotations
+        .children
+        .iter()
+        .find(|t| t.attr("name") == Some(CODES_TOOL))
+    else {
+        return Ok(Vec::new());
+    };
+    if var_type != VarType::Integer {
+        return Err(format!(
+            "error: {what}: named codes ({CODES_TOOL}) are only for Integer variables"
+        ));
+    }
+    tool.only_children(what, &["Code"])?;
+    let mut codes: Vec<Code> = Vec::new();
+    for code in &tool.children {
+        code.only_attributes(what, &["value", "name", "description"])?;
+        let name = code
+            .attr("name")
+            .ok_or_else(|| format!("error: {what}: a <Code> has no name"))?;
+        let value = parse_i32(
+            what,
+            "value",
+            code.attr("value")
+                .ok_or_else(|| format!("error: {what}: code `{name}` has no value"))?,
+        )?;
+        if codes.iter().any(|c| c.name == name || c.value == value) {
+            return Err(format!(
+                "error: {what}: code `{name}` = {value} repeats a name or value"
+            ));
+        }
+        if !description.contains(&format!("{value} = {name}")) {
+            return Err(format!(
+                "error: {what}: the description must list the code as `{value} = {name}`"
+            ));
+        }
+        codes.push(Code {
+            value,
+            name: name.to_string(),
+            description: code.attr("description").map(str::to_string),
+        });
+    }
+    let (Some(Start::Integer(lo)), Some(Start::Integer(hi))) = (min, max) else {
+        return Err(format!("error: {what}: a coded Integer needs min and max"));
+    };
+    let mut values: Vec<i32> = codes.iter().map(|c| c.value).collect();
+    values.sort_unstable();
+    if values != (*lo..=*hi).collect::<Vec<_>>() {
+        return Err(format!(
+            "error: {what}: the codes must be exactly the values {lo}..={hi}, got {values:?}"
+        ));
+    }
+    if let Some(Start::Integer(x)) = start {
+        if !values.contains(x) {
+            return Err(format!("error: {what}: start = {x} is not a code"));
+        }
+    }
+    Ok(codes)
 }
 
 fn model_variables(

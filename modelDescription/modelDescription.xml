@@ -7,6 +7,14 @@
   Value references are assigned here, unique across all types: parameters 0-38,
   inputs 100-103, outputs 200-219, calculated parameters 300-309.
 
+  Ranges: every parameter declares min and max; the build generates the FMU's range
+  checks from them (src/model/ranges.rs), so a range is written only here.
+
+  Coded parameters: load_source and solver are Integer parameters (some hosts, OSP
+  libcosim among them, ignore Enumeration variables); the names of their values are
+  declared once, in the annotation planetary-gear.codes, and repeated as "value = name"
+  in the description, which the build checks.
+
   Variability: every parameter is "fixed". The core builds its geometry, mesh
   excitation, wind field, turbine curve and integrator once, when initialisation ends,
   and has no way to apply a changed parameter to a running simulation; declaring any
@@ -80,23 +88,6 @@
     <SimpleType name="Frequency"><Real quantity="Frequency" unit="Hz"/></SimpleType>
     <SimpleType name="Power"><Real quantity="Power" unit="W"/></SimpleType>
     <SimpleType name="Density"><Real quantity="Density" unit="kg/m3"/></SimpleType>
-    <SimpleType name="LoadSource" description="Load that drives the stage">
-      <Enumeration>
-        <Item name="weibull_wind" value="1" description="Carrier torque and speed from the turbine curve of the Weibull wind v(seed, t); sun load T_c / ratio"/>
-        <Item name="wind_input" value="2" description="Carrier torque and speed from the turbine curve of the input v_wind; sun load T_c / ratio"/>
-        <Item name="torque_input" value="3" description="Carrier torque T_in; nominal speed from the turbine curve; sun load T_c / ratio"/>
-        <Item name="speed_input" value="4" description="Carrier speed omega_in; torque from the turbine curve; sun load T_c / ratio"/>
-        <Item name="torque_speed_input" value="5" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
-        <Item name="cyclic" value="6" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
-        <Item name="coupled" value="7" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Solver" description="Integrator advancing the model between communication points">
-      <Enumeration>
-        <Item name="adaptive" value="1" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
-        <Item name="rk4" value="2" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step"/>
-      </Enumeration>
-    </SimpleType>
   </TypeDefinitions>
 
   <LogCategories>
@@ -113,159 +104,176 @@
     <!-- Parameters (spec section 3) and solver settings -->
     <!-- index 1 -->
     <ScalarVariable name="z_s" valueReference="0" description="Number of sun teeth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="21"/>
+      <Integer start="21" min="8" max="1000"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="z_p" valueReference="1" description="Number of planet teeth" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="39"/>
+      <Integer start="39" min="8" max="1000"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="z_r" valueReference="2" description="Number of ring teeth (internal gear, z_r = z_s + 2 z_p)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="99"/>
+      <Integer start="99" min="20" max="3000"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="module" valueReference="3" description="Normal module m of all gears" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Length" start="0.015"/>
+      <Real declaredType="Length" start="0.015" min="1e-4" max="0.1"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="pressure_angle" valueReference="4" description="Pressure angle alpha (20 deg)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Angle" start="0.3490658503988659"/>
+      <Real declaredType="Angle" start="0.3490658503988659" min="0.1745" max="0.6109"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="J_s" valueReference="5" description="Moment of inertia of the sun (with generator-side shaft)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Inertia" start="3.64"/>
+      <Real declaredType="Inertia" start="3.64" min="1e-6" max="1e6"/>
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="J_p" valueReference="6" description="Moment of inertia of one planet about its own axis" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Inertia" start="18.7"/>
+      <Real declaredType="Inertia" start="18.7" min="1e-6" max="1e6"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="J_c" valueReference="7" description="Moment of inertia of the carrier (with rotor-side shaft), without the planets" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Inertia" start="417"/>
+      <Real declaredType="Inertia" start="417" min="1e-6" max="1e8"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="m_p" valueReference="8" description="Mass of one planet (adds N m_p a^2 to the carrier inertia)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Mass" start="287"/>
+      <Real declaredType="Mass" start="287" min="0" max="1e6"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="k_sp" valueReference="9" description="Mean sun-planet mesh stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Stiffness" start="1.21e9"/>
+      <Real declaredType="Stiffness" start="1.21e9" min="1e3" max="1e12"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="ki" valueReference="10" description="Stiffness ratio k_rp / k_sp of the ring-planet to the sun-planet mesh" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.5"/>
+      <Real start="1.5" min="0.01" max="100"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="k_fluct" valueReference="11" description="Relative mesh stiffness fluctuation (k_max - k_min) / k_mean" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.4"/>
+      <Real start="0.4" min="0" max="10"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="harmonics" valueReference="12" description="Number of harmonics of the truncated Fourier series of the mesh stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="5"/>
+      <Integer start="5" min="0" max="64"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="zeta" valueReference="13" description="Mesh damping ratio" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.05"/>
+      <Real start="0.05" min="0" max="2"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="b_sp" valueReference="14" description="Half backlash of the sun-planet meshes" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Displacement" start="100e-6"/>
+      <Real declaredType="Displacement" start="100e-6" min="0" max="1e-2"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="b_rp" valueReference="15" description="Half backlash of the ring-planet meshes" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Displacement" start="100e-6"/>
+      <Real declaredType="Displacement" start="100e-6" min="0" max="1e-2"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="E_sp" valueReference="16" description="Amplitude of the sinusoidal sun-planet mesh error" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Displacement" start="20e-6"/>
+      <Real declaredType="Displacement" start="20e-6" min="0" max="1e-2"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="E_rp" valueReference="17" description="Amplitude of the sinusoidal ring-planet mesh error" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Displacement" start="20e-6"/>
+      <Real declaredType="Displacement" start="20e-6" min="0" max="1e-2"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="gamma_rs" valueReference="18" description="Phase of the ring-planet relative to the sun-planet meshes, in mesh cycles [0, 1]" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0"/>
+      <Real start="0" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="weibull_k" valueReference="19" description="Shape parameter k of the Weibull wind distribution" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4.5065"/>
+      <Real start="4.5065" min="0.1" max="50"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="weibull_c" valueReference="20" description="Scale parameter c of the Weibull wind distribution" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Velocity" start="13.1485"/>
+      <Real declaredType="Velocity" start="13.1485" min="0.01" max="100"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="wind_sample_period" valueReference="21" description="Time between independent Weibull wind samples (linear interpolation between them)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" start="1"/>
+      <Real declaredType="Time" start="1" min="1e-3" max="1e4"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="rho" valueReference="22" description="Air density" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Density" start="1.225"/>
+      <Real declaredType="Density" start="1.225" min="0.01" max="10"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="R" valueReference="23" description="Rotor radius" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Length" start="35"/>
+      <Real declaredType="Length" start="35" min="0.1" max="500"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="Cp" valueReference="24" description="Power coefficient of the rotor below rated wind speed" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.55"/>
+      <Real start="0.55" min="1e-3" max="0.5925925925925926"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="P_rated" valueReference="25" description="Rated power of the turbine" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Power" start="1.5e6"/>
+      <Real declaredType="Power" start="1.5e6" min="1" max="1e9"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="omega_rated" valueReference="26" description="Rated rotor (carrier) speed" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" start="2.1428"/>
+      <Real declaredType="AngularVelocity" start="2.1428" min="1e-3" max="1000"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="v_cut_in" valueReference="27" description="Cut-in wind speed" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Velocity" start="3"/>
+      <Real declaredType="Velocity" start="3" min="0" max="100"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="v_cut_out" valueReference="28" description="Cut-out wind speed" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Velocity" start="25"/>
+      <Real declaredType="Velocity" start="25" min="0.1" max="200"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="T_mean" valueReference="29" description="Mean carrier torque of the cyclic load source" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Torque" start="700e3"/>
+      <Real declaredType="Torque" start="700e3" min="0" max="1e9"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="cyclic_amplitude" valueReference="30" description="Relative torque amplitude a of the cyclic load source" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.1"/>
+      <Real start="0.1" min="0" max="1"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="cyclic_frequency" valueReference="31" description="Frequency f of the cyclic load source" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Frequency" start="1"/>
+      <Real declaredType="Frequency" start="1" min="0" max="1e4"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="omega_const" valueReference="32" description="Constant carrier speed of the cyclic load source" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" start="2.1428"/>
+      <Real declaredType="AngularVelocity" start="2.1428" min="0" max="1000"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="seed" valueReference="33" description="Seed of the Weibull wind (the wind is a pure function of seed and time)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+      <Integer start="1" min="0" max="2147483647"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="load_source" valueReference="34" description="Load that drives the stage" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="LoadSource" start="1"/>
+    <ScalarVariable name="load_source" valueReference="34" description="Load that drives the stage: 1 = weibull_wind, 2 = wind_input, 3 = torque_input, 4 = speed_input, 5 = torque_speed_input, 6 = cyclic, 7 = coupled" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="1" max="7"/>
+      <Annotations>
+        <Tool name="planetary-gear.codes">
+          <Code value="1" name="weibull_wind" description="Carrier torque and speed from the turbine curve of the Weibull wind v(seed, t); sun load T_c / ratio"/>
+          <Code value="2" name="wind_input" description="Carrier torque and speed from the turbine curve of the input v_wind; sun load T_c / ratio"/>
+          <Code value="3" name="torque_input" description="Carrier torque T_in; nominal speed from the turbine curve; sun load T_c / ratio"/>
+          <Code value="4" name="speed_input" description="Carrier speed omega_in; torque from the turbine curve; sun load T_c / ratio"/>
+          <Code value="5" name="torque_speed_input" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
+          <Code value="6" name="cyclic" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
+          <Code value="7" name="coupled" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
+        </Tool>
+      </Annotations>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="solver" valueReference="35" description="Integrator advancing the model between communication points" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Solver" start="1"/>
+    <ScalarVariable name="solver" valueReference="35" description="Integrator advancing the model between communication points: 1 = adaptive, 2 = rk4" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="1" max="2"/>
+      <Annotations>
+        <Tool name="planetary-gear.codes">
+          <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
+          <Code value="2" name="rk4" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step"/>
+        </Tool>
+      </Annotations>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="rtol" valueReference="36" description="Relative tolerance of the adaptive solver" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-6"/>
+      <Real start="1e-6" min="1e-12" max="1e-2"/>
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="max_step" valueReference="37" description="Largest step of the adaptive solver" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" start="2.5e-4"/>
+      <Real declaredType="Time" start="2.5e-4" min="1e-6" max="1"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="rk4_step" valueReference="38" description="Fixed step of the RK4 solver" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" start="1e-4"/>
+      <Real declaredType="Time" start="1e-4" min="1e-7" max="1e-2"/>
     </ScalarVariable>
     <!-- Inputs -->
     <!-- index 40 -->

@@ -68,23 +68,12 @@ impl Default for SolverSettings {
 }
 
 impl SolverSettings {
-    /// Refuses settings outside their ranges.
+    /// Refuses settings outside their declared ranges ([`crate::model::ranges`]).
     pub fn check(&self) -> Result<(), ParamError> {
-        let refuse = |name: &'static str, value: f64, allowed: &str| ParamError {
-            name,
-            value: value.to_string(),
-            allowed: allowed.to_string(),
-        };
-        if !(self.rtol >= 1e-12 && self.rtol <= 1e-2) {
-            return Err(refuse("rtol", self.rtol, "range [1e-12, 1e-2]"));
-        }
-        if !(self.max_step > 0.0 && self.max_step <= 1.0) {
-            return Err(refuse("max_step", self.max_step, "range (0, 1] s"));
-        }
-        if !(self.rk4_step > 0.0 && self.rk4_step <= 1e-2) {
-            return Err(refuse("rk4_step", self.rk4_step, "range (0, 0.01] s"));
-        }
-        Ok(())
+        use crate::model::ranges as r;
+        r::RTOL.check(self.rtol)?;
+        r::MAX_STEP.check(self.max_step)?;
+        r::RK4_STEP.check(self.rk4_step)
     }
 }
 

@@ -29,7 +29,10 @@ fn unknown_parameter_is_named() {
 fn unparsable_value_is_named() {
     let (ok, _, err) = run(&["orbit", "--set", "zeta=lots"]);
     assert!(!ok);
-    assert!(err.contains("'lots'") && err.contains("zeta"), "{err}");
+    assert!(
+        err.contains("`lots`") && err.contains("zeta") && err.contains("range [0, 2]"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -37,7 +40,7 @@ fn out_of_range_value_names_parameter_value_and_range() {
     let (ok, _, err) = run(&["simulate", "--duration", "0.1", "--set", "k_sp=-5"]);
     assert!(!ok);
     assert!(
-        err.contains("k_sp") && err.contains("-5") && err.contains("(0, inf)"),
+        err.contains("k_sp") && err.contains("-5") && err.contains("range [1000, 1e12] N/m"),
         "{err}"
     );
     let (ok, _, err) = run(&["bifurcation", "--set", "k_fluct=3"]);

@@ -3,7 +3,7 @@
 //! forbids.
 
 use planetary_gear::fmi::variables::{
-    enumeration, lookup, vr, Causality, Phase, Start, VariableErrorKind, VariableInfo,
+    allowed, declared_range, lookup, vr, Causality, Phase, Start, VariableErrorKind, VariableInfo,
     VariableType, Variables, ENUMERATIONS, GUID, LOG_CATEGORIES, MODEL_DESCRIPTION,
     MODEL_IDENTIFIER, VARIABLES,
 };
@@ -83,26 +83,121 @@ fn every_start_value_equals_the_rust_default() {
 }
 
 #[test]
-fn enumerations_match_the_core_enums() {
-    let load = enumeration("LoadSource").unwrap();
-    let items: Vec<_> = load.items.iter().map(|i| (i.name, i.value)).collect();
+fn codes_match_the_core_enums() {
+    let load = by_name("load_source");
+    let codes: Vec<_> = load.codes.iter().map(|c| (c.name, c.value)).collect();
     let rust: Vec<_> = LoadSource::ALL
         .iter()
         .map(|s| (s.name(), *s as i32))
         .collect();
-    assert_eq!(items, rust);
-    for item in load.items {
-        assert!(item.description.is_some(), "{}", item.name);
+    assert_eq!(codes, rust);
+    for code in load.codes {
+        assert!(code.description.is_some(), "{}", code.name);
+        assert!(
+            load.description
+                .contains(&format!("{} = {}", code.value, code.name)),
+            "{}",
+            code.name
+        );
     }
-    let solver = enumeration("Solver").unwrap();
-    for item in solver.items {
-        let kind = SolverKind::from_value(item.value).unwrap();
-        assert_eq!(kind as i32, item.value);
+    let solver = by_name("solver");
+    for code in solver.codes {
+        let kind = SolverKind::from_value(code.value).unwrap();
+        assert_eq!(kind as i32, code.value);
     }
-    assert_eq!(solver.items.len(), 2);
-    assert_eq!(ENUMERATIONS.len(), 2);
-    assert_eq!(by_name("load_source").declared_type, Some("LoadSource"));
-    assert_eq!(by_name("solver").declared_type, Some("Solver"));
+    assert_eq!(solver.codes.len(), 2);
+    // Coded parameters are plain Integers with their codes as the declared range:
+    // hosts that ignore Enumerations (OSP libcosim) can set them.
+    for v in [load, solver] {
+        assert_eq!(v.var_type, VariableType::Integer);
+        assert_eq!(v.min, Some(Start::Integer(1)));
+        assert_eq!(v.max, Some(Start::Integer(v.codes.len() as i32)));
+    }
+    assert!(ENUMERATIONS.is_empty());
+    assert!(VARIABLES
+        .iter()
+        .all(|v| v.var_type != VariableType::Enumeration));
+}
+
+#[test]
+fn every_parameter_declares_a_range_that_holds_its_start() {
+    let mut ranged = 0;
+    for v in VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
+        let (Some(lo), Some(hi)) = declared_range(v) else {
+            panic!("{} declares no range", v.name);
+        };
+        let start = match v.start {
+            Some(Start::Real(x)) => x,
+            Some(Start::Integer(x)) => f64::from(x),
+            other => panic!("{}: start {other:?}", v.name),
+        };
+        assert!(
+            lo <= start && start <= hi,
+            "{}: {start} outside [{lo}, {hi}]",
+            v.name
+        );
+        ranged += 1;
+    }
+    assert_eq!(ranged, 39);
+}
+
+/// A value just outside each declared bound is refused at once by the set, with
+/// the parameter's name, the value and the range, and leaves the variables as they
+/// were; the bounds themselves are accepted.
+#[test]
+fn values_outside_the_declared_range_are_refused_when_set() {
+    for v in VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
+        let (Some(lo), Some(hi)) = declared_range(v) else {
+            unreachable!()
+        };
+        let r = v.value_reference;
+        let mut vars = Variables::default();
+        let before = vars.clone();
+        match v.var_type {
+            VariableType::Real => {
+                let step = |x: f64| x.abs().max(1e-300) * 1e-9;
+                for bad in [lo - step(lo), hi + step(hi)] {
+                    let err = vars.set_real(r, bad, Phase::Instantiated).unwrap_err();
+                    assert_eq!(err.kind, VariableErrorKind::OutOfRange { value: bad });
+                    let message = err.to_string();
+                    assert!(
+                        message.contains(v.name) && message.contains("range ["),
+                        "{message}"
+                    );
+                    assert_eq!(vars, before, "{}", v.name);
+                }
+                for good in [lo, hi] {
+                    vars.set_real(r, good, Phase::Instantiated).unwrap();
+                }
+            }
+            VariableType::Integer => {
+                for bad in [lo as i32 - 1, hi as i32 + 1] {
+                    if f64::from(bad) < lo || f64::from(bad) > hi {
+                        let err = vars.set_integer(r, bad, Phase::Instantiated).unwrap_err();
+                        assert!(
+                            matches!(err.kind, VariableErrorKind::OutOfRange { .. }),
+                            "{}",
+                            v.name
+                        );
+                        assert!(err.to_string().contains(v.name), "{err}");
+                        assert_eq!(vars, before, "{}", v.name);
+                    }
+                }
+                for good in [lo as i32, hi as i32] {
+                    vars.set_integer(r, good, Phase::Instantiated).unwrap();
+                }
+            }
+            other => panic!("{}: {other:?}", v.name),
+        }
+    }
+    let message = allowed(VARIABLES.iter().find(|v| v.name == "load_source").unwrap());
+    assert!(message.contains("6 (cyclic)"), "{message}");
 }
 
 #[test]
@@ -125,7 +220,7 @@ fn value_references_are_unique_across_types_and_named_after_the_xml() {
     assert_eq!(by_name("seed").value_reference, vr::integer::SEED);
     assert_eq!(
         by_name("load_source").value_reference,
-        vr::enumeration::LOAD_SOURCE
+        vr::integer::LOAD_SOURCE
     );
     assert_eq!(by_name("F_sp2").value_reference, vr::real::F_SP2);
     assert_eq!(by_name("I_c").value_reference, vr::real::I_C);
@@ -146,25 +241,30 @@ fn every_parameter_and_input_round_trips_alone() {
         let mut vars = Variables::default();
         let before = snapshot(&vars, &outputs, &derived);
         let r = v.value_reference;
+        let (lo, hi) = declared_range(v);
+        let (lo, hi) = (lo.unwrap_or(f64::MIN), hi.unwrap_or(f64::MAX));
         let changed = match v.var_type {
             VariableType::Real => {
                 let old = vars.get_real(r, None, None).unwrap();
-                let new = old * 1.5 + 0.25;
+                // Another value inside the declared range.
+                let new = if old < hi {
+                    old + (hi.min(old.abs() * 2.0 + 1.0) - old) / 2.0
+                } else {
+                    (old + lo) / 2.0
+                };
+                assert!(new != old && (lo..=hi).contains(&new), "{}", v.name);
                 vars.set_real(r, new, Phase::Initialization).unwrap();
                 assert_eq!(vars.get_real(r, None, None).unwrap(), new, "{}", v.name);
                 new
             }
             VariableType::Integer => {
-                let new = vars.get_integer(r).unwrap() + 3;
-                vars.set_integer(r, new, Phase::Instantiated).unwrap();
-                assert_eq!(vars.get_integer(r).unwrap(), new, "{}", v.name);
-                new as f64
-            }
-            VariableType::Enumeration => {
                 let old = vars.get_integer(r).unwrap();
-                let items = enumeration(v.declared_type.unwrap()).unwrap().items;
-                let new = items.iter().map(|i| i.value).find(|&x| x != old).unwrap();
-                vars.set_integer(r, new, Phase::Initialization).unwrap();
+                let new = if f64::from(old) < hi {
+                    old + 1
+                } else {
+                    old - 1
+                };
+                vars.set_integer(r, new, Phase::Instantiated).unwrap();
                 assert_eq!(vars.get_integer(r).unwrap(), new, "{}", v.name);
                 new as f64
             }
@@ -323,7 +423,7 @@ fn fixed_parameters_are_refused_while_running_but_inputs_are_not() {
     for phase in [Phase::Instantiated, Phase::Initialization] {
         vars.set_real(vr::real::ZETA, 0.04, phase).unwrap();
         vars.set_integer(vr::integer::SEED, 7, phase).unwrap();
-        vars.set_integer(vr::enumeration::LOAD_SOURCE, 6, phase)
+        vars.set_integer(vr::integer::LOAD_SOURCE, 6, phase)
             .unwrap();
     }
     let err = vars
@@ -344,7 +444,7 @@ fn fixed_parameters_are_refused_while_running_but_inputs_are_not() {
         .set_integer(vr::integer::SEED, 8, Phase::Running)
         .is_err());
     assert!(vars
-        .set_integer(vr::enumeration::SOLVER, 2, Phase::Running)
+        .set_integer(vr::integer::SOLVER, 2, Phase::Running)
         .is_err());
     assert_eq!(vars.params.zeta, 0.04);
     assert_eq!(vars.params.seed, 7);
@@ -359,24 +459,29 @@ fn fixed_parameters_are_refused_while_running_but_inputs_are_not() {
 }
 
 #[test]
-fn enumeration_values_must_be_items() {
+fn coded_values_must_be_codes() {
     let mut vars = Variables::default();
     for bad in [0, 8, -1] {
         let err = vars
-            .set_integer(vr::enumeration::LOAD_SOURCE, bad, Phase::Initialization)
+            .set_integer(vr::integer::LOAD_SOURCE, bad, Phase::Initialization)
             .unwrap_err();
-        assert_eq!(err.kind, VariableErrorKind::NotAnItem { value: bad });
+        assert_eq!(
+            err.kind,
+            VariableErrorKind::OutOfRange {
+                value: f64::from(bad)
+            }
+        );
         let message = err.to_string();
         assert!(
-            message.contains("load_source") && message.contains("weibull_wind = 1"),
+            message.contains("load_source") && message.contains("1 (weibull_wind)"),
             "{message}"
         );
     }
     let err = vars
-        .set_integer(vr::enumeration::SOLVER, 3, Phase::Instantiated)
+        .set_integer(vr::integer::SOLVER, 3, Phase::Instantiated)
         .unwrap_err();
-    assert_eq!(err.kind, VariableErrorKind::NotAnItem { value: 3 });
-    vars.set_integer(vr::enumeration::SOLVER, 2, Phase::Instantiated)
+    assert_eq!(err.kind, VariableErrorKind::OutOfRange { value: 3.0 });
+    vars.set_integer(vr::integer::SOLVER, 2, Phase::Instantiated)
         .unwrap();
     assert_eq!(vars.settings.kind, SolverKind::Rk4);
 }
@@ -409,7 +514,7 @@ fn unknown_and_mistyped_value_references_are_refused() {
     let err = vars.set_string(77, "x", Phase::Instantiated).unwrap_err();
     assert_eq!(err.kind, VariableErrorKind::UnknownValueReference);
     assert_eq!(
-        lookup(VariableType::Integer, vr::enumeration::SOLVER)
+        lookup(VariableType::Integer, vr::integer::SOLVER)
             .unwrap()
             .name,
         "solver"

@@ -97,14 +97,37 @@ fn the_real_file_is_accepted() {
         .filter(|v| v.var_type == VarType::Integer)
         .map(|v| v.name.as_str())
         .collect();
-    assert_eq!(integers, ["z_s", "z_p", "z_r", "harmonics", "seed"]);
+    assert_eq!(
+        integers,
+        [
+            "z_s",
+            "z_p",
+            "z_r",
+            "harmonics",
+            "seed",
+            "load_source",
+            "solver"
+        ]
+    );
     let load_source = md
         .variables
         .iter()
         .find(|v| v.name == "load_source")
         .unwrap();
-    assert_eq!(load_source.var_type, VarType::Enumeration);
     assert_eq!(load_source.start, Some(Start::Integer(1)));
+    assert_eq!(load_source.codes.len(), 7);
+    assert_eq!(load_source.codes[5].name, "cyclic");
+    assert_eq!(
+        (&load_source.min, &load_source.max),
+        (&Some(Start::Integer(1)), &Some(Start::Integer(7)))
+    );
+    assert!(generated.ranges.contains(
+        "pub const MODULE: DeclaredRange<f64> = DeclaredRange { name: \"module\", min: 0.0001, \
+         max: 0.1, unit: Some(\"m\") };"
+    ));
+    assert!(generated
+        .ranges
+        .contains("pub const Z_S: DeclaredRange<i32> = DeclaredRange { name: \"z_s\", min: 8,"));
     let x = md.variables.iter().find(|v| v.name == "x_sp1").unwrap();
     assert_eq!(
         (x.unit.as_deref(), x.display_unit.as_deref()),
@@ -340,19 +363,86 @@ fn bad_model_structure_indices_are_refused() {
     assert_refused(&on_calculated, &["`ratio` cannot depend on `eps_sp`"]);
 }
 
+/// `source` with an enumeration type `Choice` (items a = 1, b = 2) declared and the
+/// coded Integer `solver` turned into an Enumeration of that type with start `start`.
+fn with_enumeration(start: &str) -> String {
+    let source = edit(
+        SOURCE,
+        "  </TypeDefinitions>",
+        "    <SimpleType name=\"Choice\"><Enumeration><Item name=\"a\" value=\"1\"/>\
+         <Item name=\"b\" value=\"2\"/></Enumeration></SimpleType>\n  </TypeDefinitions>",
+    );
+    let begin = source.find("<ScalarVariable name=\"solver\"").unwrap();
+    let first = begin + source[begin..].find("<Integer").unwrap();
+    let last = begin + source[begin..].find("</ScalarVariable>").unwrap();
+    format!(
+        "{}<Enumeration declaredType=\"Choice\" start=\"{start}\"/>\n    {}",
+        &source[..first],
+        &source[last..]
+    )
+}
+
 #[test]
 fn enumeration_starts_outside_the_items_are_refused() {
-    let source = edit_variable(SOURCE, "load_source", "start=\"1\"", "start=\"8\"");
+    let md = codegen::generate(&with_enumeration("2"))
+        .unwrap()
+        .description;
+    let solver = md.variables.iter().find(|v| v.name == "solver").unwrap();
+    assert_eq!(solver.var_type, VarType::Enumeration);
+    assert_eq!(md.enumerations[0].items.len(), 2);
     assert_refused(
-        &source,
+        &with_enumeration("8"),
         &[
-            "`load_source`",
+            "`solver`",
             "start=\"8\"",
-            "not an item of enumeration `LoadSource`",
+            "not an item of enumeration `Choice`",
         ],
     );
-    let source = edit_variable(SOURCE, "solver", "start=\"1\"", "start=\"0\"");
-    assert_refused(&source, &["`solver`", "`Solver`"]);
+}
+
+#[test]
+fn parameters_without_a_declared_range_are_refused() {
+    let source = edit_variable(SOURCE, "module", " min=\"1e-4\"", "");
+    assert_refused(&source, &["`module`", "must declare min and max"]);
+    let source = edit_variable(SOURCE, "seed", " max=\"2147483647\"", "");
+    assert_refused(&source, &["`seed`", "must declare min and max"]);
+}
+
+#[test]
+fn inconsistent_ranges_are_refused() {
+    let source = edit_variable(SOURCE, "module", "max=\"0.1\"", "max=\"1e-5\"");
+    assert_refused(&source, &["`module`", "exceeds max"]);
+    let source = edit_variable(SOURCE, "k_sp", "start=\"1.21e9\"", "start=\"1e13\"");
+    assert_refused(&source, &["`k_sp`", "outside"]);
+    let source = edit_variable(SOURCE, "harmonics", "start=\"5\"", "start=\"65\"");
+    assert_refused(&source, &["`harmonics`", "outside"]);
+}
+
+#[test]
+fn inconsistent_codes_are_refused() {
+    // A code missing from the description.
+    let source = edit_variable(SOURCE, "load_source", "6 = cyclic, ", "");
+    assert_refused(&source, &["`load_source`", "`6 = cyclic`"]);
+    // Codes that do not cover min..=max.
+    let source = edit_variable(SOURCE, "solver", "max=\"2\"", "max=\"3\"");
+    assert_refused(&source, &["`solver`", "exactly the values 1..=3"]);
+    // A repeated code.
+    let source = edit_variable(
+        SOURCE,
+        "solver",
+        "<Code value=\"2\" name=\"rk4\"",
+        "<Code value=\"1\" name=\"rk4\"",
+    );
+    assert_refused(&source, &["`solver`", "repeats"]);
+    // Codes on a Real.
+    let source = edit_variable(
+        SOURCE,
+        "module",
+        "/>",
+        "/><Annotations><Tool name=\"planetary-gear.codes\"><Code value=\"1\" name=\"a\"/>\
+         </Tool></Annotations>",
+    );
+    assert_refused(&source, &["`module`", "only for Integer"]);
 }
 
 #[test]
@@ -465,11 +555,11 @@ fn other_mistakes_are_refused() {
         ),
         (
             edit(
-                SOURCE,
-                "name=\"cyclic\" value=\"6\"",
-                "name=\"cyclic\" value=\"5\"",
+                &with_enumeration("1"),
+                "name=\"b\" value=\"2\"",
+                "name=\"b\" value=\"1\"",
             ),
-            vec!["`LoadSource`", "`cyclic`"],
+            vec!["`Choice`", "`b`"],
         ),
         (
             edit(SOURCE, "</ModelVariables>", "</ModelVariable>"),

@@ -6,8 +6,13 @@
 //! - `binaries/<platform>/PlanetaryGear.<ext>`: the crate's `cdylib`
 //!   (`libplanetary_gear.so` on Linux), taken from the directory of the running
 //!   executable, i.e. built by the same `cargo build` with the same profile;
-//! - `documentation/index.html`: a self-contained page generated from [`VARIABLES`],
-//!   [`ENUMERATIONS`] and the [`default_experiment`].
+//! - `documentation/index.html`: a self-contained page generated from [`VARIABLES`]
+//!   and the [`default_experiment`].
+//!
+//! Beside the archive it writes `PlanetaryGear_OspModelDescription.xml`
+//! ([`OSP_MODEL_DESCRIPTION`]), the OSP Interface Specification metadata with the two
+//! mechanical ports, where OSP's libcosim looks for it (`<modelName>` +
+//! `_OspModelDescription.xml` in the FMU's directory).
 //!
 //! Location: the executable lives in `<target>/<profile>/planetary-gear`, so
 //! `<target>` (the cargo target directory, `CARGO_TARGET_DIR` included) is its
@@ -21,8 +26,8 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::fmi::variables::{
-    default_experiment, enumeration, Causality, Start, VariableInfo, GUID, MODEL_DESCRIPTION,
-    MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
+    allowed, declared_range, default_experiment, Causality, Start, VariableInfo, GUID,
+    MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_NAME, MODEL_VERSION, VARIABLES,
 };
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
@@ -34,11 +39,17 @@ pub const MODEL_DESCRIPTION_ENTRY: &str = "modelDescription.xml";
 /// The archive's path of the documentation page.
 pub const DOCUMENTATION_ENTRY: &str = "documentation/index.html";
 
+/// The OSP Interface Specification metadata (ports of the FMU), written beside it.
+pub const OSP_MODEL_DESCRIPTION: &str =
+    include_str!("../../modelDescription/PlanetaryGear_OspModelDescription.xml");
+
 /// What [`package`] wrote.
 #[derive(Debug)]
 pub struct Packaged {
     /// The `.fmu` file.
     pub path: PathBuf,
+    /// The OSP metadata beside it.
+    pub osp_path: PathBuf,
     /// The archive's path of the binary (`binaries/linux64/PlanetaryGear.so`).
     pub binary_entry: String,
     /// Archive paths and uncompressed sizes, in archive order.
@@ -134,8 +145,14 @@ pub fn package() -> Result<Packaged, BoxError> {
         Ok(())
     };
     write().map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let osp_path = out_dir.join(format!("{MODEL_NAME}_OspModelDescription.xml"));
+    let osp_partial = out_dir.join(format!("{MODEL_NAME}_OspModelDescription.xml.partial"));
+    fs::write(&osp_partial, OSP_MODEL_DESCRIPTION)
+        .and_then(|()| fs::rename(&osp_partial, &osp_path))
+        .map_err(|e| format!("cannot write {}: {e}", osp_path.display()))?;
     Ok(Packaged {
         path,
+        osp_path,
         entries: contents
             .iter()
             .map(|(name, bytes, _)| (name.to_string(), bytes.len()))
@@ -159,6 +176,11 @@ pub fn describe(packaged: &Packaged) -> String {
     for (name, bytes) in &packaged.entries {
         let _ = write!(text, "\n  {name} ({bytes} bytes)");
     }
+    let _ = write!(
+        text,
+        "\nwrote {} (OSP ports `carrier` and `sun`)",
+        packaged.osp_path.display()
+    );
     text
 }
 
@@ -177,19 +199,19 @@ fn escape(text: &str) -> String {
     out
 }
 
-/// The start value as shown in the documentation (enumerations with the item's name).
+/// The start value as shown in the documentation (codes with their name).
 fn start_text(v: &VariableInfo) -> String {
     match v.start {
         None => String::new(),
         Some(Start::Real(x)) => format!("{x}"),
         Some(Start::Integer(x)) => {
-            let item = v
-                .declared_type
-                .and_then(enumeration)
-                .and_then(|e| e.item(x))
-                .map(|i| format!(" ({})", i.name))
+            let name = v
+                .codes
+                .iter()
+                .find(|c| c.value == x)
+                .map(|c| format!(" ({})", c.name))
                 .unwrap_or_default();
-            format!("{x}{item}")
+            format!("{x}{name}")
         }
         Some(Start::Boolean(x)) => format!("{x}"),
         Some(Start::String(x)) => format!("\"{x}\""),
@@ -204,19 +226,27 @@ fn type_text(v: &VariableInfo) -> String {
     }
 }
 
-/// A table of the items of the enumeration type `name`.
-fn enumeration_table(html: &mut String, name: &str) {
-    let Some(e) = enumeration(name) else {
+/// The declared range as shown in the documentation (empty where none is declared).
+fn range_text(v: &VariableInfo) -> String {
+    match declared_range(v) {
+        (None, None) => String::new(),
+        _ => allowed(v),
+    }
+}
+
+/// A table of the named codes of the coded Integer parameter `name`.
+fn codes_table(html: &mut String, name: &str) {
+    let Some(v) = VARIABLES.iter().find(|v| v.name == name) else {
         return;
     };
     html.push_str("<table>\n<tr><th>value</th><th>name</th><th>description</th></tr>\n");
-    for item in e.items {
+    for code in v.codes {
         let _ = writeln!(
             html,
             "<tr><td>{}</td><td><code>{}</code></td><td>{}</td></tr>",
-            item.value,
-            escape(item.name),
-            escape(item.description.unwrap_or(""))
+            code.value,
+            escape(code.name),
+            escape(code.description.unwrap_or(""))
         );
     }
     html.push_str("</table>\n");
@@ -274,11 +304,11 @@ fn documentation() -> String {
         "</pre>\n<p>The Weibull wind is a pure function of <code>seed</code> and time: \
          independent samples every <code>wind_sample_period</code>, linearly interpolated. \
          The initial state is the quasi-static equilibrium of the initial load.</p>\n\
-         <h3>Load sources (parameter <code>load_source</code>)</h3>\n",
+         <h3>Load sources (Integer parameter <code>load_source</code>)</h3>\n",
     );
-    enumeration_table(&mut html, "LoadSource");
-    html.push_str("<h3>Solver options (parameter <code>solver</code>)</h3>\n");
-    enumeration_table(&mut html, "Solver");
+    codes_table(&mut html, "load_source");
+    html.push_str("<h3>Solver options (Integer parameter <code>solver</code>)</h3>\n");
+    codes_table(&mut html, "solver");
     html.push_str(
         "<p>Settings: <code>rtol</code> and <code>max_step</code> for the adaptive solver, \
          <code>rk4_step</code> for RK4 (see the variable table). The experiment tolerance of \
@@ -313,19 +343,20 @@ fn documentation() -> String {
         let _ = write!(
             html,
             "<h3>{title}</h3>\n<table>\n<tr><th>name</th><th>causality</th>\
-             <th>variability</th><th>type</th><th>start</th><th>unit</th>\
-             <th>description</th></tr>\n"
+             <th>variability</th><th>type</th><th>start</th><th>allowed</th>\
+             <th>unit</th><th>description</th></tr>\n"
         );
         for v in variables {
             let _ = writeln!(
                 html,
                 "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
-                 <td>{}</td><td>{}</td></tr>",
+                 <td>{}</td><td>{}</td><td>{}</td></tr>",
                 escape(v.name),
                 v.causality.name(),
                 v.variability.name(),
                 escape(&type_text(v)),
                 escape(&start_text(v)),
+                escape(&range_text(v)),
                 escape(v.unit.unwrap_or("")),
                 escape(v.description)
             );
@@ -355,8 +386,10 @@ mod tests {
                 v.name
             );
         }
-        for item in enumeration("LoadSource").unwrap().items {
-            assert!(html.contains(item.name), "{}", item.name);
+        let load_source = VARIABLES.iter().find(|v| v.name == "load_source").unwrap();
+        assert_eq!(load_source.codes.len(), 7);
+        for code in load_source.codes {
+            assert!(html.contains(code.name), "{}", code.name);
         }
         assert!(!html.contains("<script"));
     }

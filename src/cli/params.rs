@@ -2,15 +2,16 @@
 //! of the model description (`fmi::variables`), the same mapping `fmi2SetXxx` uses;
 //! there is no second table of names.
 //!
-//! Reals take any `f64` literal (`1.2e9`), Integers a whole number, Enumerations
-//! their item name or value (`load_source=cyclic` or `load_source=6`, `solver=rk4`
-//! or `solver=2`). Angles are in rad and all values in the FMU's SI units. After all
+//! Reals take any `f64` literal (`1.2e9`), Integers a whole number, coded Integers
+//! their code's name or value (`load_source=cyclic` or `load_source=6`, `solver=rk4`
+//! or `solver=2`). A refusal names the parameter, the text given and what the
+//! parameter accepts (its type and declared range, or its codes). Angles are in rad and all values in the FMU's SI units. After all
 //! assignments the whole set is validated by [`Derived::new`] and
 //! [`SolverSettings::check`], whose error names the parameter, its value and the
 //! allowed range.
 
 use crate::fmi::variables::{
-    enumeration, Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES,
+    allowed, code, Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES,
 };
 use crate::model::{Derived, Params};
 use crate::simulation::SolverSettings;
@@ -40,29 +41,28 @@ pub fn set_by_name(
     phase: Phase,
 ) -> Result<(), BoxError> {
     let v = variable(name)?;
+    let text = text.trim();
     let bad = |e: &dyn std::fmt::Display| format!("`{name}={text}`: {e}");
+    let not_a = |what: &str| bad(&format!("`{text}` is not {what}; allowed {}", allowed(v)));
     match v.var_type {
         VariableType::Real => {
-            let x: f64 = text.trim().parse().map_err(|e| bad(&e))?;
+            let x: f64 = text.parse().map_err(|_| not_a("a real number"))?;
             variables
                 .set_real(v.value_reference, x, phase)
                 .map_err(|e| bad(&e))?;
         }
-        VariableType::Integer | VariableType::Enumeration => {
-            let item = v
-                .declared_type
-                .and_then(enumeration)
-                .and_then(|e| e.items.iter().find(|i| i.name == text.trim()));
-            let x = match item {
-                Some(item) => item.value,
-                None => text.trim().parse().map_err(|e| bad(&e))?,
+        VariableType::Integer => {
+            let x = match code(v, text) {
+                Some(x) => x,
+                None if v.codes.is_empty() => text.parse().map_err(|_| not_a("a whole number"))?,
+                None => text.parse().map_err(|_| not_a("a code name or value"))?,
             };
             variables
                 .set_integer(v.value_reference, x, phase)
                 .map_err(|e| bad(&e))?;
         }
-        VariableType::Boolean | VariableType::String => {
-            return Err(bad(&"only Real, Integer and Enumeration variables can be set").into())
+        VariableType::Enumeration | VariableType::Boolean | VariableType::String => {
+            return Err(bad(&"only Real and Integer variables can be set").into())
         }
     }
     Ok(())
@@ -96,7 +96,7 @@ impl Config {
             ..Variables::default()
         };
         set_by_name(&mut variables, name, value, Phase::Instantiated)
-            .map_err(|e| CliError::Usage(format!("invalid value '{value}' for parameter {e}")))?;
+            .map_err(|e| CliError::Usage(format!("--set {e}")))?;
         self.params = variables.params;
         self.solver = variables.settings;
         Ok(())
@@ -120,6 +120,7 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi::variables::Start;
     use crate::model::LoadSource;
     use crate::simulation::SolverKind;
 
@@ -127,21 +128,60 @@ mod tests {
     fn every_parameter_of_the_model_description_is_accepted() {
         let mut c = Config::default();
         for name in parameter_names() {
+            let v = variable(name).unwrap();
             let value = match name {
-                "load_source" => "cyclic",
-                "solver" => "rk4",
-                "z_s" => "21",
-                "z_p" => "39",
-                "z_r" => "99",
-                "harmonics" | "seed" => "5",
-                _ => "0.5",
+                "load_source" => "cyclic".to_string(),
+                "solver" => "rk4".to_string(),
+                "z_s" | "z_p" | "z_r" => return_start(v),
+                // Any other parameter takes its declared maximum.
+                _ => match v.max {
+                    Some(Start::Real(x)) => x.to_string(),
+                    Some(Start::Integer(x)) => x.to_string(),
+                    other => panic!("{name}: {other:?}"),
+                },
             };
-            c.set(name, value).unwrap_or_else(|e| panic!("{name}: {e}"));
+            c.set(name, &value)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
         }
         assert_eq!(c.params.load_source, LoadSource::Cyclic);
         assert_eq!(c.solver.kind, SolverKind::Rk4);
-        assert_eq!(c.params.rotor_radius, 0.5);
+        assert_eq!(c.params.rotor_radius, 500.0);
         assert_eq!(parameter_names().count(), 39);
+    }
+
+    fn return_start(v: &VariableInfo) -> String {
+        match v.start {
+            Some(Start::Integer(x)) => x.to_string(),
+            other => panic!("{}: {other:?}", v.name),
+        }
+    }
+
+    #[test]
+    fn refusals_name_the_parameter_the_value_and_what_is_accepted() {
+        let mut c = Config::default();
+        for (assignment, needles) in [
+            (
+                "load_source=banana",
+                &["load_source", "banana", "1 (weibull_wind)", "7 (coupled)"][..],
+            ),
+            (
+                "harmonics=1.5",
+                &["harmonics", "1.5", "whole number", "range [0, 64]"],
+            ),
+            ("k_sp=fast", &["k_sp", "fast", "real number", "N/m"]),
+            (
+                "module=15000",
+                &["module", "15000", "range [0.0001, 0.1] m"],
+            ),
+            ("b_sp=1e308", &["b_sp", "1e308", "range [0, 0.01] m"]),
+            ("solver=3", &["solver", "3", "2 (rk4)"]),
+        ] {
+            let message = c.assign(assignment).unwrap_err().to_string();
+            for needle in needles {
+                assert!(message.contains(needle), "{assignment}: {message}");
+            }
+        }
+        assert_eq!(c, Config::default());
     }
 
     #[test]

@@ -3,18 +3,21 @@
 //! `build.rs` checks that file and generates what is included here: [`GUID`],
 //! [`MODEL_IDENTIFIER`], [`MODEL_DESCRIPTION`] (the XML to package), the value
 //! references per type in [`vr`] (`vr::real::K_SP`, `vr::integer::Z_S`,
-//! `vr::enumeration::LOAD_SOURCE`, …), the table [`VARIABLES`], the enumeration types
-//! [`ENUMERATIONS`], the log categories ([`LOG_CATEGORIES`], [`log_category`]) and the
-//! [`default_experiment`].
+//! `vr::integer::LOAD_SOURCE`, …), the table [`VARIABLES`] (with each parameter's
+//! declared `min`/`max` and the named [`Code`]s of the coded Integers `load_source`
+//! and `solver`), the enumeration types [`ENUMERATIONS`] (none are declared: some
+//! hosts ignore Enumeration variables), the log categories ([`LOG_CATEGORIES`],
+//! [`log_category`]) and the [`default_experiment`].
 //!
 //! Below is the only mapping between value references and the core's structures:
 //! [`Variables`] holds the parameters, solver settings and inputs (starting from the
 //! XML start values) and reads outputs and calculated parameters from the core's
 //! [`Outputs`] and [`Derived`]. Set/get check what FMI 2.0 asks of a single value —
 //! known value reference of the right type, settable with its causality and
-//! variability in the current [`Phase`], finite Real, enumeration item — but not the
-//! parameter ranges: [`Derived::new`] and [`SolverSettings::check`] judge the complete
-//! set when initialisation ends.
+//! variability in the current [`Phase`], finite Real, inside the declared
+//! `[min, max]` — and [`Derived::new`] and [`SolverSettings::check`] judge the
+//! complete set (the same declared ranges, plus the relations between parameters)
+//! when initialisation ends.
 //!
 //! Value references are unique across types in this FMU, so a value reference used
 //! with the wrong function is reported as a type mismatch.
@@ -64,8 +67,8 @@ pub enum VariableErrorKind {
     NotSettable { phase: Phase },
     /// NaN or an infinite value for a Real.
     NotFinite { value: f64 },
-    /// An Integer that is not an item of the variable's enumeration type.
-    NotAnItem { value: i32 },
+    /// A value outside the variable's declared `[min, max]`.
+    OutOfRange { value: f64 },
     /// An output or calculated parameter asked for before the model could compute it.
     NotAvailable,
     /// Declared in the model description but not mapped to the model (a defect of
@@ -119,22 +122,12 @@ impl fmt::Display for VariableError {
             VariableErrorKind::NotFinite { value } => {
                 write!(f, "`{name}` (vr {vr}) refuses the non-finite value {value}")
             }
-            VariableErrorKind::NotAnItem { value } => {
-                let items = v
-                    .declared_type
-                    .and_then(enumeration)
-                    .map(|e| {
-                        e.items
-                            .iter()
-                            .map(|i| format!("{} = {}", i.name, i.value))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    })
-                    .unwrap_or_default();
+            VariableErrorKind::OutOfRange { value } => {
                 write!(
                     f,
-                    "`{name}` (vr {vr}): {value} is not an item of {} ({items})",
-                    v.declared_type.unwrap_or("its enumeration")
+                    "`{name}` (vr {vr}) refuses {}: allowed {}",
+                    crate::model::compact(value),
+                    allowed(v)
                 )
             }
             VariableErrorKind::NotAvailable => write!(
@@ -156,6 +149,57 @@ impl std::error::Error for VariableError {}
 /// The enumeration type called `name`.
 pub fn enumeration(name: &str) -> Option<&'static EnumerationType> {
     ENUMERATIONS.iter().find(|e| e.name == name)
+}
+
+fn bound(value: Option<Start>) -> Option<f64> {
+    match value {
+        Some(Start::Real(x)) => Some(x),
+        Some(Start::Integer(x)) => Some(f64::from(x)),
+        _ => None,
+    }
+}
+
+/// The declared `[min, max]` of `variable` as numbers (`None` where not declared).
+pub fn declared_range(variable: &VariableInfo) -> (Option<f64>, Option<f64>) {
+    (bound(variable.min), bound(variable.max))
+}
+
+/// What `variable` accepts, in words: its named codes, or its declared range and unit.
+pub fn allowed(variable: &VariableInfo) -> String {
+    if !variable.codes.is_empty() {
+        let codes: Vec<String> = variable
+            .codes
+            .iter()
+            .map(|c| format!("{} ({})", c.value, c.name))
+            .collect();
+        return format!("one of {}", codes.join(", "));
+    }
+    let (lo, hi) = declared_range(variable);
+    let unit = variable.unit.map_or(String::new(), |u| format!(" {u}"));
+    format!(
+        "range [{}, {}]{unit}",
+        lo.map_or("-inf".to_string(), crate::model::compact),
+        hi.map_or("inf".to_string(), crate::model::compact)
+    )
+}
+
+/// The code of `variable` called `name`, if it is a coded Integer with such a code.
+pub fn code(variable: &VariableInfo, name: &str) -> Option<i32> {
+    variable
+        .codes
+        .iter()
+        .find(|c| c.name == name)
+        .map(|c| c.value)
+}
+
+/// Refuses a value outside the declared range of `variable`.
+fn check_declared_range(variable: &VariableInfo, value: f64) -> Result<(), VariableErrorKind> {
+    let (lo, hi) = declared_range(variable);
+    if lo.is_some_and(|lo| value < lo) || hi.is_some_and(|hi| value > hi) {
+        Err(VariableErrorKind::OutOfRange { value })
+    } else {
+        Ok(())
+    }
 }
 
 /// The variable accessed by the `access` functions (Real, Integer, Boolean or String;
@@ -359,26 +403,27 @@ fn calculated(derived: &Derived, value_reference: u32) -> Option<f64> {
 }
 
 impl Variables {
-    fn enumeration_field(&self, value_reference: u32) -> Option<i32> {
+    /// The coded Integers, whose core fields are Rust enums.
+    fn coded_field(&self, value_reference: u32) -> Option<i32> {
         match value_reference {
-            vr::enumeration::LOAD_SOURCE => Some(self.params.load_source as i32),
-            vr::enumeration::SOLVER => Some(self.settings.kind as i32),
+            vr::integer::LOAD_SOURCE => Some(self.params.load_source as i32),
+            vr::integer::SOLVER => Some(self.settings.kind as i32),
             _ => None,
         }
     }
 
-    /// Stores an enumeration value; `None` if the value reference is not mapped,
-    /// `Some(false)` if the core's enum has no such value.
-    fn store_enumeration_field(&mut self, value_reference: u32, value: i32) -> Option<bool> {
+    /// Stores a coded Integer; `None` if the value reference is not coded, `Some(false)`
+    /// if the core's enum has no such value.
+    fn store_coded_field(&mut self, value_reference: u32, value: i32) -> Option<bool> {
         match value_reference {
-            vr::enumeration::LOAD_SOURCE => Some(match LoadSource::from_value(value) {
+            vr::integer::LOAD_SOURCE => Some(match LoadSource::from_value(value) {
                 Some(source) => {
                     self.params.load_source = source;
                     true
                 }
                 None => false,
             }),
-            vr::enumeration::SOLVER => Some(match SolverKind::from_value(value) {
+            vr::integer::SOLVER => Some(match SolverKind::from_value(value) {
                 Some(kind) => {
                     self.settings.kind = kind;
                     true
@@ -393,6 +438,7 @@ impl Variables {
         if !value.is_finite() {
             return Err(VariableErrorKind::NotFinite { value });
         }
+        check_declared_range(v, value)?;
         let field = self
             .real_field_mut(v.value_reference)
             .ok_or(VariableErrorKind::NotMapped)?;
@@ -401,25 +447,24 @@ impl Variables {
     }
 
     fn store_integer(&mut self, v: &VariableInfo, value: i32) -> Result<(), VariableErrorKind> {
-        if v.var_type != VariableType::Enumeration {
-            let field = self
-                .integer_field_mut(v.value_reference)
-                .ok_or(VariableErrorKind::NotMapped)?;
-            *field = value;
-            return Ok(());
+        if v.var_type != VariableType::Integer {
+            return Err(VariableErrorKind::NotMapped);
         }
-        let is_item = v
-            .declared_type
-            .and_then(enumeration)
-            .is_some_and(|e| e.item(value).is_some());
-        if !is_item {
-            return Err(VariableErrorKind::NotAnItem { value });
+        check_declared_range(v, f64::from(value))?;
+        match self.store_coded_field(v.value_reference, value) {
+            Some(true) => return Ok(()),
+            Some(false) => {
+                return Err(VariableErrorKind::OutOfRange {
+                    value: value.into(),
+                })
+            }
+            None => {}
         }
-        match self.store_enumeration_field(v.value_reference, value) {
-            Some(true) => Ok(()),
-            Some(false) => Err(VariableErrorKind::NotAnItem { value }),
-            None => Err(VariableErrorKind::NotMapped),
-        }
+        let field = self
+            .integer_field_mut(v.value_reference)
+            .ok_or(VariableErrorKind::NotMapped)?;
+        *field = value;
+        Ok(())
     }
 
     /// The variable for a set in `phase`, if it may be set then.
@@ -473,7 +518,7 @@ impl Variables {
         value.ok_or_else(|| fail(VariableErrorKind::NotMapped))
     }
 
-    /// Sets an Integer or Enumeration parameter.
+    /// Sets an Integer parameter.
     pub fn set_integer(
         &mut self,
         value_reference: u32,
@@ -485,13 +530,12 @@ impl Variables {
             .map_err(|kind| failure(v, VariableType::Integer, kind))
     }
 
-    /// Reads an Integer or Enumeration (the item's value).
+    /// Reads an Integer (a coded one as its code).
     pub fn get_integer(&self, value_reference: u32) -> Result<i32, VariableError> {
         let v = lookup(VariableType::Integer, value_reference)?;
-        let value = match v.var_type {
-            VariableType::Enumeration => self.enumeration_field(value_reference),
-            _ => self.integer_field(value_reference),
-        };
+        let value = self
+            .coded_field(value_reference)
+            .or_else(|| self.integer_field(value_reference));
         value.ok_or_else(|| failure(v, VariableType::Integer, VariableErrorKind::NotMapped))
     }
 
@@ -556,5 +600,60 @@ fn failure(
         access,
         variable: Some(variable),
         kind,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The model refuses every value outside a declared range by itself (for users of
+    /// the crate who build `Params` without the FMI layer): each field is written
+    /// directly, past the set's own check, and the whole-set validation must name it.
+    #[test]
+    fn the_model_enforces_every_declared_range() {
+        let mut checked = 0;
+        for v in VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            let (Some(lo), Some(hi)) = declared_range(v) else {
+                panic!("{} declares no range", v.name)
+            };
+            if !v.codes.is_empty() {
+                continue; // a core enum cannot hold a value outside its codes
+            }
+            let integer = v.var_type == VariableType::Integer;
+            let margin = |x: f64| {
+                if integer {
+                    1.0
+                } else {
+                    x.abs().max(1.0) * 1e-6
+                }
+            };
+            for bad in [lo - margin(lo), hi + margin(hi)] {
+                if integer && bad > f64::from(i32::MAX) {
+                    continue; // `seed` spans every non-negative i32
+                }
+                let mut vars = Variables::default();
+                let r = v.value_reference;
+                if let Some(field) = vars.real_field_mut(r) {
+                    *field = bad;
+                } else if let Some(field) = vars.integer_field_mut(r) {
+                    *field = bad as i32;
+                } else {
+                    panic!("{} is not mapped", v.name);
+                }
+                let refused = vars
+                    .settings
+                    .check()
+                    .and_then(|()| Derived::new(&vars.params).map(|_| ()))
+                    .expect_err(v.name);
+                assert_eq!(refused.name, v.name, "{refused}");
+                assert!(refused.allowed.contains("range ["), "{refused}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 2 * 37 - 1);
     }
 }

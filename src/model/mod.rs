@@ -6,7 +6,9 @@ pub mod dynamics;
 pub mod mesh;
 pub mod modes;
 pub mod params;
+pub mod ranges;
 
 pub use derived::Derived;
 pub use dynamics::{GearModel, Outputs, State, STATES};
 pub use params::{LoadSource, ParamError, Params, PLANETS};
+pub use ranges::{compact, DeclaredRange};

@@ -7,6 +7,8 @@
 
 use std::fmt;
 
+use super::ranges::compact;
+
 /// Which load drives the stage (spec §2, FMU Enumeration `load_source`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoadSource {
@@ -196,57 +198,28 @@ fn refuse(name: &'static str, value: impl fmt::Display, allowed: impl Into<Strin
     }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(refuse(name, value, "range (0, inf)"))
-    }
-}
-
-fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(refuse(name, value, "range [0, inf)"))
-    }
-}
-
-fn within(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), ParamError> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        Err(refuse(name, value, format!("range [{lo}, {hi}]")))
-    }
-}
-
 /// Number of planets (the model is built for three equally spaced planets).
 pub const PLANETS: usize = 3;
 
-/// Highest number of stiffness harmonics accepted.
-pub const MAX_HARMONICS: i32 = 64;
+/// Highest number of stiffness harmonics accepted (the declared maximum of `harmonics`).
+pub const MAX_HARMONICS: i32 = super::ranges::HARMONICS.max;
 
 impl Params {
-    /// Checks every parameter and relation that does not need the derived geometry.
-    /// Geometry checks (contact ratios) follow in [`super::geometry::Geometry::new`].
+    /// Checks every parameter against its declared range ([`super::ranges`]) and the
+    /// relations that do not need the derived geometry. Geometry checks (contact
+    /// ratios) follow in [`super::derived::Derived::new`].
     pub fn check_ranges(&self) -> Result<(), ParamError> {
-        for (name, z, min) in [
-            ("z_s", self.z_s, 8),
-            ("z_p", self.z_p, 8),
-            ("z_r", self.z_r, 20),
-        ] {
-            if z < min {
-                return Err(refuse(name, z, format!("integer >= {min}")));
-            }
-        }
-        if self.z_r != self.z_s + 2 * self.z_p {
+        use super::ranges as r;
+        r::Z_S.check(self.z_s)?;
+        r::Z_P.check(self.z_p)?;
+        r::Z_R.check(self.z_r)?;
+        // The declared ranges keep z_s + 2 z_p and z_s + z_r far inside i32.
+        let coaxial = self.z_s + 2 * self.z_p;
+        if self.z_r != coaxial {
             return Err(refuse(
                 "z_r",
                 self.z_r,
-                format!(
-                    "z_r = z_s + 2 z_p = {} (coaxial sun, planets and ring)",
-                    self.z_s + 2 * self.z_p
-                ),
+                format!("z_r = z_s + 2 z_p = {coaxial} (coaxial sun, planets and ring)"),
             ));
         }
         if (self.z_s + self.z_r) % PLANETS as i32 != 0 {
@@ -260,49 +233,48 @@ impl Params {
                 ),
             ));
         }
-        positive("module", self.module)?;
-        within("pressure_angle", self.pressure_angle, 0.1745, 0.6109)?; // 10°..35°
-        positive("J_s", self.j_s)?;
-        positive("J_p", self.j_p)?;
-        positive("J_c", self.j_c)?;
-        non_negative("m_p", self.m_p)?;
-        positive("k_sp", self.k_sp)?;
-        positive("ki", self.ki)?;
-        non_negative("k_fluct", self.k_fluct)?;
-        if !(0..=MAX_HARMONICS).contains(&self.harmonics) {
-            return Err(refuse(
-                "harmonics",
-                self.harmonics,
-                format!("integer in [0, {MAX_HARMONICS}]"),
-            ));
+        for (range, value) in [
+            (r::MODULE, self.module),
+            (r::PRESSURE_ANGLE, self.pressure_angle),
+            (r::J_S, self.j_s),
+            (r::J_P, self.j_p),
+            (r::J_C, self.j_c),
+            (r::M_P, self.m_p),
+            (r::K_SP, self.k_sp),
+            (r::KI, self.ki),
+            (r::K_FLUCT, self.k_fluct),
+            (r::ZETA, self.zeta),
+            (r::B_SP, self.b_sp),
+            (r::B_RP, self.b_rp),
+            (r::E_SP, self.e_sp),
+            (r::E_RP, self.e_rp),
+            (r::GAMMA_RS, self.gamma_rs),
+            (r::WEIBULL_K, self.weibull_k),
+            (r::WEIBULL_C, self.weibull_c),
+            (r::WIND_SAMPLE_PERIOD, self.wind_sample_period),
+            (r::RHO, self.rho),
+            (r::R, self.rotor_radius),
+            (r::CP, self.cp),
+            (r::P_RATED, self.p_rated),
+            (r::OMEGA_RATED, self.omega_rated),
+            (r::V_CUT_IN, self.v_cut_in),
+            (r::V_CUT_OUT, self.v_cut_out),
+            (r::T_MEAN, self.t_mean),
+            (r::CYCLIC_AMPLITUDE, self.cyclic_amplitude),
+            (r::CYCLIC_FREQUENCY, self.cyclic_frequency),
+            (r::OMEGA_CONST, self.omega_const),
+        ] {
+            range.check(value)?;
         }
-        non_negative("zeta", self.zeta)?;
-        non_negative("b_sp", self.b_sp)?;
-        non_negative("b_rp", self.b_rp)?;
-        non_negative("E_sp", self.e_sp)?;
-        non_negative("E_rp", self.e_rp)?;
-        within("gamma_rs", self.gamma_rs, 0.0, 1.0)?;
-        positive("weibull_k", self.weibull_k)?;
-        positive("weibull_c", self.weibull_c)?;
-        positive("wind_sample_period", self.wind_sample_period)?;
-        positive("rho", self.rho)?;
-        positive("R", self.rotor_radius)?;
-        within("Cp", self.cp, f64::MIN_POSITIVE, 16.0 / 27.0)?; // Betz limit
-        positive("P_rated", self.p_rated)?;
-        positive("omega_rated", self.omega_rated)?;
-        non_negative("v_cut_in", self.v_cut_in)?;
-        positive("v_cut_out", self.v_cut_out)?;
+        r::HARMONICS.check(self.harmonics)?;
+        r::SEED.check(self.seed)?;
         if self.v_cut_in >= self.v_cut_out {
             return Err(refuse(
                 "v_cut_in",
-                self.v_cut_in,
-                format!("v_cut_in < v_cut_out = {}", self.v_cut_out),
+                compact(self.v_cut_in),
+                format!("v_cut_in < v_cut_out = {}", compact(self.v_cut_out)),
             ));
         }
-        non_negative("T_mean", self.t_mean)?;
-        within("cyclic_amplitude", self.cyclic_amplitude, 0.0, 1.0)?;
-        non_negative("cyclic_frequency", self.cyclic_frequency)?;
-        non_negative("omega_const", self.omega_const)?;
         Ok(())
     }
 }

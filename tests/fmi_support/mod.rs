@@ -21,9 +21,9 @@ pub use planetary_gear::fmi::variables::GUID;
 
 /// Value references, from the generated interface.
 pub mod vr {
-    #[allow(unused_imports)] // not every test file uses them
-    pub use planetary_gear::fmi::variables::vr::enumeration::{LOAD_SOURCE, SOLVER};
     pub use planetary_gear::fmi::variables::vr::integer::SEED;
+    #[allow(unused_imports)] // not every test file uses them
+    pub use planetary_gear::fmi::variables::vr::integer::{LOAD_SOURCE, SOLVER};
     pub use planetary_gear::fmi::variables::vr::real::*;
     /// All outputs x_sp1 … k_rp1.
     pub const OUTPUTS: [u32; 20] = [

@@ -1,0 +1,41 @@
+<?xml version="1.0" encoding="utf-8" ?>
+<!--
+  OSP Interface Specification metadata of the PlanetaryGear FMU: its two mechanical
+  ports, for connections by variable group in an OSP system structure
+  (VariableGroupConnection). `cargo run --release -- fmu` writes it beside the FMU as
+  PlanetaryGear_OspModelDescription.xml, where libcosim looks for it.
+
+  Sign convention: each port's torque is the torque its partner applies, as the FMU
+  takes it: on the carrier positive in the direction of rotation (driving), on the sun
+  positive against the rotation (the generator's load). The ports are meant for load
+  source 7 (coupled), in which both torques are inputs and both speeds outputs.
+  Variable names and units are checked against modelDescription.xml by a test.
+-->
+<OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">
+    <UnitDefinitions>
+        <Unit name="N.m">
+            <BaseUnit kg="1" m="2" s="-2" A="0" K="0" mol="0" cd="0" rad="0" factor="1.0" offset="0.0"/>
+        </Unit>
+        <Unit name="rad/s">
+            <BaseUnit kg="0" m="0" s="-1" A="0" K="0" mol="0" cd="0" rad="1" factor="1.0" offset="0.0"/>
+        </Unit>
+    </UnitDefinitions>
+    <VariableGroups>
+        <AngularMechanicalPort name="carrier">
+            <Torque name="carrier.torque">
+                <Variable ref="T_in" unit="N.m"/>
+            </Torque>
+            <AngularVelocity name="carrier.angular_velocity">
+                <Variable ref="omega_c" unit="rad/s"/>
+            </AngularVelocity>
+        </AngularMechanicalPort>
+        <AngularMechanicalPort name="sun">
+            <Torque name="sun.torque">
+                <Variable ref="T_gen" unit="N.m"/>
+            </Torque>
+            <AngularVelocity name="sun.angular_velocity">
+                <Variable ref="omega_s" unit="rad/s"/>
+            </AngularVelocity>
+        </AngularMechanicalPort>
+    </VariableGroups>
+</OspModelDescription>
