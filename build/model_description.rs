@@ -91,9 +91,9 @@ pub const CODES_TOOL: &str = "planetary-gear.codes";
 
 /// A named value of a coded Integer parameter: an Integer (not an Enumeration, which
 /// some hosts ignore) whose admissible values `min..=max` each carry a name, declared as
-/// `<Annotations><Tool name="planetary-gear.codes"><Code value=".." name=".."
-/// description=".."/>…</Tool></Annotations>` and repeated as `value = name` in the
-/// variable's description, so that every host shows them.
+/// `<Annotations><Tool name="planetary-gear.codes"><Codes><Code value=".." name=".."
+/// description=".."/>…</Codes></Tool></Annotations>` and repeated as `value = name` in
+/// the variable's description, so that every host shows them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Code {
     pub value: i32,
@@ -977,9 +977,16 @@ fn codes(
             "error: {what}: named codes ({CODES_TOOL}) are only for Integer variables"
         ));
     }
-    tool.only_children(what, &["Code"])?;
+    // The FMI 2.0 schema allows one element inside a Tool annotation.
+    let [list] = tool.children.as_slice() else {
+        return Err(format!(
+            "error: {what}: the {CODES_TOOL} annotation holds exactly one <Codes> element"
+        ));
+    };
+    tool.only_children(what, &["Codes"])?;
+    list.only_children(what, &["Code"])?;
     let mut codes: Vec<Code> = Vec::new();
-    for code in &tool.children {
+    for code in &list.children {
         code.only_attributes(what, &["value", "name", "description"])?;
         let name = code
             .attr("name")

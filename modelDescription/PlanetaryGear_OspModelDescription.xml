@@ -2,7 +2,7 @@
 <!--
   OSP Interface Specification metadata of the PlanetaryGear FMU: its two mechanical
   ports, for connections by variable group in an OSP system structure
-  (VariableGroupConnection). `cargo run --release -- fmu` writes it beside the FMU as
+  (VariableGroupConnection). Packaging the FMU (the `fmu` subcommand) writes it beside it as
   PlanetaryGear_OspModelDescription.xml, where libcosim looks for it.
 
   Sign convention: each port's torque is the torque its partner applies, as the FMU

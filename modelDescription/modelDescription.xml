@@ -243,13 +243,15 @@
       <Integer start="1" min="1" max="7"/>
       <Annotations>
         <Tool name="planetary-gear.codes">
-          <Code value="1" name="weibull_wind" description="Carrier torque and speed from the turbine curve of the Weibull wind v(seed, t); sun load T_c / ratio"/>
-          <Code value="2" name="wind_input" description="Carrier torque and speed from the turbine curve of the input v_wind; sun load T_c / ratio"/>
-          <Code value="3" name="torque_input" description="Carrier torque T_in; nominal speed from the turbine curve; sun load T_c / ratio"/>
-          <Code value="4" name="speed_input" description="Carrier speed omega_in; torque from the turbine curve; sun load T_c / ratio"/>
-          <Code value="5" name="torque_speed_input" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
-          <Code value="6" name="cyclic" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
-          <Code value="7" name="coupled" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
+          <Codes>
+            <Code value="1" name="weibull_wind" description="Carrier torque and speed from the turbine curve of the Weibull wind v(seed, t); sun load T_c / ratio"/>
+            <Code value="2" name="wind_input" description="Carrier torque and speed from the turbine curve of the input v_wind; sun load T_c / ratio"/>
+            <Code value="3" name="torque_input" description="Carrier torque T_in; nominal speed from the turbine curve; sun load T_c / ratio"/>
+            <Code value="4" name="speed_input" description="Carrier speed omega_in; torque from the turbine curve; sun load T_c / ratio"/>
+            <Code value="5" name="torque_speed_input" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
+            <Code value="6" name="cyclic" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
+            <Code value="7" name="coupled" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
+          </Codes>
         </Tool>
       </Annotations>
     </ScalarVariable>
@@ -258,8 +260,10 @@
       <Integer start="1" min="1" max="2"/>
       <Annotations>
         <Tool name="planetary-gear.codes">
-          <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
-          <Code value="2" name="rk4" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step"/>
+          <Codes>
+            <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
+            <Code value="2" name="rk4" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step"/>
+          </Codes>
         </Tool>
       </Annotations>
     </ScalarVariable>

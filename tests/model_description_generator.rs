@@ -439,8 +439,8 @@ fn inconsistent_codes_are_refused() {
         SOURCE,
         "module",
         "/>",
-        "/><Annotations><Tool name=\"planetary-gear.codes\"><Code value=\"1\" name=\"a\"/>\
-         </Tool></Annotations>",
+        "/><Annotations><Tool name=\"planetary-gear.codes\"><Codes><Code value=\"1\" \
+         name=\"a\"/></Codes></Tool></Annotations>",
     );
     assert_refused(&source, &["`module`", "only for Integer"]);
 }

@@ -8,8 +8,12 @@ is ``<target>/release/planetary-gear reference``, where ``<target>`` is
 
 import csv
 import os
+import shutil
 import subprocess
+import zipfile
 from pathlib import Path
+
+import fmpy
 
 import numpy as np
 import pytest
@@ -25,6 +29,29 @@ def fmu_path():
     if not FMU.is_file():
         pytest.fail(f"{FMU} is missing: build it with `cargo run --release -- fmu`")
     return str(FMU)
+
+
+@pytest.fixture(scope="session")
+def shaft_load_path(tmp_path_factory):
+    """The test FMU ``tests/osp/ShaftLoad`` (a shaft torque T0 + k·omega), compiled
+    with the C compiler against FMPy's FMI 2.0 headers and zipped, with its OSP
+    metadata beside it, as ``<tmp>/ShaftLoad.fmu``."""
+    source = ROOT / "tests" / "osp" / "ShaftLoad"
+    directory = tmp_path_factory.mktemp("shaft_load")
+    library = directory / "ShaftLoad.so"
+    headers = Path(fmpy.__file__).parent / "c-code"
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.fail("no C compiler (cc or gcc) to build the ShaftLoad test FMU")
+    subprocess.run([compiler, "-shared", "-fPIC", "-O2", "-Wall", "-Werror",
+                    f"-I{headers}", str(source / "ShaftLoad.c"), "-o", str(library)],
+                   check=True)
+    fmu = directory / "ShaftLoad.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(source / "modelDescription.xml", "modelDescription.xml")
+        z.write(library, "binaries/linux64/ShaftLoad.so")
+    shutil.copy(source / "ShaftLoad_OspModelDescription.xml", directory)
+    return fmu
 
 
 @pytest.fixture(scope="session")
