@@ -15,7 +15,7 @@ import os
 import sys
 from pathlib import Path
 
-from study import config, report, runner
+from study import config, fmu_run, report, runner
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -43,6 +43,11 @@ def main(argv=None):
     if not Path(args.fmu).is_file():
         print(f"study: the FMU {args.fmu} is missing (build it with "
               f"`cargo run --release -- fmu`)", file=sys.stderr)
+        return 2
+    try:
+        fmu_run.check_parameters(args.fmu, study)
+    except ValueError as e:
+        print(f"study: {e}", file=sys.stderr)
         return 2
     out = Path(args.out or ROOT / "out" / "study" / study.name)
     runner.run(study, out, args.fmu, workers=args.workers, scheduler=args.scheduler)

@@ -21,10 +21,30 @@ from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
 from study import wind
 
 OUTPUTS = ("F_sp1", "F_sp2", "F_sp3", "F_rp1", "F_rp2", "F_rp3", "T_c", "f_mesh",
-           "K_gamma_sp", "K_gamma_rp", "v")
+           "omega_c", "K_gamma_sp", "K_gamma_rp", "v")
 WIND_INPUT = 2  # load_source item wind_input
 
 _extracted = {}
+
+
+def check_parameters(fmu_path, study):
+    """Refuses, before anything runs, a study parameter the FMU does not have or a
+    value outside its declared range (naming variant, parameter, value, range)."""
+    variables = {v.name: v for v in read_model_description(fmu_path).modelVariables}
+    tables = [("fmu.parameters", study.parameters)]
+    tables += [(f"variant {name}", dict(params)) for name, params in study.variants]
+    for where, table in tables:
+        for name, value in table.items():
+            v = variables.get(name)
+            if v is None or v.causality != "parameter":
+                raise ValueError(f"invalid {where}.{name}: the FMU has no such parameter")
+            lo = float(v.min) if v.min is not None else -np.inf
+            hi = float(v.max) if v.max is not None else np.inf
+            integer = v.type == "Integer"
+            if not lo <= value <= hi or (integer and value != int(value)):
+                kind = "integer" if integer else "number"
+                raise ValueError(f"invalid {where}.{name} = {value!r}: allowed {kind} in "
+                                 f"range [{v.min}, {v.max}]")
 
 
 def _unpacked(fmu_bytes):
@@ -69,7 +89,7 @@ def simulate(fmu_bytes, study, parameters, v_mean, seed):
         in_vr = (fmi2ValueReference * 1)(variables["v_wind"].valueReference)
         value = (fmi2Real * 1)()
         row = (fmi2Real * len(OUTPUTS))()
-        result = np.empty((n, len(OUTPUTS)))
+        result = np.empty((len(OUTPUTS), n))  # one row per output: no copy at the end
         set_real, get_real, do_step = fmu.fmi2SetReal, fmu.fmi2GetReal, fmu.fmi2DoStep
         c, m = fmu.component, len(OUTPUTS)
         for k in range(n):
@@ -77,8 +97,8 @@ def simulate(fmu_bytes, study, parameters, v_mean, seed):
             set_real(c, in_vr, 1, value)
             do_step(c, k * h, h, 1)
             get_real(c, out_vr, m, row)
-            result[k] = row
+            result[:, k] = row
         fmu.terminate()
     finally:
         fmu.freeInstance()
-    return {name: result[:, j].copy() for j, name in enumerate(OUTPUTS)}
+    return dict(zip(OUTPUTS, result))

@@ -42,6 +42,7 @@ def run(study, out, fmu_path, workers=None, scheduler=None, log=print):
 
     all_tasks = task.tasks(study)
     digest = study.digest()
+    store.remove_partial(out)
     todo = [t for t in all_tasks if not store.finished(out, t[0], digest)]
     done_before = len(all_tasks) - len(todo)
     log(f"study {study.name}: {len(all_tasks)} tasks, {done_before} already finished, "

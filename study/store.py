@@ -54,3 +54,11 @@ def finished(out, key, digest):
 
 def size(out, key):
     return path(out, key).stat().st_size
+
+
+def remove_partial(out):
+    """Removes the temporary files a killed study left (never a finished result)."""
+    directory = task_dir(out)
+    if directory.is_dir():
+        for tmp in directory.glob(".tmp-*.pkl"):
+            tmp.unlink()

@@ -3,7 +3,7 @@ time series to what the aggregation needs.
 
 Signals: the six mesh forces ``F_sp1..3``, ``F_rp1..3`` (force bins, load cycles =
 mesh cycles ``∫ f_mesh dt``) and the carrier torque ``T_c`` (torque bins, load
-cycles = carrier revolutions ``∫ f_mesh/z_r dt``). Per signal: LDD (time, cycles),
+cycles = carrier revolutions ``∫ ω_c/2π dt``). Per signal: LDD (time, cycles),
 rainflow matrix and damage sums (``study.loads``). Load sharing: time-weighted
 histogram of ``K_gamma_sp`` and ``K_gamma_rp`` over the samples where they are
 defined (> 0), their sums and maxima. The task's wind seed is
@@ -61,12 +61,11 @@ def compute(task, study, fmu_bytes):
                               [study.base_seed, variant, bin_index, seed])
     simulated = time.perf_counter() - began
     h = study.output_interval
-    z_r = dict(parameters(study, variant)).get("z_r", 99)
     result = {"key": name, "digest": study.digest(), "variant": variant, "bin": bin_index,
               "seed": seed, "duration": h * series["v"].size,
               "mean_wind": float(np.mean(series["v"]))}
     for signal in SIGNALS:
-        per_cycle = series["f_mesh"] if signal != "T_c" else series["f_mesh"] / z_r
+        per_cycle = series["f_mesh"] if signal != "T_c" else series["omega_c"] / (2 * np.pi)
         spectra = loads.spectra(series[signal], per_cycle, h, signal_bins(study, signal))
         for part, value in spectra.items():
             result[f"{signal}/{part}"] = value

@@ -135,3 +135,17 @@ def test_invalid_study_descriptions_are_refused_naming_key_value_and_range(text,
     with pytest.raises(config.StudyError, match=None) as e:
         config.parse(text)
     assert message in str(e.value)
+
+
+@pytest.mark.parametrize("parameters, message", [
+    ("e_pos1 = 2e-3", "invalid fmu.parameters.e_pos1 = 0.002: allowed number in range [-1e-3, 1e-3]"),
+    ("gears = 3", "invalid fmu.parameters.gears: the FMU has no such parameter"),
+    ("harmonics = 2.5", "invalid fmu.parameters.harmonics = 2.5: allowed integer"),
+])
+def test_fmu_parameters_are_checked_against_the_model_description(fmu_path, parameters,
+                                                                   message):
+    from study import fmu_run
+    study = config.parse(f"[fmu.parameters]\n{parameters}\n")
+    with pytest.raises(ValueError) as e:
+        fmu_run.check_parameters(fmu_path, study)
+    assert message in str(e.value)

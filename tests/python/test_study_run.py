@@ -149,3 +149,38 @@ def test_killed_study_resumes_without_recomputing_finished_tasks(reference, tmp_
     log = run_study(study, resumed, fmu_path, 1)
     assert "4 tasks, 4 already finished, 0 to compute" in log
     assert tables(resumed) == tables(out)
+
+
+def test_an_existing_cluster_is_used_unchanged(reference, tmp_path, fmu_path):
+    """A scheduler and a worker started apart from the repository (another working
+    directory, no PYTHONPATH): the study uploads its package and sends the FMU as
+    bytes, and the tables are those of the local cluster."""
+    study, out = reference
+    bin_dir = Path(sys.executable).parent
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    scheduler_file = tmp_path / "scheduler.json"
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    processes = [subprocess.Popen([str(bin_dir / "dask"), "scheduler", "--host", "127.0.0.1",
+                                   "--port", "0", "--no-dashboard",
+                                   "--scheduler-file", str(scheduler_file)],
+                                  cwd=elsewhere, env=env, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL, start_new_session=True)]
+    try:
+        wait_for(lambda: scheduler_file.is_file() and scheduler_file.stat().st_size > 0)
+        import json
+        address = json.loads(scheduler_file.read_text())["address"]
+        processes.append(subprocess.Popen(
+            [str(bin_dir / "dask"), "worker", address, "--nthreads", "1", "--no-dashboard"],
+            cwd=elsewhere, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            start_new_session=True))
+        remote = tmp_path / "remote"
+        done = subprocess.run([sys.executable, "-m", "study", str(study), "--out", str(remote),
+                               "--fmu", fmu_path, "--scheduler", address], cwd=ROOT,
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        assert tables(remote) == tables(out)
+    finally:
+        for p in processes:
+            os.killpg(p.pid, signal.SIGTERM)
+            p.wait(timeout=30)
