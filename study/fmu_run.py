@@ -2,8 +2,11 @@
 signal, communication step = output interval ``h``, outputs read after every step.
 
 The wind ``v(t_k)`` at each communication point ``t_k = k h`` (linear interpolation
-of the signal) is set before the step from ``t_k`` and held over it, as the FMU
-holds its inputs. The sample after that step stands for the interval
+of the signal, clipped to [v_cut_in, v_cut_out] so that the turbine stays in power
+production, IEC 61400-1 DLC 1.2: the FMU's quasi-static turbine curve would
+otherwise stop and restart it within a gust, a start/stop event that belongs to
+other load cases) is set before the step from ``t_k`` and held over it, as the
+FMU holds its inputs. The sample after that step stands for the interval
 ``(t_k, t_k + h]``, so ``n = T/h`` samples cover the run exactly once.
 
 The extracted FMU is cached per process by the SHA-256 of its bytes, so a worker
@@ -66,7 +69,12 @@ def simulate(fmu_bytes, study, parameters, v_mean, seed):
     h = study.output_interval
     n = int(round(study.duration / h))
     dt, samples = wind.signal(study, v_mean, seed)
-    v_in = wind.at(dt, samples, h * np.arange(n))
+    # Power production throughout (IEC 61400-1 DLC 1.2): gusts above cut-out and
+    # lulls below cut-in do not stop and restart the quasi-static turbine curve.
+    given = dict(parameters)
+    lo, hi = (float(given.get(name, variables[name].start))
+              for name in ("v_cut_in", "v_cut_out"))
+    v_in = np.clip(wind.at(dt, samples, h * np.arange(n)), lo, hi)
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="study")
     fmu.instantiate()

@@ -149,3 +149,15 @@ def test_fmu_parameters_are_checked_against_the_model_description(fmu_path, para
     with pytest.raises(ValueError) as e:
         fmu_run.check_parameters(fmu_path, study)
     assert message in str(e.value)
+
+
+def test_gusts_above_cut_out_keep_the_turbine_in_power_production(fmu_path):
+    study = config.parse("[wind]\nv_min = 22.0\nv_max = 24.0\nseeds = 1\n[run]\nduration = 20.0")
+    from study import fmu_run
+    _, samples = wind.signal(study, 23.0, [study.base_seed, 0, 0, 0])
+    assert samples[: int(20 / study.wind_dt) + 1].max() > 25.0, "the series has such gusts"
+    with open(fmu_path, "rb") as f:
+        series = fmu_run.simulate(f.read(), study, [], 23.0, [study.base_seed, 0, 0, 0])
+    assert series["v"].max() == 25.0
+    # Region 3 throughout: the carrier torque stays at T_rated = P_rated / omega_rated.
+    assert np.all(np.abs(series["T_c"] / (1.5e6 / 2.1428) - 1) < 1e-12)
