@@ -78,7 +78,7 @@ fn every_start_value_equals_the_rust_default() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 39 + 4, "every parameter and input has a start");
+    assert_eq!(checked, 42 + 4, "every parameter and input has a start");
     assert_eq!(Variables::default(), defaults);
 }
 
@@ -141,7 +141,7 @@ fn every_parameter_declares_a_range_that_holds_its_start() {
         );
         ranged += 1;
     }
-    assert_eq!(ranged, 39);
+    assert_eq!(ranged, 42);
 }
 
 /// A value just outside each declared bound is refused at once by the set, with
