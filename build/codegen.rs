@@ -164,7 +164,7 @@ pub struct VariableInfo {
 }
 
 /// A named value of a coded Integer parameter (declared in the model description's
-/// annotation `planetary-gear.codes` and listed in the variable's description).
+/// vendor annotation `planetary-gear.codes` and listed in the variable's description).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Code {
     pub value: i32,

@@ -81,8 +81,8 @@ pub struct Variable {
     /// declared type (typed like `start`).
     pub min: Option<Start>,
     pub max: Option<Start>,
-    /// The named codes of an Integer declared in the variable's annotation
-    /// `<Tool name="{CODES_TOOL}">` (see [`Code`]); empty for other variables.
+    /// The named codes of an Integer, declared in the vendor annotation
+    /// [`CODES_TOOL`] (see [`Code`]); empty for other variables.
     pub codes: Vec<Code>,
 }
 
@@ -90,10 +90,10 @@ pub struct Variable {
 pub const CODES_TOOL: &str = "planetary-gear.codes";
 
 /// A named value of a coded Integer parameter: an Integer (not an Enumeration, which
-/// some hosts ignore) whose admissible values `min..=max` each carry a name, declared as
-/// `<Annotations><Tool name="planetary-gear.codes"><Codes><Code value=".." name=".."
-/// description=".."/>…</Codes></Tool></Annotations>` and repeated as `value = name` in
-/// the variable's description, so that every host shows them.
+/// some hosts ignore) whose admissible values `min..=max` each carry a name, declared in
+/// the model description's vendor annotation [`CODES_TOOL`] (see [`code_lists`]; some
+/// importers refuse annotations inside a `ScalarVariable`) and repeated as
+/// `value = name` in the variable's description, so that every host shows them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Code {
     pub value: i32,
@@ -664,6 +664,7 @@ fn scalar_variable(
     types: &HashMap<String, SimpleType>,
     enumerations: &[EnumerationType],
     units: &HashMap<String, Vec<String>>,
+    code_lists: &HashMap<String, Vec<Code>>,
 ) -> Result<Variable, String> {
     let name = sv
         .attr("name")
@@ -894,7 +895,8 @@ fn scalar_variable(
         _ => (None, None),
     };
     check_range(&what, &start, &min, &max)?;
-    let codes = codes(&what, sv, var_type, &description, &start, &min, &max)?;
+    let codes = code_lists.get(&name).cloned().unwrap_or_default();
+    check_codes(&what, &codes, var_type, &description, &start, &min, &max)?;
     Ok(Variable {
         index,
         name,
@@ -949,69 +951,93 @@ fn check_range(
     Ok(())
 }
 
-/// The named codes of a coded Integer (see [`Code`]): unique, exactly the values
-/// `min..=max`, the start value among them, and each listed as `value = name` in the
-/// description.
-fn codes(
+/// The `<Code>` lists of the vendor annotation [`CODES_TOOL`], by variable name:
+/// `<VendorAnnotations><Tool name="planetary-gear.codes"><Codes><Parameter name="..">
+/// <Code value=".." name=".." description=".."/>…</Parameter>…</Codes></Tool>`
+/// (one element inside the Tool, as the FMI 2.0 schema allows). Each code's name and
+/// value are unique within its parameter.
+fn code_lists(root: &Element) -> Result<HashMap<String, Vec<Code>>, String> {
+    let mut lists = HashMap::new();
+    let Some(tool) = root.child("VendorAnnotations").and_then(|a| {
+        a.children
+            .iter()
+            .find(|t| t.name == "Tool" && t.attr("name") == Some(CODES_TOOL))
+    }) else {
+        return Ok(lists);
+    };
+    let what = format!("the {CODES_TOOL} annotation");
+    let [list] = tool.children.as_slice() else {
+        return Err(format!("error: {what} holds exactly one <Codes> element"));
+    };
+    tool.only_children(&what, &["Codes"])?;
+    list.only_children(&what, &["Parameter"])?;
+    for parameter in &list.children {
+        parameter.only_attributes(&what, &["name"])?;
+        parameter.only_children(&what, &["Code"])?;
+        let name = parameter
+            .attr("name")
+            .ok_or_else(|| format!("error: {what}: a <Parameter> has no name"))?;
+        let what = format!("variable `{name}`");
+        let mut codes: Vec<Code> = Vec::new();
+        for code in &parameter.children {
+            code.only_attributes(&what, &["value", "name", "description"])?;
+            let code_name = code
+                .attr("name")
+                .ok_or_else(|| format!("error: {what}: a <Code> has no name"))?;
+            let value = parse_i32(
+                &what,
+                "value",
+                code.attr("value")
+                    .ok_or_else(|| format!("error: {what}: code `{code_name}` has no value"))?,
+            )?;
+            if codes
+                .iter()
+                .any(|c| c.name == code_name || c.value == value)
+            {
+                return Err(format!(
+                    "error: {what}: code `{code_name}` = {value} repeats a name or value"
+                ));
+            }
+            codes.push(Code {
+                value,
+                name: code_name.to_string(),
+                description: code.attr("description").map(str::to_string),
+            });
+        }
+        if lists.insert(name.to_string(), codes).is_some() {
+            return Err(format!("error: {what}: its codes are declared twice"));
+        }
+    }
+    Ok(lists)
+}
+
+/// Checks the codes of a coded Integer (see [`Code`]): exactly the values `min..=max`,
+/// the start value among them, and each listed as `value = name` in the description.
+fn check_codes(
     what: &str,
-    sv: &Element,
+    codes: &[Code],
     var_type: VarType,
     description: &str,
     start: &Option<Start>,
     min: &Option<Start>,
     max: &Option<Start>,
-) -> Result<Vec<Code>, String> {
-    let Some(annotations) = sv.child("Annotations") else {
-        return Ok(Vec::new());
-    };
-    annotations.only_children(what, &["Tool"])?;
-    let Some(tool) = annotations
-        .children
-        .iter()
-        .find(|t| t.attr("name") == Some(CODES_TOOL))
-    else {
-        return Ok(Vec::new());
-    };
+) -> Result<(), String> {
+    if codes.is_empty() {
+        return Ok(());
+    }
     if var_type != VarType::Integer {
         return Err(format!(
             "error: {what}: named codes ({CODES_TOOL}) are only for Integer variables"
         ));
     }
-    // The FMI 2.0 schema allows one element inside a Tool annotation.
-    let [list] = tool.children.as_slice() else {
+    if let Some(c) = codes
+        .iter()
+        .find(|c| !description.contains(&format!("{} = {}", c.value, c.name)))
+    {
         return Err(format!(
-            "error: {what}: the {CODES_TOOL} annotation holds exactly one <Codes> element"
+            "error: {what}: the description must list the code as `{} = {}`",
+            c.value, c.name
         ));
-    };
-    tool.only_children(what, &["Codes"])?;
-    list.only_children(what, &["Code"])?;
-    let mut codes: Vec<Code> = Vec::new();
-    for code in &list.children {
-        code.only_attributes(what, &["value", "name", "description"])?;
-        let name = code
-            .attr("name")
-            .ok_or_else(|| format!("error: {what}: a <Code> has no name"))?;
-        let value = parse_i32(
-            what,
-            "value",
-            code.attr("value")
-                .ok_or_else(|| format!("error: {what}: code `{name}` has no value"))?,
-        )?;
-        if codes.iter().any(|c| c.name == name || c.value == value) {
-            return Err(format!(
-                "error: {what}: code `{name}` = {value} repeats a name or value"
-            ));
-        }
-        if !description.contains(&format!("{value} = {name}")) {
-            return Err(format!(
-                "error: {what}: the description must list the code as `{value} = {name}`"
-            ));
-        }
-        codes.push(Code {
-            value,
-            name: name.to_string(),
-            description: code.attr("description").map(str::to_string),
-        });
     }
     let (Some(Start::Integer(lo)), Some(Start::Integer(hi))) = (min, max) else {
         return Err(format!("error: {what}: a coded Integer needs min and max"));
@@ -1028,7 +1054,7 @@ fn codes(
             return Err(format!("error: {what}: start = {x} is not a code"));
         }
     }
-    Ok(codes)
+    Ok(())
 }
 
 fn model_variables(
@@ -1037,6 +1063,7 @@ fn model_variables(
     enumerations: &[EnumerationType],
     units: &HashMap<String, Vec<String>>,
 ) -> Result<Vec<Variable>, String> {
+    let code_lists = code_lists(root)?;
     let list = root
         .child("ModelVariables")
         .ok_or("error: <ModelVariables> is missing")?;
@@ -1046,8 +1073,16 @@ fn model_variables(
         .children
         .iter()
         .enumerate()
-        .map(|(i, sv)| scalar_variable(i + 1, sv, types, enumerations, units))
+        .map(|(i, sv)| scalar_variable(i + 1, sv, types, enumerations, units, &code_lists))
         .collect::<Result<Vec<_>, _>>()?;
+    if let Some(name) = code_lists
+        .keys()
+        .find(|name| !variables.iter().any(|v| &v.name == *name))
+    {
+        return Err(format!(
+            "error: the {CODES_TOOL} annotation names `{name}`, which is not a variable"
+        ));
+    }
 
     let mut names = HashSet::new();
     let mut references: HashMap<(VarType, u32), &str> = HashMap::new();

@@ -12,8 +12,9 @@
 
   Coded parameters: load_source and solver are Integer parameters (some hosts, OSP
   libcosim among them, ignore Enumeration variables); the names of their values are
-  declared once, in the annotation planetary-gear.codes, and repeated as "value = name"
-  in the description, which the build checks.
+  declared once, in the vendor annotation planetary-gear.codes (at the top level: some
+  importers refuse annotations inside a ScalarVariable), and repeated as
+  "value = name" in the description, which the build checks.
 
   Variability: every parameter is "fixed". The core builds its geometry, mesh
   excitation, wind field, turbine curve and integrator once, when initialisation ends,
@@ -99,6 +100,27 @@
   </LogCategories>
 
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.01" tolerance="1e-6"/>
+
+  <VendorAnnotations>
+    <!-- The names of the values of the coded Integer parameters (see the header). -->
+    <Tool name="planetary-gear.codes">
+      <Codes>
+        <Parameter name="load_source">
+          <Code value="1" name="weibull_wind" description="Carrier torque and speed from the turbine curve of the Weibull wind v(seed, t); sun load T_c / ratio"/>
+          <Code value="2" name="wind_input" description="Carrier torque and speed from the turbine curve of the input v_wind; sun load T_c / ratio"/>
+          <Code value="3" name="torque_input" description="Carrier torque T_in; nominal speed from the turbine curve; sun load T_c / ratio"/>
+          <Code value="4" name="speed_input" description="Carrier speed omega_in; torque from the turbine curve; sun load T_c / ratio"/>
+          <Code value="5" name="torque_speed_input" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
+          <Code value="6" name="cyclic" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
+          <Code value="7" name="coupled" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
+        </Parameter>
+        <Parameter name="solver">
+          <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
+          <Code value="2" name="rk4" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step"/>
+        </Parameter>
+      </Codes>
+    </Tool>
+  </VendorAnnotations>
 
   <ModelVariables>
     <!-- Parameters (spec section 3) and solver settings -->
@@ -241,31 +263,10 @@
     <!-- index 35 -->
     <ScalarVariable name="load_source" valueReference="34" description="Load that drives the stage: 1 = weibull_wind, 2 = wind_input, 3 = torque_input, 4 = speed_input, 5 = torque_speed_input, 6 = cyclic, 7 = coupled" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1" min="1" max="7"/>
-      <Annotations>
-        <Tool name="planetary-gear.codes">
-          <Codes>
-            <Code value="1" name="weibull_wind" description="Carrier torque and speed from the turbine curve of the Weibull wind v(seed, t); sun load T_c / ratio"/>
-            <Code value="2" name="wind_input" description="Carrier torque and speed from the turbine curve of the input v_wind; sun load T_c / ratio"/>
-            <Code value="3" name="torque_input" description="Carrier torque T_in; nominal speed from the turbine curve; sun load T_c / ratio"/>
-            <Code value="4" name="speed_input" description="Carrier speed omega_in; torque from the turbine curve; sun load T_c / ratio"/>
-            <Code value="5" name="torque_speed_input" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
-            <Code value="6" name="cyclic" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
-            <Code value="7" name="coupled" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
-          </Codes>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="solver" valueReference="35" description="Integrator advancing the model between communication points: 1 = adaptive, 2 = rk4" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1" min="1" max="2"/>
-      <Annotations>
-        <Tool name="planetary-gear.codes">
-          <Codes>
-            <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
-            <Code value="2" name="rk4" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step"/>
-          </Codes>
-        </Tool>
-      </Annotations>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="rtol" valueReference="36" description="Relative tolerance of the adaptive solver" causality="parameter" variability="fixed" initial="exact">

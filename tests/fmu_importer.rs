@@ -177,3 +177,84 @@ fn two_instances_at_once_give_identical_results() {
     let mut c = start(&other, "c", 10.0);
     assert_eq!(bits(&run(&mut c, 0, 200)), bits(&rows_a));
 }
+
+/// Every parameter can be set through the importer (the coded Integers `load_source`
+/// and `solver` included): each is set to a value inside its declared range and read
+/// back, and the cyclic source selected this way drives the stage with its torque
+/// `T_mean (1 + a sin 2πft)`.
+#[test]
+fn every_parameter_is_settable_through_the_importer() {
+    use planetary_gear::fmi::variables::{declared_range, VariableType};
+    let import = import_fmu();
+    let mut instance = import
+        .instantiate_cs("parameters", false, false)
+        .expect("instantiate");
+    FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, None)
+        .expect("enter initialization mode");
+    let mut set = 0;
+    for v in VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
+        let (Some(lo), Some(hi)) = declared_range(v) else {
+            panic!("{} declares no range", v.name)
+        };
+        match (v.name, v.var_type) {
+            // Kept: the tooth numbers are related, and the cyclic source is wanted.
+            ("z_s" | "z_p" | "z_r", _) => continue,
+            ("load_source", _) => instance.set_integer(&[v.value_reference], &[6]),
+            ("solver", _) => instance.set_integer(&[v.value_reference], &[2]),
+            (_, VariableType::Integer) => {
+                let x = (lo as i32).saturating_add(1).min(hi as i32);
+                instance.set_integer(&[v.value_reference], &[x])
+            }
+            _ => {
+                // A value inside the range, close to the start so the set stays sound.
+                let start = match v.start {
+                    Some(planetary_gear::fmi::variables::Start::Real(x)) => x,
+                    other => panic!("{}: {other:?}", v.name),
+                };
+                let x = if start < hi {
+                    start + (hi - start) * 1e-3
+                } else {
+                    start - (start - lo) * 1e-3
+                };
+                instance.set_real(&[v.value_reference], &[x])
+            }
+        }
+        .ok()
+        .unwrap_or_else(|| panic!("{} was refused", v.name));
+        set += 1;
+    }
+    assert_eq!(set, 36);
+    let mut codes = [0; 2];
+    instance
+        .get_integer(&[vr::integer::LOAD_SOURCE, vr::integer::SOLVER], &mut codes)
+        .expect("read the codes back");
+    assert_eq!(codes, [6, 2]);
+    FmiInstance::exit_initialization_mode(&mut instance).expect("exit initialization mode");
+    let mut p = [0.0; 4];
+    instance
+        .get_real(
+            &[
+                vr::real::T_MEAN,
+                vr::real::CYCLIC_AMPLITUDE,
+                vr::real::CYCLIC_FREQUENCY,
+                vr::real::T_C,
+            ],
+            &mut p,
+        )
+        .expect("read the cyclic parameters");
+    let t = 0.25;
+    instance.do_step(0.0, t, true).expect("fmi2DoStep");
+    let mut torque = [0.0];
+    instance
+        .get_real(&[vr::real::T_C], &mut torque)
+        .expect("T_c");
+    let expected = p[0] * (1.0 + p[1] * (2.0 * std::f64::consts::PI * p[2] * t).sin());
+    assert!(
+        (torque[0] - expected).abs() < 1e-9 * expected,
+        "{} vs {expected}",
+        torque[0]
+    );
+}

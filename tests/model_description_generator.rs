@@ -364,7 +364,8 @@ fn bad_model_structure_indices_are_refused() {
 }
 
 /// `source` with an enumeration type `Choice` (items a = 1, b = 2) declared and the
-/// coded Integer `solver` turned into an Enumeration of that type with start `start`.
+/// coded Integer `solver` turned into an Enumeration of that type with start `start`
+/// (its codes removed).
 fn with_enumeration(start: &str) -> String {
     let source = edit(
         SOURCE,
@@ -372,6 +373,10 @@ fn with_enumeration(start: &str) -> String {
         "    <SimpleType name=\"Choice\"><Enumeration><Item name=\"a\" value=\"1\"/>\
          <Item name=\"b\" value=\"2\"/></Enumeration></SimpleType>\n  </TypeDefinitions>",
     );
+    // Drop the solver's codes (codes are for Integers).
+    let first = source.find("        <Parameter name=\"solver\">").unwrap();
+    let last = first + source[first..].find("</Parameter>\n").unwrap() + "</Parameter>\n".len();
+    let source = format!("{}{}", &source[..first], &source[last..]);
     let begin = source.find("<ScalarVariable name=\"solver\"").unwrap();
     let first = begin + source[begin..].find("<Integer").unwrap();
     let last = begin + source[begin..].find("</ScalarVariable>").unwrap();
@@ -427,22 +432,24 @@ fn inconsistent_codes_are_refused() {
     let source = edit_variable(SOURCE, "solver", "max=\"2\"", "max=\"3\"");
     assert_refused(&source, &["`solver`", "exactly the values 1..=3"]);
     // A repeated code.
-    let source = edit_variable(
+    let source = edit(
         SOURCE,
-        "solver",
         "<Code value=\"2\" name=\"rk4\"",
         "<Code value=\"1\" name=\"rk4\"",
     );
     assert_refused(&source, &["`solver`", "repeats"]);
-    // Codes on a Real.
-    let source = edit_variable(
-        SOURCE,
-        "module",
-        "/>",
-        "/><Annotations><Tool name=\"planetary-gear.codes\"><Codes><Code value=\"1\" \
-         name=\"a\"/></Codes></Tool></Annotations>",
-    );
-    assert_refused(&source, &["`module`", "only for Integer"]);
+    // Codes for a Real, and for a variable that does not exist.
+    for (name, needle) in [("module", "only for Integer"), ("gears", "not a variable")] {
+        let source = edit(
+            SOURCE,
+            "      </Codes>",
+            &format!(
+                "        <Parameter name=\"{name}\"><Code value=\"1\" name=\"a\"/></Parameter>\n\
+                 </Codes>"
+            ),
+        );
+        assert_refused(&source, &[name, needle]);
+    }
 }
 
 #[test]

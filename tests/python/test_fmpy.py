@@ -100,6 +100,51 @@ def test_validate_fmu_reports_no_problem(fmu_path):
     assert validate_fmu(fmu_path) == []
 
 
+def test_every_parameter_declares_a_range_that_holds_its_start(description):
+    """fmpy reads a min and a max for every parameter, the start value lies between
+    them, and the coded Integers list their codes in the description."""
+    parameters = [v for v in description.modelVariables if v.causality == "parameter"]
+    assert len(parameters) == 39
+    for v in parameters:
+        assert v.type in ("Real", "Integer"), v.name
+        assert v.min is not None and v.max is not None, v.name
+        low, high, start = float(v.min), float(v.max), float(v.start)
+        assert low <= start <= high, (v.name, low, start, high)
+    codes = {v.name: v for v in parameters}
+    assert "6 = cyclic" in codes["load_source"].description
+    assert (codes["load_source"].min, codes["load_source"].max) == ("1", "7")
+    assert "2 = rk4" in codes["solver"].description
+
+
+def test_a_value_outside_its_range_is_refused_at_once(fmu_path, description):
+    """fmi2SetReal refuses k_sp outside [min, max] with fmi2Error, logs the name,
+    value and range, and keeps the old value."""
+    from ctypes import byref
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+    vr = {v.name: v.valueReference for v in description.modelVariables}
+    messages = []
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(
+        lambda env, name, status, category, message: messages.append(message.decode()))
+    callbacks.allocateMemory = defaultCallbacks.allocateMemory
+    callbacks.freeMemory = defaultCallbacks.freeMemory
+    addLoggerProxy(byref(callbacks))  # formats the variadic message before the callback
+    directory = fmpy.extract(fmu_path)
+    fmu = FMU2Slave(guid=description.guid, unzipDirectory=directory,
+                    modelIdentifier="PlanetaryGear", instanceName="ranges")
+    fmu.instantiate(callbacks=callbacks, loggingOn=True)
+    with pytest.raises(FMICallException):
+        fmu.setReal([vr["k_sp"]], [-5.0])
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()  # parameters can be read from here on
+    assert fmu.getReal([vr["k_sp"]]) == [1.21e9]
+    assert any("k_sp" in m and "-5" in m and "range [1000, 1e12]" in m for m in messages), messages
+    fmu.freeInstance()
+
+
 @pytest.mark.parametrize("source", SOURCES)
 def test_every_load_source_matches_the_native_core_bit_for_bit(fmu_path, outputs, reference,
                                                                source):
