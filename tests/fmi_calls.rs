@@ -190,16 +190,35 @@ fn nan_and_infinite_values_are_refused() {
 #[test]
 fn invalid_parameter_is_refused_when_initialisation_ends() {
     let fmu = Fmu::new("invalid");
-    assert_eq!(fmu.set_real(vr::K_SP, -1.0), fmi2OK);
+    // A value outside its declared range is refused at once and changes nothing.
+    assert_eq!(fmu.set_real(vr::K_SP, -1.0), fmi2Error);
+    let m = fmu.messages();
+    assert_eq!(m.len(), 1, "{m:?}");
+    for part in ["fmi2SetReal", "k_sp", "-1", "range [1000, 1e12] N/m"] {
+        assert!(
+            m[0].text.contains(part),
+            "{part:?} missing in {:?}",
+            m[0].text
+        );
+    }
+    fmu.clear_log();
+    // A set whose values are each in range but that breaks a relation between them
+    // (z_r = z_s + 2 z_p) is judged when initialisation ends.
+    assert_eq!(fmu.set_integer(vr::Z_R, 100), fmi2OK);
     assert_eq!(fmu.setup(0.0, None), fmi2OK);
     assert_eq!(fmu.enter_init(), fmi2OK);
     // Parameters can be read; initial unknowns cannot be computed from an invalid set.
-    assert_eq!(fmu.real(vr::K_SP), -1.0);
+    assert_eq!(fmu.real(vr::K_SP), 1.21e9);
     assert_eq!(fmu.exit_init(), fmi2Error);
     let m = fmu.messages();
     assert_eq!(m.len(), 1, "{m:?}");
     assert_eq!(m[0].status, fmi2Error);
-    for part in ["fmi2ExitInitializationMode", "k_sp", "-1", "(0, inf)"] {
+    for part in [
+        "fmi2ExitInitializationMode",
+        "z_r",
+        "100",
+        "z_s + 2 z_p = 99",
+    ] {
         assert!(
             m[0].text.contains(part),
             "{part:?} missing in {:?}",
@@ -207,7 +226,7 @@ fn invalid_parameter_is_refused_when_initialisation_ends() {
         );
     }
     // Nothing is lost: still in initialisation mode, the parameter can be corrected.
-    assert_eq!(fmu.set_real(vr::K_SP, 1.0e9), fmi2OK);
+    assert_eq!(fmu.set_integer(vr::Z_R, 99), fmi2OK);
     assert_eq!(fmu.exit_init(), fmi2OK);
     assert_eq!(fmu.do_step(0.0, 1e-3), fmi2OK);
 }

@@ -23,7 +23,7 @@ pub use planetary_gear::fmi::variables::GUID;
 pub mod vr {
     pub use planetary_gear::fmi::variables::vr::integer::SEED;
     #[allow(unused_imports)] // not every test file uses them
-    pub use planetary_gear::fmi::variables::vr::integer::{LOAD_SOURCE, SOLVER};
+    pub use planetary_gear::fmi::variables::vr::integer::{LOAD_SOURCE, SOLVER, Z_R};
     pub use planetary_gear::fmi::variables::vr::real::*;
     /// All outputs x_sp1 … k_rp1.
     pub const OUTPUTS: [u32; 20] = [
