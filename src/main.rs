@@ -1,7 +1,7 @@
 //! The `planetary-gear` command line: analyses that reproduce the source paper's
 //! figures (see `docs/REPRODUCTION.md`), packaging of the FMU (`fmu`) and the native
 //! reference run (`reference`). Without a subcommand it packages the FMU and runs its
-//! default experiment through the FMU's C interface.
+//! default experiment through the FMU's C interface (which `--help` says).
 
 use std::process::ExitCode;
 
@@ -10,15 +10,26 @@ use planetary_gear::cli::{
     bifurcation, default_experiment, orbit, package, reference, simulate, spectrum3d, BoxError,
 };
 
-/// Nonlinear torsional dynamics of a 1.5 MW wind-turbine planetary gear stage.
-/// Without a subcommand: package the FMU and run its default experiment through its
-/// C interface.
+/// Nonlinear torsional dynamics of a 1.5 MW wind-turbine planetary gear stage: the
+/// FMU, its native reference and the source paper's analyses.
 #[derive(Parser, Debug)]
-#[command(name = "planetary-gear", version, about)]
+#[command(name = "planetary-gear", version, after_help = AFTER_HELP)]
 struct Cli {
     #[command(subcommand)]
     action: Option<Action>,
 }
+
+/// The end of `--help`: what runs without a command, and what every command shares.
+const AFTER_HELP: &str = "Without a command, planetary-gear packages the FMU and runs its \
+default experiment (0-120 s, Weibull wind, seed 1) through the FMU's C interface, writing \
+out/default_experiment.csv and out/default_experiment.png; none of the commands above \
+runs it.
+
+Every command takes --out DIR. Each validates all its options before it writes \
+anything, writes to temporary files and renames them on success (a failed run leaves \
+existing files as they were), and refuses CSV files above about 1 GB unless given \
+--allow-large. CSV columns are `name [unit]` in SI units, FMU variables under their \
+FMU names.";
 
 #[derive(Subcommand, Debug)]
 enum Action {
@@ -30,8 +41,8 @@ enum Action {
     Spectrum3d(spectrum3d::Spectrum3dArgs),
     /// Phase portrait, Poincaré map and spectrum at one Ω.
     Orbit(orbit::OrbitArgs),
-    /// Package the FMU as <target>/fmu/PlanetaryGear.fmu.
-    Fmu,
+    /// Package the FMU as <target>/fmu/PlanetaryGear.fmu (or DIR/PlanetaryGear.fmu).
+    Fmu(package::Args),
     /// Run the native core (no FMI) as an FMI host drives the FMU; all outputs at every
     /// communication point.
     Reference(reference::Args),
@@ -44,7 +55,7 @@ fn run(action: &Action) -> Result<String, BoxError> {
         Action::Bifurcation(a) => bifurcation::run(a)?.to_string(),
         Action::Spectrum3d(a) => spectrum3d::run(a)?.to_string(),
         Action::Orbit(a) => orbit::run(a)?.to_string(),
-        Action::Fmu => package::run()?,
+        Action::Fmu(a) => package::run(a)?,
         Action::Reference(a) => reference::run(a)?,
     })
 }

@@ -1,12 +1,15 @@
 //! Small-grid runs of every subcommand through the library: well-formed CSV
-//! (header, column counts, numbers, row counts) and valid PNG files.
+//! (header, column counts, numbers, row counts), the column convention
+//! (`name [unit]`, `time [s]` first in time histories, FMU names and units) on every
+//! file, and valid PNG files.
 
 mod cli_common;
 
 use clap::Parser;
-use cli_common::{check_png, column, out_dir, read_csv};
+use cli_common::{assert_convention, check_png, column, out_dir, read_csv};
 use planetary_gear::analysis::classify::Motion;
 use planetary_gear::cli::{bifurcation, orbit, simulate, spectrum3d};
+use planetary_gear::fmi::variables::{Causality, VARIABLES};
 
 /// Parses subcommand arguments as the binary would.
 #[derive(Parser)]
@@ -19,6 +22,19 @@ fn parse<T: clap::Args>(args: &[&str]) -> T {
     Wrap::<T>::try_parse_from(std::iter::once("test").chain(args.iter().copied()))
         .unwrap_or_else(|e| panic!("{e}"))
         .args
+}
+
+/// `time [s]` and every FMU output as `name [unit]`, in the model description's
+/// order, built from the model description independently of the writer.
+fn fmu_history_header() -> Vec<String> {
+    let mut h = vec!["time [s]".to_string()];
+    h.extend(
+        VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| format!("{} [{}]", v.name, v.unit.expect("outputs have units"))),
+    );
+    h
 }
 
 #[test]
@@ -39,8 +55,17 @@ fn simulate_writes_histories_and_turbine_curves() {
         let report = simulate::run(&args).unwrap();
         assert_eq!(report.rows, 201, "{source}");
         let (header, rows) = read_csv(&dir.join("simulate.csv"));
-        assert_eq!(header.len(), 19);
-        assert_eq!(header[..4], ["t", "v", "T_c", "omega_c"]);
+        assert_eq!(header, fmu_history_header());
+        for field in [
+            "F_sp1 [N]",
+            "T_c [N.m]",
+            "omega_s [rad/s]",
+            "x_rp2 [m]",
+            "v [m/s]",
+        ] {
+            assert!(header.iter().any(|h| h == field), "{field} in {header:?}");
+        }
+        assert_convention(&dir.join("simulate.csv"), &[]);
         assert_eq!(rows.len(), 201);
         for (c, name) in header.iter().enumerate() {
             assert!(
@@ -53,7 +78,16 @@ fn simulate_writes_histories_and_turbine_curves() {
         check_png(&dir.join("simulate.png"), (1000, 800));
     }
     let (header, rows) = read_csv(&dir.join("turbine.csv"));
-    assert_eq!(header, ["v", "T_c", "omega_c", "P", "region"]);
+    assert_eq!(
+        header,
+        [
+            "v [m/s]",
+            "T_c [N.m]",
+            "omega_c [rad/s]",
+            "P [W]",
+            "region [1]"
+        ]
+    );
     assert_eq!(rows.len(), 601);
     let torque = column(&rows, 1);
     assert!(
@@ -87,7 +121,9 @@ fn bifurcation_small_grid() {
     assert_eq!(report.rows, 200);
     assert_eq!(report.counts().iter().sum::<usize>(), 5);
     let (header, rows) = read_csv(&dir.join("bifurcation.csv"));
-    assert_eq!(header, ["Omega", "k", "X", "dX_dtau"]);
+    assert_eq!(header, ["Omega [1]", "k [1]", "X [1]", "dX_dtau [1]"]);
+    assert_convention(&dir.join("bifurcation.csv"), &[]);
+    assert_convention(&dir.join("bifurcation_summary.csv"), &["class"]);
     assert_eq!(rows.len(), 200);
     let omega = column(&rows, 0);
     assert!(omega.windows(2).all(|w| w[0] <= w[1]), "rows in Ω order");
@@ -99,11 +135,11 @@ fn bifurcation_small_grid() {
     assert_eq!(
         header,
         [
-            "Omega",
-            "lambda_per_period",
-            "lambda_per_second",
+            "Omega [1]",
+            "lambda_per_period [1]",
+            "lambda_per_second [1/s]",
             "class",
-            "period"
+            "period [1]"
         ]
     );
     assert_eq!(rows.len(), 5);
@@ -169,7 +205,8 @@ fn spectrum3d_long_and_wide() {
     assert_eq!(report.bins, 251);
     assert_eq!(report.rows, 3 * 251);
     let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
-    assert_eq!(header, ["Omega", "order", "amplitude"]);
+    assert_eq!(header, ["Omega [1]", "order [1]", "amplitude [1]"]);
+    assert_convention(&dir.join("spectrum3d.csv"), &[]);
     assert_eq!(rows.len(), 3 * 251);
     let amplitude = column(&rows, 2);
     assert!(amplitude.iter().all(|a| a.is_finite() && *a >= 0.0));
@@ -189,7 +226,9 @@ fn spectrum3d_long_and_wide() {
     assert_eq!(report.bins, 61);
     let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
     assert_eq!(header.len(), 62);
-    assert_eq!(header[0], "Omega");
+    assert_eq!(header[0], "Omega [1]");
+    assert_eq!(header[61], "A_3.0000 [1]");
+    assert_convention(&dir.join("spectrum3d.csv"), &[]);
     assert_eq!(rows.len(), 3);
     for c in 0..62 {
         assert!(column(&rows, c).iter().all(|v| v.is_finite()));
@@ -211,15 +250,28 @@ fn orbit_files() {
     ]);
     let report = orbit::run(&args).unwrap();
     let (header, rows) = read_csv(&dir.join("orbit_phase.csv"));
-    assert_eq!(header, ["tau", "X", "dX_dtau"]);
+    assert_eq!(header, ["time [s]", "tau [1]", "X [1]", "dX_dtau [1]"]);
     assert_eq!(rows.len(), 64 * 32);
-    let tau = column(&rows, 0);
+    let (time, tau) = (column(&rows, 0), column(&rows, 1));
     assert!(tau.windows(2).all(|w| w[1] > w[0]));
+    // τ = ωn t: one ratio for every row.
+    let omega_n = tau[0] / time[0];
+    assert!((omega_n - 3488.5).abs() < 1.0, "ωn = {omega_n}");
+    for (t, tau) in time.iter().zip(&tau) {
+        assert!((tau / t - omega_n).abs() <= 1e-9 * omega_n);
+    }
     let (header, rows) = read_csv(&dir.join("orbit_poincare.csv"));
-    assert_eq!(header, ["k", "X", "dX_dtau"]);
+    assert_eq!(header, ["k [1]", "X [1]", "dX_dtau [1]"]);
     assert_eq!(rows.len(), 64);
     let (header, rows) = read_csv(&dir.join("orbit_spectrum.csv"));
-    assert_eq!(header, ["order", "amplitude"]);
+    assert_eq!(header, ["order [1]", "amplitude [1]"]);
+    for name in [
+        "orbit_phase.csv",
+        "orbit_poincare.csv",
+        "orbit_spectrum.csv",
+    ] {
+        assert_convention(&dir.join(name), &[]);
+    }
     let order = column(&rows, 0);
     assert!(*order.last().unwrap() <= 5.0 && order.len() > 300);
     check_png(&dir.join("orbit.png"), (1500, 500));

@@ -31,6 +31,7 @@ fn orbit_with(name: &str, omega: f64, set: &[&str]) -> (OrbitReport, Vec<f64>, V
             ki: None,
             seed: None,
             set: set.iter().map(|s| s.to_string()).collect(),
+            allow_large: false,
         },
         sweep: sweep_args(),
         omega,
@@ -123,6 +124,7 @@ fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
                 ki: None,
                 seed: None,
                 set: vec!["T_mean=1.4e6".to_string()],
+                allow_large: false,
             },
             sweep: SweepArgs {
                 solver,

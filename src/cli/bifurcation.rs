@@ -2,7 +2,8 @@
 //! exponent and an objective motion class per Ω (the paper's Figures 7a, 9a, 11a).
 //!
 //! Files in `--out`:
-//! - `bifurcation.csv`: `Omega, k, X, dX_dtau`, one row per Poincaré point
+//! - `bifurcation.csv`: `Omega, k, X, dX_dtau` (all dimensionless, unit `1`; see
+//!   [`super::columns`]), one row per Poincaré point
 //!   (`k = 0..sampled−1`, at `t = (transient + k + 1) T`);
 //! - `bifurcation_summary.csv`: `Omega, lambda_per_period, lambda_per_second,
 //!   class, period` (`class` a [`Motion`] label; `period` its `n` for period-n
@@ -18,10 +19,11 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::analysis::classify::Motion;
-use crate::analysis::csv::{CsvWriter, Field};
+use crate::analysis::csv::Field;
 use crate::analysis::plot::{scatter_chart, Labels, Points};
 
-use super::common::{CommonArgs, GridArgs, LoadChoice, SweepArgs};
+use super::common::{check_size, CommonArgs, GridArgs, LoadChoice, SweepArgs};
+use super::output::OutputFiles;
 use super::sweep::{sweep, PointResult};
 use super::{io_error, CliError};
 
@@ -139,26 +141,32 @@ pub fn describe(sweep: &SweepArgs, ki: f64) -> String {
 
 /// Runs `bifurcation`.
 pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
-    let config = args.common.config()?;
+    let config = args
+        .common
+        .config("bifurcation", [], &args.sweep.reserved())?;
     let setup = args.sweep.setup(&config, true)?;
     let grid = args.grid.grid()?;
-    let out = &args.common.out;
-    let points_path = out.join("bifurcation.csv");
-    let summary_path = out.join("bifurcation_summary.csv");
-    let png_path = out.join("bifurcation.png");
-    let mut points_csv = CsvWriter::create(&points_path, &["Omega", "k", "X", "dX_dtau"])
-        .map_err(io_error(&points_path))?;
-    let mut summary_csv = CsvWriter::create(
-        &summary_path,
+    let points_header = ["Omega [1]", "k [1]", "X [1]", "dX_dtau [1]"];
+    check_size(
+        "bifurcation.csv",
+        grid.points as f64 * setup.sampled as f64,
+        points_header.len(),
+        "--points or --sampled",
+        args.common.allow_large,
+    )?;
+    let mut files = OutputFiles::begin(&args.common.out)?;
+    let (mut points_csv, points_path) = files.csv("bifurcation.csv", &points_header)?;
+    let (mut summary_csv, summary_path) = files.csv(
+        "bifurcation_summary.csv",
         &[
-            "Omega",
-            "lambda_per_period",
-            "lambda_per_second",
+            "Omega [1]",
+            "lambda_per_period [1]",
+            "lambda_per_second [1/s]",
             "class",
-            "period",
+            "period [1]",
         ],
-    )
-    .map_err(io_error(&summary_path))?;
+    )?;
+    let png = files.file("bifurcation.png")?;
     let per_omega = (PLOT_BUDGET / grid.points).clamp(1, setup.sampled);
     let (mut px, mut py, mut pc) = (Vec::new(), Vec::new(), Vec::new());
     let mut windows: Vec<Window> = Vec::new();
@@ -221,7 +229,7 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
         describe(&args.sweep, config.params.ki)
     );
     scatter_chart(
-        &png_path,
+        &png.temp,
         (1400, 800),
         Labels {
             title: &title,
@@ -240,6 +248,6 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
         points: grid.points,
         rows,
         windows,
-        files: vec![points_path, summary_path, png_path],
+        files: files.commit()?,
     })
 }

@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 
 use super::params::Config;
 use super::sweep::{Integration, LoadKind, OmegaGrid, SweepSetup};
-use super::{io_error, CliError};
+use super::CliError;
 
 /// Output directory and parameters, for every subcommand.
 #[derive(Args, Clone, Debug, PartialEq)]
@@ -15,36 +15,151 @@ pub struct CommonArgs {
     /// Directory for the CSV and PNG files (created if missing).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
-    /// Stiffness ratio ki = k̄rp / k̄sp (default 1.5).
-    #[arg(long)]
+    /// Stiffness ratio ki = k̄rp / k̄sp (default 1.5); the same as `--set ki=…`.
+    #[arg(long, allow_hyphen_values = true)]
     pub ki: Option<f64>,
-    /// Seed of the Weibull wind (default 1).
-    #[arg(long)]
+    /// Seed of the Weibull wind (default 1); the same as `--set seed=…`.
+    #[arg(long, allow_hyphen_values = true)]
     pub seed: Option<i32>,
-    /// Sets any FMU parameter by name, e.g. `--set zeta=0.03` (repeatable; applied
-    /// before --ki and --seed).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Sets any FMU parameter by name, e.g. `--set zeta=0.03` (repeatable; each
+    /// parameter at most once, counting --ki, --seed and --source).
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
+    /// Write CSV files larger than the size limit (about 1 GB each).
+    #[arg(long)]
+    pub allow_large: bool,
+}
+
+/// A parameter given on the command line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assignment {
+    /// The FMU parameter's name.
+    pub name: String,
+    /// Its value as text.
+    pub value: String,
+    /// How it was given (`--set ki=2`, `--ki 2`), for messages.
+    pub option: String,
+}
+
+impl Assignment {
+    /// A parameter given by the option `option` (e.g. `--source`) with `value`.
+    pub fn shorthand(name: &str, option: &str, value: impl std::fmt::Display) -> Assignment {
+        let value = value.to_string();
+        Assignment {
+            name: name.to_string(),
+            option: format!("{option} {value}"),
+            value,
+        }
+    }
+}
+
+/// A parameter a command sets itself, and how (for the message).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reserved {
+    pub name: &'static str,
+    pub instead: &'static str,
+}
+
+/// The `--set NAME=VALUE` assignments and the shorthand options of one command, in
+/// that order, under the one rule of the command line: each parameter is given at
+/// most once (by `--set` or by its option), and never one the command sets itself.
+pub fn assignments(
+    command: &str,
+    set: &[String],
+    shorthands: impl IntoIterator<Item = Assignment>,
+    reserved: &[Reserved],
+) -> Result<Vec<Assignment>, CliError> {
+    let mut all = Vec::new();
+    for text in set {
+        let (name, value) = text
+            .split_once('=')
+            .ok_or_else(|| CliError::Usage(format!("--set expects name=value, got '{text}'")))?;
+        all.push(Assignment {
+            name: name.trim().to_string(),
+            value: value.to_string(),
+            option: format!("--set {text}"),
+        });
+    }
+    all.extend(shorthands);
+    for (i, a) in all.iter().enumerate() {
+        if let Some(r) = reserved.iter().find(|r| r.name == a.name) {
+            return Err(CliError::Usage(format!(
+                "{}: {command} sets {} itself ({})",
+                a.option, r.name, r.instead
+            )));
+        }
+        if let Some(first) = all[..i].iter().find(|b| b.name == a.name) {
+            return Err(CliError::Usage(format!(
+                "{} is given twice ({} and {}); give it once",
+                a.name, first.option, a.option
+            )));
+        }
+    }
+    Ok(all)
 }
 
 impl CommonArgs {
-    /// The parameters: defaults, then every `--set`, then `--ki` and `--seed`,
-    /// validated as a whole. Also creates the output directory.
-    pub fn config(&self) -> Result<Config, CliError> {
+    /// The parameters: defaults, then every `--set`, `--ki`, `--seed` and the
+    /// command's own `shorthands` (see [`assignments`]), validated as a whole.
+    /// Creates nothing.
+    pub fn config(
+        &self,
+        command: &str,
+        shorthands: impl IntoIterator<Item = Assignment>,
+        reserved: &[Reserved],
+    ) -> Result<Config, CliError> {
+        let options = self
+            .ki
+            .map(|ki| Assignment::shorthand("ki", "--ki", ki))
+            .into_iter()
+            .chain(
+                self.seed
+                    .map(|s| Assignment::shorthand("seed", "--seed", s)),
+            )
+            .chain(shorthands);
         let mut c = Config::default();
-        for assignment in &self.set {
-            c.assign(assignment)?;
-        }
-        if let Some(ki) = self.ki {
-            c.params.ki = ki;
-        }
-        if let Some(seed) = self.seed {
-            c.params.seed = seed;
+        for a in assignments(command, &self.set, options, reserved)? {
+            c.set(&a.name, &a.value)?;
         }
         c.validate()?;
-        std::fs::create_dir_all(&self.out).map_err(io_error(&self.out))?;
         Ok(c)
     }
+}
+
+/// Largest CSV file a command writes unless `--allow-large` is given [bytes].
+pub const SIZE_LIMIT: f64 = 1e9;
+
+/// Bytes per CSV field assumed by the size estimate (a shortest round-trip double
+/// such as `-1.2345678901234567e-5` and its separator).
+pub const FIELD_BYTES: f64 = 20.0;
+
+/// Refuses a CSV file `name` of `rows` rows and `columns` columns estimated above
+/// [`SIZE_LIMIT`], unless `allow_large`; `reduce` names the options that set its size.
+pub fn check_size(
+    name: &str,
+    rows: f64,
+    columns: usize,
+    reduce: &str,
+    allow_large: bool,
+) -> Result<(), CliError> {
+    let bytes = rows * columns as f64 * FIELD_BYTES;
+    if bytes > SIZE_LIMIT && !allow_large {
+        return Err(CliError::Usage(format!(
+            "{name} would have {rows:.0} rows of {columns} columns, about {:.1} GB (limit \
+             {:.0} GB); reduce {reduce}, or pass --allow-large to write it anyway",
+            bytes / 1e9,
+            SIZE_LIMIT / 1e9
+        )));
+    }
+    Ok(())
+}
+
+/// Parses a whole number ≥ 0 (counts of steps, periods, points, threads), so that
+/// a negative value meets this message rather than clap's "unknown argument".
+pub fn count(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse::<usize>()
+        .map_err(|_| format!("expected a whole number ≥ 0, got '{text}'"))
 }
 
 /// The load of an Ω sweep.
@@ -73,34 +188,70 @@ pub struct SweepArgs {
     pub load: LoadChoice,
     /// Cyclic load: fluctuation frequency as a multiple of the mesh frequency (1: the
     /// stroboscopic section at the mesh period is a true Poincaré section).
-    #[arg(long, value_name = "F/F_MESH", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "F/F_MESH",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
     pub fluct_ratio: f64,
     /// Wind load: Weibull sample period in mesh periods, so that the wind varies
     /// within the run at every Ω (default: `wind_sample_period` in seconds, 1 s).
-    #[arg(long, value_name = "PERIODS")]
+    #[arg(long, value_name = "PERIODS", allow_hyphen_values = true)]
     pub wind_sample_periods: Option<f64>,
     /// Mesh periods discarded as transient at each Ω.
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, default_value_t = 300, value_parser = count, allow_hyphen_values = true)]
     pub transient: usize,
     /// Mesh periods sampled (Poincaré points, Lyapunov window, spectrum) at each Ω.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = count, allow_hyphen_values = true)]
     pub sampled: usize,
     /// Integrator.
     #[arg(long, value_enum, default_value = "rk4")]
     pub solver: SolverChoice,
     /// RK4 steps per mesh period (raised if a step would exceed `rk4_step`, and to a
     /// multiple of --samples-per-period).
-    #[arg(long, default_value_t = 128)]
+    #[arg(long, default_value_t = 128, value_parser = count, allow_hyphen_values = true)]
     pub steps_per_period: usize,
     /// Samples of x_sp1 per mesh period (orbit extent, phase portrait, spectra).
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = 32, value_parser = count, allow_hyphen_values = true)]
     pub samples_per_period: usize,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = count, allow_hyphen_values = true)]
     pub threads: Option<usize>,
 }
 
 impl SweepArgs {
+    /// The parameters a sweep sets itself (refused in `--set`).
+    pub fn reserved(&self) -> Vec<Reserved> {
+        let mut r = vec![
+            Reserved {
+                name: "load_source",
+                instead: "choose the load with --load",
+            },
+            Reserved {
+                name: "solver",
+                instead: "choose the integrator with --solver",
+            },
+            Reserved {
+                name: "omega_const",
+                instead: "the carrier speed follows Ω",
+            },
+        ];
+        if self.load == LoadChoice::Cyclic {
+            r.push(Reserved {
+                name: "cyclic_frequency",
+                instead: "from --fluct-ratio",
+            });
+        }
+        if self.wind_sample_periods.is_some() {
+            r.push(Reserved {
+                name: "wind_sample_period",
+                instead: "from --wind-sample-periods; leave that out to use this value",
+            });
+        }
+        r
+    }
+
     /// The sweep setup for the validated configuration `config`.
     pub fn setup(&self, config: &Config, lyapunov: bool) -> Result<SweepSetup, CliError> {
         let positive = |name: &str, v: f64| {
@@ -164,13 +315,13 @@ impl SweepArgs {
 #[derive(Args, Clone, Debug, PartialEq)]
 pub struct GridArgs {
     /// Smallest Ω.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     pub omega_min: f64,
     /// Largest Ω.
-    #[arg(long, default_value_t = 4.0)]
+    #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     pub omega_max: f64,
     /// Number of Ω values (equally spaced).
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, value_parser = count, allow_hyphen_values = true)]
     pub points: usize,
 }
 

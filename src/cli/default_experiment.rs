@@ -41,21 +41,18 @@ use crate::fmi::abi::{
     fmi2ComponentEnvironment, fmi2False, fmi2Real, fmi2Status, fmi2String, fmi2True, fmi2Type,
     fmi2ValueReference,
 };
-use crate::fmi::variables::{default_experiment, vr, Variables, GUID, VARIABLES};
+use crate::fmi::variables::{default_experiment, vr, Variables, GUID};
 use crate::load::{Region, TurbineCurve};
 use crate::model::modes::natural_frequencies;
 use crate::model::{Derived, PLANETS};
 use libloading::Library;
 
+use super::columns::{fmu_outputs, output_header};
+use super::output::OutputFiles;
 use super::package::{self, MODEL_DESCRIPTION_ENTRY};
+use super::progress::Progress;
 use super::reference::communication_points;
 use super::BoxError;
-
-/// Columns of `out/default_experiment.csv` after `time`: FMU output names.
-const COLUMNS: [&str; 18] = [
-    "v", "T_c", "omega_c", "x_sp1", "x_sp2", "x_sp3", "x_rp1", "x_rp2", "x_rp3", "F_sp1", "F_sp2",
-    "F_sp3", "F_rp1", "F_rp2", "F_rp3", "T_s", "omega_s", "f_mesh",
-];
 
 // The function types of `fmi2FunctionTypes.h` that are called here, in the C types of
 // `crate::fmi::abi` (the unit tests check them against the FMU's exports).
@@ -279,32 +276,25 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
     Ok(())
 }
 
-/// The recorded run: time and the [`COLUMNS`], one row per communication point.
+/// The recorded run: time and every FMU output ([`output_header`]), one row per
+/// communication point.
 struct Run {
-    rows: Vec<[f64; 19]>,
+    rows: Vec<Vec<f64>>,
     t_rated: f64,
     omega_rated: f64,
     wall_seconds: f64,
 }
 
-/// Runs the default experiment on the FMU binary at `binary`, writing the CSV.
-fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, BoxError> {
+/// Runs the default experiment on the FMU binary at `binary`, writing `csv`.
+fn simulate(
+    binary: &Path,
+    resources: &Path,
+    mut csv: CsvWriter<File>,
+    csv_path: &Path,
+) -> Result<Run, BoxError> {
     // SAFETY: the binary is the FMU packaged from this crate's cdylib.
     let api = unsafe { Api::load(binary)? };
-    let vrs = COLUMNS
-        .iter()
-        .map(|name| {
-            VARIABLES
-                .iter()
-                .find(|v| v.name == *name)
-                .map(|v| v.value_reference)
-                .ok_or_else(|| format!("the FMU has no output {name}"))
-        })
-        .collect::<Result<Vec<u32>, _>>()?;
-    let mut header = vec!["time"];
-    header.extend(COLUMNS);
-    let mut csv = CsvWriter::create(csv_path, &header)
-        .map_err(|e| format!("cannot create {}: {e}", csv_path.display()))?;
+    let vrs: Vec<u32> = fmu_outputs().map(|v| v.value_reference).collect();
 
     let start = default_experiment::START_TIME;
     let stop = default_experiment::STOP_TIME;
@@ -337,7 +327,7 @@ fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, Box
     let c = instance.component;
     let mut rows = Vec::new();
     let mut read = |t: f64| -> Result<(), BoxError> {
-        let mut row = [0.0; 19];
+        let mut row = vec![0.0; 1 + vrs.len()];
         row[0] = t;
         // SAFETY: `vrs` and `row[1..]` have the same length.
         check(
@@ -378,7 +368,9 @@ fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, Box
     }
     read(start)?;
     let mut t = start;
-    for next in communication_points(start, step, stop) {
+    let points: Vec<f64> = communication_points(start, step, stop).collect();
+    let progress = Progress::new("default experiment", "steps", points.len() as u64);
+    for next in points {
         // SAFETY: a live component in the state stepComplete.
         check(
             unsafe { (api.do_step)(c, t, next - t, fmi2True) },
@@ -386,7 +378,9 @@ fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, Box
         )?;
         t = next;
         read(t)?;
+        progress.inc(1);
     }
+    progress.finish();
     // SAFETY: a live component.
     check(unsafe { (api.terminate)(c) }, "fmi2Terminate")?;
     drop(instance);
@@ -401,15 +395,14 @@ fn simulate(binary: &Path, resources: &Path, csv_path: &Path) -> Result<Run, Box
     })
 }
 
-/// Column `name` of the run (`time` or one of [`COLUMNS`]).
+/// Column `name` of the run (`time` or an FMU output).
 fn column(run: &Run, name: &str) -> Vec<f64> {
     let i = if name == "time" {
         0
     } else {
-        1 + COLUMNS
-            .iter()
-            .position(|c| *c == name)
-            .expect("known column")
+        1 + fmu_outputs()
+            .position(|v| v.name == name)
+            .expect("an FMU output")
     };
     run.rows.iter().map(|r| r[i]).collect()
 }
@@ -581,21 +574,21 @@ fn summarise(run: &Run, fmu: &Path) -> String {
 
 /// `planetary-gear` without a subcommand: returns what it wrote and the summary.
 pub fn run() -> Result<String, BoxError> {
-    let packaged = package::package()?;
+    let packaged = package::package(&package::default_dir()?)?;
     let unpacked = packaged.path.with_extension("");
     unpack(&packaged.path, &unpacked)?;
     let binary: PathBuf = unpacked.join(&packaged.binary_entry);
-    let out = Path::new("out");
-    fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let csv = out.join("default_experiment.csv");
-    let png = out.join("default_experiment.png");
-    let run = simulate(&binary, &unpacked.join("resources"), &csv)?;
-    plot(&run, &png)?;
+    let mut files = OutputFiles::begin(Path::new("out"))?;
+    let (csv, csv_path) = files.csv("default_experiment.csv", &output_header())?;
+    let png = files.file("default_experiment.png")?;
+    let run = simulate(&binary, &unpacked.join("resources"), csv, &csv_path)?;
+    plot(&run, &png.temp)?;
+    files.commit()?;
     Ok(format!(
         "{}\nwrote {} and {}\n{}",
         package::describe(&packaged),
-        csv.display(),
-        png.display(),
+        csv_path.display(),
+        png.target.display(),
         summarise(&run, &packaged.path).trim_end()
     ))
 }

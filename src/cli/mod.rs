@@ -1,7 +1,8 @@
 //! The analysis command line: the library side of `planetary-gear`'s subcommands.
 //!
 //! Each subcommand has an argument struct (clap derive) and a `run` function that
-//! writes CSV and PNG files into `--out DIR` and returns a report whose `Display` is
+//! validates everything it was given before it creates any file, writes its CSV and
+//! PNG files into `--out DIR` and returns a report whose `Display` is
 //! the one-line summary the binary prints:
 //!
 //! - [`simulate`]: time histories of wind, carrier torque and speed, mesh
@@ -20,17 +21,24 @@
 //! - [`reference`]: the native core driven as an FMI host drives the FMU.
 //!
 //! Shared pieces: [`params`] (the one mapping of FMU parameter names to the model's
-//! parameters, for `--set name=value`), [`common`] (options shared by subcommands)
-//! and [`sweep`] (the per-Ω integration, Lyapunov exponent and classification, run
+//! parameters, for `--set name=value`), [`common`] (options shared by subcommands,
+//! the rule for parameters given twice, the size limit), [`inputs`] (input tables
+//! of `reference`, applied as fmpy applies them), [`output`] (every file is
+//! written to a temporary file and renamed on success), [`columns`] (the CSV column
+//! convention), [`progress`] (bar or plain lines on standard error) and [`sweep`] (the per-Ω integration, Lyapunov exponent and classification, run
 //! in parallel and streamed in Ω order). Dimensionless quantities are defined in
 //! [`sweep`].
 
 pub mod bifurcation;
+pub mod columns;
 pub mod common;
 pub mod default_experiment;
+pub mod inputs;
 pub mod orbit;
+pub mod output;
 pub mod package;
 pub mod params;
+pub mod progress;
 pub mod reference;
 pub mod simulate;
 pub mod spectrum3d;

@@ -1,8 +1,8 @@
 //! `orbit`: the motion at one Ω — phase portrait, Poincaré map and spectrum, with
 //! its class and largest Lyapunov exponent (the paper's Figures 8, 10, 12).
 //!
-//! Files in `--out`: `orbit_phase.csv` (`tau, X, dX_dtau` at every sample of the
-//! sampled window, `τ = ωn t`), `orbit_poincare.csv` (`k, X, dX_dtau` at
+//! Files in `--out`: `orbit_phase.csv` (`time, tau, X, dX_dtau` at every sample of
+//! the sampled window, `τ = ωn t`), `orbit_poincare.csv` (`k, X, dX_dtau` at
 //! `t = kT`), `orbit_spectrum.csv` (`order, amplitude`: the Hann-windowed amplitude
 //! spectrum of `X` up to `--max-order` orders of the mesh frequency) and `orbit.png`
 //! with the three panels side by side.
@@ -12,13 +12,14 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::analysis::classify::Motion;
-use crate::analysis::csv::CsvWriter;
 use crate::analysis::plot::{save_png, Labels, Panel, Points, Series};
 use crate::analysis::spectrum::amplitude_spectrum;
 use crate::model::Derived;
 
 use super::bifurcation::describe;
-use super::common::{CommonArgs, SweepArgs};
+use super::columns::TIME;
+use super::common::{check_size, CommonArgs, SweepArgs};
+use super::output::OutputFiles;
 use super::{io_error, CliError};
 
 /// Options of `orbit`.
@@ -29,10 +30,10 @@ pub struct OrbitArgs {
     #[command(flatten)]
     pub sweep: SweepArgs,
     /// Dimensionless mesh frequency Ω.
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, default_value_t = 1.5, allow_hyphen_values = true)]
     pub omega: f64,
     /// Highest order of the mesh frequency in the spectrum.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub max_order: f64,
 }
 
@@ -74,7 +75,7 @@ impl std::fmt::Display for OrbitReport {
 
 /// Runs `orbit`.
 pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
-    let config = args.common.config()?;
+    let config = args.common.config("orbit", [], &args.sweep.reserved())?;
     let derived = Derived::new(&config.params)?;
     let mut setup = args.sweep.setup(&config, true)?;
     setup.keep_series = true;
@@ -84,24 +85,36 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
             args.omega
         )));
     }
-    let r = setup.run_point(args.omega)?;
+    if !(args.max_order.is_finite() && args.max_order > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--max-order must be positive, got {}",
+            args.max_order
+        )));
+    }
     let m = setup.samples_per_period;
-    let out = &args.common.out;
+    let phase_header = [TIME, "tau [1]", "X [1]", "dX_dtau [1]"];
+    check_size(
+        "orbit_phase.csv",
+        setup.sampled as f64 * m as f64,
+        phase_header.len(),
+        "--sampled or --samples-per-period",
+        args.common.allow_large,
+    )?;
+    let r = setup.run_point(args.omega)?;
 
-    let phase_path = out.join("orbit_phase.csv");
-    let mut csv =
-        CsvWriter::create(&phase_path, &["tau", "X", "dX_dtau"]).map_err(io_error(&phase_path))?;
+    let mut files = OutputFiles::begin(&args.common.out)?;
+    let (mut csv, phase_path) = files.csv("orbit_phase.csv", &phase_header)?;
     let tau_start = setup.transient as f64 * r.period * derived.omega_n;
     let dtau = r.period * derived.omega_n / m as f64;
     for (j, p) in r.series.iter().enumerate() {
-        csv.write_values(&[tau_start + (j + 1) as f64 * dtau, p[0], p[1]])
+        let tau = tau_start + (j + 1) as f64 * dtau;
+        csv.write_values(&[tau / derived.omega_n, tau, p[0], p[1]])
             .map_err(io_error(&phase_path))?;
     }
     csv.finish().map_err(io_error(&phase_path))?;
 
-    let poincare_path = out.join("orbit_poincare.csv");
-    let mut csv = CsvWriter::create(&poincare_path, &["k", "X", "dX_dtau"])
-        .map_err(io_error(&poincare_path))?;
+    let (mut csv, poincare_path) =
+        files.csv("orbit_poincare.csv", &["k [1]", "X [1]", "dX_dtau [1]"])?;
     for (k, p) in r.poincare.iter().enumerate() {
         csv.write_values(&[k as f64, p[0], p[1]])
             .map_err(io_error(&poincare_path))?;
@@ -119,9 +132,8 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         &spectrum.frequencies[..shown],
         &spectrum.amplitudes[..shown],
     );
-    let spectrum_path = out.join("orbit_spectrum.csv");
-    let mut csv = CsvWriter::create(&spectrum_path, &["order", "amplitude"])
-        .map_err(io_error(&spectrum_path))?;
+    let (mut csv, spectrum_path) =
+        files.csv("orbit_spectrum.csv", &["order [1]", "amplitude [1]"])?;
     for (o, a) in orders.iter().zip(amplitudes) {
         csv.write_values(&[*o, *a])
             .map_err(io_error(&spectrum_path))?;
@@ -158,9 +170,9 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         describe(&args.sweep, config.params.ki)
     );
     let map_title = format!("(b) Poincaré map (t = kT): {motion}, λT = {lyapunov:.3}");
-    let png_path = out.join("orbit.png");
+    let png = files.file("orbit.png")?;
     save_png(
-        &png_path,
+        &png.temp,
         (1800, 600),
         (1, 3),
         &[
@@ -213,6 +225,6 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         lyapunov_per_second: r.lyapunov_per_second().unwrap_or(f64::NAN),
         peak_order,
         peak_amplitude,
-        files: vec![phase_path, poincare_path, spectrum_path, png_path],
+        files: files.commit()?,
     })
 }

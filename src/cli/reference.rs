@@ -19,24 +19,29 @@
 //! - before each step the inputs that apply at `t_k` are passed to the core, which
 //!   then advances to `t_{k+1}`; the outputs are read as `fmi2GetReal` reads them.
 //!
-//! Inputs file (`--inputs`): CSV with a header `time,<input>,…` naming any of the
-//! FMU's inputs (`T_in`, `omega_in`, `v_wind`, `T_gen`). Inputs are piecewise constant:
-//! the step starting at `t_k` uses the last row whose time is at or before `t_k` (the
-//! row at `t_k` itself when there is one); before the first row the start values hold.
+//! Inputs file (`--inputs`): see [`super::inputs`]; the values are those fmpy
+//! applies from the same table (linear interpolation, steps at repeated times).
+//! `--source` is the same as `--set load_source=…`; a parameter given twice is
+//! refused (the rule of every subcommand, [`super::common::assignments`]).
 //!
-//! Output (`--out`): `time` and every output of the FMU (in the order of the model
-//! description) at every communication point, the start time included, with
-//! shortest round-trip numbers (bit-exact when parsed back).
+//! Output: `--out DIR/reference.csv`, `time` and every output of the FMU (in the
+//! order of the model description, [`super::columns`]) at every communication
+//! point, the start time included, with shortest round-trip numbers (bit-exact when
+//! parsed back).
 
 use std::fs;
 use std::path::PathBuf;
 
-use crate::analysis::csv::CsvWriter;
 use crate::fmi::instance::{same_time, Clock};
-use crate::fmi::variables::{Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES};
+use crate::fmi::variables::{Phase, Variables};
 use crate::simulation::Simulation;
 
-use super::params::{set_by_name, variable};
+use super::columns::{output_header, output_row};
+use super::common::{assignments, check_size, Assignment};
+use super::inputs::InputSignals;
+use super::output::OutputFiles;
+use super::params::set_by_name;
+use super::progress::Progress;
 use super::BoxError;
 
 /// Command-line arguments of `reference`.
@@ -44,25 +49,31 @@ use super::BoxError;
 pub struct Args {
     /// Load source: an item name of the enumeration LoadSource (weibull_wind,
     /// wind_input, torque_input, speed_input, torque_speed_input, cyclic, coupled) or
-    /// its value 1..7 [default: the start value, weibull_wind].
+    /// its value 1..7; the same as `--set load_source=…` [default: the start value,
+    /// weibull_wind].
     #[arg(long, value_name = "NAME")]
     pub source: Option<String>,
     /// Stop time [s] (the start time is 0).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub stop: f64,
     /// Communication step size H [s].
-    #[arg(long, value_name = "H")]
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
     pub step: f64,
-    /// Set an FMU parameter or input by name before initialisation (repeatable);
-    /// enumerations take an item name or value.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Set an FMU parameter or input by name before initialisation (repeatable, each
+    /// name at most once); enumerations take an item name or value.
+    #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
-    /// CSV of input signals: columns time and any of T_in, omega_in, v_wind, T_gen.
+    /// CSV of input signals: columns time and any of T_in, omega_in, v_wind, T_gen
+    /// (separated by `,` or `;`, units in the header allowed), interpolated as fmpy
+    /// does.
     #[arg(long, value_name = "FILE.csv")]
     pub inputs: Option<PathBuf>,
-    /// Where to write the outputs (CSV).
-    #[arg(long, value_name = "FILE.csv")]
+    /// Directory for reference.csv (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
+    /// Write a CSV file larger than the size limit (about 1 GB).
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 /// The communication points after `start` of a host that steps by `step` up to
@@ -87,181 +98,119 @@ pub fn communication_points(start: f64, step: f64, stop: f64) -> impl Iterator<I
     })
 }
 
-/// Piecewise-constant input signals read from a CSV file.
-#[derive(Debug, Default)]
-pub struct InputSignals {
-    columns: Vec<&'static VariableInfo>,
-    /// Rows by increasing time: the time and one value per column.
-    rows: Vec<(f64, Vec<f64>)>,
-    /// Rows already reached by [`InputSignals::apply`].
-    next: usize,
+/// A validated run: the simulation at the start time, its variables and inputs, and
+/// the communication points.
+pub struct Run {
+    variables: Variables,
+    inputs: Option<InputSignals>,
+    simulation: Simulation,
 }
 
-impl InputSignals {
-    /// Parses `time,<input>,…` CSV text.
-    pub fn parse(text: &str) -> Result<InputSignals, BoxError> {
-        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-        let header = lines.next().ok_or("the inputs file is empty")?;
-        let mut names = header.split(',').map(str::trim);
-        if names.next() != Some("time") {
-            return Err("the first column of the inputs file must be `time`".into());
+impl Run {
+    /// Checks the step and stop time and builds the simulation from `variables`
+    /// (whose parameters it validates) with the inputs at the start time.
+    pub fn new(
+        mut variables: Variables,
+        inputs: Option<InputSignals>,
+        stop: f64,
+        step: f64,
+    ) -> Result<Run, BoxError> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(format!("--step must be a positive number of seconds, got {step}").into());
         }
-        let columns = names
-            .map(|name| {
-                let v = variable(name)?;
-                if v.causality != Causality::Input || v.var_type != VariableType::Real {
-                    return Err(format!("`{name}` is not a Real input of the FMU").into());
-                }
-                Ok(v)
-            })
-            .collect::<Result<Vec<_>, BoxError>>()?;
-        let mut rows: Vec<(f64, Vec<f64>)> = Vec::new();
-        for (i, line) in lines.enumerate() {
-            let row = i + 2;
-            let values = line
-                .split(',')
-                .map(|f| f.trim().parse::<f64>())
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| format!("inputs file, line {row}: {e}"))?;
-            if values.len() != columns.len() + 1 {
-                return Err(format!(
-                    "inputs file, line {row}: {} fields, the header has {}",
-                    values.len(),
-                    columns.len() + 1
-                )
-                .into());
-            }
-            let time = values[0];
-            if !time.is_finite() {
-                return Err(format!("inputs file, line {row}: time {time} is not finite").into());
-            }
-            if rows.last().is_some_and(|(last, _)| time <= *last) {
-                return Err(
-                    format!("inputs file, line {row}: times must increase ({time})").into(),
-                );
-            }
-            rows.push((time, values[1..].to_vec()));
+        if !(stop.is_finite() && stop >= 0.0) {
+            return Err(format!("--stop must be a number of seconds ≥ 0, got {stop}").into());
         }
-        Ok(InputSignals {
-            columns,
-            rows,
-            next: 0,
+        let start = 0.0;
+        if let Some(inputs) = &inputs {
+            inputs.apply(start, &mut variables, Phase::Initialization)?;
+        }
+        let simulation = Simulation::new(
+            variables.params.clone(),
+            variables.settings,
+            variables.inputs,
+            start,
+        )?;
+        Ok(Run {
+            variables,
+            inputs,
+            simulation,
         })
     }
 
-    /// Sets the inputs that apply from `t` on (calls must come with increasing `t`).
-    pub fn apply(
-        &mut self,
-        t: f64,
-        variables: &mut Variables,
-        phase: Phase,
+    /// Runs to the last of the communication points `points`, calling `record` with
+    /// the time and the simulation's outputs at the start and at every point.
+    pub fn execute(
+        mut self,
+        points: impl Iterator<Item = f64>,
+        progress: &Progress,
+        mut record: impl FnMut(f64, &crate::model::Outputs) -> Result<(), BoxError>,
     ) -> Result<(), BoxError> {
-        let mut current = None;
-        while let Some((time, values)) = self.rows.get(self.next) {
-            if !(*time <= t || same_time(*time, t)) {
-                break;
+        let mut t = 0.0;
+        record(t, &self.simulation.outputs())?;
+        for target in points {
+            if let Some(inputs) = &self.inputs {
+                inputs.apply(t, &mut self.variables, Phase::Running)?;
             }
-            current = Some(values);
-            self.next += 1;
-        }
-        for (v, &x) in self.columns.iter().zip(current.into_iter().flatten()) {
-            variables.set_real(v.value_reference, x, phase)?;
+            self.simulation.set_inputs(self.variables.inputs);
+            self.simulation.advance_to(target)?;
+            t = target;
+            record(t, &self.simulation.outputs())?;
+            progress.inc(1);
         }
         Ok(())
     }
 }
 
-/// The FMU's outputs, in the order of the model description.
-pub fn outputs() -> impl Iterator<Item = &'static VariableInfo> {
-    VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-}
-
-/// Runs the core from 0 to `stop` with communication step `step`, calling `record`
-/// with the time and the outputs (in the order of [`outputs`]) at every communication
-/// point.
-pub fn simulate(
-    mut variables: Variables,
-    mut inputs: InputSignals,
-    stop: f64,
-    step: f64,
-    mut record: impl FnMut(f64, &[f64]) -> Result<(), BoxError>,
-) -> Result<(), BoxError> {
-    if !(step.is_finite() && step > 0.0) {
-        return Err(format!("the step size must be > 0, not {step}").into());
-    }
-    if !(stop.is_finite() && stop >= 0.0) {
-        return Err(format!("the stop time must be ≥ 0, not {stop}").into());
-    }
-    let start = 0.0;
-    inputs.apply(start, &mut variables, Phase::Initialization)?;
-    let mut simulation = Simulation::new(
-        variables.params.clone(),
-        variables.settings,
-        variables.inputs,
-        start,
-    )?;
-    let vrs: Vec<u32> = outputs().map(|v| v.value_reference).collect();
-    let mut row = vec![0.0; vrs.len()];
-    let read = |variables: &Variables, simulation: &Simulation, row: &mut [f64]| {
-        let outputs = simulation.outputs();
-        let derived = simulation.model().derived();
-        for (slot, &vr) in row.iter_mut().zip(&vrs) {
-            *slot = variables.get_real(vr, Some(&outputs), Some(derived))?;
-        }
-        Ok::<(), BoxError>(())
-    };
-    read(&variables, &simulation, &mut row)?;
-    record(start, &row)?;
-    let mut t = start;
-    for target in communication_points(start, step, stop) {
-        inputs.apply(t, &mut variables, Phase::Running)?;
-        simulation.set_inputs(variables.inputs);
-        simulation.advance_to(target)?;
-        t = target;
-        read(&variables, &simulation, &mut row)?;
-        record(t, &row)?;
-    }
-    Ok(())
-}
-
 /// `planetary-gear reference`: runs and returns what it wrote.
 pub fn run(args: &Args) -> Result<String, BoxError> {
+    let source = args
+        .source
+        .iter()
+        .map(|s| Assignment::shorthand("load_source", "--source", s));
     let mut variables = Variables::default();
-    if let Some(source) = &args.source {
-        set_by_name(&mut variables, "load_source", source, Phase::Instantiated)?;
-    }
-    for assignment in &args.set {
-        let (name, value) = assignment
-            .split_once('=')
-            .ok_or_else(|| format!("--set {assignment}: expected NAME=VALUE"))?;
-        set_by_name(&mut variables, name.trim(), value, Phase::Instantiated)?;
+    for a in assignments("reference", &args.set, source, &[])? {
+        set_by_name(&mut variables, &a.name, &a.value, Phase::Instantiated)?;
     }
     let inputs = match &args.inputs {
-        Some(path) => InputSignals::parse(
+        Some(path) => Some(InputSignals::parse(
             &fs::read_to_string(path)
                 .map_err(|e| format!("cannot read {}: {e}", path.display()))?,
-        )?,
-        None => InputSignals::default(),
+        )?),
+        None => None,
     };
-    let mut header = vec!["time"];
-    header.extend(outputs().map(|v| v.name));
-    let mut csv = CsvWriter::create(&args.out, &header)
-        .map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
-    let mut values = Vec::with_capacity(header.len());
-    simulate(variables, inputs, args.stop, args.step, |t, row| {
-        values.clear();
-        values.push(t);
-        values.extend_from_slice(row);
-        Ok(csv.write_values(&values)?)
+    let source = variables.params.load_source;
+    let run = Run::new(variables, inputs, args.stop, args.step)?;
+    let header = output_header();
+    check_size(
+        "reference.csv",
+        (args.stop / args.step).ceil() + 1.0,
+        header.len(),
+        "--stop or raise --step",
+        args.allow_large,
+    )?;
+    let points: Vec<f64> = communication_points(0.0, args.step, args.stop).collect();
+    if let Some(inputs) = &run.inputs {
+        for warning in inputs.check(source, args.stop, &points)? {
+            eprintln!("warning: {warning}");
+        }
+    }
+    let mut files = OutputFiles::begin(&args.out)?;
+    let (mut csv, path) = files.csv("reference.csv", &header)?;
+    let progress = Progress::new("reference", "steps", points.len() as u64);
+    let mut row = Vec::with_capacity(header.len());
+    run.execute(points.into_iter(), &progress, |t, outputs| {
+        output_row(t, outputs, &mut row);
+        Ok(csv.write_values(&row)?)
     })?;
+    progress.finish();
     let rows = csv.rows();
     csv.finish()
-        .map_err(|e| format!("cannot write {}: {e}", args.out.display()))?;
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    files.commit()?;
     Ok(format!(
         "wrote {} ({rows} communication points)",
-        args.out.display()
+        path.display()
     ))
 }
 
@@ -281,27 +230,5 @@ mod tests {
         let points: Vec<f64> = communication_points(0.0, 0.3, 1.0).collect();
         assert_eq!(points, [0.3, 2.0 * 0.3, 3.0 * 0.3, 1.0]);
         assert_eq!(communication_points(0.0, 0.1, 0.0).count(), 0);
-    }
-
-    #[test]
-    fn inputs_are_piecewise_constant_from_their_row_on() {
-        let mut signals = InputSignals::parse("time,v_wind,T_in\n0,5,1\n0.02,6,2\n").unwrap();
-        let mut v = Variables::default();
-        let start = v.inputs;
-        signals.apply(0.0, &mut v, Phase::Running).unwrap();
-        assert_eq!((v.inputs.v_wind, v.inputs.t_in), (5.0, 1.0));
-        assert_eq!(v.inputs.omega_in, start.omega_in);
-        signals.apply(0.01, &mut v, Phase::Running).unwrap();
-        assert_eq!(v.inputs.v_wind, 5.0);
-        signals.apply(0.02, &mut v, Phase::Running).unwrap();
-        assert_eq!((v.inputs.v_wind, v.inputs.t_in), (6.0, 2.0));
-    }
-
-    #[test]
-    fn inputs_file_errors_are_named() {
-        assert!(InputSignals::parse("t,v_wind\n").is_err());
-        assert!(InputSignals::parse("time,k_sp\n0,1\n").is_err());
-        assert!(InputSignals::parse("time,v_wind\n0,1\n0,2\n").is_err());
-        assert!(InputSignals::parse("time,v_wind\n0\n").is_err());
     }
 }

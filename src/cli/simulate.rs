@@ -1,8 +1,8 @@
 //! `simulate`: time histories of any load source, and the turbine curves.
 //!
-//! Writes `simulate.csv` (one row per output step: time, wind speed in use, carrier
-//! and sun torque and speed, mesh frequency, the six relative mesh displacements and
-//! the six mesh forces) with `simulate.png` (wind speed, carrier torque, carrier
+//! Writes `simulate.csv` (one row per output step: `time` and every FMU output in
+//! the model description's order, the columns of `reference` and of an fmpy result;
+//! see [`super::columns`]) with `simulate.png` (wind speed, carrier torque, carrier
 //! speed, first sun– and ring–planet displacement and force), and `turbine.csv` /
 //! `turbine.png` (carrier torque, speed and power against the wind speed). With
 //! `--duration 600` and `--duration 120` these are the paper's Figures 2, 4 and 6;
@@ -24,13 +24,15 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::analysis::csv::CsvWriter;
 use crate::analysis::plot::{save_png, Labels, Panel, Series};
 use crate::load::{LoadInputs, TurbineCurve, WindField};
-use crate::model::{LoadSource, Outputs, PLANETS};
+use crate::model::{LoadSource, Outputs};
 use crate::simulation::Simulation;
 
-use super::common::CommonArgs;
+use super::columns::{column, output_header, output_row};
+use super::common::{check_size, Assignment, CommonArgs};
+use super::output::OutputFiles;
+use super::progress::Progress;
 use super::{io_error, CliError};
 
 /// Buckets of the plotted envelope (each contributes its minimum and maximum).
@@ -41,15 +43,16 @@ pub const PLOT_BUCKETS: usize = 600;
 pub struct SimulateArgs {
     #[command(flatten)]
     pub common: CommonArgs,
-    /// Load source by its FMU name: weibull_wind, wind_input, torque_input,
-    /// speed_input, torque_speed_input, cyclic, coupled.
-    #[arg(long, default_value = "weibull_wind")]
-    pub source: String,
+    /// Load source by its FMU name (weibull_wind, wind_input, torque_input,
+    /// speed_input, torque_speed_input, cyclic, coupled) or value; the same as
+    /// `--set load_source=…` [default: weibull_wind].
+    #[arg(long, value_name = "NAME")]
+    pub source: Option<String>,
     /// Simulated time [s].
-    #[arg(long, default_value_t = 120.0)]
+    #[arg(long, default_value_t = 120.0, allow_hyphen_values = true)]
     pub duration: f64,
     /// Output sampling interval [s].
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub dt: f64,
 }
 
@@ -179,25 +182,30 @@ impl Envelope {
 
 /// Runs `simulate`.
 pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
-    let source = LoadSource::from_name(&args.source).ok_or_else(|| {
-        let names: Vec<&str> = LoadSource::ALL.iter().map(|s| s.name()).collect();
-        CliError::Usage(format!(
-            "unknown --source '{}'; sources are: {}",
-            args.source,
-            names.join(", ")
-        ))
-    })?;
-    if !(args.duration.is_finite() && args.duration > 0.0 && args.dt > 0.0 && args.dt.is_finite()) {
-        return Err(CliError::Usage(format!(
-            "--duration and --dt must be positive, got {} and {}",
-            args.duration, args.dt
-        )));
-    }
-    let mut config = args.common.config()?;
-    config.params.load_source = source;
+    let source = args
+        .source
+        .iter()
+        .map(|s| Assignment::shorthand("load_source", "--source", s));
+    let config = args.common.config("simulate", source, &[])?;
+    let source = config.params.load_source;
     let derived = config.validate()?;
-    let out = &args.common.out;
-    let steps = (args.duration / args.dt).round().max(1.0) as usize;
+    for (name, v) in [("duration", args.duration), ("dt", args.dt)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CliError::Usage(format!(
+                "--{name} must be a positive number of seconds, got {v}"
+            )));
+        }
+    }
+    let header = output_header();
+    let steps = (args.duration / args.dt).round().max(1.0);
+    check_size(
+        "simulate.csv",
+        steps + 1.0,
+        header.len(),
+        "--duration or raise --dt",
+        args.common.allow_large,
+    )?;
+    let steps = steps as usize;
 
     let probe_wind = WindField::new(
         config.params.seed as u32 as u64,
@@ -209,35 +217,30 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
     let inputs = |t: f64| inputs_at(source, &probe_wind, &curve, derived.ratio, t);
     let mut sim = Simulation::new(config.params.clone(), config.solver, inputs(0.0), 0.0)?;
 
-    let csv_path = out.join("simulate.csv");
-    let mut header = vec!["t", "v", "T_c", "omega_c", "T_s", "omega_s", "f_mesh"];
-    let names: Vec<String> = ["x_sp", "x_rp", "F_sp", "F_rp"]
-        .iter()
-        .flat_map(|q| (1..=PLANETS).map(move |i| format!("{q}{i}")))
-        .collect();
-    header.extend(names.iter().map(String::as_str));
-    let mut csv = CsvWriter::create(&csv_path, &header).map_err(io_error(&csv_path))?;
+    let mut files = OutputFiles::begin(&args.common.out)?;
+    let (mut csv, csv_path) = files.csv("simulate.csv", &header)?;
     let mut envelope = Envelope::new(steps + 1);
+    let progress = Progress::new("simulate", "steps", steps as u64);
+    let mut row = Vec::with_capacity(header.len());
     for n in 0..=steps {
         let t = n as f64 * args.dt;
         if n > 0 {
             sim.set_inputs(inputs((n - 1) as f64 * args.dt));
             sim.advance_to(t)
                 .map_err(|e| CliError::Solver(format!("simulate: {e}")))?;
+            progress.inc(1);
         }
         let o = sim.outputs();
-        let mut row = vec![t, o.v, o.t_c, o.omega_c, o.t_s, o.omega_s, o.f_mesh];
-        for q in [o.x_sp, o.x_rp, o.f_sp, o.f_rp] {
-            row.extend(q);
-        }
+        output_row(t, &o, &mut row);
         csv.write_values(&row).map_err(io_error(&csv_path))?;
         envelope.push(t, plotted(&o));
     }
+    progress.finish();
     envelope.flush(steps as f64 * args.dt);
     let rows = csv.rows();
     csv.finish().map_err(io_error(&csv_path))?;
 
-    let png_path = out.join("simulate.png");
+    let png = files.file("simulate.png")?;
     let e = &envelope;
     let series = |c: usize, name: &'static str| Series {
         name,
@@ -290,26 +293,29 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
             series: &force,
         },
     ];
-    save_png(&png_path, (1000, 900), (3, 2), &panels)?;
+    save_png(&png.temp, (1000, 900), (3, 2), &panels)?;
 
-    let (turbine_csv, turbine_png) = turbine_curves(&curve, &args.common.out)?;
+    turbine_curves(&curve, &mut files)?;
     Ok(SimulateReport {
         source,
         rows,
         duration: args.duration,
-        files: vec![csv_path, png_path, turbine_csv, turbine_png],
+        files: files.commit()?,
     })
 }
 
-/// Writes `turbine.csv` (v, T_c, omega_c, P, region from 0 to 30 m/s in 0.05 m/s
-/// steps) and `turbine.png` (torque and speed against wind speed).
-fn turbine_curves(
-    curve: &TurbineCurve,
-    out: &std::path::Path,
-) -> Result<(PathBuf, PathBuf), CliError> {
-    let csv_path = out.join("turbine.csv");
-    let mut csv = CsvWriter::create(&csv_path, &["v", "T_c", "omega_c", "P", "region"])
-        .map_err(io_error(&csv_path))?;
+/// Writes `turbine.csv` (wind speed, carrier torque, speed and power, region from 0
+/// to 30 m/s in 0.05 m/s steps) and `turbine.png` (torque and speed against wind
+/// speed).
+fn turbine_curves(curve: &TurbineCurve, files: &mut OutputFiles) -> Result<(), CliError> {
+    let header = [
+        column("v", "m/s"),
+        column("T_c", "N.m"),
+        column("omega_c", "rad/s"),
+        column("P", "W"),
+        column("region", "1"),
+    ];
+    let (mut csv, csv_path) = files.csv("turbine.csv", &header)?;
     let (mut v, mut torque, mut speed) = (Vec::new(), Vec::new(), Vec::new());
     for j in 0..=600 {
         let w = j as f64 * 0.05;
@@ -327,7 +333,7 @@ fn turbine_curves(
         speed.push(omega_c * 30.0 / std::f64::consts::PI);
     }
     csv.finish().map_err(io_error(&csv_path))?;
-    let png_path = out.join("turbine.png");
+    let png = files.file("turbine.png")?;
     let panels = [
         Panel::Lines {
             labels: Labels {
@@ -354,6 +360,6 @@ fn turbine_curves(
             }],
         },
     ];
-    save_png(&png_path, (1200, 500), (1, 2), &panels)?;
-    Ok((csv_path, png_path))
+    save_png(&png.temp, (1200, 500), (1, 2), &panels)?;
+    Ok(())
 }

@@ -10,7 +10,8 @@
 //! the largest amplitude inside it, so the output per Ω has a fixed size.
 //!
 //! Files: `spectrum3d.csv`, long (`Omega, order, amplitude`) or wide (`Omega`, then
-//! one column per bin named `A_<order>`), and `spectrum3d.png`, a heat map of the
+//! one column per bin named `A_<order>`), all dimensionless (unit `1`, see
+//! [`super::columns`]), and `spectrum3d.png`, a heat map of the
 //! amplitude (log colour scale) over Ω and order. The heat map has at most
 //! [`MAX_COLUMNS`] columns; larger grids are merged by taking the maximum over
 //! neighbouring Ω, so memory is bounded whatever the grid size.
@@ -19,12 +20,13 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
-use crate::analysis::csv::CsvWriter;
 use crate::analysis::plot::{heat_map, Grid, Labels};
 use crate::analysis::spectrum::amplitude_spectrum;
 
 use super::bifurcation::describe;
-use super::common::{CommonArgs, GridArgs, SweepArgs};
+use super::columns::column;
+use super::common::{check_size, CommonArgs, GridArgs, SweepArgs};
+use super::output::OutputFiles;
 use super::sweep::{sweep, PointResult};
 use super::{io_error, CliError};
 
@@ -50,16 +52,16 @@ pub struct Spectrum3dArgs {
     #[command(flatten)]
     pub grid: GridArgs,
     /// Highest order of the mesh frequency shown.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub max_order: f64,
     /// Width of the order bins.
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
     pub order_step: f64,
     /// CSV layout.
     #[arg(long, value_enum, default_value = "long")]
     pub format: CsvLayout,
     /// Decades of the colour scale below the largest amplitude.
-    #[arg(long, default_value_t = 4.0)]
+    #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     pub decades: f64,
 }
 
@@ -102,7 +104,9 @@ pub fn binned_spectrum(x: &[f64], per_period: usize, step: f64, bins: usize) -> 
 
 /// Runs `spectrum3d`.
 pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
-    let config = args.common.config()?;
+    let config = args
+        .common
+        .config("spectrum3d", [], &args.sweep.reserved())?;
     let mut setup = args.sweep.setup(&config, false)?;
     setup.keep_series = true;
     let grid = args.grid.grid()?;
@@ -112,18 +116,38 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
             args.order_step, args.max_order
         )));
     }
+    if !(args.decades.is_finite() && args.decades > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--decades must be positive, got {}",
+            args.decades
+        )));
+    }
     let bins = (args.max_order / args.order_step).round() as usize + 1;
     let orders: Vec<f64> = (0..bins).map(|j| j as f64 * args.order_step).collect();
-    let csv_path = args.common.out.join("spectrum3d.csv");
-    let png_path = args.common.out.join("spectrum3d.png");
-    let wide_header: Vec<String> = orders.iter().map(|o| format!("A_{o:.4}")).collect();
-    let header: Vec<&str> = match args.format {
-        CsvLayout::Long => vec!["Omega", "order", "amplitude"],
-        CsvLayout::Wide => std::iter::once("Omega")
-            .chain(wide_header.iter().map(String::as_str))
+    let header: Vec<String> = match args.format {
+        CsvLayout::Long => vec![
+            "Omega [1]".into(),
+            "order [1]".into(),
+            "amplitude [1]".into(),
+        ],
+        CsvLayout::Wide => std::iter::once("Omega [1]".to_string())
+            .chain(orders.iter().map(|o| column(&format!("A_{o:.4}"), "1")))
             .collect(),
     };
-    let mut csv = CsvWriter::create(&csv_path, &header).map_err(io_error(&csv_path))?;
+    let rows = match args.format {
+        CsvLayout::Long => grid.points as f64 * bins as f64,
+        CsvLayout::Wide => grid.points as f64,
+    };
+    check_size(
+        "spectrum3d.csv",
+        rows,
+        header.len(),
+        "--points, --max-order or raise --order-step",
+        args.common.allow_large,
+    )?;
+    let mut files = OutputFiles::begin(&args.common.out)?;
+    let (mut csv, csv_path) = files.csv("spectrum3d.csv", &header)?;
+    let png = files.file("spectrum3d.png")?;
     let columns = grid.points.min(MAX_COLUMNS);
     let mut column_omega = vec![f64::NAN; columns];
     let mut heat = vec![0.0_f64; columns * bins];
@@ -170,7 +194,7 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
         describe(&args.sweep, config.params.ki)
     );
     heat_map(
-        &png_path,
+        &png.temp,
         (1400, 800),
         Labels {
             title: &title,
@@ -189,6 +213,6 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
         points: grid.points,
         bins,
         rows,
-        files: vec![csv_path, png_path],
+        files: files.commit()?,
     })
 }

@@ -49,9 +49,7 @@
 //! window) as the reference size.
 
 use std::f64::consts::PI;
-use std::io::IsTerminal;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::analysis::classify::{classify, ClassifyParams, Motion};
@@ -63,6 +61,7 @@ use crate::model::dynamics::index;
 use crate::model::{Derived, LoadSource, Params, State, PLANETS};
 use crate::simulation::{Simulation, SolverKind, SolverSettings};
 
+use super::progress::Progress;
 use super::CliError;
 
 /// Mesh periods of the Lyapunov alignment, taken from the end of the transient.
@@ -492,20 +491,6 @@ impl SweepSetup {
     }
 }
 
-/// A progress bar over `len` Ω values on stderr, hidden when stderr is not a terminal.
-fn progress(len: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(len as u64);
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} Ω  {elapsed_precise} (eta {eta})")
-    {
-        bar.set_style(style);
-    }
-    bar
-}
-
 /// Runs `setup` at every Ω of `grid` on `threads` worker threads (all cores if
 /// `None`), in chunks of a few Ω per thread: each chunk is integrated in parallel,
 /// `map`ped (in parallel, e.g. to a spectrum) and handed to `consume` in Ω order
@@ -522,7 +507,7 @@ pub fn sweep<T: Send>(
         .build()
         .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
     let chunk = 8 * pool.current_num_threads();
-    let bar = progress(grid.points);
+    let bar = Progress::new("Ω sweep", "Ω", grid.points as u64);
     for start in (0..grid.points).step_by(chunk) {
         let end = (start + chunk).min(grid.points);
         let results: Vec<Result<T, CliError>> = pool.install(|| {
@@ -539,6 +524,6 @@ pub fn sweep<T: Send>(
             consume(i, r?)?;
         }
     }
-    bar.finish_and_clear();
+    bar.finish();
     Ok(())
 }

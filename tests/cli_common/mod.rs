@@ -33,6 +33,42 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     (header, rows)
 }
 
+/// Checks the column convention of every CSV the command line writes: each header
+/// field is `name [unit]` with a non-empty name and unit (`text_columns` excepted,
+/// which carry no unit), no name twice; returns the names without units.
+pub fn assert_convention(path: &Path, text_columns: &[&str]) -> Vec<String> {
+    let (header, _) = read_csv(path);
+    let mut names = Vec::new();
+    for field in &header {
+        let name = if text_columns.contains(&field.as_str()) {
+            field.as_str()
+        } else {
+            let (name, unit) = field
+                .strip_suffix(']')
+                .and_then(|f| f.split_once(" ["))
+                .unwrap_or_else(|| panic!("{}: `{field}` is not `name [unit]`", path.display()));
+            assert!(
+                !name.is_empty() && !unit.is_empty(),
+                "{}: `{field}`",
+                path.display()
+            );
+            assert!(
+                !name.contains(' ') && !unit.contains(' '),
+                "{}: `{field}`",
+                path.display()
+            );
+            name
+        };
+        assert!(
+            !names.iter().any(|n| n == name),
+            "{}: {name} twice",
+            path.display()
+        );
+        names.push(name.to_string());
+    }
+    names
+}
+
 /// Parses column `c` of every row as a number.
 pub fn column(rows: &[Vec<String>], c: usize) -> Vec<f64> {
     rows.iter()

@@ -38,7 +38,7 @@ def reference(tmp_path_factory):
 
     def run(source, stop, step, inputs=None, settings=()):
         n = next(runs)
-        out = directory / f"run{n}.csv"
+        out = directory / f"run{n}"
         command = [str(BINARY), "reference", "--source", source, "--stop", repr(stop),
                    "--step", repr(step), "--out", str(out)]
         for name, value in settings:
@@ -48,7 +48,7 @@ def reference(tmp_path_factory):
             write_csv(path, inputs)
             command += ["--inputs", str(path)]
         subprocess.run(command, check=True, capture_output=True, text=True)
-        return read_csv(out)
+        return read_csv(out / "reference.csv")
 
     return run
 
@@ -62,10 +62,18 @@ def write_csv(path, table):
             f.write(",".join(repr(float(row[n])) for n in names) + "\n")
 
 
+def column_name(field):
+    """The name of a header field `name [unit]` (the command line's convention)."""
+    name, bracket, unit = field.partition(" [")
+    assert bracket and unit.endswith("]"), f"`{field}` is not `name [unit]`"
+    return name
+
+
 def read_csv(path):
-    """Reads a CSV of numbers into a structured float64 array (exact parsing)."""
+    """Reads a CSV of numbers written by the command line into a structured float64
+    array named by the columns' names without units (exact parsing)."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
-    names = rows[0]
+    names = [column_name(field) for field in rows[0]]
     values = [tuple(float(x) for x in row) for row in rows[1:]]
     return np.array(values, dtype=[(n, np.float64) for n in names])

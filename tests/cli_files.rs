@@ -1,0 +1,421 @@
+//! The command line through the binary: a failed run never loses or truncates a
+//! file and leaves no directory or temporary file behind; negative numbers reach the
+//! range checks; outputs above the size limit are refused; a parameter given twice
+//! is refused; `--help` says what runs without a command.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A fresh scratch directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("pg-files-{name}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs the binary; returns success and standard error.
+fn run(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The entries of `dir`, sorted.
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// Runs a command that must fail with a message containing `expected`, in an output
+/// directory holding `file` with known content; checks that the directory holds
+/// exactly that file, unchanged, afterwards.
+fn fails_keeping(dir: &Path, file: &str, args: &[&str], expected: &str) {
+    let keep = dir.join(file);
+    fs::write(&keep, "precious\n").unwrap();
+    let mut all = args.to_vec();
+    all.extend(["--out", dir.to_str().unwrap()]);
+    let (ok, err) = run(&all);
+    assert!(!ok, "{args:?} succeeded");
+    assert!(err.contains(expected), "{args:?}: {err}");
+    assert_eq!(fs::read_to_string(&keep).unwrap(), "precious\n", "{args:?}");
+    assert_eq!(entries(dir), [file], "{args:?} left files behind");
+    fs::remove_file(&keep).unwrap();
+}
+
+#[test]
+fn failed_runs_leave_existing_files_untouched() {
+    let dir = scratch("keep");
+    for (args, expected) in [
+        (
+            vec!["--stop", "1", "--step", "0"],
+            "--step must be a positive",
+        ),
+        (vec!["--stop=-1", "--step", "0.01"], "--stop must be"),
+        (
+            vec!["--stop", "1", "--step", "0.01", "--set", "k_sp=-1"],
+            "k_sp = -1",
+        ),
+        (
+            vec!["--stop", "1", "--step", "0.01", "--set", "no_such=1"],
+            "no_such",
+        ),
+        (
+            vec![
+                "--stop",
+                "1",
+                "--step",
+                "0.01",
+                "--set",
+                "solver=rk4",
+                "--set",
+                "rk4_step=0.005",
+            ],
+            "NaN or infinite",
+        ),
+    ] {
+        let mut all = vec!["reference"];
+        all.extend(args);
+        fails_keeping(&dir, "reference.csv", &all, expected);
+    }
+    for (args, expected) in [
+        (
+            vec!["simulate", "--duration", "0.1", "--set", "k_sp=-1"],
+            "k_sp = -1",
+        ),
+        (vec!["simulate", "--duration", "-5"], "--duration must be"),
+        // Fails while integrating (RK4 far beyond its stability limit), after
+        // rows were written to the temporary file.
+        (
+            vec!["simulate", "--set", "solver=rk4", "--set", "rk4_step=0.005"],
+            "NaN or infinite",
+        ),
+        (
+            vec!["simulate", "--duration", "2", "--dt", "1e-7"],
+            "--allow-large",
+        ),
+    ] {
+        fails_keeping(&dir, "simulate.csv", &args, expected);
+    }
+    fails_keeping(
+        &dir,
+        "orbit_phase.csv",
+        &["orbit", "--omega", "0"],
+        "--omega",
+    );
+    fails_keeping(
+        &dir,
+        "bifurcation.csv",
+        &["bifurcation", "--omega-min", "-1"],
+        "--omega-min",
+    );
+    fails_keeping(
+        &dir,
+        "spectrum3d.csv",
+        &["spectrum3d", "--order-step", "-0.1"],
+        "--order-step",
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn failed_runs_create_no_directories() {
+    let dir = scratch("nodirs");
+    let out = dir.join("a/b");
+    let out = out.to_str().unwrap();
+    for args in [
+        vec!["orbit", "--omega", "0", "--out", out],
+        vec!["orbit", "--omega", "-1", "--out", out],
+        vec!["bifurcation", "--points", "0", "--out", out],
+        vec!["spectrum3d", "--set", "zeta=lots", "--out", out],
+        vec!["simulate", "--dt", "-0.01", "--out", out],
+        vec!["reference", "--stop", "1", "--step", "0", "--out", out],
+        vec![
+            "reference",
+            "--stop",
+            "1",
+            "--step",
+            "0.01",
+            "--set",
+            "solver=rk4",
+            "--set",
+            "rk4_step=0.005",
+            "--out",
+            out,
+        ],
+    ] {
+        let (ok, err) = run(&args);
+        assert!(!ok && err.starts_with("error: "), "{args:?}: {err}");
+        assert!(
+            entries(&dir).is_empty(),
+            "{args:?} left {:?}",
+            entries(&dir)
+        );
+    }
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_successful_run_replaces_its_files_and_leaves_no_temporary_file() {
+    let dir = scratch("replace");
+    fs::write(dir.join("reference.csv"), "old\n").unwrap();
+    let out = dir.to_str().unwrap();
+    let (ok, err) = run(&[
+        "reference",
+        "--stop",
+        "0.02",
+        "--step",
+        "0.01",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "{err}");
+    assert_eq!(entries(&dir), ["reference.csv"]);
+    let text = fs::read_to_string(dir.join("reference.csv")).unwrap();
+    assert_eq!(text.lines().count(), 4, "{text}");
+    assert!(text.starts_with("time [s],"));
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn negative_numbers_reach_the_range_checks() {
+    for (args, expected) in [
+        (
+            vec!["simulate", "--duration", "-5"],
+            "--duration must be a positive",
+        ),
+        (vec!["simulate", "--dt", "-1e-3"], "--dt must be a positive"),
+        (
+            vec!["orbit", "--omega", "-1"],
+            "--omega must be positive, got -1",
+        ),
+        (vec!["orbit", "--ki", "-1"], "ki = -1"),
+        (
+            vec!["orbit", "--max-order", "-2"],
+            "--max-order must be positive",
+        ),
+        (vec!["bifurcation", "--omega-max", "-2"], "--omega-max"),
+        (
+            vec!["bifurcation", "--fluct-ratio", "-1"],
+            "--fluct-ratio must be positive",
+        ),
+        (
+            vec!["bifurcation", "--points", "-3"],
+            "whole number ≥ 0, got '-3'",
+        ),
+        (
+            vec!["orbit", "--sampled", "-1"],
+            "whole number ≥ 0, got '-1'",
+        ),
+        (
+            vec!["spectrum3d", "--decades", "-4"],
+            "--decades must be positive",
+        ),
+        (
+            vec!["reference", "--stop", "-1", "--step", "0.1"],
+            "--stop must be",
+        ),
+        (
+            vec!["reference", "--stop", "1", "--step", "-0.1"],
+            "--step must be",
+        ),
+        (
+            vec![
+                "reference",
+                "--stop",
+                "1",
+                "--step",
+                "0.1",
+                "--set",
+                "k_sp=-1",
+            ],
+            "k_sp = -1",
+        ),
+    ] {
+        let dir = std::env::temp_dir().join(format!("pg-files-neg-{}", std::process::id()));
+        let mut all = args.clone();
+        all.extend(["--out", dir.to_str().unwrap()]);
+        let (ok, err) = run(&all);
+        assert!(!ok, "{args:?}");
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(!dir.exists(), "{args:?} created {}", dir.display());
+    }
+}
+
+#[test]
+fn outputs_above_the_size_limit_are_refused_with_an_estimate() {
+    let dir = scratch("large");
+    let out = dir.to_str().unwrap();
+    let (ok, err) = run(&["simulate", "--duration", "2", "--dt", "1e-7", "--out", out]);
+    assert!(!ok);
+    assert!(
+        err.contains("simulate.csv would have 20000001 rows") && err.contains("GB"),
+        "{err}"
+    );
+    assert!(err.contains("--allow-large"), "{err}");
+    for args in [
+        vec!["reference", "--stop", "1000", "--step", "1e-6"],
+        vec!["bifurcation", "--points", "100000", "--sampled", "10000"],
+        vec!["spectrum3d", "--points", "100000", "--order-step", "0.0001"],
+        vec![
+            "orbit",
+            "--sampled",
+            "1000000",
+            "--samples-per-period",
+            "128",
+        ],
+    ] {
+        let mut all = args.clone();
+        all.extend(["--out", out]);
+        let (ok, err) = run(&all);
+        assert!(!ok && err.contains("--allow-large"), "{args:?}: {err}");
+    }
+    assert!(entries(&dir).is_empty());
+    // Under the limit nothing is refused: 2 s at 1 ms.
+    let (ok, err) = run(&[
+        "simulate",
+        "--duration",
+        "0.2",
+        "--dt",
+        "1e-3",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "{err}");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_parameter_given_twice_is_refused_by_every_subcommand() {
+    let dir = scratch("twice");
+    let out = dir.to_str().unwrap();
+    for (args, expected) in [
+        (
+            vec![
+                "simulate",
+                "--source",
+                "cyclic",
+                "--set",
+                "load_source=coupled",
+            ],
+            "load_source is given twice (--set load_source=coupled and --source cyclic)",
+        ),
+        (
+            vec![
+                "reference",
+                "--stop",
+                "1",
+                "--step",
+                "0.1",
+                "--source",
+                "cyclic",
+                "--set",
+                "load_source=cyclic",
+            ],
+            "load_source is given twice",
+        ),
+        (
+            vec!["orbit", "--ki", "1", "--set", "ki=2"],
+            "ki is given twice",
+        ),
+        (
+            vec!["bifurcation", "--seed", "3", "--set", "seed=3"],
+            "seed is given twice",
+        ),
+        (
+            vec!["spectrum3d", "--set", "zeta=0.1", "--set", "zeta=0.2"],
+            "zeta is given twice",
+        ),
+        (
+            vec!["bifurcation", "--set", "load_source=coupled"],
+            "bifurcation sets load_source itself (choose the load with --load)",
+        ),
+        (
+            vec!["orbit", "--set", "solver=adaptive"],
+            "orbit sets solver itself (choose the integrator with --solver)",
+        ),
+        (
+            vec!["spectrum3d", "--set", "omega_const=1"],
+            "spectrum3d sets omega_const",
+        ),
+    ] {
+        let mut all = args.clone();
+        all.extend(["--out", out]);
+        let (ok, err) = run(&all);
+        assert!(!ok, "{args:?}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
+    assert!(entries(&dir).is_empty());
+    // --source alone, or --set load_source alone, selects the source.
+    for args in [
+        vec!["simulate", "--source", "cyclic"],
+        vec!["simulate", "--set", "load_source=cyclic"],
+    ] {
+        let mut all = args.clone();
+        all.extend(["--duration", "0.05", "--out", out]);
+        let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+            .args(&all)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(stdout.contains("of cyclic"), "{args:?}: {stdout}");
+    }
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn help_says_what_runs_without_a_command_and_every_command_takes_out() {
+    let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .arg("--help")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(
+            "Without a command, planetary-gear packages the FMU and runs its default experiment"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("none of the commands above runs it"),
+        "{text}"
+    );
+    for command in [
+        "simulate",
+        "bifurcation",
+        "spectrum3d",
+        "orbit",
+        "fmu",
+        "reference",
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+            .args([command, "--help"])
+            .output()
+            .unwrap();
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(help.contains("--out <DIR>"), "{command}: {help}");
+    }
+}
+
+#[test]
+fn fmu_out_writes_the_archive_into_the_directory() {
+    let dir = scratch("fmu");
+    let out = dir.join("pkg");
+    let (ok, err) = run(&["fmu", "--out", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert_eq!(entries(&out), ["PlanetaryGear.fmu"]);
+    let bytes = fs::read(out.join("PlanetaryGear.fmu")).unwrap();
+    assert_eq!(&bytes[..4], b"PK\x03\x04");
+    fs::remove_dir_all(&dir).unwrap();
+}
