@@ -64,7 +64,7 @@ fn failed_runs_leave_existing_files_untouched() {
         (vec!["--stop=-1", "--step", "0.01"], "--stop must be"),
         (
             vec!["--stop", "1", "--step", "0.01", "--set", "k_sp=-1"],
-            "k_sp = -1",
+            "allowed range",
         ),
         (
             vec!["--stop", "1", "--step", "0.01", "--set", "no_such=1"],
@@ -91,7 +91,7 @@ fn failed_runs_leave_existing_files_untouched() {
     for (args, expected) in [
         (
             vec!["simulate", "--duration", "0.1", "--set", "k_sp=-1"],
-            "k_sp = -1",
+            "allowed range",
         ),
         (vec!["simulate", "--duration", "-5"], "--duration must be"),
         // Fails while integrating (RK4 far beyond its stability limit), after
@@ -199,7 +199,7 @@ fn negative_numbers_reach_the_range_checks() {
             vec!["orbit", "--omega", "-1"],
             "--omega must be positive, got -1",
         ),
-        (vec!["orbit", "--ki", "-1"], "ki = -1"),
+        (vec!["orbit", "--ki", "-1"], "allowed range"),
         (
             vec!["orbit", "--max-order", "-2"],
             "--max-order must be positive",
@@ -239,7 +239,7 @@ fn negative_numbers_reach_the_range_checks() {
                 "--set",
                 "k_sp=-1",
             ],
-            "k_sp = -1",
+            "allowed range",
         ),
     ] {
         let dir = std::env::temp_dir().join(format!("pg-files-neg-{}", std::process::id()));
@@ -414,7 +414,10 @@ fn fmu_out_writes_the_archive_into_the_directory() {
     let out = dir.join("pkg");
     let (ok, err) = run(&["fmu", "--out", out.to_str().unwrap()]);
     assert!(ok, "{err}");
-    assert_eq!(entries(&out), ["PlanetaryGear.fmu"]);
+    assert_eq!(
+        entries(&out),
+        ["PlanetaryGear.fmu", "PlanetaryGear_OspModelDescription.xml"]
+    );
     let bytes = fs::read(out.join("PlanetaryGear.fmu")).unwrap();
     assert_eq!(&bytes[..4], b"PK\x03\x04");
     fs::remove_dir_all(&dir).unwrap();
