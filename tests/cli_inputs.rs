@@ -1,0 +1,141 @@
+//! `reference --inputs` through the binary: the inputs applied at each communication
+//! point are the table interpolated linearly (checked against an independent
+//! interpolation), headers with units and `;` separators are read, and the
+//! messages about the table (ignored columns, its end, sources without inputs) are
+//! given. fmpy's own handling of the same table is compared in
+//! `tests/python/test_inputs.py`.
+
+mod cli_common;
+
+use std::fs;
+use std::process::Command;
+
+use cli_common::{column, read_csv};
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("pg-inputs-{name}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn reference(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .arg("reference")
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Linear interpolation in the table `(t, v)`, values held outside it.
+fn interpolate(table: &[(f64, f64)], t: f64) -> f64 {
+    if t <= table[0].0 {
+        return table[0].1;
+    }
+    for w in table.windows(2) {
+        let ((t0, v0), (t1, v1)) = (w[0], w[1]);
+        if t <= t1 {
+            return v0 + (v1 - v0) * (t - t0) / (t1 - t0);
+        }
+    }
+    table[table.len() - 1].1
+}
+
+#[test]
+fn torque_input_follows_the_interpolated_table() {
+    let dir = scratch("interp");
+    let table = [(0.0, 700e3), (0.033, 500e3), (0.1, 650e3), (0.17, 600e3)];
+    let mut text = String::from("time [s];T_in [N.m];v_wind [m/s]\n");
+    for (t, v) in table {
+        text.push_str(&format!("{t};{v};9\n"));
+    }
+    let path = dir.join("in.csv");
+    fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let (ok, err) = reference(&[
+        "--source",
+        "torque_input",
+        "--stop",
+        "0.2",
+        "--step",
+        "0.01",
+        "--inputs",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("column v_wind is ignored by load source torque_input"),
+        "{err}"
+    );
+    assert!(
+        err.contains("ends at t = 0.17 s, before the stop time 0.2 s"),
+        "{err}"
+    );
+    let (header, rows) = read_csv(&out.join("reference.csv"));
+    let t_c = header.iter().position(|h| h == "T_c [N.m]").unwrap();
+    let (time, torque) = (column(&rows, 0), column(&rows, t_c));
+    assert_eq!(rows.len(), 21);
+    // The carrier torque at t_k+1 is the input applied over the step from t_k.
+    for k in 0..20 {
+        let expected = interpolate(&table, time[k]);
+        assert!(
+            (torque[k + 1] - expected).abs() <= 1e-9 * expected,
+            "t = {}: {} vs {expected}",
+            time[k],
+            torque[k + 1]
+        );
+    }
+    // Not piecewise constant: between rows the value is neither neighbour's.
+    assert!((torque[3] - 500e3).abs() > 1e3 && (torque[3] - 700e3).abs() > 1e3);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_inputs_file_for_a_source_without_inputs_is_refused() {
+    let dir = scratch("refuse");
+    let path = dir.join("in.csv");
+    fs::write(&path, "time,T_in\n0,1\n").unwrap();
+    let out = dir.join("out");
+    let (ok, err) = reference(&[
+        "--stop",
+        "0.1",
+        "--step",
+        "0.01",
+        "--inputs",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("load source weibull_wind takes no inputs"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    fs::write(&path, "time;T_in\n0;1,5\n").unwrap();
+    let (ok, err) = reference(&[
+        "--source",
+        "torque_input",
+        "--stop",
+        "0.1",
+        "--step",
+        "0.01",
+        "--inputs",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("line 2, column T_in: `1,5` is not a number (use a decimal point"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    fs::remove_dir_all(&dir).unwrap();
+}
