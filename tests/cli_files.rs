@@ -199,7 +199,7 @@ fn negative_numbers_reach_the_range_checks() {
             vec!["orbit", "--omega", "-1"],
             "--omega must be positive, got -1",
         ),
-        (vec!["orbit", "--ki", "-1"], "allowed range"),
+        (vec!["orbit", "--ki", "-1"], "error: --ki -1: `ki=-1`"),
         (
             vec!["orbit", "--max-order", "-2"],
             "--max-order must be positive",
@@ -355,6 +355,25 @@ fn a_parameter_given_twice_is_refused_by_every_subcommand() {
         let (ok, err) = run(&all);
         assert!(!ok, "{args:?}");
         assert!(err.contains(expected), "{args:?}: {err}");
+    }
+    // A bad value is reported under the option that gave it.
+    for args in [
+        vec!["simulate", "--source", "banana"],
+        vec![
+            "reference",
+            "--stop",
+            "1",
+            "--step",
+            "0.1",
+            "--source",
+            "banana",
+        ],
+    ] {
+        let mut all = args.clone();
+        all.extend(["--out", out]);
+        let (ok, err) = run(&all);
+        assert!(!ok && err.starts_with("error: --source banana: "), "{err}");
+        assert!(err.contains("7 (coupled)"), "{err}");
     }
     assert!(entries(&dir).is_empty());
     // --source alone, or --set load_source alone, selects the source.

@@ -119,7 +119,13 @@ impl CommonArgs {
             .chain(shorthands);
         let mut c = Config::default();
         for a in assignments(command, &self.set, options, reserved)? {
-            c.set(&a.name, &a.value)?;
+            c.set(&a.name, &a.value).map_err(|e| match e {
+                // Name the option the user typed, not `--set`.
+                CliError::Usage(m) if !a.option.starts_with("--set") => {
+                    CliError::Usage(format!("{}: {}", a.option, m.trim_start_matches("--set ")))
+                }
+                e => e,
+            })?;
         }
         c.validate()?;
         Ok(c)

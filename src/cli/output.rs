@@ -49,7 +49,7 @@ impl OutputFiles {
             }
             if d.exists() {
                 return Err(CliError::Usage(format!(
-                    "--out {}: {} exists and is not a directory",
+                    "output directory {}: {} exists and is not a directory",
                     dir.display(),
                     d.display()
                 )));

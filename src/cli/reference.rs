@@ -170,7 +170,13 @@ pub fn run(args: &Args) -> Result<String, BoxError> {
         .map(|s| Assignment::shorthand("load_source", "--source", s));
     let mut variables = Variables::default();
     for a in assignments("reference", &args.set, source, &[])? {
-        set_by_name(&mut variables, &a.name, &a.value, Phase::Instantiated)?;
+        set_by_name(&mut variables, &a.name, &a.value, Phase::Instantiated).map_err(|e| {
+            if a.option.starts_with("--set") {
+                e
+            } else {
+                format!("{}: {e}", a.option).into()
+            }
+        })?;
     }
     let inputs = match &args.inputs {
         Some(path) => Some(InputSignals::parse(
