@@ -256,23 +256,34 @@ fn file_uri(path: &Path) -> String {
 }
 
 /// Unpacks the FMU into `dir` (replacing what was there) and checks that its model
-/// description is the one this executable knows.
+/// description is the one this executable knows. The archive is extracted into a
+/// temporary sibling directory first, so a failed unpacking leaves `dir` as it was.
 fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
+    let name = dir.file_name().and_then(|n| n.to_str()).unwrap_or("unpacked");
+    let partial = dir.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    let extract = || -> Result<(), BoxError> {
+        let mut archive = zip::ZipArchive::new(File::open(fmu)?)?;
+        archive
+            .extract(&partial)
+            .map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
+        let description = fs::read_to_string(partial.join(MODEL_DESCRIPTION_ENTRY))?;
+        if description != crate::fmi::variables::MODEL_DESCRIPTION {
+            return Err(format!(
+                "{} holds another model description than this executable's",
+                fmu.display()
+            )
+            .into());
+        }
+        Ok(())
+    };
+    if let Err(e) = extract() {
+        let _ = fs::remove_dir_all(&partial);
+        return Err(e);
+    }
     if dir.exists() {
         fs::remove_dir_all(dir).map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
     }
-    let mut archive = zip::ZipArchive::new(File::open(fmu)?)?;
-    archive
-        .extract(dir)
-        .map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
-    let description = fs::read_to_string(dir.join(MODEL_DESCRIPTION_ENTRY))?;
-    if description != crate::fmi::variables::MODEL_DESCRIPTION {
-        return Err(format!(
-            "{} holds another model description than this executable's",
-            fmu.display()
-        )
-        .into());
-    }
+    fs::rename(&partial, dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     Ok(())
 }
 
