@@ -73,11 +73,6 @@ impl OutputFiles {
         Ok(outputs)
     }
 
-    /// The output directory.
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
     /// Registers the output `name` (a file name inside the directory) and returns
     /// its temporary and target paths.
     pub fn file(&mut self, name: &str) -> Result<OutputFile, CliError> {
