@@ -259,7 +259,10 @@ fn file_uri(path: &Path) -> String {
 /// description is the one this executable knows. The archive is extracted into a
 /// temporary sibling directory first, so a failed unpacking leaves `dir` as it was.
 fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
-    let name = dir.file_name().and_then(|n| n.to_str()).unwrap_or("unpacked");
+    let name = dir
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("unpacked");
     let partial = dir.with_file_name(format!(".{name}.partial-{}", std::process::id()));
     let extract = || -> Result<(), BoxError> {
         let mut archive = zip::ZipArchive::new(File::open(fmu)?)?;
