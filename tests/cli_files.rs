@@ -3,9 +3,13 @@
 //! range checks; outputs above the size limit are refused; a parameter given twice
 //! is refused; `--help` says what runs without a command.
 
+mod cli_common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use cli_common::assert_convention;
 
 /// A fresh scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -184,6 +188,8 @@ fn a_successful_run_replaces_its_files_and_leaves_no_temporary_file() {
     let text = fs::read_to_string(dir.join("reference.csv")).unwrap();
     assert_eq!(text.lines().count(), 4, "{text}");
     assert!(text.starts_with("time [s],"));
+    let names = assert_convention(&dir.join("reference.csv"), &[]);
+    assert!(names.iter().any(|n| n == "F_sp1") && names.iter().any(|n| n == "omega_s"));
     fs::remove_dir_all(&dir).unwrap();
 }
 
