@@ -20,6 +20,7 @@ use super::bifurcation::describe;
 use super::columns::TIME;
 use super::common::{check_size, CommonArgs, SweepArgs};
 use super::output::OutputFiles;
+use super::progress::Progress;
 use super::{io_error, CliError};
 
 /// Options of `orbit`.
@@ -100,7 +101,9 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         "--sampled or --samples-per-period",
         args.common.allow_large,
     )?;
-    let r = setup.run_point(args.omega)?;
+    let progress = Progress::new("orbit", "mesh periods", setup.periods());
+    let r = setup.run_point_counted(args.omega, Some(&progress))?;
+    progress.finish();
 
     let mut files = OutputFiles::begin(&args.common.out)?;
     let (mut csv, phase_path) = files.csv("orbit_phase.csv", &phase_header)?;

@@ -274,6 +274,8 @@ struct Point<'a> {
     period: f64,
     scales: Scales,
     omega: f64,
+    /// Counts every period advanced (`orbit`'s progress).
+    progress: Option<&'a Progress>,
 }
 
 impl Point<'_> {
@@ -326,6 +328,9 @@ impl Point<'_> {
                 }
             }
         }
+        if let Some(progress) = self.progress {
+            progress.inc(1);
+        }
         Ok(())
     }
 }
@@ -333,6 +338,27 @@ impl Point<'_> {
 impl SweepSetup {
     /// Integrates at `omega` and returns its samples (and exponent and class).
     pub fn run_point(&self, omega: f64) -> Result<PointResult, CliError> {
+        self.run_point_counted(omega, None)
+    }
+
+    /// Mesh periods [`SweepSetup::run_point`] advances: the transient and the
+    /// sampled window, the Lyapunov alignment and window twice (both trajectories).
+    pub fn periods(&self) -> u64 {
+        let align = if self.lyapunov {
+            LYAPUNOV_ALIGN.min(self.transient)
+        } else {
+            0
+        };
+        let twice = if self.lyapunov { 2 } else { 1 };
+        (self.transient - align + twice * (align + self.sampled)) as u64
+    }
+
+    /// [`SweepSetup::run_point`], counting every period advanced in `progress`.
+    pub fn run_point_counted(
+        &self,
+        omega: f64,
+        progress: Option<&Progress>,
+    ) -> Result<PointResult, CliError> {
         if self.params.b_sp <= 0.0 {
             return Err(CliError::Usage(
                 "the dimensionless displacement X = x/b_sp needs b_sp > 0".into(),
@@ -395,6 +421,7 @@ impl SweepSetup {
                 omega_n: derived.omega_n,
             },
             omega,
+            progress,
         };
         let align = if self.lyapunov {
             LYAPUNOV_ALIGN.min(self.transient)
