@@ -49,9 +49,7 @@
 //! window) as the reference size.
 
 use std::f64::consts::PI;
-use std::io::IsTerminal;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::analysis::classify::{classify, ClassifyParams, Motion};
@@ -63,6 +61,7 @@ use crate::model::dynamics::index;
 use crate::model::{Derived, LoadSource, Params, State, PLANETS};
 use crate::simulation::{Simulation, SolverKind, SolverSettings};
 
+use super::progress::Progress;
 use super::CliError;
 
 /// Mesh periods of the Lyapunov alignment, taken from the end of the transient.
@@ -275,6 +274,8 @@ struct Point<'a> {
     period: f64,
     scales: Scales,
     omega: f64,
+    /// Counts every period advanced (`orbit`'s progress).
+    progress: Option<&'a Progress>,
 }
 
 impl Point<'_> {
@@ -327,6 +328,9 @@ impl Point<'_> {
                 }
             }
         }
+        if let Some(progress) = self.progress {
+            progress.inc(1);
+        }
         Ok(())
     }
 }
@@ -334,6 +338,27 @@ impl Point<'_> {
 impl SweepSetup {
     /// Integrates at `omega` and returns its samples (and exponent and class).
     pub fn run_point(&self, omega: f64) -> Result<PointResult, CliError> {
+        self.run_point_counted(omega, None)
+    }
+
+    /// Mesh periods [`SweepSetup::run_point`] advances: the transient and the
+    /// sampled window, the Lyapunov alignment and window twice (both trajectories).
+    pub fn periods(&self) -> u64 {
+        let align = if self.lyapunov {
+            LYAPUNOV_ALIGN.min(self.transient)
+        } else {
+            0
+        };
+        let twice = if self.lyapunov { 2 } else { 1 };
+        (self.transient - align + twice * (align + self.sampled)) as u64
+    }
+
+    /// [`SweepSetup::run_point`], counting every period advanced in `progress`.
+    pub fn run_point_counted(
+        &self,
+        omega: f64,
+        progress: Option<&Progress>,
+    ) -> Result<PointResult, CliError> {
         if self.params.b_sp <= 0.0 {
             return Err(CliError::Usage(
                 "the dimensionless displacement X = x/b_sp needs b_sp > 0".into(),
@@ -396,6 +421,7 @@ impl SweepSetup {
                 omega_n: derived.omega_n,
             },
             omega,
+            progress,
         };
         let align = if self.lyapunov {
             LYAPUNOV_ALIGN.min(self.transient)
@@ -492,20 +518,6 @@ impl SweepSetup {
     }
 }
 
-/// A progress bar over `len` Ω values on stderr, hidden when stderr is not a terminal.
-fn progress(len: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(len as u64);
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} Ω  {elapsed_precise} (eta {eta})")
-    {
-        bar.set_style(style);
-    }
-    bar
-}
-
 /// Runs `setup` at every Ω of `grid` on `threads` worker threads (all cores if
 /// `None`), in chunks of a few Ω per thread: each chunk is integrated in parallel,
 /// `map`ped (in parallel, e.g. to a spectrum) and handed to `consume` in Ω order
@@ -522,7 +534,7 @@ pub fn sweep<T: Send>(
         .build()
         .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
     let chunk = 8 * pool.current_num_threads();
-    let bar = progress(grid.points);
+    let bar = Progress::new("Ω sweep", "Ω", grid.points as u64);
     for start in (0..grid.points).step_by(chunk) {
         let end = (start + chunk).min(grid.points);
         let results: Vec<Result<T, CliError>> = pool.install(|| {
@@ -539,6 +551,6 @@ pub fn sweep<T: Send>(
             consume(i, r?)?;
         }
     }
-    bar.finish_and_clear();
+    bar.finish();
     Ok(())
 }
