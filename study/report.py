@@ -1,7 +1,8 @@
 """Tables (CSV) and plots (PNG) of a study, written atomically into ``<out>``.
 
 Tables (numbers as Python ``repr``, round-trip exact, so two runs of a study can
-be compared byte for byte):
+be compared byte for byte; every numeric column is ``name [unit]``, as the
+command line's CSV files; ``wind_bin`` is a bin centre or ``lifetime``):
 
 - ``runs.csv``: per task, mean wind, mean and maximum of each signal and its
   short-term DEL (1 Hz equivalent) for each Wöhler exponent;
@@ -32,6 +33,11 @@ from study import aggregate, loads, task
 from study.task import MESHES, SHARING, SIGNALS
 
 HOUR = 3600.0
+MIXED = "N; N.m for T_c"  # unit of a column holding mesh forces and the carrier torque
+
+
+def unit(signal):
+    return "N.m" if signal == "T_c" else "N"
 
 
 def atomic_write(path, data):
@@ -73,9 +79,11 @@ def write(study, out):
     variants = [v[0] for v in study.variants]
     bins = study.bins()
     exps = study.wohler_exponents
-    header = ["task", "variant", "v_bin", "seed", "mean_wind"]
+    header = ["task", "variant", "v_bin [m/s]", "seed [1]", "mean_wind [m/s]"]
     for s in SIGNALS:
-        header += [f"{s}_mean", f"{s}_max"] + [f"{s}_DEL1Hz_m{m:g}" for m in exps]
+        u = unit(s)
+        header += [f"{s}_mean [{u}]", f"{s}_max [{u}]"]
+        header += [f"{s}_DEL1Hz_m{m:g} [{u}]" for m in exps]
     out.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=out, prefix=".tmp-runs-")
     try:
@@ -107,8 +115,9 @@ def write(study, out):
             for j, (lo, hi) in enumerate(_bounds(edges)):
                 if t[j] > 0.0:
                     rows.append([name, s, lo, hi, t[j] / HOUR, c[j]])
-    atomic_write(out / "ldd.csv", _csv(["variant", "signal", "load_low", "load_high",
-                                        "time_h", "cycles"], rows))
+    atomic_write(out / "ldd.csv", _csv(["variant", "signal", f"load_low [{MIXED}]",
+                                        f"load_high [{MIXED}]", "time [h]", "cycles [1]"],
+                                       rows))
 
     rows = []
     for v, name in enumerate(variants):
@@ -119,8 +128,9 @@ def write(study, out):
                 for j, (mlo, mhi) in enumerate(_bounds(b["mean"])):
                     if matrix[i, j] > 0.0:
                         rows.append([name, s, rlo, rhi, mlo, mhi, matrix[i, j]])
-    atomic_write(out / "rainflow.csv", _csv(["variant", "signal", "range_low", "range_high",
-                                             "mean_low", "mean_high", "cycles"], rows))
+    atomic_write(out / "rainflow.csv", _csv(["variant", "signal", f"range_low [{MIXED}]",
+                                             f"range_high [{MIXED}]", f"mean_low [{MIXED}]",
+                                             f"mean_high [{MIXED}]", "cycles [1]"], rows))
 
     rows = []
     for v, name in enumerate(variants):
@@ -133,8 +143,9 @@ def write(study, out):
                     mean_damage = acc.sums[(v, b)][f"{s}/damage"][k] / acc.count[(v, b)]
                     rows.append([name, s, m, repr(centre), study.duration,
                                  short_term_del(mean_damage, study, m)])
-    atomic_write(out / "del.csv", _csv(["variant", "signal", "wohler_exponent", "wind_bin",
-                                        "reference_cycles", "DEL"], rows))
+    atomic_write(out / "del.csv", _csv(["variant", "signal", "wohler_exponent [1]",
+                                        "wind_bin [m/s]", "reference_cycles [1]",
+                                        f"DEL [{MIXED}]"], rows))
 
     rows = []
     for v, name in enumerate(variants):
@@ -154,10 +165,10 @@ def write(study, out):
                 row += [float(np.sum(t[lows >= x])) / defined if defined > 0 else 0.0
                         for x in (1.05, 1.1, 1.25)]
             rows.append(row)
-    header = ["variant", "wind_bin"]
+    header = ["variant", "wind_bin [m/s]"]
     for k in SHARING:
-        header += [f"{k}_mean", f"{k}_max", f"{k}_share_above_1.05", f"{k}_share_above_1.1",
-                   f"{k}_share_above_1.25"]
+        header += [f"{k}_mean [1]", f"{k}_max [1]", f"{k}_share_above_1.05 [1]",
+                   f"{k}_share_above_1.1 [1]", f"{k}_share_above_1.25 [1]"]
     atomic_write(out / "load_sharing.csv", _csv(header, rows))
 
     summary = [f"study {study.name} (digest {study.digest()})",

@@ -73,10 +73,10 @@ def test_study_writes_tables_and_plots(reference):
     # Planet 2's pin behind: planets 1 and 3 carry more than planet 2.
     header = runs[0].split(",")
     row = dict(zip(header, runs[1].split(",")))
-    assert float(row["F_sp1_mean"]) > float(row["F_sp2_mean"])
+    assert float(row["F_sp1_mean [N]"]) > float(row["F_sp2_mean [N]"])
     sharing = (out / "load_sharing.csv").read_text().splitlines()
     life = dict(zip(sharing[0].split(","), sharing[-1].split(",")))
-    assert life["wind_bin"] == "lifetime" and float(life["K_gamma_sp_mean"]) > 1.02
+    assert life["wind_bin [m/s]"] == "lifetime" and float(life["K_gamma_sp_mean [1]"]) > 1.02
 
 
 def test_two_workers_give_bit_identical_tables(reference, tmp_path, fmu_path):
