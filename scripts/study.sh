@@ -4,5 +4,6 @@
 #   bash scripts/study.sh examples/study.toml [--workers N] [--scheduler ADDRESS] [--out DIR]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-(cd "$root" && bash scripts/setup.sh --study && cargo run --release --quiet -- fmu >/dev/null)
+(cd "$root" && bash scripts/setup.sh --study && cargo build --release --lib --bins &&
+    cargo run --release --quiet -- fmu >/dev/null)
 PYTHONPATH="$root${PYTHONPATH:+:$PYTHONPATH}" exec "$root/.venv/bin/python" -m study "$@"

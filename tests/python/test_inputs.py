@@ -71,7 +71,7 @@ def test_reference_columns_are_fmpy_names_with_model_description_units(fmu_path,
     units = {}
     for v in description.modelVariables:
         unit = v.unit if v.unit is not None else (v.declaredType.unit if v.declaredType else None)
-        units[v.name] = unit
+        units[v.name] = unit if unit is not None else "1"  # dimensionless (K_gamma_sp, ...)
     outputs = [v.name for v in description.modelVariables if v.causality == "output"]
     out = tmp_path / "ref"
     subprocess.run([str(BINARY), "reference", "--stop", "0.02", "--step", "0.01", "--out",
