@@ -32,7 +32,8 @@ fn fmu_history_header() -> Vec<String> {
         VARIABLES
             .iter()
             .filter(|v| v.causality == Causality::Output)
-            .map(|v| format!("{} [{}]", v.name, v.unit.expect("outputs have units"))),
+            // Dimensionless outputs (the load-sharing factors) declare no unit: `[1]`.
+            .map(|v| format!("{} [{}]", v.name, v.unit.unwrap_or("1"))),
     );
     h
 }
