@@ -10,6 +10,7 @@ wrote identical tables.
 """
 
 import argparse
+import logging
 import pickle
 import subprocess
 import sys
@@ -57,8 +58,10 @@ def run(study, out, workers):
 
 def scheduler_throughput(n=2000):
     from dask.distributed import Client, LocalCluster
+    # Closing the cluster right after the burst makes workers log lost heartbeats.
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+                      dashboard_address=None, silence_logs=logging.CRITICAL) as cluster, \
+            Client(cluster) as client:
         client.submit(int, 0).result()
         began = time.perf_counter()
         futures = client.map(int, range(n), pure=False)
