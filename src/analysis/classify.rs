@@ -17,26 +17,39 @@
 //!    the neighbour stretching `σ` ([`neighbour_stretching`]) is ≈ 0 on the closed
 //!    invariant curve of a quasi-periodic orbit and clearly positive on a chaotic
 //!    cloud. `σ ≤ stretching_tol` ⇒ `QuasiPeriodic`, else `Chaotic`.
-//! 4. If `Λ < −lyapunov_tol` and the forcing is periodic, the attractor is a stable
-//!    periodic orbit that either has a period above `n_max` or has not settled to
-//!    `period_tol`: `Periodic(n)` with the smallest `n ≤ n_max` whose residual
-//!    ([`period_residual`]) is within a factor 3 of the smallest residual (multiples of
-//!    the true period have similar residuals), a best guess. If the forcing is random
-//!    (`random_forcing`), a contracting motion whose points do not repeat is the
-//!    stable response to that forcing (the trajectories synchronise with the noise):
-//!    `RandomStable`.
+//! 4. If `Λ < −lyapunov_tol`, the attractor is stable and the [`Forcing`] decides
+//!    what a motion whose points do not repeat is:
+//!    - *periodic* forcing (one period `T`): a stable attractor of a periodically
+//!      forced system is a periodic orbit (a torus would have a zero exponent), here
+//!      one with a period above `n_max` or not settled to `period_tol`:
+//!      `Periodic(n)` with the smallest `n ≤ n_max` whose residual
+//!      ([`period_residual`]) is within a factor 3 of the smallest residual (multiples
+//!      of the true period have similar residuals), a best guess;
+//!    - *two-frequency* forcing (a second forcing of `r` cycles per section period,
+//!      `r` not an integer, e.g. a cyclic load at 1 Hz beside the mesh frequency):
+//!      the stable response is a forced torus, `x(t) = u(t/T, r t/T)`, whose
+//!      section points at `t = kT` are a continuous function of the second phase
+//!      `ψ_k = frac(r k)`: a closed curve (or, over a window shorter than the slow
+//!      period, an arc of it). `QuasiPeriodic` if the points ordered by `ψ` have no
+//!      jump above `phase_jump_tol` of their size ([`phase_jump`]), else the
+//!      periodic best guess above (a motion that has not settled);
+//!    - *random* forcing: a contracting motion whose points do not repeat is the
+//!      stable response to that forcing (the trajectories synchronise with the
+//!      noise): `RandomStable`.
 //! 5. Without `Λ`, the point set alone decides as in 3.
 //!
 //! Default thresholds: `n_max = 16`, `period_tol = 1e-3`, `reference_size = 0`
 //! (only the Poincaré set's own extent), `lyapunov_tol = 0.01` per
 //! forcing period (about the accuracy of a Benettin estimate over a few hundred
-//! periods), `stretching_tol = 0.1` per iterate (quasi-periodic curves give
+//! periods), `phase_jump_tol = 0.2`, `stretching_tol = 0.1` per iterate (quasi-periodic curves give
 //! `|σ| ≲ 0.02`; chaotic sets of interest `σ ≳ 0.2`), `max_points = 2000`.
 //!
 //! Scalar samples should go through [`classify_scalar`], which delay-embeds them
 //! (period detection is unaffected by the embedding; the stretching needs it).
 
-use super::poincare::{delay_embed, detect_period, neighbour_stretching, period_residual};
+use super::poincare::{
+    delay_embed, detect_period, neighbour_stretching, period_residual, phase_jump,
+};
 
 /// The kind of steady motion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -85,6 +98,19 @@ impl std::fmt::Display for Motion {
     }
 }
 
+/// The forcing of the system whose section is classified.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Forcing {
+    /// Periodic with the section period `T` (or autonomous).
+    #[default]
+    Periodic,
+    /// Two frequencies: the section's `1/T` and a second one of `ratio` cycles per
+    /// section period (not an integer).
+    TwoFrequency { ratio: f64 },
+    /// Random (not periodic in any period).
+    Random,
+}
+
 /// Thresholds of [`classify`] (see the module documentation for their meaning).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ClassifyParams {
@@ -97,12 +123,14 @@ pub struct ClassifyParams {
     pub reference_size: f64,
     /// `|Λ|` below this (per forcing period) counts as zero; above it, chaos.
     pub lyapunov_tol: f64,
+    /// Largest phase-ordered step (relative to the set's size) of a forced torus.
+    pub phase_jump_tol: f64,
     /// Neighbour stretching per iterate above which a zero-exponent set is chaotic.
     pub stretching_tol: f64,
     /// Points used by the `O(M²)` stretching measure (the last ones).
     pub max_points: usize,
-    /// Whether the forcing is random (not periodic in the forcing period).
-    pub random_forcing: bool,
+    /// The kind of forcing (decides what a stable, non-repeating motion is).
+    pub forcing: Forcing,
 }
 
 impl Default for ClassifyParams {
@@ -112,9 +140,10 @@ impl Default for ClassifyParams {
             period_tol: 1e-3,
             reference_size: 0.0,
             lyapunov_tol: 0.01,
+            phase_jump_tol: 0.2,
             stretching_tol: 0.1,
             max_points: 2000,
-            random_forcing: false,
+            forcing: Forcing::Periodic,
         }
     }
 }
@@ -142,20 +171,30 @@ pub fn classify<const D: usize>(
     };
     match lyapunov {
         Some(l) if l > params.lyapunov_tol => Motion::Chaotic,
-        Some(l) if l < -params.lyapunov_tol && params.random_forcing => Motion::RandomStable,
-        Some(l) if l < -params.lyapunov_tol => {
-            let residuals: Vec<(usize, f64)> = (1..=params.n_max)
-                .filter_map(|n| period_residual(points, n, params.reference_size).map(|r| (n, r)))
-                .collect();
-            let r_min = residuals.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
-            let best = residuals
-                .iter()
-                .find(|r| r.1 <= 3.0 * r_min)
-                .map_or(1, |r| r.0);
-            Motion::Periodic(best)
-        }
+        Some(l) if l < -params.lyapunov_tol => match params.forcing {
+            Forcing::Random => Motion::RandomStable,
+            Forcing::TwoFrequency { ratio } => match phase_jump(points, ratio) {
+                Some(j) if j <= params.phase_jump_tol => Motion::QuasiPeriodic,
+                _ => best_period(points, params),
+            },
+            Forcing::Periodic => best_period(points, params),
+        },
         _ => by_point_set(),
     }
+}
+
+/// The smallest `n ≤ n_max` whose repeat residual is within a factor 3 of the
+/// smallest one (rule 4).
+fn best_period<const D: usize>(points: &[[f64; D]], params: &ClassifyParams) -> Motion {
+    let residuals: Vec<(usize, f64)> = (1..=params.n_max)
+        .filter_map(|n| period_residual(points, n, params.reference_size).map(|r| (n, r)))
+        .collect();
+    let r_min = residuals.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+    let best = residuals
+        .iter()
+        .find(|r| r.1 <= 3.0 * r_min)
+        .map_or(1, |r| r.0);
+    Motion::Periodic(best)
 }
 
 /// [`classify`] for scalar samples (delay-embedded as `(x_k, x_{k+1})`).
@@ -194,7 +233,7 @@ mod tests {
             })
             .collect();
         let random = ClassifyParams {
-            random_forcing: true,
+            forcing: Forcing::Random,
             ..ClassifyParams::default()
         };
         assert_eq!(classify(&pts, Some(-0.69), &random), Motion::RandomStable);

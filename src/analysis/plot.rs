@@ -5,9 +5,14 @@
 //! no system fonts are needed.
 //!
 //! A figure is a grid of [`Panel`]s (`rows × cols`, filled row by row):
-//! - [`Panel::Lines`]: several named series `y(x)` with a legend;
+//! - [`Panel::Lines`]: several named series `y(x)` with a legend; series of few
+//!   points get markers, and later series are drawn thinner on top of earlier ones,
+//!   so that coinciding curves stay visible;
 //! - [`Panel::Scatter`]: points, optionally coloured by an integer class with a legend
-//!   of class names (e.g. a bifurcation diagram coloured by the kind of motion);
+//!   of the class names that occur (e.g. a bifurcation diagram coloured by the kind
+//!   of motion);
+//!
+//! Legends are drawn in a strip below the chart, never over the data.
 //! - [`Panel::HeatMap`]: values on an `x × y` grid with a logarithmic colour scale over
 //!   a given number of decades below the maximum (e.g. a waterfall spectrum) and a
 //!   colour bar. The cell of grid point `(x_i, y_j)` extends half-way to its
@@ -262,18 +267,68 @@ where
     Ok(chart)
 }
 
-fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>) -> Result<(), PlotError>
+/// One entry of a legend: a line or a marker in `colour`.
+struct LegendEntry<'a> {
+    name: &'a str,
+    colour: RGBColor,
+    line: bool,
+}
+
+/// Height [px] of the legend strip below a chart.
+const LEGEND_HEIGHT: u32 = 26;
+
+/// Splits off a strip at the bottom of `area` for a legend (if there are entries),
+/// so that the legend never covers data.
+fn with_legend_strip<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: usize,
+) -> (DrawingArea<DB, Shift>, Option<DrawingArea<DB, Shift>>) {
+    if entries == 0 {
+        return (area.clone(), None);
+    }
+    let h = area.dim_in_pixel().1;
+    let (chart, strip) = area.split_vertically(h.saturating_sub(LEGEND_HEIGHT));
+    (chart, Some(strip))
+}
+
+/// Draws the entries side by side in the strip.
+fn draw_legend<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    let style = TextStyle::from((FONT, 13).into_font());
+    let mut x = 70_i32;
+    let y = (LEGEND_HEIGHT / 2) as i32;
+    for e in entries {
+        if e.line {
+            strip.draw(&PathElement::new(
+                vec![(x, y), (x + 22, y)],
+                e.colour.stroke_width(3),
+            ))?;
+        } else {
+            strip.draw(&Circle::new((x + 11, y), 5, e.colour.filled()))?;
+        }
+        strip.draw(&Text::new(
+            e.name.to_string(),
+            (x + 28, y - 7),
+            style.clone(),
+        ))?;
+        let width = style.font.box_size(e.name).map_or(80, |(w, _)| w as i32);
+        x += 28 + width + 24;
+    }
     Ok(())
+}
+
+/// Marker radius for a series of `n` points: visible markers on small grids.
+fn marker_radius(n: usize) -> u32 {
+    match n {
+        0..=60 => 4,
+        61..=200 => 3,
+        _ => 0,
+    }
 }
 
 fn draw_lines<DB: DrawingBackend>(
@@ -287,11 +342,22 @@ where
     for s in series {
         check_len(s.name, s.x.len(), s.y.len())?;
     }
+    let entries: Vec<LegendEntry> = series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .map(|(i, s)| LegendEntry {
+            name: s.name,
+            colour: palette(i),
+            line: true,
+        })
+        .collect();
+    let (area, strip) = with_legend_strip(area, entries.len());
     let xr = range(series.iter().flat_map(|s| s.x.iter().copied()));
     let yr = range(series.iter().flat_map(|s| s.y.iter().copied()));
-    let mut chart = axes(area, labels, xr, yr)?;
-    let mut named = false;
+    let mut chart = axes(&area, labels, xr, yr)?;
     let columns = area.dim_in_pixel().0.max(1) as usize;
+    let count = series.len();
     for (i, s) in series.iter().enumerate() {
         let colour = palette(i);
         let pts: Vec<(f64, f64)> =
@@ -302,22 +368,21 @@ where
                 .collect();
         // A series denser than the pixels is drawn as its min/max envelope per pixel
         // column with thin lines: thick polylines that reverse at every point grow
-        // miter spikes far beyond the data.
+        // miter spikes far beyond the data. Later series are drawn thinner, on top,
+        // so that coinciding curves all stay visible.
         let (pts, width) = if pts.len() > 2 * columns {
             (envelope(&pts, columns), 1)
         } else {
-            (pts, 2)
+            (pts, (count - i).clamp(1, 4) as u32 + 1)
         };
-        let anno = chart.draw_series(LineSeries::new(pts, colour.stroke_width(width)))?;
-        if !s.name.is_empty() {
-            named = true;
-            anno.label(s.name).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+        let radius = marker_radius(pts.len()).saturating_sub(i.min(2) as u32);
+        if radius > 0 {
+            chart.draw_series(pts.iter().map(|&q| Circle::new(q, radius, colour.filled())))?;
         }
+        chart.draw_series(LineSeries::new(pts, colour.stroke_width(width)))?;
     }
-    if named {
-        legend(&mut chart)?;
+    if let Some(strip) = strip {
+        draw_legend(&strip, &entries)?;
     }
     Ok(())
 }
@@ -334,35 +399,50 @@ where
     if let Some(c) = p.class {
         check_len("scatter classes", p.x.len(), c.len())?;
     }
-    let mut chart = axes(
-        area,
-        labels,
-        range(p.x.iter().copied()),
-        range(p.y.iter().copied()),
-    )?;
     let n_classes = p
         .class
         .map_or(1, |c| c.iter().max().map_or(0, |m| m + 1))
         .max(p.class_names.len());
+    let mut present = vec![false; n_classes];
+    for i in 0..p.x.len() {
+        if p.x[i].is_finite() && p.y[i].is_finite() {
+            present[p.class.map_or(0, |c| c[i])] = true;
+        }
+    }
+    // Only the classes that occur get a legend entry.
+    let entries: Vec<LegendEntry> = p
+        .class_names
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| present[k])
+        .map(|(k, name)| LegendEntry {
+            name,
+            colour: palette(k),
+            line: false,
+        })
+        .collect();
+    let (area, strip) = with_legend_strip(&area.clone(), entries.len());
+    let mut chart = axes(
+        &area,
+        labels,
+        range(p.x.iter().copied()),
+        range(p.y.iter().copied()),
+    )?;
     let radius = p.radius;
-    for k in 0..n_classes {
+    for (k, _) in present.iter().enumerate().filter(|(_, &on)| on) {
         let colour = palette(k);
         let pts = (0..p.x.len())
             .filter(|&i| p.class.map_or(0, |c| c[i]) == k)
             .map(|i| (p.x[i], p.y[i]))
             .filter(|(x, y)| x.is_finite() && y.is_finite());
-        let anno = if radius == 0 {
-            chart.draw_series(pts.map(|q| Pixel::new(q, colour)))?
+        if radius == 0 {
+            chart.draw_series(pts.map(|q| Pixel::new(q, colour)))?;
         } else {
-            chart.draw_series(pts.map(|q| Circle::new(q, radius, colour.filled())))?
-        };
-        if let Some(name) = p.class_names.get(k) {
-            anno.label(*name)
-                .legend(move |c| Circle::new(c, 4, colour.filled()));
+            chart.draw_series(pts.map(|q| Circle::new(q, radius, colour.filled())))?;
         }
     }
-    if !p.class_names.is_empty() {
-        legend(&mut chart)?;
+    if let Some(strip) = strip {
+        draw_legend(&strip, &entries)?;
     }
     Ok(())
 }

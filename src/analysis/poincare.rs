@@ -6,7 +6,9 @@
 //! - **Attractor size** `S`: the Euclidean norm of the per-component ranges
 //!   (the diagonal of the bounding box).
 //! - **Period detection**: the sequence has period `n` to relative tolerance `ε` if
-//!   `max_k |p_{k+n} − p_k| ≤ ε max(S, S_ref)` over all available `k`; the period is
+//!   `max_k |p_k − p_{k mod n}| ≤ ε max(S, S_ref)` over all available `k` (every
+//!   point within `ε` of the first point of its residue class, so that a slow drift
+//!   of the points is not taken for a repetition); the period is
 //!   the smallest such `n ≤ n_max`, and at least two full cycles (`len ≥ 2n`) are
 //!   required. `S_ref` is an optional reference size supplied by the caller, typically
 //!   the extent of the whole trajectory (not just its Poincaré points): the Poincaré
@@ -30,6 +32,13 @@
 //!   Scalar samples should be delay-embedded first ([`delay_embed`]): a scalar
 //!   projection of a closed curve folds it onto itself, which would pair points on
 //!   different branches.
+//! - **Phase jump** `J` under a second forcing of `r` cycles per section period: the
+//!   points ordered by the second forcing's phase `ψ_k = frac(r k)` are joined in that
+//!   order, and `J` is the largest step between phase neighbours relative to the
+//!   set's size. On a forced torus the section is the graph of a continuous function
+//!   `p = u(ψ)` over the circle, so `J` shrinks with the sampling density (≈ the
+//!   curve's length over the number of points); a motion not governed by the phase
+//!   (chaos, noise, an unsettled transient) jumps by a fraction of its size.
 
 /// Euclidean norm of the per-component ranges (bounding-box diagonal) of `points`;
 /// 0 for an empty set.
@@ -63,7 +72,8 @@ fn is_fixed_point<const D: usize>(points: &[[f64; D]], size: f64) -> bool {
     size <= FIXED_POINT_EXTENT * magnitude
 }
 
-/// Largest deviation `max_k |p_{k+n} − p_k|` divided by `max(S, reference_size)`
+/// Largest deviation `max_k |p_k − p_{k mod n}|` of a point from the first point of
+/// its residue class mod `n`, divided by `max(S, reference_size)`
 /// (`S` the attractor size), or `None` if there are fewer than `2n` points or
 /// `n == 0`. Without a reference size (`0`), a fixed point gives 0 for every `n`.
 pub fn period_residual<const D: usize>(
@@ -82,8 +92,9 @@ pub fn period_residual<const D: usize>(
     }
     let worst = points
         .iter()
-        .zip(&points[n..])
-        .map(|(a, b)| dist(a, b))
+        .enumerate()
+        .skip(n)
+        .map(|(k, p)| dist(p, &points[k % n]))
         .fold(0.0_f64, f64::max);
     Some(if scale > 0.0 { worst / scale } else { 0.0 })
 }
@@ -143,4 +154,29 @@ pub fn neighbour_stretching<const D: usize>(points: &[[f64; D]], max_points: usi
         }
     }
     (count >= 3).then(|| sum / count as f64)
+}
+
+/// The largest step between neighbours in the phase `ψ_k = frac(r k)` of a second
+/// forcing with `r` cycles per section period, relative to the attractor size (see
+/// the module documentation). The circle is joined round, except across its largest
+/// phase gap: over a window shorter than the second forcing's period the points
+/// cover an arc, whose two ends are not neighbours. `None` for fewer than 3 points
+/// or a set of zero size.
+pub fn phase_jump<const D: usize>(points: &[[f64; D]], ratio: f64) -> Option<f64> {
+    let size = attractor_size(points);
+    if points.len() < 3 || size <= 0.0 || !size.is_finite() {
+        return None;
+    }
+    let mut order: Vec<(f64, usize)> = (0..points.len())
+        .map(|k| ((ratio * k as f64).rem_euclid(1.0), k))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let n = order.len();
+    let gap = |i: usize| (order[(i + 1) % n].0 - order[i].0).rem_euclid(1.0);
+    let widest = (0..n).fold(0, |w, i| if gap(i) > gap(w) { i } else { w });
+    let jump = (0..n)
+        .filter(|&i| i != widest)
+        .map(|i| dist(&points[order[i].1], &points[order[(i + 1) % n].1]))
+        .fold(0.0, f64::max);
+    Some(jump / size)
 }

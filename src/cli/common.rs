@@ -71,10 +71,11 @@ pub struct SweepArgs {
     /// Load: cyclic torque or Weibull wind torque, both at the swept carrier speed.
     #[arg(long, value_enum, default_value = "cyclic")]
     pub load: LoadChoice,
-    /// Cyclic load: fluctuation frequency as a multiple of the mesh frequency (1: the
-    /// stroboscopic section at the mesh period is a true Poincaré section).
-    #[arg(long, value_name = "F/F_MESH", default_value_t = 1.0)]
-    pub fluct_ratio: f64,
+    /// Cyclic load: fluctuation frequency as a multiple of the mesh frequency (an
+    /// integer makes the section at the mesh period a true Poincaré section; default:
+    /// the parameter cyclic_frequency, 1 Hz).
+    #[arg(long, value_name = "F/F_MESH")]
+    pub fluct_ratio: Option<f64>,
     /// Wind load: Weibull sample period in mesh periods, so that the wind varies
     /// within the run at every Ω (default: `wind_sample_period` in seconds, 1 s).
     #[arg(long, value_name = "PERIODS")]
@@ -95,6 +96,11 @@ pub struct SweepArgs {
     /// Samples of x_sp1 per mesh period (orbit extent, phase portrait, spectra).
     #[arg(long, default_value_t = 32)]
     pub samples_per_period: usize,
+    /// Convergence check: mesh periods between the first window and a second one of
+    /// --sampled periods, classified again; the later window is reported and points
+    /// whose classes differ are marked unconverged (0: no check).
+    #[arg(long, default_value_t = 600)]
+    pub check_periods: usize,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -114,7 +120,10 @@ impl SweepArgs {
         };
         let load = match self.load {
             LoadChoice::Cyclic => LoadKind::Cyclic {
-                ratio: positive("fluct-ratio", self.fluct_ratio)?,
+                ratio: self
+                    .fluct_ratio
+                    .map(|r| positive("fluct-ratio", r))
+                    .transpose()?,
             },
             LoadChoice::Wind => LoadKind::Wind {
                 sample_periods: self
@@ -156,6 +165,7 @@ impl SweepArgs {
             samples_per_period: self.samples_per_period,
             lyapunov,
             keep_series: false,
+            check: if lyapunov { self.check_periods } else { 0 },
         })
     }
 }

@@ -155,7 +155,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     let phase_title = format!(
         "(a) Phase portrait, Ω = {}, {}",
         args.omega,
-        describe(&args.sweep, config.params.ki)
+        describe(&args.common, &args.sweep, &config.params)
     );
     let map_title = format!("(b) Poincaré map (t = kT): {motion}, λT = {lyapunov:.3}");
     let png_path = out.join("orbit.png");

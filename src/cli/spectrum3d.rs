@@ -167,7 +167,7 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     csv.finish().map_err(io_error(&csv_path))?;
     let title = format!(
         "Amplitude spectrum of X over Ω, {}",
-        describe(&args.sweep, config.params.ki)
+        describe(&args.common, &args.sweep, &config.params)
     );
     heat_map(
         &png_path,

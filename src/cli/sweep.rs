@@ -12,8 +12,12 @@
 //! # Loads
 //!
 //! - *cyclic*: `Tc = T_mean (1 + a sin 2πft)` (source `cyclic`, `omega_const = ωc`)
-//!   with `f = r/T`, `r` the option `--fluct-ratio` (1 by default, so that sampling
-//!   at `t = kT` is a true Poincaré section of the periodically forced system);
+//!   with the specification's `f = cyclic_frequency` (1 Hz by default), or
+//!   `f = r/T` with `r` the option `--fluct-ratio`. Two forcing frequencies, `f` and
+//!   the mesh frequency `1/T`: sampling at `t = kT` is the stroboscopic map of the
+//!   mesh forcing, on which a stable response to both is a closed curve (a forced
+//!   torus, [`Forcing::TwoFrequency`]); only an integer `f T` makes it a Poincaré
+//!   section of a periodically forced system ([`Forcing::Periodic`]);
 //! - *wind*: source `torque_speed_input` with the inputs updated once per mesh
 //!   period, `T_in = curve torque of v(seed, kT)` and `omega_in = ωc`. The wind is
 //!   piecewise constant per period; as it varies on the scale of its sample period
@@ -22,10 +26,23 @@
 //!
 //! # Per Ω
 //!
-//! From the quasi-static equilibrium at `t = 0`, `transient` mesh periods are
-//! discarded and `sampled` periods recorded: `(X, dX/dτ)` exactly at `t = kT` (via
-//! `advance_to`), and `samples_per_period` samples per period for the orbit's extent,
-//! phase portraits and spectra. RK4 takes a whole number of steps per period, at
+//! From the quasi-static equilibrium at `t = 0` (or, in a continuation, from the end
+//! state of the previous Ω, see [`continuation`]), `transient` mesh periods are
+//! discarded and `sampled` periods recorded: `(X, dX/dτ)` and `(X_rp, dX_rp/dτ)`
+//! (`X_rp = x_rp1/b_c`) exactly at `t = kT` (via `advance_to`), and
+//! `samples_per_period` samples per period for the orbit's extent, phase portraits,
+//! spectra and the response measures of every mesh ([`MeshStats`]: dynamic factor
+//! against `F_static = T̄c/(2N rbc)` with `T̄c` the window's mean carrier torque,
+//! transmission error, contact loss, impact regime), taken from the whole
+//! trajectory, not the section.
+//!
+//! # Convergence check
+//!
+//! With `check > 0`, after the first window the fiducial trajectory runs on for
+//! `check` more periods and a second window of `sampled` periods is recorded and
+//! classified in the same way. The reported samples, measures and class are those of
+//! the second (later) window; the first window's class is kept, and the point counts
+//! as converged if both classes agree (for period-n, with the same n). RK4 takes a whole number of steps per period, at
 //! least the requested number, no step longer than `rk4_step`, and a multiple of the
 //! samples per period, so that every sample lies on the step grid.
 //!
@@ -54,12 +71,14 @@ use std::io::IsTerminal;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use crate::analysis::classify::{classify, ClassifyParams, Motion};
+use crate::analysis::classify::{classify, ClassifyParams, Forcing, Motion};
 use crate::analysis::lyapunov::{
     largest_lyapunov_tracked, DistanceMetric, LyapunovError, LyapunovParams, Trajectory,
 };
+use crate::analysis::response::{MeshMeasures, MeshStats};
 use crate::load::{Load, LoadInputs};
 use crate::model::dynamics::index;
+use crate::model::dynamics::Outputs;
 use crate::model::{Derived, LoadSource, Params, State, PLANETS};
 use crate::simulation::{Simulation, SolverKind, SolverSettings};
 
@@ -71,8 +90,9 @@ pub const LYAPUNOV_ALIGN: usize = 20;
 /// The load of a sweep.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LoadKind {
-    /// Cyclic torque with fluctuation frequency `ratio` times the mesh frequency.
-    Cyclic { ratio: f64 },
+    /// Cyclic torque at the parameters' `cyclic_frequency`, or at `ratio` times the
+    /// mesh frequency.
+    Cyclic { ratio: Option<f64> },
     /// Weibull wind torque, updated every mesh period; optionally the wind's sample
     /// period in mesh periods.
     Wind { sample_periods: Option<f64> },
@@ -108,6 +128,9 @@ pub struct SweepSetup {
     pub lyapunov: bool,
     /// Whether to keep the per-period samples in [`PointResult::series`].
     pub keep_series: bool,
+    /// Mesh periods between the first and the second (convergence-check) window; 0:
+    /// no check.
+    pub check: usize,
 }
 
 /// The result at one Ω.
@@ -130,6 +153,14 @@ pub struct PointResult {
     pub lyapunov_per_period: Option<f64>,
     /// Motion class (if the exponent was requested).
     pub motion: Option<Motion>,
+    /// `(X_rp, dX_rp/dτ)` of the first ring–planet mesh at `t = kT`.
+    pub poincare_rp: Vec<[f64; 2]>,
+    /// Response measures of the meshes sp1..3, rp1..3 over the window.
+    pub measures: [MeshMeasures; 2 * PLANETS],
+    /// Class of the first window when the convergence check ran.
+    pub first_motion: Option<Motion>,
+    /// Time and state at the end of the run (the start of a continuation's next Ω).
+    pub end: EndState,
 }
 
 impl PointResult {
@@ -137,6 +168,18 @@ impl PointResult {
     pub fn lyapunov_per_second(&self) -> Option<f64> {
         self.lyapunov_per_period.map(|l| l / self.period)
     }
+
+    /// Whether the check window agreed with the first (None: not checked).
+    pub fn converged(&self) -> Option<bool> {
+        self.first_motion.zip(self.motion).map(|(a, b)| a == b)
+    }
+}
+
+/// Time and state at the end of a point's run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EndState {
+    pub t: f64,
+    pub y: State,
 }
 
 /// Ω values equally spaced from `min` to `max` (`points ≥ 1`; one point is `min`).
@@ -236,24 +279,40 @@ fn set_state(sim: &mut Simulation, t: f64, y: &State) {
 /// Samples of the recorded window.
 struct Recorder {
     poincare: Vec<[f64; 2]>,
+    poincare_rp: Vec<[f64; 2]>,
     series: Vec<[f64; 2]>,
     keep_series: bool,
     lo: [f64; 2],
     hi: [f64; 2],
+    meshes: [MeshStats; 2 * PLANETS],
+    torque_sum: f64,
+    samples: usize,
 }
 
 impl Recorder {
-    fn new(sampled: usize, per_period: usize, keep_series: bool) -> Self {
+    fn new(setup: &SweepSetup) -> Self {
+        let (sampled, per_period) = (setup.sampled, setup.samples_per_period);
+        let p = &setup.params;
         Recorder {
             poincare: Vec::with_capacity(sampled),
-            series: Vec::with_capacity(if keep_series { sampled * per_period } else { 0 }),
-            keep_series,
+            poincare_rp: Vec::with_capacity(sampled),
+            series: Vec::with_capacity(if setup.keep_series {
+                sampled * per_period
+            } else {
+                0
+            }),
+            keep_series: setup.keep_series,
             lo: [f64::INFINITY; 2],
             hi: [f64::NEG_INFINITY; 2],
+            meshes: std::array::from_fn(|m| {
+                MeshStats::new(if m < PLANETS { p.b_sp } else { p.b_rp })
+            }),
+            torque_sum: 0.0,
+            samples: 0,
         }
     }
 
-    fn sample(&mut self, p: [f64; 2]) {
+    fn sample(&mut self, p: [f64; 2], o: &Outputs) {
         for ((lo, hi), x) in self.lo.iter_mut().zip(&mut self.hi).zip(p) {
             *lo = lo.min(x);
             *hi = hi.max(x);
@@ -261,10 +320,27 @@ impl Recorder {
         if self.keep_series {
             self.series.push(p);
         }
+        for i in 0..PLANETS {
+            self.meshes[i].push(o.x_sp[i], o.f_sp[i]);
+            self.meshes[PLANETS + i].push(o.x_rp[i], o.f_rp[i]);
+        }
+        self.torque_sum += o.t_c;
+        self.samples += 1;
     }
 
     fn extent(&self) -> f64 {
         ((self.hi[0] - self.lo[0]).powi(2) + (self.hi[1] - self.lo[1]).powi(2)).sqrt()
+    }
+
+    /// The measures of every mesh against the static force of the mean torque.
+    fn measures(&self, d: &Derived) -> [MeshMeasures; 2 * PLANETS] {
+        let f_static =
+            self.torque_sum / self.samples.max(1) as f64 / (2.0 * PLANETS as f64 * d.rb_c);
+        std::array::from_fn(|m| {
+            self.meshes[m]
+                .measures(f_static)
+                .expect("a window holds at least one sample")
+        })
     }
 }
 
@@ -320,9 +396,11 @@ impl Point<'_> {
                     self.sim.advance_to(t).map_err(|e| self.fail(e))?;
                     let o = self.sim.outputs();
                     let p = self.scales.point(o.x_sp[0], o.dx_sp[0]);
-                    rec.sample(p);
+                    rec.sample(p, &o);
                     if j == m {
                         rec.poincare.push(p);
+                        rec.poincare_rp
+                            .push(self.scales.point(o.x_rp[0], o.dx_rp[0]));
                     }
                 }
             }
@@ -332,8 +410,35 @@ impl Point<'_> {
 }
 
 impl SweepSetup {
-    /// Integrates at `omega` and returns its samples (and exponent and class).
+    /// The forcing seen by the section at `t = kT` for a cyclic load at `f` Hz and a
+    /// random wind load.
+    fn forcing(&self, params: &Params, period: f64) -> Forcing {
+        match self.load {
+            LoadKind::Wind { .. } => Forcing::Random,
+            LoadKind::Cyclic { .. } => {
+                let r = params.cyclic_frequency * period;
+                if params.cyclic_amplitude == 0.0 || (r - r.round()).abs() < 1e-9 {
+                    Forcing::Periodic
+                } else {
+                    Forcing::TwoFrequency { ratio: r }
+                }
+            }
+        }
+    }
+
+    /// Integrates at `omega` from the quasi-static equilibrium and returns its samples
+    /// (and exponent and class).
     pub fn run_point(&self, omega: f64) -> Result<PointResult, CliError> {
+        self.run_point_from(omega, None)
+    }
+
+    /// Integrates at `omega`, from `start` (the end of a previous run, continued from
+    /// the mesh period nearest to its time) or from the quasi-static equilibrium.
+    pub fn run_point_from(
+        &self,
+        omega: f64,
+        start: Option<&EndState>,
+    ) -> Result<PointResult, CliError> {
         if self.params.b_sp <= 0.0 {
             return Err(CliError::Usage(
                 "the dimensionless displacement X = x/b_sp needs b_sp > 0".into(),
@@ -348,21 +453,26 @@ impl SweepSetup {
             omega_in: omega_c,
             ..LoadInputs::default()
         };
+        let first = start.map_or(0, |s| (s.t / period).round() as usize);
+        let t_first = first as f64 * period;
         match self.load {
             LoadKind::Cyclic { ratio } => {
                 params.load_source = LoadSource::Cyclic;
-                params.cyclic_frequency = ratio / period;
+                if let Some(r) = ratio {
+                    params.cyclic_frequency = r / period;
+                }
             }
             LoadKind::Wind { sample_periods } => {
                 params.load_source = LoadSource::TorqueSpeedInput;
                 if let Some(n) = sample_periods {
                     params.wind_sample_period = n * period;
                 }
-                // The torque of period 0, so that the start is its equilibrium.
+                // The torque of the first period, so that the start is its equilibrium.
                 let load = Load::new(&params, derived.ratio);
-                inputs.t_in = load.turbine().torque(load.wind().speed(0.0));
+                inputs.t_in = load.turbine().torque(load.wind().speed(t_first));
             }
         }
+        let forcing = self.forcing(&params, period);
         let m = self.samples_per_period;
         let settings = match self.integration {
             Integration::Rk4 {
@@ -383,13 +493,9 @@ impl SweepSetup {
                 ..SolverSettings::default()
             },
         };
-        let d0 = match self.integration {
-            Integration::Rk4 { .. } => 1e-8,
-            Integration::Adaptive { rtol, .. } => (100.0 * rtol).max(1e-8),
-        };
         let mut point = Point {
             setup: self,
-            sim: Simulation::new(params, settings, inputs, 0.0)?,
+            sim: Simulation::new(params, settings, inputs, t_first)?,
             period,
             scales: Scales {
                 b_c: self.params.b_sp,
@@ -397,98 +503,142 @@ impl SweepSetup {
             },
             omega,
         };
-        let align = if self.lyapunov {
-            LYAPUNOV_ALIGN.min(self.transient)
-        } else {
-            0
-        };
-        for k in 0..self.transient - align {
-            point.advance_period(k, None)?;
+        if let Some(s) = start {
+            set_state(&mut point.sim, t_first, &s.y);
         }
-        let mut rec = Recorder::new(self.sampled, m, self.keep_series);
-        let mut lyapunov_per_period = None;
-        if self.lyapunov {
-            let rigid = RigidBody::new(&derived);
-            let start = self.transient - align;
-            let y0 = *point.sim.state();
-            let (c0, p0) = rigid.invariants(&y0);
-            let t_start = point.time(start);
-            let length = self
-                .params
-                .b_sp
-                .max(derived.rated_mesh_force / self.params.k_sp);
-            let mut components = vec![index::W_S];
-            components.extend((0..PLANETS).map(|i| index::W_P + i));
-            components.push(index::DW_S);
-            components.extend((0..PLANETS).map(|i| index::DW_P + i));
-            let scales = (0..components.len())
-                .map(|c| {
-                    if c <= PLANETS {
-                        length
-                    } else {
-                        length * derived.omega_n
-                    }
-                })
-                .collect();
-            let lp = LyapunovParams {
-                d0,
-                renorm_interval: period,
-                // Half a period short of the whole numbers, so that the helper's
-                // rounding up gives exactly `align` and `sampled` intervals.
-                transient: if align == 0 {
-                    0.0
-                } else {
-                    (align as f64 - 0.5) * period
-                },
-                duration: (self.sampled as f64 - 0.5) * period,
-                metric: DistanceMetric::new(components, scales),
-            };
-            let estimate = largest_lyapunov_tracked(
-                |y: &mut State, t_from, _t_to, which| {
-                    let k = (t_from / period).round() as usize;
-                    if which == Trajectory::Perturbed {
-                        rigid.project(y, c0 + p0 * (t_from - t_start), p0);
-                    }
-                    let t = point.time(k);
-                    set_state(&mut point.sim, t, y);
-                    let record = which == Trajectory::Fiducial && k >= self.transient;
-                    point.advance_period(k, if record { Some(&mut rec) } else { None })?;
-                    *y = *point.sim.state();
-                    Ok::<(), CliError>(())
-                },
-                t_start,
-                y0,
-                &lp,
-            )
-            .map_err(|e| match e {
-                LyapunovError::Step(e) => e,
-                e => CliError::Solver(format!("Lyapunov exponent at Ω = {omega}: {e}")),
-            })?;
-            lyapunov_per_period = Some(estimate.exponent * period);
-        } else {
-            for k in self.transient..self.transient + self.sampled {
-                point.advance_period(k, Some(&mut rec))?;
-            }
+        let (mut rec, mut lyapunov_per_period) =
+            point.window(&derived, first, first + self.transient)?;
+        let mut first_motion = None;
+        if self.check > 0 {
+            first_motion = Some(self.classify(&rec, lyapunov_per_period, forcing));
+            let from = first + self.transient + self.sampled;
+            (rec, lyapunov_per_period) = point.window(&derived, from, from + self.check)?;
         }
-        let extent = rec.extent();
-        let motion = lyapunov_per_period.map(|l| {
-            let cp = ClassifyParams {
-                reference_size: extent,
-                random_forcing: matches!(self.load, LoadKind::Wind { .. }),
-                ..ClassifyParams::default()
-            };
-            classify(&rec.poincare, Some(l), &cp)
-        });
+        let motion = lyapunov_per_period.map(|l| self.classify(&rec, Some(l), forcing));
+        let measures = rec.measures(&derived);
         Ok(PointResult {
             omega,
             omega_c,
             period,
+            extent: rec.extent(),
             poincare: rec.poincare,
+            poincare_rp: rec.poincare_rp,
             series: rec.series,
-            extent,
             lyapunov_per_period,
             motion,
+            measures,
+            first_motion: first_motion.filter(|_| lyapunov_per_period.is_some()),
+            end: EndState {
+                t: point.sim.time(),
+                y: *point.sim.state(),
+            },
         })
+    }
+
+    fn classify(&self, rec: &Recorder, lyapunov: Option<f64>, forcing: Forcing) -> Motion {
+        let cp = ClassifyParams {
+            reference_size: rec.extent(),
+            forcing,
+            ..ClassifyParams::default()
+        };
+        classify(&rec.poincare, lyapunov, &cp)
+    }
+}
+
+impl Point<'_> {
+    /// From the start of period `from` (the simulation's state), runs to period
+    /// `record` and records `sampled` periods from there, with the Lyapunov exponent
+    /// if requested; leaves the simulation on the fiducial trajectory at the end.
+    fn window(
+        &mut self,
+        derived: &Derived,
+        from: usize,
+        record: usize,
+    ) -> Result<(Recorder, Option<f64>), CliError> {
+        let setup = self.setup;
+        let period = self.period;
+        let align = if setup.lyapunov {
+            LYAPUNOV_ALIGN.min(record - from)
+        } else {
+            0
+        };
+        for k in from..record - align {
+            self.advance_period(k, None)?;
+        }
+        let mut rec = Recorder::new(setup);
+        if !setup.lyapunov {
+            for k in record..record + setup.sampled {
+                self.advance_period(k, Some(&mut rec))?;
+            }
+            return Ok((rec, None));
+        }
+        let d0 = match setup.integration {
+            Integration::Rk4 { .. } => 1e-8,
+            Integration::Adaptive { rtol, .. } => (100.0 * rtol).max(1e-8),
+        };
+        let rigid = RigidBody::new(derived);
+        let start = record - align;
+        let y0 = *self.sim.state();
+        let (c0, p0) = rigid.invariants(&y0);
+        let t_start = self.time(start);
+        let length = setup
+            .params
+            .b_sp
+            .max(derived.rated_mesh_force / setup.params.k_sp);
+        let mut components = vec![index::W_S];
+        components.extend((0..PLANETS).map(|i| index::W_P + i));
+        components.push(index::DW_S);
+        components.extend((0..PLANETS).map(|i| index::DW_P + i));
+        let scales = (0..components.len())
+            .map(|c| {
+                if c <= PLANETS {
+                    length
+                } else {
+                    length * derived.omega_n
+                }
+            })
+            .collect();
+        let lp = LyapunovParams {
+            d0,
+            renorm_interval: period,
+            // Half a period short of the whole numbers, so that the helper's
+            // rounding up gives exactly `align` and `sampled` intervals.
+            transient: if align == 0 {
+                0.0
+            } else {
+                (align as f64 - 0.5) * period
+            },
+            duration: (setup.sampled as f64 - 0.5) * period,
+            metric: DistanceMetric::new(components, scales),
+        };
+        let mut fiducial_end = (t_start, y0);
+        let omega = self.omega;
+        let estimate = largest_lyapunov_tracked(
+            |y: &mut State, t_from, _t_to, which| {
+                let k = (t_from / period).round() as usize;
+                if which == Trajectory::Perturbed {
+                    rigid.project(y, c0 + p0 * (t_from - t_start), p0);
+                }
+                let t = self.time(k);
+                set_state(&mut self.sim, t, y);
+                let recording = which == Trajectory::Fiducial && k >= record;
+                self.advance_period(k, if recording { Some(&mut rec) } else { None })?;
+                *y = *self.sim.state();
+                if which == Trajectory::Fiducial {
+                    fiducial_end = (self.time(k + 1), *y);
+                }
+                Ok::<(), CliError>(())
+            },
+            t_start,
+            y0,
+            &lp,
+        )
+        .map_err(|e| match e {
+            LyapunovError::Step(e) => e,
+            e => CliError::Solver(format!("Lyapunov exponent at Ω = {omega}: {e}")),
+        })?;
+        set_state(&mut self.sim, fiducial_end.0, &fiducial_end.1);
+        Ok((rec, Some(estimate.exponent * period)))
     }
 }
 
@@ -541,4 +691,45 @@ pub fn sweep<T: Send>(
     }
     bar.finish_and_clear();
     Ok(())
+}
+
+/// The direction of a continuation in Ω.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// Increasing Ω.
+    Up,
+    /// Decreasing Ω.
+    Down,
+}
+
+impl Direction {
+    /// `up` or `down`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Direction::Up => "up",
+            Direction::Down => "down",
+        }
+    }
+}
+
+/// A continuation over `grid` in `direction`: the first Ω starts from the quasi-static
+/// equilibrium, every further Ω from the end state of the previous one (continued
+/// from the mesh period nearest to its end time, so the load and mesh phase run on),
+/// so that coexisting attractors show as jumps and hysteresis between the two
+/// directions. Sequential by nature; results in the order run.
+pub fn continuation(
+    setup: &SweepSetup,
+    grid: &OmegaGrid,
+    direction: Direction,
+) -> Result<Vec<PointResult>, CliError> {
+    let order: Vec<usize> = match direction {
+        Direction::Up => (0..grid.points).collect(),
+        Direction::Down => (0..grid.points).rev().collect(),
+    };
+    let mut results: Vec<PointResult> = Vec::with_capacity(grid.points);
+    for i in order {
+        let r = setup.run_point_from(grid.at(i), results.last().map(|r| &r.end))?;
+        results.push(r);
+    }
+    Ok(results)
 }
