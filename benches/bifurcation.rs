@@ -3,7 +3,8 @@
 //! 1000 Ω values from 0.1 to 4, each 300 transient + 200 sampled mesh periods with
 //! 128 RK4 steps per period (more where a step would exceed `rk4_step` = 0.1 ms,
 //! i.e. Ω < 0.14), the largest Lyapunov exponent and the classification, on all
-//! cores, CSV and PNG written to a temporary directory. Prints the wall time of each
+//! cores, without the convergence-check window (`--check-periods 0`), CSV and PNG
+//! written to a temporary directory. Prints the wall time of each
 //! run (the median if there are several) and the process's peak resident memory
 //! (`getrusage` `ru_maxrss`), and the user CPU time of each run (wall time on a
 //! shared machine depends on the other load; CPU time / cores does not).
@@ -56,6 +57,8 @@ fn main() {
         "200",
         "--steps-per-period",
         "128",
+        "--check-periods",
+        "0",
     ])
     .args;
     println!(

@@ -87,32 +87,60 @@ fn bifurcation_small_grid() {
     assert_eq!(report.rows, 200);
     assert_eq!(report.counts().iter().sum::<usize>(), 5);
     let (header, rows) = read_csv(&dir.join("bifurcation.csv"));
-    assert_eq!(header, ["Omega", "k", "X", "dX_dtau"]);
+    assert_eq!(
+        header,
+        ["Omega", "k", "X", "dX_dtau", "X_rp", "dX_rp_dtau", "sweep"]
+    );
     assert_eq!(rows.len(), 200);
+    assert!(rows.iter().all(|r| r[6] == "independent"));
     let omega = column(&rows, 0);
     assert!(omega.windows(2).all(|w| w[0] <= w[1]), "rows in Ω order");
     assert_eq!((omega[0], omega[199]), (0.5, 2.5));
-    for c in 1..4 {
+    for c in 1..6 {
         assert!(column(&rows, c).iter().all(|v| v.is_finite()));
     }
     let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
     assert_eq!(
-        header,
+        header[..8],
         [
             "Omega",
             "lambda_per_period",
             "lambda_per_second",
             "class",
-            "period"
+            "period",
+            "converged",
+            "class_first",
+            "sweep"
         ]
     );
+    assert_eq!(header.len(), 8 + 6 * 6);
+    assert_eq!(
+        header[8..14],
+        [
+            "Kv_sp1",
+            "dte_rms_sp1 [m]",
+            "dte_pp_sp1 [m]",
+            "contact_loss_sp1",
+            "back_contact_sp1",
+            "regime_sp1"
+        ]
+    );
+    assert_eq!(header[43], "regime_rp3");
     assert_eq!(rows.len(), 5);
     for r in &rows {
         assert!(Motion::from_label(&r[3]).is_some(), "{r:?}");
+        assert!(Motion::from_label(&r[6]).is_some(), "{r:?}");
+        assert!(r[5] == "0" || r[5] == "1", "{r:?}");
         let (per_period, per_second): (f64, f64) = (r[1].parse().unwrap(), r[2].parse().unwrap());
         assert!(per_period.is_finite() && per_second.is_finite());
+        // Rated torque, every mesh loaded: K_v > 1 and the gap never entered.
+        for m in 0..6 {
+            let kv: f64 = r[8 + 6 * m].parse().unwrap();
+            assert!(kv > 1.0 && kv < 5.0, "{r:?}");
+        }
     }
     check_png(&dir.join("bifurcation.png"), (1000, 600));
+    check_png(&dir.join("response.png"), (1000, 600));
 }
 
 #[test]
@@ -212,14 +240,14 @@ fn orbit_files() {
     let report = orbit::run(&args).unwrap();
     let (header, rows) = read_csv(&dir.join("orbit_phase.csv"));
     assert_eq!(header, ["tau", "X", "dX_dtau"]);
-    assert_eq!(rows.len(), 64 * 32);
+    assert_eq!(rows.len(), 64 * orbit::ORBIT_SAMPLES, "smooth by default");
     let tau = column(&rows, 0);
     assert!(tau.windows(2).all(|w| w[1] > w[0]));
     let (header, rows) = read_csv(&dir.join("orbit_poincare.csv"));
     assert_eq!(header, ["k", "X", "dX_dtau"]);
     assert_eq!(rows.len(), 64);
     let (header, rows) = read_csv(&dir.join("orbit_spectrum.csv"));
-    assert_eq!(header, ["order", "amplitude"]);
+    assert_eq!(header, ["order", "amplitude", "amplitude_rp"]);
     let order = column(&rows, 0);
     assert!(*order.last().unwrap() <= 5.0 && order.len() > 300);
     check_png(&dir.join("orbit.png"), (1500, 500));

@@ -12,13 +12,16 @@ use planetary_gear::cli::orbit::{self, OrbitArgs, OrbitReport};
 fn sweep_args() -> SweepArgs {
     SweepArgs {
         load: LoadChoice::Cyclic,
-        fluct_ratio: 1.0,
+        // Locked to the mesh frequency: periodic forcing, so that these orbits have
+        // the single period whose spectrum and class the tests check.
+        fluct_ratio: Some(1.0),
         wind_sample_periods: None,
         transient: 100,
         sampled: 100,
         solver: SolverChoice::Rk4,
         steps_per_period: 128,
-        samples_per_period: 32,
+        samples_per_period: Some(32),
+        check_periods: 0,
         threads: Some(1),
     }
 }
@@ -35,6 +38,7 @@ fn orbit_with(name: &str, omega: f64, set: &[&str]) -> (OrbitReport, Vec<f64>, V
         sweep: sweep_args(),
         omega,
         max_order: 5.0,
+        log: false,
     };
     let report = orbit::run(&args).unwrap();
     let (_, rows) = read_csv(&out.join("orbit_spectrum.csv"));
@@ -130,6 +134,7 @@ fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
             },
             omega: 2.5,
             max_order: 5.0,
+            log: false,
         };
         orbit::run(&args).unwrap()
     };

@@ -249,8 +249,21 @@ fn axes<'a, DB: DrawingBackend + 'a>(
 where
     DB::ErrorType: 'static,
 {
+    // The title's font shrinks (down to 11 px) until the title fits the panel.
+    let width = area.dim_in_pixel().0.saturating_sub(20) as f64;
+    let mut size = 20.0_f64;
+    while size > 11.0 {
+        let fits = TextStyle::from((FONT, size).into_font())
+            .font
+            .box_size(labels.title)
+            .map_or(true, |(w, _)| f64::from(w) <= width);
+        if fits {
+            break;
+        }
+        size -= 1.0;
+    }
     let mut chart = ChartBuilder::on(area)
-        .caption(labels.title, (FONT, 20))
+        .caption(labels.title, (FONT, size))
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)

@@ -377,7 +377,7 @@ impl Output {
 /// Runs `bifurcation`.
 pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
     let config = args.common.config()?;
-    let setup = args.sweep.setup(&config, true)?;
+    let setup = args.sweep.setup(&config, true, 32)?;
     let grid = args.grid.grid()?;
     let out = &args.common.out;
     let mut output = Output::create(out, &grid, setup.sampled)?;
@@ -500,7 +500,7 @@ fn draw_bifurcation(
         }
     }
     let rows = plots.len();
-    save_png(path, (1400, 520 * rows as u32), (rows, 2), &panels)?;
+    save_png(path, (1400, 600 * rows as u32), (rows, 2), &panels)?;
     Ok(())
 }
 

@@ -93,9 +93,10 @@ pub struct SweepArgs {
     /// multiple of --samples-per-period).
     #[arg(long, default_value_t = 128)]
     pub steps_per_period: usize,
-    /// Samples of x_sp1 per mesh period (orbit extent, phase portrait, spectra).
-    #[arg(long, default_value_t = 32)]
-    pub samples_per_period: usize,
+    /// Samples per mesh period (orbit extent, phase portrait, spectra, response
+    /// measures; default 32, for `orbit` 128 so that its phase portrait is smooth).
+    #[arg(long)]
+    pub samples_per_period: Option<usize>,
     /// Convergence check: mesh periods between the first window and a second one of
     /// --sampled periods, classified again; the later window is reported and points
     /// whose classes differ are marked unconverged (0: no check).
@@ -107,8 +108,15 @@ pub struct SweepArgs {
 }
 
 impl SweepArgs {
-    /// The sweep setup for the validated configuration `config`.
-    pub fn setup(&self, config: &Config, lyapunov: bool) -> Result<SweepSetup, CliError> {
+    /// The sweep setup for the validated configuration `config`, with
+    /// `default_samples` samples per period unless --samples-per-period is given.
+    pub fn setup(
+        &self,
+        config: &Config,
+        lyapunov: bool,
+        default_samples: usize,
+    ) -> Result<SweepSetup, CliError> {
+        let samples_per_period = self.samples_per_period.unwrap_or(default_samples);
         let positive = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(v)
@@ -144,7 +152,7 @@ impl SweepArgs {
         };
         for (name, v) in [
             ("steps-per-period", self.steps_per_period),
-            ("samples-per-period", self.samples_per_period),
+            ("samples-per-period", samples_per_period),
         ] {
             if v == 0 {
                 return Err(CliError::Usage(format!("--{name} must be at least 1")));
@@ -162,7 +170,7 @@ impl SweepArgs {
             integration,
             transient: self.transient,
             sampled: self.sampled,
-            samples_per_period: self.samples_per_period,
+            samples_per_period,
             lyapunov,
             keep_series: false,
             check: if lyapunov { self.check_periods } else { 0 },

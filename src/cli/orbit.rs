@@ -4,8 +4,12 @@
 //! Files in `--out`: `orbit_phase.csv` (`tau, X, dX_dtau` at every sample of the
 //! sampled window, `τ = ωn t`), `orbit_poincare.csv` (`k, X, dX_dtau` at
 //! `t = kT`), `orbit_spectrum.csv` (`order, amplitude`: the Hann-windowed amplitude
-//! spectrum of `X` up to `--max-order` orders of the mesh frequency) and `orbit.png`
-//! with the three panels side by side.
+//! spectrum of `X` up to `--max-order` orders of the mesh frequency; `X_rp`,
+//! `amplitude_rp` the same for `X_rp = x_rp1/b_c`) and `orbit.png`: phase portrait,
+//! Poincaré map and spectrum of the sun–planet mesh (top row) and of the ring–planet
+//! mesh (bottom row). The phase portrait is sampled 128 times per mesh period unless
+//! --samples-per-period says otherwise, so that it is a smooth curve; `--log`
+//! draws the spectra on a log amplitude scale (log10, 5 decades below the peak).
 
 use std::path::PathBuf;
 
@@ -34,7 +38,16 @@ pub struct OrbitArgs {
     /// Highest order of the mesh frequency in the spectrum.
     #[arg(long, default_value_t = 5.0)]
     pub max_order: f64,
+    /// Spectra on a log amplitude scale.
+    #[arg(long)]
+    pub log: bool,
 }
+
+/// Samples per mesh period of the orbit's phase portrait by default.
+pub const ORBIT_SAMPLES: usize = 128;
+
+/// Decades below the peak shown by a log-amplitude spectrum.
+const LOG_DECADES: f64 = 5.0;
 
 /// The motion at one Ω and the files written.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,7 +89,7 @@ impl std::fmt::Display for OrbitReport {
 pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     let config = args.common.config()?;
     let derived = Derived::new(&config.params)?;
-    let mut setup = args.sweep.setup(&config, true)?;
+    let mut setup = args.sweep.setup(&config, true, ORBIT_SAMPLES)?;
     setup.keep_series = true;
     if !(args.omega.is_finite() && args.omega > 0.0) {
         return Err(CliError::Usage(format!(
@@ -108,22 +121,25 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     }
     csv.finish().map_err(io_error(&poincare_path))?;
 
-    let x: Vec<f64> = r.series.iter().map(|p| p[0]).collect();
-    let spectrum = amplitude_spectrum(&x, m as f64);
-    let shown = spectrum
-        .frequencies
-        .iter()
-        .take_while(|&&o| o <= args.max_order)
-        .count();
-    let (orders, amplitudes) = (
-        &spectrum.frequencies[..shown],
-        &spectrum.amplitudes[..shown],
-    );
+    let spectrum_of = |series: &[[f64; 2]]| {
+        let x: Vec<f64> = series.iter().map(|p| p[0]).collect();
+        let mut s = amplitude_spectrum(&x, m as f64);
+        let shown = s
+            .frequencies
+            .iter()
+            .take_while(|&&o| o <= args.max_order)
+            .count();
+        s.frequencies.truncate(shown);
+        s.amplitudes.truncate(shown);
+        s
+    };
+    let (spectrum, spectrum_rp) = (spectrum_of(&r.series), spectrum_of(&r.series_rp));
+    let (orders, amplitudes) = (&spectrum.frequencies, &spectrum.amplitudes);
     let spectrum_path = out.join("orbit_spectrum.csv");
-    let mut csv = CsvWriter::create(&spectrum_path, &["order", "amplitude"])
+    let mut csv = CsvWriter::create(&spectrum_path, &["order", "amplitude", "amplitude_rp"])
         .map_err(io_error(&spectrum_path))?;
-    for (o, a) in orders.iter().zip(amplitudes) {
-        csv.write_values(&[*o, *a])
+    for ((o, a), b) in orders.iter().zip(amplitudes).zip(&spectrum_rp.amplitudes) {
+        csv.write_values(&[*o, *a, *b])
             .map_err(io_error(&spectrum_path))?;
     }
     csv.finish().map_err(io_error(&spectrum_path))?;
@@ -137,73 +153,138 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
                 |best, (&o, &a)| if a > best.1 { (o, a) } else { best },
             );
 
-    let (phase_x, phase_y): (Vec<f64>, Vec<f64>) = r.series.iter().map(|p| (p[0], p[1])).unzip();
-    // The Poincaré points drawn over the orbit, so that both share its scale.
-    let (map_x, map_y): (Vec<f64>, Vec<f64>) = r
-        .series
-        .iter()
-        .chain(&r.poincare)
-        .map(|p| (p[0], p[1]))
-        .unzip();
-    let map_class: Vec<usize> = (0..map_x.len())
-        .map(|i| usize::from(i >= r.series.len()))
-        .collect();
     let motion = r
         .motion
         .expect("the sweep classifies when it estimates the exponent");
     let lyapunov = r.lyapunov_per_period.unwrap_or(f64::NAN);
-    let phase_title = format!(
-        "(a) Phase portrait, Ω = {}, {}",
-        args.omega,
-        describe(&args.common, &args.sweep, &config.params)
-    );
-    let map_title = format!("(b) Poincaré map (t = kT): {motion}, λT = {lyapunov:.3}");
+    let what = describe(&args.common, &args.sweep, &config.params);
+    let converged = match r.converged() {
+        Some(false) => " (not converged)",
+        _ => "",
+    };
+    let titles = [
+        format!("(a) Phase portrait of x_sp1, Ω = {}: {what}", args.omega),
+        format!("(b) Poincaré map (t = kT): {motion}{converged}, λT = {lyapunov:.3}"),
+        "(c) FFT spectrum of X".to_string(),
+        "(d) Phase portrait of x_rp1".to_string(),
+        "(e) Poincaré map of x_rp1".to_string(),
+        "(f) FFT spectrum of X_rp".to_string(),
+    ];
+    let log_amplitudes = |a: &[f64]| -> Vec<f64> {
+        let top = a.iter().skip(1).fold(0.0_f64, |m, &v| m.max(v));
+        let floor = top * 10f64.powf(-LOG_DECADES);
+        a.iter().map(|&v| v.max(floor).log10()).collect()
+    };
+    let (amp_sp, amp_rp) = if args.log {
+        (
+            log_amplitudes(amplitudes),
+            log_amplitudes(&spectrum_rp.amplitudes),
+        )
+    } else {
+        (amplitudes.clone(), spectrum_rp.amplitudes.clone())
+    };
+    let amplitude_label = |name: &str| {
+        if args.log {
+            format!("log10 amplitude of {name}")
+        } else {
+            format!("amplitude of {name}")
+        }
+    };
+    let (amp_label_sp, amp_label_rp) = (amplitude_label("X"), amplitude_label("X_rp"));
+    struct Mesh<'a> {
+        phase: (Vec<f64>, Vec<f64>),
+        map: (Vec<f64>, Vec<f64>),
+        map_class: Vec<usize>,
+        spectrum: &'a [f64],
+        label: (&'a str, &'a str),
+        amplitude: &'a str,
+    }
+    let mesh = |series: &[[f64; 2]], poincare: &[[f64; 2]], spectrum, label, amplitude| {
+        // The Poincaré points drawn over the orbit, so that both share its scale.
+        let (map_x, map_y): (Vec<f64>, Vec<f64>) =
+            series.iter().chain(poincare).map(|p| (p[0], p[1])).unzip();
+        Mesh {
+            phase: series.iter().map(|p| (p[0], p[1])).unzip(),
+            map_class: (0..map_x.len())
+                .map(|i| usize::from(i >= series.len()))
+                .collect(),
+            map: (map_x, map_y),
+            spectrum,
+            label,
+            amplitude,
+        }
+    };
+    let meshes = [
+        mesh(
+            &r.series,
+            &r.poincare,
+            &amp_sp,
+            ("X", "dX/dτ"),
+            &amp_label_sp,
+        ),
+        mesh(
+            &r.series_rp,
+            &r.poincare_rp,
+            &amp_rp,
+            ("X_rp", "dX_rp/dτ"),
+            &amp_label_rp,
+        ),
+    ];
+    let phase_series: Vec<[Series; 1]> = meshes
+        .iter()
+        .map(|me| {
+            [Series {
+                name: "",
+                x: &me.phase.0,
+                y: &me.phase.1,
+            }]
+        })
+        .collect();
+    let spectrum_series: Vec<[Series; 1]> = meshes
+        .iter()
+        .map(|me| {
+            [Series {
+                name: "",
+                x: orders,
+                y: me.spectrum,
+            }]
+        })
+        .collect();
+    let mut panels = Vec::new();
+    for (i, me) in meshes.iter().enumerate() {
+        panels.push(Panel::Lines {
+            labels: Labels {
+                title: &titles[3 * i],
+                x: me.label.0,
+                y: me.label.1,
+            },
+            series: &phase_series[i],
+        });
+        panels.push(Panel::Scatter {
+            labels: Labels {
+                title: &titles[3 * i + 1],
+                x: me.label.0,
+                y: me.label.1,
+            },
+            points: Points {
+                x: &me.map.0,
+                y: &me.map.1,
+                class: Some(&me.map_class),
+                class_names: &["orbit", "Poincaré points"],
+                radius: 2,
+            },
+        });
+        panels.push(Panel::Lines {
+            labels: Labels {
+                title: &titles[3 * i + 2],
+                x: "frequency / f_mesh",
+                y: me.amplitude,
+            },
+            series: &spectrum_series[i],
+        });
+    }
     let png_path = out.join("orbit.png");
-    save_png(
-        &png_path,
-        (1800, 600),
-        (1, 3),
-        &[
-            Panel::Lines {
-                labels: Labels {
-                    title: &phase_title,
-                    x: "X",
-                    y: "dX/dτ",
-                },
-                series: &[Series {
-                    name: "",
-                    x: &phase_x,
-                    y: &phase_y,
-                }],
-            },
-            Panel::Scatter {
-                labels: Labels {
-                    title: &map_title,
-                    x: "X",
-                    y: "dX/dτ",
-                },
-                points: Points {
-                    x: &map_x,
-                    y: &map_y,
-                    class: Some(&map_class),
-                    class_names: &["orbit", "Poincaré points"],
-                    radius: 2,
-                },
-            },
-            Panel::Lines {
-                labels: Labels {
-                    title: "(c) FFT spectrum of X",
-                    x: "frequency / f_mesh",
-                    y: "amplitude of X",
-                },
-                series: &[Series {
-                    name: "",
-                    x: orders,
-                    y: amplitudes,
-                }],
-            },
-        ],
-    )?;
+    save_png(&png_path, (1800, 1100), (2, 3), &panels)?;
     Ok(OrbitReport {
         omega: args.omega,
         omega_c: r.omega_c,

@@ -103,7 +103,7 @@ pub fn binned_spectrum(x: &[f64], per_period: usize, step: f64, bins: usize) -> 
 /// Runs `spectrum3d`.
 pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     let config = args.common.config()?;
-    let mut setup = args.sweep.setup(&config, false)?;
+    let mut setup = args.sweep.setup(&config, false, 32)?;
     setup.keep_series = true;
     let grid = args.grid.grid()?;
     if !(args.order_step > 0.0 && args.max_order >= args.order_step) {

@@ -155,6 +155,8 @@ pub struct PointResult {
     pub motion: Option<Motion>,
     /// `(X_rp, dX_rp/dτ)` of the first ring–planet mesh at `t = kT`.
     pub poincare_rp: Vec<[f64; 2]>,
+    /// The same as [`PointResult::series`] for the first ring–planet mesh.
+    pub series_rp: Vec<[f64; 2]>,
     /// Response measures of the meshes sp1..3, rp1..3 over the window.
     pub measures: [MeshMeasures; 2 * PLANETS],
     /// Class of the first window when the convergence check ran.
@@ -281,6 +283,7 @@ struct Recorder {
     poincare: Vec<[f64; 2]>,
     poincare_rp: Vec<[f64; 2]>,
     series: Vec<[f64; 2]>,
+    series_rp: Vec<[f64; 2]>,
     keep_series: bool,
     lo: [f64; 2],
     hi: [f64; 2],
@@ -301,6 +304,11 @@ impl Recorder {
             } else {
                 0
             }),
+            series_rp: Vec::with_capacity(if setup.keep_series {
+                sampled * per_period
+            } else {
+                0
+            }),
             keep_series: setup.keep_series,
             lo: [f64::INFINITY; 2],
             hi: [f64::NEG_INFINITY; 2],
@@ -312,13 +320,14 @@ impl Recorder {
         }
     }
 
-    fn sample(&mut self, p: [f64; 2], o: &Outputs) {
+    fn sample(&mut self, p: [f64; 2], p_rp: [f64; 2], o: &Outputs) {
         for ((lo, hi), x) in self.lo.iter_mut().zip(&mut self.hi).zip(p) {
             *lo = lo.min(x);
             *hi = hi.max(x);
         }
         if self.keep_series {
             self.series.push(p);
+            self.series_rp.push(p_rp);
         }
         for i in 0..PLANETS {
             self.meshes[i].push(o.x_sp[i], o.f_sp[i]);
@@ -396,11 +405,11 @@ impl Point<'_> {
                     self.sim.advance_to(t).map_err(|e| self.fail(e))?;
                     let o = self.sim.outputs();
                     let p = self.scales.point(o.x_sp[0], o.dx_sp[0]);
-                    rec.sample(p, &o);
+                    let p_rp = self.scales.point(o.x_rp[0], o.dx_rp[0]);
+                    rec.sample(p, p_rp, &o);
                     if j == m {
                         rec.poincare.push(p);
-                        rec.poincare_rp
-                            .push(self.scales.point(o.x_rp[0], o.dx_rp[0]));
+                        rec.poincare_rp.push(p_rp);
                     }
                 }
             }
@@ -524,6 +533,7 @@ impl SweepSetup {
             poincare: rec.poincare,
             poincare_rp: rec.poincare_rp,
             series: rec.series,
+            series_rp: rec.series_rp,
             lyapunov_per_period,
             motion,
             measures,

@@ -1,0 +1,90 @@
+//! Continuation sweeps and the convergence check: a point continued from the end
+//! state of a previous run is the same trajectory as one long run, and a sweep's
+//! check window reports the later window.
+
+use planetary_gear::analysis::classify::Motion;
+use planetary_gear::cli::params::Config;
+use planetary_gear::cli::sweep::{
+    continuation, Direction, Integration, LoadKind, OmegaGrid, SweepSetup,
+};
+
+fn setup(transient: usize, sampled: usize) -> SweepSetup {
+    let config = Config::default();
+    SweepSetup {
+        params: config.params.clone(),
+        // The specification's cyclic source at 1 Hz: the load phase must run on too.
+        load: LoadKind::Cyclic { ratio: None },
+        integration: Integration::Rk4 {
+            steps_per_period: 64,
+            max_step: config.solver.rk4_step,
+        },
+        transient,
+        sampled,
+        samples_per_period: 16,
+        lyapunov: false,
+        keep_series: false,
+        check: 0,
+    }
+}
+
+#[test]
+fn continued_point_is_the_long_run() {
+    let omega = 1.3;
+    let first = setup(80, 40).run_point(omega).unwrap();
+    let continued = setup(0, 30)
+        .run_point_from(omega, Some(&first.end))
+        .unwrap();
+    let long = setup(120, 30).run_point(omega).unwrap();
+    assert_eq!(continued.poincare.len(), 30);
+    for (a, b) in continued.poincare.iter().zip(&long.poincare) {
+        assert!(
+            (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9,
+            "{a:?} vs {b:?}"
+        );
+    }
+    assert!((continued.end.t - long.end.t).abs() < 1e-12);
+}
+
+#[test]
+fn continuation_runs_in_order_from_the_previous_end() {
+    let grid = OmegaGrid::new(1.0, 1.2, 3).unwrap();
+    let s = setup(30, 20);
+    let up = continuation(&s, &grid, Direction::Up).unwrap();
+    let down = continuation(&s, &grid, Direction::Down).unwrap();
+    let omegas = |r: &[planetary_gear::cli::sweep::PointResult]| -> Vec<f64> {
+        r.iter().map(|p| p.omega).collect()
+    };
+    assert_eq!(omegas(&up), [1.0, 1.1, 1.2]);
+    assert_eq!(omegas(&down), [1.2, 1.1, 1.0]);
+    // The first point of each direction starts from equilibrium, as an independent run.
+    assert_eq!(up[0].poincare, s.run_point(1.0).unwrap().poincare);
+    assert_eq!(down[0].poincare, s.run_point(1.2).unwrap().poincare);
+    // The later ones continue: each starts at the mesh period nearest the previous end.
+    for r in [&up, &down] {
+        for w in r.windows(2) {
+            let start = (w[0].end.t / w[1].period).round() * w[1].period;
+            let expected = start + 50.0 * w[1].period;
+            assert!((w[1].end.t - expected).abs() < 1e-9 * expected);
+            assert_ne!(w[1].poincare, s.run_point(w[1].omega).unwrap().poincare);
+        }
+    }
+}
+
+#[test]
+fn check_window_reports_the_later_window() {
+    let mut s = setup(60, 40);
+    s.lyapunov = true;
+    s.check = 100;
+    let checked = s.run_point(2.5).unwrap();
+    let mut late = setup(60 + 40 + 100, 40);
+    late.lyapunov = true;
+    let late = late.run_point(2.5).unwrap();
+    assert!(checked.first_motion.is_some());
+    assert_eq!(checked.motion, late.motion);
+    for (a, b) in checked.poincare.iter().zip(&late.poincare) {
+        assert!((a[0] - b[0]).abs() < 1e-9, "{a:?} vs {b:?}");
+    }
+    // At rated torque and 1 Hz load the response is a forced torus in both windows.
+    assert_eq!(checked.motion, Some(Motion::QuasiPeriodic));
+    assert_eq!(checked.converged(), Some(true));
+}
