@@ -9,7 +9,7 @@
 use nalgebra::{Matrix5, SVector};
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::dynamics::index;
-use planetary_gear::model::modes::natural_frequencies;
+use planetary_gear::model::modes::{modes, natural_frequencies};
 use planetary_gear::model::{Derived, GearModel, LoadSource, Params, STATES};
 use planetary_gear::solver::OdeSystem;
 use std::f64::consts::PI;
@@ -200,6 +200,73 @@ fn right_hand_side_linearisation_has_the_same_modes() {
         assert!(f[0] < 1.0, "{f:?}");
         for (a, e) in f[1..].iter().zip(&expected[1..]) {
             assert!((a - e).abs() < 1e-4 * e, "ki = {ki}: {f:?} vs {expected:?}");
+        }
+    }
+}
+
+/// The strain-energy shares of every elastic mode sum to 1 and equal the
+/// logarithmic sensitivity of its eigenvalue to the sun–planet stiffness at a fixed
+/// ring–planet stiffness, `k̄sp ∂ ln λ / ∂ k̄sp`, measured here by central
+/// differences of the natural frequencies.
+#[test]
+fn strain_energy_shares_are_eigenvalue_sensitivities() {
+    for (ki, heavy_sun) in [(1.0, false), (1.5, false), (3.0, true)] {
+        let mut p = Params {
+            ki,
+            ..Params::default()
+        };
+        if heavy_sun {
+            p.j_s = 7.0; // another mode mix
+        }
+        let d = Derived::new(&p).unwrap();
+        let modes = modes(&p, &d, 3);
+        let eps = 1e-5;
+        let frequencies = |factor: f64| {
+            let q = Params {
+                k_sp: p.k_sp * factor,
+                ki: p.ki / factor,
+                ..p.clone()
+            };
+            natural_frequencies(&q, &Derived::new(&q).unwrap(), 3)
+        };
+        let (up, down) = (frequencies(1.0 + eps), frequencies(1.0 - eps));
+        assert!(modes[0].shares.iter().all(|s| s.is_nan()), "rigid mode");
+        for (j, mode) in modes.iter().enumerate().skip(1) {
+            let total: f64 = mode.shares.iter().sum();
+            assert!((total - 1.0).abs() < 1e-9, "ki {ki} mode {j}: {total}");
+            assert!(mode.shares.iter().all(|&s| s >= -1e-12));
+            let sensitivity =
+                (up[j].powi(2).ln() - down[j].powi(2).ln()) / ((1.0 + eps).ln() - (1.0 - eps).ln());
+            assert!(
+                (mode.sun_planet_share() - sensitivity).abs() < 1e-6,
+                "ki {ki} mode {j}: share {} against sensitivity {sensitivity}",
+                mode.sun_planet_share()
+            );
+            assert!((mode.frequency - natural_frequencies(&p, &d, 3)[j]).abs() < 1e-9);
+        }
+    }
+}
+
+/// The modes named in the documentation: the highest (849 / 856 Hz) stores 95–97 %
+/// of its strain energy in the sun–planet meshes, the lowest (368 / 447 Hz) as much
+/// in the ring–planet meshes, and the repeated planet modes (sun and carrier at
+/// rest, each planet's two meshes deflected by `rbp θp`) split it as the stiffnesses,
+/// `1 : ki`.
+#[test]
+fn default_mode_energies() {
+    for (ki, low, high) in [(1.0, 368.0, 849.2), (1.5, 447.3, 855.8)] {
+        let p = Params {
+            ki,
+            ..Params::default()
+        };
+        let m = modes(&p, &Derived::new(&p).unwrap(), 3);
+        assert!((m[1].frequency - low).abs() < 0.5 && (m[4].frequency - high).abs() < 0.5);
+        let high_sp = m[4].sun_planet_share();
+        assert!((0.945..0.975).contains(&high_sp), "ki {ki}: {high_sp}");
+        assert!(m[1].ring_planet_share() > 0.945, "ki {ki}: {:?}", m[1]);
+        for planet_mode in &m[2..4] {
+            let sp = planet_mode.sun_planet_share();
+            assert!((sp - 1.0 / (1.0 + ki)).abs() < 1e-9, "ki {ki}: {sp}");
         }
     }
 }
