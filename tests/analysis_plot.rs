@@ -210,6 +210,7 @@ fn heat_map_png() {
         values: &v,
         decades: 4.0,
         value_label: "amplitude",
+        overlay: &[],
     };
     let labels = Labels {
         title: "Waterfall",
@@ -255,6 +256,7 @@ fn three_panel_figure_png() {
         values: &v,
         decades: 2.0,
         value_label: "v",
+        overlay: &[],
     };
     let panels = [
         Panel::Lines {
@@ -296,4 +298,70 @@ fn three_panel_figure_png() {
     }
     // Too many panels for the layout.
     assert!(render((400, 400), (1, 2), &panels).is_err());
+}
+
+#[test]
+fn legend_lists_only_classes_that_occur() {
+    // Three class names, but only class 0 has points: the colours of classes 1 and
+    // 2 must not appear (no legend entry for them).
+    let x: Vec<f64> = (0..30).map(f64::from).collect();
+    let y: Vec<f64> = x.iter().map(|v| v * v).collect();
+    let class = vec![0usize; 30];
+    let panel = Panel::Scatter {
+        labels: Labels::default(),
+        points: Points {
+            x: &x,
+            y: &y,
+            class: Some(&class),
+            class_names: &["a", "b", "c"],
+            radius: 3,
+        },
+    };
+    let rgb = render((500, 400), (1, 1), &[panel]).unwrap();
+    let (c0, c1, c2) = (PALETTE[0], PALETTE[1], PALETTE[2]);
+    assert!(has_colour(&rgb, (c0.0, c0.1, c0.2)));
+    assert!(!has_colour(&rgb, (c1.0, c1.1, c1.2)));
+    assert!(!has_colour(&rgb, (c2.0, c2.1, c2.2)));
+}
+
+#[test]
+fn heat_map_overlay_is_drawn() {
+    let xs: Vec<f64> = (0..50).map(|i| i as f64).collect();
+    let ys: Vec<f64> = (0..20).map(|j| j as f64).collect();
+    let v = vec![1.0; xs.len() * ys.len()];
+    let (lx, ly) = (vec![0.0, 49.0], vec![10.0, 10.0]);
+    let overlay = [Series {
+        name: "line",
+        x: &lx,
+        y: &ly,
+    }];
+    let grid = |overlay| Grid {
+        x: &xs,
+        y: &ys,
+        values: &v,
+        decades: 2.0,
+        value_label: "v",
+        overlay,
+    };
+    let red = (255, 40, 40);
+    let with = render(
+        (500, 400),
+        (1, 1),
+        &[Panel::HeatMap {
+            labels: Labels::default(),
+            grid: grid(&overlay),
+        }],
+    )
+    .unwrap();
+    assert!(has_colour(&with, red));
+    let without = render(
+        (500, 400),
+        (1, 1),
+        &[Panel::HeatMap {
+            labels: Labels::default(),
+            grid: grid(&[]),
+        }],
+    )
+    .unwrap();
+    assert!(!has_colour(&without, red));
 }

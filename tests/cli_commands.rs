@@ -197,10 +197,11 @@ fn spectrum3d_long_and_wide() {
     assert_eq!(report.bins, 251);
     assert_eq!(report.rows, 3 * 251);
     let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
-    assert_eq!(header, ["Omega", "order", "amplitude"]);
+    assert_eq!(header, ["Omega", "order", "amplitude", "amplitude_rp"]);
     assert_eq!(rows.len(), 3 * 251);
-    let amplitude = column(&rows, 2);
-    assert!(amplitude.iter().all(|a| a.is_finite() && *a >= 0.0));
+    for c in [2, 3] {
+        assert!(column(&rows, c).iter().all(|a| a.is_finite() && *a >= 0.0));
+    }
     check_png(&dir.join("spectrum3d.png"), (1000, 600));
 
     let mut wide: Vec<&str> = common.to_vec();
@@ -216,10 +217,13 @@ fn spectrum3d_long_and_wide() {
     let report = spectrum3d::run(&args).unwrap();
     assert_eq!(report.bins, 61);
     let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
-    assert_eq!(header.len(), 62);
-    assert_eq!(header[0], "Omega");
+    assert_eq!(header.len(), 1 + 2 * 61);
+    assert_eq!(
+        (&*header[0], &*header[1], &*header[62]),
+        ("Omega", "A_0.0000", "Arp_0.0000")
+    );
     assert_eq!(rows.len(), 3);
-    for c in 0..62 {
+    for c in 0..123 {
         assert!(column(&rows, c).iter().all(|v| v.is_finite()));
     }
 }

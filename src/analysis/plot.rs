@@ -14,9 +14,10 @@
 //!
 //! Legends are drawn in a strip below the chart, never over the data.
 //! - [`Panel::HeatMap`]: values on an `x × y` grid with a logarithmic colour scale over
-//!   a given number of decades below the maximum (e.g. a waterfall spectrum) and a
-//!   colour bar. The cell of grid point `(x_i, y_j)` extends half-way to its
-//!   neighbours.
+//!   a given number of decades below the maximum (e.g. a waterfall spectrum), a
+//!   colour bar and optional overlaid curves. The cell of grid point `(x_i, y_j)`
+//!   extends half-way to its neighbours, so the first and last rows and columns lie
+//!   wholly inside the axes; non-finite cells (no data) stay white.
 //!
 //! Axis ranges are the finite data ranges padded by 3 %. Non-finite values are
 //! skipped. [`save_png`] writes a PNG; [`render`] returns the RGB pixels instead.
@@ -108,6 +109,9 @@ pub struct Grid<'a> {
     pub decades: f64,
     /// Label of the colour bar.
     pub value_label: &'a str,
+    /// Curves drawn over the map (e.g. natural frequencies), with a legend of the
+    /// named ones; non-finite points break a curve.
+    pub overlay: &'a [Series<'a>],
 }
 
 /// One subplot.
@@ -150,6 +154,18 @@ pub const PALETTE: [RGBColor; 8] = [
 
 fn palette(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
+}
+
+/// Colours of curves over a heat map, distinct from the viridis-like colour scale.
+const OVERLAY: [RGBColor; 4] = [
+    RGBColor(255, 40, 40),
+    RGBColor(255, 0, 255),
+    RGBColor(0, 220, 255),
+    RGBColor(255, 140, 0),
+];
+
+fn overlay_colour(i: usize) -> RGBColor {
+    OVERLAY[i % OVERLAY.len()]
 }
 
 /// Viridis-like colour for `t ∈ [0, 1]`.
@@ -287,24 +303,48 @@ struct LegendEntry<'a> {
     line: bool,
 }
 
-/// Height [px] of the legend strip below a chart.
-const LEGEND_HEIGHT: u32 = 26;
+/// Height [px] of one row of the legend strip below a chart.
+const LEGEND_ROW: u32 = 22;
+
+/// Left margin [px] of the legend (under the y-axis labels).
+const LEGEND_LEFT: i32 = 70;
+
+/// Top-left positions of the legend entries in a strip `width` pixels wide: side by
+/// side, wrapped onto further rows when a row is full.
+fn legend_layout(entries: &[LegendEntry], width: u32) -> Vec<(i32, i32)> {
+    let style = TextStyle::from((FONT, 13).into_font());
+    let (mut x, mut y) = (LEGEND_LEFT, 0_i32);
+    entries
+        .iter()
+        .map(|e| {
+            let w = 28 + style.font.box_size(e.name).map_or(80, |(w, _)| w as i32) + 24;
+            if x > LEGEND_LEFT && x + w > width as i32 {
+                x = LEGEND_LEFT;
+                y += LEGEND_ROW as i32;
+            }
+            let at = (x, y);
+            x += w;
+            at
+        })
+        .collect()
+}
 
 /// Splits off a strip at the bottom of `area` for a legend (if there are entries),
 /// so that the legend never covers data.
 fn with_legend_strip<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: usize,
+    entries: &[LegendEntry],
 ) -> (DrawingArea<DB, Shift>, Option<DrawingArea<DB, Shift>>) {
-    if entries == 0 {
+    if entries.is_empty() {
         return (area.clone(), None);
     }
-    let h = area.dim_in_pixel().1;
-    let (chart, strip) = area.split_vertically(h.saturating_sub(LEGEND_HEIGHT));
+    let (w, h) = area.dim_in_pixel();
+    let rows = legend_layout(entries, w).last().map_or(0, |p| p.1) as u32 / LEGEND_ROW + 1;
+    let (chart, strip) = area.split_vertically(h.saturating_sub(rows * LEGEND_ROW + 4));
     (chart, Some(strip))
 }
 
-/// Draws the entries side by side in the strip.
+/// Draws the entries in the strip.
 fn draw_legend<DB: DrawingBackend>(
     strip: &DrawingArea<DB, Shift>,
     entries: &[LegendEntry],
@@ -313,9 +353,9 @@ where
     DB::ErrorType: 'static,
 {
     let style = TextStyle::from((FONT, 13).into_font());
-    let mut x = 70_i32;
-    let y = (LEGEND_HEIGHT / 2) as i32;
-    for e in entries {
+    let layout = legend_layout(entries, strip.dim_in_pixel().0);
+    for (e, &(x, row)) in entries.iter().zip(&layout) {
+        let y = row + (LEGEND_ROW / 2) as i32;
         if e.line {
             strip.draw(&PathElement::new(
                 vec![(x, y), (x + 22, y)],
@@ -329,8 +369,6 @@ where
             (x + 28, y - 7),
             style.clone(),
         ))?;
-        let width = style.font.box_size(e.name).map_or(80, |(w, _)| w as i32);
-        x += 28 + width + 24;
     }
     Ok(())
 }
@@ -365,7 +403,7 @@ where
             line: true,
         })
         .collect();
-    let (area, strip) = with_legend_strip(area, entries.len());
+    let (area, strip) = with_legend_strip(area, &entries);
     let xr = range(series.iter().flat_map(|s| s.x.iter().copied()));
     let yr = range(series.iter().flat_map(|s| s.y.iter().copied()));
     let mut chart = axes(&area, labels, xr, yr)?;
@@ -388,7 +426,7 @@ where
         } else {
             (pts, (count - i).clamp(1, 4) as u32 + 1)
         };
-        let radius = marker_radius(pts.len()).saturating_sub(i.min(2) as u32);
+        let radius = marker_radius(s.x.len()).saturating_sub(i.min(2) as u32);
         if radius > 0 {
             chart.draw_series(pts.iter().map(|&q| Circle::new(q, radius, colour.filled())))?;
         }
@@ -434,7 +472,7 @@ where
             line: false,
         })
         .collect();
-    let (area, strip) = with_legend_strip(&area.clone(), entries.len());
+    let (area, strip) = with_legend_strip(area, &entries);
     let mut chart = axes(
         &area,
         labels,
@@ -508,16 +546,54 @@ where
         }
     };
     let (ex, ey) = (edges(g.x), edges(g.y));
+    let entries: Vec<LegendEntry> = g
+        .overlay
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .map(|(i, s)| LegendEntry {
+            name: s.name,
+            colour: overlay_colour(i),
+            line: true,
+        })
+        .collect();
+    let (area, strip) = with_legend_strip(area, &entries);
     let bar_width = (area.dim_in_pixel().0 / 8).clamp(90, 130);
     let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 - bar_width);
-    let mut chart = axes(&main, labels, ex[0]..ex[nx], ey[0]..ey[ny])?;
+    let (xr, yr) = (ex[0]..ex[nx], ey[0]..ey[ny]);
+    let mut chart = axes(&main, labels, xr.clone(), yr.clone())?;
     chart.draw_series((0..ny).flat_map(|j| {
         let (ex, ey) = (&ex, &ey);
-        (0..nx).map(move |i| {
-            let colour = colour_map(scale(g.values[j * nx + i]));
-            Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour.filled())
+        (0..nx).filter_map(move |i| {
+            let v = g.values[j * nx + i];
+            v.is_finite().then(|| {
+                let colour = colour_map(scale(v));
+                Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour.filled())
+            })
         })
     }))?;
+    for (i, s) in g.overlay.iter().enumerate() {
+        check_len(s.name, s.x.len(), s.y.len())?;
+        let colour = overlay_colour(i);
+        let inside = |k: usize| {
+            s.x[k].is_finite() && s.y[k].is_finite() && yr.contains(&s.y[k]) && xr.contains(&s.x[k])
+        };
+        let mut k = 0;
+        while k < s.x.len() {
+            let start = k;
+            while k < s.x.len() && inside(k) {
+                k += 1;
+            }
+            if k > start + 1 {
+                let segment: Vec<(f64, f64)> = (start..k).map(|m| (s.x[m], s.y[m])).collect();
+                chart.draw_series(LineSeries::new(segment, colour.stroke_width(2)))?;
+            }
+            k += 1;
+        }
+    }
+    if let Some(strip) = strip {
+        draw_legend(&strip, &entries)?;
+    }
     // Colour bar in log10 units.
     let mut cb = ChartBuilder::on(&bar)
         .caption(" ", (FONT, 20))

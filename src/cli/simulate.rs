@@ -246,7 +246,8 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
     };
     let (wind, torque, speed) = ([series(0, "")], [series(1, "")], [series(2, "")]);
     let displacement = [series(3, "x_sp1"), series(4, "x_rp1")];
-    let force = [series(5, "F_sp1"), series(6, "F_rp1")];
+    // Statically F_sp = F_rp: one panel each, so that neither hides the other.
+    let (force_sp, force_rp) = ([series(5, "")], [series(6, "")]);
     let title = format!("Wind speed ({} s, source {})", args.duration, source.name());
     let panels = [
         Panel::Lines {
@@ -283,11 +284,19 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
         },
         Panel::Lines {
             labels: Labels {
-                title: "Mesh forces",
+                title: "Sun–planet mesh force F_sp1",
                 x: "t [s]",
-                y: "F [kN]",
+                y: "F_sp1 [kN]",
             },
-            series: &force,
+            series: &force_sp,
+        },
+        Panel::Lines {
+            labels: Labels {
+                title: "Ring–planet mesh force F_rp1",
+                x: "t [s]",
+                y: "F_rp1 [kN]",
+            },
+            series: &force_rp,
         },
     ];
     save_png(&png_path, (1000, 900), (3, 2), &panels)?;
@@ -302,7 +311,9 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
 }
 
 /// Writes `turbine.csv` (v, T_c, omega_c, P, region from 0 to 30 m/s in 0.05 m/s
-/// steps) and `turbine.png` (torque and speed against wind speed).
+/// steps) and `turbine.png` (torque and speed against wind speed, the paper's
+/// Figure 5, and the power curve `P = Tc ωc` coloured by the four operating regions,
+/// its Figure 3).
 fn turbine_curves(
     curve: &TurbineCurve,
     out: &std::path::Path,
@@ -311,6 +322,8 @@ fn turbine_curves(
     let mut csv = CsvWriter::create(&csv_path, &["v", "T_c", "omega_c", "P", "region"])
         .map_err(io_error(&csv_path))?;
     let (mut v, mut torque, mut speed) = (Vec::new(), Vec::new(), Vec::new());
+    // Power per region, NaN outside it (so each region is its own curve).
+    let mut power = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     for j in 0..=600 {
         let w = j as f64 * 0.05;
         let (t_c, omega_c) = (curve.torque(w), curve.speed(w));
@@ -322,12 +335,31 @@ fn turbine_curves(
             curve.region(w) as i32 as f64,
         ])
         .map_err(io_error(&csv_path))?;
+        let region = curve.region(w) as usize;
+        for (r, p) in power.iter_mut().enumerate() {
+            p.push(if r + 1 == region {
+                t_c * omega_c / 1e6
+            } else {
+                f64::NAN
+            });
+        }
         v.push(w);
         torque.push(t_c / 1e3);
         speed.push(omega_c * 30.0 / std::f64::consts::PI);
     }
     csv.finish().map_err(io_error(&csv_path))?;
     let png_path = out.join("turbine.png");
+    let region_names = [
+        "1: v < cut-in, parked",
+        "2: P = ½ρACp v³",
+        "3: rated power",
+        "4: v > cut-out, parked",
+    ];
+    let region_series: Vec<Series> = power
+        .iter()
+        .zip(region_names)
+        .map(|(p, name)| Series { name, x: &v, y: p })
+        .collect();
     let panels = [
         Panel::Lines {
             labels: Labels {
@@ -353,7 +385,15 @@ fn turbine_curves(
                 y: &speed,
             }],
         },
+        Panel::Lines {
+            labels: Labels {
+                title: "(c) Power curve and operating regions (paper Figure 3)",
+                x: "v [m/s]",
+                y: "P [MW]",
+            },
+            series: &region_series,
+        },
     ];
-    save_png(&png_path, (1200, 500), (1, 2), &panels)?;
+    save_png(&png_path, (1500, 500), (1, 3), &panels)?;
     Ok((csv_path, png_path))
 }

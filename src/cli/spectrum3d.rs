@@ -9,9 +9,17 @@
 //! (`j = 0..=max_order/step`, so every integer order is a bin centre), each keeping
 //! the largest amplitude inside it, so the output per Ω has a fixed size.
 //!
-//! Files: `spectrum3d.csv`, long (`Omega, order, amplitude`) or wide (`Omega`, then
-//! one column per bin named `A_<order>`), and `spectrum3d.png`, a heat map of the
-//! amplitude (log colour scale) over Ω and order. The heat map has at most
+//! The same is done for `X_rp = x_rp1/b_c`: the ring–planet meshes carry the modes
+//! that the sun–planet mesh hardly sees.
+//!
+//! Files: `spectrum3d.csv`, long (`Omega, order, amplitude, amplitude_rp`) or wide
+//! (`Omega`, then one column per bin named `A_<order>`, then `Arp_<order>`), and
+//! `spectrum3d.png`: heat maps of the amplitude (log colour scale) over Ω and order
+//! and over Ω and frequency in Hz (`order · f_mesh(Ω)`, `f_mesh = Ω ωn/2π`), for
+//! both meshes, with the natural frequencies `f_j` of the linearised model
+//! ([`modes`]) and their sub- and super-harmonics `f_j/2`, `2 f_j` overlaid (as the
+//! orders `h f_j/f_mesh(Ω)` on the order maps), each mode labelled with the meshes
+//! that store most of its strain energy. The heat maps have at most
 //! [`MAX_COLUMNS`] columns; larger grids are merged by taking the maximum over
 //! neighbouring Ω, so memory is bounded whatever the grid size.
 
@@ -20,8 +28,12 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 
 use crate::analysis::csv::CsvWriter;
-use crate::analysis::plot::{heat_map, Grid, Labels};
+use std::f64::consts::PI;
+
+use crate::analysis::plot::{save_png, Grid, Labels, Panel, Series};
 use crate::analysis::spectrum::amplitude_spectrum;
+use crate::model::modes::{modes, Mode};
+use crate::model::{Derived, PLANETS};
 
 use super::bifurcation::describe;
 use super::common::{CommonArgs, GridArgs, SweepArgs};
@@ -116,9 +128,12 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     let orders: Vec<f64> = (0..bins).map(|j| j as f64 * args.order_step).collect();
     let csv_path = args.common.out.join("spectrum3d.csv");
     let png_path = args.common.out.join("spectrum3d.png");
-    let wide_header: Vec<String> = orders.iter().map(|o| format!("A_{o:.4}")).collect();
+    let wide_header: Vec<String> = ["A", "Arp"]
+        .iter()
+        .flat_map(|q| orders.iter().map(move |o| format!("{q}_{o:.4}")))
+        .collect();
     let header: Vec<&str> = match args.format {
-        CsvLayout::Long => vec!["Omega", "order", "amplitude"],
+        CsvLayout::Long => vec!["Omega", "order", "amplitude", "amplitude_rp"],
         CsvLayout::Wide => std::iter::once("Omega")
             .chain(wide_header.iter().map(String::as_str))
             .collect(),
@@ -126,7 +141,7 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     let mut csv = CsvWriter::create(&csv_path, &header).map_err(io_error(&csv_path))?;
     let columns = grid.points.min(MAX_COLUMNS);
     let mut column_omega = vec![f64::NAN; columns];
-    let mut heat = vec![0.0_f64; columns * bins];
+    let mut heat = [vec![0.0_f64; columns * bins], vec![0.0_f64; columns * bins]];
     let per_period = setup.samples_per_period;
     let step = args.order_step;
     sweep(
@@ -134,21 +149,25 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
         &grid,
         args.sweep.threads,
         |r: PointResult| {
-            let x: Vec<f64> = r.series.iter().map(|p| p[0]).collect();
-            (r.omega, binned_spectrum(&x, per_period, step, bins))
+            let spectrum = |series: &[[f64; 2]]| {
+                let x: Vec<f64> = series.iter().map(|p| p[0]).collect();
+                binned_spectrum(&x, per_period, step, bins)
+            };
+            (r.omega, [spectrum(&r.series), spectrum(&r.series_rp)])
         },
         |i, (omega, amplitudes)| {
             match args.format {
                 CsvLayout::Long => {
-                    for (o, a) in orders.iter().zip(&amplitudes) {
-                        csv.write_values(&[omega, *o, *a])
+                    for ((o, a), b) in orders.iter().zip(&amplitudes[0]).zip(&amplitudes[1]) {
+                        csv.write_values(&[omega, *o, *a, *b])
                             .map_err(io_error(&csv_path))?;
                     }
                 }
                 CsvLayout::Wide => {
-                    let mut row = Vec::with_capacity(bins + 1);
+                    let mut row = Vec::with_capacity(2 * bins + 1);
                     row.push(omega);
-                    row.extend(&amplitudes);
+                    row.extend(&amplitudes[0]);
+                    row.extend(&amplitudes[1]);
                     csv.write_values(&row).map_err(io_error(&csv_path))?;
                 }
             }
@@ -156,39 +175,174 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
             if column_omega[c].is_nan() {
                 column_omega[c] = omega;
             }
-            for (j, a) in amplitudes.iter().enumerate() {
-                let cell = &mut heat[j * columns + c];
-                *cell = cell.max(*a);
+            for (h, a) in heat.iter_mut().zip(&amplitudes) {
+                for (j, v) in a.iter().enumerate() {
+                    let cell = &mut h[j * columns + c];
+                    *cell = cell.max(*v);
+                }
             }
             Ok(())
         },
     )?;
     let rows = csv.rows();
     csv.finish().map_err(io_error(&csv_path))?;
-    let title = format!(
-        "Amplitude spectrum of X over Ω, {}",
-        describe(&args.common, &args.sweep, &config.params)
-    );
-    heat_map(
-        &png_path,
-        (1400, 800),
-        Labels {
-            title: &title,
-            x: "Ω (dimensionless mesh frequency)",
-            y: "frequency / f_mesh",
-        },
-        Grid {
-            x: &column_omega,
-            y: &orders,
-            values: &heat,
-            decades: args.decades,
-            value_label: "amplitude of X",
-        },
-    )?;
+    let derived = Derived::new(&config.params)?;
+    let f_mesh = |omega: f64| omega * derived.omega_n / (2.0 * PI);
+    // The same spectra over frequency in Hz, up to 2.5 times the highest natural
+    // frequency (so that every overlaid f_j/2, f_j, 2 f_j is inside) or the highest
+    // order shown: each cell takes the order bin nearest to `f / f_mesh(Ω)`.
+    let f_high = modes(&config.params, &derived, PLANETS)
+        .last()
+        .map_or(0.0, |m| m.frequency);
+    let f_top = (args.max_order * f_mesh(grid.at(grid.points - 1))).min(2.5 * f_high);
+    let hz: Vec<f64> = (0..bins)
+        .map(|b| f_top * b as f64 / (bins - 1).max(1) as f64)
+        .collect();
+    let hz_heat: Vec<Vec<f64>> = heat
+        .iter()
+        .map(|h| {
+            let mut out = vec![f64::NAN; columns * bins];
+            for (c, &omega) in column_omega.iter().enumerate() {
+                if omega.is_nan() {
+                    continue;
+                }
+                for (b, f) in hz.iter().enumerate() {
+                    let j = (f / f_mesh(omega) / step).round() as usize;
+                    if j < bins {
+                        out[b * columns + c] = h[j * columns + c];
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let overlays = mode_overlays(&config.params, &derived, &grid, &f_mesh);
+    let what = describe(&args.common, &args.sweep, &config.params);
+    let titles = [
+        format!("(a) Amplitude spectrum of X = x_sp1/b_c over Ω: {what}"),
+        "(b) The same over frequency; lines f_j/2, f_j, 2 f_j of the linearised modes".to_string(),
+        "(c) Amplitude spectrum of X_rp = x_rp1/b_c".to_string(),
+        "(d) X_rp over frequency".to_string(),
+    ];
+    let x_label = "Ω (dimensionless mesh frequency)";
+    let order_series: Vec<Series> = overlays
+        .iter()
+        .map(|o| Series {
+            name: &o.name,
+            x: &o.omega,
+            y: &o.order,
+        })
+        .collect();
+    let hz_series: Vec<Series> = overlays
+        .iter()
+        .map(|o| Series {
+            name: &o.name,
+            x: &o.omega_lines,
+            y: &o.hz,
+        })
+        .collect();
+    let mut panels = Vec::new();
+    for (m, value_label) in ["amplitude of X", "amplitude of X_rp"].iter().enumerate() {
+        panels.push(Panel::HeatMap {
+            labels: Labels {
+                title: &titles[2 * m],
+                x: x_label,
+                y: "frequency / f_mesh (order)",
+            },
+            grid: Grid {
+                x: &column_omega,
+                y: &orders,
+                values: &heat[m],
+                decades: args.decades,
+                value_label,
+                overlay: &order_series,
+            },
+        });
+        panels.push(Panel::HeatMap {
+            labels: Labels {
+                title: &titles[2 * m + 1],
+                x: x_label,
+                y: "frequency [Hz]",
+            },
+            grid: Grid {
+                x: &column_omega,
+                y: &hz,
+                values: &hz_heat[m],
+                decades: args.decades,
+                value_label,
+                overlay: &hz_series,
+            },
+        });
+    }
+    save_png(&png_path, (1800, 1300), (2, 2), &panels)?;
     Ok(Spectrum3dReport {
         points: grid.points,
         bins,
         rows,
         files: vec![csv_path, png_path],
     })
+}
+
+/// Curves of one elastic mode (repeated modes once) over the heat maps: its natural
+/// frequency `f_j` with the sub- and super-harmonics `f_j/2` and `2 f_j`, as orders
+/// `h f_j / f_mesh(Ω)` and as frequencies, the three curves separated by NaN.
+struct ModeOverlay {
+    name: String,
+    omega: Vec<f64>,
+    order: Vec<f64>,
+    omega_lines: Vec<f64>,
+    hz: Vec<f64>,
+}
+
+/// Harmonics of the natural frequencies drawn over the spectra.
+pub const MODE_HARMONICS: [f64; 3] = [0.5, 1.0, 2.0];
+
+fn mode_overlays(
+    params: &crate::model::Params,
+    derived: &Derived,
+    grid: &super::sweep::OmegaGrid,
+    f_mesh: &dyn Fn(f64) -> f64,
+) -> Vec<ModeOverlay> {
+    let mut distinct: Vec<Mode> = Vec::new();
+    for m in modes(params, derived, PLANETS).into_iter().skip(1) {
+        if distinct
+            .last()
+            .is_none_or(|d| (m.frequency - d.frequency).abs() > 1e-6 * m.frequency)
+        {
+            distinct.push(m);
+        }
+    }
+    let dense = 400;
+    let omega_at = |k: usize| grid.min + (grid.max - grid.min) * k as f64 / (dense - 1) as f64;
+    distinct
+        .iter()
+        .map(|m| {
+            let (sp, rp) = (m.sun_planet_share(), m.ring_planet_share());
+            let home = if sp >= rp {
+                format!("sun–planet {:.0} %", 100.0 * sp)
+            } else {
+                format!("ring–planet {:.0} %", 100.0 * rp)
+            };
+            let mut o = ModeOverlay {
+                name: format!("{:.0} Hz ({home})", m.frequency),
+                omega: Vec::new(),
+                order: Vec::new(),
+                omega_lines: Vec::new(),
+                hz: Vec::new(),
+            };
+            for h in MODE_HARMONICS {
+                for k in 0..dense {
+                    let omega = omega_at(k);
+                    o.omega.push(omega);
+                    o.order.push(h * m.frequency / f_mesh(omega));
+                }
+                o.omega.push(f64::NAN);
+                o.order.push(f64::NAN);
+                o.omega_lines.extend([grid.min, grid.max, f64::NAN]);
+                o.hz.extend([h * m.frequency; 2]);
+                o.hz.push(f64::NAN);
+            }
+            o
+        })
+        .collect()
 }
