@@ -63,7 +63,9 @@
 //!
 //! The motion is classified by [`classify`] from the Poincaré points `(X, dX/dτ)`
 //! and `λT`, with the orbit's extent (bounding-box diagonal of all samples in the
-//! window) as the reference size.
+//! window) as the reference size and the forcing of the load: periodic for a cyclic
+//! load at an integer multiple of the mesh frequency (or without amplitude),
+//! two-frequency with `r = f T` otherwise, random for the wind.
 
 use std::f64::consts::PI;
 use std::io::IsTerminal;
