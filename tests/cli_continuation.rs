@@ -32,7 +32,7 @@ fn continued_point_is_the_long_run() {
     let omega = 1.3;
     let first = setup(80, 40).run_point(omega).unwrap();
     let continued = setup(0, 30)
-        .run_point_from(omega, Some(&first.end))
+        .run_point_from(omega, Some(&first.end), None)
         .unwrap();
     let long = setup(120, 30).run_point(omega).unwrap();
     assert_eq!(continued.poincare.len(), 30);

@@ -3,8 +3,8 @@
 //! Figures 7a, 9a, 11a), from independent runs or as a continuation up and down.
 //!
 //! Files in `--out`:
-//! - `bifurcation.csv`: `Omega, k, X, dX_dtau, X_rp, dX_rp_dtau, sweep`, one row per
-//!   Poincaré point (`k = 0..sampled−1` of the reported window; `X_rp = x_rp1/b_c`;
+//! - `bifurcation.csv`: `Omega, k, X, dX_dtau, X_rp, dX_rp_dtau, sweep` (the numbers
+//!   dimensionless, unit `1`; see [`super::columns`]), one row per Poincaré point (`k = 0..sampled−1` of the reported window; `X_rp = x_rp1/b_c`;
 //!   `sweep` = `independent`, `up` or `down`);
 //! - `bifurcation_summary.csv`: `Omega, lambda_per_period, lambda_per_second, class,
 //!   period, converged, class_first, sweep` (`class` a [`Motion`] label of the
@@ -35,7 +35,8 @@ use crate::analysis::csv::{CsvWriter, Field};
 use crate::analysis::plot::{save_png, Labels, Panel, Points, Series};
 use crate::model::{Params, PLANETS};
 
-use super::common::{CommonArgs, GridArgs, LoadChoice, SweepArgs};
+use super::common::{check_size, CommonArgs, GridArgs, LoadChoice, SweepArgs};
+use super::output::OutputFiles;
 use super::sweep::{continuation, sweep, Direction, OmegaGrid, PointResult};
 use super::{io_error, CliError};
 
@@ -250,12 +251,12 @@ struct Plotted {
 
 fn summary_header() -> Vec<String> {
     let mut h: Vec<String> = [
-        "Omega",
-        "lambda_per_period",
-        "lambda_per_second",
+        "Omega [1]",
+        "lambda_per_period [1]",
+        "lambda_per_second [1/s]",
         "class",
-        "period",
-        "converged",
+        "period [1]",
+        "converged [1]",
         "class_first",
         "sweep",
     ]
@@ -264,30 +265,37 @@ fn summary_header() -> Vec<String> {
     .collect();
     for m in MESH_NAMES {
         h.extend([
-            format!("Kv_{m}"),
+            format!("Kv_{m} [1]"),
             format!("dte_rms_{m} [m]"),
             format!("dte_pp_{m} [m]"),
-            format!("contact_loss_{m}"),
-            format!("back_contact_{m}"),
+            format!("contact_loss_{m} [1]"),
+            format!("back_contact_{m} [1]"),
             format!("regime_{m}"),
         ]);
     }
     h
 }
 
+/// The header of `bifurcation.csv`.
+const POINTS_HEADER: [&str; 7] = [
+    "Omega [1]",
+    "k [1]",
+    "X [1]",
+    "dX_dtau [1]",
+    "X_rp [1]",
+    "dX_rp_dtau [1]",
+    "sweep",
+];
+
 impl Output {
-    fn create(out: &Path, grid: &OmegaGrid, sampled: usize) -> Result<Output, CliError> {
-        let points_path = out.join("bifurcation.csv");
-        let summary_path = out.join("bifurcation_summary.csv");
-        let points_csv = CsvWriter::create(
-            &points_path,
-            &["Omega", "k", "X", "dX_dtau", "X_rp", "dX_rp_dtau", "sweep"],
-        )
-        .map_err(io_error(&points_path))?;
-        let header = summary_header();
-        let header: Vec<&str> = header.iter().map(String::as_str).collect();
-        let summary_csv =
-            CsvWriter::create(&summary_path, &header).map_err(io_error(&summary_path))?;
+    fn create(
+        files: &mut OutputFiles,
+        grid: &OmegaGrid,
+        sampled: usize,
+    ) -> Result<Output, CliError> {
+        let (points_csv, points_path) = files.csv("bifurcation.csv", &POINTS_HEADER)?;
+        let (summary_csv, summary_path) =
+            files.csv("bifurcation_summary.csv", &summary_header())?;
         Ok(Output {
             points_path,
             summary_path,
@@ -376,11 +384,23 @@ impl Output {
 
 /// Runs `bifurcation`.
 pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
-    let config = args.common.config()?;
+    let config = args
+        .common
+        .config("bifurcation", [], &args.sweep.reserved())?;
     let setup = args.sweep.setup(&config, true, 32)?;
     let grid = args.grid.grid()?;
-    let out = &args.common.out;
-    let mut output = Output::create(out, &grid, setup.sampled)?;
+    let directions = if args.continuation { 2.0 } else { 1.0 };
+    check_size(
+        "bifurcation.csv",
+        directions * grid.points as f64 * setup.sampled as f64,
+        POINTS_HEADER.len(),
+        "--points or --sampled",
+        args.common.allow_large,
+    )?;
+    let mut files = OutputFiles::begin(&args.common.out)?;
+    let mut output = Output::create(&mut files, &grid, setup.sampled)?;
+    let png = files.file("bifurcation.png")?;
+    let response_png = files.file("response.png")?;
     let mut plots: Vec<(&str, Plotted)> = Vec::new();
     if args.continuation {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -424,10 +444,8 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
         .finish()
         .map_err(io_error(&output.summary_path))?;
     let what = describe(&args.common, &args.sweep, &config.params);
-    let png_path = out.join("bifurcation.png");
-    draw_bifurcation(&png_path, &what, &plots, grid.points)?;
-    let response_path = out.join("response.png");
-    draw_response(&response_path, &what, &plots)?;
+    draw_bifurcation(&png.temp, &what, &plots, grid.points)?;
+    draw_response(&response_png.temp, &what, &plots)?;
     let unconverged = plots.iter().map(|p| p.1.unconverged).sum();
     let mut plots = plots.into_iter();
     let windows = plots.next().map(|p| p.1.windows).unwrap_or_default();
@@ -438,12 +456,7 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
         windows,
         windows_down,
         unconverged,
-        files: vec![
-            output.points_path,
-            output.summary_path,
-            png_path,
-            response_path,
-        ],
+        files: files.commit()?,
     })
 }
 

@@ -68,9 +68,7 @@
 //! two-frequency with `r = f T` otherwise, random for the wind.
 
 use std::f64::consts::PI;
-use std::io::IsTerminal;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::analysis::classify::{classify, ClassifyParams, Forcing, Motion};
@@ -84,6 +82,7 @@ use crate::model::dynamics::Outputs;
 use crate::model::{Derived, LoadSource, Params, State, PLANETS};
 use crate::simulation::{Simulation, SolverKind, SolverSettings};
 
+use super::progress::Progress;
 use super::CliError;
 
 /// Mesh periods of the Lyapunov alignment, taken from the end of the transient.
@@ -362,6 +361,8 @@ struct Point<'a> {
     period: f64,
     scales: Scales,
     omega: f64,
+    /// Counts every period advanced (`orbit`'s progress).
+    progress: Option<&'a Progress>,
 }
 
 impl Point<'_> {
@@ -416,6 +417,9 @@ impl Point<'_> {
                 }
             }
         }
+        if let Some(progress) = self.progress {
+            progress.inc(1);
+        }
         Ok(())
     }
 }
@@ -440,15 +444,47 @@ impl SweepSetup {
     /// Integrates at `omega` from the quasi-static equilibrium and returns its samples
     /// (and exponent and class).
     pub fn run_point(&self, omega: f64) -> Result<PointResult, CliError> {
-        self.run_point_from(omega, None)
+        self.run_point_from(omega, None, None)
+    }
+
+    /// Mesh periods [`SweepSetup::run_point`] advances: per window (the first, and
+    /// the check window if any) the periods before it, the Lyapunov alignment and the
+    /// window, the last two twice (both trajectories).
+    pub fn periods(&self) -> u64 {
+        let window = |before: usize| {
+            let align = if self.lyapunov {
+                LYAPUNOV_ALIGN.min(before)
+            } else {
+                0
+            };
+            let twice = if self.lyapunov { 2 } else { 1 };
+            (before - align + twice * (align + self.sampled)) as u64
+        };
+        window(self.transient)
+            + if self.check > 0 {
+                window(self.check)
+            } else {
+                0
+            }
+    }
+
+    /// [`SweepSetup::run_point`], counting every period advanced in `progress`.
+    pub fn run_point_counted(
+        &self,
+        omega: f64,
+        progress: Option<&Progress>,
+    ) -> Result<PointResult, CliError> {
+        self.run_point_from(omega, None, progress)
     }
 
     /// Integrates at `omega`, from `start` (the end of a previous run, continued from
-    /// the mesh period nearest to its time) or from the quasi-static equilibrium.
+    /// the mesh period nearest to its time) or from the quasi-static equilibrium,
+    /// counting every period advanced in `progress`.
     pub fn run_point_from(
         &self,
         omega: f64,
         start: Option<&EndState>,
+        progress: Option<&Progress>,
     ) -> Result<PointResult, CliError> {
         if self.params.b_sp <= 0.0 {
             return Err(CliError::Usage(
@@ -513,6 +549,7 @@ impl SweepSetup {
                 omega_n: derived.omega_n,
             },
             omega,
+            progress,
         };
         if let Some(s) = start {
             set_state(&mut point.sim, t_first, &s.y);
@@ -654,20 +691,6 @@ impl Point<'_> {
     }
 }
 
-/// A progress bar over `len` Ω values on stderr, hidden when stderr is not a terminal.
-fn progress(len: usize) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(len as u64);
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} Ω  {elapsed_precise} (eta {eta})")
-    {
-        bar.set_style(style);
-    }
-    bar
-}
-
 /// Runs `setup` at every Ω of `grid` on `threads` worker threads (all cores if
 /// `None`), in chunks of a few Ω per thread: each chunk is integrated in parallel,
 /// `map`ped (in parallel, e.g. to a spectrum) and handed to `consume` in Ω order
@@ -684,7 +707,7 @@ pub fn sweep<T: Send>(
         .build()
         .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
     let chunk = 8 * pool.current_num_threads();
-    let bar = progress(grid.points);
+    let bar = Progress::new("Ω sweep", "Ω", grid.points as u64);
     for start in (0..grid.points).step_by(chunk) {
         let end = (start + chunk).min(grid.points);
         let results: Vec<Result<T, CliError>> = pool.install(|| {
@@ -701,7 +724,7 @@ pub fn sweep<T: Send>(
             consume(i, r?)?;
         }
     }
-    bar.finish_and_clear();
+    bar.finish();
     Ok(())
 }
 
@@ -739,9 +762,16 @@ pub fn continuation(
         Direction::Down => (0..grid.points).rev().collect(),
     };
     let mut results: Vec<PointResult> = Vec::with_capacity(grid.points);
+    let bar = Progress::new(
+        &format!("continuation {}", direction.label()),
+        "Ω",
+        grid.points as u64,
+    );
     for i in order {
-        let r = setup.run_point_from(grid.at(i), results.last().map(|r| &r.end))?;
+        let r = setup.run_point_from(grid.at(i), results.last().map(|r| &r.end), None)?;
+        bar.inc(1);
         results.push(r);
     }
+    bar.finish();
     Ok(results)
 }
