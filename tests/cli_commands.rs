@@ -122,34 +122,76 @@ fn bifurcation_small_grid() {
     assert_eq!(report.rows, 200);
     assert_eq!(report.counts().iter().sum::<usize>(), 5);
     let (header, rows) = read_csv(&dir.join("bifurcation.csv"));
-    assert_eq!(header, ["Omega [1]", "k [1]", "X [1]", "dX_dtau [1]"]);
-    assert_convention(&dir.join("bifurcation.csv"), &[]);
-    assert_convention(&dir.join("bifurcation_summary.csv"), &["class"]);
+    assert_eq!(
+        header,
+        [
+            "Omega [1]",
+            "k [1]",
+            "X [1]",
+            "dX_dtau [1]",
+            "X_rp [1]",
+            "dX_rp_dtau [1]",
+            "sweep"
+        ]
+    );
+    assert_convention(&dir.join("bifurcation.csv"), &["sweep"]);
     assert_eq!(rows.len(), 200);
+    assert!(rows.iter().all(|r| r[6] == "independent"));
     let omega = column(&rows, 0);
     assert!(omega.windows(2).all(|w| w[0] <= w[1]), "rows in Ω order");
     assert_eq!((omega[0], omega[199]), (0.5, 2.5));
-    for c in 1..4 {
+    for c in 1..6 {
         assert!(column(&rows, c).iter().all(|v| v.is_finite()));
     }
     let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
     assert_eq!(
-        header,
+        header[..8],
         [
             "Omega [1]",
             "lambda_per_period [1]",
             "lambda_per_second [1/s]",
             "class",
-            "period [1]"
+            "period [1]",
+            "converged [1]",
+            "class_first",
+            "sweep"
         ]
     );
+    assert_eq!(header.len(), 8 + 6 * 6);
+    assert_eq!(
+        header[8..14],
+        [
+            "Kv_sp1 [1]",
+            "dte_rms_sp1 [m]",
+            "dte_pp_sp1 [m]",
+            "contact_loss_sp1 [1]",
+            "back_contact_sp1 [1]",
+            "regime_sp1"
+        ]
+    );
+    assert_eq!(header[43], "regime_rp3");
+    let regimes: Vec<String> = ["sp1", "sp2", "sp3", "rp1", "rp2", "rp3"]
+        .iter()
+        .map(|m| format!("regime_{m}"))
+        .collect();
+    let mut text: Vec<&str> = vec!["class", "class_first", "sweep"];
+    text.extend(regimes.iter().map(String::as_str));
+    assert_convention(&dir.join("bifurcation_summary.csv"), &text);
     assert_eq!(rows.len(), 5);
     for r in &rows {
         assert!(Motion::from_label(&r[3]).is_some(), "{r:?}");
+        assert!(Motion::from_label(&r[6]).is_some(), "{r:?}");
+        assert!(r[5] == "0" || r[5] == "1", "{r:?}");
         let (per_period, per_second): (f64, f64) = (r[1].parse().unwrap(), r[2].parse().unwrap());
         assert!(per_period.is_finite() && per_second.is_finite());
+        // Rated torque, every mesh loaded: K_v > 1 and the gap never entered.
+        for m in 0..6 {
+            let kv: f64 = r[8 + 6 * m].parse().unwrap();
+            assert!(kv > 1.0 && kv < 5.0, "{r:?}");
+        }
     }
     check_png(&dir.join("bifurcation.png"), (1000, 600));
+    check_png(&dir.join("response.png"), (1000, 600));
 }
 
 #[test]
@@ -206,11 +248,20 @@ fn spectrum3d_long_and_wide() {
     assert_eq!(report.bins, 251);
     assert_eq!(report.rows, 3 * 251);
     let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
-    assert_eq!(header, ["Omega [1]", "order [1]", "amplitude [1]"]);
+    assert_eq!(
+        header,
+        [
+            "Omega [1]",
+            "order [1]",
+            "amplitude [1]",
+            "amplitude_rp [1]"
+        ]
+    );
     assert_convention(&dir.join("spectrum3d.csv"), &[]);
     assert_eq!(rows.len(), 3 * 251);
-    let amplitude = column(&rows, 2);
-    assert!(amplitude.iter().all(|a| a.is_finite() && *a >= 0.0));
+    for c in [2, 3] {
+        assert!(column(&rows, c).iter().all(|a| a.is_finite() && *a >= 0.0));
+    }
     check_png(&dir.join("spectrum3d.png"), (1000, 600));
 
     let mut wide: Vec<&str> = common.to_vec();
@@ -226,12 +277,14 @@ fn spectrum3d_long_and_wide() {
     let report = spectrum3d::run(&args).unwrap();
     assert_eq!(report.bins, 61);
     let (header, rows) = read_csv(&dir.join("spectrum3d.csv"));
-    assert_eq!(header.len(), 62);
-    assert_eq!(header[0], "Omega [1]");
-    assert_eq!(header[61], "A_3.0000 [1]");
+    assert_eq!(header.len(), 1 + 2 * 61);
+    assert_eq!(
+        (&*header[0], &*header[1], &*header[62]),
+        ("Omega [1]", "A_0.0000 [1]", "Arp_0.0000 [1]")
+    );
     assert_convention(&dir.join("spectrum3d.csv"), &[]);
     assert_eq!(rows.len(), 3);
-    for c in 0..62 {
+    for c in 0..123 {
         assert!(column(&rows, c).iter().all(|v| v.is_finite()));
     }
 }
@@ -252,7 +305,7 @@ fn orbit_files() {
     let report = orbit::run(&args).unwrap();
     let (header, rows) = read_csv(&dir.join("orbit_phase.csv"));
     assert_eq!(header, ["time [s]", "tau [1]", "X [1]", "dX_dtau [1]"]);
-    assert_eq!(rows.len(), 64 * 32);
+    assert_eq!(rows.len(), 64 * orbit::ORBIT_SAMPLES, "smooth by default");
     let (time, tau) = (column(&rows, 0), column(&rows, 1));
     assert!(tau.windows(2).all(|w| w[1] > w[0]));
     // τ = ωn t: one ratio for every row.
@@ -265,7 +318,7 @@ fn orbit_files() {
     assert_eq!(header, ["k [1]", "X [1]", "dX_dtau [1]"]);
     assert_eq!(rows.len(), 64);
     let (header, rows) = read_csv(&dir.join("orbit_spectrum.csv"));
-    assert_eq!(header, ["order [1]", "amplitude [1]"]);
+    assert_eq!(header, ["order [1]", "amplitude [1]", "amplitude_rp [1]"]);
     for name in [
         "orbit_phase.csv",
         "orbit_poincare.csv",

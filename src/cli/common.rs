@@ -192,15 +192,11 @@ pub struct SweepArgs {
     /// Load: cyclic torque or Weibull wind torque, both at the swept carrier speed.
     #[arg(long, value_enum, default_value = "cyclic")]
     pub load: LoadChoice,
-    /// Cyclic load: fluctuation frequency as a multiple of the mesh frequency (1: the
-    /// stroboscopic section at the mesh period is a true Poincaré section).
-    #[arg(
-        long,
-        value_name = "F/F_MESH",
-        default_value_t = 1.0,
-        allow_hyphen_values = true
-    )]
-    pub fluct_ratio: f64,
+    /// Cyclic load: fluctuation frequency as a multiple of the mesh frequency (an
+    /// integer makes the section at the mesh period a true Poincaré section; default:
+    /// the parameter cyclic_frequency, 1 Hz).
+    #[arg(long, value_name = "F/F_MESH", allow_hyphen_values = true)]
+    pub fluct_ratio: Option<f64>,
     /// Wind load: Weibull sample period in mesh periods, so that the wind varies
     /// within the run at every Ω (default: `wind_sample_period` in seconds, 1 s).
     #[arg(long, value_name = "PERIODS", allow_hyphen_values = true)]
@@ -218,9 +214,15 @@ pub struct SweepArgs {
     /// multiple of --samples-per-period).
     #[arg(long, default_value_t = 128, value_parser = count, allow_hyphen_values = true)]
     pub steps_per_period: usize,
-    /// Samples of x_sp1 per mesh period (orbit extent, phase portrait, spectra).
-    #[arg(long, default_value_t = 32, value_parser = count, allow_hyphen_values = true)]
-    pub samples_per_period: usize,
+    /// Samples per mesh period (orbit extent, phase portrait, spectra, response
+    /// measures; default 32, for `orbit` 128 so that its phase portrait is smooth).
+    #[arg(long, value_parser = count, allow_hyphen_values = true)]
+    pub samples_per_period: Option<usize>,
+    /// Convergence check: mesh periods between the first window and a second one of
+    /// --sampled periods, classified again; the later window is reported and points
+    /// whose classes differ are marked unconverged (0: no check).
+    #[arg(long, default_value_t = 600, value_parser = count, allow_hyphen_values = true)]
+    pub check_periods: usize,
     /// Worker threads (default: all cores).
     #[arg(long, value_parser = count, allow_hyphen_values = true)]
     pub threads: Option<usize>,
@@ -243,10 +245,10 @@ impl SweepArgs {
                 instead: "the carrier speed follows Ω",
             },
         ];
-        if self.load == LoadChoice::Cyclic {
+        if self.load == LoadChoice::Cyclic && self.fluct_ratio.is_some() {
             r.push(Reserved {
                 name: "cyclic_frequency",
-                instead: "from --fluct-ratio",
+                instead: "from --fluct-ratio; leave that out to use this value",
             });
         }
         if self.wind_sample_periods.is_some() {
@@ -258,8 +260,15 @@ impl SweepArgs {
         r
     }
 
-    /// The sweep setup for the validated configuration `config`.
-    pub fn setup(&self, config: &Config, lyapunov: bool) -> Result<SweepSetup, CliError> {
+    /// The sweep setup for the validated configuration `config`, with
+    /// `default_samples` samples per period unless --samples-per-period is given.
+    pub fn setup(
+        &self,
+        config: &Config,
+        lyapunov: bool,
+        default_samples: usize,
+    ) -> Result<SweepSetup, CliError> {
+        let samples_per_period = self.samples_per_period.unwrap_or(default_samples);
         let positive = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(v)
@@ -271,7 +280,10 @@ impl SweepArgs {
         };
         let load = match self.load {
             LoadChoice::Cyclic => LoadKind::Cyclic {
-                ratio: positive("fluct-ratio", self.fluct_ratio)?,
+                ratio: self
+                    .fluct_ratio
+                    .map(|r| positive("fluct-ratio", r))
+                    .transpose()?,
             },
             LoadChoice::Wind => LoadKind::Wind {
                 sample_periods: self
@@ -292,7 +304,7 @@ impl SweepArgs {
         };
         for (name, v) in [
             ("steps-per-period", self.steps_per_period),
-            ("samples-per-period", self.samples_per_period),
+            ("samples-per-period", samples_per_period),
         ] {
             if v == 0 {
                 return Err(CliError::Usage(format!("--{name} must be at least 1")));
@@ -310,9 +322,10 @@ impl SweepArgs {
             integration,
             transient: self.transient,
             sampled: self.sampled,
-            samples_per_period: self.samples_per_period,
+            samples_per_period,
             lyapunov,
             keep_series: false,
+            check: if lyapunov { self.check_periods } else { 0 },
         })
     }
 }

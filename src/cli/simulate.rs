@@ -249,7 +249,8 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
     };
     let (wind, torque, speed) = ([series(0, "")], [series(1, "")], [series(2, "")]);
     let displacement = [series(3, "x_sp1"), series(4, "x_rp1")];
-    let force = [series(5, "F_sp1"), series(6, "F_rp1")];
+    // Statically F_sp = F_rp: one panel each, so that neither hides the other.
+    let (force_sp, force_rp) = ([series(5, "")], [series(6, "")]);
     let title = format!("Wind speed ({} s, source {})", args.duration, source.name());
     let panels = [
         Panel::Lines {
@@ -286,11 +287,19 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
         },
         Panel::Lines {
             labels: Labels {
-                title: "Mesh forces",
+                title: "Sun–planet mesh force F_sp1",
                 x: "t [s]",
-                y: "F [kN]",
+                y: "F_sp1 [kN]",
             },
-            series: &force,
+            series: &force_sp,
+        },
+        Panel::Lines {
+            labels: Labels {
+                title: "Ring–planet mesh force F_rp1",
+                x: "t [s]",
+                y: "F_rp1 [kN]",
+            },
+            series: &force_rp,
         },
     ];
     save_png(&png.temp, (1000, 900), (3, 2), &panels)?;
@@ -306,7 +315,8 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
 
 /// Writes `turbine.csv` (wind speed, carrier torque, speed and power, region from 0
 /// to 30 m/s in 0.05 m/s steps) and `turbine.png` (torque and speed against wind
-/// speed).
+/// speed, the paper's Figure 5, and the power curve `P = Tc ωc` coloured by the four
+/// operating regions, its Figure 3).
 fn turbine_curves(curve: &TurbineCurve, files: &mut OutputFiles) -> Result<(), CliError> {
     let header = [
         column("v", "m/s"),
@@ -317,6 +327,8 @@ fn turbine_curves(curve: &TurbineCurve, files: &mut OutputFiles) -> Result<(), C
     ];
     let (mut csv, csv_path) = files.csv("turbine.csv", &header)?;
     let (mut v, mut torque, mut speed) = (Vec::new(), Vec::new(), Vec::new());
+    // Power per region, NaN outside it (so each region is its own curve).
+    let mut power = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     for j in 0..=600 {
         let w = j as f64 * 0.05;
         let (t_c, omega_c) = (curve.torque(w), curve.speed(w));
@@ -328,12 +340,31 @@ fn turbine_curves(curve: &TurbineCurve, files: &mut OutputFiles) -> Result<(), C
             curve.region(w) as i32 as f64,
         ])
         .map_err(io_error(&csv_path))?;
+        let region = curve.region(w) as usize;
+        for (r, p) in power.iter_mut().enumerate() {
+            p.push(if r + 1 == region {
+                t_c * omega_c / 1e6
+            } else {
+                f64::NAN
+            });
+        }
         v.push(w);
         torque.push(t_c / 1e3);
         speed.push(omega_c * 30.0 / std::f64::consts::PI);
     }
     csv.finish().map_err(io_error(&csv_path))?;
     let png = files.file("turbine.png")?;
+    let region_names = [
+        "1: v < cut-in, parked",
+        "2: P = ½ρACp v³",
+        "3: rated power",
+        "4: v > cut-out, parked",
+    ];
+    let region_series: Vec<Series> = power
+        .iter()
+        .zip(region_names)
+        .map(|(p, name)| Series { name, x: &v, y: p })
+        .collect();
     let panels = [
         Panel::Lines {
             labels: Labels {
@@ -359,7 +390,15 @@ fn turbine_curves(curve: &TurbineCurve, files: &mut OutputFiles) -> Result<(), C
                 y: &speed,
             }],
         },
+        Panel::Lines {
+            labels: Labels {
+                title: "(c) Power curve and operating regions (paper Figure 3)",
+                x: "v [m/s]",
+                y: "P [MW]",
+            },
+            series: &region_series,
+        },
     ];
-    save_png(&png.temp, (1200, 500), (1, 2), &panels)?;
+    save_png(&png.temp, (1500, 500), (1, 3), &panels)?;
     Ok(())
 }
