@@ -406,6 +406,11 @@
     <ScalarVariable name="I_c" valueReference="309" description="Carrier inertia including the planets' translation, J_c + N m_p a^2" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Inertia"/>
     </ScalarVariable>
+    <!-- A solver parameter, listed last so that the indices above stay as they were -->
+    <!-- index 74 -->
+    <ScalarVariable name="max_steps_per_call" valueReference="39" description="Budget of integrator steps (accepted and rejected) in one fmi2DoStep; when it is spent the step ends early with fmi2Discard at the time reached (fmi2LastSuccessfulTime)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1000000"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>

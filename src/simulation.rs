@@ -10,6 +10,20 @@
 //! carrier angles, `ℓ = max(b_sp, F_rated/k̄sp)` for the elastic line-of-action
 //! coordinates, and those times `ωn` for the rates.
 //!
+//! The integrator runs in time relative to the start, `τ = t − t0` (the model sees
+//! `t0 + τ`): its round-off limits and RK4's step grid then depend on how long the
+//! simulation has run, not on the calendar, so a start time of 1e12 s (or epoch
+//! seconds, 1.7e9) integrates as well as 0. RK4's grid is anchored at `t0`.
+//!
+//! Work per call is bounded: each [`Simulation::advance_to`] takes at most
+//! `max_steps_per_call` trial steps ([`SolverSettings::max_steps_per_call`], default
+//! 1,000,000: 250 s at the default `max_step`, 100 s at the default `rk4_step`),
+//! then stops at the last completed step with [`SolverError::BudgetExhausted`].
+//!
+//! A parameter set is refused (with the parameter named) unless the absolute
+//! tolerances `atol_i = rtol·s_i`, the scales `s_i` and the initial state are finite
+//! and the tolerances are positive normal doubles.
+//!
 //! The default largest step, 0.25 ms, keeps `h·ω` of the stiffest mode (856 Hz for
 //! the defaults) at 1.3, inside Dormand–Prince's stability region (|hλ| ≲ 3.3):
 //! with larger steps round-off in a steady state grows until the error control
@@ -17,11 +31,13 @@
 
 use std::f64::consts::PI;
 
+use crate::compact::Compact;
 use crate::load::LoadInputs;
 use crate::model::dynamics::index;
 use crate::model::{GearModel, Outputs, ParamError, Params, State, PLANETS, STATES};
 use crate::solver::{
-    DormandPrince, Integrator, Rk4, Snapshot, SolverError, SolverStats, Tolerances,
+    DormandPrince, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats, Tolerances,
+    Vector,
 };
 
 /// Which integrator advances the model (FMU Enumeration `solver`).
@@ -44,7 +60,8 @@ impl SolverKind {
     }
 }
 
-/// Integrator settings (FMU parameters `solver`, `rtol`, `max_step`, `rk4_step`).
+/// Integrator settings (FMU parameters `solver`, `rtol`, `max_step`, `rk4_step`,
+/// `max_steps_per_call`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolverSettings {
     pub kind: SolverKind,
@@ -54,7 +71,17 @@ pub struct SolverSettings {
     pub max_step: f64,
     /// Fixed step of RK4 [s].
     pub rk4_step: f64,
+    /// Budget of trial steps (accepted and rejected) of one `advance_to`, ≥ 1.
+    pub max_steps_per_call: i32,
 }
+
+/// Default of [`SolverSettings::max_steps_per_call`].
+pub const DEFAULT_MAX_STEPS_PER_CALL: i32 = 1_000_000;
+/// Largest [`SolverSettings::max_steps_per_call`] (about a minute of work).
+pub const MAX_STEPS_PER_CALL: i32 = 100_000_000;
+/// Smallest `max_step` and `rk4_step` [s]: 1e-8 s, far below the sweeps' finest RK4
+/// step (128 steps of the mesh period at Ω = 4, 3.5 µs).
+pub const MIN_STEP: f64 = 1e-8;
 
 impl Default for SolverSettings {
     fn default() -> Self {
@@ -63,6 +90,7 @@ impl Default for SolverSettings {
             rtol: 1e-6,
             max_step: 2.5e-4,
             rk4_step: 1e-4,
+            max_steps_per_call: DEFAULT_MAX_STEPS_PER_CALL,
         }
     }
 }
@@ -72,17 +100,26 @@ impl SolverSettings {
     pub fn check(&self) -> Result<(), ParamError> {
         let refuse = |name: &'static str, value: f64, allowed: &str| ParamError {
             name,
-            value: value.to_string(),
+            value: Compact(value).to_string(),
             allowed: allowed.to_string(),
         };
         if !(self.rtol >= 1e-12 && self.rtol <= 1e-2) {
             return Err(refuse("rtol", self.rtol, "range [1e-12, 1e-2]"));
         }
-        if !(self.max_step > 0.0 && self.max_step <= 1.0) {
-            return Err(refuse("max_step", self.max_step, "range (0, 1] s"));
+        // Steps below MIN_STEP would make one 10 ms communication step cost more than
+        // a million integrator steps (and a step near the round-off limit none).
+        if !(self.max_step >= MIN_STEP && self.max_step <= 1.0) {
+            return Err(refuse("max_step", self.max_step, "range [1e-8, 1] s"));
         }
-        if !(self.rk4_step > 0.0 && self.rk4_step <= 1e-2) {
-            return Err(refuse("rk4_step", self.rk4_step, "range (0, 0.01] s"));
+        if !(self.rk4_step >= MIN_STEP && self.rk4_step <= 1e-2) {
+            return Err(refuse("rk4_step", self.rk4_step, "range [1e-8, 0.01] s"));
+        }
+        if !(1..=MAX_STEPS_PER_CALL).contains(&self.max_steps_per_call) {
+            return Err(ParamError {
+                name: "max_steps_per_call",
+                value: self.max_steps_per_call.to_string(),
+                allowed: format!("integer in [1, {MAX_STEPS_PER_CALL}]"),
+            });
         }
         Ok(())
     }
@@ -97,8 +134,11 @@ enum Stepper {
 /// Everything needed to continue a simulation bit-identically.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimulationSnapshot {
+    /// Start time `t0` of the simulation (the integrator's time is relative to it).
+    pub origin: f64,
     pub inputs: LoadInputs,
     pub omega_ref: f64,
+    /// The integrator, in time relative to `origin`.
     pub integrator: Snapshot<STATES>,
 }
 
@@ -107,7 +147,22 @@ pub struct SimulationSnapshot {
 pub struct Simulation {
     model: GearModel,
     settings: SolverSettings,
+    /// Start time `t0`.
+    origin: f64,
     stepper: Stepper,
+}
+
+/// The model seen by the integrator, in time relative to `origin`.
+struct FromOrigin<'a> {
+    model: &'a GearModel,
+    origin: f64,
+}
+
+impl OdeSystem<STATES> for FromOrigin<'_> {
+    #[inline]
+    fn derivatives(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
+        self.model.derivatives(self.origin + tau, y)
+    }
 }
 
 impl Simulation {
@@ -120,22 +175,56 @@ impl Simulation {
         t0: f64,
     ) -> Result<Simulation, ParamError> {
         settings.check()?;
+        if !t0.is_finite() {
+            return Err(ParamError {
+                name: "startTime",
+                value: Compact(t0).to_string(),
+                allowed: "a finite time".into(),
+            });
+        }
         let model = GearModel::new(params, inputs)?;
         let y0 = model.initial_state(t0);
-        let stepper = match settings.kind {
+        if let Some(i) = y0.iter().position(|x| !x.is_finite()) {
+            return Err(ParamError {
+                name: "k_sp",
+                value: Compact(model.params().k_sp).to_string(),
+                allowed: format!(
+                    "a parameter set whose quasi-static initial state is finite (component                      {i} is {})",
+                    Compact(y0[i])
+                ),
+            });
+        }
+        let budget = settings.max_steps_per_call as u64;
+        let mut stepper = match settings.kind {
             SolverKind::Adaptive => Stepper::Adaptive(DormandPrince::new(
-                t0,
+                0.0,
                 y0,
-                tolerances(&model, settings.rtol),
+                tolerances(&model, settings.rtol)?,
                 settings.max_step,
             )),
-            SolverKind::Rk4 => Stepper::Rk4(Rk4::new(t0, y0, settings.rk4_step)),
+            SolverKind::Rk4 => Stepper::Rk4(Rk4::new(0.0, y0, settings.rk4_step)),
         };
+        match &mut stepper {
+            Stepper::Adaptive(s) => s.set_step_budget(budget),
+            Stepper::Rk4(s) => s.set_step_budget(budget),
+        }
         Ok(Simulation {
             model,
             settings,
+            origin: t0,
             stepper,
         })
+    }
+
+    /// A simulation of `params` and `settings` continuing from `snapshot`.
+    pub fn from_snapshot(
+        params: Params,
+        settings: SolverSettings,
+        snapshot: &SimulationSnapshot,
+    ) -> Result<Simulation, ParamError> {
+        let mut sim = Simulation::new(params, settings, snapshot.inputs, snapshot.origin)?;
+        sim.restore(snapshot);
+        Ok(sim)
     }
 
     pub fn model(&self) -> &GearModel {
@@ -146,12 +235,18 @@ impl Simulation {
         &self.settings
     }
 
+    /// Start time `t0` [s].
+    pub fn origin(&self) -> f64 {
+        self.origin
+    }
+
     /// Current time [s].
     pub fn time(&self) -> f64 {
-        match &self.stepper {
-            Stepper::Adaptive(s) => s.time(),
-            Stepper::Rk4(s) => s.time(),
-        }
+        self.origin
+            + match &self.stepper {
+                Stepper::Adaptive(s) => s.time(),
+                Stepper::Rk4(s) => s.time(),
+            }
     }
 
     /// Current state.
@@ -167,11 +262,35 @@ impl Simulation {
         self.model.set_inputs(inputs);
     }
 
-    /// Integrates exactly to `t_end`.
+    /// Integrates exactly to `t_end` (at most `max_steps_per_call` trial steps).
+    /// Times in the error are absolute.
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolverError> {
+        let system = FromOrigin {
+            model: &self.model,
+            origin: self.origin,
+        };
+        let tau_end = t_end - self.origin;
         match &mut self.stepper {
-            Stepper::Adaptive(s) => s.advance_to(&self.model, t_end),
-            Stepper::Rk4(s) => s.advance_to(&self.model, t_end),
+            Stepper::Adaptive(s) => s.advance_to(&system, tau_end),
+            Stepper::Rk4(s) => s.advance_to(&system, tau_end),
+        }
+        .map_err(|e| self.absolute(e))
+    }
+
+    /// `e` with its times made absolute.
+    fn absolute(&self, e: SolverError) -> SolverError {
+        let t0 = self.origin;
+        match e {
+            SolverError::NonFinite { t } => SolverError::NonFinite { t: t0 + t },
+            SolverError::StepTooSmall { t, h } => SolverError::StepTooSmall { t: t0 + t, h },
+            SolverError::TargetBehind { t, t_end } => SolverError::TargetBehind {
+                t: t0 + t,
+                t_end: t0 + t_end,
+            },
+            SolverError::BudgetExhausted { t, steps } => {
+                SolverError::BudgetExhausted { t: t0 + t, steps }
+            }
+            SolverError::GridTooLong { t, h } => SolverError::GridTooLong { t: t0 + t, h },
         }
     }
 
@@ -191,6 +310,7 @@ impl Simulation {
     /// Everything needed to continue from here.
     pub fn snapshot(&self) -> SimulationSnapshot {
         SimulationSnapshot {
+            origin: self.origin,
             inputs: *self.model.inputs(),
             omega_ref: self.model.omega_ref(),
             integrator: match &self.stepper {
@@ -202,6 +322,7 @@ impl Simulation {
 
     /// Continues from a snapshot of a simulation with the same parameters and settings.
     pub fn restore(&mut self, snapshot: &SimulationSnapshot) {
+        self.origin = snapshot.origin;
         self.model.set_inputs(snapshot.inputs);
         self.model.set_omega_ref(snapshot.omega_ref);
         match &mut self.stepper {
@@ -211,12 +332,20 @@ impl Simulation {
     }
 }
 
-/// Per-component absolute tolerances from the natural scales of the model.
-fn tolerances(model: &GearModel, rtol: f64) -> Tolerances<STATES> {
+/// Per-component absolute tolerances from the natural scales of the model, refused
+/// (naming the parameter that sets the scale) unless they are positive normal doubles.
+fn tolerances(model: &GearModel, rtol: f64) -> Result<Tolerances<STATES>, ParamError> {
     let p = model.params();
     let d = model.derived();
     let angle = 2.0 * PI / p.z_r as f64;
-    let length = p.b_sp.max(d.rated_mesh_force / p.k_sp);
+    let static_deflection = d.rated_mesh_force / p.k_sp;
+    let length = p.b_sp.max(static_deflection);
+    // The parameter that sets the length scale, for the message.
+    let (length_name, length_value) = if p.b_sp >= static_deflection {
+        ("b_sp", p.b_sp)
+    } else {
+        ("k_sp", p.k_sp)
+    };
     let mut atol = [0.0; STATES];
     atol[index::THETA_NOM] = rtol * angle;
     atol[index::THETA_DEV] = rtol * angle;
@@ -225,5 +354,24 @@ fn tolerances(model: &GearModel, rtol: f64) -> Tolerances<STATES> {
         atol[index::W_S + i] = rtol * length;
         atol[index::DW_S + i] = rtol * length * d.omega_n;
     }
-    Tolerances { rtol, atol }
+    let usable = |x: f64| x.is_finite() && x >= f64::MIN_POSITIVE;
+    if let Some(bad) = atol.iter().copied().find(|&a| !usable(a)) {
+        let (name, value) = if !usable(rtol * length) || !usable(rtol * length * d.omega_n) {
+            (length_name, length_value)
+        } else {
+            ("rtol", rtol)
+        };
+        return Err(ParamError {
+            name,
+            value: Compact(value).to_string(),
+            allowed: format!(
+                "a parameter set whose absolute tolerances rtol·scale are positive finite                  doubles (scales: mesh cycle {} rad, length max(b_sp, F_rated/k_sp) = {} m,                  omega_n = {} rad/s; got {})",
+                Compact(angle),
+                Compact(length),
+                Compact(d.omega_n),
+                Compact(bad)
+            ),
+        });
+    }
+    Ok(Tolerances { rtol, atol })
 }

@@ -138,8 +138,8 @@ fn bad_bytes_are_refused_with_a_message() {
         ("magic", [b"XXXXXXXX", &bytes[8..]].concat(), "wrong magic"),
         (
             "version",
-            reseal([&bytes[..8], &2u32.to_le_bytes(), &bytes[12..]].concat()),
-            "format version 2",
+            reseal([&bytes[..8], &3u32.to_le_bytes(), &bytes[12..]].concat()),
+            "format version 3",
         ),
         (
             "flipped",

@@ -133,7 +133,7 @@ mod tests {
                 "z_s" => "21",
                 "z_p" => "39",
                 "z_r" => "99",
-                "harmonics" | "seed" => "5",
+                "harmonics" | "seed" | "max_steps_per_call" => "5",
                 _ => "0.5",
             };
             c.set(name, value).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -141,7 +141,7 @@ mod tests {
         assert_eq!(c.params.load_source, LoadSource::Cyclic);
         assert_eq!(c.solver.kind, SolverKind::Rk4);
         assert_eq!(c.params.rotor_radius, 0.5);
-        assert_eq!(parameter_names().count(), 39);
+        assert_eq!(parameter_names().count(), 40);
     }
 
     #[test]

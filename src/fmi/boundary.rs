@@ -14,15 +14,22 @@
 //!    exit from initialisation) returns fmi2Error and changes nothing, so the host
 //!    loses nothing and may correct the call. A *failed* call (the integration of a
 //!    step failed) puts the instance in the standard's state error, where only
-//!    fmi2GetXxx, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance remain; one that
+//!    fmi2GetXxx, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance remain; a step
+//!    that spent its budget of integrator steps returns fmi2Discard and puts it in
+//!    the state stepFailed at the time reached (fmi2LastSuccessfulTime); one that
 //!    returned fmi2Fatal is in the state fatal.
 //!
 //! Calls without an instance use [`guard`]. Array and pointer arguments are turned
 //! into slices and references by [`input`], [`output`] and [`target`], which refuse
 //! null (when the length is not zero) and misaligned pointers.
 //!
-//! A caught panic is still reported by the process's panic hook (on stderr by
-//! default); the FMU installs no hook of its own, as that would be process-global.
+//! The panic boundary is the last line of defence, not a way of refusing input: every
+//! value, call sequence and FMU state is validated before it is used, and the fuzzer
+//! (`tests/fmi_fuzz.rs`) checks that no panic (no fmi2Fatal) is reachable. Should one
+//! still happen, it is reported by the process's panic hook too (a backtrace on
+//! stderr by default); the FMU installs no hook of its own, as that would be
+//! process-global. With `RUST_BACKTRACE=1` the standard library then also keeps its
+//! symbolication cache (tens of MB) for the life of the host process.
 
 use std::any::Any;
 use std::fmt;
@@ -40,8 +47,9 @@ use super::state_machine::{Call, State};
 pub struct Refusal {
     pub status: fmi2Status,
     pub message: String,
-    /// Whether the instance enters the state error (a failure, not a rejection).
-    pub failed: bool,
+    /// The state the instance enters: `None` for a rejection (nothing changes),
+    /// error for a failed step, stepFailed for a step ended early with fmi2Discard.
+    pub enters: Option<State>,
 }
 
 impl Refusal {
@@ -50,14 +58,14 @@ impl Refusal {
         Refusal {
             status: fmi2Error,
             message: message.into(),
-            failed: false,
+            enters: None,
         }
     }
 
     /// A call that failed with fmi2Error; the instance enters the state error.
     pub fn failure(message: impl Into<String>) -> Refusal {
         Refusal {
-            failed: true,
+            enters: Some(State::Error),
             ..Refusal::error(message)
         }
     }
@@ -67,7 +75,16 @@ impl Refusal {
         Refusal {
             status: super::abi::fmi2Discard,
             message: message.into(),
-            failed: false,
+            enters: None,
+        }
+    }
+
+    /// A communication step that ended early with fmi2Discard: the instance keeps
+    /// the time it reached and enters the state stepFailed.
+    pub fn step_discarded(message: impl Into<String>) -> Refusal {
+        Refusal {
+            enters: Some(State::StepFailed),
+            ..Refusal::discard(message)
         }
     }
 }
@@ -150,8 +167,8 @@ fn run(
             instance.logger.log(refusal.status, category, &message);
             if refusal.status == fmi2Fatal {
                 instance.state = State::Fatal;
-            } else if refusal.failed && instance.state != State::Fatal {
-                instance.state = State::Error;
+            } else if let Some(next) = refusal.enters {
+                instance.state = next;
             }
             refusal.status
         }

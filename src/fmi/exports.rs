@@ -29,6 +29,7 @@ use super::fmu_state::{deserialize, serialize, FmuState};
 use super::instance::instantiate;
 use super::state_machine::Call;
 use super::variables::GUID;
+use crate::compact::Compact;
 
 /// Returns `"default"`, a static string owned by the FMU (never freed).
 ///
@@ -136,8 +137,11 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTime: fmi2Real,
 ) -> fmi2Status {
     let args = format_args!(
-        "toleranceDefined = {toleranceDefined}, tolerance = {tolerance}, startTime = \
-         {startTime}, stopTimeDefined = {stopTimeDefined}, stopTime = {stopTime}"
+        "toleranceDefined = {toleranceDefined}, tolerance = {}, startTime = {}, \
+         stopTimeDefined = {stopTimeDefined}, stopTime = {}",
+        Compact(tolerance),
+        Compact(startTime),
+        Compact(stopTime)
     );
     let stop = (stopTimeDefined != fmi2False).then_some(stopTime);
     unsafe {
@@ -606,9 +610,10 @@ pub unsafe extern "C" fn fmi2DoStep(
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
     let args = format_args!(
-        "currentCommunicationPoint = {currentCommunicationPoint}, communicationStepSize = \
-         {communicationStepSize}, noSetFMUStatePriorToCurrentPoint = \
-         {noSetFMUStatePriorToCurrentPoint}"
+        "currentCommunicationPoint = {}, communicationStepSize = {}, \
+         noSetFMUStatePriorToCurrentPoint = {noSetFMUStatePriorToCurrentPoint}",
+        Compact(currentCommunicationPoint),
+        Compact(communicationStepSize)
     );
     unsafe {
         with_instance(c, Call::DoStep, args, |i| {

@@ -7,7 +7,7 @@
 //! simulation from the parameters and continues bit-identically, in this process or,
 //! after serialization, in another one.
 //!
-//! # Serialized format, version 1
+//! # Serialized format, version 2
 //!
 //! All numbers little-endian; `f64` as its IEEE-754 bits, `bool` as one byte 0 or 1.
 //!
@@ -21,11 +21,11 @@
 //! | stop time defined, stop time (0 if not) | bool, f64 |
 //! | time as `hi`, `lo` of its [`Clock`], last successful time | 3 × f64 |
 //! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value) | 36 × i32/f64 |
-//! | solver settings: kind (FMU value), rtol, max_step, rk4_step | i32, 3 × f64 |
+//! | solver settings: kind (FMU value), rtol, max_step, rk4_step, max_steps_per_call | i32, 3 × f64, i32 |
 //! | inputs: T_in, omega_in, v_wind, T_gen | 4 × f64 |
 //! | simulation present | bool |
-//! | if present: inputs in use (as above), omega_ref | 5 × f64 |
-//! | integrator: state count N, t, y, h | u32, f64, N × f64, f64 |
+//! | if present: start time of the simulation (origin), inputs in use (as above), omega_ref | 6 × f64 |
+//! | integrator (time relative to the origin): state count N, t, y, h | u32, f64, N × f64, f64 |
 //! | derivative kept, derivative (zeros if not) | bool, N × f64 |
 //! | step-size controller memory `err_prev` | f64 |
 //! | counters: steps, rejected, rhs_calls | 3 × u64 |
@@ -33,22 +33,33 @@
 //!
 //! Deserialization checks the magic, the version, the checksum, the GUID (a state of
 //! a different FMU interface is refused), every enumeration value and the exact
-//! length; any mismatch is an error with a message, never a panic.
+//! length; any mismatch is an error with a message, never a panic. The checksum only
+//! catches accidents (anyone can recompute it), so every field is then validated as
+//! strictly as a parameter ([`validate`]): every Real finite; the times ordered
+//! (start ≤ last successful ≤ current ≤ stop, the clock's low part below the high
+//! part's precision); the simulation's origin equal to the start time and its time
+//! equal to the instance's; the integrator's step positive, finite and within
+//! `max_step` (DP5) or equal to `rk4_step` (RK4), no kept derivative, a finite
+//! non-negative controller memory; the state machine's state consistent with the
+//! simulation being present. fmi2SetFMUstate then rebuilds the simulation, which
+//! checks the parameters and settings as fmi2ExitInitializationMode does.
+//! Version 1 (without the origin and `max_steps_per_call`) is no longer read.
 
+use crate::compact::Compact;
 use crate::load::LoadInputs;
 use crate::model::{LoadSource, Params, STATES};
 use crate::simulation::{Simulation, SimulationSnapshot, SolverKind, SolverSettings};
 use crate::solver::{Snapshot, SolverStats};
 
 use super::boundary::Refusal;
-use super::instance::{Clock, Instance};
+use super::instance::{same_time, Clock, Instance};
 use super::state_machine::State;
-use super::variables::Variables;
+use super::variables::{first_non_finite_result, Variables};
 
 /// The first bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"PGEARFMU";
 /// The version of the serialized format written.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// A saved FMU state.
 #[derive(Clone, Debug, PartialEq)]
@@ -83,14 +94,18 @@ impl Instance {
             None => None,
             Some(snapshot) => {
                 let v = &saved.variables;
-                let mut sim = Simulation::new(
-                    v.params.clone(),
-                    v.settings,
-                    snapshot.inputs,
-                    snapshot.integrator.t,
-                )
-                .map_err(|e| Refusal::error(format!("the saved parameters are invalid: {e}")))?;
-                sim.restore(snapshot);
+                let sim = Simulation::from_snapshot(v.params.clone(), v.settings, snapshot)
+                    .map_err(|e| {
+                        Refusal::error(format!("the saved parameters are invalid: {e}"))
+                    })?;
+                if let Some((name, x)) =
+                    first_non_finite_result(&sim.outputs(), sim.model().derived())
+                {
+                    return Err(Refusal::error(format!(
+                        "the saved state gives the non-finite result `{name}` = {}",
+                        Compact(x)
+                    )));
+                }
                 Some(sim)
             }
         };
@@ -357,14 +372,17 @@ pub fn serialize(state: &FmuState, guid: &str) -> Vec<u8> {
         rtol,
         max_step,
         rk4_step,
+        max_steps_per_call,
     } = v.settings;
     w.i32(kind as i32);
     for x in [rtol, max_step, rk4_step] {
         w.f64(x);
     }
+    w.i32(max_steps_per_call);
     w.inputs(&v.inputs);
     w.bool(state.simulation.is_some());
     if let Some(s) = &state.simulation {
+        w.f64(s.origin);
         w.inputs(&s.inputs);
         w.f64(s.omega_ref);
         let Snapshot {
@@ -446,9 +464,11 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
         rtol: r.f64()?,
         max_step: r.f64()?,
         rk4_step: r.f64()?,
+        max_steps_per_call: r.i32()?,
     };
     let inputs = r.inputs()?;
     let simulation = if r.bool()? {
+        let origin = r.f64()?;
         let sim_inputs = r.inputs()?;
         let omega_ref = r.f64()?;
         let n = r.u32()?;
@@ -467,6 +487,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
             rhs_calls: r.u64()?,
         };
         Some(SimulationSnapshot {
+            origin,
             inputs: sim_inputs,
             omega_ref,
             integrator: Snapshot {
@@ -503,7 +524,7 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
             }
         ));
     }
-    Ok(FmuState {
+    let saved = FmuState {
         variables: Variables {
             params,
             settings,
@@ -515,5 +536,115 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
         clock,
         last_successful_time,
         state,
-    })
+    };
+    validate(&saved)?;
+    Ok(saved)
+}
+
+/// Checks every field of a deserialized state (see the module documentation).
+fn validate(s: &FmuState) -> Result<(), String> {
+    let finite = |name: &str, x: f64| {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("{name} = {} is not finite", Compact(x)))
+        }
+    };
+    finite("start time", s.start_time)?;
+    finite("time", s.clock.hi)?;
+    finite("time (low part)", s.clock.lo)?;
+    finite("last successful time", s.last_successful_time)?;
+    let (t, lo) = (s.clock.hi, s.clock.lo);
+    if lo.abs() > f64::EPSILON * t.abs() {
+        return Err(format!(
+            "the time's low part {} is not below the precision of its high part {}",
+            Compact(lo),
+            Compact(t)
+        ));
+    }
+    if !(s.start_time <= s.last_successful_time && s.last_successful_time <= t) {
+        return Err(format!(
+            "times out of order: start {}, last successful {}, current {}",
+            Compact(s.start_time),
+            Compact(s.last_successful_time),
+            Compact(t)
+        ));
+    }
+    if let Some(stop) = s.stop_time {
+        finite("stop time", stop)?;
+        if !(t <= stop || same_time(t, stop)) {
+            return Err(format!(
+                "time {} after the stop time {}",
+                Compact(t),
+                Compact(stop)
+            ));
+        }
+    }
+    if let Some((name, x)) = s.variables.first_non_finite() {
+        return Err(format!("`{name}` = {} is not finite", Compact(x)));
+    }
+    let Some(sim) = &s.simulation else {
+        return Ok(());
+    };
+    if sim.origin.to_bits() != s.start_time.to_bits() {
+        return Err(format!(
+            "the simulation starts at {}, the experiment at {}",
+            Compact(sim.origin),
+            Compact(s.start_time)
+        ));
+    }
+    let LoadInputs {
+        t_in,
+        omega_in,
+        v_wind,
+        t_gen,
+    } = sim.inputs;
+    for (name, x) in [
+        ("T_in in use", t_in),
+        ("omega_in in use", omega_in),
+        ("v_wind in use", v_wind),
+        ("T_gen in use", t_gen),
+        ("omega_ref", sim.omega_ref),
+    ] {
+        finite(name, x)?;
+    }
+    let i = &sim.integrator;
+    finite("integrator time", i.t)?;
+    if !(i.t >= 0.0 && same_time(sim.origin + i.t, t)) {
+        return Err(format!(
+            "the integrator is at {} s after the start {}, the instance at {}",
+            Compact(i.t),
+            Compact(sim.origin),
+            Compact(t)
+        ));
+    }
+    if let Some(k) = i.y.iter().position(|x| !x.is_finite()) {
+        return Err(format!(
+            "integrator state component {k} = {} is not finite",
+            Compact(i.y[k])
+        ));
+    }
+    let settings = &s.variables.settings;
+    let step_ok = match settings.kind {
+        SolverKind::Adaptive => i.h.is_finite() && i.h >= 0.0 && i.h <= settings.max_step,
+        SolverKind::Rk4 => i.h.to_bits() == settings.rk4_step.to_bits(),
+    };
+    if !step_ok {
+        return Err(format!(
+            "integrator step {} is not allowed by the solver settings (adaptive: [0,              max_step = {}]; rk4: rk4_step = {})",
+            Compact(i.h),
+            Compact(settings.max_step),
+            Compact(settings.rk4_step)
+        ));
+    }
+    if i.dydt.is_some() {
+        return Err("the integrators of this FMU keep no derivative, but one is saved".into());
+    }
+    if !(i.err_prev.is_finite() && i.err_prev >= 0.0) {
+        return Err(format!(
+            "step-size controller memory {} is not a finite number >= 0",
+            Compact(i.err_prev)
+        ));
+    }
+    Ok(())
 }

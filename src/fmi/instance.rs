@@ -15,6 +15,18 @@
 //! same double as one step of 0.01, and outputs at common communication points of
 //! different step sizes are evaluated at bit-identical times.
 //!
+//! A step whose end `t + h` rounds to `t` is refused (the time would not advance).
+//! The integrator's work per step is bounded by the parameter `max_steps_per_call`:
+//! when it is spent, fmi2DoStep returns fmi2Discard, the instance stays at the time
+//! reached (fmi2LastSuccessfulTime, with its outputs) in the state stepFailed, from
+//! which fmi2SetFMUstate, fmi2Reset or fmi2Terminate continue.
+//!
+//! Refusals are atomic: a set call validates every element on a copy of the
+//! variables and commits only if all are accepted. No output is reported that is not
+//! finite: a parameter set whose initial outputs are not finite is refused at
+//! fmi2ExitInitializationMode, a step that would end with one fails (and is rolled
+//! back), and fmi2GetReal refuses one.
+//!
 //! Inputs set in the state stepComplete are held over the next fmi2DoStep; outputs
 //! with direct feedthrough (the load terms) reflect them at once, the state-dependent
 //! part of the outputs changes with the step.
@@ -30,9 +42,13 @@ use super::abi::{
 use super::boundary::{Outcome, Refusal};
 use super::logger::{Category, Logger};
 use super::state_machine::State;
-use super::variables::{Phase, VariableError, VariableErrorKind, Variables, GUID};
+use super::variables::{
+    first_non_finite_result, Phase, VariableError, VariableErrorKind, Variables, GUID,
+};
+use crate::compact::Compact;
 use crate::model::Outputs;
 use crate::simulation::Simulation;
+use crate::solver::SolverError;
 
 /// Relative tolerance when comparing communication points.
 pub const TIME_RTOL: f64 = 1e-9;
@@ -100,6 +116,18 @@ fn refuse_variable(error: VariableError) -> Refusal {
     Refusal::error(error.to_string())
 }
 
+/// Why the outputs and calculated parameters of `sim` cannot be reported, if one of
+/// them is not finite.
+fn non_finite_result(sim: &Simulation) -> Option<String> {
+    first_non_finite_result(&sim.outputs(), sim.model().derived()).map(|(name, x)| {
+        format!(
+            "`{name}` evaluates to {} at t = {} s",
+            Compact(x),
+            Compact(sim.time())
+        )
+    })
+}
+
 impl Instance {
     /// A new instance in the state instantiated, with the start values.
     pub fn new(logger: Logger) -> Instance {
@@ -149,13 +177,16 @@ impl Instance {
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Outcome {
         if !start_time.is_finite() {
             return Err(Refusal::error(format!(
-                "startTime = {start_time} is not finite"
+                "startTime = {} is not finite",
+                Compact(start_time)
             )));
         }
         if let Some(stop) = stop_time {
             if !(stop.is_finite() && stop >= start_time) {
                 return Err(Refusal::error(format!(
-                    "stopTime = {stop} is not a finite time at or after startTime = {start_time}"
+                    "stopTime = {} is not a finite time at or after startTime = {}",
+                    Compact(stop),
+                    Compact(start_time)
                 )));
             }
         }
@@ -177,6 +208,11 @@ impl Instance {
         let simulation = self
             .build_simulation()
             .map_err(|r| Refusal::error(format!("cannot start the simulation: {}", r.message)))?;
+        if let Some(why) = non_finite_result(&simulation) {
+            return Err(Refusal::error(format!(
+                "cannot start the simulation: the parameter set gives a non-finite result: {why}"
+            )));
+        }
         self.simulation = Some(simulation);
         self.last_successful_time = self.clock.now();
         self.state = State::StepComplete;
@@ -241,15 +277,48 @@ impl Instance {
         Ok(fmi2OK)
     }
 
+    /// A Real of the running (or provisional) simulation; a non-finite value is
+    /// refused.
     fn read_real(
         &self,
         vr: fmi2ValueReference,
         sim: &Simulation,
         outputs: &Outputs,
     ) -> Result<f64, Refusal> {
-        self.variables
+        let x = self
+            .variables
             .get_real(vr, Some(outputs), Some(sim.model().derived()))
-            .map_err(refuse_variable)
+            .map_err(refuse_variable)?;
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(Refusal::error(format!(
+                "value reference {vr} evaluates to {} at t = {} s, which is not a finite                  value",
+                Compact(x),
+                Compact(sim.time())
+            )))
+        }
+    }
+
+    /// Applies `set` to every (value reference, value) pair on a copy of the
+    /// variables and commits the copy only if every element was accepted; the inputs
+    /// then reach the simulation at once.
+    fn set_all<T: Copy>(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        values: &[T],
+        set: impl Fn(&mut Variables, fmi2ValueReference, T, Phase) -> Result<(), Refusal>,
+    ) -> Outcome {
+        let phase = self.phase();
+        let mut updated = self.variables.clone();
+        for (&r, &x) in vr.iter().zip(values) {
+            set(&mut updated, r, x, phase)?;
+        }
+        self.variables = updated;
+        if let Some(sim) = self.simulation.as_mut() {
+            sim.set_inputs(self.variables.inputs);
+        }
+        Ok(fmi2OK)
     }
 
     /// fmi2SetReal. After initialisation only inputs can be set; they are handed to
@@ -257,16 +326,9 @@ impl Instance {
     /// the ModelStructure) reflect them at the current communication point, and they
     /// are held over the next step.
     pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {
-        let phase = self.phase();
-        let result = vr.iter().zip(value).try_for_each(|(&r, &x)| {
-            self.variables
-                .set_real(r, x, phase)
-                .map_err(refuse_variable)
-        });
-        if let Some(sim) = self.simulation.as_mut() {
-            sim.set_inputs(self.variables.inputs);
-        }
-        result.map(|()| fmi2OK)
+        self.set_all(vr, value, |v, r, x, phase| {
+            v.set_real(r, x, phase).map_err(refuse_variable)
+        })
     }
 
     pub fn get_integer(
@@ -282,13 +344,9 @@ impl Instance {
     }
 
     pub fn set_integer(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Integer]) -> Outcome {
-        let phase = self.phase();
-        for (&r, &x) in vr.iter().zip(value) {
-            self.variables
-                .set_integer(r, x, phase)
-                .map_err(refuse_variable)?;
-        }
-        Ok(fmi2OK)
+        self.set_all(vr, value, |v, r, x, phase| {
+            v.set_integer(r, x, phase).map_err(refuse_variable)
+        })
     }
 
     pub fn get_boolean(
@@ -304,13 +362,10 @@ impl Instance {
     }
 
     pub fn set_boolean(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Boolean]) -> Outcome {
-        let phase = self.phase();
-        for (&r, &x) in vr.iter().zip(value) {
-            self.variables
-                .set_boolean(r, x != fmi2False, phase)
-                .map_err(refuse_variable)?;
-        }
-        Ok(fmi2OK)
+        self.set_all(vr, value, |v, r, x, phase| {
+            v.set_boolean(r, x != fmi2False, phase)
+                .map_err(refuse_variable)
+        })
     }
 
     /// fmi2GetString: the strings stay valid until the next fmi2GetString on this
@@ -341,8 +396,7 @@ impl Instance {
         vr: &[fmi2ValueReference],
         value: &[fmi2String],
     ) -> Outcome {
-        let phase = self.phase();
-        for (&r, &p) in vr.iter().zip(value) {
+        self.set_all(vr, value, |v, r, p, phase| {
             if p.is_null() {
                 return Err(Refusal::error(format!(
                     "value reference {r}: the value is a null pointer"
@@ -352,34 +406,45 @@ impl Instance {
             let s = unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| {
                 Refusal::error(format!("value reference {r}: the value is not UTF-8"))
             })?;
-            self.variables
-                .set_string(r, s, phase)
-                .map_err(refuse_variable)?;
-        }
-        Ok(fmi2OK)
+            v.set_string(r, s, phase).map_err(refuse_variable)
+        })
     }
 
     /// fmi2DoStep from `t_c` over `h`.
     pub fn do_step(&mut self, t_c: f64, h: f64) -> Outcome {
         if !(h.is_finite() && h > 0.0) {
             return Err(Refusal::error(format!(
-                "communicationStepSize = {h} must be finite and > 0"
+                "communicationStepSize = {} must be finite and > 0",
+                Compact(h)
             )));
         }
         let now = self.clock.now();
         if !same_time(t_c, now) {
             return Err(Refusal::error(format!(
-                "currentCommunicationPoint = {t_c} differs from the instance's time {now}"
+                "currentCommunicationPoint = {} differs from the instance's time {}",
+                Compact(t_c),
+                Compact(now)
             )));
         }
         let mut next = self.clock.after(h);
+        if next.now() == now {
+            return Err(Refusal::error(format!(
+                "communicationStepSize = {} does not advance the time t = {} s in double \
+                 precision (t + h == t)",
+                Compact(h),
+                Compact(now)
+            )));
+        }
         if let Some(stop) = self.stop_time {
             if same_time(next.now(), stop) {
                 next = Clock::at(stop);
             } else if next.now() > stop {
                 return Err(Refusal::error(format!(
-                    "the step from {now} by {h} ends at {}, after the stop time {stop}",
-                    next.now()
+                    "the step from {} by {} ends at {}, after the stop time {}",
+                    Compact(now),
+                    Compact(h),
+                    Compact(next.now()),
+                    Compact(stop)
                 )));
             }
         }
@@ -391,18 +456,38 @@ impl Instance {
         let before = sim.snapshot();
         let stats_before = sim.stats();
         sim.set_inputs(inputs);
-        if let Err(e) = sim.advance_to(target) {
+        let result = sim.advance_to(target);
+        let reached = match result {
+            Ok(()) => target,
+            Err(SolverError::BudgetExhausted { t, .. }) => t,
+            Err(e) => {
+                sim.restore(&before);
+                return Err(Refusal::failure(format!(
+                    "the integration from t = {} to {} failed: {e}; the instance keeps the \
+                     state at t = {}",
+                    Compact(now),
+                    Compact(target),
+                    Compact(now)
+                )));
+            }
+        };
+        if let Some(why) = non_finite_result(sim) {
             sim.restore(&before);
             return Err(Refusal::failure(format!(
-                "the integration from t = {now} to {target} failed: {e}; the instance \
-                 keeps the state at t = {now}"
+                "the step from t = {} to {} gives a non-finite result ({why}); the instance \
+                 keeps the state at t = {}",
+                Compact(now),
+                Compact(target),
+                Compact(now)
             )));
         }
         let stats = sim.stats();
         if self.logger.is_enabled(Category::Events) {
             let message = format!(
-                "fmi2DoStep: t = {now} -> {target}: {} steps, {} rejected, {} \
-                 right-hand-side calls (total {} / {} / {})",
+                "fmi2DoStep: t = {} -> {}: {} steps, {} rejected, {} right-hand-side calls \
+                 (total {} / {} / {})",
+                Compact(now),
+                Compact(reached),
                 stats.steps.saturating_sub(stats_before.steps),
                 stats.rejected.saturating_sub(stats_before.rejected),
                 stats.rhs_calls.saturating_sub(stats_before.rhs_calls),
@@ -411,6 +496,19 @@ impl Instance {
                 stats.rhs_calls
             );
             self.logger.log(fmi2OK, Category::Events, &message);
+        }
+        if let Err(e) = result {
+            if reached > now {
+                self.clock = Clock::at(reached);
+                self.last_successful_time = reached;
+            }
+            return Err(Refusal::step_discarded(format!(
+                "the step from t = {} to {} ended early: {e} (parameter max_steps_per_call); \
+                 the instance stays at fmi2LastSuccessfulTime = {} s",
+                Compact(now),
+                Compact(target),
+                Compact(self.last_successful_time)
+            )));
         }
         self.clock = next;
         self.last_successful_time = target;

@@ -310,6 +310,7 @@ field_map!(integer_field, integer_field_mut, i32, integer {
     Z_R => params.z_r;
     HARMONICS => params.harmonics;
     SEED => params.seed;
+    MAX_STEPS_PER_CALL => settings.max_steps_per_call;
 });
 
 /// An output from the core's [`Outputs`].
@@ -338,6 +339,25 @@ fn output(outputs: &Outputs, value_reference: u32) -> Option<f64> {
         r::K_RP1 => outputs.k_rp1,
         _ => return None,
     })
+}
+
+/// The first output or calculated parameter (in declaration order) whose value in
+/// `outputs` and `derived` is not finite, if any.
+pub fn first_non_finite_result(
+    outputs: &Outputs,
+    derived: &Derived,
+) -> Option<(&'static str, f64)> {
+    VARIABLES
+        .iter()
+        .filter_map(|v| {
+            let x = match v.causality {
+                Causality::Output => output(outputs, v.value_reference),
+                Causality::CalculatedParameter => calculated(derived, v.value_reference),
+                _ => None,
+            }?;
+            Some((v.name, x))
+        })
+        .find(|(_, x)| !x.is_finite())
 }
 
 /// A calculated parameter from the core's [`Derived`].
@@ -434,6 +454,16 @@ impl Variables {
         } else {
             Err(failure(v, access, VariableErrorKind::NotSettable { phase }))
         }
+    }
+
+    /// The first Real parameter or input (in declaration order) whose value is not
+    /// finite, if any (only a deserialized state can hold one).
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        VARIABLES
+            .iter()
+            .filter(|v| v.var_type == VariableType::Real)
+            .filter_map(|v| Some((v.name, self.real_field(v.value_reference)?)))
+            .find(|(_, x)| !x.is_finite())
     }
 
     /// Sets a Real parameter or input.

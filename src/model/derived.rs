@@ -18,8 +18,13 @@
 //! `ωn = √(k̄sp/me)`. Turbine: `T_rated = P_rated/ω_rated`,
 //! `v_rated = (2 P_rated/(ρ π R² Cp))^(1/3)`; static mesh force at rated torque
 //! `T_rated/(2 N rbc)`.
+//!
+//! Every derived quantity must be representable: finite, and those the dynamics
+//! divide by or scale with positive normal doubles (`Derived::new` refuses the set
+//! otherwise, naming the parameter).
 
 use super::params::{ParamError, Params, PLANETS};
+use crate::compact::Compact;
 
 /// Derived quantities of a validated parameter set.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,7 +99,7 @@ impl Derived {
         if d_max > 0.0 && p.k_fluct * d_max >= 1.0 {
             return Err(ParamError {
                 name: "k_fluct",
-                value: p.k_fluct.to_string(),
+                value: Compact(p.k_fluct).to_string(),
                 allowed: format!(
                     "range [0, {:.4}) so that the single-contact stiffness k̄(1 − κ d) stays positive",
                     1.0 / d_max
@@ -111,7 +116,7 @@ impl Derived {
         if !(p.v_cut_in < v_rated && v_rated < p.v_cut_out) {
             return Err(ParamError {
                 name: "P_rated",
-                value: p.p_rated.to_string(),
+                value: Compact(p.p_rated).to_string(),
                 allowed: format!(
                     "a rated wind speed (2 P_rated/(rho pi R^2 Cp))^(1/3) = {v_rated:.3} m/s \
                      between v_cut_in = {} and v_cut_out = {} m/s",
@@ -119,7 +124,7 @@ impl Derived {
                 ),
             });
         }
-        Ok(Derived {
+        let derived = Derived {
             r_s,
             r_p,
             r_r,
@@ -143,7 +148,63 @@ impl Derived {
             t_rated,
             v_rated,
             rated_mesh_force: t_rated / (2.0 * PLANETS as f64 * rb_c),
-        })
+        };
+        derived.check(p)?;
+        Ok(derived)
+    }
+
+    /// Refuses a set whose derived quantities are not representable: every one must
+    /// be finite, and the ones the dynamics divide by or scale with positive normal
+    /// doubles (e.g. `k_sp = 5e-324` passes `k_sp > 0` but gives `ωn = 0`). The
+    /// parameter named is the one the quantity is computed from first.
+    fn check(&self, p: &Params) -> Result<(), ParamError> {
+        let positive = [
+            (
+                "base radii",
+                self.rb_s.min(self.rb_p).min(self.rb_c),
+                "module",
+                p.module,
+            ),
+            ("k_rp = ki k_sp", self.k_rp, "ki", p.ki),
+            ("m_s,eq = J_s/rbs^2", self.m_s_eq, "J_s", p.j_s),
+            ("m_p,eq = J_p/rbp^2", self.m_p_eq, "J_p", p.j_p),
+            ("m_e", self.m_e, "J_s", p.j_s),
+            ("I_c = J_c + N m_p a^2", self.i_c, "J_c", p.j_c),
+            ("omega_n = sqrt(k_sp/m_e)", self.omega_n, "k_sp", p.k_sp),
+            (
+                "T_rated = P_rated/omega_rated",
+                self.t_rated,
+                "omega_rated",
+                p.omega_rated,
+            ),
+            ("v_rated", self.v_rated, "P_rated", p.p_rated),
+            ("F_mesh_rated", self.rated_mesh_force, "P_rated", p.p_rated),
+        ];
+        let non_negative = [
+            ("c_sp = 2 zeta sqrt(k_sp m_e)", self.c_sp, "zeta", p.zeta),
+            ("c_rp = 2 zeta sqrt(k_rp m_p,eq)", self.c_rp, "zeta", p.zeta),
+        ];
+        let bad = positive
+            .into_iter()
+            .find(|(_, x, _, _)| !(x.is_finite() && *x >= f64::MIN_POSITIVE))
+            .map(|q| (q, "a positive normal double"))
+            .or_else(|| {
+                non_negative
+                    .into_iter()
+                    .find(|(_, x, _, _)| !(x.is_finite() && *x >= 0.0))
+                    .map(|q| (q, "a finite number >= 0"))
+            });
+        match bad {
+            None => Ok(()),
+            Some(((quantity, x, name, value), wanted)) => Err(ParamError {
+                name,
+                value: Compact(value).to_string(),
+                allowed: format!(
+                    "a value for which the derived {quantity} is {wanted}, got {}",
+                    Compact(x)
+                ),
+            }),
+        }
     }
 }
 

@@ -7,6 +7,8 @@
 
 use std::fmt;
 
+use crate::compact::Compact;
+
 /// Which load drives the stage (spec §2, FMU Enumeration `load_source`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoadSource {
@@ -200,7 +202,7 @@ fn positive(name: &'static str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(refuse(name, value, "range (0, inf)"))
+        Err(refuse(name, Compact(value), "range (0, inf)"))
     }
 }
 
@@ -208,7 +210,7 @@ fn non_negative(name: &'static str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(refuse(name, value, "range [0, inf)"))
+        Err(refuse(name, Compact(value), "range [0, inf)"))
     }
 }
 
@@ -216,7 +218,11 @@ fn within(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), ParamE
     if value.is_finite() && value >= lo && value <= hi {
         Ok(())
     } else {
-        Err(refuse(name, value, format!("range [{lo}, {hi}]")))
+        Err(refuse(
+            name,
+            Compact(value),
+            format!("range [{}, {}]", Compact(lo), Compact(hi)),
+        ))
     }
 }
 
@@ -239,24 +245,34 @@ impl Params {
                 return Err(refuse(name, z, format!("integer >= {min}")));
             }
         }
-        if self.z_r != self.z_s + 2 * self.z_p {
+        // Checked integer arithmetic: tooth numbers near i32::MAX must be refused, not
+        // wrap (release) or panic (overflow checks).
+        let coaxial = self
+            .z_p
+            .checked_mul(2)
+            .and_then(|x| x.checked_add(self.z_s));
+        if coaxial != Some(self.z_r) {
             return Err(refuse(
                 "z_r",
                 self.z_r,
-                format!(
-                    "z_r = z_s + 2 z_p = {} (coaxial sun, planets and ring)",
-                    self.z_s + 2 * self.z_p
-                ),
+                match coaxial {
+                    Some(z) => format!("z_r = z_s + 2 z_p = {z} (coaxial sun, planets and ring)"),
+                    None => format!(
+                        "z_r = z_s + 2 z_p (coaxial sun, planets and ring), but z_s + 2 z_p \
+                         = {} is beyond the 32-bit integers",
+                        i64::from(self.z_s) + 2 * i64::from(self.z_p)
+                    ),
+                },
             ));
         }
-        if (self.z_s + self.z_r) % PLANETS as i32 != 0 {
+        let sum = i64::from(self.z_s) + i64::from(self.z_r);
+        if sum % PLANETS as i64 != 0 {
             return Err(refuse(
                 "z_s",
                 self.z_s,
                 format!(
                     "(z_s + z_r) divisible by the {PLANETS} planets for equal spacing, \
-                     but z_s + z_r = {}",
-                    self.z_s + self.z_r
+                     but z_s + z_r = {sum}"
                 ),
             ));
         }

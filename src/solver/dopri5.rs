@@ -48,7 +48,8 @@
 //! (`q < 1`); `E_prev` is left unchanged. So communication points do not throttle
 //! the step size.
 //!
-//! A remaining interval `r ≤ 16 ε max(|t|, |t_end|)` (ε the machine epsilon) is
+//! A remaining interval `r ≤ h_min = max(16 ε max(|t|, |t_end|), 2⁻¹⁰²²)` (ε the
+//! machine epsilon; the floor is the smallest normal double) is
 //! below the round-off limit: the time is set to `t_end` without a step.
 //!
 //! # Derivative at the start of a call, initial step
@@ -73,7 +74,7 @@
 //!
 //! # Errors, snapshots, dense output
 //!
-//! [`SolverError::StepTooSmall`] when the proposal falls below `16 ε max(|t|, |t_end|)`
+//! [`SolverError::StepTooSmall`] when the proposal falls below `h_min` (or is NaN)
 //! ([`SolverError::NonFinite`] instead if the last trial was non-finite, or at once if
 //! the state or `f(t, y)` is); the integrator then stays at its last accepted point.
 //! A [`Snapshot`] holds `t`, `y`, the proposal `h`, `E_prev` (`err_prev`) and the
@@ -135,6 +136,8 @@ pub struct DormandPrince<const N: usize> {
     tol: Tolerances<N>,
     /// Controller memory `E_prev`.
     err_prev: f64,
+    /// Trial steps one `advance_to` may take.
+    budget: u64,
     stats: SolverStats,
     /// The last accepted step's continuous extension. Boxed (allocated once, by `new`,
     /// and overwritten in place) to keep the integrator small to move.
@@ -168,6 +171,7 @@ impl<const N: usize> DormandPrince<N> {
             h_max,
             tol,
             err_prev: ERR_FLOOR,
+            budget: u64::MAX,
             stats: SolverStats::default(),
             dense: Box::new(None),
         }
@@ -235,7 +239,7 @@ impl<const N: usize> DormandPrince<N> {
         let mut y1 = self.y;
         y1.axpy(h0, f0, 1.0);
         let f1 = system.derivatives((self.t + h0).min(t_end), &y1);
-        self.stats.rhs_calls += 1;
+        self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(1);
         let d2 = self.start_norm(&(f1 - f0)) / h0;
         // `f64::max` ignores a NaN `d2`: a non-finite `f1` falls back on `d1`.
         let der12 = d1.max(d2);
@@ -275,7 +279,8 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
     /// Errors: [`SolverError::TargetBehind`] if `t_end < t` or `t_end` is not finite
     /// (nothing changes); [`SolverError::NonFinite`] and
     /// [`SolverError::StepTooSmall`] as in the module documentation (the integrator
-    /// stays at its last accepted point).
+    /// stays at its last accepted point); [`SolverError::BudgetExhausted`] when the
+    /// step budget is spent (it stays at its last accepted point).
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
         if !(t_end >= self.t && t_end.is_finite()) {
             return Err(SolverError::TargetBehind { t: self.t, t_end });
@@ -283,14 +288,16 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         if !all_finite(&self.y) {
             return Err(SolverError::NonFinite { t: self.t });
         }
-        let h_min = ROUND_OFF * self.t.abs().max(t_end.abs());
+        // (At least the smallest normal double, so that a subnormal time cannot make
+        // the limit zero.)
+        let h_min = (ROUND_OFF * self.t.abs().max(t_end.abs())).max(f64::MIN_POSITIVE);
         if t_end - self.t <= h_min {
             self.t = t_end;
             return Ok(());
         }
         let mut k = [Vector::<N>::zeros(); 7];
         k[0] = system.derivatives(self.t, &self.y);
-        self.stats.rhs_calls += 1;
+        self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(1);
         if !all_finite(&k[0]) {
             return Err(SolverError::NonFinite { t: self.t });
         }
@@ -299,8 +306,17 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         }
         let mut after_rejection = false;
         let mut after_non_finite = false;
+        let mut trials: u64 = 0;
         loop {
-            if self.h < h_min {
+            if trials >= self.budget {
+                return Err(SolverError::BudgetExhausted {
+                    t: self.t,
+                    steps: trials,
+                });
+            }
+            trials += 1;
+            // `!(h ≥ h_min)` also stops a NaN proposal (e.g. from a restored snapshot).
+            if !(self.h >= h_min) {
                 return Err(if after_non_finite {
                     SolverError::NonFinite { t: self.t }
                 } else {
@@ -334,12 +350,12 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             // FSAL: the seventh stage (a_7j = b_j, c_7 = 1) is f at the new point.
             let y_new = weighted_sum(&self.y, h, &DOPRI5.b, &k);
             k[6] = system.derivatives(t_new, &y_new);
-            self.stats.rhs_calls += 6;
+            self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(6);
 
             let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, &k);
             let err = self.error_norm(&y_new, &err_vec);
             if !(err.is_finite() && all_finite(&y_new) && all_finite(&k[6])) {
-                self.stats.rejected += 1;
+                self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.h = h * FAC_MIN;
                 after_rejection = true;
                 after_non_finite = true;
@@ -347,7 +363,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             }
             after_non_finite = false;
             if err > 1.0 {
-                self.stats.rejected += 1;
+                self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.h = h * (SAFETY * err.powf(-ALPHA)).max(FAC_MIN);
                 after_rejection = true;
                 continue;
@@ -383,13 +399,17 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             self.t = t_new;
             self.y = y_new;
             self.h = h_next.min(self.h_max);
-            self.stats.steps += 1;
+            self.stats.steps = self.stats.steps.saturating_add(1);
             k[0] = k[6];
             after_rejection = false;
             if lands {
                 return Ok(());
             }
         }
+    }
+
+    fn set_step_budget(&mut self, max_steps: u64) {
+        self.budget = max_steps;
     }
 
     fn stats(&self) -> SolverStats {

@@ -12,6 +12,12 @@
 //! Both advance *exactly* to a requested `t_end` (the last step is shortened, never
 //! overshoots), can be snapshotted and restored as plain data, and count steps,
 //! rejected steps and right-hand-side calls.
+//!
+//! Every loop is bounded: steps are counted in integers, and each `advance_to` takes
+//! at most the *step budget* of trial steps (accepted plus rejected; unlimited, i.e.
+//! `u64::MAX`, unless [`Integrator::set_step_budget`] set it). When the budget is
+//! spent before `t_end`, the integrator stays at the last step it completed and
+//! returns [`SolverError::BudgetExhausted`] with that time.
 
 mod dopri5;
 mod rk4;
@@ -21,6 +27,8 @@ pub use dopri5::{DormandPrince, Tolerances};
 pub use rk4::Rk4;
 
 use nalgebra::SVector;
+
+use crate::compact::Compact;
 
 /// A state or derivative vector of dimension `N`.
 pub type Vector<const N: usize> = SVector<f64, N>;
@@ -51,20 +59,44 @@ pub enum SolverError {
     StepTooSmall { t: f64, h: f64 },
     /// `advance_to` was asked to go backwards.
     TargetBehind { t: f64, t_end: f64 },
+    /// The step budget of one `advance_to` call was spent at time `t`, before its
+    /// target; the integrator stays at `t`.
+    BudgetExhausted { t: f64, steps: u64 },
+    /// RK4's grid index `t/h` is beyond 2⁵³, where consecutive grid points are no
+    /// longer distinct doubles.
+    GridTooLong { t: f64, h: f64 },
 }
 
 impl std::fmt::Display for SolverError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
+        match *self {
             SolverError::NonFinite { t } => {
-                write!(f, "the state became NaN or infinite at t = {t} s")
+                write!(
+                    f,
+                    "the state became NaN or infinite at t = {} s",
+                    Compact(t)
+                )
             }
             SolverError::StepTooSmall { t, h } => {
-                write!(f, "step size {h:e} s too small at t = {t} s")
+                write!(f, "step size {h:e} s too small at t = {} s", Compact(t))
             }
-            SolverError::TargetBehind { t, t_end } => {
-                write!(f, "cannot integrate backwards from t = {t} s to {t_end} s")
-            }
+            SolverError::TargetBehind { t, t_end } => write!(
+                f,
+                "cannot integrate backwards from t = {} s to {} s",
+                Compact(t),
+                Compact(t_end)
+            ),
+            SolverError::BudgetExhausted { t, steps } => write!(
+                f,
+                "the budget of {steps} integrator steps per call was spent at t = {} s",
+                Compact(t)
+            ),
+            SolverError::GridTooLong { t, h } => write!(
+                f,
+                "t = {} s is more than 2^53 RK4 steps of {} s from the start",
+                Compact(t),
+                Compact(h)
+            ),
         }
     }
 }
@@ -98,6 +130,9 @@ pub trait Integrator<const N: usize> {
     fn state(&self) -> &Vector<N>;
     /// Start again from `(t0, y0)`, clearing the counters.
     fn reset(&mut self, t0: f64, y0: Vector<N>);
+    /// Limits every later `advance_to` to `max_steps` trial steps (see the module
+    /// documentation).
+    fn set_step_budget(&mut self, max_steps: u64);
     /// Integrate from the current time exactly to `t_end` (no overshoot).
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError>;
     /// Work counters since the last reset.

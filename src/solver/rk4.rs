@@ -39,6 +39,8 @@ use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
 
 /// Relative part `τ/h` of the landing tolerance `τ` (see the module documentation).
 const LANDING_FRACTION: f64 = 1e-9;
+/// Bound of the grid index: 2⁵³, the end of the doubles' contiguous integers.
+const MAX_INDEX: f64 = 9_007_199_254_740_992.0;
 
 /// Fixed-step classical RK4 on the grid of multiples of `h`.
 #[derive(Clone, Debug)]
@@ -46,6 +48,8 @@ pub struct Rk4<const N: usize> {
     t: f64,
     y: Vector<N>,
     h: f64,
+    /// Steps one `advance_to` may take.
+    budget: u64,
     stats: SolverStats,
 }
 
@@ -63,6 +67,7 @@ impl<const N: usize> Rk4<N> {
             t: t0,
             y: y0,
             h,
+            budget: u64::MAX,
             stats: SolverStats::default(),
         }
     }
@@ -74,12 +79,19 @@ impl<const N: usize> Rk4<N> {
 
     /// The grid index `n` of `t` and whether `t` is on the grid (within `τ(t)` of
     /// `n·h`); off the grid, `n` is the index of the grid point just before `t`.
-    fn locate(&self, t: f64) -> (f64, bool) {
-        let nearest = (t / self.h).round();
+    /// Indices are integers below 2⁵³ in magnitude, where `n·h` and `(n + 1)·h` are
+    /// distinct doubles; beyond that the grid is refused.
+    fn locate(&self, t: f64) -> Result<(i64, bool), SolverError> {
+        let s = t / self.h;
+        if !(s.abs() < MAX_INDEX) {
+            return Err(SolverError::GridTooLong { t, h: self.h });
+        }
+        let nearest = s.round();
+        // Exact conversions: |s| < 2⁵³.
         if (t - nearest * self.h).abs() <= self.tolerance(t) {
-            (nearest, true)
+            Ok((nearest as i64, true))
         } else {
-            ((t / self.h).floor(), false)
+            Ok((s.floor() as i64, false))
         }
     }
 
@@ -103,14 +115,31 @@ impl<const N: usize> Rk4<N> {
             };
             k[i] = system.derivatives(t_stage, &y_stage);
         }
-        self.stats.rhs_calls += 4;
+        self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(4);
         let y_new = weighted_sum(&self.y, h, &RK4.b, &k);
         if !y_new.iter().all(|v| v.is_finite()) {
             self.t = t;
             return Err(SolverError::NonFinite { t });
         }
         self.y = y_new;
-        self.stats.steps += 1;
+        self.stats.steps = self.stats.steps.saturating_add(1);
+        Ok(())
+    }
+}
+
+impl<const N: usize> Rk4<N> {
+    /// Counts one more step of this call, or stops at `t` if the budget is spent.
+    fn spend(&mut self, taken: &mut u64, t: f64) -> Result<(), SolverError> {
+        if *taken >= self.budget {
+            if *taken > 0 {
+                self.t = t;
+            }
+            return Err(SolverError::BudgetExhausted {
+                t: self.t,
+                steps: *taken,
+            });
+        }
+        *taken += 1;
         Ok(())
     }
 }
@@ -133,9 +162,11 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
     /// Integrates to `t_end` by the landing rule of the module documentation.
     ///
     /// Errors: [`SolverError::TargetBehind`] if `t_end < t` or `t_end` is not finite
-    /// (nothing changes); [`SolverError::NonFinite`] if the state is or becomes NaN or
-    /// infinite (the integrator stays at the last finite state, at the start of the
-    /// failing step).
+    /// (nothing changes); [`SolverError::GridTooLong`] if `t/h` or `t_end/h` is not
+    /// below 2⁵³ (nothing changes); [`SolverError::NonFinite`] if the state is or
+    /// becomes NaN or infinite (the integrator stays at the last finite state, at the
+    /// start of the failing step); [`SolverError::BudgetExhausted`] when the step
+    /// budget is spent (the integrator stays at the grid point reached).
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
         if !(t_end >= self.t && t_end.is_finite()) {
             return Err(SolverError::TargetBehind { t: self.t, t_end });
@@ -147,22 +178,33 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
             self.t = t_end;
             return Ok(());
         }
-        let (mut n, start_on_grid) = self.locate(self.t);
-        let mut t = if start_on_grid { n * self.h } else { self.t };
-        let (n_end, end_on_grid) = self.locate(t_end);
+        let (mut n, start_on_grid) = self.locate(self.t)?;
+        let (n_end, end_on_grid) = self.locate(t_end)?;
+        let mut t = if start_on_grid {
+            n as f64 * self.h
+        } else {
+            self.t
+        };
+        let mut taken = 0;
         while n < n_end {
-            let t_next = (n + 1.0) * self.h;
+            self.spend(&mut taken, t)?;
+            let t_next = (n + 1) as f64 * self.h;
             self.step(system, t, t_next)?;
-            n += 1.0;
+            n += 1;
             t = t_next;
         }
         // (`t_end ≤ t` is possible here only for negative times, within `τ` of the
         // grid point `t`: that counts as landed.)
         if !end_on_grid && t_end > t {
+            self.spend(&mut taken, t)?;
             self.step(system, t, t_end)?;
         }
         self.t = t_end;
         Ok(())
+    }
+
+    fn set_step_budget(&mut self, max_steps: u64) {
+        self.budget = max_steps;
     }
 
     fn stats(&self) -> SolverStats {
