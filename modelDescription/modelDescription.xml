@@ -409,7 +409,7 @@
     <!-- A solver parameter, listed last so that the indices above stay as they were -->
     <!-- index 74 -->
     <ScalarVariable name="max_steps_per_call" valueReference="39" description="Budget of integrator steps (accepted and rejected) in one fmi2DoStep; when it is spent the step ends early with fmi2Discard at the time reached (fmi2LastSuccessfulTime)" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1000000"/>
+      <Integer start="200000"/>
     </ScalarVariable>
   </ModelVariables>
 

@@ -17,7 +17,8 @@
 //!
 //! Work per call is bounded: each [`Simulation::advance_to`] takes at most
 //! `max_steps_per_call` trial steps ([`SolverSettings::max_steps_per_call`], default
-//! 1,000,000: 250 s at the default `max_step`, 100 s at the default `rk4_step`),
+//! 200,000: 50 s at the default `max_step`, 20 s at the default `rk4_step`, well
+//! under a second of work),
 //! then stops at the last completed step with [`SolverError::BudgetExhausted`].
 //!
 //! A parameter set is refused (with the parameter named) unless the absolute
@@ -76,7 +77,7 @@ pub struct SolverSettings {
 }
 
 /// Default of [`SolverSettings::max_steps_per_call`].
-pub const DEFAULT_MAX_STEPS_PER_CALL: i32 = 1_000_000;
+pub const DEFAULT_MAX_STEPS_PER_CALL: i32 = 200_000;
 /// Largest [`SolverSettings::max_steps_per_call`] (about a minute of work).
 pub const MAX_STEPS_PER_CALL: i32 = 100_000_000;
 /// Smallest `max_step` and `rk4_step` [s]: 1e-8 s, far below the sweeps' finest RK4

@@ -10,15 +10,16 @@
 //! or off (all of them when `n = 0`); the instance starts with all of them set to
 //! fmi2Instantiate's `loggingOn`.
 //!
-//! Choice: messages with status fmi2Error or fmi2Fatal are always passed to the
-//! logger, whatever the debug-logging settings (the standard expects the logger to
-//! have shown the reason of an error to the user; as in the Reference FMUs). The
-//! categories filter the debug messages: warnings, calls and step statistics.
+//! Choice: messages with a status other than fmi2OK (the reason of every refused,
+//! failed or discarded call) are always passed to the logger, whatever the
+//! debug-logging settings (the standard expects the logger to have shown the reason
+//! of an error to the user; as in the Reference FMUs). The categories filter the
+//! debug messages: calls and step statistics.
 //! A host that passes no logger (a null function pointer) gets no messages.
 
 use std::ffi::{CStr, CString};
 
-use super::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Error, fmi2Fatal, fmi2Status};
+use super::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2OK, fmi2Status};
 use super::variables::log_category;
 
 /// A log category of the FMU.
@@ -139,13 +140,13 @@ impl Logger {
         self.callback.is_some() && self.enabled & category.bit() != 0
     }
 
-    /// Passes `message` to the host if `category` is enabled or `status` is fmi2Error
-    /// or fmi2Fatal.
+    /// Passes `message` to the host if `category` is enabled or `status` is not
+    /// fmi2OK.
     pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
         let Some(callback) = self.callback else {
             return;
         };
-        if !(status == fmi2Error || status == fmi2Fatal || self.is_enabled(category)) {
+        if !(status != fmi2OK || self.is_enabled(category)) {
             return;
         }
         let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
