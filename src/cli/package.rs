@@ -282,7 +282,34 @@ fn documentation() -> String {
     html.push_str(
         "<p>Settings: <code>rtol</code> and <code>max_step</code> for the adaptive solver, \
          <code>rk4_step</code> for RK4 (see the variable table). The experiment tolerance of \
-         <code>fmi2SetupExperiment</code> is not used; the accuracy is <code>rtol</code>.</p>\n",
+         <code>fmi2SetupExperiment</code> is not used; the accuracy is <code>rtol</code>.</p>\n\
+         <p><code>max_steps_per_call</code> bounds the integrator steps (accepted and \
+         rejected) of one <code>fmi2DoStep</code> (default 200,000: 50 s of adaptive steps at \
+         the default <code>max_step</code>, 20 s of RK4 steps). When it is spent the step ends \
+         early: <code>fmi2DoStep</code> returns fmi2Discard with a message, \
+         <code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> gives the time reached, the \
+         outputs are those at that time and the instance is in the state stepFailed, from \
+         which <code>fmi2SetFMUstate</code>, <code>fmi2Reset</code> or \
+         <code>fmi2Terminate</code> continue. The integrator works in time relative to the \
+         start time, so large start times (epoch seconds) integrate as well as 0.</p>\n",
+    );
+    html.push_str(
+        "<h2>Errors and refused calls</h2>\n<p>Every call returns a status and, when it is \
+         not fmi2OK, logs the reason through the host's logger (whatever the debug-logging \
+         settings). A <em>refused</em> call (fmi2Error: an illegal call sequence, a bad \
+         argument or value, an invalid parameter set at \
+         <code>fmi2ExitInitializationMode</code>, an FMU state that is not valid) changes \
+         nothing: every element of a set call is checked before any is applied. After such \
+         an fmi2Error the FMU keeps accepting calls: the host may correct the call and go on \
+         (for example fix a parameter and leave initialisation mode again). Only a failed \
+         step (the integration failed, or would give a non-finite output) puts the instance \
+         in the standard's state error, rolled back to the last communication point, from \
+         which <code>fmi2SetFMUstate</code> or <code>fmi2Reset</code> recover. No output is \
+         ever reported as fmi2OK unless it is finite. <code>fmi2EnterInitializationMode</code> \
+         without a preceding <code>fmi2SetupExperiment</code> is accepted: the experiment \
+         then starts at time 0 without a stop time. fmi2Fatal is reserved for an internal \
+         error caught at the C boundary, the last line of defence (no input is known to \
+         reach one).</p>\n",
     );
     let _ = write!(
         html,

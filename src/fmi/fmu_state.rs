@@ -33,7 +33,9 @@
 //!
 //! Deserialization checks the magic, the version, the checksum, the GUID (a state of
 //! a different FMU interface is refused), every enumeration value and the exact
-//! length; any mismatch is an error with a message, never a panic. The checksum only
+//! length, and that the fields of absent values (stop time, derivative) are 0, so
+//! that an accepted state serializes back to the same bytes; any mismatch is an
+//! error with a message, never a panic. The checksum only
 //! catches accidents (anyone can recompute it), so every field is then validated as
 //! strictly as a parameter ([`validate`]): every Real finite; the times ordered
 //! (start ≤ last successful ≤ current ≤ stop, the clock's low part below the high
@@ -452,6 +454,9 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
     let start_time = r.f64()?;
     let stop_defined = r.bool()?;
     let stop = r.f64()?;
+    if !stop_defined && stop.to_bits() != 0 {
+        return Err("the stop time is undefined but its field is not 0".into());
+    }
     let clock = Clock {
         hi: r.f64()?,
         lo: r.f64()?,
@@ -480,6 +485,9 @@ pub fn deserialize(bytes: &[u8], guid: &str) -> Result<FmuState, String> {
         let h = r.f64()?;
         let has_dydt = r.bool()?;
         let dydt = r.states()?;
+        if !has_dydt && dydt.iter().any(|x| x.to_bits() != 0) {
+            return Err("no derivative is kept, but its fields are not 0".into());
+        }
         let err_prev = r.f64()?;
         let stats = SolverStats {
             steps: r.u64()?,

@@ -16,11 +16,13 @@
 //!
 //! Environment: `FMI_FUZZ_LIBRARY` (the binary to fuzz; default the packaged one),
 //! `FMI_FUZZ_FIRST` (first seed, default 0), `FMI_FUZZ_SEQUENCES`,
-//! `FMI_FUZZ_WATCHDOG` (seconds, default 5), `FMI_FUZZ_MAX_BUDGET` (largest valid
+//! `FMI_FUZZ_WATCHDOG` (seconds, default 20), `FMI_FUZZ_MAX_BUDGET` (largest valid
 //! `max_steps_per_call` drawn, default the FMU's default 200,000; a smaller cap
 //! keeps the work per call small under valgrind). Budgets above the default are not
 //! drawn: the budget *is* the documented bound of the work of one call, and the
-//! watchdog checks that the default bounds it to well under 5 s. The counts are
+//! watchdog checks that the default bounds it (the longest call is reported; about
+//! 0.5 s on an idle machine). `FMI_FUZZ_TRACE` prints every call and message. The
+//! counts are
 //! printed at the end (run with `--nocapture` to see them).
 
 mod host;

@@ -2,7 +2,8 @@
 //!
 //! Every fuzzed call runs through [`timed`], which records its start; a thread
 //! checks every 50 ms and, if one call has run longer than the watchdog time
-//! (`FMI_FUZZ_WATCHDOG` seconds, default 5), prints the sequence's seed and the call
+//! (`FMI_FUZZ_WATCHDOG` seconds, default 20: on a loaded machine a call at the
+//! default step budget was measured at up to 2 s), prints the sequence's seed and the call
 //! and ends the process (a hang cannot be interrupted from inside). The longest call
 //! is reported with the counts.
 
@@ -29,7 +30,7 @@ pub fn limit() -> Duration {
     let seconds = std::env::var("FMI_FUZZ_WATCHDOG")
         .ok()
         .and_then(|s| s.parse::<f64>().ok())
-        .unwrap_or(5.0);
+        .unwrap_or(20.0);
     Duration::from_secs_f64(seconds)
 }
 
