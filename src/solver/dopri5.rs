@@ -315,8 +315,8 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 });
             }
             trials += 1;
-            // `!(h ≥ h_min)` also stops a NaN proposal (e.g. from a restored snapshot).
-            if !(self.h >= h_min) {
+            // A NaN proposal (e.g. from a restored snapshot) stops too.
+            if self.h.is_nan() || self.h < h_min {
                 return Err(if after_non_finite {
                     SolverError::NonFinite { t: self.t }
                 } else {

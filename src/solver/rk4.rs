@@ -83,7 +83,7 @@ impl<const N: usize> Rk4<N> {
     /// distinct doubles; beyond that the grid is refused.
     fn locate(&self, t: f64) -> Result<(i64, bool), SolverError> {
         let s = t / self.h;
-        if !(s.abs() < MAX_INDEX) {
+        if s.is_nan() || s.abs() >= MAX_INDEX {
             return Err(SolverError::GridTooLong { t, h: self.h });
         }
         let nearest = s.round();

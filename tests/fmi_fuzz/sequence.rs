@@ -584,7 +584,7 @@ impl<'a> Sequence<'a> {
                     "fmi2Discard at fmi2LastSuccessfulTime {last}, not in [{t}, {t} + {h})"
                 ));
             }
-        } else if !(now > t) {
+        } else if now.is_nan() || now <= t {
             self.violation(format!(
                 "fmi2DoStep from {t} by {h} returned fmi2OK at {now}"
             ));
