@@ -77,6 +77,28 @@ pub struct Variable {
     /// Unit and display unit, from the variable or else from its declared type.
     pub unit: Option<String>,
     pub display_unit: Option<String>,
+    /// `min` and `max` of a Real or Integer, from the variable or else from its
+    /// declared type (typed like `start`).
+    pub min: Option<Start>,
+    pub max: Option<Start>,
+    /// The named codes of an Integer, declared in the vendor annotation
+    /// [`CODES_TOOL`] (see [`Code`]); empty for other variables.
+    pub codes: Vec<Code>,
+}
+
+/// The vendor annotation tool that names the values of a coded Integer parameter.
+pub const CODES_TOOL: &str = "planetary-gear.codes";
+
+/// A named value of a coded Integer parameter: an Integer (not an Enumeration, which
+/// some hosts ignore) whose admissible values `min..=max` each carry a name, declared in
+/// the model description's vendor annotation [`CODES_TOOL`] (see [`code_lists`]; some
+/// importers refuse annotations inside a `ScalarVariable`) and repeated as
+/// `value = name` in the variable's description, so that every host shows them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Code {
+    pub value: i32,
+    pub name: String,
+    pub description: Option<String>,
 }
 
 /// An item of an enumeration type.
@@ -449,6 +471,9 @@ struct SimpleType {
     var_type: VarType,
     unit: Option<String>,
     display_unit: Option<String>,
+    /// `min` and `max` as written (typed when a variable uses them).
+    min: Option<String>,
+    max: Option<String>,
 }
 
 fn check_unit(
@@ -567,6 +592,8 @@ fn type_definitions(
             var_type,
             unit,
             display_unit,
+            min: elem.attr("min").map(str::to_string),
+            max: elem.attr("max").map(str::to_string),
         };
         if types.insert(name.clone(), simple_type).is_some() {
             return Err(format!("error: duplicate type name `{name}`"));
@@ -637,6 +664,7 @@ fn scalar_variable(
     types: &HashMap<String, SimpleType>,
     enumerations: &[EnumerationType],
     units: &HashMap<String, Vec<String>>,
+    code_lists: &HashMap<String, Vec<Code>>,
 ) -> Result<Variable, String> {
     let name = sv
         .attr("name")
@@ -851,6 +879,24 @@ fn scalar_variable(
             ));
         }
     }
+    let bound = |attr: &str| -> Result<Option<Start>, String> {
+        let text = elem.attr(attr).or_else(|| match attr {
+            "min" => simple_type.and_then(|s| s.min.as_deref()),
+            _ => simple_type.and_then(|s| s.max.as_deref()),
+        });
+        text.map(|t| match var_type {
+            VarType::Real => parse_f64(&what, attr, t).map(Start::Real),
+            _ => parse_i32(&what, attr, t).map(Start::Integer),
+        })
+        .transpose()
+    };
+    let (min, max) = match var_type {
+        VarType::Real | VarType::Integer => (bound("min")?, bound("max")?),
+        _ => (None, None),
+    };
+    check_range(&what, &start, &min, &max)?;
+    let codes = code_lists.get(&name).cloned().unwrap_or_default();
+    check_codes(&what, &codes, var_type, &description, &start, &min, &max)?;
     Ok(Variable {
         index,
         name,
@@ -864,7 +910,151 @@ fn scalar_variable(
         declared_type,
         unit,
         display_unit,
+        min,
+        max,
+        codes,
     })
+}
+
+/// A start value or bound as a number (Reals and Integers only).
+fn numeric(value: &Start) -> Option<f64> {
+    match value {
+        Start::Real(x) => Some(*x),
+        Start::Integer(x) => Some(f64::from(*x)),
+        _ => None,
+    }
+}
+
+/// `min <= max` and the start value inside them.
+fn check_range(
+    what: &str,
+    start: &Option<Start>,
+    min: &Option<Start>,
+    max: &Option<Start>,
+) -> Result<(), String> {
+    let lo = min.as_ref().and_then(numeric);
+    let hi = max.as_ref().and_then(numeric);
+    if let (Some(lo), Some(hi)) = (lo, hi) {
+        if lo > hi {
+            return Err(format!("error: {what}: min = {lo} exceeds max = {hi}"));
+        }
+    }
+    if let Some(x) = start.as_ref().and_then(numeric) {
+        if lo.is_some_and(|lo| x < lo) || hi.is_some_and(|hi| x > hi) {
+            return Err(format!(
+                "error: {what}: start = {x} lies outside [{}, {}]",
+                lo.map_or("-inf".to_string(), |v| v.to_string()),
+                hi.map_or("inf".to_string(), |v| v.to_string())
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The `<Code>` lists of the vendor annotation [`CODES_TOOL`], by variable name:
+/// `<VendorAnnotations><Tool name="planetary-gear.codes"><Codes><Parameter name="..">
+/// <Code value=".." name=".." description=".."/>…</Parameter>…</Codes></Tool>`
+/// (one element inside the Tool, as the FMI 2.0 schema allows). Each code's name and
+/// value are unique within its parameter.
+fn code_lists(root: &Element) -> Result<HashMap<String, Vec<Code>>, String> {
+    let mut lists = HashMap::new();
+    let Some(tool) = root.child("VendorAnnotations").and_then(|a| {
+        a.children
+            .iter()
+            .find(|t| t.name == "Tool" && t.attr("name") == Some(CODES_TOOL))
+    }) else {
+        return Ok(lists);
+    };
+    let what = format!("the {CODES_TOOL} annotation");
+    let [list] = tool.children.as_slice() else {
+        return Err(format!("error: {what} holds exactly one <Codes> element"));
+    };
+    tool.only_children(&what, &["Codes"])?;
+    list.only_children(&what, &["Parameter"])?;
+    for parameter in &list.children {
+        parameter.only_attributes(&what, &["name"])?;
+        parameter.only_children(&what, &["Code"])?;
+        let name = parameter
+            .attr("name")
+            .ok_or_else(|| format!("error: {what}: a <Parameter> has no name"))?;
+        let what = format!("variable `{name}`");
+        let mut codes: Vec<Code> = Vec::new();
+        for code in &parameter.children {
+            code.only_attributes(&what, &["value", "name", "description"])?;
+            let code_name = code
+                .attr("name")
+                .ok_or_else(|| format!("error: {what}: a <Code> has no name"))?;
+            let value = parse_i32(
+                &what,
+                "value",
+                code.attr("value")
+                    .ok_or_else(|| format!("error: {what}: code `{code_name}` has no value"))?,
+            )?;
+            if codes
+                .iter()
+                .any(|c| c.name == code_name || c.value == value)
+            {
+                return Err(format!(
+                    "error: {what}: code `{code_name}` = {value} repeats a name or value"
+                ));
+            }
+            codes.push(Code {
+                value,
+                name: code_name.to_string(),
+                description: code.attr("description").map(str::to_string),
+            });
+        }
+        if lists.insert(name.to_string(), codes).is_some() {
+            return Err(format!("error: {what}: its codes are declared twice"));
+        }
+    }
+    Ok(lists)
+}
+
+/// Checks the codes of a coded Integer (see [`Code`]): exactly the values `min..=max`,
+/// the start value among them, and each listed as `value = name` in the description.
+fn check_codes(
+    what: &str,
+    codes: &[Code],
+    var_type: VarType,
+    description: &str,
+    start: &Option<Start>,
+    min: &Option<Start>,
+    max: &Option<Start>,
+) -> Result<(), String> {
+    if codes.is_empty() {
+        return Ok(());
+    }
+    if var_type != VarType::Integer {
+        return Err(format!(
+            "error: {what}: named codes ({CODES_TOOL}) are only for Integer variables"
+        ));
+    }
+    if let Some(c) = codes
+        .iter()
+        .find(|c| !description.contains(&format!("{} = {}", c.value, c.name)))
+    {
+        return Err(format!(
+            "error: {what}: the description must list the code as `{} = {}`",
+            c.value, c.name
+        ));
+    }
+    let (Some(Start::Integer(lo)), Some(Start::Integer(hi))) = (min, max) else {
+        return Err(format!("error: {what}: a coded Integer needs min and max"));
+    };
+    let mut values: Vec<i32> = codes.iter().map(|c| c.value).collect();
+    values.sort_unstable();
+    if values != (*lo..=*hi).collect::<Vec<_>>() {
+        return Err(format!(
+            "error: {what}: the codes must be exactly the values {lo}..={hi}, got {values:?}"
+        ));
+    }
+    if let Some(Start::Integer(x)) = start {
+        if !values.contains(x) {
+            return Err(format!("error: {what}: start = {x} is not a code"));
+        }
+    }
+    Ok(())
 }
 
 fn model_variables(
@@ -873,6 +1063,7 @@ fn model_variables(
     enumerations: &[EnumerationType],
     units: &HashMap<String, Vec<String>>,
 ) -> Result<Vec<Variable>, String> {
+    let code_lists = code_lists(root)?;
     let list = root
         .child("ModelVariables")
         .ok_or("error: <ModelVariables> is missing")?;
@@ -882,8 +1073,16 @@ fn model_variables(
         .children
         .iter()
         .enumerate()
-        .map(|(i, sv)| scalar_variable(i + 1, sv, types, enumerations, units))
+        .map(|(i, sv)| scalar_variable(i + 1, sv, types, enumerations, units, &code_lists))
         .collect::<Result<Vec<_>, _>>()?;
+    if let Some(name) = code_lists
+        .keys()
+        .find(|name| !variables.iter().any(|v| &v.name == *name))
+    {
+        return Err(format!(
+            "error: the {CODES_TOOL} annotation names `{name}`, which is not a variable"
+        ));
+    }
 
     let mut names = HashSet::new();
     let mut references: HashMap<(VarType, u32), &str> = HashMap::new();

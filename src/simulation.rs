@@ -78,11 +78,6 @@ pub struct SolverSettings {
 
 /// Default of [`SolverSettings::max_steps_per_call`].
 pub const DEFAULT_MAX_STEPS_PER_CALL: i32 = 200_000;
-/// Largest [`SolverSettings::max_steps_per_call`] (about a minute of work).
-pub const MAX_STEPS_PER_CALL: i32 = 100_000_000;
-/// Smallest `max_step` and `rk4_step` [s]: 1e-8 s, far below the sweeps' finest RK4
-/// step (128 steps of the mesh period at Ω = 4, 3.5 µs).
-pub const MIN_STEP: f64 = 1e-8;
 
 impl Default for SolverSettings {
     fn default() -> Self {
@@ -97,32 +92,13 @@ impl Default for SolverSettings {
 }
 
 impl SolverSettings {
-    /// Refuses settings outside their ranges.
+    /// Refuses settings outside their declared ranges ([`crate::model::ranges`]).
     pub fn check(&self) -> Result<(), ParamError> {
-        let refuse = |name: &'static str, value: f64, allowed: &str| ParamError {
-            name,
-            value: Compact(value).to_string(),
-            allowed: allowed.to_string(),
-        };
-        if !(self.rtol >= 1e-12 && self.rtol <= 1e-2) {
-            return Err(refuse("rtol", self.rtol, "range [1e-12, 1e-2]"));
-        }
-        // Steps below MIN_STEP would make one 10 ms communication step cost more than
-        // a million integrator steps (and a step near the round-off limit none).
-        if !(self.max_step >= MIN_STEP && self.max_step <= 1.0) {
-            return Err(refuse("max_step", self.max_step, "range [1e-8, 1] s"));
-        }
-        if !(self.rk4_step >= MIN_STEP && self.rk4_step <= 1e-2) {
-            return Err(refuse("rk4_step", self.rk4_step, "range [1e-8, 0.01] s"));
-        }
-        if !(1..=MAX_STEPS_PER_CALL).contains(&self.max_steps_per_call) {
-            return Err(ParamError {
-                name: "max_steps_per_call",
-                value: self.max_steps_per_call.to_string(),
-                allowed: format!("integer in [1, {MAX_STEPS_PER_CALL}]"),
-            });
-        }
-        Ok(())
+        use crate::model::ranges as r;
+        r::RTOL.check(self.rtol)?;
+        r::MAX_STEP.check(self.max_step)?;
+        r::RK4_STEP.check(self.rk4_step)?;
+        r::MAX_STEPS_PER_CALL.check(self.max_steps_per_call)
     }
 }
 

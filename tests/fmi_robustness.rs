@@ -17,15 +17,23 @@ fn set_reals(fmu: &Fmu, refs: &[u32], values: &[f64]) -> fmi2Status {
     unsafe { fmi2SetReal(fmu.c, refs.as_ptr(), refs.len(), values.as_ptr()) }
 }
 
-/// An instance with the real parameters `set` applied, in initialisation mode.
-fn initializing(name: &str, set: &[(u32, f64)]) -> Fmu {
+/// Applies `set` and, if every value is accepted, initialises: the values must be
+/// refused somewhere (by their declared range when set, or as a set when
+/// initialisation ends), with every one of `needles` in a message and no fmi2Fatal.
+fn refused(name: &str, set: &[(u32, f64)], needles: &[&str]) {
     let fmu = Fmu::new(name);
-    for &(r, x) in set {
-        assert_eq!(fmu.set_real(r, x), fmi2OK, "{:?}", fmu.messages());
+    let accepted = set.iter().all(|&(r, x)| fmu.set_real(r, x) == fmi2OK);
+    if accepted {
+        assert_eq!(fmu.setup(0.0, None), fmi2OK);
+        assert_eq!(fmu.enter_init(), fmi2OK);
+        assert_eq!(fmu.try_reals(&[vr::F_SP1]), Err(fmi2Error), "{name}");
+        assert_eq!(fmu.exit_init(), fmi2Error, "{name}");
     }
-    assert_eq!(fmu.setup(0.0, None), fmi2OK);
-    assert_eq!(fmu.enter_init(), fmi2OK);
-    fmu
+    assert!(fmu.logged(needles), "{name}: {:?}", fmu.messages());
+    assert!(
+        fmu.messages().iter().all(|m| m.status != fmi2Fatal),
+        "{name}"
+    );
 }
 
 // 1. Refusals are atomic.
@@ -73,28 +81,22 @@ fn a_refused_set_changes_no_element() {
 
 #[test]
 fn unrepresentable_derived_quantities_are_refused_by_name() {
-    for (r, x, name) in [
-        (vr::K_SP, 5e-324, "k_sp"),
-        (vr::J_S, 5e-324, "J_s"),
-        (vr::J_P, 5e-324, "J_p"),
-        (vr::OMEGA_RATED, 5e-324, "omega_rated"),
+    // Each was accepted by `> 0` and panicked at fmi2ExitInitializationMode; the
+    // declared ranges now refuse them when set, and the derived-quantity and
+    // tolerance checks behind them stay for users of the crate (unit tests).
+    for (r, name) in [
+        (vr::K_SP, "k_sp"),
+        (vr::J_S, "J_s"),
+        (vr::J_P, "J_p"),
+        (vr::OMEGA_RATED, "omega_rated"),
     ] {
-        let fmu = initializing(name, &[(r, x)]);
-        // The initial outputs cannot be computed: refused, not fmi2Fatal.
-        assert_eq!(fmu.try_reals(&[vr::F_SP1]), Err(fmi2Error), "{name}");
-        assert_eq!(fmu.exit_init(), fmi2Error, "{name}");
-        assert!(
-            fmu.logged(&[
-                "fmi2ExitInitializationMode",
-                &format!("invalid parameter {name} = 5e-324")
-            ]),
-            "{name}: {:?}",
-            fmu.messages()
-        );
+        refused(name, &[(r, 5e-324)], &[name, "5e-324"]);
     }
-    let fmu = initializing("b_sp", &[(vr::B_SP, 1e308), (vr::RTOL, 1e-2)]);
-    assert_eq!(fmu.exit_init(), fmi2Error);
-    assert!(fmu.logged(&["invalid parameter b_sp = 1e308", "absolute tolerances"]));
+    refused(
+        "b_sp",
+        &[(vr::B_SP, 1e308), (vr::RTOL, 1e-2)],
+        &["b_sp", "1e308"],
+    );
 }
 
 // 3. Every loop ends.
@@ -196,13 +198,14 @@ fn a_huge_step_ends_early_with_discard_at_the_last_successful_time() {
     assert_eq!(fmu.set_state(saved), fmi2OK);
     assert_eq!(fmu.do_step(0.0, 0.01), fmi2OK);
     fmu.free_state(saved);
-    // The budget is a parameter with a range.
+    // The budget is a parameter with a declared range.
     let fmu = Fmu::new("budget-range");
-    assert_eq!(fmu.set_integer(MAX_STEPS_PER_CALL, 0), fmi2OK);
-    assert_eq!(fmu.setup(0.0, None), fmi2OK);
-    assert_eq!(fmu.enter_init(), fmi2OK);
-    assert_eq!(fmu.exit_init(), fmi2Error);
-    assert!(fmu.logged(&["max_steps_per_call = 0", "[1, 100000000]"]));
+    assert_eq!(fmu.set_integer(MAX_STEPS_PER_CALL, 0), fmi2Error);
+    assert!(
+        fmu.logged(&["max_steps_per_call", "[1, 100000000]"]),
+        "{:?}",
+        fmu.messages()
+    );
 }
 
 #[test]
@@ -215,8 +218,8 @@ fn the_default_budget_bounds_extreme_systems_and_rk4() {
     ] {
         let fmu = Fmu::new(name);
         assert_eq!(fmu.set_integer(vr::SOLVER, solver), fmi2OK);
-        for (r, x) in set {
-            assert_eq!(fmu.set_real(r, x), fmi2OK);
+        if set.iter().any(|&(r, x)| fmu.set_real(r, x) != fmi2OK) {
+            continue; // outside its declared range: refused when set
         }
         assert_eq!(fmu.setup(0.0, None), fmi2OK);
         assert_eq!(fmu.enter_init(), fmi2OK);
@@ -245,9 +248,11 @@ fn the_default_budget_bounds_extreme_systems_and_rk4() {
         }
     }
     // Below the smallest step, refused.
-    let fmu = initializing("max_step 1e-300", &[(vr::MAX_STEP, 1e-300)]);
-    assert_eq!(fmu.exit_init(), fmi2Error);
-    assert!(fmu.logged(&["invalid parameter max_step = 1e-300", "[1e-8, 1]"]));
+    refused(
+        "max_step",
+        &[(vr::MAX_STEP, 1e-300)],
+        &["max_step", "1e-300"],
+    );
 }
 
 // 5. Time advances, and large start times work.
@@ -267,6 +272,16 @@ fn a_step_that_does_not_advance_the_time_is_refused() {
     assert_eq!(fmu.do_step(1.0, 1e-300), fmi2Error);
     assert_eq!(fmu.last_successful_time(), 1.0);
     assert_eq!(fmu.do_step(1.0, 0.01), fmi2OK);
+    // A stop time equal to the start: a step that would snap to it (within the
+    // communication-point tolerance) does not advance either (found by the fuzzer).
+    let fmu = Fmu::new("stop-at-start");
+    fmu.start(1e12, Some(1e12));
+    assert_eq!(fmu.do_step(1e12, 0.01), fmi2Error);
+    assert!(
+        fmu.logged(&["does not advance the time t = 1000000000000"]),
+        "{:?}",
+        fmu.messages()
+    );
 }
 
 #[test]
@@ -299,8 +314,14 @@ fn a_start_time_of_1e12_integrates_exactly_as_zero() {
 
 #[test]
 fn extreme_backlash_gives_finite_outputs_or_a_refusal() {
-    for b in [1e308, 1e300, 1e200] {
-        let fmu = initializing("backlash", &[(vr::B_RP, b), (vr::B_SP, b)]);
+    for b in [1e308, 1e300, 1e200, 1e-2] {
+        let fmu = Fmu::new("backlash");
+        if fmu.set_real(vr::B_RP, b) != fmi2OK || fmu.set_real(vr::B_SP, b) != fmi2OK {
+            assert!(fmu.logged(&["b_"]), "{:?}", fmu.messages());
+            continue;
+        }
+        assert_eq!(fmu.setup(0.0, None), fmi2OK);
+        assert_eq!(fmu.enter_init(), fmi2OK);
         match fmu.exit_init() {
             s if s == fmi2OK => {
                 fmu.steps(0.0, 0.01, 3);
@@ -328,9 +349,13 @@ fn extreme_backlash_gives_finite_outputs_or_a_refusal() {
 fn after_a_refusal_the_instance_goes_on_and_setup_is_optional() {
     let fmu = Fmu::new("after-error");
     assert_eq!(fmu.enter_init(), fmi2OK); // no fmi2SetupExperiment: start time 0
-    assert_eq!(fmu.set_real(vr::K_SP, 5e-324), fmi2OK);
+                                          // 14.5°: the ring contact ratio 2.64 is refused when initialisation ends.
+    assert_eq!(
+        fmu.set_real(vr::PRESSURE_ANGLE, 14.5f64.to_radians()),
+        fmi2OK
+    );
     assert_eq!(fmu.exit_init(), fmi2Error);
-    assert_eq!(fmu.set_real(vr::K_SP, 1.21e9), fmi2OK);
+    assert_eq!(fmu.set_real(vr::PRESSURE_ANGLE, 20f64.to_radians()), fmi2OK);
     assert_eq!(fmu.exit_init(), fmi2OK);
     assert_eq!(fmu.do_step(0.0, 0.01), fmi2OK);
     assert_eq!(fmu.last_successful_time(), 0.01);
@@ -340,31 +365,23 @@ fn after_a_refusal_the_instance_goes_on_and_setup_is_optional() {
 
 #[test]
 fn tooth_numbers_near_the_integer_limit_are_refused() {
+    // z_s + 2 z_p would wrap: the declared range of z_p refuses it when set.
     let fmu = Fmu::new("overflow");
-    assert_eq!(fmu.set_integer(Z_P, i32::MAX / 2 + 1), fmi2OK);
-    assert_eq!(fmu.setup(0.0, None), fmi2OK);
-    assert_eq!(fmu.enter_init(), fmi2OK);
-    assert_eq!(fmu.exit_init(), fmi2Error);
-    assert!(
-        fmu.logged(&["invalid parameter z_r", "beyond the 32-bit integers"]),
-        "{:?}",
-        fmu.messages()
-    );
+    assert_eq!(fmu.set_integer(Z_P, i32::MAX / 2 + 1), fmi2Error);
+    assert!(fmu.logged(&["z_p", "range ["]), "{:?}", fmu.messages());
 }
 
 #[test]
 fn messages_print_extreme_numbers_compactly() {
     let fmu = Fmu::new("compact");
     assert_eq!(fmu.setup(1e300, Some(1.0)), fmi2Error);
-    assert_eq!(fmu.set_real(vr::J_C, -1e300), fmi2OK);
-    assert_eq!(fmu.enter_init(), fmi2OK);
-    assert_eq!(fmu.exit_init(), fmi2Error);
+    assert_eq!(fmu.set_real(vr::J_C, -1e300), fmi2Error);
     let messages = fmu.messages();
     assert!(
         fmu.logged(&["stopTime = 1", "startTime = 1e300"]),
         "{messages:?}"
     );
-    assert!(fmu.logged(&["J_c = -1e300"]), "{messages:?}");
+    assert!(fmu.logged(&["J_c", "-1e300"]), "{messages:?}");
     assert!(
         messages.iter().all(|m| !m.text.contains("0000000000")),
         "{messages:?}"

@@ -5,13 +5,19 @@
 //! no system fonts are needed.
 //!
 //! A figure is a grid of [`Panel`]s (`rows × cols`, filled row by row):
-//! - [`Panel::Lines`]: several named series `y(x)` with a legend;
+//! - [`Panel::Lines`]: several named series `y(x)` with a legend; series of few
+//!   points get markers, and later series are drawn thinner on top of earlier ones,
+//!   so that coinciding curves stay visible;
 //! - [`Panel::Scatter`]: points, optionally coloured by an integer class with a legend
-//!   of class names (e.g. a bifurcation diagram coloured by the kind of motion);
+//!   of the class names that occur (e.g. a bifurcation diagram coloured by the kind
+//!   of motion);
+//!
+//! Legends are drawn in a strip below the chart, never over the data.
 //! - [`Panel::HeatMap`]: values on an `x × y` grid with a logarithmic colour scale over
-//!   a given number of decades below the maximum (e.g. a waterfall spectrum) and a
-//!   colour bar. The cell of grid point `(x_i, y_j)` extends half-way to its
-//!   neighbours.
+//!   a given number of decades below the maximum (e.g. a waterfall spectrum), a
+//!   colour bar and optional overlaid curves. The cell of grid point `(x_i, y_j)`
+//!   extends half-way to its neighbours, so the first and last rows and columns lie
+//!   wholly inside the axes; non-finite cells (no data) stay white.
 //!
 //! Axis ranges are the finite data ranges padded by 3 %. Non-finite values are
 //! skipped. [`save_png`] writes a PNG; [`render`] returns the RGB pixels instead.
@@ -103,6 +109,9 @@ pub struct Grid<'a> {
     pub decades: f64,
     /// Label of the colour bar.
     pub value_label: &'a str,
+    /// Curves drawn over the map (e.g. natural frequencies), with a legend of the
+    /// named ones; non-finite points break a curve.
+    pub overlay: &'a [Series<'a>],
 }
 
 /// One subplot.
@@ -145,6 +154,18 @@ pub const PALETTE: [RGBColor; 8] = [
 
 fn palette(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
+}
+
+/// Colours of curves over a heat map, distinct from the viridis-like colour scale.
+const OVERLAY: [RGBColor; 4] = [
+    RGBColor(255, 40, 40),
+    RGBColor(255, 0, 255),
+    RGBColor(0, 220, 255),
+    RGBColor(255, 140, 0),
+];
+
+fn overlay_colour(i: usize) -> RGBColor {
+    OVERLAY[i % OVERLAY.len()]
 }
 
 /// Viridis-like colour for `t ∈ [0, 1]`.
@@ -244,8 +265,21 @@ fn axes<'a, DB: DrawingBackend + 'a>(
 where
     DB::ErrorType: 'static,
 {
+    // The title's font shrinks (down to 11 px) until the title fits the panel.
+    let width = area.dim_in_pixel().0.saturating_sub(20) as f64;
+    let mut size = 20.0_f64;
+    while size > 11.0 {
+        let fits = TextStyle::from((FONT, size).into_font())
+            .font
+            .box_size(labels.title)
+            .map_or(true, |(w, _)| f64::from(w) <= width);
+        if fits {
+            break;
+        }
+        size -= 1.0;
+    }
     let mut chart = ChartBuilder::on(area)
-        .caption(labels.title, (FONT, 20))
+        .caption(labels.title, (FONT, size))
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -262,18 +296,90 @@ where
     Ok(chart)
 }
 
-fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>) -> Result<(), PlotError>
+/// One entry of a legend: a line or a marker in `colour`.
+struct LegendEntry<'a> {
+    name: &'a str,
+    colour: RGBColor,
+    line: bool,
+}
+
+/// Height [px] of one row of the legend strip below a chart.
+const LEGEND_ROW: u32 = 22;
+
+/// Left margin [px] of the legend (under the y-axis labels).
+const LEGEND_LEFT: i32 = 70;
+
+/// Top-left positions of the legend entries in a strip `width` pixels wide: side by
+/// side, wrapped onto further rows when a row is full.
+fn legend_layout(entries: &[LegendEntry], width: u32) -> Vec<(i32, i32)> {
+    let style = TextStyle::from((FONT, 13).into_font());
+    let (mut x, mut y) = (LEGEND_LEFT, 0_i32);
+    entries
+        .iter()
+        .map(|e| {
+            let w = 28 + style.font.box_size(e.name).map_or(80, |(w, _)| w as i32) + 24;
+            if x > LEGEND_LEFT && x + w > width as i32 {
+                x = LEGEND_LEFT;
+                y += LEGEND_ROW as i32;
+            }
+            let at = (x, y);
+            x += w;
+            at
+        })
+        .collect()
+}
+
+/// Splits off a strip at the bottom of `area` for a legend (if there are entries),
+/// so that the legend never covers data.
+fn with_legend_strip<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+) -> (DrawingArea<DB, Shift>, Option<DrawingArea<DB, Shift>>) {
+    if entries.is_empty() {
+        return (area.clone(), None);
+    }
+    let (w, h) = area.dim_in_pixel();
+    let rows = legend_layout(entries, w).last().map_or(0, |p| p.1) as u32 / LEGEND_ROW + 1;
+    let (chart, strip) = area.split_vertically(h.saturating_sub(rows * LEGEND_ROW + 4));
+    (chart, Some(strip))
+}
+
+/// Draws the entries in the strip.
+fn draw_legend<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    let style = TextStyle::from((FONT, 13).into_font());
+    let layout = legend_layout(entries, strip.dim_in_pixel().0);
+    for (e, &(x, row)) in entries.iter().zip(&layout) {
+        let y = row + (LEGEND_ROW / 2) as i32;
+        if e.line {
+            strip.draw(&PathElement::new(
+                vec![(x, y), (x + 22, y)],
+                e.colour.stroke_width(3),
+            ))?;
+        } else {
+            strip.draw(&Circle::new((x + 11, y), 5, e.colour.filled()))?;
+        }
+        strip.draw(&Text::new(
+            e.name.to_string(),
+            (x + 28, y - 7),
+            style.clone(),
+        ))?;
+    }
     Ok(())
+}
+
+/// Marker radius for a series of `n` points: visible markers on small grids.
+fn marker_radius(n: usize) -> u32 {
+    match n {
+        0..=60 => 4,
+        61..=200 => 3,
+        _ => 0,
+    }
 }
 
 fn draw_lines<DB: DrawingBackend>(
@@ -287,11 +393,22 @@ where
     for s in series {
         check_len(s.name, s.x.len(), s.y.len())?;
     }
+    let entries: Vec<LegendEntry> = series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .map(|(i, s)| LegendEntry {
+            name: s.name,
+            colour: palette(i),
+            line: true,
+        })
+        .collect();
+    let (area, strip) = with_legend_strip(area, &entries);
     let xr = range(series.iter().flat_map(|s| s.x.iter().copied()));
     let yr = range(series.iter().flat_map(|s| s.y.iter().copied()));
-    let mut chart = axes(area, labels, xr, yr)?;
-    let mut named = false;
+    let mut chart = axes(&area, labels, xr, yr)?;
     let columns = area.dim_in_pixel().0.max(1) as usize;
+    let count = series.len();
     for (i, s) in series.iter().enumerate() {
         let colour = palette(i);
         let pts: Vec<(f64, f64)> =
@@ -302,22 +419,21 @@ where
                 .collect();
         // A series denser than the pixels is drawn as its min/max envelope per pixel
         // column with thin lines: thick polylines that reverse at every point grow
-        // miter spikes far beyond the data.
+        // miter spikes far beyond the data. Later series are drawn thinner, on top,
+        // so that coinciding curves all stay visible.
         let (pts, width) = if pts.len() > 2 * columns {
             (envelope(&pts, columns), 1)
         } else {
-            (pts, 2)
+            (pts, (count - i).clamp(1, 4) as u32 + 1)
         };
-        let anno = chart.draw_series(LineSeries::new(pts, colour.stroke_width(width)))?;
-        if !s.name.is_empty() {
-            named = true;
-            anno.label(s.name).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
+        let radius = marker_radius(s.x.len()).saturating_sub(i.min(2) as u32);
+        if radius > 0 {
+            chart.draw_series(pts.iter().map(|&q| Circle::new(q, radius, colour.filled())))?;
         }
+        chart.draw_series(LineSeries::new(pts, colour.stroke_width(width)))?;
     }
-    if named {
-        legend(&mut chart)?;
+    if let Some(strip) = strip {
+        draw_legend(&strip, &entries)?;
     }
     Ok(())
 }
@@ -334,35 +450,50 @@ where
     if let Some(c) = p.class {
         check_len("scatter classes", p.x.len(), c.len())?;
     }
-    let mut chart = axes(
-        area,
-        labels,
-        range(p.x.iter().copied()),
-        range(p.y.iter().copied()),
-    )?;
     let n_classes = p
         .class
         .map_or(1, |c| c.iter().max().map_or(0, |m| m + 1))
         .max(p.class_names.len());
+    let mut present = vec![false; n_classes];
+    for i in 0..p.x.len() {
+        if p.x[i].is_finite() && p.y[i].is_finite() {
+            present[p.class.map_or(0, |c| c[i])] = true;
+        }
+    }
+    // Only the classes that occur get a legend entry.
+    let entries: Vec<LegendEntry> = p
+        .class_names
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| present[k])
+        .map(|(k, name)| LegendEntry {
+            name,
+            colour: palette(k),
+            line: false,
+        })
+        .collect();
+    let (area, strip) = with_legend_strip(area, &entries);
+    let mut chart = axes(
+        &area,
+        labels,
+        range(p.x.iter().copied()),
+        range(p.y.iter().copied()),
+    )?;
     let radius = p.radius;
-    for k in 0..n_classes {
+    for (k, _) in present.iter().enumerate().filter(|(_, &on)| on) {
         let colour = palette(k);
         let pts = (0..p.x.len())
             .filter(|&i| p.class.map_or(0, |c| c[i]) == k)
             .map(|i| (p.x[i], p.y[i]))
             .filter(|(x, y)| x.is_finite() && y.is_finite());
-        let anno = if radius == 0 {
-            chart.draw_series(pts.map(|q| Pixel::new(q, colour)))?
+        if radius == 0 {
+            chart.draw_series(pts.map(|q| Pixel::new(q, colour)))?;
         } else {
-            chart.draw_series(pts.map(|q| Circle::new(q, radius, colour.filled())))?
-        };
-        if let Some(name) = p.class_names.get(k) {
-            anno.label(*name)
-                .legend(move |c| Circle::new(c, 4, colour.filled()));
+            chart.draw_series(pts.map(|q| Circle::new(q, radius, colour.filled())))?;
         }
     }
-    if !p.class_names.is_empty() {
-        legend(&mut chart)?;
+    if let Some(strip) = strip {
+        draw_legend(&strip, &entries)?;
     }
     Ok(())
 }
@@ -415,16 +546,54 @@ where
         }
     };
     let (ex, ey) = (edges(g.x), edges(g.y));
+    let entries: Vec<LegendEntry> = g
+        .overlay
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.name.is_empty())
+        .map(|(i, s)| LegendEntry {
+            name: s.name,
+            colour: overlay_colour(i),
+            line: true,
+        })
+        .collect();
+    let (area, strip) = with_legend_strip(area, &entries);
     let bar_width = (area.dim_in_pixel().0 / 8).clamp(90, 130);
     let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 - bar_width);
-    let mut chart = axes(&main, labels, ex[0]..ex[nx], ey[0]..ey[ny])?;
+    let (xr, yr) = (ex[0]..ex[nx], ey[0]..ey[ny]);
+    let mut chart = axes(&main, labels, xr.clone(), yr.clone())?;
     chart.draw_series((0..ny).flat_map(|j| {
         let (ex, ey) = (&ex, &ey);
-        (0..nx).map(move |i| {
-            let colour = colour_map(scale(g.values[j * nx + i]));
-            Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour.filled())
+        (0..nx).filter_map(move |i| {
+            let v = g.values[j * nx + i];
+            v.is_finite().then(|| {
+                let colour = colour_map(scale(v));
+                Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], colour.filled())
+            })
         })
     }))?;
+    for (i, s) in g.overlay.iter().enumerate() {
+        check_len(s.name, s.x.len(), s.y.len())?;
+        let colour = overlay_colour(i);
+        let inside = |k: usize| {
+            s.x[k].is_finite() && s.y[k].is_finite() && yr.contains(&s.y[k]) && xr.contains(&s.x[k])
+        };
+        let mut k = 0;
+        while k < s.x.len() {
+            let start = k;
+            while k < s.x.len() && inside(k) {
+                k += 1;
+            }
+            if k > start + 1 {
+                let segment: Vec<(f64, f64)> = (start..k).map(|m| (s.x[m], s.y[m])).collect();
+                chart.draw_series(LineSeries::new(segment, colour.stroke_width(2)))?;
+            }
+            k += 1;
+        }
+    }
+    if let Some(strip) = strip {
+        draw_legend(&strip, &entries)?;
+    }
     // Colour bar in log10 units.
     let mut cb = ChartBuilder::on(&bar)
         .caption(" ", (FONT, 20))

@@ -427,14 +427,6 @@ impl Instance {
             )));
         }
         let mut next = self.clock.after(h);
-        if next.now() == now {
-            return Err(Refusal::error(format!(
-                "communicationStepSize = {} does not advance the time t = {} s in double \
-                 precision (t + h == t)",
-                Compact(h),
-                Compact(now)
-            )));
-        }
         if let Some(stop) = self.stop_time {
             if same_time(next.now(), stop) {
                 next = Clock::at(stop);
@@ -447,6 +439,17 @@ impl Instance {
                     Compact(stop)
                 )));
             }
+        }
+        // Checked after the stop time is applied: a step that ends at the stop time
+        // must still end after its start.
+        if next.now() <= now {
+            return Err(Refusal::error(format!(
+                "communicationStepSize = {} does not advance the time t = {} s in double \
+                 precision (the step would end at {})",
+                Compact(h),
+                Compact(now),
+                Compact(next.now())
+            )));
         }
         let target = next.now();
         let inputs = self.variables.inputs;

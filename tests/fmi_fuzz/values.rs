@@ -144,9 +144,10 @@ pub fn real(rng: &mut ChaCha8Rng, vr: u32) -> f64 {
     }
 }
 
-/// An Integer for the variable `vr` (budgets for `max_steps_per_call` up to `cap`).
+/// An Integer for the variable `vr` (for `max_steps_per_call` always a [`budget`]:
+/// a larger valid budget only allows more work, which the watchdog would flag).
 pub fn integer(rng: &mut ChaCha8Rng, vr: u32, budget_vr: u32, cap: i32) -> i32 {
-    if vr == budget_vr && rng.random_bool(0.8) {
+    if vr == budget_vr {
         return budget(rng, cap);
     }
     let start = start_integer(vr).unwrap_or(1);

@@ -8,8 +8,12 @@ is ``<target>/release/planetary-gear reference``, where ``<target>`` is
 
 import csv
 import os
+import shutil
 import subprocess
+import zipfile
 from pathlib import Path
+
+import fmpy
 
 import numpy as np
 import pytest
@@ -28,6 +32,29 @@ def fmu_path():
 
 
 @pytest.fixture(scope="session")
+def shaft_load_path(tmp_path_factory):
+    """The test FMU ``tests/osp/ShaftLoad`` (a shaft torque T0 + k·omega), compiled
+    with the C compiler against FMPy's FMI 2.0 headers and zipped, with its OSP
+    metadata beside it, as ``<tmp>/ShaftLoad.fmu``."""
+    source = ROOT / "tests" / "osp" / "ShaftLoad"
+    directory = tmp_path_factory.mktemp("shaft_load")
+    library = directory / "ShaftLoad.so"
+    headers = Path(fmpy.__file__).parent / "c-code"
+    compiler = shutil.which("cc") or shutil.which("gcc")
+    if compiler is None:
+        pytest.fail("no C compiler (cc or gcc) to build the ShaftLoad test FMU")
+    subprocess.run([compiler, "-shared", "-fPIC", "-O2", "-Wall", "-Werror",
+                    f"-I{headers}", str(source / "ShaftLoad.c"), "-o", str(library)],
+                   check=True)
+    fmu = directory / "ShaftLoad.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(source / "modelDescription.xml", "modelDescription.xml")
+        z.write(library, "binaries/linux64/ShaftLoad.so")
+    shutil.copy(source / "ShaftLoad_OspModelDescription.xml", directory)
+    return fmu
+
+
+@pytest.fixture(scope="session")
 def reference(tmp_path_factory):
     """Runs the native core like an FMI host (the `reference` subcommand) and returns
     its outputs as a structured array with the column names of its header."""
@@ -38,7 +65,7 @@ def reference(tmp_path_factory):
 
     def run(source, stop, step, inputs=None, settings=()):
         n = next(runs)
-        out = directory / f"run{n}.csv"
+        out = directory / f"run{n}"
         command = [str(BINARY), "reference", "--source", source, "--stop", repr(stop),
                    "--step", repr(step), "--out", str(out)]
         for name, value in settings:
@@ -48,7 +75,7 @@ def reference(tmp_path_factory):
             write_csv(path, inputs)
             command += ["--inputs", str(path)]
         subprocess.run(command, check=True, capture_output=True, text=True)
-        return read_csv(out)
+        return read_csv(out / "reference.csv")
 
     return run
 
@@ -62,10 +89,18 @@ def write_csv(path, table):
             f.write(",".join(repr(float(row[n])) for n in names) + "\n")
 
 
+def column_name(field):
+    """The name of a header field `name [unit]` (the command line's convention)."""
+    name, bracket, unit = field.partition(" [")
+    assert bracket and unit.endswith("]"), f"`{field}` is not `name [unit]`"
+    return name
+
+
 def read_csv(path):
-    """Reads a CSV of numbers into a structured float64 array (exact parsing)."""
+    """Reads a CSV of numbers written by the command line into a structured float64
+    array named by the columns' names without units (exact parsing)."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
-    names = rows[0]
+    names = [column_name(field) for field in rows[0]]
     values = [tuple(float(x) for x in row) for row in rows[1:]]
     return np.array(values, dtype=[(n, np.float64) for n in names])
