@@ -592,6 +592,15 @@ fn validate(s: &FmuState) -> Result<(), String> {
         return Err(format!("`{name}` = {} is not finite", Compact(x)));
     }
     let Some(sim) = &s.simulation else {
+        // Before initialisation ends the time cannot have left the start time (a
+        // later fmi2ExitInitializationMode starts the simulation there).
+        if t.to_bits() != s.start_time.to_bits() || lo != 0.0 || s.last_successful_time != t {
+            return Err(format!(
+                "without a simulation the time {} must be the start time {}",
+                Compact(t),
+                Compact(s.start_time)
+            ));
+        }
         return Ok(());
     };
     if sim.origin.to_bits() != s.start_time.to_bits() {
