@@ -6,7 +6,8 @@
 
   Value references are assigned here, unique across all types: parameters 0-38,
   inputs 100-103, outputs 200-219, calculated parameters 300-309; the load-sharing
-  block at the end (indices 74-78): parameters 39-41, outputs 220-221.
+  block (indices 74-78): parameters 39-41, outputs 220-221; max_steps_per_call
+  (index 79): parameter 42.
 
   Ranges: every parameter declares min and max; the build generates the FMU's range
   checks from them (src/model/ranges.rs), so a range is written only here.
@@ -440,6 +441,11 @@
     <!-- index 78 -->
     <ScalarVariable name="K_gamma_rp" valueReference="221" description="Instantaneous load-sharing factor of the ring-planet meshes, N max_i F_rpi / sum_i F_rpi (0 where the sum is not positive)" causality="output" variability="continuous" initial="calculated">
       <Real/>
+    </ScalarVariable>
+    <!-- A solver parameter, listed last so that the indices above stay as they were -->
+    <!-- index 79 -->
+    <ScalarVariable name="max_steps_per_call" valueReference="42" description="Budget of integrator steps (accepted and rejected) in one fmi2DoStep; when it is spent the step ends early with fmi2Discard at the time reached (fmi2LastSuccessfulTime)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="200000" min="1" max="100000000"/>
     </ScalarVariable>
   </ModelVariables>
 

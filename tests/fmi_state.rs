@@ -49,7 +49,7 @@ fn restoring_a_state_repeats_the_run_bit_identically() {
 }
 
 #[test]
-fn restoring_recovers_from_the_error_state() {
+fn restoring_recovers_from_a_failed_step() {
     let fmu = Fmu::new("recover");
     assert_eq!(fmu.set_integer(vr::LOAD_SOURCE, 7), fmi2OK); // coupled
     fmu.start(0.0, None);
@@ -58,11 +58,16 @@ fn restoring_recovers_from_the_error_state() {
     // A wrong communication point is only rejected: the instance goes on.
     assert_eq!(fmu.do_step(0.5, 1e-3), fmi2Error);
     assert_eq!(fmu.do_step(0.005, 1e-3), fmi2OK);
-    // A diverging integration fails: the instance enters the state error.
+    // A runaway integration (the free rigid body under 1e308 N·m) spends the step
+    // budget: the step ends early with fmi2Discard and the instance stays in
+    // stepFailed, where a further step is refused.
     assert_eq!(fmu.set_real(vr::T_IN, 1e308), fmi2OK);
-    assert_eq!(fmu.do_step(0.006, 1.0), fmi2Error);
-    assert_eq!(fmu.do_step(0.006, 1e-3), fmi2Error);
-    assert!(fmu.logged(&["fmi2DoStep", "illegal call sequence in state error"]));
+    assert_eq!(fmu.do_step(0.006, 1.0), fmi2Discard);
+    assert!(fmu.logged(&["fmi2DoStep", "max_steps_per_call"]));
+    let reached = fmu.last_successful_time();
+    assert!(reached > 0.006 && reached < 1.006, "{reached}");
+    assert_eq!(fmu.do_step(reached, 1e-3), fmi2Error);
+    assert!(fmu.logged(&["fmi2DoStep", "illegal call sequence in state stepFailed"]));
     assert_eq!(fmu.set_state(saved), fmi2OK);
     assert_eq!(fmu.do_step(0.005, 1e-3), fmi2OK);
     fmu.free_state(saved);
@@ -138,9 +143,10 @@ fn bad_bytes_are_refused_with_a_message() {
         ("magic", [b"XXXXXXXX", &bytes[8..]].concat(), "wrong magic"),
         (
             "version",
-            // Version 1 (before the planet position errors) is no longer read.
-            reseal([&bytes[..8], &1u32.to_le_bytes(), &bytes[12..]].concat()),
-            "format version 1",
+            // Versions 1 and 2 (before the planet position errors, the origin and
+            // `max_steps_per_call`) are no longer read.
+            reseal([&bytes[..8], &2u32.to_le_bytes(), &bytes[12..]].concat()),
+            "format version 2",
         ),
         (
             "flipped",

@@ -11,4 +11,4 @@ pub mod ranges;
 pub use derived::Derived;
 pub use dynamics::{GearModel, Outputs, State, STATES};
 pub use params::{LoadSource, ParamError, Params, PLANETS};
-pub use ranges::{compact, DeclaredRange};
+pub use ranges::DeclaredRange;

@@ -7,7 +7,7 @@
 
 use std::fmt;
 
-use super::ranges::compact;
+use crate::compact::Compact;
 
 /// Which load drives the stage (spec §2, FMU Enumeration `load_source`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -275,8 +275,8 @@ impl Params {
         if self.v_cut_in >= self.v_cut_out {
             return Err(refuse(
                 "v_cut_in",
-                compact(self.v_cut_in),
-                format!("v_cut_in < v_cut_out = {}", compact(self.v_cut_out)),
+                Compact(self.v_cut_in),
+                format!("v_cut_in < v_cut_out = {}", Compact(self.v_cut_out)),
             ));
         }
         for (i, range) in [r::E_POS1, r::E_POS2, r::E_POS3].into_iter().enumerate() {

@@ -10,6 +10,7 @@
 use std::fmt;
 
 use super::params::ParamError;
+use crate::compact::Compact;
 
 /// The declared `[min, max]` of the parameter `name`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,17 +23,6 @@ pub struct DeclaredRange<T> {
     pub unit: Option<&'static str>,
 }
 
-/// A number for a message: plain where that is short (`0.015`, `700000`), otherwise
-/// in exponent form (`1e300`, `5e-324`), never hundreds of digits.
-pub fn compact(x: f64) -> String {
-    let plain = format!("{x}");
-    if plain.len() <= 12 {
-        plain
-    } else {
-        format!("{x:e}")
-    }
-}
-
 /// A value as messages show it.
 pub trait Shown: Copy + PartialOrd {
     fn shown(self) -> String;
@@ -41,7 +31,7 @@ pub trait Shown: Copy + PartialOrd {
 
 impl Shown for f64 {
     fn shown(self) -> String {
-        compact(self)
+        Compact(self).to_string()
     }
     fn is_admissible(self) -> bool {
         self.is_finite()
