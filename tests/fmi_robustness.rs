@@ -278,7 +278,7 @@ fn a_step_that_does_not_advance_the_time_is_refused() {
     fmu.start(1e12, Some(1e12));
     assert_eq!(fmu.do_step(1e12, 0.01), fmi2Error);
     assert!(
-        fmu.logged(&["does not advance the time t = 1000000000000"]),
+        fmu.logged(&["does not advance the time t = 1e12 s"]),
         "{:?}",
         fmu.messages()
     );

@@ -192,6 +192,9 @@ fn instances_on_two_threads_match_the_serial_run() {
 fn solver_failure_is_an_error_and_keeps_the_last_state() {
     let fmu = Fmu::new("diverge");
     assert_eq!(fmu.set_integer(vr::LOAD_SOURCE, 7), fmi2OK); // coupled
+                                                             // RK4's fixed step overflows at once; the adaptive solver would shrink its step
+                                                             // until the step budget is spent (fmi2Discard, see fmi_state.rs).
+    assert_eq!(fmu.set_integer(vr::SOLVER, 2), fmi2OK);
     fmu.start(0.0, None);
     fmu.steps(0.0, 1e-3, 2);
     assert_eq!(fmu.set_real(vr::T_IN, 1e308), fmi2OK);

@@ -205,7 +205,17 @@ fn every_parameter_is_settable_through_the_importer() {
             ("load_source", _) => instance.set_integer(&[v.value_reference], &[6]),
             ("solver", _) => instance.set_integer(&[v.value_reference], &[2]),
             (_, VariableType::Integer) => {
-                let x = (lo as i32).saturating_add(1).min(hi as i32);
+                // One above the start (one below it at the top of the range).
+                let start = match v.start {
+                    Some(planetary_gear::fmi::variables::Start::Integer(x)) => x,
+                    other => panic!("{}: {other:?}", v.name),
+                };
+                let x = if start < hi as i32 {
+                    start + 1
+                } else {
+                    start - 1
+                };
+                assert!(x >= lo as i32);
                 instance.set_integer(&[v.value_reference], &[x])
             }
             _ => {
@@ -226,7 +236,7 @@ fn every_parameter_is_settable_through_the_importer() {
         .unwrap_or_else(|| panic!("{} was refused", v.name));
         set += 1;
     }
-    assert_eq!(set, 39);
+    assert_eq!(set, 40);
     let mut codes = [0; 2];
     instance
         .get_integer(&[vr::integer::LOAD_SOURCE, vr::integer::SOLVER], &mut codes)

@@ -78,7 +78,7 @@ fn every_start_value_equals_the_rust_default() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 42 + 4, "every parameter and input has a start");
+    assert_eq!(checked, 43 + 4, "every parameter and input has a start");
     assert_eq!(Variables::default(), defaults);
 }
 
@@ -141,7 +141,7 @@ fn every_parameter_declares_a_range_that_holds_its_start() {
         );
         ranged += 1;
     }
-    assert_eq!(ranged, 42);
+    assert_eq!(ranged, 43);
 }
 
 /// A value just outside each declared bound is refused at once by the set, with
@@ -279,7 +279,7 @@ fn every_parameter_and_input_round_trips_alone() {
             }
         }
     }
-    assert_eq!(settable, 46);
+    assert_eq!(settable, 47);
 }
 
 /// The Rust fields the test expects for each output and calculated parameter,
@@ -446,6 +446,18 @@ fn fixed_parameters_are_refused_while_running_but_inputs_are_not() {
     );
     assert!(vars
         .set_integer(vr::integer::SEED, 8, Phase::Running)
+        .is_err());
+    // Setting a fixed parameter again to the value it has is a no-op, not an error
+    // (hosts such as the FMU Compliance Checker resend start values before each step).
+    let before = vars.clone();
+    vars.set_integer(vr::integer::SEED, 7, Phase::Running)
+        .unwrap();
+    vars.set_real(vr::real::ZETA, 0.04, Phase::Running).unwrap();
+    vars.set_integer(vr::integer::LOAD_SOURCE, 6, Phase::Running)
+        .unwrap();
+    assert_eq!(vars, before);
+    assert!(vars
+        .set_real(vr::real::ZETA, 0.04 + 1e-17 + 1e-15, Phase::Running)
         .is_err());
     assert!(vars
         .set_integer(vr::integer::SOLVER, 2, Phase::Running)

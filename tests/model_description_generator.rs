@@ -77,8 +77,9 @@ fn the_real_file_is_accepted() {
     assert_eq!(md.model_identifier, "PlanetaryGear");
     assert_eq!(md.model_name, "PlanetaryGear");
     let count = |c: Causality| md.variables.iter().filter(|v| v.causality == c).count();
-    // Spec §3, the solver settings, and the planet position errors of §5.1.
-    assert_eq!(count(Causality::Parameter), 34 + 5 + 3);
+    // Spec §3, the solver settings, the planet position errors of §5.1 and the step
+    // budget.
+    assert_eq!(count(Causality::Parameter), 34 + 5 + 3 + 1);
     assert_eq!(count(Causality::Input), 4);
     assert_eq!(count(Causality::Output), 20 + 2);
     assert_eq!(count(Causality::CalculatedParameter), 10);

@@ -273,7 +273,8 @@ impl RigidBody {
 /// Puts the simulation at `(t, y)` (keeping its step size and inputs).
 fn set_state(sim: &mut Simulation, t: f64, y: &State) {
     let mut s = sim.snapshot();
-    s.integrator.t = t;
+    // The integrator's time is relative to the simulation's start (its origin).
+    s.integrator.t = t - s.origin;
     s.integrator.y = (*y).into();
     s.integrator.dydt = None;
     sim.restore(&s);

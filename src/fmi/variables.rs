@@ -527,9 +527,35 @@ impl Variables {
         value: f64,
         phase: Phase,
     ) -> Result<(), VariableError> {
-        let v = Self::for_set(VariableType::Real, value_reference, phase)?;
+        let v = match Self::for_set(VariableType::Real, value_reference, phase) {
+            Err(e)
+                if self.resets_fixed(&e, || {
+                    self.real_field(value_reference)
+                        .is_some_and(|x| x.to_bits() == value.to_bits())
+                }) =>
+            {
+                return Ok(())
+            }
+            other => other?,
+        };
         self.store_real(v, value)
             .map_err(|kind| failure(v, VariableType::Real, kind))
+    }
+
+    /// Whether a refused set is a fixed parameter set again, after initialisation, to
+    /// the value it already has: accepted as a no-op, so that hosts that send every
+    /// start value before each step (the FMU Compliance Checker with an input file)
+    /// can still set parameters before initialisation. Any other value stays refused.
+    fn resets_fixed(&self, error: &VariableError, unchanged: impl FnOnce() -> bool) -> bool {
+        matches!(
+            error.kind,
+            VariableErrorKind::NotSettable {
+                phase: Phase::Running
+            }
+        ) && error
+            .variable
+            .is_some_and(|v| v.causality == Causality::Parameter)
+            && unchanged()
     }
 
     /// Reads a Real: parameters and inputs from `self`, outputs from `outputs`,
@@ -564,7 +590,12 @@ impl Variables {
         value: i32,
         phase: Phase,
     ) -> Result<(), VariableError> {
-        let v = Self::for_set(VariableType::Integer, value_reference, phase)?;
+        let v = match Self::for_set(VariableType::Integer, value_reference, phase) {
+            Err(e) if self.resets_fixed(&e, || self.get_integer(value_reference) == Ok(value)) => {
+                return Ok(())
+            }
+            other => other?,
+        };
         self.store_integer(v, value)
             .map_err(|kind| failure(v, VariableType::Integer, kind))
     }
