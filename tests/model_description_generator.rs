@@ -108,7 +108,8 @@ fn the_real_file_is_accepted() {
             "harmonics",
             "seed",
             "load_source",
-            "solver"
+            "solver",
+            "max_steps_per_call"
         ]
     );
     let load_source = md
