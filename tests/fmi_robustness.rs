@@ -272,11 +272,22 @@ fn a_step_that_does_not_advance_the_time_is_refused() {
     assert_eq!(fmu.do_step(1.0, 1e-300), fmi2Error);
     assert_eq!(fmu.last_successful_time(), 1.0);
     assert_eq!(fmu.do_step(1.0, 0.01), fmi2OK);
-    // A stop time equal to the start: a step that would snap to it (within the
-    // communication-point tolerance) does not advance either (found by the fuzzer).
+    // A stop time equal to the start: the step is refused, not snapped back to the stop
+    // time (the snap tolerance follows the step and rounding, not 1e-9 of |t|, which is
+    // 1000 s at t = 1e12; found by the fuzzer) ...
     let fmu = Fmu::new("stop-at-start");
     fmu.start(1e12, Some(1e12));
     assert_eq!(fmu.do_step(1e12, 0.01), fmi2Error);
+    assert!(
+        fmu.logged(&["ends at 1.00000000000001e12, after the stop time 1e12"]),
+        "{:?}",
+        fmu.messages()
+    );
+    // ... and a step within rounding of a stop time equal to the start would end at
+    // its start: it does not advance.
+    let fmu = Fmu::new("stop-at-start-tiny");
+    fmu.start(1e12, Some(1e12));
+    assert_eq!(fmu.do_step(1e12, 1e-5), fmi2Error);
     assert!(
         fmu.logged(&["does not advance the time t = 1e12 s"]),
         "{:?}",

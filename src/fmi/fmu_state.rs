@@ -633,7 +633,15 @@ fn validate(s: &FmuState) -> Result<(), String> {
     }
     let i = &sim.integrator;
     finite("integrator time", i.t)?;
-    if !(i.t >= 0.0 && same_time(sim.origin + i.t, t)) {
+    // The integrator ends a step on the instance's time up to rounding, or (RK4) on a
+    // grid point within its landing tolerance 1e-9·h + 16ε|τ| of it; the communication
+    // point tolerance would let a mutated state sit far from its time at large t.
+    let scale = t.abs().max(sim.origin.abs()).max(i.t.abs());
+    let mut tolerance = 16.0 * f64::EPSILON * scale;
+    if s.variables.settings.kind == crate::simulation::SolverKind::Rk4 {
+        tolerance += 1e-9 * s.variables.settings.rk4_step;
+    }
+    if !(i.t >= 0.0 && (sim.origin + i.t - t).abs() <= tolerance) {
         return Err(format!(
             "the integrator is at {} s after the start {}, the instance at {}",
             Compact(i.t),

@@ -428,7 +428,12 @@ impl Instance {
         }
         let mut next = self.clock.after(h);
         if let Some(stop) = self.stop_time {
-            if same_time(next.now(), stop) {
+            // A step ending within rounding (a few ulps, or 1e-9 of the step) of the stop
+            // time ends on it; the communication-point tolerance, relative to |t|, would
+            // stretch a 10 ms step to a stop time 100 s away at t = 1e12.
+            let end = next.now();
+            let snap = TIME_ATOL + 1e-9 * h + 8.0 * f64::EPSILON * stop.abs().max(end.abs());
+            if (end - stop).abs() <= snap {
                 next = Clock::at(stop);
             } else if next.now() > stop {
                 return Err(Refusal::error(format!(
@@ -503,8 +508,10 @@ impl Instance {
         if let Err(e) = result {
             if reached > now {
                 self.clock = Clock::at(reached);
-                self.last_successful_time = reached;
             }
+            // The instance stays at the later of its time and the integrator's (the
+            // integrator may sit on an RK4 grid point just before the instance's time).
+            self.last_successful_time = reached.max(now);
             return Err(Refusal::step_discarded(format!(
                 "the step from t = {} to {} ended early: {e} (parameter max_steps_per_call); \
                  the instance stays at fmi2LastSuccessfulTime = {} s",
