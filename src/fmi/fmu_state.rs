@@ -7,7 +7,7 @@
 //! simulation from the parameters and continues bit-identically, in this process or,
 //! after serialization, in another one.
 //!
-//! # Serialized format, version 2
+//! # Serialized format, version 3
 //!
 //! All numbers little-endian; `f64` as its IEEE-754 bits, `bool` as one byte 0 or 1.
 //!

@@ -174,6 +174,27 @@ pub fn times_of(bytes: &[u8]) -> Option<(f64, f64)> {
     Some((read(at)?, read(at + 16)?))
 }
 
+/// Offset of `max_steps_per_call` after the state code: state code (4), start time
+/// (8), stop-time flag and value (9), clock and last successful time (24), the
+/// parameters (6 × i32 and 32 × f64 = 280), solver kind (4), rtol, max_step and
+/// rk4_step (24). The fuzzer checks it against every budget it sets.
+const BUDGET_AFTER_STATE: usize = 4 + 8 + 9 + 24 + 280 + 4 + 24;
+
+/// The step budget `max_steps_per_call` recorded in a serialized FMU state.
+pub fn budget_of(bytes: &[u8]) -> Option<i32> {
+    let at = state_offset(bytes)? + BUDGET_AFTER_STATE;
+    Some(i32::from_le_bytes(bytes.get(at..at + 4)?.try_into().ok()?))
+}
+
+/// Replaces the step budget recorded in `bytes` (the checksum is not resealed).
+pub fn set_budget(bytes: &mut [u8], budget: i32) {
+    if let Some(at) = state_offset(bytes).map(|o| o + BUDGET_AFTER_STATE) {
+        if let Some(field) = bytes.get_mut(at..at + 4) {
+            field.copy_from_slice(&budget.to_le_bytes());
+        }
+    }
+}
+
 /// `bytes` with the state code replaced by `s`'s and the checksum recomputed (what a
 /// failed step may change of the digest).
 pub fn with_state(bytes: &[u8], code: u32) -> Vec<u8> {

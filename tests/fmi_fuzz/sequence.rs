@@ -22,12 +22,13 @@ use std::ptr;
 
 use fmi_sys::fmi2::*;
 use planetary_gear::fmi::variables::{vr, Causality, VariableType, GUID, VARIABLES};
+use planetary_gear::model::ranges;
 use rand::seq::IndexedRandom;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::host::{counting_logger, Api, LogCounts};
-use crate::oracle::{reseal, state_of, times_of, with_state, F, S};
+use crate::oracle::{budget_of, reseal, set_budget, state_of, times_of, with_state, F, S};
 use crate::values;
 use crate::watchdog::{self, Stats};
 
@@ -253,7 +254,14 @@ impl<'a> Sequence<'a> {
         // Most sequences set a step budget first; the others run with the default.
         if self.rng.random_bool(0.95) {
             let b = values::budget(&mut self.rng, self.cap).clamp(1, self.cap);
-            self.set_integers(&[(vr::integer::MAX_STEPS_PER_CALL, b)]);
+            if self.set_integers(&[(vr::integer::MAX_STEPS_PER_CALL, b)]) == OK {
+                let recorded = digest(self.api, self.slave.c).and_then(|d| budget_of(&d));
+                if recorded != Some(b) {
+                    self.violation(format!(
+                        "max_steps_per_call {b} set, the FMU state records {recorded:?}"
+                    ));
+                }
+            }
         }
         for _ in 0..calls {
             self.random_call();
@@ -356,6 +364,9 @@ impl<'a> Sequence<'a> {
     }
 
     fn set_reals(&mut self, pairs: &[(u32, f64)]) -> fmi2Status {
+        if crate::host::trace() {
+            eprintln!("  fmi2SetReal {pairs:?}");
+        }
         let refs: Vec<u32> = pairs.iter().map(|p| p.0).collect();
         let values: Vec<f64> = pairs.iter().map(|p| p.1).collect();
         let (r, v) = (
@@ -368,6 +379,9 @@ impl<'a> Sequence<'a> {
     }
 
     fn set_integers(&mut self, pairs: &[(u32, i32)]) -> fmi2Status {
+        if crate::host::trace() {
+            eprintln!("  fmi2SetInteger {pairs:?}");
+        }
         let refs: Vec<u32> = pairs.iter().map(|p| p.0).collect();
         let values: Vec<i32> = pairs.iter().map(|p| p.1).collect();
         let (r, v) = (
@@ -558,6 +572,9 @@ impl<'a> Sequence<'a> {
     /// fmi2DoStep and the checks of a step's outcome.
     fn step(&mut self, t_c: f64, h: f64) -> fmi2Status {
         let t = self.time();
+        if crate::host::trace() {
+            eprintln!("  fmi2DoStep(t_c = {t_c:e}, h = {h:e}) at t = {t:e}");
+        }
         let status = self.call(F::DoStep, |c| unsafe {
             (self.api.do_step)(c, t_c, h, fmi2True as i32)
         });
@@ -777,6 +794,13 @@ impl<'a> Sequence<'a> {
                     } else {
                         bytes[i] ^= 1 << self.rng.random_range(0..8);
                     }
+                }
+                // A valid budget above the cap would make one call take minutes by
+                // design (the budget is the documented bound of the work per call).
+                if budget_of(&bytes)
+                    .is_some_and(|b| b > self.cap && b <= ranges::MAX_STEPS_PER_CALL.max)
+                {
+                    set_budget(&mut bytes, self.cap);
                 }
                 reseal(&mut bytes);
             }
