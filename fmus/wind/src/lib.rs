@@ -1,0 +1,9 @@
+//! Wind companion model (FMU `Wind`) of the closed-loop drivetrain co-simulation:
+//! hub-height longitudinal wind speed, 10-minute means from a Weibull distribution with
+//! IEC 61400-1 Kaimal turbulence on top, deterministic from a seed. See [`model`].
+
+pub mod model;
+
+pub use model::{
+    ParameterError, Segment, TurbulenceClass, Wind, WindField, WindMode, WindOutputs, WindParams,
+};
