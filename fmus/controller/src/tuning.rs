@@ -9,8 +9,8 @@
 //!   the pitch angle θ(v) is solved from the Cp surface and ∂P/∂θ is taken there by
 //!   central differences; a least-squares line ∂P/∂θ = ∂P/∂θ(0) (1 + θ/θ_K) gives the
 //!   sensitivity at zero pitch and the angle θ_K at which it has doubled
-//!   (Jonkman et al. 2009, §7.2 and Fig. 7-2).
-//! * PI gains (Jonkman et al. 2009, eqs. (7-10)–(7-12)), for the generator-speed error
+//!   (Jonkman et al. 2009, §7.3).
+//! * PI gains (Jonkman et al. 2009, §7.3), for the generator-speed error
 //!   [rad/s] to the pitch angle [rad], with the drivetrain inertia on the low-speed side
 //!   `I = J_rotor + N² J_gen`:
 //!   `K_P(0) = 2 I Ω0 ζ ω_n / (N (−∂P/∂θ(0)))`, `K_I(0) = I Ω0 ω_n² / (N (−∂P/∂θ(0)))`,

@@ -106,7 +106,7 @@ fn filter_step_response_matches_the_closed_form() {
     }
 }
 
-/// Linearised rotor in region 3 (Jonkman et al. 2009, eq. 7-8): the pitch changes the
+/// Linearised rotor in region 3 (Jonkman et al. 2009, §7.3): the pitch changes the
 /// aerodynamic torque by (∂P/∂θ)/Ω0 per radian; constant generator power and aero
 /// damping neglected, as in the design:  I Δω̇_r = (∂P/∂θ)(θ)/Ω0 · Δθ.
 fn closed_loop_response(

@@ -6,7 +6,8 @@
 //! * V_j: two-parameter Weibull by inverse CDF, `V = c (−ln(1 − U))^(1/k)`, with the
 //!   first uniform U of segment j's random stream (k = 4.5065, c = 13.1485 as in the gear
 //!   model's spec, §2); in mode `fixed_mean` V_j = `v_mean` for every j.
-//! * u_j: a Gaussian stationary process with the IEC 61400-1 (ed. 3, annex C) Kaimal
+//! * u_j: a Gaussian stationary process with the IEC 61400-1 Kaimal (ed. 3, annex B;
+//!   ed. 4, annex C)
 //!   spectrum of the longitudinal component and the normal turbulence model (NTM),
 //!
 //!   ```text
