@@ -7,5 +7,7 @@
 pub mod model;
 pub mod tuning;
 
-pub use model::{Controller, ControllerOutputs, ControllerParams, ParameterError, Region};
+pub use model::{
+    Controller, ControllerOutputs, ControllerParams, ControllerState, ParameterError, Region,
+};
 pub use tuning::{Tuning, TurbineData};

@@ -149,6 +149,64 @@ pub struct ControllerParams {
 }
 
 impl ControllerParams {
+    /// Value of the parameter with the given interface name (Integer parameters as
+    /// f64); `None` for an unknown name.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "filter_corner" => self.filter_corner,
+            "rated_speed" => self.rated_speed,
+            "rated_power" => self.rated_power,
+            "k_opt" => self.k_opt,
+            "cut_in_speed" => self.cut_in_speed,
+            "region2_speed" => self.region2_speed,
+            "slip_percent" => self.slip_percent,
+            "constant_torque_region3" => f64::from(u8::from(self.constant_torque_region3)),
+            "max_torque" => self.max_torque,
+            "max_torque_rate" => self.max_torque_rate,
+            "kp" => self.kp,
+            "ki" => self.ki,
+            "theta_k" => self.theta_k,
+            "pitch_schedule_max" => self.pitch_schedule_max,
+            "pitch_min" => self.pitch_min,
+            "pitch_max" => self.pitch_max,
+            "pitch_rate_max" => self.pitch_rate_max,
+            "pitch_start" => self.pitch_start,
+            "speed_start" => self.speed_start,
+            _ => return None,
+        })
+    }
+
+    /// Sets the parameter with the given interface name (Integer parameters as f64);
+    /// `false` for an unknown name or a value the parameter's type cannot hold (a
+    /// fraction or negative count for an Integer, other than 0/1 for a switch). Call
+    /// [`Self::validate`] afterwards for the ranges.
+    pub fn set(&mut self, name: &str, value: f64) -> bool {
+        match name {
+            "filter_corner" => self.filter_corner = value,
+            "rated_speed" => self.rated_speed = value,
+            "rated_power" => self.rated_power = value,
+            "k_opt" => self.k_opt = value,
+            "cut_in_speed" => self.cut_in_speed = value,
+            "region2_speed" => self.region2_speed = value,
+            "slip_percent" => self.slip_percent = value,
+            "constant_torque_region3" if value == 0.0 || value == 1.0 => {
+                self.constant_torque_region3 = value == 1.0
+            }
+            "max_torque" => self.max_torque = value,
+            "max_torque_rate" => self.max_torque_rate = value,
+            "kp" => self.kp = value,
+            "ki" => self.ki = value,
+            "theta_k" => self.theta_k = value,
+            "pitch_schedule_max" => self.pitch_schedule_max = value,
+            "pitch_min" => self.pitch_min = value,
+            "pitch_max" => self.pitch_max = value,
+            "pitch_rate_max" => self.pitch_rate_max = value,
+            "pitch_start" => self.pitch_start = value,
+            "speed_start" => self.speed_start = value,
+            _ => return false,
+        }
+        true
+    }
     /// Parameters of the re-tuned 1.5 MW controller (see docs/DRIVETRAIN.md).
     pub fn from_tuning(data: &TurbineData, tuning: &Tuning) -> Self {
         let rated_speed = data.rated_generator_speed;
@@ -295,6 +353,22 @@ pub struct ControllerOutputs {
     pub region: Region,
 }
 
+/// The controller's state: everything a step reads besides the parameters and the
+/// input (for FMU-state get/set).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerState {
+    /// Filtered generator speed [rad/s].
+    pub filtered_speed: f64,
+    /// Integrated speed error [rad].
+    pub integral: f64,
+    /// Last pitch command [rad].
+    pub pitch: f64,
+    /// Last torque command [N·m].
+    pub torque: f64,
+    /// Last region.
+    pub region: Region,
+}
+
 /// Controller instance.
 #[derive(Debug, Clone)]
 pub struct Controller {
@@ -331,6 +405,26 @@ impl Controller {
     /// Parameters in use.
     pub fn params(&self) -> &ControllerParams {
         &self.params
+    }
+
+    /// Current state.
+    pub fn state(&self) -> ControllerState {
+        ControllerState {
+            filtered_speed: self.filtered_speed,
+            integral: self.integral,
+            pitch: self.pitch,
+            torque: self.torque,
+            region: self.region,
+        }
+    }
+
+    /// Replaces the state.
+    pub fn set_state(&mut self, s: ControllerState) {
+        self.filtered_speed = s.filtered_speed;
+        self.integral = s.integral;
+        self.pitch = s.pitch;
+        self.torque = s.torque;
+        self.region = s.region;
     }
 
     /// Integrated speed error [rad] (the PI's state).

@@ -331,3 +331,25 @@ fn bad_parameters_are_refused() {
     })
     .is_err());
 }
+
+#[test]
+fn a_restored_state_repeats_the_same_commands() {
+    let (_, _, p) = default_params();
+    let mut c = Controller::new(p.clone()).unwrap();
+    for i in 0..500 {
+        c.step(
+            0.01,
+            p.rated_speed * (1.0 + 0.05 * (f64::from(i) * 0.03).sin()),
+        );
+    }
+    let saved = c.state();
+    let run = |c: &mut Controller| {
+        (0..300)
+            .map(|i| c.step(0.01, p.rated_speed * (1.02 + 0.01 * f64::from(i % 7))))
+            .collect::<Vec<_>>()
+    };
+    let first = run(&mut c);
+    let mut other = Controller::new(p.clone()).unwrap();
+    other.set_state(saved);
+    assert_eq!(run(&mut other), first);
+}

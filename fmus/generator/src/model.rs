@@ -121,6 +121,44 @@ impl Default for GeneratorParams {
 }
 
 impl GeneratorParams {
+    /// Value of the parameter with the given interface name (Integer parameters as
+    /// f64); `None` for an unknown name.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "N2" => self.ratio,
+            "J_gen" => self.inertia,
+            "k_hss" => self.shaft_stiffness,
+            "c_hss" => self.shaft_damping,
+            "tau_conv" => self.time_constant,
+            "efficiency" => self.efficiency,
+            "substeps" => f64::from(self.substeps),
+            "omega_start" => self.omega_start,
+            "T_start" => self.torque_start,
+            _ => return None,
+        })
+    }
+
+    /// Sets the parameter with the given interface name (Integer parameters as f64);
+    /// `false` for an unknown name or a value the parameter's type cannot hold (a
+    /// fraction or negative count for an Integer, other than 0/1 for a switch). Call
+    /// [`Self::validate`] afterwards for the ranges.
+    pub fn set(&mut self, name: &str, value: f64) -> bool {
+        match name {
+            "N2" => self.ratio = value,
+            "J_gen" => self.inertia = value,
+            "k_hss" => self.shaft_stiffness = value,
+            "c_hss" => self.shaft_damping = value,
+            "tau_conv" => self.time_constant = value,
+            "efficiency" => self.efficiency = value,
+            "substeps" if value.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&value) => {
+                self.substeps = value as u32
+            }
+            "omega_start" => self.omega_start = value,
+            "T_start" => self.torque_start = value,
+            _ => return false,
+        }
+        true
+    }
     /// Checks every parameter against its declared range.
     pub fn validate(&self) -> Result<(), ParameterError> {
         check("N2", self.ratio, 0.1, 1000.0)?;

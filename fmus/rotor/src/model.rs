@@ -122,6 +122,44 @@ impl Default for RotorParams {
 }
 
 impl RotorParams {
+    /// Value of the parameter with the given interface name (Integer parameters as
+    /// f64); `None` for an unknown name.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "rho" => self.rho,
+            "R" => self.radius,
+            "J_rotor" => self.inertia,
+            "k_shaft" => self.shaft_stiffness,
+            "c_shaft" => self.shaft_damping,
+            "aero_on" => f64::from(u8::from(self.aero_on)),
+            "substeps" => f64::from(self.substeps),
+            "omega_start" => self.omega_start,
+            "twist_start" => self.twist_start,
+            _ => return None,
+        })
+    }
+
+    /// Sets the parameter with the given interface name (Integer parameters as f64);
+    /// `false` for an unknown name or a value the parameter's type cannot hold (a
+    /// fraction or negative count for an Integer, other than 0/1 for a switch). Call
+    /// [`Self::validate`] afterwards for the ranges.
+    pub fn set(&mut self, name: &str, value: f64) -> bool {
+        match name {
+            "rho" => self.rho = value,
+            "R" => self.radius = value,
+            "J_rotor" => self.inertia = value,
+            "k_shaft" => self.shaft_stiffness = value,
+            "c_shaft" => self.shaft_damping = value,
+            "aero_on" if value == 0.0 || value == 1.0 => self.aero_on = value == 1.0,
+            "substeps" if value.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&value) => {
+                self.substeps = value as u32
+            }
+            "omega_start" => self.omega_start = value,
+            "twist_start" => self.twist_start = value,
+            _ => return false,
+        }
+        true
+    }
     /// Checks every parameter against its declared range.
     pub fn validate(&self) -> Result<(), ParameterError> {
         check("rho", self.rho, 0.5, 1.5)?;
@@ -248,7 +286,8 @@ pub struct Rotor {
 }
 
 impl Rotor {
-    /// New rotor at the parameters' initial state, inputs v = 0, β = 0, ω_c = ω_start.
+    /// New rotor at the parameters' initial state, inputs (the declared start values)
+    /// v = 12 m/s, β = 0, ω_c = ω_start.
     pub fn new(params: RotorParams) -> Result<Self, ParameterError> {
         params.validate()?;
         let state = RotorState {

@@ -180,6 +180,53 @@ impl Default for WindParams {
 }
 
 impl WindParams {
+    /// Value of the parameter with the given interface name (Integer parameters as
+    /// f64); `None` for an unknown name.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "mode" => match self.mode {
+                WindMode::Steady => 0.0,
+                WindMode::FixedMean => 1.0,
+                WindMode::Weibull => 2.0,
+            },
+            "v_mean" => self.v_mean,
+            "weibull_k" => self.weibull_k,
+            "weibull_c" => self.weibull_c,
+            "I_ref" => self.i_ref,
+            "Lambda1" => self.lambda1,
+            "seed" => self.seed as f64,
+            "segment_length" => self.segment_length,
+            "grid_step" => self.grid_step,
+            "blend_time" => self.blend_time,
+            _ => return None,
+        })
+    }
+
+    /// Sets the parameter with the given interface name (Integer parameters as f64);
+    /// `false` for an unknown name or a value the parameter's type cannot hold (`mode`
+    /// other than 0, 1, 2; `seed` not an integer in [0, 2³¹ − 1], the range of an FMI
+    /// Integer). Call [`Self::validate`] afterwards for the ranges.
+    pub fn set(&mut self, name: &str, value: f64) -> bool {
+        match name {
+            "mode" if value.fract() == 0.0 && (0.0..=2.0).contains(&value) => {
+                self.mode = WindMode::from_code(value as i32).expect("checked code")
+            }
+            "v_mean" => self.v_mean = value,
+            "weibull_k" => self.weibull_k = value,
+            "weibull_c" => self.weibull_c = value,
+            "I_ref" => self.i_ref = value,
+            "Lambda1" => self.lambda1 = value,
+            "seed" if value.fract() == 0.0 && (0.0..=2_147_483_647.0).contains(&value) => {
+                self.seed = value as u64
+            }
+            "segment_length" => self.segment_length = value,
+            "grid_step" => self.grid_step = value,
+            "blend_time" => self.blend_time = value,
+            _ => return false,
+        }
+        true
+    }
+
     /// Checks every parameter against its declared range.
     pub fn validate(&self) -> Result<(), ParameterError> {
         check("v_mean", self.v_mean, 0.0, 60.0)?;
