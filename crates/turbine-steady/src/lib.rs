@@ -59,25 +59,25 @@ impl Default for Turbine {
 /// A static operating point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {
-    /// Wind speed [m/s].
+    /// Wind speed \[m/s\].
     pub wind: f64,
-    /// Rotor (carrier) speed [rad/s].
+    /// Rotor (carrier) speed \[rad/s\].
     pub rotor_speed: f64,
-    /// Generator speed [rad/s].
+    /// Generator speed \[rad/s\].
     pub generator_speed: f64,
-    /// Pitch angle [rad].
+    /// Pitch angle \[rad\].
     pub pitch: f64,
-    /// Generator torque [N·m] (high-speed side).
+    /// Generator torque \[N·m\] (high-speed side).
     pub generator_torque: f64,
-    /// Aerodynamic torque [N·m] (= N × generator torque).
+    /// Aerodynamic torque \[N·m\] (= N × generator torque).
     pub aero_torque: f64,
-    /// Aerodynamic power [W].
+    /// Aerodynamic power \[W\].
     pub aero_power: f64,
-    /// Electrical power [W].
+    /// Electrical power \[W\].
     pub electrical_power: f64,
-    /// Tip-speed ratio [-].
+    /// Tip-speed ratio \[-\].
     pub tip_speed_ratio: f64,
-    /// Power coefficient [-].
+    /// Power coefficient \[-\].
     pub cp: f64,
     /// Region of the torque law.
     pub region: Region,
@@ -104,7 +104,7 @@ impl Turbine {
         }
     }
 
-    /// Static operating point at steady wind `v` [m/s] (v > 0).
+    /// Static operating point at steady wind `v` \[m/s\] (v > 0).
     pub fn operating_point(&self, v: f64) -> OperatingPoint {
         assert!(v > 0.0 && v.is_finite(), "wind speed must be positive");
         let c = &self.controller;

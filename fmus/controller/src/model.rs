@@ -108,43 +108,43 @@ impl Region {
 /// Controller parameters (speeds on the generator side, angles in rad).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerParams {
-    /// Corner frequency of the speed filter [Hz] (baseline: 0.25).
+    /// Corner frequency of the speed filter \[Hz\] (baseline: 0.25).
     pub filter_corner: f64,
-    /// Rated generator speed [rad/s] (WindPACT: 1800 rpm).
+    /// Rated generator speed \[rad/s\] (WindPACT: 1800 rpm).
     pub rated_speed: f64,
-    /// Rated mechanical power [W] (1.5 MW / 0.95).
+    /// Rated mechanical power \[W\] (1.5 MW / 0.95).
     pub rated_power: f64,
-    /// Region-2 torque constant k [N·m/(rad/s)²].
+    /// Region-2 torque constant k \[N·m/(rad/s)²\].
     pub k_opt: f64,
-    /// Cut-in generator speed ω_1 (end of region 1) [rad/s].
+    /// Cut-in generator speed ω_1 (end of region 1) \[rad/s\].
     pub cut_in_speed: f64,
-    /// Start of region 2, ω_2 [rad/s].
+    /// Start of region 2, ω_2 \[rad/s\].
     pub region2_speed: f64,
-    /// Rated slip of the region-2½ line [%] (baseline: 10).
+    /// Rated slip of the region-2½ line \[%\] (baseline: 10).
     pub slip_percent: f64,
     /// Use constant torque instead of constant power in region 3.
     pub constant_torque_region3: bool,
-    /// Maximum torque [N·m].
+    /// Maximum torque \[N·m\].
     pub max_torque: f64,
-    /// Maximum torque rate [N·m/s].
+    /// Maximum torque rate \[N·m/s\].
     pub max_torque_rate: f64,
-    /// Proportional gain at zero pitch [rad/(rad/s)].
+    /// Proportional gain at zero pitch \[rad/(rad/s)\].
     pub kp: f64,
-    /// Integral gain at zero pitch [1/s · rad/(rad/s)].
+    /// Integral gain at zero pitch \[1/s · rad/(rad/s)\].
     pub ki: f64,
-    /// Pitch angle at which the sensitivity doubles θ_K [rad].
+    /// Pitch angle at which the sensitivity doubles θ_K \[rad\].
     pub theta_k: f64,
-    /// Upper end of the gain schedule's pitch range θ_s [rad] (held above).
+    /// Upper end of the gain schedule's pitch range θ_s \[rad\] (held above).
     pub pitch_schedule_max: f64,
-    /// Minimum pitch θ_min [rad] (0).
+    /// Minimum pitch θ_min \[rad\] (0).
     pub pitch_min: f64,
-    /// Maximum pitch θ_max [rad] (90°).
+    /// Maximum pitch θ_max \[rad\] (90°).
     pub pitch_max: f64,
-    /// Maximum pitch rate [rad/s] (8°/s).
+    /// Maximum pitch rate \[rad/s\] (8°/s).
     pub pitch_rate_max: f64,
-    /// Initial pitch [rad] (the integrator is initialised to hold it).
+    /// Initial pitch \[rad\] (the integrator is initialised to hold it).
     pub pitch_start: f64,
-    /// Initial filtered generator speed [rad/s].
+    /// Initial filtered generator speed \[rad/s\].
     pub speed_start: f64,
 }
 
@@ -286,7 +286,7 @@ impl ControllerParams {
         Ok(())
     }
 
-    /// Synchronous speed of the region-2½ line [rad/s].
+    /// Synchronous speed of the region-2½ line \[rad/s\].
     pub fn sync_speed(&self) -> f64 {
         self.rated_speed / (1.0 + 0.01 * self.slip_percent)
     }
@@ -300,7 +300,7 @@ impl ControllerParams {
         )
     }
 
-    /// Transition speed ω_t between regions 2 and 2½ [rad/s].
+    /// Transition speed ω_t between regions 2 and 2½ \[rad/s\].
     pub fn transition_speed(&self) -> f64 {
         let (_, s) = self.slip_line();
         let k = self.k_opt;
@@ -311,7 +311,7 @@ impl ControllerParams {
     }
 
     /// The torque law (without rate and maximum limits) and its region, for filtered
-    /// speed `w` [rad/s] and previous pitch command `pitch` [rad].
+    /// speed `w` \[rad/s\] and previous pitch command `pitch` \[rad\].
     pub fn torque_law(&self, w: f64, pitch: f64) -> (f64, Region) {
         let (rated_torque, s25) = self.slip_line();
         if w >= self.rated_speed || pitch >= self.pitch_min + 1f64.to_radians() {
@@ -343,11 +343,11 @@ impl ControllerParams {
 /// Controller outputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerOutputs {
-    /// Generator torque command [N·m] (high-speed side).
+    /// Generator torque command \[N·m\] (high-speed side).
     pub torque: f64,
-    /// Collective pitch command [rad].
+    /// Collective pitch command \[rad\].
     pub pitch: f64,
-    /// Filtered generator speed [rad/s].
+    /// Filtered generator speed \[rad/s\].
     pub filtered_speed: f64,
     /// Region of the torque law.
     pub region: Region,
@@ -357,13 +357,13 @@ pub struct ControllerOutputs {
 /// input (for FMU-state get/set).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerState {
-    /// Filtered generator speed [rad/s].
+    /// Filtered generator speed \[rad/s\].
     pub filtered_speed: f64,
-    /// Integrated speed error [rad].
+    /// Integrated speed error \[rad\].
     pub integral: f64,
-    /// Last pitch command [rad].
+    /// Last pitch command \[rad\].
     pub pitch: f64,
-    /// Last torque command [N·m].
+    /// Last torque command \[N·m\].
     pub torque: f64,
     /// Last region.
     pub region: Region,
@@ -427,13 +427,13 @@ impl Controller {
         self.region = s.region;
     }
 
-    /// Integrated speed error [rad] (the PI's state).
+    /// Integrated speed error \[rad\] (the PI's state).
     pub fn integral(&self) -> f64 {
         self.integral
     }
 
-    /// One controller execution over `dt` [s] with the measured generator speed
-    /// `speed` [rad/s]; returns the new commands.
+    /// One controller execution over `dt` \[s\] with the measured generator speed
+    /// `speed` \[rad/s\]; returns the new commands.
     pub fn step(&mut self, dt: f64, speed: f64) -> ControllerOutputs {
         assert!(
             dt > 0.0 && dt.is_finite(),

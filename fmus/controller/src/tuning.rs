@@ -1,7 +1,7 @@
 //! Tuning of the baseline controller for this turbine.
 //!
 //! * Optimal-mode torque constant (region 2), generator side:
-//!   `k_opt = ½ ρ π R⁵ Cp_max / (λ_opt³ N³)` [N·m/(rad/s)²], so that the rotor runs at
+//!   `k_opt = ½ ρ π R⁵ Cp_max / (λ_opt³ N³)` \[N·m/(rad/s)²\], so that the rotor runs at
 //!   λ_opt in steady region-2 operation (gearbox loss-free, as in the WindPACT model:
 //!   GBoxEff = 100 %).
 //! * Pitch sensitivity: along the region-3 operating points (rotor at rated speed,
@@ -11,7 +11,7 @@
 //!   sensitivity at zero pitch and the angle θ_K at which it has doubled
 //!   (Jonkman et al. 2009, §7.3).
 //! * PI gains (Jonkman et al. 2009, §7.3), for the generator-speed error
-//!   [rad/s] to the pitch angle [rad], with the drivetrain inertia on the low-speed side
+//!   \[rad/s\] to the pitch angle \[rad\], with the drivetrain inertia on the low-speed side
 //!   `I = J_rotor + N² J_gen`:
 //!   `K_P(0) = 2 I Ω0 ζ ω_n / (N (−∂P/∂θ(0)))`, `K_I(0) = I Ω0 ω_n² / (N (−∂P/∂θ(0)))`,
 //!   scheduled by `GK(θ) = 1/(1 + θ/θ_K)`, with the baseline's ζ = 0.7 and
@@ -19,7 +19,7 @@
 //!
 //! For this rotor the sensitivity's magnitude *falls* slightly with pitch along region 3
 //! (−5.5 MW/rad at 0°, −4.4 MW/rad at 13°), so θ_K comes out negative and GK > 1; the
-//! schedule is evaluated at the pitch clamped to the fitted range [0, θ_max] (see
+//! schedule is evaluated at the pitch clamped to the fitted range \[0, θ_max\] (see
 //! [`Tuning::theta_max`]) so that it stays finite and positive at any pitch.
 
 use companion_rotor::{cp, RotorParams};
@@ -31,15 +31,15 @@ pub struct TurbineData {
     pub rotor: RotorParams,
     /// Total gearbox ratio N (WindPACT 1.5 MW: GBRatio = 87.965).
     pub gearbox_ratio: f64,
-    /// Generator inertia on the high-speed shaft [kg·m²] (WindPACT: GenIner = 53.036).
+    /// Generator inertia on the high-speed shaft \[kg·m²\] (WindPACT: GenIner = 53.036).
     pub generator_inertia: f64,
-    /// Rated generator speed [rad/s] (WindPACT: VS_RtGnSp = 1800 rpm).
+    /// Rated generator speed \[rad/s\] (WindPACT: VS_RtGnSp = 1800 rpm).
     pub rated_generator_speed: f64,
-    /// Rated mechanical power at the generator shaft [W] (1.5 MW / η).
+    /// Rated mechanical power at the generator shaft \[W\] (1.5 MW / η).
     pub rated_mechanical_power: f64,
     /// Design damping ratio of the pitch loop (baseline: 0.7).
     pub zeta: f64,
-    /// Design natural frequency of the pitch loop [rad/s] (baseline: 0.6).
+    /// Design natural frequency of the pitch loop \[rad/s\] (baseline: 0.6).
     pub omega_n: f64,
 }
 
@@ -58,12 +58,12 @@ impl Default for TurbineData {
 }
 
 impl TurbineData {
-    /// Drivetrain inertia on the low-speed shaft [kg·m²].
+    /// Drivetrain inertia on the low-speed shaft \[kg·m²\].
     pub fn drivetrain_inertia(&self) -> f64 {
         self.rotor.inertia + self.gearbox_ratio.powi(2) * self.generator_inertia
     }
 
-    /// Rated rotor speed Ω0 [rad/s].
+    /// Rated rotor speed Ω0 \[rad/s\].
     pub fn rated_rotor_speed(&self) -> f64 {
         self.rated_generator_speed / self.gearbox_ratio
     }
@@ -85,7 +85,7 @@ impl TurbineData {
         0.5 * (lo + hi)
     }
 
-    /// Sensitivity ∂P/∂θ [W/rad] at wind `v`, rated rotor speed and pitch `theta`.
+    /// Sensitivity ∂P/∂θ \[W/rad\] at wind `v`, rated rotor speed and pitch `theta`.
     pub fn power_sensitivity(&self, v: f64, theta: f64) -> f64 {
         let w = self.rated_rotor_speed();
         let h = 1e-5;
@@ -97,19 +97,19 @@ impl TurbineData {
 /// Result of the tuning.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tuning {
-    /// Region-2 torque constant on the generator side [N·m/(rad/s)²].
+    /// Region-2 torque constant on the generator side \[N·m/(rad/s)²\].
     pub k_opt: f64,
-    /// Pitch sensitivity at zero pitch from the fit [W/rad] (negative).
+    /// Pitch sensitivity at zero pitch from the fit \[W/rad\] (negative).
     pub dp_dtheta_0: f64,
-    /// Pitch angle at which the sensitivity has doubled [rad].
+    /// Pitch angle at which the sensitivity has doubled \[rad\].
     pub theta_k: f64,
-    /// Proportional gain at zero pitch [rad/(rad/s)] (generator-speed error).
+    /// Proportional gain at zero pitch \[rad/(rad/s)\] (generator-speed error).
     pub kp: f64,
-    /// Integral gain at zero pitch [rad/rad] (generator-speed error).
+    /// Integral gain at zero pitch \[rad/rad\] (generator-speed error).
     pub ki: f64,
-    /// Largest region-3 pitch angle of the fit [rad]: the schedule is held above it.
+    /// Largest region-3 pitch angle of the fit \[rad\]: the schedule is held above it.
     pub theta_max: f64,
-    /// Region-3 operating points used by the fit: (wind [m/s], pitch [rad], ∂P/∂θ [W/rad]).
+    /// Region-3 operating points used by the fit: (wind \[m/s\], pitch \[rad\], ∂P/∂θ \[W/rad\]).
     pub points: Vec<(f64, f64, f64)>,
 }
 

@@ -6,8 +6,8 @@
 //! the sun speed ω_s is an input, the torque on the sun T_gen (the gear model's sun
 //! load, positive against the rotation) is the output.
 //!
-//! States: shaft twist φ = N2 θ_s − θ_g [rad, high-speed side], generator speed ω_g
-//! [rad/s], electromagnetic torque T_em [N·m] and four energies.
+//! States: shaft twist φ = N2 θ_s − θ_g \[rad, high-speed side\], generator speed ω_g
+//! \[rad/s\], electromagnetic torque T_em \[N·m\] and four energies.
 //!
 //! ```text
 //! T_hss = k φ + c (N2 ω_s − ω_g)           high-speed-shaft torque
@@ -84,23 +84,23 @@ fn check(name: &'static str, value: f64, min: f64, max: f64) -> Result<(), Param
 /// Generator parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeneratorParams {
-    /// Ratio of the gearbox stages after the planetary stage N2 [-].
+    /// Ratio of the gearbox stages after the planetary stage N2 \[-\].
     pub ratio: f64,
-    /// Generator rotor inertia J_g [kg·m²] (high-speed side).
+    /// Generator rotor inertia J_g \[kg·m²\] (high-speed side).
     pub inertia: f64,
-    /// High-speed-shaft stiffness k [N·m/rad].
+    /// High-speed-shaft stiffness k \[N·m/rad\].
     pub shaft_stiffness: f64,
-    /// High-speed-shaft damping c [N·m·s/rad].
+    /// High-speed-shaft damping c \[N·m·s/rad\].
     pub shaft_damping: f64,
-    /// Converter time constant τ [s].
+    /// Converter time constant τ \[s\].
     pub time_constant: f64,
-    /// Generator efficiency η [-].
+    /// Generator efficiency η \[-\].
     pub efficiency: f64,
     /// RK4 steps per communication step.
     pub substeps: u32,
-    /// Initial generator speed [rad/s].
+    /// Initial generator speed \[rad/s\].
     pub omega_start: f64,
-    /// Initial electromagnetic torque [N·m] (and the initial command).
+    /// Initial electromagnetic torque \[N·m\] (and the initial command).
     pub torque_start: f64,
 }
 
@@ -173,7 +173,7 @@ impl GeneratorParams {
         Ok(())
     }
 
-    /// Electrical power [W] for electromagnetic torque `torque` at speed `omega`.
+    /// Electrical power \[W\] for electromagnetic torque `torque` at speed `omega`.
     pub fn electrical_power(&self, torque: f64, omega: f64) -> f64 {
         let p = torque * omega;
         if p >= 0.0 {
@@ -187,59 +187,59 @@ impl GeneratorParams {
 /// Inputs, held constant over a communication step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneratorInputs {
-    /// Sun speed ω_s [rad/s] (gear model output).
+    /// Sun speed ω_s \[rad/s\] (gear model output).
     pub omega_sun: f64,
-    /// Generator torque command T_cmd [N·m] (controller output, high-speed side).
+    /// Generator torque command T_cmd \[N·m\] (controller output, high-speed side).
     pub torque_command: f64,
 }
 
 /// Integrated states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneratorState {
-    /// High-speed-shaft twist φ = N2 θ_s − θ_g [rad].
+    /// High-speed-shaft twist φ = N2 θ_s − θ_g \[rad\].
     pub twist: f64,
-    /// Generator speed ω_g [rad/s].
+    /// Generator speed ω_g \[rad/s\].
     pub omega: f64,
-    /// Electromagnetic torque T_em [N·m].
+    /// Electromagnetic torque T_em \[N·m\].
     pub torque: f64,
-    /// ∫ T_gen ω_s dt [J].
+    /// ∫ T_gen ω_s dt \[J\].
     pub energy_in: f64,
-    /// ∫ c (N2 ω_s − ω_g)² dt [J].
+    /// ∫ c (N2 ω_s − ω_g)² dt \[J\].
     pub energy_damping: f64,
-    /// ∫ T_em ω_g dt [J].
+    /// ∫ T_em ω_g dt \[J\].
     pub energy_converted: f64,
-    /// ∫ P_elec dt [J].
+    /// ∫ P_elec dt \[J\].
     pub energy_electrical: f64,
 }
 
 /// Outputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneratorOutputs {
-    /// Torque on the sun T_gen [N·m] (positive against the sun's rotation).
+    /// Torque on the sun T_gen \[N·m\] (positive against the sun's rotation).
     pub sun_torque: f64,
-    /// High-speed-shaft torque [N·m].
+    /// High-speed-shaft torque \[N·m\].
     pub shaft_torque: f64,
-    /// Generator speed ω_g [rad/s].
+    /// Generator speed ω_g \[rad/s\].
     pub omega: f64,
-    /// Electromagnetic torque T_em [N·m].
+    /// Electromagnetic torque T_em \[N·m\].
     pub torque: f64,
-    /// Electrical power [W].
+    /// Electrical power \[W\].
     pub electrical_power: f64,
-    /// Generator losses [W].
+    /// Generator losses \[W\].
     pub losses: f64,
-    /// Kinetic energy of the generator rotor [J].
+    /// Kinetic energy of the generator rotor \[J\].
     pub energy_kinetic: f64,
-    /// Spring energy of the high-speed shaft [J].
+    /// Spring energy of the high-speed shaft \[J\].
     pub energy_spring: f64,
-    /// Energy taken from the sun [J].
+    /// Energy taken from the sun \[J\].
     pub energy_in: f64,
-    /// Energy dissipated in the shaft damping [J].
+    /// Energy dissipated in the shaft damping \[J\].
     pub energy_damping: f64,
-    /// Energy converted by the generator (electrical + losses) [J].
+    /// Energy converted by the generator (electrical + losses) \[J\].
     pub energy_converted: f64,
-    /// Electrical energy [J].
+    /// Electrical energy \[J\].
     pub energy_electrical: f64,
-    /// Generator losses, cumulative [J].
+    /// Generator losses, cumulative \[J\].
     pub energy_losses: f64,
 }
 
@@ -293,7 +293,7 @@ impl Generator {
         self.state = state;
     }
 
-    /// Simulation time [s].
+    /// Simulation time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }

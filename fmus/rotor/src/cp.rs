@@ -36,7 +36,7 @@ pub const CP_MAX: f64 = 0.4412;
 /// Optimum tip-speed ratio of the surface (computed from the coefficients, β = 0).
 pub const LAMBDA_OPT: f64 = 7.206;
 
-/// Tip-speed ratio below which the torque coefficient is held constant, at pitch β [deg].
+/// Tip-speed ratio below which the torque coefficient is held constant, at pitch β \[deg\].
 pub fn lambda_low(beta_deg: f64) -> f64 {
     1.0 - SLOOTWEG_C[7] * beta_deg.max(0.0)
 }
@@ -61,7 +61,7 @@ pub fn cp_used(lambda: f64, beta_deg: f64) -> f64 {
     lambda * cq(lambda, beta_deg)
 }
 
-/// Numerical maximum of Cp over λ at fixed β: golden-section search on [2, 16].
+/// Numerical maximum of Cp over λ at fixed β: golden-section search on \[2, 16\].
 /// Returns (λ*, Cp(λ*)).
 pub fn optimum(beta_deg: f64) -> (f64, f64) {
     let (mut a, mut b) = (2.0_f64, 16.0_f64);

@@ -1,7 +1,7 @@
 //! Rotor and main shaft.
 //!
-//! Two states describe the mechanics: the shaft twist φ = θ_rotor − θ_carrier [rad]
-//! and the rotor speed ω_r [rad/s]. The carrier speed ω_c is an input (the gear
+//! Two states describe the mechanics: the shaft twist φ = θ_rotor − θ_carrier \[rad\]
+//! and the rotor speed ω_r \[rad/s\]. The carrier speed ω_c is an input (the gear
 //! model's output), the shaft torque on the carrier is the output:
 //!
 //! ```text
@@ -20,9 +20,9 @@
 //! Ė_aero = T_aero ω_r,  Ė_damp = c (ω_r − ω_c)²,  Ė_shaft = T_shaft ω_c
 //! ```
 //!
-//! holds to the integrator's accuracy (exactly for the quadratic terms of the linear
-//! shaft when the aerodynamic torque is off and ω_c is constant over a step, up to
-//! RK4's truncation).
+//! holds to the integrator's accuracy: the energies are integrated by the same RK4
+//! stages as the motion (with c = 0 and the aerodynamic torque off, the drift is RK4's
+//! truncation, (ω h)⁶/72 of the oscillation energy per step).
 //!
 //! The inputs (v, β, ω_c) are held constant over a communication step, which is
 //! divided into `substeps` classical RK4 steps.
@@ -85,23 +85,23 @@ pub(crate) fn check(
 /// Rotor parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RotorParams {
-    /// Air density ρ [kg/m³].
+    /// Air density ρ \[kg/m³\].
     pub rho: f64,
-    /// Rotor radius R [m].
+    /// Rotor radius R \[m\].
     pub radius: f64,
-    /// Rotor inertia about the shaft axis J_r [kg·m²] (blades and hub).
+    /// Rotor inertia about the shaft axis J_r \[kg·m²\] (blades and hub).
     pub inertia: f64,
-    /// Main-shaft torsional stiffness k [N·m/rad].
+    /// Main-shaft torsional stiffness k \[N·m/rad\].
     pub shaft_stiffness: f64,
-    /// Main-shaft torsional damping c [N·m·s/rad].
+    /// Main-shaft torsional damping c \[N·m·s/rad\].
     pub shaft_damping: f64,
     /// Switch for the aerodynamic torque (false: T_aero = 0, for mechanical checks).
     pub aero_on: bool,
     /// RK4 steps per communication step.
     pub substeps: u32,
-    /// Initial rotor speed [rad/s].
+    /// Initial rotor speed \[rad/s\].
     pub omega_start: f64,
-    /// Initial shaft twist [rad].
+    /// Initial shaft twist \[rad\].
     pub twist_start: f64,
 }
 
@@ -173,8 +173,8 @@ impl RotorParams {
         Ok(())
     }
 
-    /// Aerodynamic torque [N·m] at wind `v` [m/s], rotor speed `omega` [rad/s] and pitch
-    /// `pitch` [rad]; zero for v ≤ 0.
+    /// Aerodynamic torque \[N·m\] at wind `v` \[m/s\], rotor speed `omega` \[rad/s\] and pitch
+    /// `pitch` \[rad\]; zero for v ≤ 0.
     pub fn aero_torque(&self, v: f64, omega: f64, pitch: f64) -> f64 {
         if v <= 0.0 {
             return 0.0;
@@ -188,14 +188,14 @@ impl RotorParams {
             * cp::cq(lambda, pitch.to_degrees())
     }
 
-    /// Aerodynamic power ½ρπR²v³Cp [W] (equal to T_aero ω for λ ≥ LAMBDA_LOW).
+    /// Aerodynamic power ½ρπR²v³Cp \[W\] (equal to T_aero ω for λ ≥ LAMBDA_LOW).
     pub fn aero_power(&self, v: f64, omega: f64, pitch: f64) -> f64 {
         self.aero_torque(v, omega, pitch) * omega
     }
 
-    /// Pitch angle β ≥ 0 [rad] (towards feather) at which the aerodynamic power at
+    /// Pitch angle β ≥ 0 \[rad\] (towards feather) at which the aerodynamic power at
     /// wind `v` and rotor speed `omega` equals `power`, found by bisection on
-    /// [0, 60°] (the power falls with β there); `None` if β = 0 gives less power, or if
+    /// \[0, 60°\] (the power falls with β there); `None` if β = 0 gives less power, or if
     /// 60° still gives more.
     pub fn pitch_for_power(&self, v: f64, omega: f64, power: f64) -> Option<f64> {
         let f = |b: f64| self.aero_power(v, omega, b) - power;
@@ -217,7 +217,7 @@ impl RotorParams {
         Some(0.5 * (lo + hi))
     }
 
-    /// Swept-area power of the wind ½ρπR²v³ [W].
+    /// Swept-area power of the wind ½ρπR²v³ \[W\].
     pub fn wind_power(&self, v: f64) -> f64 {
         0.5 * self.rho * std::f64::consts::PI * self.radius.powi(2) * v.max(0.0).powi(3)
     }
@@ -226,53 +226,53 @@ impl RotorParams {
 /// Inputs, held constant over a communication step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorInputs {
-    /// Hub-height wind speed v [m/s].
+    /// Hub-height wind speed v \[m/s\].
     pub wind_speed: f64,
-    /// Collective pitch angle β [rad].
+    /// Collective pitch angle β \[rad\].
     pub pitch: f64,
-    /// Carrier speed ω_c [rad/s].
+    /// Carrier speed ω_c \[rad/s\].
     pub omega_carrier: f64,
 }
 
 /// Integrated states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorState {
-    /// Shaft twist φ = θ_r − θ_c [rad].
+    /// Shaft twist φ = θ_r − θ_c \[rad\].
     pub twist: f64,
-    /// Rotor speed ω_r [rad/s].
+    /// Rotor speed ω_r \[rad/s\].
     pub omega: f64,
-    /// Cumulative aerodynamic energy ∫ T_aero ω_r dt [J].
+    /// Cumulative aerodynamic energy ∫ T_aero ω_r dt \[J\].
     pub energy_aero: f64,
-    /// Cumulative shaft damping dissipation ∫ c (ω_r − ω_c)² dt [J].
+    /// Cumulative shaft damping dissipation ∫ c (ω_r − ω_c)² dt \[J\].
     pub energy_damping: f64,
-    /// Cumulative energy delivered to the carrier ∫ T_shaft ω_c dt [J].
+    /// Cumulative energy delivered to the carrier ∫ T_shaft ω_c dt \[J\].
     pub energy_shaft: f64,
 }
 
 /// Outputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorOutputs {
-    /// Shaft torque on the carrier T_shaft [N·m].
+    /// Shaft torque on the carrier T_shaft \[N·m\].
     pub shaft_torque: f64,
-    /// Rotor speed ω_r [rad/s].
+    /// Rotor speed ω_r \[rad/s\].
     pub omega: f64,
-    /// Aerodynamic torque [N·m].
+    /// Aerodynamic torque \[N·m\].
     pub aero_torque: f64,
-    /// Aerodynamic power T_aero ω_r [W].
+    /// Aerodynamic power T_aero ω_r \[W\].
     pub aero_power: f64,
-    /// Tip-speed ratio λ [-].
+    /// Tip-speed ratio λ \[-\].
     pub tip_speed_ratio: f64,
-    /// Power coefficient Cp(λ, β) [-].
+    /// Power coefficient Cp(λ, β) \[-\].
     pub cp: f64,
-    /// Kinetic energy ½ J_r ω_r² [J].
+    /// Kinetic energy ½ J_r ω_r² \[J\].
     pub energy_kinetic: f64,
-    /// Shaft spring energy ½ k φ² [J].
+    /// Shaft spring energy ½ k φ² \[J\].
     pub energy_spring: f64,
-    /// Cumulative aerodynamic energy [J].
+    /// Cumulative aerodynamic energy \[J\].
     pub energy_aero: f64,
-    /// Cumulative shaft damping dissipation [J].
+    /// Cumulative shaft damping dissipation \[J\].
     pub energy_damping: f64,
-    /// Cumulative energy delivered to the carrier [J].
+    /// Cumulative energy delivered to the carrier \[J\].
     pub energy_shaft: f64,
 }
 
@@ -325,7 +325,7 @@ impl Rotor {
         self.state = state;
     }
 
-    /// Simulation time [s].
+    /// Simulation time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -349,7 +349,7 @@ impl Rotor {
             + self.params.shaft_damping * (omega - self.inputs.omega_carrier)
     }
 
-    /// Time derivative of [twist, omega, E_aero, E_damp, E_shaft].
+    /// Time derivative of \[twist, omega, E_aero, E_damp, E_shaft\].
     fn derivative(&self, y: [f64; 5]) -> [f64; 5] {
         let (twist, omega) = (y[0], y[1]);
         let wc = self.inputs.omega_carrier;

@@ -21,7 +21,7 @@
 //!   (`rustfft`). The band 1/T … 1/(2Δt) carries about 89 % of the Kaimal variance at
 //!   V = 10 m/s (the rest lies below 1/T); the factor γ = σ² / Σ_k S(f_k)/T restores the
 //!   NTM standard deviation σ for the 10-minute record (as TurbSim's IEC scaling of the
-//!   hub-point record does). So E[u²] = σ² and the one-sided spectrum is γ S(f) on the
+//!   hub-point record does). So E\[u²\] = σ² and the one-sided spectrum is γ S(f) on the
 //!   grid frequencies.
 //! * Between grid points v is interpolated linearly; u_j is periodic with period T.
 //!
@@ -142,23 +142,23 @@ impl TurbulenceClass {
 pub struct WindParams {
     /// Mode.
     pub mode: WindMode,
-    /// Mean (steady and fixed-mean modes) [m/s].
+    /// Mean (steady and fixed-mean modes) \[m/s\].
     pub v_mean: f64,
-    /// Weibull shape k [-].
+    /// Weibull shape k \[-\].
     pub weibull_k: f64,
-    /// Weibull scale c [m/s].
+    /// Weibull scale c \[m/s\].
     pub weibull_c: f64,
-    /// Reference turbulence intensity I_ref [-].
+    /// Reference turbulence intensity I_ref \[-\].
     pub i_ref: f64,
-    /// Longitudinal turbulence scale parameter Λ1 [m].
+    /// Longitudinal turbulence scale parameter Λ1 \[m\].
     pub lambda1: f64,
     /// Seed.
     pub seed: u64,
-    /// Segment length T [s].
+    /// Segment length T \[s\].
     pub segment_length: f64,
-    /// Synthesis grid step Δt [s] (T/Δt must be an even integer).
+    /// Synthesis grid step Δt \[s\] (T/Δt must be an even integer).
     pub grid_step: f64,
-    /// Cross-fade time at segment starts T_b [s].
+    /// Cross-fade time at segment starts T_b \[s\].
     pub blend_time: f64,
 }
 
@@ -204,7 +204,7 @@ impl WindParams {
 
     /// Sets the parameter with the given interface name (Integer parameters as f64);
     /// `false` for an unknown name or a value the parameter's type cannot hold (`mode`
-    /// other than 0, 1, 2; `seed` not an integer in [0, 2³¹ − 1], the range of an FMI
+    /// other than 0, 1, 2; `seed` not an integer in \[0, 2³¹ − 1\], the range of an FMI
     /// Integer). Call [`Self::validate`] afterwards for the ranges.
     pub fn set(&mut self, name: &str, value: f64) -> bool {
         match name {
@@ -259,12 +259,12 @@ impl WindParams {
         (self.segment_length / self.grid_step).round() as usize
     }
 
-    /// NTM standard deviation σ(V) = I_ref (0.75 V + 5.6) [m/s].
+    /// NTM standard deviation σ(V) = I_ref (0.75 V + 5.6) \[m/s\].
     pub fn sigma(&self, v_mean: f64) -> f64 {
         self.i_ref * (0.75 * v_mean + 5.6)
     }
 
-    /// Kaimal spectrum S(f) [m²/s² per Hz] at mean V.
+    /// Kaimal spectrum S(f) \[m²/s² per Hz\] at mean V.
     pub fn kaimal(&self, f: f64, v_mean: f64) -> f64 {
         let l = 8.1 * self.lambda1;
         let s = self.sigma(v_mean);
@@ -291,9 +291,9 @@ fn uniform(rng: &mut ChaCha20Rng) -> f64 {
 pub struct Segment {
     /// Segment index j.
     pub index: i64,
-    /// 10-minute mean V_j [m/s].
+    /// 10-minute mean V_j \[m/s\].
     pub mean: f64,
-    /// NTM standard deviation σ(V_j) [m/s].
+    /// NTM standard deviation σ(V_j) \[m/s\].
     pub sigma: f64,
     /// Turbulence u_j on the grid, N values (periodic).
     pub turbulence: Vec<f64>,
@@ -350,7 +350,7 @@ impl WindField {
         rng
     }
 
-    /// 10-minute mean of segment j [m/s].
+    /// 10-minute mean of segment j \[m/s\].
     pub fn segment_mean(&self, j: i64) -> f64 {
         let p = &self.params;
         match p.mode {
@@ -428,7 +428,7 @@ impl WindField {
         seg.mean + (1.0 - frac) * seg.turbulence[i0] + frac * seg.turbulence[i1]
     }
 
-    /// Wind speed v(t) [m/s].
+    /// Wind speed v(t) \[m/s\].
     pub fn speed(&mut self, t: f64) -> f64 {
         let p = &self.params;
         if p.mode == WindMode::Steady {
@@ -452,11 +452,11 @@ impl WindField {
 /// Outputs of the wind model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WindOutputs {
-    /// Wind speed v [m/s].
+    /// Wind speed v \[m/s\].
     pub speed: f64,
-    /// Mean of the current segment [m/s].
+    /// Mean of the current segment \[m/s\].
     pub mean: f64,
-    /// NTM standard deviation of the current segment [m/s] (0 in steady mode).
+    /// NTM standard deviation of the current segment \[m/s\] (0 in steady mode).
     pub sigma: f64,
     /// Current segment index.
     pub segment: i64,
@@ -478,7 +478,7 @@ impl Wind {
         })
     }
 
-    /// Simulation time [s].
+    /// Simulation time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
