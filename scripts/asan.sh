@@ -9,7 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 sequences="${1:-20000}"
 triple="$(rustc -vV | sed -n 's/^host: //p')"
-export RUSTFLAGS="-Zsanitizer=address"
+# The ASan runtime is linked into the fuzzer executable only; --export-dynamic makes
+# its symbols visible to the instrumented library the fuzzer loads with dlopen.
+export RUSTFLAGS="-Zsanitizer=address -Clink-arg=-Wl,--export-dynamic"
 export CARGO_TARGET_DIR=target/asan
 cargo +nightly build --release --lib --target "$triple"
 library="$PWD/target/asan/$triple/release/libplanetary_gear.so"

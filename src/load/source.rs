@@ -19,6 +19,7 @@ use std::f64::consts::PI;
 use super::turbine::TurbineCurve;
 use super::wind::WindField;
 use crate::model::params::{LoadSource, Params};
+use crate::model::sincos::sin_cos;
 
 /// The FMU's continuous inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -121,7 +122,7 @@ impl Load {
             LoadSource::SpeedInput => (curve.torque_from_speed(u.omega_in), u.omega_in, 0.0),
             LoadSource::TorqueSpeedInput => (u.t_in, u.omega_in, 0.0),
             LoadSource::Cyclic => {
-                let fluctuation = (2.0 * PI * self.cyclic_frequency * t).sin();
+                let fluctuation = sin_cos(2.0 * PI * self.cyclic_frequency * t).0;
                 let torque = self.t_mean * (1.0 + self.cyclic_amplitude * fluctuation);
                 (torque, self.omega_const, 0.0)
             }

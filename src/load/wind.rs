@@ -90,9 +90,10 @@ impl WindField {
         } else {
             s.clamp(0.0, LAST_INDEX)
         };
-        let j = s.floor();
-        let frac = s - j;
-        let j = j as u64;
+        // s ≥ 0: truncation is the floor (and, unlike `floor`, a single instruction
+        // on every x86-64).
+        let j = s as u64;
+        let frac = s - j as f64;
         let (cached, mut v0, mut v1) = self.interval.get();
         if cached != j {
             if j == cached + 1 {

@@ -238,6 +238,7 @@ impl GearModel {
     /// Mesh kinematics and forces at `(t, y)`.
     #[inline(always)]
     fn respond(&self, t: f64, y: &State) -> MeshResponse {
+        let y = &y.data.0[0];
         let p = &self.params;
         let d = &self.derived;
         let load = self.load.at(t, &self.inputs, self.omega_ref);
@@ -302,13 +303,14 @@ impl OdeSystem<STATES> for GearModel {
         let d = &self.derived;
         let p = &self.params;
         let r = self.respond(t, y);
+        let y = &y.data.0[0];
         let (mut sum_sp, mut sum_all) = (0.0, 0.0);
         for i in 0..PLANETS {
             sum_sp += r.f_sp[i];
             sum_all += r.f_sp[i] + r.f_rp[i];
         }
         let carrier_acc = (r.load.t_c - d.rb_c * sum_all) / d.i_c;
-        let mut dy = State::zeros();
+        let mut dy = [0.0; STATES];
         dy[THETA_NOM] = r.load.omega_c;
         dy[THETA_DEV] = y[OMEGA_DEV];
         dy[W_S] = y[DW_S];
@@ -319,6 +321,6 @@ impl OdeSystem<STATES> for GearModel {
             dy[W_P + i] = y[DW_P + i];
             dy[DW_P + i] = planet_gain * (r.f_rp[i] - r.f_sp[i]) - d.rb_c * carrier_acc;
         }
-        dy
+        State::from(dy)
     }
 }

@@ -13,7 +13,7 @@
 //!
 //! The series is the rectangular wave that is `k̄(1 + κ(1 − d))` for the
 //! double-contact fraction `d` of each cycle (starting at φ = 0) and `k̄(1 − κd)`
-//! otherwise. Hot path: one `sin_cos(Φ)` per evaluation; the harmonics follow from
+//! otherwise. Hot path: one `sin_cos(Φ)` per evaluation ([`super::sincos`]); the harmonics follow from
 //! the rotation recurrence `e^{i(n+1)Φ} = e^{inΦ} e^{iΦ}`, and each mesh's phase
 //! offset is folded into its coefficients once, at construction
 //! (`cos n(Φ + g) = cos nΦ cos ng − sin nΦ sin ng`), so there is no trigonometric
@@ -22,6 +22,7 @@
 use std::f64::consts::PI;
 
 use super::params::{Params, MAX_HARMONICS, PLANETS};
+use super::sincos::sin_cos;
 
 /// Fourier coefficients of one truncated stiffness wave `k(φ) = k̄ + Σn (αn cos nφ +
 /// βn sin nφ)`; for the rectangular wave `αn = k̄ κ sin(2πnd)/(nπ)` and
@@ -115,10 +116,19 @@ const MESHES: usize = 2 * PLANETS;
 /// The 2N meshes, each with its stiffness written as a series in the common phase
 /// Φ (its offset folded into the coefficients) and its error
 /// `E sin(Φ + 2πγ) = (E cos 2πγ) sin Φ + (E sin 2πγ) cos Φ`.
+///
+/// Meshes whose series are identical (planets in phase: `zs ψi/2π` and `zr ψi/2π`
+/// whole numbers, as for the default tooth numbers) share one wave, which is
+/// evaluated once: the default stage evaluates two waves instead of six.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Meshes {
+    /// Number of distinct waves.
+    waves: usize,
+    /// The wave of each mesh.
+    wave_of: [usize; MESHES],
+    /// Mean stiffness of each wave.
     mean: [f64; MESHES],
-    /// Per harmonic n = 1..H: the coefficients of cos nΦ and of sin nΦ of every mesh.
+    /// Per harmonic n = 1..H: the coefficients of cos nΦ and of sin nΦ of each wave.
     coefficients: Vec<[[f64; MESHES]; 2]>,
     error_sin: [f64; MESHES],
     error_cos: [f64; MESHES],
@@ -137,49 +147,72 @@ impl Meshes {
         let sun_wave = StiffnessSeries::new(p.k_sp, p.k_fluct, d_sp, h);
         let ring_wave = StiffnessSeries::new(k_rp, p.k_fluct, d_rp, h);
         let mut meshes = Meshes {
+            waves: 0,
+            wave_of: [0; MESHES],
             mean: [0.0; MESHES],
             coefficients: vec![[[0.0; MESHES]; 2]; h],
             error_sin: [0.0; MESHES],
             error_cos: [0.0; MESHES],
         };
-        for i in 0..PLANETS {
+        let mut distinct: Vec<StiffnessSeries> = Vec::with_capacity(MESHES);
+        for m in 0..MESHES {
+            let (i, wave, amplitude) = if m < PLANETS {
+                (m, &sun_wave, p.e_sp)
+            } else {
+                (m - PLANETS, &ring_wave, p.e_rp)
+            };
             let turns = i as f64 / PLANETS as f64;
-            let gamma_s = frac(p.z_s as f64 * turns);
-            let gamma_r = frac(-(p.z_r as f64) * turns + p.gamma_rs);
-            meshes.set(i, &sun_wave.shifted(gamma_s), p.e_sp, gamma_s);
-            meshes.set(PLANETS + i, &ring_wave.shifted(gamma_r), p.e_rp, gamma_r);
+            let gamma = if m < PLANETS {
+                frac(p.z_s as f64 * turns)
+            } else {
+                frac(-(p.z_r as f64) * turns + p.gamma_rs)
+            };
+            let series = wave.shifted(gamma);
+            meshes.wave_of[m] = match distinct.iter().position(|d| *d == series) {
+                Some(w) => w,
+                None => {
+                    distinct.push(series);
+                    distinct.len() - 1
+                }
+            };
+            let (s, c) = (2.0 * PI * gamma).sin_cos();
+            meshes.error_sin[m] = amplitude * c;
+            meshes.error_cos[m] = amplitude * s;
+        }
+        meshes.waves = distinct.len();
+        for (w, series) in distinct.iter().enumerate() {
+            meshes.mean[w] = series.mean;
+            for (n, c) in meshes.coefficients.iter_mut().enumerate() {
+                c[0][w] = series.cos_coeff[n];
+                c[1][w] = series.sin_coeff[n];
+            }
         }
         meshes
     }
 
-    fn set(&mut self, m: usize, series: &StiffnessSeries, amplitude: f64, gamma: f64) {
-        self.mean[m] = series.mean;
-        for (n, c) in self.coefficients.iter_mut().enumerate() {
-            c[0][m] = series.cos_coeff[n];
-            c[1][m] = series.sin_coeff[n];
-        }
-        let (s, c) = (2.0 * PI * gamma).sin_cos();
-        self.error_sin[m] = amplitude * c;
-        self.error_cos[m] = amplitude * s;
+    /// Number of distinct stiffness waves (1..2N).
+    pub fn waves(&self) -> usize {
+        self.waves
     }
 
     /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
-        let (s1, c1) = phi.sin_cos();
+        let (s1, c1) = sin_cos(phi);
+        let waves = self.waves.min(MESHES);
         let mut k = self.mean;
         let (mut c, mut s) = (c1, s1);
         for [cos_coeff, sin_coeff] in &self.coefficients {
-            for m in 0..MESHES {
-                k[m] += cos_coeff[m] * c + sin_coeff[m] * s;
+            for w in 0..waves {
+                k[w] += cos_coeff[w] * c + sin_coeff[w] * s;
             }
             (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
         }
         let mut out = MeshState::default();
         for i in 0..PLANETS {
             let r = PLANETS + i;
-            out.k_sp[i] = k[i];
-            out.k_rp[i] = k[r];
+            out.k_sp[i] = k[self.wave_of[i] % MESHES];
+            out.k_rp[i] = k[self.wave_of[r] % MESHES];
             out.e_sp[i] = self.error_sin[i] * s1 + self.error_cos[i] * c1;
             out.e_rp[i] = self.error_sin[r] * s1 + self.error_cos[r] * c1;
             out.de_sp[i] = (self.error_sin[i] * c1 - self.error_cos[i] * s1) * phi_dot;
@@ -280,6 +313,20 @@ mod tests {
     }
 
     #[test]
+    fn in_phase_planets_share_one_wave_per_mesh_kind() {
+        let p = Params::default();
+        let meshes = Meshes::new(&p, 0.639, 0.937, 1.5 * p.k_sp);
+        assert_eq!(meshes.waves(), 2);
+        let state = meshes.at(1.234, 5.0);
+        let sun = StiffnessSeries::new(p.k_sp, p.k_fluct, 0.639, p.harmonics as usize);
+        for i in 0..PLANETS {
+            assert_eq!(state.k_sp[i], state.k_sp[0]);
+            assert_eq!(state.k_rp[i], state.k_rp[0]);
+        }
+        assert!((state.k_sp[0] / sun.at_angle(1.234) - 1.0).abs() < 1e-13);
+    }
+
+    #[test]
     fn backlash_is_zero_inside_the_gap() {
         assert_eq!(backlash(0.5e-4, 1e-4), 0.0);
         assert_eq!(backlash(-1e-4, 1e-4), 0.0);
@@ -301,6 +348,11 @@ mod tests {
             ..Params::default()
         };
         let meshes = Meshes::new(&p, 0.6, 0.9, 1.0);
+        assert_eq!(
+            meshes.waves(),
+            6,
+            "sequentially phased planets share no wave"
+        );
         let phi = 0.7;
         let state = meshes.at(phi, 0.0);
         let sun = StiffnessSeries::new(p.k_sp, p.k_fluct, 0.6, p.harmonics as usize);

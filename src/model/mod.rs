@@ -7,6 +7,7 @@ pub mod mesh;
 pub mod modes;
 pub mod params;
 pub mod ranges;
+pub mod sincos;
 
 pub use derived::Derived;
 pub use dynamics::{GearModel, Outputs, State, STATES};

@@ -81,9 +81,11 @@
 //! counters — all the state a continuation depends on, so restoring it continues
 //! bit-identically; `dydt` is `None`, as `k_1` is recomputed at the start of a call.
 //! [`DormandPrince::dense`] evaluates the order-4 continuous extension
-//! ([`tableau::DOPRI5_DENSE`](super::tableau::DOPRI5_DENSE)) within the last accepted
-//! step; it is cleared by `reset` and `restore`. A step allocates nothing on the
-//! heap (the dense-output buffer is allocated once, by `new`).
+//! ([`tableau::DOPRI5_DENSE`](super::tableau::DOPRI5_DENSE)) within the step that
+//! ended the last `advance_to`, computed on demand from that step's stages (so a
+//! step pays nothing for it); it is `None` after a call that did not end with an
+//! accepted step, and after `reset` and `restore`. A step allocates nothing on the
+//! heap (the stage buffer is allocated once, by `new`).
 
 use super::tableau::{weighted_sum, DOPRI5, DOPRI5_DENSE, DOPRI5_E};
 use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
@@ -113,14 +115,14 @@ pub struct Tolerances<const N: usize> {
     pub atol: [f64; N],
 }
 
-/// The continuous extension of the last accepted step: `u(t0 + θh) = r1 + θ (r2 +
-/// θ' (r3 + θ (r4 + θ' r5)))`, `θ' = 1 − θ`.
+/// The last accepted step, from which the continuous extension is evaluated on
+/// demand (its stages are the integrator's stage buffer, valid until the next trial).
 #[derive(Clone, Copy, Debug)]
-struct DenseStep<const N: usize> {
+struct LastStep<const N: usize> {
     t0: f64,
     t1: f64,
     h: f64,
-    r: [Vector<N>; 5],
+    y0: Vector<N>,
 }
 
 /// Adaptive embedded Dormand–Prince 5(4) with dense output.
@@ -139,9 +141,11 @@ pub struct DormandPrince<const N: usize> {
     /// Trial steps one `advance_to` may take.
     budget: u64,
     stats: SolverStats,
-    /// The last accepted step's continuous extension. Boxed (allocated once, by `new`,
-    /// and overwritten in place) to keep the integrator small to move.
-    dense: Box<Option<DenseStep<N>>>,
+    /// The stages `k_1..k_7` of the current trial (after an accepted step, of that
+    /// step). Boxed (allocated once, by `new`) to keep the integrator small to move.
+    k: Box<[Vector<N>; 7]>,
+    /// The last accepted step, while its stages are in `k`.
+    last: Option<LastStep<N>>,
 }
 
 impl<const N: usize> DormandPrince<N> {
@@ -173,7 +177,8 @@ impl<const N: usize> DormandPrince<N> {
             err_prev: ERR_FLOOR,
             budget: u64::MAX,
             stats: SolverStats::default(),
-            dense: Box::new(None),
+            k: Box::new([Vector::zeros(); 7]),
+            last: None,
         }
     }
 
@@ -196,24 +201,18 @@ impl<const N: usize> DormandPrince<N> {
     /// The dense output at `t`, if `t` lies within the last accepted step (order-4
     /// continuous extension; exact at both ends of the step up to round-off).
     pub fn dense(&self, t: f64) -> Option<Vector<N>> {
-        let d = self.dense.as_ref().as_ref()?;
+        let d = self.last.as_ref()?;
         if !(t >= d.t0 && t <= d.t1) {
             return None;
         }
+        let k = &*self.k;
+        let ydiff = self.y - d.y0;
+        let bspl = k[0] * d.h - ydiff;
+        let r4 = ydiff - k[6] * d.h - bspl;
+        let r5 = weighted_sum(&Vector::zeros(), d.h, &DOPRI5_DENSE, k);
         let theta = (t - d.t0) / d.h;
         let theta1 = 1.0 - theta;
-        let [r1, r2, r3, r4, r5] = &d.r;
-        Some(r1 + (r2 + (r3 + (r4 + r5 * theta1) * theta) * theta1) * theta)
-    }
-
-    /// The scaled RMS norm of `err` for a step from `self.y` to `y_new`.
-    fn error_norm(&self, y_new: &Vector<N>, err: &Vector<N>) -> f64 {
-        let mut sum = 0.0;
-        for i in 0..N {
-            let scale = self.tol.atol[i] + self.tol.rtol * self.y[i].abs().max(y_new[i].abs());
-            sum += (err[i] / scale).powi(2);
-        }
-        (sum / N.max(1) as f64).sqrt()
+        Some(d.y0 + (ydiff + (bspl + (r4 + r5 * theta1) * theta) * theta1) * theta)
     }
 
     /// The RMS norm of `v` scaled by `atol_i + rtol·|y_i|`.
@@ -252,6 +251,21 @@ impl<const N: usize> DormandPrince<N> {
     }
 }
 
+/// The scaled RMS norm of `err` for a step from `y` to `y_new`.
+fn error_norm<const N: usize>(
+    tol: &Tolerances<N>,
+    y: &Vector<N>,
+    y_new: &Vector<N>,
+    err: &Vector<N>,
+) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..N {
+        let scale = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
+        sum += (err[i] / scale).powi(2);
+    }
+    (sum / N.max(1) as f64).sqrt()
+}
+
 fn all_finite<const N: usize>(v: &Vector<N>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -271,7 +285,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.h = self.h_init;
         self.err_prev = ERR_FLOOR;
         self.stats = SolverStats::default();
-        *self.dense = None;
+        self.last = None;
     }
 
     /// Integrates to `t_end` by the landing rule of the module documentation.
@@ -295,15 +309,17 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             self.t = t_end;
             return Ok(());
         }
-        let mut k = [Vector::<N>::zeros(); 7];
-        k[0] = system.derivatives(self.t, &self.y);
+        self.last = None;
+        let f0 = system.derivatives(self.t, &self.y);
         self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(1);
-        if !all_finite(&k[0]) {
+        if !all_finite(&f0) {
             return Err(SolverError::NonFinite { t: self.t });
         }
         if self.h == 0.0 {
-            self.h = self.initial_step(system, &k[0], t_end);
+            self.h = self.initial_step(system, &f0, t_end);
         }
+        let k = &mut *self.k;
+        k[0] = f0;
         let mut after_rejection = false;
         let mut after_non_finite = false;
         let mut trials: u64 = 0;
@@ -337,23 +353,31 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             let shortened = h < self.h;
             let t_new = if lands { t_end } else { self.t + h };
 
-            for i in 1..6 {
-                let y_stage = weighted_sum(&self.y, h, &DOPRI5.a[i], &k);
-                // Nodes c = 1 are evaluated at the end time itself.
-                let t_stage = if DOPRI5.c[i] == 1.0 {
-                    t_new
-                } else {
-                    self.t + DOPRI5.c[i] * h
+            // Stages 2..6, unrolled so that each row of A is a constant.
+            macro_rules! stage {
+                ($i:literal) => {
+                    let y_stage = weighted_sum(&self.y, h, &DOPRI5.a[$i], k);
+                    // Nodes c = 1 are evaluated at the end time itself.
+                    let t_stage = if DOPRI5.c[$i] == 1.0 {
+                        t_new
+                    } else {
+                        self.t + DOPRI5.c[$i] * h
+                    };
+                    k[$i] = system.derivatives(t_stage, &y_stage);
                 };
-                k[i] = system.derivatives(t_stage, &y_stage);
             }
+            stage!(1);
+            stage!(2);
+            stage!(3);
+            stage!(4);
+            stage!(5);
             // FSAL: the seventh stage (a_7j = b_j, c_7 = 1) is f at the new point.
-            let y_new = weighted_sum(&self.y, h, &DOPRI5.b, &k);
+            let y_new = weighted_sum(&self.y, h, &DOPRI5.b, k);
             k[6] = system.derivatives(t_new, &y_new);
             self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(6);
 
-            let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, &k);
-            let err = self.error_norm(&y_new, &err_vec);
+            let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, k);
+            let err = error_norm(&self.tol, &self.y, &y_new, &err_vec);
             if !(err.is_finite() && all_finite(&y_new) && all_finite(&k[6])) {
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.h = h * FAC_MIN;
@@ -382,29 +406,22 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 let growth = if after_rejection { 1.0 } else { FAC_MAX };
                 h * factor.clamp(FAC_MIN, growth)
             };
-            let ydiff = y_new - self.y;
-            let bspl = k[0] * h - ydiff;
-            *self.dense = Some(DenseStep {
+            self.last = Some(LastStep {
                 t0: self.t,
                 t1: t_new,
                 h,
-                r: [
-                    self.y,
-                    ydiff,
-                    bspl,
-                    ydiff - k[6] * h - bspl,
-                    weighted_sum(&Vector::zeros(), h, &DOPRI5_DENSE, &k),
-                ],
+                y0: self.y,
             });
             self.t = t_new;
             self.y = y_new;
             self.h = h_next.min(self.h_max);
             self.stats.steps = self.stats.steps.saturating_add(1);
-            k[0] = k[6];
             after_rejection = false;
             if lands {
                 return Ok(());
             }
+            k[0] = k[6];
+            self.last = None;
         }
     }
 
@@ -435,6 +452,6 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.h = s.h;
         self.err_prev = s.err_prev.max(ERR_FLOOR);
         self.stats = s.stats;
-        *self.dense = None;
+        self.last = None;
     }
 }

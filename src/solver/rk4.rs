@@ -105,16 +105,23 @@ impl<const N: usize> Rk4<N> {
     ) -> Result<(), SolverError> {
         let h = t_next - t;
         let mut k = [Vector::<N>::zeros(); 4];
-        for i in 0..4 {
-            let y_stage = weighted_sum(&self.y, h, &RK4.a[i], &k);
-            // The last node is c = 1: evaluate at the grid time itself.
-            let t_stage = if RK4.c[i] == 1.0 {
-                t_next
-            } else {
-                t + RK4.c[i] * h
+        // The four stages, unrolled so that each row of A is a constant.
+        macro_rules! stage {
+            ($i:literal) => {
+                let y_stage = weighted_sum(&self.y, h, &RK4.a[$i], &k);
+                // The last node is c = 1: evaluate at the grid time itself.
+                let t_stage = if RK4.c[$i] == 1.0 {
+                    t_next
+                } else {
+                    t + RK4.c[$i] * h
+                };
+                k[$i] = system.derivatives(t_stage, &y_stage);
             };
-            k[i] = system.derivatives(t_stage, &y_stage);
         }
+        stage!(0);
+        stage!(1);
+        stage!(2);
+        stage!(3);
         self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(4);
         let y_new = weighted_sum(&self.y, h, &RK4.b, &k);
         if !y_new.iter().all(|v| v.is_finite()) {

@@ -134,18 +134,23 @@ pub const DOPRI5_DENSE: [f64; 7] = [
 ];
 
 /// `y + h Σ_j w_j k_j`, skipping zero weights: the argument of a stage (with `w` a row
-/// of `A`) or the new state (with `w = b`).
+/// of `A`) or the new state (with `w = b`). Always inlined: called with a constant
+/// row, the zero weights and the loop over them vanish at compile time.
+#[inline(always)]
 pub(crate) fn weighted_sum<const S: usize, const N: usize>(
     y: &Vector<N>,
     h: f64,
     w: &[f64; S],
     k: &[Vector<N>; S],
 ) -> Vector<N> {
-    let mut sum = *y;
+    let mut sum = y.data.0[0];
     for (wj, kj) in w.iter().zip(k) {
         if *wj != 0.0 {
-            sum.axpy(h * wj, kj, 1.0);
+            let c = h * wj;
+            for (s, x) in sum.iter_mut().zip(&kj.data.0[0]) {
+                *s += c * x;
+            }
         }
     }
-    sum
+    Vector::from(sum)
 }

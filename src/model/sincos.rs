@@ -1,0 +1,128 @@
+//! `sin x` and `cos x` together, for the mesh phase: the right-hand side needs both
+//! at one angle per call, and the platform's `sin_cos` (a call into the C library,
+//! with its own argument checks) was a fifth of the time of a simulation.
+//!
+//! Method (fdlibm's, whose coefficients are used): with `n` the integer nearest to
+//! `x · 2/π` (ties to even) the
+//! reduced argument `r = x − n π/2 ∈ [−π/4, π/4]` is computed with π/2 split into
+//! three parts (Cody–Waite: `π/2 = P1 + P2 + P3`, `P1` and `P2` with 33 significant
+//! bits, so `n·P1` and `n·P2` are exact for `|n| < 2²⁰`), then
+//!
+//! ```text
+//! sin r = r + r³ (S1 + r² (S2 + … + r² S6))          (|error| < 2⁻⁵⁸ on [−π/4, π/4])
+//! cos r = 1 − r²/2 + r⁴ (C1 + r² (C2 + … + r² C6))
+//! (sin x, cos x) = (sin r, cos r), (cos r, −sin r), (−sin r, −cos r), (−cos r, sin r)
+//!                  for n mod 4 = 0, 1, 2, 3.
+//! ```
+//!
+//! The result is within a few units in the last place of the exact value (the tests
+//! compare with the standard library over the whole range). For `|x| ≥ 2²⁰·π/2 ≈
+//! 1.6·10⁶` (a mesh phase after about an hour at rated speed) or a non-finite `x`
+//! the standard library's `sin_cos` is used. Plain arithmetic only: the same bits
+//! on every platform.
+
+/// π/2 in three parts: the first 33 bits, the next 33 bits, the rest.
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
+const PIO2_2: f64 = 6.077_100_506_303_965_976_6e-11;
+const PIO2_3: f64 = 2.022_266_248_711_166_455_8e-21;
+/// 2/π.
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+/// 1.5·2⁵²: `(y + SHIFTER) − SHIFTER` rounds `y` (|y| < 2⁵¹) to the nearest
+/// integer in plain arithmetic (`f64::round` is a library call on baseline x86-64).
+const SHIFTER: f64 = 6_755_399_441_055_744.0;
+/// Largest |x| reduced here (|n| < 2²⁰, so that n·PIO2_1 and n·PIO2_2 are exact).
+const REDUCTION_LIMIT: f64 = 1_048_576.0 * std::f64::consts::FRAC_PI_2;
+
+const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+
+const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+
+/// `(sin x, cos x)`.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() < REDUCTION_LIMIT) {
+        return x.sin_cos();
+    }
+    let n = (x * INV_PIO2 + SHIFTER) - SHIFTER;
+    let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+    let z = r * r;
+    let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    let w = z * z;
+    let tail = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let half = 0.5 * z;
+    let one_minus_half = 1.0 - half;
+    let c = one_minus_half + (((1.0 - one_minus_half) - half) + z * tail);
+    match (n as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// |a − b| in units of the last place of 1 (absolute, as the angle errors that
+    /// matter are absolute).
+    fn ulps_of_one(a: f64, b: f64) -> f64 {
+        (a - b).abs() / f64::EPSILON
+    }
+
+    #[test]
+    fn agrees_with_the_standard_library_over_the_range() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut worst = 0.0f64;
+        for scale in [1.0, 10.0, 1e3, 1e5, 1.6e6] {
+            for _ in 0..200_000 {
+                let x = rng.random_range(-scale..scale);
+                let (s, c) = sin_cos(x);
+                let (s_ref, c_ref) = x.sin_cos();
+                worst = worst.max(ulps_of_one(s, s_ref)).max(ulps_of_one(c, c_ref));
+            }
+        }
+        // The reduction of |x| ~ 1e6 loses what the exact product n·π/2 would keep
+        // below 2⁻⁷⁰·|x|; the kernels add about one unit.
+        assert!(worst <= 2.0, "worst difference {worst} ulp of 1");
+    }
+
+    #[test]
+    fn quadrant_boundaries_and_special_values() {
+        for k in -8..=8 {
+            let x = k as f64 * std::f64::consts::FRAC_PI_4;
+            let (s, c) = sin_cos(x);
+            let (s_ref, c_ref) = x.sin_cos();
+            assert!(
+                ulps_of_one(s, s_ref) <= 1.0 && ulps_of_one(c, c_ref) <= 1.0,
+                "x = {x}"
+            );
+        }
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        let (s, c) = sin_cos(5e-324);
+        assert_eq!((s, c), (5e-324, 1.0));
+        assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+        // Beyond the reduction limit the standard library answers.
+        assert_eq!(sin_cos(1e7), 1e7f64.sin_cos());
+    }
+
+    #[test]
+    fn pythagoras_holds() {
+        for k in 0..10_000 {
+            let x = -3e5 + 61.7 * k as f64;
+            let (s, c) = sin_cos(x);
+            assert!((s * s + c * c - 1.0).abs() <= 4.0 * f64::EPSILON, "x = {x}");
+        }
+    }
+}
