@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
-cargo test --release
+cargo test --release --workspace
 cargo run --release --quiet -- fmu
 # -s: the tests print the wall time of the default experiment in fmpy.
 .venv/bin/python -m pytest -q -s tests/python
