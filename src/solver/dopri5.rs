@@ -142,10 +142,11 @@ pub struct DormandPrince<const N: usize> {
     budget: u64,
     stats: SolverStats,
     /// The stages `k_1..k_7` of the current trial (after an accepted step, of that
-    /// step). Boxed (allocated once, by `new`) to keep the integrator small to move.
+    /// step). Boxed, like `last` (both allocated once, by `new`), to keep the
+    /// integrator small to move.
     k: Box<[Vector<N>; 7]>,
     /// The last accepted step, while its stages are in `k`.
-    last: Option<LastStep<N>>,
+    last: Box<Option<LastStep<N>>>,
 }
 
 impl<const N: usize> DormandPrince<N> {
@@ -178,7 +179,7 @@ impl<const N: usize> DormandPrince<N> {
             budget: u64::MAX,
             stats: SolverStats::default(),
             k: Box::new([Vector::zeros(); 7]),
-            last: None,
+            last: Box::new(None),
         }
     }
 
@@ -201,7 +202,7 @@ impl<const N: usize> DormandPrince<N> {
     /// The dense output at `t`, if `t` lies within the last accepted step (order-4
     /// continuous extension; exact at both ends of the step up to round-off).
     pub fn dense(&self, t: f64) -> Option<Vector<N>> {
-        let d = self.last.as_ref()?;
+        let d = self.last.as_ref().as_ref()?;
         if !(t >= d.t0 && t <= d.t1) {
             return None;
         }
@@ -285,7 +286,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.h = self.h_init;
         self.err_prev = ERR_FLOOR;
         self.stats = SolverStats::default();
-        self.last = None;
+        *self.last = None;
     }
 
     /// Integrates to `t_end` by the landing rule of the module documentation.
@@ -309,7 +310,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             self.t = t_end;
             return Ok(());
         }
-        self.last = None;
+        *self.last = None;
         let f0 = system.derivatives(self.t, &self.y);
         self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(1);
         if !all_finite(&f0) {
@@ -406,7 +407,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 let growth = if after_rejection { 1.0 } else { FAC_MAX };
                 h * factor.clamp(FAC_MIN, growth)
             };
-            self.last = Some(LastStep {
+            *self.last = Some(LastStep {
                 t0: self.t,
                 t1: t_new,
                 h,
@@ -421,7 +422,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 return Ok(());
             }
             k[0] = k[6];
-            self.last = None;
+            *self.last = None;
         }
     }
 
@@ -452,6 +453,6 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.h = s.h;
         self.err_prev = s.err_prev.max(ERR_FLOOR);
         self.stats = s.stats;
-        self.last = None;
+        *self.last = None;
     }
 }
