@@ -209,6 +209,37 @@ fn a_huge_step_ends_early_with_discard_at_the_last_successful_time() {
 }
 
 #[test]
+fn a_discarded_step_from_a_negative_zero_start_reports_the_instance_time() {
+    // Fuzzer sequence 60754: startTime = −0, a budget of one step; the reported
+    // fmi2LastSuccessfulTime was +0 while the instance stayed at −0.
+    let fmu = Fmu::new("negative-zero");
+    assert_eq!(fmu.set_integer(MAX_STEPS_PER_CALL, 1), fmi2OK);
+    fmu.start(-0.0, None);
+    let saved = fmu.get_state();
+    assert_eq!(fmu.do_step(-0.0, 1e-3), fmi2Discard);
+    let reached = fmu.last_successful_time();
+    // The instance's own time, from its serialized state (format of
+    // `fmi::fmu_state`: magic, version, GUID length and GUID, state code, start
+    // time, stop-time flag and value, then the clock's high part).
+    let failed = fmu.get_state();
+    let bytes = fmu.serialize(failed);
+    fmu.free_state(failed);
+    let guid_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let at = 16 + guid_len + 4 + 8 + 9;
+    let now = f64::from_le_bytes(bytes[at..at + 8].try_into().unwrap());
+    assert_eq!(reached.to_bits(), now.to_bits(), "{reached} vs {now}");
+    assert_eq!(now.to_bits(), 0.0f64.to_bits(), "−0 is kept as +0");
+    assert_eq!(fmu.set_state(saved), fmi2OK);
+    assert_eq!(
+        fmu.set_integer(MAX_STEPS_PER_CALL, 1000),
+        fmi2Error,
+        "fixed"
+    );
+    assert_eq!(fmu.do_step(0.0, 1e-4), fmi2OK);
+    fmu.free_state(saved);
+}
+
+#[test]
 fn the_default_budget_bounds_extreme_systems_and_rk4() {
     for (name, set, solver) in [
         ("heavy planets", vec![(vr::J_P, 1e20)], 1),

@@ -190,6 +190,8 @@ impl Instance {
                 )));
             }
         }
+        // −0 is stored as +0, so that every time of the instance has one sign.
+        let start_time = start_time + 0.0;
         self.start_time = start_time;
         self.stop_time = stop_time;
         self.clock = Clock::at(start_time);
@@ -511,7 +513,8 @@ impl Instance {
             }
             // The instance stays at the later of its time and the integrator's (the
             // integrator may sit on an RK4 grid point just before the instance's time).
-            self.last_successful_time = reached.max(now);
+            // (`now` when they are equal: `max` may pick +0 over the instance's −0.)
+            self.last_successful_time = if reached > now { reached } else { now };
             return Err(Refusal::step_discarded(format!(
                 "the step from t = {} to {} ended early: {e} (parameter max_steps_per_call); \
                  the instance stays at fmi2LastSuccessfulTime = {} s",
