@@ -32,7 +32,7 @@ use fmi_sys::fmi2::{
     fmi2Status, fmi2String, fmi2Type_fmi2CoSimulation,
 };
 use libloading::Library;
-use planetary_gear::fmi::variables::{Causality, Variables, GUID, MODEL_IDENTIFIER, VARIABLES};
+use planetary_gear::fmu::variables::{Causality, Variables, GUID, MODEL_IDENTIFIER, VARIABLES};
 use planetary_gear::simulation::Simulation;
 
 const STEP: f64 = 1e-3;
@@ -262,7 +262,7 @@ fn main() {
             .iter()
             .map(|&r| {
                 variables
-                    .get_real(r, Some(&outputs), Some(derived))
+                    .get_real_with(r, Some(&outputs), Some(derived))
                     .unwrap()
             })
             .collect();

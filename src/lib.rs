@@ -8,13 +8,12 @@
 //! - [`simulation`]: model + load + solver, advanced to communication points;
 //! - [`analysis`]: Lyapunov exponents, Poincaré classification, spectra, plots, CSV;
 //! - [`cli`]: the analysis command line (simulate, bifurcation, spectrum3d, orbit);
-//! - [`fmi`]: the FMI 2.0 interface, declared once in `modelDescription/`;
-//! - [`compact`]: compact number formatting for every message.
+//! - [`fmu`]: the FMU: the model behind the FMI 2.0 interface of the crate
+//!   `fmi2_export`, declared once in `modelDescription/`.
 
 pub mod analysis;
 pub mod cli;
-pub mod compact;
-pub mod fmi;
+pub mod fmu;
 pub mod load;
 pub mod model;
 pub mod simulation;

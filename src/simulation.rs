@@ -32,7 +32,6 @@
 
 use std::f64::consts::PI;
 
-use crate::compact::Compact;
 use crate::load::LoadInputs;
 use crate::model::dynamics::index;
 use crate::model::{GearModel, Outputs, ParamError, Params, State, PLANETS, STATES};
@@ -40,6 +39,7 @@ use crate::solver::{
     DormandPrince, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats, Tolerances,
     Vector,
 };
+use fmi2_export::compact::Compact;
 
 /// Which integrator advances the model (FMU Enumeration `solver`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -9,7 +9,7 @@ use clap::Parser;
 use cli_common::{assert_convention, check_png, column, out_dir, read_csv};
 use planetary_gear::analysis::classify::Motion;
 use planetary_gear::cli::{bifurcation, orbit, simulate, spectrum3d};
-use planetary_gear::fmi::variables::{Causality, VARIABLES};
+use planetary_gear::fmu::variables::{Causality, VARIABLES};
 
 /// Parses subcommand arguments as the binary would.
 #[derive(Parser)]

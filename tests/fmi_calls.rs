@@ -5,11 +5,12 @@ mod fmi_support;
 
 use std::ptr;
 
+use fmi2_export::abi::*;
+use fmi2_export::boundary::with_instance;
+use fmi2_export::state_machine::Call;
 use fmi_support::{vr, Fmu, GUID};
-use planetary_gear::fmi::abi::*;
-use planetary_gear::fmi::boundary::with_instance;
-use planetary_gear::fmi::exports::*;
-use planetary_gear::fmi::state_machine::Call;
+use planetary_gear::fmu::exports::*;
+use planetary_gear::fmu::PlanetaryGear;
 
 #[test]
 fn version_and_platform() {
@@ -399,7 +400,7 @@ fn panic_inside_the_boundary_is_fatal() {
     let fmu = Fmu::new("panic");
     fmu.start(0.0, None);
     let status = unsafe {
-        with_instance(fmu.c, Call::DoStep, format_args!("test"), |_| {
+        with_instance::<PlanetaryGear>(fmu.c, Call::DoStep, format_args!("test"), |_| {
             panic!("deliberate test panic")
         })
     };
@@ -420,8 +421,8 @@ fn panic_inside_the_boundary_is_fatal() {
 
 #[test]
 fn log_categories_are_those_of_the_model_description() {
-    use planetary_gear::fmi::logger::Category;
-    let declared: Vec<&str> = planetary_gear::fmi::variables::LOG_CATEGORIES
+    use fmi2_export::logger::Category;
+    let declared: Vec<&str> = planetary_gear::fmu::variables::LOG_CATEGORIES
         .iter()
         .map(|c| c.name)
         .collect();
@@ -431,7 +432,7 @@ fn log_categories_are_those_of_the_model_description() {
 
 #[test]
 fn state_table_rows() {
-    use planetary_gear::fmi::state_machine::State;
+    use fmi2_export::state_machine::State;
     for s in State::ALL {
         assert_eq!(
             Call::DoStep.is_allowed_in(s),

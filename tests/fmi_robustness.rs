@@ -6,10 +6,10 @@
 
 mod fmi_support;
 
+use fmi2_export::abi::*;
 use fmi_support::{bits, vr, Fmu};
-use planetary_gear::fmi::abi::*;
-use planetary_gear::fmi::exports::*;
-use planetary_gear::fmi::variables::vr::integer::{MAX_STEPS_PER_CALL, Z_P};
+use planetary_gear::fmu::exports::*;
+use planetary_gear::fmu::variables::vr::integer::{MAX_STEPS_PER_CALL, Z_P};
 use planetary_gear::model::{GearModel, Params};
 use planetary_gear::solver::{Integrator, Rk4, SolverError};
 

@@ -3,9 +3,9 @@
 
 mod fmi_support;
 
+use fmi2_export::abi::*;
 use fmi_support::{bits, vr, Fmu};
-use planetary_gear::fmi::abi::*;
-use planetary_gear::fmi::exports::*;
+use planetary_gear::fmu::exports::*;
 
 #[test]
 fn lifecycle_of_one_hundred_steps() {

@@ -2,9 +2,9 @@
 
 mod fmi_support;
 
+use fmi2_export::abi::*;
 use fmi_support::{bits, vr, Fmu, GUID};
-use planetary_gear::fmi::abi::*;
-use planetary_gear::fmi::exports::*;
+use planetary_gear::fmu::exports::*;
 
 fn started(name: &str) -> Fmu {
     let fmu = Fmu::new(name);

@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
-use planetary_gear::fmi::variables::{vr, Causality, GUID, VARIABLES};
+use planetary_gear::fmu::variables::{vr, Causality, GUID, VARIABLES};
 
 const STEP: f64 = 0.01;
 
@@ -184,7 +184,7 @@ fn two_instances_at_once_give_identical_results() {
 /// `T_mean (1 + a sin 2πft)`.
 #[test]
 fn every_parameter_is_settable_through_the_importer() {
-    use planetary_gear::fmi::variables::{declared_range, VariableType};
+    use planetary_gear::fmu::variables::{declared_range, VariableType};
     let import = import_fmu();
     let mut instance = import
         .instantiate_cs("parameters", false, false)
@@ -207,7 +207,7 @@ fn every_parameter_is_settable_through_the_importer() {
             (_, VariableType::Integer) => {
                 // One above the start (one below it at the top of the range).
                 let start = match v.start {
-                    Some(planetary_gear::fmi::variables::Start::Integer(x)) => x,
+                    Some(planetary_gear::fmu::variables::Start::Integer(x)) => x,
                     other => panic!("{}: {other:?}", v.name),
                 };
                 let x = if start < hi as i32 {
@@ -221,7 +221,7 @@ fn every_parameter_is_settable_through_the_importer() {
             _ => {
                 // A value inside the range, close to the start so the set stays sound.
                 let start = match v.start {
-                    Some(planetary_gear::fmi::variables::Start::Real(x)) => x,
+                    Some(planetary_gear::fmu::variables::Start::Real(x)) => x,
                     other => panic!("{}: {other:?}", v.name),
                 };
                 let x = if start < hi {

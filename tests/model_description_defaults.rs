@@ -2,9 +2,9 @@
 //! defaults, every variable is mapped exactly once, and set/get refuse what FMI 2.0
 //! forbids.
 
-use planetary_gear::fmi::variables::{
-    allowed, declared_range, lookup, vr, Causality, Phase, Start, VariableErrorKind, VariableInfo,
-    VariableType, Variables, ENUMERATIONS, GUID, LOG_CATEGORIES, MODEL_DESCRIPTION,
+use planetary_gear::fmu::variables::{
+    allowed, declared_range, lookup, vr, Causality, Phase, Start, ValueStore, VariableErrorKind,
+    VariableInfo, VariableType, Variables, ENUMERATIONS, GUID, LOG_CATEGORIES, MODEL_DESCRIPTION,
     MODEL_IDENTIFIER, VARIABLES,
 };
 use planetary_gear::load::LoadInputs;
@@ -34,7 +34,7 @@ fn snapshot(vars: &Variables, outputs: &Outputs, derived: &Derived) -> Vec<f64> 
         .iter()
         .map(|v| match v.var_type {
             VariableType::Real => vars
-                .get_real(v.value_reference, Some(outputs), Some(derived))
+                .get_real_with(v.value_reference, Some(outputs), Some(derived))
                 .unwrap_or_else(|e| panic!("{e}")),
             VariableType::Integer | VariableType::Enumeration => {
                 vars.get_integer(v.value_reference)
@@ -64,7 +64,7 @@ fn every_start_value_equals_the_rust_default() {
         match start {
             Start::Real(x) => {
                 let rust = defaults
-                    .get_real(v.value_reference, None, None)
+                    .get_real_with(v.value_reference, None, None)
                     .unwrap_or_else(|e| panic!("{e}"));
                 assert_eq!(rust, x, "start of {} differs from the Rust default", v.name);
             }
@@ -245,7 +245,7 @@ fn every_parameter_and_input_round_trips_alone() {
         let (lo, hi) = (lo.unwrap_or(f64::MIN), hi.unwrap_or(f64::MAX));
         let changed = match v.var_type {
             VariableType::Real => {
-                let old = vars.get_real(r, None, None).unwrap();
+                let old = vars.get_real_with(r, None, None).unwrap();
                 // Another value inside the declared range.
                 let new = if old < hi {
                     old + (hi.min(old.abs() * 2.0 + 1.0) - old) / 2.0
@@ -254,7 +254,12 @@ fn every_parameter_and_input_round_trips_alone() {
                 };
                 assert!(new != old && (lo..=hi).contains(&new), "{}", v.name);
                 vars.set_real(r, new, Phase::Initialization).unwrap();
-                assert_eq!(vars.get_real(r, None, None).unwrap(), new, "{}", v.name);
+                assert_eq!(
+                    vars.get_real_with(r, None, None).unwrap(),
+                    new,
+                    "{}",
+                    v.name
+                );
                 new
             }
             VariableType::Integer => {
@@ -359,13 +364,13 @@ fn outputs_and_calculated_parameters_read_their_own_fields() {
     for (name, value) in expected {
         let v = by_name(name);
         let got = vars
-            .get_real(v.value_reference, Some(&o), Some(&d))
+            .get_real_with(v.value_reference, Some(&o), Some(&d))
             .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(got, value, "{name}");
     }
     // The spec's derived values arrive under their FMU names.
     let get = |name: &str| {
-        vars.get_real(by_name(name).value_reference, None, Some(&d))
+        vars.get_real_with(by_name(name).value_reference, None, Some(&d))
             .unwrap()
     };
     assert!((get("eps_sp") - 1.639).abs() < 5e-4);
@@ -379,7 +384,10 @@ fn outputs_come_from_the_model() {
     let model = GearModel::new(vars.params.clone(), vars.inputs).unwrap();
     let outputs = model.outputs(0.0, &model.initial_state(0.0));
     let derived = model.derived();
-    let get = |r| vars.get_real(r, Some(&outputs), Some(derived)).unwrap();
+    let get = |r| {
+        vars.get_real_with(r, Some(&outputs), Some(derived))
+            .unwrap()
+    };
     assert_eq!(get(vr::real::T_C), outputs.t_c);
     assert_eq!(get(vr::real::F_SP1), outputs.f_sp[0]);
     assert_eq!(get(vr::real::RATIO), derived.ratio);
@@ -505,7 +513,7 @@ fn coded_values_must_be_codes() {
 #[test]
 fn unknown_and_mistyped_value_references_are_refused() {
     let mut vars = Variables::default();
-    let err = vars.get_real(9999, None, None).unwrap_err();
+    let err = vars.get_real_with(9999, None, None).unwrap_err();
     assert_eq!(err.kind, VariableErrorKind::UnknownValueReference);
     assert_eq!(err.name(), None);
     assert!(err.to_string().contains("9999"), "{err}");
@@ -540,9 +548,11 @@ fn unknown_and_mistyped_value_references_are_refused() {
 #[test]
 fn outputs_before_the_model_exists_are_not_available() {
     let vars = Variables::default();
-    let err = vars.get_real(vr::real::X_SP1, None, None).unwrap_err();
+    let err = vars.get_real_with(vr::real::X_SP1, None, None).unwrap_err();
     assert_eq!(err.kind, VariableErrorKind::NotAvailable);
-    let err = vars.get_real(vr::real::OMEGA_N, None, None).unwrap_err();
+    let err = vars
+        .get_real_with(vr::real::OMEGA_N, None, None)
+        .unwrap_err();
     assert_eq!(err.kind, VariableErrorKind::NotAvailable);
     assert!(err.to_string().contains("omega_n"), "{err}");
 }

@@ -1,14 +1,8 @@
-//! The model-description generator of `build.rs`: the real file is accepted, broken
+//! The model-description generator (`fmi2_export::build`, run by `build.rs`): the real file is accepted, broken
 //! variants are refused with a message naming the problem, and the GUID follows the
 //! content.
 
-#[path = "../build/codegen.rs"]
-mod codegen;
-#[path = "../build/fmi_types.rs"]
-mod fmi_types;
-#[path = "../build/model_description.rs"]
-mod model_description;
-
+use fmi2_export::build::{codegen, model_description};
 use model_description::{Causality, Initial, Start, VarType, GUID_PLACEHOLDER};
 
 const SOURCE: &str = include_str!("../modelDescription/modelDescription.xml");

@@ -6,7 +6,7 @@ use std::str::FromStr;
 use fmi::fmi2::schema::{
     Causality, Fmi2ModelDescription, Initial, ScalarVariableElement, Variability,
 };
-use planetary_gear::fmi::variables::{self, VariableType, GUID, MODEL_DESCRIPTION, VARIABLES};
+use planetary_gear::fmu::variables::{self, VariableType, GUID, MODEL_DESCRIPTION, VARIABLES};
 
 fn parsed() -> Fmi2ModelDescription {
     Fmi2ModelDescription::from_str(MODEL_DESCRIPTION).unwrap_or_else(|e| panic!("{e}"))

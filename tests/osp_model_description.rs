@@ -4,7 +4,7 @@
 //! its torque as an input and gives its angular velocity as an output.
 
 use planetary_gear::cli::package::OSP_MODEL_DESCRIPTION;
-use planetary_gear::fmi::variables::{Causality, VARIABLES};
+use planetary_gear::fmu::variables::{Causality, VARIABLES};
 use quick_xml::events::Event;
 use quick_xml::Reader;
 

@@ -11,8 +11,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use planetary_gear::fmi::abi::*;
-use planetary_gear::fmi::exports::*;
+use fmi2_export::abi::*;
+use planetary_gear::fmu::exports::*;
 use planetary_gear_fuzz::{checked, fnv1a, Instance};
 
 fuzz_target!(|data: &[u8]| {

@@ -13,7 +13,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use planetary_gear::fmi::variables::vr;
+use planetary_gear::fmu::variables::vr;
 use planetary_gear_fuzz::{parameters, Instance, MAX_BUDGET};
 
 const EXTREMES: [f64; 16] = [

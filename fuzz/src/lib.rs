@@ -12,9 +12,9 @@
 
 use std::ptr;
 
-use planetary_gear::fmi::abi::*;
-use planetary_gear::fmi::exports::*;
-use planetary_gear::fmi::variables::{vr, Causality, VariableType, GUID, VARIABLES};
+use fmi2_export::abi::*;
+use planetary_gear::fmu::exports::*;
+use planetary_gear::fmu::variables::{vr, Causality, VariableType, GUID, VARIABLES};
 
 /// Largest step budget (`max_steps_per_call`) a target steps with.
 pub const MAX_BUDGET: i32 = 100_000;

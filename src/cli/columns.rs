@@ -12,7 +12,7 @@
 //!
 //! [`split`] reads such a field back (and a bare name), for input files.
 
-use crate::fmi::variables::{Causality, VariableInfo, Variables, VARIABLES};
+use crate::fmu::variables::{Causality, VariableInfo, Variables, VARIABLES};
 use crate::model::Outputs;
 
 /// The time column.
@@ -52,7 +52,7 @@ pub fn output_row(t: f64, outputs: &Outputs, row: &mut Vec<f64>) {
     row.push(t);
     row.extend(fmu_outputs().map(|v| {
         variables
-            .get_real(v.value_reference, Some(outputs), None)
+            .get_real_with(v.value_reference, Some(outputs), None)
             .expect("every output is mapped")
     }));
 }

@@ -36,15 +36,15 @@ use std::time::Instant;
 
 use crate::analysis::csv::CsvWriter;
 use crate::analysis::plot::{save_png, Labels, Panel, Points, Series};
-use crate::fmi::abi::{
+use crate::fmu::variables::{default_experiment, vr, Variables, GUID};
+use crate::load::{Region, TurbineCurve};
+use crate::model::modes::natural_frequencies;
+use crate::model::{Derived, PLANETS};
+use fmi2_export::abi::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2CallbackLogger, fmi2CoSimulation, fmi2Component,
     fmi2ComponentEnvironment, fmi2False, fmi2Real, fmi2Status, fmi2String, fmi2True, fmi2Type,
     fmi2ValueReference,
 };
-use crate::fmi::variables::{default_experiment, vr, Variables, GUID};
-use crate::load::{Region, TurbineCurve};
-use crate::model::modes::natural_frequencies;
-use crate::model::{Derived, PLANETS};
 use libloading::Library;
 
 use super::columns::{fmu_outputs, output_header};
@@ -55,7 +55,7 @@ use super::reference::communication_points;
 use super::BoxError;
 
 // The function types of `fmi2FunctionTypes.h` that are called here, in the C types of
-// `crate::fmi::abi` (the unit tests check them against the FMU's exports).
+// `fmi2_export::abi` (whose tests check them against the `fmi-sys` bindings).
 type Instantiate = unsafe extern "C" fn(
     fmi2String,
     fmi2Type,
@@ -270,7 +270,7 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
             .extract(&partial)
             .map_err(|e| format!("cannot unpack {}: {e}", fmu.display()))?;
         let description = fs::read_to_string(partial.join(MODEL_DESCRIPTION_ENTRY))?;
-        if description != crate::fmi::variables::MODEL_DESCRIPTION {
+        if description != crate::fmu::variables::MODEL_DESCRIPTION {
             return Err(format!(
                 "{} holds another model description than this executable's",
                 fmu.display()
@@ -610,7 +610,7 @@ pub fn run() -> Result<String, BoxError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::exports;
+    use crate::fmu::exports;
 
     #[test]
     fn the_function_types_are_those_of_the_exports() {

@@ -17,7 +17,7 @@
 //! `reference` keeps its regular points, so it refuses such a step
 //! ([`InputSignals::check`]).
 
-use crate::fmi::variables::{Causality, Phase, VariableInfo, VariableType, Variables};
+use crate::fmu::variables::{Causality, Phase, ValueStore, VariableInfo, VariableType, Variables};
 use crate::model::LoadSource;
 
 use super::columns::split;

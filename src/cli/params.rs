@@ -1,5 +1,5 @@
 //! `--set name=value`: FMU variables by name, through the generated variable table
-//! of the model description (`fmi::variables`), the same mapping `fmi2SetXxx` uses;
+//! of the model description (`fmu::variables`), the same mapping `fmi2SetXxx` uses;
 //! there is no second table of names.
 //!
 //! Reals take any `f64` literal (`1.2e9`), Integers a whole number, coded Integers
@@ -10,8 +10,8 @@
 //! [`SolverSettings::check`], whose error names the parameter, its value and the
 //! allowed range.
 
-use crate::fmi::variables::{
-    allowed, code, Causality, Phase, VariableInfo, VariableType, Variables, VARIABLES,
+use crate::fmu::variables::{
+    allowed, code, Causality, Phase, ValueStore, VariableInfo, VariableType, Variables, VARIABLES,
 };
 use crate::model::{Derived, Params};
 use crate::simulation::SolverSettings;
@@ -120,7 +120,7 @@ impl Config {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmi::variables::Start;
+    use crate::fmu::variables::Start;
     use crate::model::LoadSource;
     use crate::simulation::SolverKind;
 

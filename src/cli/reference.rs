@@ -32,9 +32,9 @@
 use std::fs;
 use std::path::PathBuf;
 
-use crate::fmi::instance::{same_time, Clock};
-use crate::fmi::variables::{Phase, Variables};
+use crate::fmu::variables::{Phase, Variables};
 use crate::simulation::Simulation;
+use fmi2_export::time::{same_time, Clock};
 
 use super::columns::{output_header, output_row};
 use super::common::{assignments, check_size, Assignment};

@@ -24,7 +24,7 @@
 //! otherwise, naming the parameter).
 
 use super::params::{ParamError, Params, PLANETS};
-use crate::compact::Compact;
+use fmi2_export::compact::Compact;
 
 /// Derived quantities of a validated parameter set.
 #[derive(Clone, Debug, PartialEq)]

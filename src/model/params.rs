@@ -7,7 +7,7 @@
 
 use std::fmt;
 
-use crate::compact::Compact;
+use fmi2_export::compact::Compact;
 
 /// Which load drives the stage (spec §2, FMU Enumeration `load_source`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -10,7 +10,7 @@
 use std::fmt;
 
 use super::params::ParamError;
-use crate::compact::Compact;
+use fmi2_export::compact::Compact;
 
 /// The declared `[min, max]` of the parameter `name`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -28,7 +28,7 @@ pub use rk4::Rk4;
 
 use nalgebra::SVector;
 
-use crate::compact::Compact;
+use fmi2_export::compact::Compact;
 
 /// A state or derivative vector of dimension `N`.
 pub type Vector<const N: usize> = SVector<f64, N>;

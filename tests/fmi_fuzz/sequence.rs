@@ -21,7 +21,7 @@ use std::ffi::{c_char, CString};
 use std::ptr;
 
 use fmi_sys::fmi2::*;
-use planetary_gear::fmi::variables::{vr, Causality, VariableType, GUID, VARIABLES};
+use planetary_gear::fmu::variables::{vr, Causality, VariableType, GUID, VARIABLES};
 use planetary_gear::model::ranges;
 use rand::seq::IndexedRandom;
 use rand::Rng;

@@ -3,7 +3,7 @@
 //! Integers (near the start, the extremes of `i32`, enumeration items and
 //! non-items, step budgets) and times and step sizes.
 
-use planetary_gear::fmi::variables::{Start, VariableType, VARIABLES};
+use planetary_gear::fmu::variables::{Start, VariableType, VARIABLES};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 

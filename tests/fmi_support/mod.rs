@@ -15,16 +15,16 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
 
-use planetary_gear::fmi::abi::*;
-use planetary_gear::fmi::exports::*;
-pub use planetary_gear::fmi::variables::GUID;
+use fmi2_export::abi::*;
+use planetary_gear::fmu::exports::*;
+pub use planetary_gear::fmu::variables::GUID;
 
 /// Value references, from the generated interface.
 pub mod vr {
-    pub use planetary_gear::fmi::variables::vr::integer::SEED;
+    pub use planetary_gear::fmu::variables::vr::integer::SEED;
     #[allow(unused_imports)] // not every test file uses them
-    pub use planetary_gear::fmi::variables::vr::integer::{LOAD_SOURCE, SOLVER, Z_R};
-    pub use planetary_gear::fmi::variables::vr::real::*;
+    pub use planetary_gear::fmu::variables::vr::integer::{LOAD_SOURCE, SOLVER, Z_R};
+    pub use planetary_gear::fmu::variables::vr::real::*;
     /// All outputs x_sp1 … k_rp1, K_gamma_sp, K_gamma_rp.
     pub const OUTPUTS: [u32; 22] = [
         X_SP1, X_SP2, X_SP3, X_RP1, X_RP2, X_RP3, F_SP1, F_SP2, F_SP3, F_RP1, F_RP2, F_RP3, T_C,

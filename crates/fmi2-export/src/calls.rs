@@ -1,5 +1,7 @@
-//! The exported FMI 2.0 functions: the complete common and Co-Simulation sets (34
-//! symbols) and nothing else.
+//! The FMI 2.0 functions, generic over the model: the complete common and
+//! Co-Simulation sets (34 functions). [`export_fmi2!`](crate::export_fmi2) exports
+//! each for a concrete model as the `#[no_mangle]` C symbol of the same name, and
+//! nothing else; their documentation is the contract of those symbols.
 //!
 //! Each function is one line into the boundary ([`with_instance`], or [`guard`] for
 //! the calls without an instance), which catches panics, checks the component and
@@ -19,24 +21,23 @@
 use std::ffi::CStr;
 use std::ptr;
 
-use super::abi::{
+use crate::abi::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False,
     fmi2Integer, fmi2OK, fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type,
     fmi2ValueReference,
 };
-use super::boundary::{guard, in_out, input, output, target, with_instance, Refusal};
-use super::fmu_state::{deserialize, serialize, FmuState};
-use super::instance::instantiate;
-use super::state_machine::Call;
-use super::variables::GUID;
+use crate::boundary::{guard, in_out, input, output, release, target, with_instance, Refusal};
 use crate::compact::Compact;
+use crate::fmu_state::{deserialize, serialize, FmuState};
+use crate::instantiate::instantiate;
+use crate::model::Fmi2Model;
+use crate::state_machine::Call;
 
 /// Returns `"default"`, a static string owned by the FMU (never freed).
 ///
 /// # Safety
 /// Always safe to call.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const std::os::raw::c_char {
+pub unsafe fn fmi2GetTypesPlatform() -> *const std::os::raw::c_char {
     guard(ptr::null(), || c"default".as_ptr())
 }
 
@@ -44,8 +45,7 @@ pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const std::os::raw::c_char {
 ///
 /// # Safety
 /// Always safe to call.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetVersion() -> *const std::os::raw::c_char {
+pub unsafe fn fmi2GetVersion() -> *const std::os::raw::c_char {
     guard(ptr::null(), || c"2.0".as_ptr())
 }
 
@@ -56,8 +56,7 @@ pub unsafe extern "C" fn fmi2GetVersion() -> *const std::os::raw::c_char {
 /// # Safety
 /// `c` is a live instance; `categories` is null (only if `nCategories` is 0) or
 /// points to `nCategories` valid strings.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
+pub unsafe fn fmi2SetDebugLogging<M: Fmi2Model>(
     c: fmi2Component,
     loggingOn: fmi2Boolean,
     nCategories: usize,
@@ -65,7 +64,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     let args = format_args!("loggingOn = {loggingOn}, nCategories = {nCategories}");
     unsafe {
-        with_instance(c, Call::SetDebugLogging, args, |i| {
+        with_instance::<M>(c, Call::SetDebugLogging, args, |i| {
             let names = input(categories, nCategories, "categories")?;
             let mut list = Vec::with_capacity(names.len());
             for &p in names {
@@ -89,8 +88,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 /// # Safety
 /// The strings are null or NUL-terminated; `functions` is null (no logging) or
 /// points to valid callbacks; the logger may be null.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+pub unsafe fn fmi2Instantiate<M: Fmi2Model>(
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
@@ -100,7 +98,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
     guard(ptr::null_mut(), || unsafe {
-        instantiate(
+        instantiate::<M>(
             instanceName,
             fmuType,
             fmuGUID,
@@ -117,18 +115,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
 ///
 /// # Safety
 /// `c` is null or a live instance, not used afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    unsafe { super::boundary::release(c) }
+pub unsafe fn fmi2FreeInstance<M: Fmi2Model>(c: fmi2Component) {
+    unsafe { release::<M>(c) }
 }
 
 /// Sets the start time and, if `stopTimeDefined`, the stop time: a step that would
-/// end after it is refused. The tolerance is not used (see parameter `rtol`).
+/// end after it is refused. The tolerance is not used (a model that needs one
+/// declares it as a parameter).
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
+pub unsafe fn fmi2SetupExperiment<M: Fmi2Model>(
     c: fmi2Component,
     toleranceDefined: fmi2Boolean,
     tolerance: fmi2Real,
@@ -145,7 +142,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     );
     let stop = (stopTimeDefined != fmi2False).then_some(stopTime);
     unsafe {
-        with_instance(c, Call::SetupExperiment, args, |i| {
+        with_instance::<M>(c, Call::SetupExperiment, args, |i| {
             i.setup_experiment(startTime, stop)
         })
     }
@@ -155,10 +152,9 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2EnterInitializationMode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::EnterInitializationMode, format_args!(""), |i| {
+        with_instance::<M>(c, Call::EnterInitializationMode, format_args!(""), |i| {
             i.enter_initialization_mode()
         })
     }
@@ -169,10 +165,9 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2ExitInitializationMode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::ExitInitializationMode, format_args!(""), |i| {
+        with_instance::<M>(c, Call::ExitInitializationMode, format_args!(""), |i| {
             i.exit_initialization_mode()
         })
     }
@@ -182,18 +177,16 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    unsafe { with_instance(c, Call::Terminate, format_args!(""), |i| i.terminate()) }
+pub unsafe fn fmi2Terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { with_instance::<M>(c, Call::Terminate, format_args!(""), |i| i.terminate()) }
 }
 
 /// Returns to the state instantiated with the start values.
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    unsafe { with_instance(c, Call::Reset, format_args!(""), |i| i.reset()) }
+pub unsafe fn fmi2Reset<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    unsafe { with_instance::<M>(c, Call::Reset, format_args!(""), |i| i.reset()) }
 }
 
 /// Writes the values of the `nvr` Real variables `vr` into `value` (both arrays
@@ -202,15 +195,14 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 /// # Safety
 /// `c` is a live instance; `vr` and `value` hold `nvr` elements (may be null if
 /// `nvr` is 0).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
+pub unsafe fn fmi2GetReal<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetReal, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::GetReal, format_args!("nvr = {nvr}"), |i| {
             i.get_real(input(vr, nvr, "vr")?, output(value, nvr, "value")?)
         })
     }
@@ -221,35 +213,32 @@ pub unsafe extern "C" fn fmi2GetReal(
 ///
 /// # Safety
 /// As for [`fmi2GetReal`].
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
+pub unsafe fn fmi2GetInteger<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetInteger, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::GetInteger, format_args!("nvr = {nvr}"), |i| {
             i.get_integer(input(vr, nvr, "vr")?, output(value, nvr, "value")?)
         })
     }
 }
 
 /// Writes the values of the `nvr` Boolean variables `vr` into `value` (both owned by
-/// the host, borrowed for the call). The FMU has no Boolean variables: only
-/// `nvr = 0` succeeds.
+/// the host, borrowed for the call).
 ///
 /// # Safety
 /// As for [`fmi2GetReal`].
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
+pub unsafe fn fmi2GetBoolean<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetBoolean, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::GetBoolean, format_args!("nvr = {nvr}"), |i| {
             i.get_boolean(input(vr, nvr, "vr")?, output(value, nvr, "value")?)
         })
     }
@@ -258,19 +247,18 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 /// Writes pointers to the values of the `nvr` String variables `vr` into `value`.
 /// The strings are owned by the instance and stay valid until the next
 /// fmi2GetString on it or fmi2FreeInstance, whichever comes first; the host must
-/// copy them to keep them. The FMU has no String variables: only `nvr = 0` succeeds.
+/// copy them to keep them.
 ///
 /// # Safety
 /// As for [`fmi2GetReal`].
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
+pub unsafe fn fmi2GetString<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetString, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::GetString, format_args!("nvr = {nvr}"), |i| {
             i.get_string(input(vr, nvr, "vr")?, output(value, nvr, "value")?)
         })
     }
@@ -278,21 +266,21 @@ pub unsafe extern "C" fn fmi2GetString(
 
 /// Sets the `nvr` Real variables `vr` to `value` (both borrowed for the call; the
 /// values are copied). NaN and infinite values are refused, as are parameters after
-/// initialization (all parameters are fixed). Inputs set after initialization act
-/// from the next fmi2DoStep.
+/// initialization unless they are tunable (a fixed parameter set again to its value is
+/// a no-op). Inputs set after initialization act at once on outputs with direct
+/// feedthrough and are held over the next fmi2DoStep.
 ///
 /// # Safety
 /// `c` is a live instance; `vr` and `value` hold `nvr` elements (may be null if
 /// `nvr` is 0).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
+pub unsafe fn fmi2SetReal<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::SetReal, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::SetReal, format_args!("nvr = {nvr}"), |i| {
             i.set_real(input(vr, nvr, "vr")?, input(value, nvr, "value")?)
         })
     }
@@ -303,15 +291,14 @@ pub unsafe extern "C" fn fmi2SetReal(
 ///
 /// # Safety
 /// As for [`fmi2SetReal`].
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
+pub unsafe fn fmi2SetInteger<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::SetInteger, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::SetInteger, format_args!("nvr = {nvr}"), |i| {
             i.set_integer(input(vr, nvr, "vr")?, input(value, nvr, "value")?)
         })
     }
@@ -321,15 +308,14 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ///
 /// # Safety
 /// As for [`fmi2SetReal`].
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
+pub unsafe fn fmi2SetBoolean<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::SetBoolean, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::SetBoolean, format_args!("nvr = {nvr}"), |i| {
             i.set_boolean(input(vr, nvr, "vr")?, input(value, nvr, "value")?)
         })
     }
@@ -340,15 +326,14 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ///
 /// # Safety
 /// As for [`fmi2SetReal`]; every element of `value` is a NUL-terminated string.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
+pub unsafe fn fmi2SetString<M: Fmi2Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::SetString, format_args!("nvr = {nvr}"), |i| {
+        with_instance::<M>(c, Call::SetString, format_args!("nvr = {nvr}"), |i| {
             i.set_string(input(vr, nvr, "vr")?, input(value, nvr, "value")?)
         })
     }
@@ -360,13 +345,12 @@ pub unsafe extern "C" fn fmi2SetString(
 ///
 /// # Safety
 /// `c` is a live instance; `FMUstate` points to null or to a live FMU state.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(
+pub unsafe fn fmi2GetFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetFmuState, format_args!(""), |i| {
+        with_instance::<M>(c, Call::GetFmuState, format_args!(""), |i| {
             store(in_out(FMUstate, "FMUstate")?, i.save());
             Ok(fmi2OK)
         })
@@ -377,8 +361,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 ///
 /// # Safety
 /// `*slot` is null or a live FMU state.
-unsafe fn store(slot: &mut fmi2FMUstate, state: FmuState) {
-    match unsafe { slot.cast::<FmuState>().as_mut() } {
+unsafe fn store<M: Fmi2Model>(slot: &mut fmi2FMUstate, state: FmuState<M>) {
+    match unsafe { slot.cast::<FmuState<M>>().as_mut() } {
         Some(existing) => *existing = state,
         None => *slot = Box::into_raw(Box::new(state)).cast(),
     }
@@ -388,12 +372,14 @@ unsafe fn store(slot: &mut fmi2FMUstate, state: FmuState) {
 ///
 /// # Safety
 /// `c` is a live instance; `FMUstate` is a live FMU state of this FMU.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+pub unsafe fn fmi2SetFMUstate<M: Fmi2Model>(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::SetFmuState, format_args!(""), |i| {
+        with_instance::<M>(c, Call::SetFmuState, format_args!(""), |i| {
             let saved = FMUstate
-                .cast::<FmuState>()
+                .cast::<FmuState<M>>()
                 .as_ref()
                 .ok_or_else(|| Refusal::error("FMUstate is a null pointer"))?;
             i.restore(saved)?;
@@ -408,16 +394,15 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 /// # Safety
 /// `c` is a live instance; `FMUstate` points to null or to a live FMU state, which
 /// must not be used afterwards.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(
+pub unsafe fn fmi2FreeFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::FreeFmuState, format_args!(""), |_| {
+        with_instance::<M>(c, Call::FreeFmuState, format_args!(""), |_| {
             let slot = in_out(FMUstate, "FMUstate")?;
             if !slot.is_null() {
-                drop(Box::from_raw(slot.cast::<FmuState>()));
+                drop(Box::from_raw(slot.cast::<FmuState<M>>()));
                 *slot = ptr::null_mut();
             }
             Ok(fmi2OK)
@@ -430,20 +415,19 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
 ///
 /// # Safety
 /// `c` is a live instance; `FMUstate` is a live FMU state; `size` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+pub unsafe fn fmi2SerializedFMUstateSize<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::SerializedFmuStateSize, format_args!(""), |_| {
+        with_instance::<M>(c, Call::SerializedFmuStateSize, format_args!(""), |_| {
             let saved = FMUstate
-                .cast::<FmuState>()
+                .cast::<FmuState<M>>()
                 .as_ref()
                 .ok_or_else(|| Refusal::error("FMUstate is a null pointer"))?;
             let size = target(size, "size")?;
-            size.write(serialize(saved, GUID).len());
+            size.write(serialize(saved).len());
             Ok(fmi2OK)
         })
     }
@@ -455,24 +439,23 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 /// # Safety
 /// `c` is a live instance; `FMUstate` is a live FMU state; `serializedState` holds
 /// `size` writable bytes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
+pub unsafe fn fmi2SerializeFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
     unsafe {
-        with_instance(
+        with_instance::<M>(
             c,
             Call::SerializeFmuState,
             format_args!("size = {size}"),
             |_| {
                 let saved = FMUstate
-                    .cast::<FmuState>()
+                    .cast::<FmuState<M>>()
                     .as_ref()
                     .ok_or_else(|| Refusal::error("FMUstate is a null pointer"))?;
-                let bytes = serialize(saved, GUID);
+                let bytes = serialize(saved);
                 if size != bytes.len() {
                     return Err(Refusal::error(format!(
                         "size = {size}, but the state takes {} bytes (fmi2SerializedFMUstateSize)",
@@ -497,21 +480,20 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 /// # Safety
 /// `c` is a live instance; `serializedState` holds `size` bytes; `FMUstate` points
 /// to null or to a live FMU state.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+pub unsafe fn fmi2DeSerializeFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     serializedState: *const fmi2Byte,
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        with_instance(
+        with_instance::<M>(
             c,
             Call::DeSerializeFmuState,
             format_args!("size = {size}"),
             |_| {
                 let bytes = input(serializedState.cast::<u8>(), size, "serializedState")?;
-                let state = deserialize(bytes, GUID)
+                let state = deserialize::<M>(bytes)
                     .map_err(|e| Refusal::error(format!("cannot read the state: {e}")))?;
                 store(in_out(FMUstate, "FMUstate")?, state);
                 Ok(fmi2OK)
@@ -524,8 +506,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ///
 /// # Safety
 /// `c` is a live instance; the arrays are not accessed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+pub unsafe fn fmi2GetDirectionalDerivative<M: Fmi2Model>(
     c: fmi2Component,
     _vUnknown_ref: *const fmi2ValueReference,
     nUnknown: usize,
@@ -536,7 +517,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ) -> fmi2Status {
     let args = format_args!("nUnknown = {nUnknown}, nKnown = {nKnown}");
     unsafe {
-        with_instance(c, Call::GetDirectionalDerivative, args, |_| {
+        with_instance::<M>(c, Call::GetDirectionalDerivative, args, |_| {
             Err(Refusal::error(
                 "not provided by this FMU (providesDirectionalDerivative = false)",
             ))
@@ -548,8 +529,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ///
 /// # Safety
 /// `c` is a live instance; the arrays are not accessed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+pub unsafe fn fmi2SetRealInputDerivatives<M: Fmi2Model>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
     nvr: usize,
@@ -557,7 +537,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     _value: *const fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        with_instance(
+        with_instance::<M>(
             c,
             Call::SetRealInputDerivatives,
             format_args!("nvr = {nvr}"),
@@ -574,8 +554,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ///
 /// # Safety
 /// `c` is a live instance; the arrays are not accessed.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+pub unsafe fn fmi2GetRealOutputDerivatives<M: Fmi2Model>(
     c: fmi2Component,
     _vr: *const fmi2ValueReference,
     nvr: usize,
@@ -583,7 +562,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     _value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        with_instance(
+        with_instance::<M>(
             c,
             Call::GetRealOutputDerivatives,
             format_args!("nvr = {nvr}"),
@@ -602,8 +581,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
+pub unsafe fn fmi2DoStep<M: Fmi2Model>(
     c: fmi2Component,
     currentCommunicationPoint: fmi2Real,
     communicationStepSize: fmi2Real,
@@ -616,7 +594,7 @@ pub unsafe extern "C" fn fmi2DoStep(
         Compact(communicationStepSize)
     );
     unsafe {
-        with_instance(c, Call::DoStep, args, |i| {
+        with_instance::<M>(c, Call::DoStep, args, |i| {
             i.do_step(currentCommunicationPoint, communicationStepSize)
         })
     }
@@ -626,10 +604,9 @@ pub unsafe extern "C" fn fmi2DoStep(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+pub unsafe fn fmi2CancelStep<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::CancelStep, format_args!(""), |_| {
+        with_instance::<M>(c, Call::CancelStep, format_args!(""), |_| {
             Err(Refusal::error("no asynchronous step is running"))
         })
     }
@@ -640,14 +617,13 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(
+pub unsafe fn fmi2GetStatus<M: Fmi2Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     _value: *mut fmi2Status,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetStatus, format_args!("s = {s}"), |i| {
+        with_instance::<M>(c, Call::GetStatus, format_args!("s = {s}"), |i| {
             i.get_status(s)
         })
     }
@@ -658,14 +634,13 @@ pub unsafe extern "C" fn fmi2GetStatus(
 ///
 /// # Safety
 /// `c` is a live instance; `value` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
+pub unsafe fn fmi2GetRealStatus<M: Fmi2Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetRealStatus, format_args!("s = {s}"), |i| {
+        with_instance::<M>(c, Call::GetRealStatus, format_args!("s = {s}"), |i| {
             i.get_real_status(s, target(value, "value")?)
         })
     }
@@ -675,14 +650,13 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
+pub unsafe fn fmi2GetIntegerStatus<M: Fmi2Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetIntegerStatus, format_args!("s = {s}"), |i| {
+        with_instance::<M>(c, Call::GetIntegerStatus, format_args!("s = {s}"), |i| {
             i.get_integer_status(s)
         })
     }
@@ -693,14 +667,13 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 ///
 /// # Safety
 /// `c` is a live instance; `value` is writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
+pub unsafe fn fmi2GetBooleanStatus<M: Fmi2Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetBooleanStatus, format_args!("s = {s}"), |i| {
+        with_instance::<M>(c, Call::GetBooleanStatus, format_args!("s = {s}"), |i| {
             i.get_boolean_status(s, target(value, "value")?)
         })
     }
@@ -711,114 +684,14 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 ///
 /// # Safety
 /// `c` is a live instance.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
+pub unsafe fn fmi2GetStringStatus<M: Fmi2Model>(
     c: fmi2Component,
     s: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        with_instance(c, Call::GetStringStatus, format_args!("s = {s}"), |i| {
+        with_instance::<M>(c, Call::GetStringStatus, format_args!("s = {s}"), |i| {
             i.get_string_status(s)
         })
     }
-}
-
-/// Compile-time check of every export against the bindgen types of `fmi-sys`
-/// (generated from the standard's headers); see [`super::abi`] for why the library
-/// itself does not link `fmi-sys`.
-#[cfg(test)]
-mod signatures {
-    use super::*;
-    use fmi_sys::fmi2 as sys;
-    use std::mem::{align_of, offset_of, size_of};
-
-    const _: sys::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
-    const _: sys::fmi2GetVersionTYPE = Some(fmi2GetVersion);
-    const _: sys::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
-    const _: sys::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
-    const _: sys::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
-    const _: sys::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
-    const _: sys::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
-    const _: sys::fmi2TerminateTYPE = Some(fmi2Terminate);
-    const _: sys::fmi2ResetTYPE = Some(fmi2Reset);
-    const _: sys::fmi2GetRealTYPE = Some(fmi2GetReal);
-    const _: sys::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
-    const _: sys::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
-    const _: sys::fmi2GetStringTYPE = Some(fmi2GetString);
-    const _: sys::fmi2SetRealTYPE = Some(fmi2SetReal);
-    const _: sys::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
-    const _: sys::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
-    const _: sys::fmi2SetStringTYPE = Some(fmi2SetString);
-    const _: sys::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
-    const _: sys::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
-    const _: sys::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
-    const _: sys::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
-    const _: sys::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
-    const _: sys::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
-    const _: sys::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
-    const _: sys::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
-    const _: sys::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
-    const _: sys::fmi2DoStepTYPE = Some(fmi2DoStep);
-    const _: sys::fmi2CancelStepTYPE = Some(fmi2CancelStep);
-    const _: sys::fmi2GetStatusTYPE = Some(fmi2GetStatus);
-    const _: sys::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-    const _: sys::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-    const _: sys::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-    const _: sys::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
-
-    // fmi2Instantiate differs from `sys::fmi2InstantiateTYPE` only in the nominal type
-    // of the callback struct, whose layout is checked field by field below.
-    const _: unsafe extern "C" fn(
-        sys::fmi2String,
-        sys::fmi2Type,
-        sys::fmi2String,
-        sys::fmi2String,
-        *const fmi2CallbackFunctions,
-        sys::fmi2Boolean,
-        sys::fmi2Boolean,
-    ) -> sys::fmi2Component = fmi2Instantiate;
-    type Ours = fmi2CallbackFunctions;
-    type Theirs = sys::fmi2CallbackFunctions;
-    const _: () = assert!(size_of::<Ours>() == size_of::<Theirs>());
-    const _: () = assert!(align_of::<Ours>() == align_of::<Theirs>());
-    const _: () = assert!(offset_of!(Ours, logger) == offset_of!(Theirs, logger));
-    const _: () = assert!(offset_of!(Ours, allocateMemory) == offset_of!(Theirs, allocateMemory));
-    const _: () = assert!(offset_of!(Ours, freeMemory) == offset_of!(Theirs, freeMemory));
-    const _: () = assert!(offset_of!(Ours, stepFinished) == offset_of!(Theirs, stepFinished));
-    const _: () =
-        assert!(offset_of!(Ours, componentEnvironment) == offset_of!(Theirs, componentEnvironment));
-    // The field types, through the aliases they are declared with.
-    const _: fn(
-        Ours,
-    ) -> (
-        sys::fmi2CallbackLogger,
-        sys::fmi2CallbackAllocateMemory,
-        sys::fmi2CallbackFreeMemory,
-        sys::fmi2StepFinished,
-        sys::fmi2ComponentEnvironment,
-    ) = |f| {
-        (
-            f.logger,
-            f.allocateMemory,
-            f.freeMemory,
-            f.stepFinished,
-            f.componentEnvironment,
-        )
-    };
-    // The enumeration values.
-    const _: () = assert!(
-        crate::fmi::abi::fmi2OK == sys::fmi2Status_fmi2OK
-            && crate::fmi::abi::fmi2Warning == sys::fmi2Status_fmi2Warning
-            && crate::fmi::abi::fmi2Discard == sys::fmi2Status_fmi2Discard
-            && crate::fmi::abi::fmi2Error == sys::fmi2Status_fmi2Error
-            && crate::fmi::abi::fmi2Fatal == sys::fmi2Status_fmi2Fatal
-            && crate::fmi::abi::fmi2CoSimulation == sys::fmi2Type_fmi2CoSimulation
-            && crate::fmi::abi::fmi2ModelExchange == sys::fmi2Type_fmi2ModelExchange
-            && crate::fmi::abi::fmi2DoStepStatus == sys::fmi2StatusKind_fmi2DoStepStatus
-            && crate::fmi::abi::fmi2PendingStatus == sys::fmi2StatusKind_fmi2PendingStatus
-            && crate::fmi::abi::fmi2LastSuccessfulTime
-                == sys::fmi2StatusKind_fmi2LastSuccessfulTime
-            && crate::fmi::abi::fmi2Terminated == sys::fmi2StatusKind_fmi2Terminated
-    );
 }

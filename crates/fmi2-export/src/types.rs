@@ -1,9 +1,9 @@
 //! The FMI 2.0 attribute types of a scalar variable — base type, causality,
 //! variability, initial — with their XML spellings.
 //!
-//! One definition for both sides: the build script's parser (`build/`) checks the
-//! model description with them, and the crate includes this same file in
-//! `src/fmi/variables.rs` for the generated variable table.
+//! One definition for both sides: the code generator (feature `build`) checks the
+//! model description with them, and the generated variable table
+//! ([`crate::variables`]) is written in them.
 
 /// Base type of a variable, as declared in the model description. Enumerations are
 /// read and written with the Integer functions and share their value references.

@@ -25,7 +25,7 @@
 //!
 //! The panic boundary is the last line of defence, not a way of refusing input: every
 //! value, call sequence and FMU state is validated before it is used, and the fuzzer
-//! (`tests/fmi_fuzz.rs`) checks that no panic (no fmi2Fatal) is reachable. Should one
+//! of each FMU should check that no panic (no fmi2Fatal) is reachable. Should one
 //! still happen, it is reported by the process's panic hook too (a backtrace on
 //! stderr by default); the FMU installs no hook of its own, as that would be
 //! process-global. With `RUST_BACKTRACE=1` the standard library then also keeps its
@@ -36,10 +36,11 @@ use std::fmt;
 use std::mem::MaybeUninit;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::abi::{fmi2Component, fmi2Error, fmi2Fatal, fmi2OK, fmi2Status};
-use super::instance::Instance;
-use super::logger::Category;
-use super::state_machine::{Call, State};
+use crate::abi::{fmi2Component, fmi2Discard, fmi2Error, fmi2Fatal, fmi2OK, fmi2Status};
+use crate::instance::Instance;
+use crate::logger::Category;
+use crate::model::Fmi2Model;
+use crate::state_machine::{Call, State};
 
 /// Why a call did not succeed: the status it returns and the reason, which the
 /// boundary logs prefixed with the function's name.
@@ -73,7 +74,7 @@ impl Refusal {
     /// A call answered with fmi2Discard (the status information is not available).
     pub fn discard(message: impl Into<String>) -> Refusal {
         Refusal {
-            status: super::abi::fmi2Discard,
+            status: fmi2Discard,
             message: message.into(),
             enters: None,
         }
@@ -104,17 +105,17 @@ pub fn guard<R>(fallback: R, f: impl FnOnce() -> R) -> R {
 /// `c` is null or a pointer returned by `fmi2Instantiate` and not yet passed to
 /// `fmi2FreeInstance`, and no other call on the same instance runs at the same time
 /// (FMI 2.0 §2.1.5: calls on one instance are serialised by the host).
-pub unsafe fn with_instance(
+pub unsafe fn with_instance<M: Fmi2Model>(
     c: fmi2Component,
     call: Call,
     args: fmt::Arguments<'_>,
-    body: impl FnOnce(&mut Instance) -> Outcome,
+    body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
     if c.is_null() {
         return fmi2Error;
     }
     // SAFETY: by the contract above, `c` is a live instance used by this call only.
-    let instance = unsafe { &mut *c.cast::<Instance>() };
+    let instance = unsafe { &mut *c.cast::<Instance<M>>() };
     match catch_unwind(AssertUnwindSafe(|| run(instance, call, args, body))) {
         Ok(status) => status,
         Err(payload) => {
@@ -135,11 +136,11 @@ pub unsafe fn with_instance(
     }
 }
 
-fn run(
-    instance: &mut Instance,
+fn run<M: Fmi2Model>(
+    instance: &mut Instance<M>,
     call: Call,
     args: fmt::Arguments<'_>,
-    body: impl FnOnce(&mut Instance) -> Outcome,
+    body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
     if instance.logger.is_enabled(Category::Calls) {
         let message = format!("{}({args})", call.name());
@@ -268,14 +269,14 @@ pub unsafe fn in_out<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Refusa
 /// # Safety
 /// `c` is null or a pointer returned by `fmi2Instantiate` and not yet released, and
 /// no other call on it runs at the same time; it must not be used afterwards.
-pub unsafe fn release(c: fmi2Component) {
+pub unsafe fn release<M: Fmi2Model>(c: fmi2Component) {
     if c.is_null() {
         return;
     }
     let _ = catch_unwind(|| {
         // SAFETY: by the contract, `c` came from `Box::into_raw` in fmi2Instantiate
         // and is released exactly once.
-        let instance = unsafe { Box::from_raw(c.cast::<Instance>()) };
+        let instance = unsafe { Box::from_raw(c.cast::<Instance<M>>()) };
         let message = format!("{}()", Call::FreeInstance.name());
         instance.logger.log(fmi2OK, Category::Calls, &message);
         drop(instance);

@@ -1,5 +1,4 @@
-//! Reading and checking `modelDescription/modelDescription.xml` (FMI 2.0) for the
-//! build script.
+//! Reading and checking an FMU's `modelDescription.xml` (FMI 2.0) at build time.
 //!
 //! The file is parsed with quick-xml into a small element tree, then checked against
 //! the rules of the FMI 2.0 standard that a hand-written declaration can break:
@@ -12,9 +11,8 @@
 //! variable has a description.
 //!
 //! Every refusal is an `Err` whose text starts with `error:` and names the offending
-//! variable or element. This module depends only on `quick-xml` and `sha2`, so the
-//! generator tests can include it with `#[path]` (together with `build/fmi_types.rs`,
-//! which it expects as the crate-level module `fmi_types`).
+//! variable or element. This module depends only on `quick-xml` and `sha2` (the
+//! feature `build`).
 
 use std::collections::{HashMap, HashSet};
 
@@ -42,7 +40,7 @@ const ROOT_ORDER: [&str; 9] = [
 /// Children of `ModelStructure` in schema order.
 const STRUCTURE_ORDER: [&str; 3] = ["Outputs", "Derivatives", "InitialUnknowns"];
 
-pub use crate::fmi_types::{Causality, Initial, Variability, VariableType as VarType};
+pub use crate::types::{Causality, Initial, Variability, VariableType as VarType};
 
 /// The base type named by an element of `ScalarVariable`.
 fn var_type_of(element: &str) -> Option<VarType> {
@@ -86,8 +84,7 @@ pub struct Variable {
     pub codes: Vec<Code>,
 }
 
-/// The vendor annotation tool that names the values of a coded Integer parameter.
-pub const CODES_TOOL: &str = "planetary-gear.codes";
+pub use crate::CODES_TOOL;
 
 /// A named value of a coded Integer parameter: an Integer (not an Enumeration, which
 /// some hosts ignore) whose admissible values `min..=max` each carry a name, declared in

@@ -4,7 +4,8 @@
 //! of the format `"%s"`: text that reaches the logger (instance names, parameter
 //! values, …) is never interpreted as a printf format.
 //!
-//! Categories (declared in the modelDescription's `LogCategories`):
+//! Categories (which every model description declares in `LogCategories`; the code
+//! generator checks it):
 //! `logStatusError`, `logStatusWarning`, `logStatusFatal`, `logCalls`, `logEvents`.
 //! `fmi2SetDebugLogging(loggingOn, n, categories)` switches the listed categories on
 //! or off (all of them when `n = 0`); the instance starts with all of them set to
@@ -19,8 +20,7 @@
 
 use std::ffi::{CStr, CString};
 
-use super::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2OK, fmi2Status};
-use super::variables::log_category;
+use crate::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2OK, fmi2Status};
 
 /// A log category of the FMU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,7 +33,7 @@ pub enum Category {
     StatusFatal,
     /// Every FMI function call with its arguments.
     Calls,
-    /// Solver statistics of every communication step.
+    /// Every communication step (with the model's statistics, if it keeps any).
     Events,
 }
 
@@ -50,11 +50,11 @@ impl Category {
     /// The category's name, as declared in the modelDescription.
     pub fn name(self) -> &'static str {
         match self {
-            Category::StatusError => log_category::LOG_STATUS_ERROR,
-            Category::StatusWarning => log_category::LOG_STATUS_WARNING,
-            Category::StatusFatal => log_category::LOG_STATUS_FATAL,
-            Category::Calls => log_category::LOG_CALLS,
-            Category::Events => log_category::LOG_EVENTS,
+            Category::StatusError => "logStatusError",
+            Category::StatusWarning => "logStatusWarning",
+            Category::StatusFatal => "logStatusFatal",
+            Category::Calls => "logCalls",
+            Category::Events => "logEvents",
         }
     }
 

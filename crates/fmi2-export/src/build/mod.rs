@@ -1,0 +1,56 @@
+//! The build-time code generator (feature `build`), for an FMU's `build.rs`.
+//!
+//! [`run`] reads the FMU's `modelDescription.xml` (with the GUID placeholder
+//! [`GUID_PLACEHOLDER`](model_description::GUID_PLACEHOLDER)), checks it
+//! ([`model_description`]), and writes to `OUT_DIR`:
+//! - `modelDescription.xml`: the description to package, GUID filled in;
+//! - `model_description.rs`: GUID, model identifier, value references per type
+//!   (`vr::real::NAME`), the variable table, log categories, default experiment (see
+//!   [`codegen`]), for `include!` in the FMU;
+//! - `parameter_ranges.rs`: one `DeclaredRange` constant per parameter, for
+//!   `include!` where the model defines a `DeclaredRange { name, min, max, unit }`.
+//!
+//! An inconsistent description stops the build with an `error:` message naming the
+//! problem.
+
+pub mod codegen;
+pub mod model_description;
+
+use std::path::Path;
+use std::{env, fs};
+
+/// File name of the generated Rust source in `OUT_DIR`.
+pub const RUST_FILE: &str = "model_description.rs";
+
+/// File name of the generated parameter ranges in `OUT_DIR`.
+pub const RANGES_FILE: &str = "parameter_ranges.rs";
+
+/// Runs the generator on `source` (a path relative to the package) from a build
+/// script: checks that the description's `version` is the package's version and
+/// writes the three files to `OUT_DIR`. Panics with the reason (which fails the
+/// build) on any problem.
+pub fn run(source: &str) {
+    println!("cargo:rerun-if-changed={source}");
+    let text = fs::read_to_string(source)
+        .unwrap_or_else(|err| panic!("error: cannot read {source}: {err}"));
+    let generated =
+        codegen::generate(&text).unwrap_or_else(|message| panic!("{source}: {message}"));
+    let package_version = env::var("CARGO_PKG_VERSION").unwrap_or_default();
+    if generated.description.version.as_deref() != Some(package_version.as_str()) {
+        panic!(
+            "error: {source}: version {:?} differs from the crate version {package_version:?}",
+            generated.description.version
+        );
+    }
+    let out_dir = env::var("OUT_DIR").expect("error: OUT_DIR is not set");
+    let out_dir = Path::new(&out_dir);
+    for (file, text) in [
+        (codegen::XML_FILE, &generated.xml),
+        (RUST_FILE, &generated.rust),
+        (RANGES_FILE, &generated.ranges),
+    ] {
+        let path = out_dir.join(file);
+        fs::write(&path, text)
+            .unwrap_or_else(|err| panic!("error: cannot write {}: {err}", path.display()));
+    }
+}

@@ -1,0 +1,363 @@
+//! One FMU instance: what `fmi2Instantiate` creates and `fmi2FreeInstance` releases.
+//!
+//! The instance holds the variable values, the model once initialisation has ended,
+//! the experiment's time frame, the state of the state machine and the logger. Its
+//! methods are the bodies of the FMI calls; they run behind the boundary (which has
+//! already checked the call sequence and the pointers) and answer with an
+//! [`Outcome`]. The model knows nothing of FMI beyond [`Fmi2Model`].
+//!
+//! Refusals are atomic: a set call validates every element on a copy of the values
+//! and commits only if all are accepted. No output is reported that is not finite:
+//! a parameter set whose initial outputs are not finite is refused at
+//! fmi2ExitInitializationMode, a step that would end with one fails (and is rolled
+//! back), and fmi2GetReal refuses one.
+//!
+//! Inputs set in the state stepComplete are handed to the model at once (outputs
+//! with direct feedthrough reflect them) and held over the next fmi2DoStep. The
+//! communication step itself is in [`crate::step`].
+
+use std::ffi::{CStr, CString};
+use std::mem::MaybeUninit;
+
+use crate::abi::{
+    fmi2Boolean, fmi2False, fmi2Integer, fmi2OK, fmi2Real, fmi2String, fmi2True, fmi2ValueReference,
+};
+use crate::boundary::{Outcome, Refusal};
+use crate::compact::Compact;
+use crate::logger::Logger;
+use crate::model::Fmi2Model;
+use crate::state_machine::State;
+use crate::time::Clock;
+use crate::values::ValueStore;
+use crate::variables::{Causality, Phase, VariableError, VariableErrorKind};
+
+/// One instance of the FMU of the model `M`.
+pub struct Instance<M: Fmi2Model> {
+    pub(crate) logger: Logger,
+    pub(crate) state: State,
+    pub(crate) values: M::Values,
+    /// The running model, from fmi2ExitInitializationMode on.
+    pub(crate) model: Option<M>,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    /// Current time.
+    pub(crate) clock: Clock,
+    /// End of the last successful communication step (the start time before one).
+    pub(crate) last_successful_time: f64,
+    /// The strings handed out by the last fmi2GetString.
+    strings: Vec<CString>,
+}
+
+fn refuse_variable(error: VariableError) -> Refusal {
+    Refusal::error(error.to_string())
+}
+
+/// The first output or calculated parameter (in declaration order) of `model` that
+/// is not finite, if any.
+pub(crate) fn first_non_finite_result<M: Fmi2Model>(model: &M) -> Option<(&'static str, f64)> {
+    let results = model.results();
+    <M::Values as ValueStore>::variables()
+        .iter()
+        .filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        })
+        .filter_map(|v| Some((v.name, model.result(&results, v.value_reference)?)))
+        .find(|(_, x)| !x.is_finite())
+}
+
+/// Why the outputs and calculated parameters of `model` cannot be reported, if one
+/// of them is not finite.
+pub(crate) fn non_finite_result<M: Fmi2Model>(model: &M) -> Option<String> {
+    first_non_finite_result(model).map(|(name, x)| {
+        format!(
+            "`{name}` evaluates to {} at t = {} s",
+            Compact(x),
+            Compact(model.time())
+        )
+    })
+}
+
+impl<M: Fmi2Model> Instance<M> {
+    /// A new instance in the state instantiated, with the start values.
+    pub fn new(logger: Logger) -> Instance<M> {
+        Instance {
+            logger,
+            state: State::Instantiated,
+            values: M::Values::default(),
+            model: None,
+            start_time: 0.0,
+            stop_time: None,
+            clock: Clock::at(0.0),
+            last_successful_time: 0.0,
+            strings: Vec::new(),
+        }
+    }
+
+    /// The state of the state machine.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The phase that decides which variables may be set now.
+    fn phase(&self) -> Phase {
+        match self.state {
+            State::Instantiated => Phase::Instantiated,
+            State::InitializationMode => Phase::Initialization,
+            _ => Phase::Running,
+        }
+    }
+
+    /// A model of the current values at the current time.
+    fn build_model(&self) -> Result<M, Refusal> {
+        M::build(&self.values, self.clock.now()).map_err(Refusal::error)
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&CStr]) -> Outcome {
+        self.logger
+            .set_debug_logging(on, categories)
+            .map_err(Refusal::error)?;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2SetupExperiment. The tolerance is not used: a model that needs one
+    /// declares it as a parameter.
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Outcome {
+        if !start_time.is_finite() {
+            return Err(Refusal::error(format!(
+                "startTime = {} is not finite",
+                Compact(start_time)
+            )));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(Refusal::error(format!(
+                    "stopTime = {} is not a finite time at or after startTime = {}",
+                    Compact(stop),
+                    Compact(start_time)
+                )));
+            }
+        }
+        self.start_time = start_time;
+        self.stop_time = stop_time;
+        self.clock = Clock::at(start_time);
+        self.last_successful_time = start_time;
+        Ok(fmi2OK)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.state = State::InitializationMode;
+        Ok(fmi2OK)
+    }
+
+    /// Builds the model from the values; an invalid parameter set is refused with
+    /// the model's message (the name, value and allowed range of the parameter).
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        let model = self
+            .build_model()
+            .map_err(|r| Refusal::error(format!("cannot start the simulation: {}", r.message)))?;
+        if let Some(why) = non_finite_result(&model) {
+            return Err(Refusal::error(format!(
+                "cannot start the simulation: the parameter set gives a non-finite result: {why}"
+            )));
+        }
+        self.model = Some(model);
+        self.last_successful_time = self.clock.now();
+        self.state = State::StepComplete;
+        Ok(fmi2OK)
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.state = State::Terminated;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2Reset: back to the state instantiated with the start values (the logging
+    /// settings are kept).
+    pub fn reset(&mut self) -> Outcome {
+        self.state = State::Instantiated;
+        self.values = M::Values::default();
+        self.model = None;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.clock = Clock::at(0.0);
+        self.last_successful_time = 0.0;
+        self.strings.clear();
+        Ok(fmi2OK)
+    }
+
+    /// fmi2GetReal. Outputs and calculated parameters come from the model or, in
+    /// initialisation mode (initial unknowns), from a provisional model of the
+    /// current values, built when the first of them is asked for; if the values
+    /// cannot be simulated, reading those variables is refused with the reason
+    /// (parameters and inputs can still be read).
+    pub fn get_real(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2Real>],
+    ) -> Outcome {
+        // Outputs are evaluated once per call, not once per value reference.
+        let current = self.model.as_ref().map(|m| (m, m.results()));
+        let mut provisional = None;
+        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+            let x = match self.values.get_real(r) {
+                Err(e) if e.kind == VariableErrorKind::NotAvailable => match &current {
+                    Some((model, results)) => self.read_result(e, model, results),
+                    None => match provisional.get_or_insert_with(|| {
+                        self.build_model().map(|m| {
+                            let results = m.results();
+                            (m, results)
+                        })
+                    }) {
+                        Ok((model, results)) => self.read_result(e, model, results),
+                        Err(why) => Err(Refusal::error(format!(
+                            "{e}: the current values cannot be simulated: {}",
+                            why.message
+                        ))),
+                    },
+                },
+                other => other.map_err(refuse_variable),
+            }?;
+            slot.write(x);
+        }
+        Ok(fmi2OK)
+    }
+
+    /// The output or calculated parameter of `unavailable` from the running (or
+    /// provisional) model; a non-finite value is refused.
+    fn read_result(
+        &self,
+        unavailable: VariableError,
+        model: &M,
+        results: &M::Results,
+    ) -> Result<f64, Refusal> {
+        let vr = unavailable.value_reference;
+        let x = model.result(results, vr).ok_or_else(|| {
+            refuse_variable(VariableError {
+                kind: VariableErrorKind::NotMapped,
+                ..unavailable
+            })
+        })?;
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(Refusal::error(format!(
+                "value reference {vr} evaluates to {} at t = {} s, which is not a finite                  value",
+                Compact(x),
+                Compact(model.time())
+            )))
+        }
+    }
+
+    /// Applies `set` to every (value reference, value) pair on a copy of the values
+    /// and commits the copy only if every element was accepted; the inputs then
+    /// reach the model at once.
+    fn set_all<T: Copy>(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        values: &[T],
+        set: impl Fn(&mut M::Values, fmi2ValueReference, T, Phase) -> Result<(), Refusal>,
+    ) -> Outcome {
+        let phase = self.phase();
+        let mut updated = self.values.clone();
+        for (&r, &x) in vr.iter().zip(values) {
+            set(&mut updated, r, x, phase)?;
+        }
+        self.values = updated;
+        if let Some(model) = self.model.as_mut() {
+            model.set_inputs(&self.values);
+        }
+        Ok(fmi2OK)
+    }
+
+    /// fmi2SetReal. After initialisation only inputs (and tunable parameters) can be
+    /// set; they are handed to the model at once, so that outputs with direct
+    /// feedthrough (declared in the ModelStructure) reflect them at the current
+    /// communication point, and they are held over the next step.
+    pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {
+        self.set_all(vr, value, |v, r, x, phase| {
+            v.set_real(r, x, phase).map_err(refuse_variable)
+        })
+    }
+
+    pub fn get_integer(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2Integer>],
+    ) -> Outcome {
+        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+            let x = self.values.get_integer(r).map_err(refuse_variable)?;
+            slot.write(x);
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn set_integer(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Integer]) -> Outcome {
+        self.set_all(vr, value, |v, r, x, phase| {
+            v.set_integer(r, x, phase).map_err(refuse_variable)
+        })
+    }
+
+    pub fn get_boolean(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2Boolean>],
+    ) -> Outcome {
+        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+            let x = self.values.get_boolean(r).map_err(refuse_variable)?;
+            slot.write(if x { fmi2True } else { fmi2False });
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn set_boolean(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Boolean]) -> Outcome {
+        self.set_all(vr, value, |v, r, x, phase| {
+            v.set_boolean(r, x != fmi2False, phase)
+                .map_err(refuse_variable)
+        })
+    }
+
+    /// fmi2GetString: the strings stay valid until the next fmi2GetString on this
+    /// instance, or its release.
+    pub fn get_string(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &mut [MaybeUninit<fmi2String>],
+    ) -> Outcome {
+        let mut strings = Vec::with_capacity(vr.len());
+        for &r in vr {
+            let s = self.values.get_string(r).map_err(refuse_variable)?;
+            strings.push(CString::new(s.replace('\0', "")).unwrap_or_default());
+        }
+        for (slot, s) in value.iter_mut().zip(&strings) {
+            slot.write(s.as_ptr());
+        }
+        self.strings = strings;
+        Ok(fmi2OK)
+    }
+
+    /// fmi2SetString; `value` holds NUL-terminated strings (null is refused).
+    ///
+    /// # Safety
+    /// Every non-null pointer in `value` points to a NUL-terminated string.
+    pub unsafe fn set_string(
+        &mut self,
+        vr: &[fmi2ValueReference],
+        value: &[fmi2String],
+    ) -> Outcome {
+        self.set_all(vr, value, |v, r, p, phase| {
+            if p.is_null() {
+                return Err(Refusal::error(format!(
+                    "value reference {r}: the value is a null pointer"
+                )));
+            }
+            // SAFETY: non-null, NUL-terminated by the contract.
+            let s = unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| {
+                Refusal::error(format!("value reference {r}: the value is not UTF-8"))
+            })?;
+            v.set_string(r, s, phase).map_err(refuse_variable)
+        })
+    }
+}

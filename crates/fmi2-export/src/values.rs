@@ -1,0 +1,202 @@
+//! The values a host sets — parameters and inputs — kept by the model in a
+//! [`ValueStore`].
+//!
+//! The model maps value references to its own fields (the required methods); the
+//! provided methods add what FMI 2.0 asks of a single value, the same for every FMU:
+//! a known value reference of the right type, settable with its causality and
+//! variability in the current [`Phase`], a finite Real, inside the declared
+//! `[min, max]`. The relations between parameters are the model's to judge when
+//! initialisation ends ([`crate::Fmi2Model::build`]).
+
+use std::fmt::Debug;
+
+use crate::variables::{
+    check_declared_range, lookup, settable, Causality, Phase, Start, VariableError,
+    VariableErrorKind, VariableInfo, VariableType,
+};
+
+/// The parameters and inputs of one instance, mapped to value references.
+///
+/// `Default` must give the start values of the model description
+/// ([`apply_start_values`] writes them over the model's own defaults).
+pub trait ValueStore: Clone + Debug + Default {
+    /// The generated variable table of the model description.
+    fn variables() -> &'static [VariableInfo];
+
+    /// The Real parameter or input `vr` (`None` if it is not one).
+    fn real(&self, vr: u32) -> Option<f64>;
+    /// Stores a Real parameter or input, already checked to be finite and in range.
+    /// [`VariableErrorKind::NotMapped`] if `vr` is not one.
+    fn store_real(&mut self, vr: u32, value: f64) -> Result<(), VariableErrorKind>;
+    /// The Integer (or coded Integer, or Enumeration) parameter or input `vr`.
+    fn integer(&self, vr: u32) -> Option<i32>;
+    /// Stores an Integer, already checked to be in the declared range;
+    /// [`VariableErrorKind::OutOfRange`] for a value the model cannot hold (a coded
+    /// Integer that is none of its codes), [`VariableErrorKind::NotMapped`] if `vr`
+    /// is not one.
+    fn store_integer(&mut self, vr: u32, value: i32) -> Result<(), VariableErrorKind>;
+    /// The Boolean parameter or input `vr` (none by default).
+    fn boolean(&self, _vr: u32) -> Option<bool> {
+        None
+    }
+    /// Stores a Boolean (none by default).
+    fn store_boolean(&mut self, _vr: u32, _value: bool) -> Result<(), VariableErrorKind> {
+        Err(VariableErrorKind::NotMapped)
+    }
+    /// The String parameter or input `vr` (none by default).
+    fn string(&self, _vr: u32) -> Option<&str> {
+        None
+    }
+    /// Stores a String (none by default).
+    fn store_string(&mut self, _vr: u32, _value: &str) -> Result<(), VariableErrorKind> {
+        Err(VariableErrorKind::NotMapped)
+    }
+
+    /// Sets a Real parameter or input in `phase`.
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), VariableError> {
+        let access = VariableType::Real;
+        let unchanged = |s: &Self| s.real(vr).is_some_and(|x| x.to_bits() == value.to_bits());
+        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+            return Ok(());
+        };
+        let stored = if value.is_finite() {
+            check_declared_range(v, value).and_then(|()| self.store_real(vr, value))
+        } else {
+            Err(VariableErrorKind::NotFinite { value })
+        };
+        stored.map_err(|kind| VariableError::new(v, access, kind))
+    }
+
+    /// Sets an Integer parameter or input in `phase`.
+    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), VariableError> {
+        let access = VariableType::Integer;
+        let unchanged = |s: &Self| s.integer(vr) == Some(value);
+        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+            return Ok(());
+        };
+        let stored = if v.var_type == VariableType::Integer {
+            check_declared_range(v, f64::from(value)).and_then(|()| self.store_integer(vr, value))
+        } else {
+            Err(VariableErrorKind::NotMapped)
+        };
+        stored.map_err(|kind| VariableError::new(v, access, kind))
+    }
+
+    /// Sets a Boolean parameter or input in `phase`.
+    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), VariableError> {
+        let access = VariableType::Boolean;
+        let unchanged = |s: &Self| s.boolean(vr) == Some(value);
+        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+            return Ok(());
+        };
+        self.store_boolean(vr, value)
+            .map_err(|kind| VariableError::new(v, access, kind))
+    }
+
+    /// Sets a String parameter or input in `phase`.
+    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), VariableError> {
+        let access = VariableType::String;
+        let unchanged = |s: &Self| s.string(vr) == Some(value);
+        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+            return Ok(());
+        };
+        self.store_string(vr, value)
+            .map_err(|kind| VariableError::new(v, access, kind))
+    }
+
+    /// Reads a Real parameter or input; an output or calculated parameter is
+    /// [`VariableErrorKind::NotAvailable`] here (the model computes those).
+    fn get_real(&self, vr: u32) -> Result<f64, VariableError> {
+        get(self, VariableType::Real, vr, Self::real)
+    }
+
+    /// Reads an Integer (a coded one as its code).
+    fn get_integer(&self, vr: u32) -> Result<i32, VariableError> {
+        get(self, VariableType::Integer, vr, Self::integer)
+    }
+
+    /// Reads a Boolean.
+    fn get_boolean(&self, vr: u32) -> Result<bool, VariableError> {
+        get(self, VariableType::Boolean, vr, Self::boolean)
+    }
+
+    /// Reads a String.
+    fn get_string(&self, vr: u32) -> Result<&str, VariableError> {
+        let v = lookup(Self::variables(), VariableType::String, vr)?;
+        self.string(vr).ok_or_else(|| {
+            VariableError::new(v, VariableType::String, VariableErrorKind::NotMapped)
+        })
+    }
+
+    /// The first Real parameter or input (in declaration order) whose value is not
+    /// finite, if any (only a deserialized state can hold one).
+    fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        Self::variables()
+            .iter()
+            .filter(|v| v.var_type == VariableType::Real)
+            .filter_map(|v| Some((v.name, self.real(v.value_reference)?)))
+            .find(|(_, x)| !x.is_finite())
+    }
+}
+
+/// Writes every start value of the model description into `values`, over the
+/// model's own defaults (for [`ValueStore`]'s `Default`).
+///
+/// The generator guarantees typed, finite starts inside their ranges; in a debug
+/// build a start the store does not map panics here (at `Default`, never at the C
+/// boundary, which the tests of each FMU reach first).
+pub fn apply_start_values<V: ValueStore>(values: &mut V) {
+    for v in V::variables() {
+        let stored = match v.start {
+            Some(Start::Real(x)) => values.store_real(v.value_reference, x),
+            Some(Start::Integer(x)) => values.store_integer(v.value_reference, x),
+            Some(Start::Boolean(x)) => values.store_boolean(v.value_reference, x),
+            Some(Start::String(x)) => values.store_string(v.value_reference, x),
+            None => Ok(()),
+        };
+        debug_assert!(stored.is_ok(), "start value of {} not applied", v.name);
+    }
+}
+
+/// The variable for a set in `phase`: `Some` if it may be set then, `None` for a
+/// fixed parameter set again, after initialisation, to the value it already has — a
+/// no-op, so that hosts that send every start value before each step (the FMU
+/// Compliance Checker with an input file) can still set parameters before
+/// initialisation. Any other value stays refused.
+fn for_set<V: ValueStore>(
+    values: &V,
+    access: VariableType,
+    vr: u32,
+    phase: Phase,
+    unchanged: impl FnOnce(&V) -> bool,
+) -> Result<Option<&'static VariableInfo>, VariableError> {
+    let v = lookup(V::variables(), access, vr)?;
+    if settable(v, phase) {
+        return Ok(Some(v));
+    }
+    if phase == Phase::Running && v.causality == Causality::Parameter && unchanged(values) {
+        return Ok(None);
+    }
+    Err(VariableError::new(
+        v,
+        access,
+        VariableErrorKind::NotSettable { phase },
+    ))
+}
+
+fn get<V: ValueStore, T>(
+    values: &V,
+    access: VariableType,
+    vr: u32,
+    read: impl FnOnce(&V, u32) -> Option<T>,
+) -> Result<T, VariableError> {
+    let v = lookup(V::variables(), access, vr)?;
+    let kind = match v.causality {
+        Causality::Output | Causality::CalculatedParameter => VariableErrorKind::NotAvailable,
+        _ => match read(values, vr) {
+            Some(x) => return Ok(x),
+            None => VariableErrorKind::NotMapped,
+        },
+    };
+    Err(VariableError::new(v, access, kind))
+}

@@ -1,0 +1,337 @@
+//! The FMU's variables, declared once in `modelDescription/modelDescription.xml`.
+//!
+//! The build script (`fmi2_export::build`) checks that file and generates what is
+//! included here: [`GUID`], [`MODEL_IDENTIFIER`], [`MODEL_DESCRIPTION`] (the XML to
+//! package), the value references per type in [`vr`] (`vr::real::K_SP`,
+//! `vr::integer::Z_S`, `vr::integer::LOAD_SOURCE`, …), the table [`VARIABLES`] (with
+//! each parameter's declared `min`/`max` and the named [`Code`]s of the coded Integers
+//! `load_source` and `solver`), the enumeration types [`ENUMERATIONS`] (none are
+//! declared: some hosts ignore Enumeration variables), the log categories
+//! ([`LOG_CATEGORIES`], [`log_category`]) and the [`default_experiment`].
+//!
+//! Below is the only mapping between value references and the core's structures:
+//! [`Variables`] holds the parameters, solver settings and inputs (starting from the
+//! XML start values) as the FMU's [`ValueStore`], and reads outputs and calculated
+//! parameters from the core's [`Outputs`] and [`Derived`]. The store's provided
+//! methods check what FMI 2.0 asks of a single value — known value reference of the
+//! right type, settable with its causality and variability in the current [`Phase`],
+//! finite Real, inside the declared `[min, max]` — and [`Derived::new`] and
+//! [`SolverSettings::check`] judge the complete set (the same declared ranges, plus
+//! the relations between parameters) when initialisation ends.
+
+pub use fmi2_export::variables::{
+    allowed, code, declared_range, Phase, VariableError, VariableErrorKind,
+};
+pub use fmi2_export::ValueStore;
+
+use crate::load::LoadInputs;
+use crate::model::{Derived, LoadSource, Outputs, Params};
+use crate::simulation::{SolverKind, SolverSettings};
+
+include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
+
+/// Parameters, solver settings and inputs of one instance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variables {
+    pub params: Params,
+    pub settings: SolverSettings,
+    pub inputs: LoadInputs,
+}
+
+impl Default for Variables {
+    /// The start values of the model description.
+    fn default() -> Self {
+        let mut variables = Variables {
+            params: Params::default(),
+            settings: SolverSettings::default(),
+            inputs: LoadInputs::default(),
+        };
+        fmi2_export::values::apply_start_values(&mut variables);
+        variables
+    }
+}
+
+/// Maps value references of one type to fields of [`Variables`], once, for both
+/// reading and writing.
+macro_rules! field_map {
+    ($read:ident, $write:ident, $ty:ty, $module:ident {
+        $($vr:ident => $($field:ident).+ $([$index:literal])?;)*
+    }) => {
+        impl Variables {
+            fn $read(&self, value_reference: u32) -> Option<$ty> {
+                match value_reference {
+                    $(vr::$module::$vr => Some(self $(.$field)+ $([$index])?),)*
+                    _ => None,
+                }
+            }
+
+            fn $write(&mut self, value_reference: u32) -> Option<&mut $ty> {
+                match value_reference {
+                    $(vr::$module::$vr => Some(&mut self $(.$field)+ $([$index])?),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+field_map!(real_field, real_field_mut, f64, real {
+    MODULE => params.module;
+    PRESSURE_ANGLE => params.pressure_angle;
+    J_S => params.j_s;
+    J_P => params.j_p;
+    J_C => params.j_c;
+    M_P => params.m_p;
+    K_SP => params.k_sp;
+    KI => params.ki;
+    K_FLUCT => params.k_fluct;
+    ZETA => params.zeta;
+    B_SP => params.b_sp;
+    B_RP => params.b_rp;
+    E_SP => params.e_sp;
+    E_RP => params.e_rp;
+    GAMMA_RS => params.gamma_rs;
+    WEIBULL_K => params.weibull_k;
+    WEIBULL_C => params.weibull_c;
+    WIND_SAMPLE_PERIOD => params.wind_sample_period;
+    RHO => params.rho;
+    R => params.rotor_radius;
+    CP => params.cp;
+    P_RATED => params.p_rated;
+    OMEGA_RATED => params.omega_rated;
+    V_CUT_IN => params.v_cut_in;
+    V_CUT_OUT => params.v_cut_out;
+    T_MEAN => params.t_mean;
+    CYCLIC_AMPLITUDE => params.cyclic_amplitude;
+    CYCLIC_FREQUENCY => params.cyclic_frequency;
+    OMEGA_CONST => params.omega_const;
+    RTOL => settings.rtol;
+    MAX_STEP => settings.max_step;
+    RK4_STEP => settings.rk4_step;
+    T_IN => inputs.t_in;
+    OMEGA_IN => inputs.omega_in;
+    V_WIND => inputs.v_wind;
+    T_GEN => inputs.t_gen;
+    E_POS1 => params.e_pos[0];
+    E_POS2 => params.e_pos[1];
+    E_POS3 => params.e_pos[2];
+});
+
+field_map!(integer_field, integer_field_mut, i32, integer {
+    Z_S => params.z_s;
+    Z_P => params.z_p;
+    Z_R => params.z_r;
+    HARMONICS => params.harmonics;
+    SEED => params.seed;
+    MAX_STEPS_PER_CALL => settings.max_steps_per_call;
+});
+
+/// An output from the core's [`Outputs`].
+pub(super) fn output(outputs: &Outputs, value_reference: u32) -> Option<f64> {
+    use vr::real as r;
+    Some(match value_reference {
+        r::X_SP1 => outputs.x_sp[0],
+        r::X_SP2 => outputs.x_sp[1],
+        r::X_SP3 => outputs.x_sp[2],
+        r::X_RP1 => outputs.x_rp[0],
+        r::X_RP2 => outputs.x_rp[1],
+        r::X_RP3 => outputs.x_rp[2],
+        r::F_SP1 => outputs.f_sp[0],
+        r::F_SP2 => outputs.f_sp[1],
+        r::F_SP3 => outputs.f_sp[2],
+        r::F_RP1 => outputs.f_rp[0],
+        r::F_RP2 => outputs.f_rp[1],
+        r::F_RP3 => outputs.f_rp[2],
+        r::T_C => outputs.t_c,
+        r::T_S => outputs.t_s,
+        r::OMEGA_C => outputs.omega_c,
+        r::OMEGA_S => outputs.omega_s,
+        r::V => outputs.v,
+        r::F_MESH => outputs.f_mesh,
+        r::K_SP1 => outputs.k_sp1,
+        r::K_RP1 => outputs.k_rp1,
+        r::K_GAMMA_SP => outputs.k_gamma_sp,
+        r::K_GAMMA_RP => outputs.k_gamma_rp,
+        _ => return None,
+    })
+}
+
+/// A calculated parameter from the core's [`Derived`].
+pub(super) fn calculated(derived: &Derived, value_reference: u32) -> Option<f64> {
+    use vr::real as r;
+    Some(match value_reference {
+        r::EPS_SP => derived.eps_sp,
+        r::EPS_RP => derived.eps_rp,
+        r::RATIO => derived.ratio,
+        r::T_RATED => derived.t_rated,
+        r::V_RATED => derived.v_rated,
+        r::OMEGA_N => derived.omega_n,
+        r::F_MESH_RATED => derived.rated_mesh_force,
+        r::C_SP => derived.c_sp,
+        r::C_RP => derived.c_rp,
+        r::I_C => derived.i_c,
+        _ => return None,
+    })
+}
+
+impl Variables {
+    /// The coded Integers, whose core fields are Rust enums.
+    fn coded_field(&self, value_reference: u32) -> Option<i32> {
+        match value_reference {
+            vr::integer::LOAD_SOURCE => Some(self.params.load_source as i32),
+            vr::integer::SOLVER => Some(self.settings.kind as i32),
+            _ => None,
+        }
+    }
+
+    /// Stores a coded Integer; `None` if the value reference is not coded, `Some(false)`
+    /// if the core's enum has no such value.
+    fn store_coded_field(&mut self, value_reference: u32, value: i32) -> Option<bool> {
+        match value_reference {
+            vr::integer::LOAD_SOURCE => Some(match LoadSource::from_value(value) {
+                Some(source) => {
+                    self.params.load_source = source;
+                    true
+                }
+                None => false,
+            }),
+            vr::integer::SOLVER => Some(match SolverKind::from_value(value) {
+                Some(kind) => {
+                    self.settings.kind = kind;
+                    true
+                }
+                None => false,
+            }),
+            _ => None,
+        }
+    }
+
+    /// Reads a Real as the FMU does: parameters and inputs from `self`, outputs from
+    /// `outputs`, calculated parameters from `derived` (`None` while the core cannot
+    /// provide them yet, which is reported as [`VariableErrorKind::NotAvailable`]).
+    pub fn get_real_with(
+        &self,
+        value_reference: u32,
+        outputs: Option<&Outputs>,
+        derived: Option<&Derived>,
+    ) -> Result<f64, VariableError> {
+        match self.get_real(value_reference) {
+            Err(e) if e.kind == VariableErrorKind::NotAvailable => {
+                let value = match e.variable.map(|v| v.causality) {
+                    Some(Causality::Output) => outputs.map(|o| output(o, value_reference)),
+                    _ => derived.map(|d| calculated(d, value_reference)),
+                };
+                match value {
+                    None => Err(e),
+                    Some(x) => x.ok_or(VariableError {
+                        kind: VariableErrorKind::NotMapped,
+                        ..e
+                    }),
+                }
+            }
+            other => other,
+        }
+    }
+}
+
+/// The variable of this FMU accessed by the `access` functions with value reference
+/// `value_reference` (see `fmi2_export::variables::lookup`).
+pub fn lookup(
+    access: VariableType,
+    value_reference: u32,
+) -> Result<&'static VariableInfo, VariableError> {
+    fmi2_export::variables::lookup(VARIABLES, access, value_reference)
+}
+
+impl ValueStore for Variables {
+    fn variables() -> &'static [VariableInfo] {
+        VARIABLES
+    }
+
+    fn real(&self, vr: u32) -> Option<f64> {
+        self.real_field(vr)
+    }
+
+    fn store_real(&mut self, vr: u32, value: f64) -> Result<(), VariableErrorKind> {
+        let field = self
+            .real_field_mut(vr)
+            .ok_or(VariableErrorKind::NotMapped)?;
+        *field = value;
+        Ok(())
+    }
+
+    fn integer(&self, vr: u32) -> Option<i32> {
+        self.coded_field(vr).or_else(|| self.integer_field(vr))
+    }
+
+    fn store_integer(&mut self, vr: u32, value: i32) -> Result<(), VariableErrorKind> {
+        match self.store_coded_field(vr, value) {
+            Some(true) => Ok(()),
+            Some(false) => Err(VariableErrorKind::OutOfRange {
+                value: value.into(),
+            }),
+            None => {
+                let field = self
+                    .integer_field_mut(vr)
+                    .ok_or(VariableErrorKind::NotMapped)?;
+                *field = value;
+                Ok(())
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The model refuses every value outside a declared range by itself (for users of
+    /// the crate who build `Params` without the FMI layer): each field is written
+    /// directly, past the set's own check, and the whole-set validation must name it.
+    #[test]
+    fn the_model_enforces_every_declared_range() {
+        let mut checked = 0;
+        for v in VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            let (Some(lo), Some(hi)) = declared_range(v) else {
+                panic!("{} declares no range", v.name)
+            };
+            if !v.codes.is_empty() {
+                continue; // a core enum cannot hold a value outside its codes
+            }
+            let integer = v.var_type == VariableType::Integer;
+            let margin = |x: f64| {
+                if integer {
+                    1.0
+                } else {
+                    x.abs().max(1.0) * 1e-6
+                }
+            };
+            for bad in [lo - margin(lo), hi + margin(hi)] {
+                if integer && bad > f64::from(i32::MAX) {
+                    continue; // `seed` spans every non-negative i32
+                }
+                let mut vars = Variables::default();
+                let r = v.value_reference;
+                if let Some(field) = vars.real_field_mut(r) {
+                    *field = bad;
+                } else if let Some(field) = vars.integer_field_mut(r) {
+                    *field = bad as i32;
+                } else {
+                    panic!("{} is not mapped", v.name);
+                }
+                let refused = vars
+                    .settings
+                    .check()
+                    .and_then(|()| Derived::new(&vars.params).map(|_| ()))
+                    .expect_err(v.name);
+                assert_eq!(refused.name, v.name, "{refused}");
+                assert!(refused.allowed.contains("range ["), "{refused}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 2 * 41 - 1);
+    }
+}
