@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The whole test suite: Rust unit and integration tests, then the FMU checked by real
-# FMI hosts (fmpy, libcosimpy) in Python.
+# The whole test suite: Rust unit and integration tests of the workspace (the FMU and
+# the crate fmi2-export), then the FMU checked by real FMI hosts (fmpy, libcosimpy)
+# in Python.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
-cargo test --release
+cargo test --release --workspace
 cargo run --release --quiet -- fmu
 # -s: the tests print the wall time of the default experiment in fmpy.
 .venv/bin/python -m pytest -q -s tests/python
