@@ -3,9 +3,9 @@
 //!
 //! What the FMU does, and so what this does:
 //! - variables start at the model description's start values; `--source` and `--set`
-//!   go through [`Variables::set_integer`] / [`Variables::set_real`] and the generated
-//!   [`VARIABLES`] table (no second table of names), as `fmi2SetXxx` before
-//!   initialisation would;
+//!   go through `ValueStore::set_integer` / `ValueStore::set_real` of [`Variables`]
+//!   and the generated [`VARIABLES`] table (no second table of names), as
+//!   `fmi2SetXxx` before initialisation would;
 //! - the inputs that apply at the start time are set before the simulation is built
 //!   (a host sets them during initialisation mode; `fmi2ExitInitializationMode` builds
 //!   the simulation in the quasi-static equilibrium of the initial load);

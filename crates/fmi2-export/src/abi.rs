@@ -6,9 +6,10 @@
 //! the `#[no_mangle]` function `callback_log` (the glue of its importer-side logger),
 //! and every `#[no_mangle]` function of a linked crate is exported from a `cdylib`, so
 //! the FMU would export a symbol outside the fmi2 function set. Equality with the
-//! `fmi-sys` definitions is checked at compile time by the unit tests of
-//! [`super::exports`] (function signatures against the `fmi2…TYPE` aliases, the layout
-//! of [`fmi2CallbackFunctions`] field by field).
+//! `fmi-sys` definitions is checked at compile time by the crate's test
+//! `tests/first_order_lag.rs` on the exports of a toy model (function signatures
+//! against the `fmi2…TYPE` aliases, the layout of [`fmi2CallbackFunctions`] field by
+//! field).
 
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 

@@ -3,7 +3,7 @@
 
 /// Relative tolerance when comparing communication points.
 pub const TIME_RTOL: f64 = 1e-9;
-/// Absolute tolerance when comparing communication points [s].
+/// Absolute tolerance when comparing communication points, in seconds.
 pub const TIME_ATOL: f64 = 1e-12;
 
 /// Whether two instants are the same communication point.

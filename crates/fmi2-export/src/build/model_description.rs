@@ -88,7 +88,7 @@ pub use crate::CODES_TOOL;
 
 /// A named value of a coded Integer parameter: an Integer (not an Enumeration, which
 /// some hosts ignore) whose admissible values `min..=max` each carry a name, declared in
-/// the model description's vendor annotation [`CODES_TOOL`] (see [`code_lists`]; some
+/// the model description's vendor annotation [`CODES_TOOL`] (see `code_lists`; some
 /// importers refuse annotations inside a `ScalarVariable`) and repeated as
 /// `value = name` in the variable's description, so that every host shows them.
 #[derive(Clone, Debug, PartialEq)]
