@@ -171,28 +171,7 @@ impl Default for Params {
     }
 }
 
-/// A parameter outside its allowed range.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    /// FMU name of the parameter (or of the first of a violated relation).
-    pub name: &'static str,
-    /// Its value, formatted.
-    pub value: String,
-    /// The allowed range or relation, in words.
-    pub allowed: String,
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid parameter {} = {}: allowed {}",
-            self.name, self.value, self.allowed
-        )
-    }
-}
-
-impl std::error::Error for ParamError {}
+pub use fmi2_export::params::ParamError;
 
 fn refuse(name: &'static str, value: impl fmt::Display, allowed: impl Into<String>) -> ParamError {
     ParamError {

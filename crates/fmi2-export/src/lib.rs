@@ -18,6 +18,7 @@
 //! - [`variables`], [`values`]: the generated variable table and the rules for one
 //!   value;
 //! - [`calls`], [`export_fmi2!`]: the bodies of the 34 functions and their export;
+//! - [`params`]: declared parameter ranges and the error naming a refused parameter;
 //! - [`compact`], [`time`]: compact numbers in messages; communication-point times;
 //! - `build` (feature `build`): the code generator an FMU's `build.rs` runs on its
 //!   `modelDescription.xml` (value references, variable table, GUID, declared ranges);
@@ -41,6 +42,7 @@ pub mod logger;
 pub mod model;
 #[cfg(feature = "package")]
 pub mod package;
+pub mod params;
 pub mod state_machine;
 pub mod step;
 pub mod time;

@@ -7,8 +7,10 @@
 //! - `model_description.rs`: GUID, model identifier, value references per type
 //!   (`vr::real::NAME`), the variable table, log categories, default experiment (see
 //!   [`codegen`]), for `include!` in the FMU;
-//! - `parameter_ranges.rs`: one `DeclaredRange` constant per parameter, for
-//!   `include!` where the model defines a `DeclaredRange { name, min, max, unit }`.
+//! - `parameter_ranges.rs`: one [`DeclaredRange`](crate::params::DeclaredRange)
+//!   constant per parameter (named like its value reference), for `include!` in a
+//!   module of the model where `DeclaredRange` is in scope; the model checks its
+//!   parameters with them.
 //!
 //! An inconsistent description stops the build with an `error:` message naming the
 //! problem.
