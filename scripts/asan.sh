@@ -9,7 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 sequences="${1:-20000}"
 triple="$(rustc -vV | sed -n 's/^host: //p')"
-export RUSTFLAGS="-Zsanitizer=address"
+# -rdynamic: the test executable carries the ASan runtime and must export it to the
+# instrumented library it loads with dlopen (else: undefined symbol __asan_…).
+export RUSTFLAGS="-Zsanitizer=address -Clink-arg=-rdynamic"
 export CARGO_TARGET_DIR=target/asan
 cargo +nightly build --release --lib --target "$triple"
 library="$PWD/target/asan/$triple/release/libplanetary_gear.so"
