@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite: Rust unit and integration tests, then the FMU checked by real
-# FMI hosts (fmpy, libcosimpy) in Python.
+# The whole test suite: Rust unit and integration tests of the workspace (the FMU and
+# the crate fmi2-export), then the FMU checked by real FMI hosts (fmpy, libcosimpy)
+# in Python.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
