@@ -12,215 +12,20 @@
 //! overhead in % (target ≤ 5 %), and the time of one `fmi2GetReal` of all outputs.
 //! As a check, the outputs after the last step must be bit-identical.
 //!
-//! Host assumptions as in the default experiment: the library outlives the function
-//! pointers taken from it (both live in [`Fmu`]); the non-variadic logger is
-//! transmuted to the variadic `fmi2CallbackLogger`, which is ABI-compatible on
-//! x86-64 System V because the FMU logs with the format `"%s"` and exactly one
-//! `const char*` argument; each instance is freed exactly once.
+//! The host is `support/fmu_host.rs` (its assumptions are stated there).
 
-use std::ffi::{c_char, CStr, CString};
-use std::fs::{self, File};
-use std::io::Read;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+#[path = "support/fmu_host.rs"]
+mod fmu_host;
+
 use std::time::Instant;
 
-use fmi_sys::fmi2::{
-    fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2ComponentEnvironment,
-    fmi2DoStepTYPE, fmi2EnterInitializationModeTYPE, fmi2ExitInitializationModeTYPE,
-    fmi2FreeInstanceTYPE, fmi2GetRealTYPE, fmi2InstantiateTYPE, fmi2SetupExperimentTYPE,
-    fmi2Status, fmi2String, fmi2Type_fmi2CoSimulation,
-};
-use libloading::Library;
-use planetary_gear::fmu::variables::{Causality, Variables, GUID, MODEL_IDENTIFIER, VARIABLES};
+use fmu_host::{packaged_binary, Fmu, Instance};
+use planetary_gear::fmu::variables::{Causality, Variables, VARIABLES};
 use planetary_gear::simulation::Simulation;
 
 const STEP: f64 = 1e-3;
 const STEPS: usize = 2000;
 const RUNS: usize = 7;
-
-/// The bare function type of the `Option<fn>` aliases of `fmi-sys`.
-trait Nullable {
-    type Fn: Copy;
-}
-
-impl<F: Copy> Nullable for Option<F> {
-    type Fn = F;
-}
-
-type Func<T> = <T as Nullable>::Fn;
-
-/// The FMU's functions used here and the library they come from (dropped last).
-struct Fmu {
-    instantiate: Func<fmi2InstantiateTYPE>,
-    setup_experiment: Func<fmi2SetupExperimentTYPE>,
-    enter_initialization_mode: Func<fmi2EnterInitializationModeTYPE>,
-    exit_initialization_mode: Func<fmi2ExitInitializationModeTYPE>,
-    do_step: Func<fmi2DoStepTYPE>,
-    get_real: Func<fmi2GetRealTYPE>,
-    free_instance: Func<fmi2FreeInstanceTYPE>,
-    _library: Library,
-}
-
-unsafe fn symbol<T: Copy>(library: &Library, name: &str) -> T {
-    let c_name = format!("{name}\0");
-    // SAFETY: the caller states the type (that of the standard's header).
-    *unsafe { library.get::<T>(c_name.as_bytes()) }.unwrap_or_else(|e| panic!("{name}: {e}"))
-}
-
-impl Fmu {
-    /// Loads the FMU binary.
-    ///
-    /// # Safety
-    /// `path` is an FMI 2.0 Co-Simulation binary.
-    unsafe fn load(path: &Path) -> Fmu {
-        // SAFETY: by the contract; the symbols have the standard's types.
-        unsafe {
-            let library = Library::new(path).expect("load the FMU binary");
-            Fmu {
-                instantiate: symbol(&library, "fmi2Instantiate"),
-                setup_experiment: symbol(&library, "fmi2SetupExperiment"),
-                enter_initialization_mode: symbol(&library, "fmi2EnterInitializationMode"),
-                exit_initialization_mode: symbol(&library, "fmi2ExitInitializationMode"),
-                do_step: symbol(&library, "fmi2DoStep"),
-                get_real: symbol(&library, "fmi2GetReal"),
-                free_instance: symbol(&library, "fmi2FreeInstance"),
-                _library: library,
-            }
-        }
-    }
-}
-
-/// The logger, non-variadic (see the module docs).
-unsafe extern "C" fn log_message(
-    _environment: fmi2ComponentEnvironment,
-    _instance: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    format: fmi2String,
-    argument: *const c_char,
-) {
-    // SAFETY: the FMU passes NUL-terminated strings; the argument is read only with
-    // the format "%s".
-    unsafe {
-        let format = CStr::from_ptr(format).to_string_lossy();
-        let message = if format == "%s" && !argument.is_null() {
-            CStr::from_ptr(argument).to_string_lossy()
-        } else {
-            format
-        };
-        eprintln!("FMU log (status {status}): {message}");
-    }
-}
-
-/// An initialised instance at t = 0, freed on drop.
-struct Instance<'a> {
-    fmu: &'a Fmu,
-    component: fmi2Component,
-    _callbacks: Box<fmi2CallbackFunctions>,
-}
-
-impl<'a> Instance<'a> {
-    fn new(fmu: &'a Fmu, stop: f64) -> Instance<'a> {
-        type Plain = unsafe extern "C" fn(
-            fmi2ComponentEnvironment,
-            fmi2String,
-            fmi2Status,
-            fmi2String,
-            fmi2String,
-            *const c_char,
-        );
-        let plain: Plain = log_message;
-        // SAFETY: ABI-compatible for the FMU's calls (see the module docs).
-        let logger = unsafe { std::mem::transmute::<Plain, Func<fmi2CallbackLogger>>(plain) };
-        let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: Some(logger),
-            allocateMemory: Some(libc::calloc),
-            freeMemory: Some(libc::free),
-            stepFinished: None,
-            componentEnvironment: std::ptr::null_mut(),
-        });
-        let guid = CString::new(GUID).unwrap();
-        // SAFETY: valid strings and callbacks that outlive the instance.
-        let component = unsafe {
-            (fmu.instantiate)(
-                c"bench".as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                c"".as_ptr(),
-                &*callbacks,
-                0,
-                0,
-            )
-        };
-        assert!(!component.is_null(), "fmi2Instantiate failed");
-        // SAFETY: a live component.
-        unsafe {
-            assert_eq!((fmu.setup_experiment)(component, 0, 0.0, 0.0, 1, stop), 0);
-            assert_eq!((fmu.enter_initialization_mode)(component), 0);
-            assert_eq!((fmu.exit_initialization_mode)(component), 0);
-        }
-        Instance {
-            fmu,
-            component,
-            _callbacks: callbacks,
-        }
-    }
-
-    fn do_step(&self, t: f64, h: f64) {
-        // SAFETY: a live, initialised component.
-        let status = unsafe { (self.fmu.do_step)(self.component, t, h, 1) };
-        assert_eq!(status, 0, "fmi2DoStep at t = {t}");
-    }
-
-    fn get_real(&self, vrs: &[u32], values: &mut [f64]) {
-        assert_eq!(vrs.len(), values.len());
-        // SAFETY: arrays of equal length.
-        let status = unsafe {
-            (self.fmu.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
-        };
-        assert_eq!(status, 0, "fmi2GetReal");
-    }
-}
-
-impl Drop for Instance<'_> {
-    fn drop(&mut self) {
-        // SAFETY: freed exactly once.
-        unsafe { (self.fmu.free_instance)(self.component) }
-    }
-}
-
-/// Packages the FMU with this crate's executable and extracts its binary.
-fn packaged_binary() -> PathBuf {
-    let exe = PathBuf::from(env!("CARGO_BIN_EXE_planetary-gear"));
-    let status = Command::new(&exe)
-        .arg("fmu")
-        .stdout(std::process::Stdio::null())
-        .status()
-        .expect("run planetary-gear fmu");
-    assert!(status.success(), "planetary-gear fmu failed");
-    let fmu_dir = exe.parent().and_then(Path::parent).unwrap().join("fmu");
-    let archive = fmu_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    let mut zip = zip::ZipArchive::new(File::open(&archive).unwrap()).unwrap();
-    let entry = format!(
-        "binaries/linux64/{MODEL_IDENTIFIER}{}",
-        std::env::consts::DLL_SUFFIX
-    );
-    let mut bytes = Vec::new();
-    zip.by_name(&entry)
-        .unwrap_or_else(|e| panic!("{entry} in {}: {e}", archive.display()))
-        .read_to_end(&mut bytes)
-        .unwrap();
-    let dir = fmu_dir.join("bench");
-    fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!(
-        "{MODEL_IDENTIFIER}{}",
-        std::env::consts::DLL_SUFFIX
-    ));
-    fs::write(&path, bytes).unwrap();
-    println!("FMU binary: {entry} of {}", archive.display());
-    path
-}
 
 fn point(k: usize) -> f64 {
     k as f64 * STEP
@@ -269,7 +74,7 @@ fn main() {
         (seconds, values)
     };
     let fmi_run = |read_outputs: bool| {
-        let instance = Instance::new(&fmu, stop);
+        let instance = Instance::with_parameters(&fmu, stop, &[]);
         let mut values = vec![0.0; vrs.len()];
         let began = Instant::now();
         for k in 0..STEPS {

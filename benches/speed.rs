@@ -1,0 +1,187 @@
+//! Speed and accuracy of 600 s of the default Weibull wind through `fmi2DoStep`:
+//! `bash scripts/bench_speed.sh` (which builds the baseline) or
+//! `cargo bench --bench speed`.
+//!
+//! In one process:
+//! - a tight reference: the packaged FMU at `rtol = 1e-10`, 60,000 communication
+//!   steps of 10 ms, the six mesh forces after every step;
+//! - the packaged FMU at its defaults and, if `SPEED_BASELINE_FMU` names a `.fmu`
+//!   (the implementation before the speed work, built by the script), that FMU at
+//!   its defaults, timed alternately (`SPEED_RUNS` runs each, default 5; medians),
+//!   and a faster setting of the current FMU (`rtol = 1e-5`, `max_step = 10 ms`);
+//! - for each: wall time, real-time factor, and the largest difference of any mesh
+//!   force from the reference at any communication point, as a fraction of the
+//!   rated static mesh force `F_mesh_rated` (target ≤ 0.1 % in ≤ 0.6 s);
+//! - the integrator's steps, rejections and right-hand-side calls of the same runs,
+//!   from the native core (the FMU runs the same code, bit-identically: see
+//!   `benches/fmi_overhead.rs`).
+
+#[path = "support/fmu_host.rs"]
+mod fmu_host;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use fmu_host::{extract_binary, packaged_binary, Fmu, Instance};
+use planetary_gear::fmu::variables::{vr, Variables};
+use planetary_gear::model::{Derived, Params};
+use planetary_gear::simulation::Simulation;
+
+const STEP: f64 = 0.01;
+const STEPS: usize = 60_000;
+const FORCES: [u32; 6] = [
+    vr::real::F_SP1,
+    vr::real::F_SP2,
+    vr::real::F_SP3,
+    vr::real::F_RP1,
+    vr::real::F_RP2,
+    vr::real::F_RP3,
+];
+
+/// One 600 s run: wall time and the forces after every step.
+fn run(fmu: &Fmu, parameters: &[(u32, f64)]) -> (f64, Vec<[f64; 6]>) {
+    let stop = STEPS as f64 * STEP;
+    let instance = Instance::with_parameters(fmu, stop, parameters);
+    let mut forces = vec![[0.0; 6]; STEPS];
+    let began = Instant::now();
+    for (k, f) in forces.iter_mut().enumerate() {
+        let t = k as f64 * STEP;
+        instance.do_step(t, (k + 1) as f64 * STEP - t);
+        instance.get_real(&FORCES, f);
+    }
+    (began.elapsed().as_secs_f64(), forces)
+}
+
+/// The largest |F − F_ref| over all meshes and communication points, and its time.
+fn worst(forces: &[[f64; 6]], reference: &[[f64; 6]]) -> (f64, f64) {
+    let mut worst = (0.0, 0.0);
+    for (k, (a, b)) in forces.iter().zip(reference).enumerate() {
+        for (x, y) in a.iter().zip(b) {
+            let d = (x - y).abs();
+            if d > worst.0 {
+                worst = (d, (k + 1) as f64 * STEP);
+            }
+        }
+    }
+    worst
+}
+
+/// A timed configuration: an FMU and the Real parameters set on it.
+struct Case<'a> {
+    name: &'static str,
+    fmu: &'a Fmu,
+    parameters: &'a [(u32, f64)],
+}
+
+impl<'a> Case<'a> {
+    fn new(name: &'static str, fmu: &'a Fmu, parameters: &'a [(u32, f64)]) -> Self {
+        Case {
+            name,
+            fmu,
+            parameters,
+        }
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// The native core's step counts with the FMU's defaults changed by the Real
+/// settings `parameters` (`rtol`, `max_step`).
+fn native_counts(parameters: &[(u32, f64)]) -> String {
+    let variables = Variables::default();
+    let mut settings = variables.settings;
+    for &(r, x) in parameters {
+        match r {
+            vr::real::RTOL => settings.rtol = x,
+            vr::real::MAX_STEP => settings.max_step = x,
+            _ => unreachable!("only solver settings are varied"),
+        }
+    }
+    let mut sim =
+        Simulation::new(variables.params.clone(), settings, variables.inputs, 0.0).unwrap();
+    for k in 1..=STEPS {
+        sim.advance_to(k as f64 * STEP).unwrap();
+    }
+    let s = sim.stats();
+    format!(
+        "{} steps, {} rejected, {} right-hand-side calls",
+        s.steps, s.rejected, s.rhs_calls
+    )
+}
+
+fn main() {
+    let runs: usize = std::env::var("SPEED_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5);
+    let current = packaged_binary();
+    // SAFETY: the binary packaged from this crate.
+    let current = unsafe { Fmu::load(&current) };
+    let baseline = std::env::var_os("SPEED_BASELINE_FMU").map(|archive| {
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("speed-baseline");
+        let binary = extract_binary(&PathBuf::from(archive), &dir);
+        // SAFETY: an FMU binary of this project (the same interface).
+        unsafe { Fmu::load(&binary) }
+    });
+    let f_rated = Derived::new(&Params::default())
+        .expect("default parameters")
+        .rated_mesh_force;
+
+    let tight = [(vr::real::RTOL, 1e-10)];
+    let began = Instant::now();
+    let (_, reference) = run(&current, &tight);
+    println!(
+        "reference: current FMU, rtol 1e-10, {STEPS} steps of {STEP} s in {:.1} s ({})",
+        began.elapsed().as_secs_f64(),
+        native_counts(&tight)
+    );
+
+    let fast = [(vr::real::RTOL, 1e-5), (vr::real::MAX_STEP, 0.01)];
+    let mut cases = Vec::new();
+    if let Some(b) = &baseline {
+        cases.push(Case::new("baseline FMU, defaults", b, &[]));
+    }
+    cases.push(Case::new("current FMU, defaults", &current, &[]));
+    cases.push(Case::new(
+        "current FMU, rtol 1e-5, max_step 10 ms",
+        &current,
+        &fast,
+    ));
+    let mut times = vec![Vec::new(); cases.len()];
+    let mut errors = vec![(0.0, 0.0); cases.len()];
+    for _ in 0..runs.max(1) {
+        // Alternating, so that drifts of the machine affect all alike.
+        for (i, case) in cases.iter().enumerate() {
+            let (seconds, forces) = run(case.fmu, case.parameters);
+            times[i].push(seconds);
+            errors[i] = worst(&forces, &reference);
+        }
+    }
+    println!(
+        "600 s of default Weibull wind, {STEP} s communication steps, medians of {runs} runs \
+         (target ≤ 0.6 s with every mesh force within 0.1 % of F_mesh_rated = {:.1} kN):",
+        f_rated / 1e3
+    );
+    for (
+        i,
+        Case {
+            name, parameters, ..
+        },
+    ) in cases.iter().enumerate()
+    {
+        let t = median(times[i].clone());
+        let (err, at) = errors[i];
+        println!(
+            "  {name:<40} {t:>7.3} s ({:>5.0}x real time), max |F - F_ref| = {:.2e} of \
+             F_mesh_rated (at t = {at:.2} s)",
+            STEPS as f64 * STEP / t,
+            err / f_rated
+        );
+        if !name.starts_with("baseline") {
+            println!("  {:<40} {}", "", native_counts(parameters));
+        }
+    }
+}

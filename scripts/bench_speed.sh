@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The speed benchmark (benches/speed.rs) against the implementation before the speed
+# work as its baseline, in the same process: builds the baseline FMU once from the
+# commit BASELINE (default 24fb666, the last commit before it) into
+# target/baseline/PlanetaryGear-BASELINE.fmu, then runs `cargo bench --bench speed`
+# with SPEED_BASELINE_FMU pointing at it.
+#   bash scripts/bench_speed.sh [SPEED_RUNS]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+baseline="${BASELINE:-24fb666}"
+fmu="$PWD/target/baseline/PlanetaryGear-$baseline.fmu"
+if [ ! -f "$fmu" ]; then
+    src="$PWD/target/baseline/src-$baseline"
+    rm -rf "$src"
+    mkdir -p "$(dirname "$src")"
+    git worktree add --detach --force "$src" "$baseline" >/dev/null
+    (cd "$src" && cargo run --release --quiet -- fmu >/dev/null)
+    cp "$src/target/fmu/PlanetaryGear.fmu" "$fmu.tmp" && mv "$fmu.tmp" "$fmu"
+    git worktree remove --force "$src"
+fi
+SPEED_BASELINE_FMU="$fmu" SPEED_RUNS="${1:-5}" cargo bench --bench speed
