@@ -166,7 +166,7 @@ impl Simulation {
                 name: "k_sp",
                 value: Compact(model.params().k_sp).to_string(),
                 allowed: format!(
-                    "a parameter set whose quasi-static initial state is finite (component                      {i} is {})",
+                    "a parameter set whose quasi-static initial state is finite (component {i} is {})",
                     Compact(y0[i])
                 ),
             });
@@ -342,7 +342,7 @@ fn tolerances(model: &GearModel, rtol: f64) -> Result<Tolerances<STATES>, ParamE
             name,
             value: Compact(value).to_string(),
             allowed: format!(
-                "a parameter set whose absolute tolerances rtol·scale are positive finite                  doubles (scales: mesh cycle {} rad, length max(b_sp, F_rated/k_sp) = {} m,                  omega_n = {} rad/s; got {})",
+                "a parameter set whose absolute tolerances rtol·scale are positive finite doubles (scales: mesh cycle {} rad, length max(b_sp, F_rated/k_sp) = {} m, omega_n = {} rad/s; got {})",
                 Compact(angle),
                 Compact(length),
                 Compact(d.omega_n),

@@ -177,7 +177,9 @@ fn values_outside_the_declared_range_are_refused_when_set() {
                 }
             }
             VariableType::Integer => {
-                for bad in [lo as i32 - 1, hi as i32 + 1] {
+                // Checked: a bound at the end of i32 (`seed`) has no value beyond it.
+                let beyond = [(lo as i32).checked_sub(1), (hi as i32).checked_add(1)];
+                for bad in beyond.into_iter().flatten() {
                     if f64::from(bad) < lo || f64::from(bad) > hi {
                         let err = vars.set_integer(r, bad, Phase::Instantiated).unwrap_err();
                         assert!(

@@ -246,7 +246,7 @@ impl<M: Fmi2Model> Instance<M> {
             Ok(x)
         } else {
             Err(Refusal::error(format!(
-                "value reference {vr} evaluates to {} at t = {} s, which is not a finite                  value",
+                "value reference {vr} evaluates to {} at t = {} s, which is not a finite value",
                 Compact(x),
                 Compact(model.time())
             )))
