@@ -5,12 +5,13 @@
   the communication step and of the call pattern. No inputs.
   Value references: parameters from 0, inputs from 100, outputs from 200.
   Outputs are calculated (FMI 2.0 allows no start value on a calculated output); every
-  parameter declares min and max. Draft: the FMI layer of this FMU is not written yet.
+  parameter declares min and max. The FMI layer is fmi2-export (src/fmu.rs); the
+  build script generates the value references and the GUID from this file.
 -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Wind"
-  guid="{6a1f4d2c-93e8-4b75-a0c9-2d8e5b7f1c34}"
+  guid="@GUID@"
   description="Hub-height longitudinal wind: Weibull 10-minute means with IEC 61400-1 Kaimal turbulence (normal turbulence model), a pure function of seed and time"
   author="PlanetaryGear developers"
   version="0.1.0"
@@ -27,8 +28,8 @@
     canRunAsynchronuously="false"
     canBeInstantiatedOnlyOncePerProcess="false"
     canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="false"
-    canSerializeFMUstate="false"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
 
   <UnitDefinitions>
@@ -45,6 +46,14 @@
       <BaseUnit/>
     </Unit>
   </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusError" description="Calls and values that were refused (fmi2Error)"/>
+    <Category name="logStatusWarning" description="Questionable but accepted calls and values (fmi2Warning)"/>
+    <Category name="logStatusFatal" description="Failures that leave the instance unusable (fmi2Fatal)"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+    <Category name="logEvents" description="Every communication step"/>
+  </LogCategories>
 
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.001"/>
 
@@ -94,16 +103,16 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="V_mean" valueReference="201" description="10-minute mean of the current segment" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="v_segment_mean" valueReference="201" description="10-minute mean of the current segment" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="sigma" valueReference="202" description="NTM standard deviation I_ref (0.75 V_mean + 5.6) of the current segment (0 in steady mode)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="sigma" valueReference="202" description="NTM standard deviation I_ref (0.75 v_segment_mean + 5.6) of the current segment (0 in steady mode)" causality="output" variability="discrete" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="segment" valueReference="203" description="Index of the current segment, floor(t / segment_length)" causality="output" variability="discrete" initial="calculated">
-      <Integer />
+    <ScalarVariable name="segment" valueReference="203" description="Index of the current segment, floor(t / segment_length) (a whole number; a Real, as every output of the FMI layer)" causality="output" variability="discrete" initial="calculated">
+      <Real unit="1"/>
     </ScalarVariable>
   </ModelVariables>
 
