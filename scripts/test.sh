@@ -7,5 +7,6 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
 cargo test --release --workspace
 cargo run --release --quiet -- fmu
+cargo run --release --quiet -p companion-wind --bin wind-fmu
 # -s: the tests print the wall time of the default experiment in fmpy.
 .venv/bin/python -m pytest -q -s tests/python

@@ -3,7 +3,9 @@
 The FMU is the packaged ``<target>/fmu/PlanetaryGear.fmu`` and the native reference
 is ``<target>/release/planetary-gear reference``, where ``<target>`` is
 ``$CARGO_TARGET_DIR`` (relative to the repository root) or ``target``.
-``scripts/test.sh`` builds both before it runs pytest.
+The companion ``<target>/fmu/Wind.fmu`` is packaged by
+``cargo run --release -p companion-wind --bin wind-fmu``. ``scripts/test.sh`` builds
+all of them before it runs pytest.
 """
 
 import csv
@@ -23,6 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # the `study` package of the design-load tests
 TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 FMU = TARGET / "fmu" / "PlanetaryGear.fmu"
+WIND_FMU = TARGET / "fmu" / "Wind.fmu"
 BINARY = TARGET / "release" / "planetary-gear"
 
 
@@ -31,6 +34,16 @@ def fmu_path():
     if not FMU.is_file():
         pytest.fail(f"{FMU} is missing: build it with `cargo run --release -- fmu`")
     return str(FMU)
+
+
+@pytest.fixture(scope="session")
+def wind_fmu_path():
+    if not WIND_FMU.is_file():
+        pytest.fail(
+            f"{WIND_FMU} is missing: build it with "
+            "`cargo run --release -p companion-wind --bin wind-fmu`"
+        )
+    return str(WIND_FMU)
 
 
 @pytest.fixture(scope="session")
