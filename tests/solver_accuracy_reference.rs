@@ -1,0 +1,76 @@
+//! Accuracy of the adaptive solver against a tight reference: 600 s of the default
+//! Weibull wind at 10 ms communication steps, every mesh force at every
+//! communication point compared with the same simulation at `rtol = 1e-10`, as a
+//! fraction of the rated static mesh force `F_mesh_rated` (275.9 kN). Asked: 0.1 %.
+//!
+//! The run holds quasi-static stretches (rated torque, constant speed) and stretches
+//! where a mesh works inside its backlash (|x| < b): the test checks that both occur,
+//! so the comparison covers the non-smooth part of the force law too. Seed 8, because
+//! two of its first 600 wind samples (j = 338 and one more) fall below cut-in
+//! (3 m/s): the torque drops to zero and the meshes open (the default seed 1 stays
+//! loaded for the whole 600 s; `tests/golden/wind_seed1.py 8 601` lists the samples).
+
+use planetary_gear::load::LoadInputs;
+use planetary_gear::model::{Derived, Params};
+use planetary_gear::simulation::{Simulation, SolverSettings};
+
+const STEP: f64 = 0.01;
+const STEPS: usize = 60_000;
+
+/// The six mesh forces after every step, and the number of communication points
+/// at which some mesh is inside its backlash.
+fn run(settings: SolverSettings) -> (Vec<[f64; 6]>, usize) {
+    let params = Params {
+        seed: 8,
+        ..Params::default()
+    };
+    let b_sp = params.b_sp;
+    let b_rp = params.b_rp;
+    let mut sim = Simulation::new(params, settings, LoadInputs::default(), 0.0).unwrap();
+    let mut forces = Vec::with_capacity(STEPS);
+    let mut in_gap = 0;
+    for k in 1..=STEPS {
+        sim.advance_to(k as f64 * STEP).unwrap();
+        let o = sim.outputs();
+        forces.push([
+            o.f_sp[0], o.f_sp[1], o.f_sp[2], o.f_rp[0], o.f_rp[1], o.f_rp[2],
+        ]);
+        let gap = o.x_sp.iter().any(|x| x.abs() < b_sp) || o.x_rp.iter().any(|x| x.abs() < b_rp);
+        in_gap += usize::from(gap);
+    }
+    (forces, in_gap)
+}
+
+fn worst(a: &[[f64; 6]], b: &[[f64; 6]]) -> f64 {
+    a.iter()
+        .zip(b)
+        .flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| (p - q).abs()))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn mesh_forces_of_600_s_of_wind_are_within_0_1_percent_of_a_tight_reference() {
+    let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;
+    let (reference, in_gap) = run(SolverSettings {
+        rtol: 1e-10,
+        ..SolverSettings::default()
+    });
+    assert!(in_gap > 0, "no backlash-active stretch in the run");
+    assert!(in_gap < STEPS, "no loaded stretch in the run");
+    let (default, _) = run(SolverSettings::default());
+    let error = worst(&default, &reference) / f_rated;
+    println!("default settings: {error:e} of F_mesh_rated");
+    // Seed 1, always loaded, gives 1.0e-5 (bench_speed); the openings of the meshes
+    // cost accuracy: 4.4e-4 here, inside the 0.1 % asked.
+    assert!(error < 1e-3, "default settings: {error:e} of F_mesh_rated");
+    // The faster setting of the speed benchmark (rtol 1e-5, no cap on the step below
+    // the communication step): 2.5e-4 for seed 1, 7.9e-4 here — inside, but close.
+    let (fast, _) = run(SolverSettings {
+        rtol: 1e-5,
+        max_step: 0.01,
+        ..SolverSettings::default()
+    });
+    let error = worst(&fast, &reference) / f_rated;
+    println!("rtol 1e-5, max_step 10 ms: {error:e} of F_mesh_rated");
+    assert!(error < 1e-3, "rtol 1e-5: {error:e} of F_mesh_rated");
+}
