@@ -1,176 +1,62 @@
-//! The draft modelDescription.xml against the code.
+//! `modelDescription.xml` against the model, through the variable table the build
+//! script generates from it (the generator itself checks value references, units,
+//! the model structure and that every start lies in its declared range): every
+//! parameter's start value is the model's default, and the model's own validation
+//! refuses a value just outside the declared range and accepts both ends (except
+//! where the model's range depends on another parameter).
 
-/// One ScalarVariable of modelDescription.xml (a small reader for this file's layout).
-#[derive(Debug)]
-struct Variable {
-    name: String,
-    value_reference: u32,
-    causality: String,
-    type_name: String,
-    unit: Option<String>,
-    start: Option<f64>,
-    min: Option<f64>,
-    max: Option<f64>,
-}
+use companion_wind::fmu::{Causality, Start, VariableInfo, VARIABLES};
+use companion_wind::WindParams;
 
-fn attribute(text: &str, key: &str) -> Option<String> {
-    let pattern = format!(" {key}=\"");
-    let i = text.find(&pattern)? + pattern.len();
-    let j = text[i..].find('"')? + i;
-    Some(text[i..j].to_string())
-}
-
-fn variables(xml: &str) -> Vec<Variable> {
-    xml.split("<ScalarVariable ")
-        .skip(1)
-        .map(|chunk| {
-            let head_end = chunk.find('>').expect("ScalarVariable head");
-            let head = format!(" {}", &chunk[..head_end]);
-            let body = &chunk[head_end + 1..chunk.find("</ScalarVariable>").expect("closing tag")];
-            let element = body.trim();
-            let type_name = element
-                .trim_start_matches('<')
-                .split_whitespace()
-                .next()
-                .expect("type element")
-                .to_string();
-            for key in [
-                "name",
-                "valueReference",
-                "description",
-                "causality",
-                "variability",
-            ] {
-                assert!(attribute(&head, key).is_some(), "{key} missing in {head}");
-            }
-            let number = |k: &str| attribute(element, k).map(|v| v.parse::<f64>().expect("number"));
-            Variable {
-                name: attribute(&head, "name").unwrap(),
-                value_reference: attribute(&head, "valueReference").unwrap().parse().unwrap(),
-                causality: attribute(&head, "causality").unwrap(),
-                type_name,
-                unit: attribute(element, "unit"),
-                start: number("start"),
-                min: number("min"),
-                max: number("max"),
-            }
-        })
-        .collect()
-}
-
-/// Sets one parameter on the defaults: `None` if the setter refuses the value, else the
-/// validation's result (the name of the refused parameter).
-type Outcome<'a> = dyn Fn(&str, f64) -> Option<Result<(), &'static str>> + 'a;
-
-/// Checks the declaration against the code: every parameter's start is the code's
-/// default, its declared range is refused just outside by the code's validation (or by
-/// the setter, for a value the type cannot hold) and accepted at its ends (except for
-/// the parameters in `related`, whose code range also depends on other parameters),
-/// units are defined, value references unique, every output in ModelStructure.
-fn check_declaration(
-    xml: &str,
-    identifier: &str,
-    get: &dyn Fn(&str) -> Option<f64>,
-    outcome: &Outcome<'_>,
-    related: &[&str],
-) {
-    // Refused: the setter refuses, or validation names this parameter.
-    let refuses = |name: &str, value: f64| match outcome(name, value) {
-        None => true,
-        Some(r) => r.is_err_and(|n| n == name),
-    };
-    let accepts = |name: &str, value: f64| outcome(name, value) == Some(Ok(()));
-    assert!(xml.contains(&format!("modelIdentifier=\"{identifier}\"")));
-    assert!(xml.contains("<CoSimulation"));
-    let vars = variables(xml);
-    let mut refs: Vec<u32> = vars.iter().map(|v| v.value_reference).collect();
-    refs.sort_unstable();
-    refs.dedup();
-    assert_eq!(refs.len(), vars.len(), "value references must be unique");
-    for v in &vars {
-        if let Some(unit) = &v.unit {
-            assert!(
-                xml.contains(&format!("<Unit name=\"{unit}\"")),
-                "unit {unit} of {} not defined",
-                v.name
-            );
-        }
-        if v.type_name == "Real" {
-            assert!(v.unit.is_some(), "{} has no unit", v.name);
-        }
-        match v.causality.as_str() {
-            "parameter" => {
-                let start = v.start.unwrap_or_else(|| panic!("{} has no start", v.name));
-                let value =
-                    get(&v.name).unwrap_or_else(|| panic!("{} unknown to the code", v.name));
-                assert!(
-                    (value - start).abs() <= 1e-12 * start.abs(),
-                    "{}: code {value} vs declared {start}",
-                    v.name
-                );
-                let (min, max) = (v.min.expect("min"), v.max.expect("max"));
-                assert!(
-                    min <= start && start <= max,
-                    "{}: start outside [min, max]",
-                    v.name
-                );
-                let step = |x: f64| {
-                    if v.type_name == "Real" {
-                        (1e-6 * x.abs()).max(1e-9)
-                    } else {
-                        1.0
-                    }
-                };
-                assert!(
-                    refuses(&v.name, min - step(min)),
-                    "{} below its min accepted",
-                    v.name
-                );
-                assert!(
-                    refuses(&v.name, max + step(max)),
-                    "{} above its max accepted",
-                    v.name
-                );
-                if !related.contains(&v.name.as_str()) {
-                    assert!(
-                        accepts(&v.name, min),
-                        "{} refused at its declared min",
-                        v.name
-                    );
-                    assert!(
-                        accepts(&v.name, max),
-                        "{} refused at its declared max",
-                        v.name
-                    );
-                }
-            }
-            "input" => assert!(v.start.is_some(), "input {} has no start", v.name),
-            "output" => {
-                let index = vars.iter().position(|w| w.name == v.name).unwrap() + 1;
-                let outputs = &xml[xml.find("<Outputs>").unwrap()..xml.find("</Outputs>").unwrap()];
-                assert!(
-                    outputs.contains(&format!("<Unknown index=\"{index}\"")),
-                    "output {} not in ModelStructure",
-                    v.name
-                );
-            }
-            other => panic!("unexpected causality {other}"),
-        }
+fn number(s: Option<Start>) -> Option<f64> {
+    match s? {
+        Start::Real(x) => Some(x),
+        Start::Integer(x) => Some(f64::from(x)),
+        _ => None,
     }
 }
 
+/// Whether the model accepts `value` for `name` (setting and validating).
+fn accepts(name: &str, value: f64) -> bool {
+    let mut p = WindParams::default();
+    p.set(name, value) && p.validate().is_ok()
+}
+
+fn parameters() -> impl Iterator<Item = &'static VariableInfo> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+}
+
 #[test]
-fn declaration_matches_the_code() {
-    let defaults = companion_wind::WindParams::default();
-    let outcome = |name: &str, value: f64| {
-        let mut p = companion_wind::WindParams::default();
-        p.set(name, value).then(|| p.validate().map_err(|e| e.name))
-    };
-    check_declaration(
-        include_str!("../modelDescription.xml"),
-        "Wind",
-        &|n| defaults.get(n),
-        &outcome,
-        &["blend_time", "segment_length"],
-    );
+fn start_values_are_the_model_defaults() {
+    let defaults = WindParams::default();
+    let mut checked = 0;
+    for v in parameters() {
+        let start = number(v.start).unwrap_or_else(|| panic!("{} has no start", v.name));
+        assert_eq!(defaults.get(v.name), Some(start), "{}", v.name);
+        checked += 1;
+    }
+    assert_eq!(checked, 10);
+}
+
+#[test]
+fn the_model_refuses_just_outside_the_declared_ranges() {
+    // The model's range of these depends on another parameter (blend_time ≤
+    // segment_length / 2; segment_length / grid_step an even number).
+    let relative = ["blend_time", "segment_length", "grid_step"];
+    for v in parameters() {
+        let (lo, hi) = (number(v.min).unwrap(), number(v.max).unwrap());
+        let eps = |x: f64| 1e-9 * x.abs().max(1.0);
+        let (below, above) = if matches!(v.min, Some(Start::Integer(_))) {
+            (lo - 1.0, hi + 1.0)
+        } else {
+            (lo - eps(lo), hi + eps(hi))
+        };
+        assert!(!accepts(v.name, below), "{} accepts {below}", v.name);
+        assert!(!accepts(v.name, above), "{} accepts {above}", v.name);
+        if !relative.contains(&v.name) {
+            assert!(accepts(v.name, lo) && accepts(v.name, hi), "{}", v.name);
+        }
+    }
 }
