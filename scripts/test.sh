@@ -7,6 +7,9 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
 cargo test --release --workspace
 cargo run --release --quiet -- fmu
-cargo run --release --quiet -p companion-wind --bin wind-fmu
+# The Wind FMU: its cdylib and its packaging tool (a `cargo run` of the tool alone
+# would build the library as an rlib only).
+cargo build --release --quiet -p companion-wind
+target/release/wind-fmu
 # -s: the tests print the wall time of the default experiment in fmpy.
 .venv/bin/python -m pytest -q -s tests/python

@@ -4,7 +4,7 @@ The FMU is the packaged ``<target>/fmu/PlanetaryGear.fmu`` and the native refere
 is ``<target>/release/planetary-gear reference``, where ``<target>`` is
 ``$CARGO_TARGET_DIR`` (relative to the repository root) or ``target``.
 The companion ``<target>/fmu/Wind.fmu`` is packaged by
-``cargo run --release -p companion-wind --bin wind-fmu``. ``scripts/test.sh`` builds
+``cargo build --release -p companion-wind && target/release/wind-fmu``. ``scripts/test.sh`` builds
 all of them before it runs pytest.
 """
 
@@ -41,7 +41,7 @@ def wind_fmu_path():
     if not WIND_FMU.is_file():
         pytest.fail(
             f"{WIND_FMU} is missing: build it with "
-            "`cargo run --release -p companion-wind --bin wind-fmu`"
+            "`cargo build --release -p companion-wind && target/release/wind-fmu`"
         )
     return str(WIND_FMU)
 

@@ -81,7 +81,7 @@ pub fn cdylib(lib_name: &str) -> Result<PathBuf, Error> {
         };
         return Err(format!(
             "the FMU binary {} is missing; build it with `{build}` (the same profile as this \
-             executable)",
+             executable; `-p PACKAGE` for a member of a workspace)",
             path.display()
         )
         .into());

@@ -1,7 +1,9 @@
-//! `cargo run --release -p companion-wind --bin wind-fmu [-- DIR]`: packages the
-//! `Wind` FMU as `DIR/Wind.fmu` (default `<target>/fmu`): the model description, the
-//! binary `binaries/linux64/Wind.so` (this crate's cdylib, built beside this
-//! executable) and a documentation page with the variable tables. The archive is
+//! `cargo build --release -p companion-wind && target/release/wind-fmu [DIR]`:
+//! packages the `Wind` FMU as `DIR/Wind.fmu` (default `<target>/fmu`): the model
+//! description, the binary `binaries/linux64/Wind.so` (this crate's cdylib, which
+//! `cargo build -p companion-wind` builds beside this executable; a `cargo run` of
+//! this binary alone builds the library as an rlib only) and a documentation page
+//! with the variable tables. The archive is
 //! written to a temporary file and renamed, so a failure leaves an existing `.fmu`
 //! untouched.
 
