@@ -407,12 +407,15 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 let growth = if after_rejection { 1.0 } else { FAC_MAX };
                 h * factor.clamp(FAC_MIN, growth)
             };
-            *self.last = Some(LastStep {
-                t0: self.t,
-                t1: t_new,
-                h,
-                y0: self.y,
-            });
+            if lands {
+                // The step that ends the call: its stages stay in `k` for `dense`.
+                *self.last = Some(LastStep {
+                    t0: self.t,
+                    t1: t_new,
+                    h,
+                    y0: self.y,
+                });
+            }
             self.t = t_new;
             self.y = y_new;
             self.h = h_next.min(self.h_max);
@@ -422,7 +425,6 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 return Ok(());
             }
             k[0] = k[6];
-            *self.last = None;
         }
     }
 
