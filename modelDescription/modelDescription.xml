@@ -7,7 +7,8 @@
   Value references are assigned here, unique across all types: parameters 0-38,
   inputs 100-103, outputs 200-219, calculated parameters 300-309; the load-sharing
   block (indices 74-78): parameters 39-41, outputs 220-221; max_steps_per_call
-  (index 79): parameter 42.
+  (index 79): parameter 42; the shafts of load source shaft_coupled (indices 80-87):
+  parameters 43-47, inputs 104-105, output 222.
 
   Ranges: every parameter declares min and max; the build generates the FMU's range
   checks from them (src/model/ranges.rs), so a range is written only here.
@@ -73,6 +74,8 @@
     <Unit name="Hz"><BaseUnit s="-1"/></Unit>
     <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/></Unit>
     <Unit name="kg/m3"><BaseUnit kg="1" m="-3"/></Unit>
+    <Unit name="N.m/rad"><BaseUnit kg="1" m="2" s="-2" rad="-1"/></Unit>
+    <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
   </UnitDefinitions>
 
   <TypeDefinitions>
@@ -91,6 +94,8 @@
     <SimpleType name="Frequency"><Real quantity="Frequency" unit="Hz"/></SimpleType>
     <SimpleType name="Power"><Real quantity="Power" unit="W"/></SimpleType>
     <SimpleType name="Density"><Real quantity="Density" unit="kg/m3"/></SimpleType>
+    <SimpleType name="TorsionalStiffness"><Real quantity="RotationalSpringConstant" unit="N.m/rad"/></SimpleType>
+    <SimpleType name="TorsionalDamping"><Real quantity="RotationalDampingConstant" unit="N.m.s/rad"/></SimpleType>
   </TypeDefinitions>
 
   <LogCategories>
@@ -115,6 +120,7 @@
           <Code value="5" name="torque_speed_input" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
           <Code value="6" name="cyclic" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
           <Code value="7" name="coupled" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
+          <Code value="8" name="shaft_coupled" description="Rotor speed omega_rotor and generator speed omega_gen as inputs, acting through the main shaft (k_lss, c_lss) on the carrier and the high-speed shaft (k_hss, c_hss, hss_ratio) on the sun; rigid-body motion integrated from the initial carrier speed omega_in, shafts starting twisted by the initial torque T_in; outputs T_c (main-shaft torque) and T_hss"/>
         </Parameter>
         <Parameter name="solver">
           <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
@@ -263,8 +269,8 @@
       <Integer start="1" min="0" max="2147483647"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="load_source" valueReference="34" description="Load that drives the stage: 1 = weibull_wind, 2 = wind_input, 3 = torque_input, 4 = speed_input, 5 = torque_speed_input, 6 = cyclic, 7 = coupled" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="1" max="7"/>
+    <ScalarVariable name="load_source" valueReference="34" description="Load that drives the stage: 1 = weibull_wind, 2 = wind_input, 3 = torque_input, 4 = speed_input, 5 = torque_speed_input, 6 = cyclic, 7 = coupled, 8 = shaft_coupled" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="1" max="8"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="solver" valueReference="35" description="Integrator advancing the model between communication points: 1 = adaptive, 2 = rk4" causality="parameter" variability="fixed" initial="exact">
@@ -447,6 +453,39 @@
     <ScalarVariable name="max_steps_per_call" valueReference="42" description="Budget of integrator steps (accepted and rejected) in one fmi2DoStep; when it is spent the step ends early with fmi2Discard at the time reached (fmi2LastSuccessfulTime)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="200000" min="1" max="100000000"/>
     </ScalarVariable>
+    <!-- The shafts of load source shaft_coupled, listed last so that the indices above stay as they were -->
+    <!-- index 80 -->
+    <ScalarVariable name="k_lss" valueReference="43" description="Main-shaft torsional stiffness between rotor and carrier (load source shaft_coupled; WindPACT 1.5 MW DTTorSpr)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TorsionalStiffness" start="5.6e9" min="1" max="1e13"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="c_lss" valueReference="44" description="Main-shaft torsional damping between rotor and carrier (load source shaft_coupled; WindPACT 1.5 MW DTTorDmp)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TorsionalDamping" start="1e7" min="0" max="1e11"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="k_hss" valueReference="45" description="High-speed-shaft torsional stiffness between the gearbox output and the generator rotor, on the generator side (load source shaft_coupled)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TorsionalStiffness" start="1.086e6" min="1" max="1e11"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="c_hss" valueReference="46" description="High-speed-shaft torsional damping, on the generator side (load source shaft_coupled)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TorsionalDamping" start="300" min="0" max="1e9"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="hss_ratio" valueReference="47" description="Speed ratio of the generator to the sun through the rigid stages after this one (load source shaft_coupled; WindPACT 1.5 MW GBRatio / ratio)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="15.394" min="1e-3" max="1e3"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="omega_rotor" valueReference="104" description="Rotor speed at the rotor end of the main shaft; used by load source shaft_coupled" causality="input" variability="continuous">
+      <Real declaredType="AngularVelocity" start="2.1428"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="omega_gen" valueReference="105" description="Generator speed at the generator end of the high-speed shaft; used by load source shaft_coupled" causality="input" variability="continuous">
+      <Real declaredType="AngularVelocity" start="188.49"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="T_hss" valueReference="222" description="High-speed-shaft torque on the generator, T_s / hss_ratio (load source shaft_coupled: k_hss (hss_ratio theta_s - theta_gen) + c_hss (hss_ratio omega_s - omega_gen))" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -459,22 +498,23 @@
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies="40 41 42"/>
-      <Unknown index="51" dependencies="40 41 42"/>
-      <Unknown index="52" dependencies="40 41 42"/>
-      <Unknown index="53" dependencies="40 41 42"/>
-      <Unknown index="54" dependencies="40 41 42"/>
-      <Unknown index="55" dependencies="40 41 42"/>
-      <Unknown index="56" dependencies="40 41 42"/>
-      <Unknown index="57" dependencies="40 41 42 43"/>
-      <Unknown index="58" dependencies="40 41 42"/>
-      <Unknown index="59" dependencies="40 41 42"/>
+      <Unknown index="50" dependencies="40 41 42 85 86"/>
+      <Unknown index="51" dependencies="40 41 42 85 86"/>
+      <Unknown index="52" dependencies="40 41 42 85 86"/>
+      <Unknown index="53" dependencies="40 41 42 85 86"/>
+      <Unknown index="54" dependencies="40 41 42 85 86"/>
+      <Unknown index="55" dependencies="40 41 42 85 86"/>
+      <Unknown index="56" dependencies="40 41 42 85 86"/>
+      <Unknown index="57" dependencies="40 41 42 43 85 86"/>
+      <Unknown index="58" dependencies="40 41 42 85 86"/>
+      <Unknown index="59" dependencies="40 41 42 85 86"/>
       <Unknown index="60" dependencies="42"/>
-      <Unknown index="61" dependencies="40 41 42"/>
+      <Unknown index="61" dependencies="40 41 42 85 86"/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="77" dependencies="40 41 42"/>
-      <Unknown index="78" dependencies="40 41 42"/>
+      <Unknown index="77" dependencies="40 41 42 85 86"/>
+      <Unknown index="78" dependencies="40 41 42 85 86"/>
+      <Unknown index="87" dependencies="40 41 42 43 85 86"/>
     </Outputs>
     <!-- Outputs start in the quasi-static equilibrium of the initial load: they depend
          on (nearly) every parameter and input, so their dependencies are left unspecified. -->
@@ -511,6 +551,7 @@
       <Unknown index="73" dependencies="1 2 4 8 9"/>
       <Unknown index="77"/>
       <Unknown index="78"/>
+      <Unknown index="87"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

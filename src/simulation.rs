@@ -32,6 +32,7 @@
 
 use std::f64::consts::PI;
 
+use crate::load::shafts::ShaftAngles;
 use crate::load::LoadInputs;
 use crate::model::dynamics::index;
 use crate::model::{GearModel, Outputs, ParamError, Params, State, PLANETS, STATES};
@@ -115,6 +116,8 @@ pub struct SimulationSnapshot {
     pub origin: f64,
     pub inputs: LoadInputs,
     pub omega_ref: f64,
+    /// The shafts' input angles at the snapshot's time (source 8; zeros otherwise).
+    pub shaft_angles: ShaftAngles,
     /// The integrator, in time relative to `origin`.
     pub integrator: Snapshot<STATES>,
 }
@@ -129,16 +132,19 @@ pub struct Simulation {
     stepper: Stepper,
 }
 
-/// The model seen by the integrator, in time relative to `origin`.
+/// The model seen by the integrator, in time relative to `origin`; the shafts'
+/// angles hold at the relative time `shaft_epoch` (the start of the step).
 struct FromOrigin<'a> {
     model: &'a GearModel,
     origin: f64,
+    shaft_epoch: f64,
 }
 
 impl OdeSystem<STATES> for FromOrigin<'_> {
     #[inline]
     fn derivatives(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
-        self.model.derivatives(self.origin + tau, y)
+        self.model
+            .derivatives_at(self.origin + tau, tau - self.shaft_epoch, y)
     }
 }
 
@@ -159,7 +165,9 @@ impl Simulation {
                 allowed: "a finite time".into(),
             });
         }
-        let model = GearModel::new(params, inputs)?;
+        let mut model = GearModel::new(params, inputs)?;
+        let (angles, _) = model.shaft_angles();
+        model.set_shaft_angles(angles, t0);
         let y0 = model.initial_state(t0);
         if let Some(i) = y0.iter().position(|x| !x.is_finite()) {
             return Err(ParamError {
@@ -219,11 +227,7 @@ impl Simulation {
 
     /// Current time [s].
     pub fn time(&self) -> f64 {
-        self.origin
-            + match &self.stepper {
-                Stepper::Adaptive(s) => s.time(),
-                Stepper::Rk4(s) => s.time(),
-            }
+        self.origin + self.relative_time()
     }
 
     /// Current state.
@@ -241,17 +245,33 @@ impl Simulation {
 
     /// Integrates exactly to `t_end` (at most `max_steps_per_call` trial steps).
     /// Times in the error are absolute.
+    /// The shafts' angles move on to the time reached (also when the call fails).
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolverError> {
+        let shaft_epoch = self.relative_time();
         let system = FromOrigin {
             model: &self.model,
             origin: self.origin,
+            shaft_epoch,
         };
         let tau_end = t_end - self.origin;
-        match &mut self.stepper {
+        let result = match &mut self.stepper {
             Stepper::Adaptive(s) => s.advance_to(&system, tau_end),
             Stepper::Rk4(s) => s.advance_to(&system, tau_end),
+        };
+        let reached = self.relative_time();
+        if reached != shaft_epoch {
+            let now = self.time();
+            self.model.advance_shafts(reached - shaft_epoch, now);
         }
-        .map_err(|e| self.absolute(e))
+        result.map_err(|e| self.absolute(e))
+    }
+
+    /// The integrator's time, relative to the start [s].
+    fn relative_time(&self) -> f64 {
+        match &self.stepper {
+            Stepper::Adaptive(s) => s.time(),
+            Stepper::Rk4(s) => s.time(),
+        }
     }
 
     /// `e` with its times made absolute.
@@ -273,7 +293,8 @@ impl Simulation {
 
     /// The outputs at the current time.
     pub fn outputs(&self) -> Outputs {
-        self.model.outputs(self.time(), self.state())
+        // The shafts' angles always hold at the current time.
+        self.model.outputs_at(self.time(), 0.0, self.state())
     }
 
     /// Integrator work counters.
@@ -290,6 +311,7 @@ impl Simulation {
             origin: self.origin,
             inputs: *self.model.inputs(),
             omega_ref: self.model.omega_ref(),
+            shaft_angles: self.model.shaft_angles().0,
             integrator: match &self.stepper {
                 Stepper::Adaptive(s) => s.snapshot(),
                 Stepper::Rk4(s) => s.snapshot(),
@@ -306,6 +328,8 @@ impl Simulation {
             Stepper::Adaptive(s) => s.restore(&snapshot.integrator),
             Stepper::Rk4(s) => s.restore(&snapshot.integrator),
         }
+        let now = self.time();
+        self.model.set_shaft_angles(snapshot.shaft_angles, now);
     }
 }
 

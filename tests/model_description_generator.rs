@@ -71,11 +71,11 @@ fn the_real_file_is_accepted() {
     assert_eq!(md.model_identifier, "PlanetaryGear");
     assert_eq!(md.model_name, "PlanetaryGear");
     let count = |c: Causality| md.variables.iter().filter(|v| v.causality == c).count();
-    // Spec §3, the solver settings, the planet position errors of §5.1 and the step
-    // budget.
-    assert_eq!(count(Causality::Parameter), 34 + 5 + 3 + 1);
-    assert_eq!(count(Causality::Input), 4);
-    assert_eq!(count(Causality::Output), 20 + 2);
+    // Spec §3, the solver settings, the planet position errors of §5.1, the step
+    // budget and the shafts of the shaft-coupled source (§5.2).
+    assert_eq!(count(Causality::Parameter), 34 + 5 + 3 + 1 + 5);
+    assert_eq!(count(Causality::Input), 4 + 2);
+    assert_eq!(count(Causality::Output), 20 + 2 + 1);
     assert_eq!(count(Causality::CalculatedParameter), 10);
     for v in &md.variables {
         match v.causality {
@@ -112,11 +112,11 @@ fn the_real_file_is_accepted() {
         .find(|v| v.name == "load_source")
         .unwrap();
     assert_eq!(load_source.start, Some(Start::Integer(1)));
-    assert_eq!(load_source.codes.len(), 7);
+    assert_eq!(load_source.codes.len(), 8);
     assert_eq!(load_source.codes[5].name, "cyclic");
     assert_eq!(
         (&load_source.min, &load_source.max),
-        (&Some(Start::Integer(1)), &Some(Start::Integer(7)))
+        (&Some(Start::Integer(1)), &Some(Start::Integer(8)))
     );
     assert!(generated.ranges.contains(
         "pub const MODULE: DeclaredRange<f64> = DeclaredRange { name: \"module\", min: 0.0001, \
@@ -323,8 +323,8 @@ fn bad_model_structure_indices_are_refused() {
 
     let unsorted_dependencies = edit(
         SOURCE,
-        "<Unknown index=\"50\" dependencies=\"40 41 42\"/>",
-        "<Unknown index=\"50\" dependencies=\"41 40 42\"/>",
+        "<Unknown index=\"50\" dependencies=\"40 41 42 85 86\"/>",
+        "<Unknown index=\"50\" dependencies=\"41 40 42 85 86\"/>",
     );
     assert_refused(&unsorted_dependencies, &["`F_sp1`", "strictly increasing"]);
 

@@ -30,8 +30,10 @@ pub fn isclose(a: f64, b: f64) -> bool {
     a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
 }
 
-/// The FMU inputs a load source acts on (`coupled` reads `omega_in` only at the
-/// start, as the initial carrier speed; see [`InputSignals::check`]).
+/// The FMU inputs a load source acts on after the start (`coupled` reads `omega_in`
+/// only at the start, as the initial carrier speed, and `shaft_coupled` reads
+/// `omega_in` and `T_in` only at the start, as the initial speed and shaft torque;
+/// see [`InputSignals::check`]).
 pub fn used_inputs(source: LoadSource) -> &'static [&'static str] {
     match source {
         LoadSource::WeibullWind | LoadSource::Cyclic => &[],
@@ -40,6 +42,7 @@ pub fn used_inputs(source: LoadSource) -> &'static [&'static str] {
         LoadSource::SpeedInput => &["omega_in"],
         LoadSource::TorqueSpeedInput => &["T_in", "omega_in"],
         LoadSource::Coupled => &["T_in", "T_gen", "omega_in"],
+        LoadSource::ShaftCoupled => &["omega_rotor", "omega_gen"],
     }
 }
 
@@ -366,6 +369,8 @@ mod tests {
             Some("omega_in") => inputs.omega_in *= 0.8,
             Some("v_wind") => inputs.v_wind = 7.0,
             Some("T_gen") => inputs.t_gen *= 0.8,
+            Some("omega_rotor") => inputs.omega_rotor *= 1.01,
+            Some("omega_gen") => inputs.omega_gen *= 1.01,
             _ => {}
         }
         sim.set_inputs(inputs);
@@ -378,7 +383,14 @@ mod tests {
     fn used_inputs_are_those_that_change_the_motion() {
         for source in LoadSource::ALL {
             let base = run(source, None);
-            for name in ["T_in", "omega_in", "v_wind", "T_gen"] {
+            for name in [
+                "T_in",
+                "omega_in",
+                "v_wind",
+                "T_gen",
+                "omega_rotor",
+                "omega_gen",
+            ] {
                 let changed = run(source, Some(name)) != base;
                 // coupled reads omega_in only at the start (not changed here).
                 let expected = used_inputs(source).contains(&name)

@@ -256,7 +256,7 @@ mod tests {
             );
         }
         let load_source = VARIABLES.iter().find(|v| v.name == "load_source").unwrap();
-        assert_eq!(load_source.codes.len(), 7);
+        assert_eq!(load_source.codes.len(), 8);
         for code in load_source.codes {
             assert!(html.contains(code.name), "{}", code.name);
         }

@@ -146,7 +146,7 @@ mod tests {
         assert_eq!(c.params.load_source, LoadSource::Cyclic);
         assert_eq!(c.solver.kind, SolverKind::Rk4);
         assert_eq!(c.params.rotor_radius, 500.0);
-        assert_eq!(parameter_names().count(), 43);
+        assert_eq!(parameter_names().count(), 48);
     }
 
     fn return_start(v: &VariableInfo) -> String {
@@ -207,6 +207,6 @@ mod tests {
         set_by_name(&mut v, "k_sp", "2e9", Phase::Instantiated).unwrap();
         assert_eq!(v.params.k_sp, 2e9);
         assert!(set_by_name(&mut v, "no_such", "1", Phase::Instantiated).is_err());
-        assert!(set_by_name(&mut v, "load_source", "8", Phase::Instantiated).is_err());
+        assert!(set_by_name(&mut v, "load_source", "9", Phase::Instantiated).is_err());
     }
 }

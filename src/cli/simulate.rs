@@ -84,6 +84,7 @@ fn inputs_at(
     wind: &WindField,
     curve: &TurbineCurve,
     ratio: f64,
+    hss_ratio: f64,
     t: f64,
 ) -> LoadInputs {
     let v = wind.speed(t);
@@ -106,6 +107,14 @@ fn inputs_at(
             t_gen: torque / ratio,
             omega_in: curve.speed(v),
             v_wind: v,
+            ..defaults
+        },
+        LoadSource::ShaftCoupled => LoadInputs {
+            t_in: torque,
+            omega_in: curve.speed(v),
+            omega_rotor: curve.speed(v),
+            omega_gen: curve.speed(v) * ratio * hss_ratio,
+            ..defaults
         },
         LoadSource::WeibullWind | LoadSource::Cyclic => defaults,
     }
@@ -214,7 +223,16 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
         config.params.wind_sample_period,
     );
     let curve = TurbineCurve::new(&config.params);
-    let inputs = |t: f64| inputs_at(source, &probe_wind, &curve, derived.ratio, t);
+    let inputs = |t: f64| {
+        inputs_at(
+            source,
+            &probe_wind,
+            &curve,
+            derived.ratio,
+            config.params.hss_ratio,
+            t,
+        )
+    };
     let mut sim = Simulation::new(config.params.clone(), config.solver, inputs(0.0), 0.0)?;
 
     let mut files = OutputFiles::begin(&args.common.out)?;

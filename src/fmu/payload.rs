@@ -1,41 +1,43 @@
 //! PlanetaryGear's payload in a serialized FMU state (the envelope — magic, version,
 //! GUID, state-machine state, times, checksum — is `fmi2_export::fmu_state`'s).
 //!
-//! # Serialized format, version 3
+//! # Serialized format, version 4
 //!
 //! All numbers little-endian; `f64` as its IEEE-754 bits, `bool` as one byte 0 or 1.
 //! After the envelope's times come:
 //!
 //! | field | type |
 //! |---|---|
-//! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value, then `e_pos1..3`) | 39 × i32/f64 |
+//! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value, then `e_pos1..3`, then the shafts `k_lss`, `c_lss`, `k_hss`, `c_hss`, `hss_ratio`) | 44 × i32/f64 |
 //! | solver settings: kind (FMU value), rtol, max_step, rk4_step, max_steps_per_call | i32, 3 × f64, i32 |
-//! | inputs: T_in, omega_in, v_wind, T_gen | 4 × f64 |
+//! | inputs: T_in, omega_in, v_wind, T_gen, omega_rotor, omega_gen | 6 × f64 |
 //! | simulation present (the envelope's) | bool |
-//! | if present: start time of the simulation (origin), inputs in use (as above), omega_ref | 6 × f64 |
+//! | if present: start time of the simulation (origin), inputs in use (as above), omega_ref, the shafts' input angles ψr, ψg | 10 × f64 |
 //! | integrator (time relative to the origin): state count N, t, y, h | u32, f64, N × f64, f64 |
 //! | derivative kept, derivative (zeros if not) | bool, N × f64 |
 //! | step-size controller memory `err_prev` | f64 |
 //! | counters: steps, rejected, rhs_calls | 3 × u64 |
 //!
-//! The whole state, envelope included, is the format version 3 of earlier releases,
-//! byte for byte. Reading refuses unknown codes (`load_source`, `solver`), a state
+//! Version 4 adds the shafts of load source 8 (parameters, inputs, angles) to
+//! version 3. Reading refuses unknown codes (`load_source`, `solver`), a state
 //! count other than this model's and a derivative field that is not 0 when none is
 //! kept, so that an accepted state serializes back to the same bytes. Then
 //! [`validate_snapshot`] checks the simulation as strictly as a parameter: the
 //! simulation's origin equal to the start time and its time equal to the instance's;
-//! the inputs in use and the reference speed finite; the integrator's step positive,
+//! the inputs in use, the reference speed and the shafts' angles finite; the integrator's step positive,
 //! finite and within `max_step` (DP5) or equal to `rk4_step` (RK4), no kept
 //! derivative, a finite non-negative controller memory. fmi2SetFMUstate then rebuilds
 //! the simulation, which checks the parameters and settings as
 //! fmi2ExitInitializationMode does. Versions 1 and 2 (without the planet position
-//! errors, the origin or `max_steps_per_call`) are no longer read.
+//! errors, the origin or `max_steps_per_call`) and 3 (without the shafts) are no
+//! longer read.
 
 use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::compact::Compact;
 use fmi2_export::SavedTimes;
 
 use super::variables::Variables;
+use crate::load::shafts::ShaftAngles;
 use crate::load::LoadInputs;
 use crate::model::{LoadSource, Params, STATES};
 use crate::simulation::{SimulationSnapshot, SolverKind, SolverSettings};
@@ -44,7 +46,7 @@ use crate::solver::{Snapshot, SolverStats};
 /// The first bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"PGEARFMU";
 /// The version of the serialized format written.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 fn write_inputs(w: &mut Writer, u: &LoadInputs) {
     let LoadInputs {
@@ -52,8 +54,10 @@ fn write_inputs(w: &mut Writer, u: &LoadInputs) {
         omega_in,
         v_wind,
         t_gen,
+        omega_rotor,
+        omega_gen,
     } = *u;
-    for x in [t_in, omega_in, v_wind, t_gen] {
+    for x in [t_in, omega_in, v_wind, t_gen, omega_rotor, omega_gen] {
         w.f64(x);
     }
 }
@@ -64,6 +68,8 @@ fn read_inputs(r: &mut Reader<'_>) -> Result<LoadInputs, String> {
         omega_in: r.f64()?,
         v_wind: r.f64()?,
         t_gen: r.f64()?,
+        omega_rotor: r.f64()?,
+        omega_gen: r.f64()?,
     })
 }
 
@@ -114,6 +120,11 @@ fn write_params(w: &mut Writer, p: &Params) {
         seed,
         load_source,
         e_pos,
+        k_lss,
+        c_lss,
+        k_hss,
+        c_hss,
+        hss_ratio,
     } = *p;
     for z in [z_s, z_p, z_r] {
         w.i32(z);
@@ -161,6 +172,9 @@ fn write_params(w: &mut Writer, p: &Params) {
     for x in e_pos {
         w.f64(x);
     }
+    for x in [k_lss, c_lss, k_hss, c_hss, hss_ratio] {
+        w.f64(x);
+    }
 }
 
 fn read_params(r: &mut Reader<'_>) -> Result<Params, String> {
@@ -205,6 +219,11 @@ fn read_params(r: &mut Reader<'_>) -> Result<Params, String> {
             LoadSource::from_value(value).ok_or_else(|| format!("load_source {value} unknown"))?
         },
         e_pos: [r.f64()?, r.f64()?, r.f64()?],
+        k_lss: r.f64()?,
+        c_lss: r.f64()?,
+        k_hss: r.f64()?,
+        c_hss: r.f64()?,
+        hss_ratio: r.f64()?,
     })
 }
 
@@ -250,6 +269,9 @@ pub fn write_snapshot(s: &SimulationSnapshot, w: &mut Writer) {
     w.f64(s.origin);
     write_inputs(w, &s.inputs);
     w.f64(s.omega_ref);
+    let ShaftAngles { rotor, generator } = s.shaft_angles;
+    w.f64(rotor);
+    w.f64(generator);
     let Snapshot {
         t,
         y,
@@ -280,6 +302,10 @@ pub fn read_snapshot(r: &mut Reader<'_>) -> Result<SimulationSnapshot, String> {
     let origin = r.f64()?;
     let inputs = read_inputs(r)?;
     let omega_ref = r.f64()?;
+    let shaft_angles = ShaftAngles {
+        rotor: r.f64()?,
+        generator: r.f64()?,
+    };
     let n = r.u32()?;
     if n as usize != STATES {
         return Err(format!("{n} integrator states, this FMU has {STATES}"));
@@ -302,6 +328,7 @@ pub fn read_snapshot(r: &mut Reader<'_>) -> Result<SimulationSnapshot, String> {
         origin,
         inputs,
         omega_ref,
+        shaft_angles,
         integrator: Snapshot {
             t,
             y,
@@ -340,13 +367,19 @@ pub fn validate_snapshot(
         omega_in,
         v_wind,
         t_gen,
+        omega_rotor,
+        omega_gen,
     } = sim.inputs;
     for (name, x) in [
         ("T_in in use", t_in),
         ("omega_in in use", omega_in),
         ("v_wind in use", v_wind),
         ("T_gen in use", t_gen),
+        ("omega_rotor in use", omega_rotor),
+        ("omega_gen in use", omega_gen),
         ("omega_ref", sim.omega_ref),
+        ("main-shaft input angle", sim.shaft_angles.rotor),
+        ("high-speed-shaft input angle", sim.shaft_angles.generator),
     ] {
         finite(name, x)?;
     }

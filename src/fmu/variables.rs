@@ -115,6 +115,13 @@ field_map!(real_field, real_field_mut, f64, real {
     E_POS1 => params.e_pos[0];
     E_POS2 => params.e_pos[1];
     E_POS3 => params.e_pos[2];
+    K_LSS => params.k_lss;
+    C_LSS => params.c_lss;
+    K_HSS => params.k_hss;
+    C_HSS => params.c_hss;
+    HSS_RATIO => params.hss_ratio;
+    OMEGA_ROTOR => inputs.omega_rotor;
+    OMEGA_GEN => inputs.omega_gen;
 });
 
 field_map!(integer_field, integer_field_mut, i32, integer {
@@ -152,6 +159,7 @@ pub(super) fn output(outputs: &Outputs, value_reference: u32) -> Option<f64> {
         r::K_RP1 => outputs.k_rp1,
         r::K_GAMMA_SP => outputs.k_gamma_sp,
         r::K_GAMMA_RP => outputs.k_gamma_rp,
+        r::T_HSS => outputs.t_hss,
         _ => return None,
     })
 }
@@ -332,6 +340,6 @@ mod tests {
                 checked += 1;
             }
         }
-        assert_eq!(checked, 2 * 41 - 1);
+        assert_eq!(checked, 2 * 46 - 1);
     }
 }

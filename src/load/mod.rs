@@ -1,6 +1,8 @@
 //! External load of the stage: Weibull wind, the turbine curve that maps it to
-//! carrier torque and speed, and the seven load sources of the FMU.
+//! carrier torque and speed, and the eight load sources of the FMU (the
+//! eighth with the compliant shafts of a drivetrain co-simulation).
 
+pub mod shafts;
 mod source;
 pub mod turbine;
 pub mod weibull;

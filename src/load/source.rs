@@ -1,4 +1,4 @@
-//! The seven load sources (spec §2): carrier torque `Tc`, nominal carrier speed
+//! The eight load sources (spec §2, §5.2): carrier torque `Tc`, nominal carrier speed
 //! `ωc` and sun load `Ts` at time `t`.
 //!
 //! | source | Tc | nominal ωc | Ts |
@@ -10,7 +10,11 @@
 //! | 5 torque_speed_input | T_in | omega_in | Tc / i |
 //! | 6 cyclic | T_mean (1 + a sin 2πft) | omega_const | Tc / i |
 //! | 7 coupled | T_in | the reference speed (initial omega_in) | T_gen |
+//! | 8 shaft_coupled | main shaft from omega_rotor | the reference speed (initial omega_in) | hss_ratio × high-speed shaft to omega_gen |
 //!
+//! Source 8's torques depend on the stage's state: [`Load::at`] gives the initial
+//! torque `T_in` (and `T_in / i`), which sets the quasi-static start, and the model
+//! replaces them by the shaft torques of [`super::shafts`].
 //! Inputs are held constant over a communication step (FMI Co-Simulation without
 //! input derivatives).
 
@@ -32,6 +36,10 @@ pub struct LoadInputs {
     pub v_wind: f64,
     /// Generator (sun) load torque [N·m].
     pub t_gen: f64,
+    /// Rotor speed at the rotor end of the main shaft [rad/s] (source 8).
+    pub omega_rotor: f64,
+    /// Generator speed at the end of the high-speed shaft [rad/s] (source 8).
+    pub omega_gen: f64,
 }
 
 impl Default for LoadInputs {
@@ -42,6 +50,8 @@ impl Default for LoadInputs {
             omega_in: 2.1428,
             v_wind: 12.0,
             t_gen: 700e3 / (1.0 + 99.0 / 21.0),
+            omega_rotor: 2.1428,
+            omega_gen: 188.49,
         }
     }
 }
@@ -134,6 +144,7 @@ impl Load {
                     v: 0.0,
                 }
             }
+            LoadSource::ShaftCoupled => (u.t_in, omega_ref, 0.0),
         };
         LoadPoint {
             t_c,

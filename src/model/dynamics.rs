@@ -13,8 +13,9 @@
 //! ```
 //!
 //! The carrier angle is `θc = θnom + θdev`: `θ̇nom` is the load's nominal speed
-//! (sources 1–6) or the constant reference speed (source 7), and the mesh phase is
-//! `Φ = zr θc`. Equations of motion (rigid-body acceleration of the nominal motion
+//! (sources 1–6) or the constant reference speed (sources 7 and 8), and the mesh phase is
+//! `Φ = zr θc`. For source 8, `shaft_coupled`, `Tc` and `Ts` are the torques of the
+//! main and high-speed shafts ([`crate::load::shafts`]), functions of the state. Equations of motion (rigid-body acceleration of the nominal motion
 //! neglected, spec §2):
 //!
 //! ```text
@@ -49,7 +50,8 @@
 
 use super::derived::Derived;
 use super::mesh::{backlash, MeshState, Meshes};
-use super::params::{ParamError, Params, PLANETS};
+use super::params::{LoadSource, ParamError, Params, PLANETS};
+use crate::load::shafts::{ShaftAngles, Shafts, StageMotion};
 use crate::load::{Load, LoadInputs, LoadPoint};
 use crate::solver::{OdeSystem, Vector};
 
@@ -93,6 +95,9 @@ pub struct Outputs {
     /// Carrier and sun torque [N·m].
     pub t_c: f64,
     pub t_s: f64,
+    /// Sun torque referred to the high-speed shaft, `Ts / hss_ratio` [N·m] (the
+    /// high-speed-shaft torque of the shaft-coupled source).
+    pub t_hss: f64,
     /// Carrier and sun speed [rad/s].
     pub omega_c: f64,
     pub omega_s: f64,
@@ -145,6 +150,11 @@ pub struct GearModel {
     omega_ref: f64,
     /// Planet position errors on the lines of action, `e_pos_i cos α` [m].
     position_offset: [f64; PLANETS],
+    /// The shafts of the shaft-coupled source (`None` for the other sources).
+    shafts: Option<Shafts>,
+    /// Their input angles at time `shaft_epoch` [s].
+    shaft_angles: ShaftAngles,
+    shaft_epoch: f64,
 }
 
 impl GearModel {
@@ -154,7 +164,9 @@ impl GearModel {
         let meshes = Meshes::new(&params, derived.d_sp, derived.d_rp, derived.k_rp);
         let load = Load::new(&params, derived.ratio);
         let cos_alpha = params.pressure_angle.cos();
-        Ok(GearModel {
+        let shafts = (params.load_source == LoadSource::ShaftCoupled)
+            .then(|| Shafts::new(&params, derived.rb_s, derived.rb_c));
+        let mut model = GearModel {
             omega_ref: inputs.omega_in,
             position_offset: params.e_pos.map(|e| e * cos_alpha),
             params,
@@ -162,7 +174,15 @@ impl GearModel {
             meshes,
             load,
             inputs,
-        })
+            shafts,
+            shaft_angles: ShaftAngles::default(),
+            shaft_epoch: 0.0,
+        };
+        if let Some(shafts) = &model.shafts {
+            let w_s0 = model.initial_state(0.0)[W_S];
+            model.shaft_angles = shafts.initial_angles(inputs.t_in, w_s0);
+        }
+        Ok(model)
     }
 
     pub fn params(&self) -> &Params {
@@ -201,6 +221,39 @@ impl GearModel {
         self.omega_ref = omega_ref;
     }
 
+    /// The shafts of the shaft-coupled source, if that is the source.
+    pub fn shafts(&self) -> Option<&Shafts> {
+        self.shafts.as_ref()
+    }
+
+    /// The shafts' input angles and the time they hold at [s].
+    pub fn shaft_angles(&self) -> (ShaftAngles, f64) {
+        (self.shaft_angles, self.shaft_epoch)
+    }
+
+    /// Sets the shafts' input angles at time `epoch` (restored with an FMU state).
+    pub fn set_shaft_angles(&mut self, angles: ShaftAngles, epoch: f64) {
+        self.shaft_angles = angles;
+        self.shaft_epoch = epoch;
+    }
+
+    /// Moves the shafts' input angles `dt` on under the inputs held now, to the time
+    /// `epoch` (called when a communication step ends; only the time for the other
+    /// sources).
+    pub fn advance_shafts(&mut self, dt: f64, epoch: f64) {
+        if let Some(s) = &self.shafts {
+            let u = &self.inputs;
+            self.shaft_angles = s.advance(
+                self.shaft_angles,
+                dt,
+                u.omega_rotor,
+                u.omega_gen,
+                self.omega_ref,
+            );
+        }
+        self.shaft_epoch = epoch;
+    }
+
     /// Quasi-static equilibrium of the load at `t0` under mean stiffness (see the
     /// module docs): the meshes carry `Tc/(2N rbc)` shared out by the planet position
     /// errors, through the mean stiffness plus the backlash, mesh errors ignored,
@@ -235,13 +288,34 @@ impl GearModel {
         y
     }
 
-    /// Mesh kinematics and forces at `(t, y)`.
+    /// Mesh kinematics and forces at `(t, y)`; `shaft_dt` is the time since the
+    /// shafts' angles (`t` − their epoch, passed separately so that a simulation can
+    /// compute it in its own relative time).
     #[inline(always)]
-    fn respond(&self, t: f64, y: &State) -> MeshResponse {
+    fn respond(&self, t: f64, shaft_dt: f64, y: &State) -> MeshResponse {
         let y = &y.data.0[0];
         let p = &self.params;
         let d = &self.derived;
-        let load = self.load.at(t, &self.inputs, self.omega_ref);
+        let mut load = self.load.at(t, &self.inputs, self.omega_ref);
+        if let Some(shafts) = &self.shafts {
+            let motion = StageMotion {
+                theta_dev: y[THETA_DEV],
+                omega_dev: y[OMEGA_DEV],
+                w_s: y[W_S],
+                dw_s: y[DW_S],
+            };
+            let u = &self.inputs;
+            let torques = shafts.torques(
+                self.shaft_angles,
+                shaft_dt,
+                &motion,
+                u.omega_rotor,
+                u.omega_gen,
+                self.omega_ref,
+            );
+            load.t_c = torques.carrier;
+            load.t_s = shafts.hss_ratio() * torques.hss;
+        }
         let omega_c = load.omega_c + y[OMEGA_DEV];
         let z_r = p.z_r as f64;
         let mesh = self
@@ -273,8 +347,13 @@ impl GearModel {
 
     /// The outputs of spec §4 at `(t, y)`.
     pub fn outputs(&self, t: f64, y: &State) -> Outputs {
+        self.outputs_at(t, t - self.shaft_epoch, y)
+    }
+
+    /// The outputs at `(t, y)`, `shaft_dt` after the shafts' angles.
+    pub fn outputs_at(&self, t: f64, shaft_dt: f64, y: &State) -> Outputs {
         let d = &self.derived;
-        let r = self.respond(t, y);
+        let r = self.respond(t, shaft_dt, y);
         let omega_s = (y[DW_S] + 2.0 * d.rb_c * r.omega_c) / d.rb_s;
         Outputs {
             x_sp: r.x_sp,
@@ -285,6 +364,7 @@ impl GearModel {
             f_rp: r.f_rp,
             t_c: r.load.t_c,
             t_s: r.load.t_s,
+            t_hss: r.load.t_s / self.params.hss_ratio,
             omega_c: r.omega_c,
             omega_s,
             v: r.load.v,
@@ -297,12 +377,13 @@ impl GearModel {
     }
 }
 
-impl OdeSystem<STATES> for GearModel {
+impl GearModel {
+    /// The right-hand side at `(t, y)`, `shaft_dt` after the shafts' angles.
     #[inline]
-    fn derivatives(&self, t: f64, y: &State) -> State {
+    pub fn derivatives_at(&self, t: f64, shaft_dt: f64, y: &State) -> State {
         let d = &self.derived;
         let p = &self.params;
-        let r = self.respond(t, y);
+        let r = self.respond(t, shaft_dt, y);
         let y = &y.data.0[0];
         let (mut sum_sp, mut sum_all) = (0.0, 0.0);
         for i in 0..PLANETS {
@@ -322,5 +403,12 @@ impl OdeSystem<STATES> for GearModel {
             dy[DW_P + i] = planet_gain * (r.f_rp[i] - r.f_sp[i]) - d.rb_c * carrier_acc;
         }
         State::from(dy)
+    }
+}
+
+impl OdeSystem<STATES> for GearModel {
+    #[inline]
+    fn derivatives(&self, t: f64, y: &State) -> State {
+        self.derivatives_at(t, t - self.shaft_epoch, y)
     }
 }

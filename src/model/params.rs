@@ -26,11 +26,14 @@ pub enum LoadSource {
     Cyclic = 6,
     /// Carrier torque `T_in` and sun torque `T_gen` as inputs; rigid-body motion integrated.
     Coupled = 7,
+    /// Rotor speed `omega_rotor` and generator speed `omega_gen` as inputs, through the
+    /// compliant main and high-speed shafts; rigid-body motion integrated (spec §5.2).
+    ShaftCoupled = 8,
 }
 
 impl LoadSource {
     /// All sources in the order of their FMU values.
-    pub const ALL: [LoadSource; 7] = [
+    pub const ALL: [LoadSource; 8] = [
         LoadSource::WeibullWind,
         LoadSource::WindInput,
         LoadSource::TorqueInput,
@@ -38,6 +41,7 @@ impl LoadSource {
         LoadSource::TorqueSpeedInput,
         LoadSource::Cyclic,
         LoadSource::Coupled,
+        LoadSource::ShaftCoupled,
     ];
 
     /// The source with FMU value `value`, if there is one.
@@ -55,6 +59,7 @@ impl LoadSource {
             LoadSource::TorqueSpeedInput => "torque_speed_input",
             LoadSource::Cyclic => "cyclic",
             LoadSource::Coupled => "coupled",
+            LoadSource::ShaftCoupled => "shaft_coupled",
         }
     }
 
@@ -126,6 +131,15 @@ pub struct Params {
     /// Tangential position errors of the planet pins [m], positive in the direction
     /// of carrier rotation (spec §5.1, FMU `e_pos1..3`).
     pub e_pos: [f64; PLANETS],
+    /// Shafts of the shaft-coupled load source (8): main-shaft torsional stiffness
+    /// [N·m/rad] and damping [N·m·s/rad] between rotor and carrier, high-speed-shaft
+    /// stiffness and damping on the generator side, and the ratio `hss_ratio` of the
+    /// generator speed to the sun speed (the stages after this one, rigid).
+    pub k_lss: f64,
+    pub c_lss: f64,
+    pub k_hss: f64,
+    pub c_hss: f64,
+    pub hss_ratio: f64,
 }
 
 impl Default for Params {
@@ -167,6 +181,11 @@ impl Default for Params {
             seed: 1,
             load_source: LoadSource::WeibullWind,
             e_pos: [0.0; PLANETS],
+            k_lss: 5.6e9,
+            c_lss: 1.0e7,
+            k_hss: 1.086e6,
+            c_hss: 300.0,
+            hss_ratio: 15.394,
         }
     }
 }
@@ -246,6 +265,11 @@ impl Params {
             (r::CYCLIC_AMPLITUDE, self.cyclic_amplitude),
             (r::CYCLIC_FREQUENCY, self.cyclic_frequency),
             (r::OMEGA_CONST, self.omega_const),
+            (r::K_LSS, self.k_lss),
+            (r::C_LSS, self.c_lss),
+            (r::K_HSS, self.k_hss),
+            (r::C_HSS, self.c_hss),
+            (r::HSS_RATIO, self.hss_ratio),
         ] {
             range.check(value)?;
         }
