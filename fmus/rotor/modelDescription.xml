@@ -1,7 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   Draft interface of the Rotor companion FMU (model: fmus/rotor/src/model.rs).
-  Value references: parameters from 0, inputs from 100, outputs from 200.
+  Causality: main-shaft torque in, rotor speed out (the gear model, whose shaft-coupled
+  load source holds the main shaft's stiffness and damping, takes omega_r and gives
+  its carrier torque T_c).
+  Value references: parameters from 0, inputs from 100, outputs from 200. References of
+  removed variables (main shaft: 3, 4, 8, 102, 200, 207, 209) are not reused.
   Outputs are calculated (FMI 2.0 allows no start value on a calculated output); every
   parameter declares min and max. Draft: the FMI layer of this FMU is not written yet.
 -->
@@ -9,7 +13,7 @@
   fmiVersion="2.0"
   modelName="Rotor"
   guid="{4f0c7a52-8d1e-4c63-9a57-1b2e6f3d9a01}"
-  description="Wind-turbine rotor (Cp(lambda, beta) surface) with WindPACT 1.5 MW rotor inertia and main-shaft compliance to the gear carrier"
+  description="Wind-turbine rotor (Cp(lambda, beta) surface) and WindPACT 1.5 MW rotor inertia, loaded by the main-shaft torque"
   author="PlanetaryGear developers"
   version="0.1.0"
   license="MIT OR Apache-2.0"
@@ -44,12 +48,6 @@
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
-    </Unit>
-    <Unit name="N.m/rad">
-      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
-    </Unit>
-    <Unit name="N.m.s/rad">
-      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
     </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
@@ -86,113 +84,83 @@
       <Real unit="kg.m2" start="2962443.75" min="1.0" max="1000000000.0"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="k_shaft" valueReference="3" description="Main-shaft torsional stiffness between rotor and carrier (WindPACT 1.5 MW: DTTorSpr)" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" start="5600000000.0" min="1.0" max="1000000000000.0"/>
-    </ScalarVariable>
-    <!-- index 5 -->
-    <ScalarVariable name="c_shaft" valueReference="4" description="Main-shaft torsional damping (WindPACT 1.5 MW: DTTorDmp)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" start="10000000.0" min="0.0" max="10000000000.0"/>
-    </ScalarVariable>
-    <!-- index 6 -->
     <ScalarVariable name="aero_on" valueReference="5" description="Aerodynamic torque: 1 = on, 0 = off (mechanical checks)" causality="parameter" variability="fixed">
       <Integer start="1" min="0" max="1"/>
     </ScalarVariable>
-    <!-- index 7 -->
+    <!-- index 5 -->
     <ScalarVariable name="substeps" valueReference="6" description="Fixed-step RK4 steps per communication step" causality="parameter" variability="fixed">
       <Integer start="10" min="1" max="10000"/>
     </ScalarVariable>
-    <!-- index 8 -->
+    <!-- index 6 -->
     <ScalarVariable name="omega_start" valueReference="7" description="Initial rotor speed" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="2.1428" min="0.0" max="10.0"/>
     </ScalarVariable>
-    <!-- index 9 -->
-    <ScalarVariable name="twist_start" valueReference="8" description="Initial shaft twist (rotor angle minus carrier angle)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0" min="-0.1" max="0.1"/>
-    </ScalarVariable>
-    <!-- index 10 -->
+    <!-- index 7 -->
     <ScalarVariable name="v_wind" valueReference="100" description="Hub-height wind speed" causality="input" variability="continuous">
       <Real unit="m/s" start="12.0"/>
     </ScalarVariable>
-    <!-- index 11 -->
+    <!-- index 8 -->
     <ScalarVariable name="pitch" valueReference="101" description="Collective blade pitch angle (positive towards feather)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <!-- index 12 -->
-    <ScalarVariable name="omega_c" valueReference="102" description="Gear carrier speed (from the gear model)" causality="input" variability="continuous">
-      <Real unit="rad/s" start="2.1428"/>
+    <!-- index 9 -->
+    <ScalarVariable name="T_shaft" valueReference="103" description="Main-shaft torque on the rotor, positive when it brakes the rotor (the gear model's carrier torque T_c)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 13 -->
-    <ScalarVariable name="T_shaft" valueReference="200" description="Main-shaft torque on the carrier, k twist + c (omega_r - omega_c)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
-    </ScalarVariable>
-    <!-- index 14 -->
-    <ScalarVariable name="omega_r" valueReference="201" description="Rotor speed" causality="output" variability="continuous" initial="calculated">
+    <!-- index 10 -->
+    <ScalarVariable name="omega_r" valueReference="201" description="Rotor speed (to the gear model)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 11 -->
     <ScalarVariable name="T_aero" valueReference="202" description="Aerodynamic torque 0.5 rho pi R^2 v^3 Cp / omega_r" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 16 -->
+    <!-- index 12 -->
     <ScalarVariable name="P_aero" valueReference="203" description="Aerodynamic power T_aero omega_r" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- index 17 -->
+    <!-- index 13 -->
     <ScalarVariable name="tsr" valueReference="204" description="Tip-speed ratio omega_r R / v" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 18 -->
+    <!-- index 14 -->
     <ScalarVariable name="Cp" valueReference="205" description="Power coefficient Cp(tsr, pitch) (Slootweg et al. 2003 surface)" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 15 -->
     <ScalarVariable name="E_kin" valueReference="206" description="Kinetic energy of the rotor 0.5 J_rotor omega_r^2" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 20 -->
-    <ScalarVariable name="E_spring" valueReference="207" description="Spring energy of the main shaft 0.5 k twist^2" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
-    </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 16 -->
     <ScalarVariable name="E_aero" valueReference="208" description="Cumulative aerodynamic energy (integral of T_aero omega_r)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 22 -->
-    <ScalarVariable name="E_damp" valueReference="209" description="Cumulative shaft damping dissipation (integral of c (omega_r - omega_c)^2)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
-    </ScalarVariable>
-    <!-- index 23 -->
-    <ScalarVariable name="E_shaft" valueReference="210" description="Cumulative energy delivered to the carrier (integral of T_shaft omega_c)" causality="output" variability="continuous" initial="calculated">
+    <!-- index 17 -->
+    <ScalarVariable name="E_shaft" valueReference="210" description="Cumulative energy delivered into the main shaft (integral of T_shaft omega_r)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="13" dependencies="12"/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies="10 11"/>
-      <Unknown index="16" dependencies="10 11"/>
-      <Unknown index="17" dependencies="10"/>
-      <Unknown index="18" dependencies="10 11"/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies="7 8"/>
+      <Unknown index="12" dependencies="7 8"/>
+      <Unknown index="13" dependencies="7"/>
+      <Unknown index="14" dependencies="7 8"/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
       <Unknown index="13"/>
       <Unknown index="14"/>
       <Unknown index="15"/>
       <Unknown index="16"/>
       <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,39 +1,42 @@
-//! Rotor and main shaft.
+//! Rotor: aerodynamic torque and rotor inertia, loaded by the main-shaft torque.
 //!
-//! Two states describe the mechanics: the shaft twist φ = θ_rotor − θ_carrier \[rad\]
-//! and the rotor speed ω_r \[rad/s\]. The carrier speed ω_c is an input (the gear
-//! model's output), the shaft torque on the carrier is the output:
+//! One mechanical state, the rotor speed ω_r \[rad/s\]. The main-shaft torque T_shaft on
+//! the rotor (positive when it brakes the rotor) is an input: the gear model computes
+//! it from its low-speed-shaft spring-damper and reports it as its carrier torque. The
+//! rotor speed is the output the gear model takes in return:
 //!
 //! ```text
 //! λ       = ω_r R / v                           tip-speed ratio
 //! T_aero  = ½ ρ π R³ v² Cq(λ, β)                = ½ ρ π R² v³ Cp(λ, β) / ω_r
-//! T_shaft = k φ + c (ω_r − ω_c)                 torque delivered to the carrier
 //! J_r ω̇_r = T_aero − T_shaft
-//! φ̇       = ω_r − ω_c
 //! ```
 //!
-//! Energies, integrated as further states by the same RK4 stages, so that the balance
+//! Energies, integrated as further states by the same RK4 stages as the motion:
 //!
 //! ```text
-//! E_aero = ΔE_kin + ΔE_spring + E_damp + E_shaft
-//! E_kin = ½ J_r ω_r²,  E_spring = ½ k φ²,
-//! Ė_aero = T_aero ω_r,  Ė_damp = c (ω_r − ω_c)²,  Ė_shaft = T_shaft ω_c
+//! Ė_aero  = T_aero ω_r           aerodynamic energy taken from the wind
+//! Ė_shaft = T_shaft ω_r          energy delivered into the main shaft
+//! E_kin   = ½ J_r ω_r²
+//! E_aero  = ΔE_kin + E_shaft     (to RK4's truncation and round-off)
 //! ```
 //!
-//! holds to the integrator's accuracy: the energies are integrated by the same RK4
-//! stages as the motion (with c = 0 and the aerodynamic torque off, the drift is RK4's
-//! truncation, (ω h)⁶/72 of the oscillation energy per step).
+//! The inputs (v, β, T_shaft) are held constant over a communication step, which is
+//! divided into `substeps` classical RK4 steps. With the aerodynamic torque off the
+//! right-hand side is constant, and RK4 reproduces ω_r(t) = ω_0 − T_shaft t / J_r exactly.
 //!
-//! The inputs (v, β, ω_c) are held constant over a communication step, which is
-//! divided into `substeps` classical RK4 steps.
+//! The main shaft itself (stiffness 5.6·10⁹ N·m/rad and damping 1.0·10⁷ N·m·s/rad,
+//! DTTorSpr and DTTorDmp of the WindPACT model) is not part of this model: it is a
+//! parameter pair (`k_lss`, `c_lss`) of the gear model's shaft-coupled load source. A
+//! shaft that stiff, computed here from the carrier speed held over a communication step,
+//! makes the zero-order-hold coupling with the light gear carrier (about 600 kg·m²)
+//! unstable at millisecond steps; the gear stage takes speeds and returns torques, the
+//! heavy rotor takes a torque and returns its speed.
 //!
 //! Default numbers (WindPACT 1.5 MW baseline, FAST certification test 13 model,
 //! properties from Malcolm & Hansen, NREL/SR-500-32495):
 //! * rotor inertia J_r = 2 962 443.75 kg·m²: "Rotor Inertia" of the ElastoDyn summary of
 //!   that model (three blades of second mass moment 800 799.9 kg·m² about the root at
 //!   hub radius 1.75 m, plus HubIner = 34 600 kg·m²);
-//! * shaft stiffness k = 5.6·10⁹ N·m/rad and damping c = 1.0·10⁷ N·m·s/rad: DTTorSpr and
-//!   DTTorDmp of that model's ElastoDyn input;
 //! * R = 35 m (TipRad), ρ = 1.225 kg/m³ (the gear model's default).
 
 use crate::cp;
@@ -50,18 +53,12 @@ pub struct RotorParams {
     pub radius: f64,
     /// Rotor inertia about the shaft axis J_r \[kg·m²\] (blades and hub).
     pub inertia: f64,
-    /// Main-shaft torsional stiffness k \[N·m/rad\].
-    pub shaft_stiffness: f64,
-    /// Main-shaft torsional damping c \[N·m·s/rad\].
-    pub shaft_damping: f64,
     /// Switch for the aerodynamic torque (false: T_aero = 0, for mechanical checks).
     pub aero_on: bool,
     /// RK4 steps per communication step.
     pub substeps: u32,
     /// Initial rotor speed \[rad/s\].
     pub omega_start: f64,
-    /// Initial shaft twist \[rad\].
-    pub twist_start: f64,
 }
 
 impl Default for RotorParams {
@@ -70,12 +67,9 @@ impl Default for RotorParams {
             rho: 1.225,
             radius: 35.0,
             inertia: 2_962_443.75,
-            shaft_stiffness: 5.6e9,
-            shaft_damping: 1.0e7,
             aero_on: true,
             substeps: 10,
             omega_start: 2.1428,
-            twist_start: 0.0,
         }
     }
 }
@@ -88,12 +82,9 @@ impl RotorParams {
             "rho" => self.rho,
             "R" => self.radius,
             "J_rotor" => self.inertia,
-            "k_shaft" => self.shaft_stiffness,
-            "c_shaft" => self.shaft_damping,
             "aero_on" => f64::from(u8::from(self.aero_on)),
             "substeps" => f64::from(self.substeps),
             "omega_start" => self.omega_start,
-            "twist_start" => self.twist_start,
             _ => return None,
         })
     }
@@ -107,14 +98,11 @@ impl RotorParams {
             "rho" => self.rho = value,
             "R" => self.radius = value,
             "J_rotor" => self.inertia = value,
-            "k_shaft" => self.shaft_stiffness = value,
-            "c_shaft" => self.shaft_damping = value,
             "aero_on" if value == 0.0 || value == 1.0 => self.aero_on = value == 1.0,
             "substeps" if value.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&value) => {
                 self.substeps = value as u32
             }
             "omega_start" => self.omega_start = value,
-            "twist_start" => self.twist_start = value,
             _ => return false,
         }
         true
@@ -124,11 +112,8 @@ impl RotorParams {
         check("rho", self.rho, 0.5, 1.5)?;
         check("R", self.radius, 1.0, 150.0)?;
         check("J_rotor", self.inertia, 1.0, 1e9)?;
-        check("k_shaft", self.shaft_stiffness, 1.0, 1e12)?;
-        check("c_shaft", self.shaft_damping, 0.0, 1e10)?;
         check("substeps", f64::from(self.substeps), 1.0, 10_000.0)?;
         check("omega_start", self.omega_start, 0.0, 10.0)?;
-        check("twist_start", self.twist_start, -0.1, 0.1)?;
         Ok(())
     }
 
@@ -189,30 +174,25 @@ pub struct RotorInputs {
     pub wind_speed: f64,
     /// Collective pitch angle β \[rad\].
     pub pitch: f64,
-    /// Carrier speed ω_c \[rad/s\].
-    pub omega_carrier: f64,
+    /// Main-shaft torque on the rotor T_shaft \[N·m\], positive when it brakes the rotor
+    /// (the gear model's carrier torque).
+    pub shaft_torque: f64,
 }
 
 /// Integrated states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorState {
-    /// Shaft twist φ = θ_r − θ_c \[rad\].
-    pub twist: f64,
     /// Rotor speed ω_r \[rad/s\].
     pub omega: f64,
     /// Cumulative aerodynamic energy ∫ T_aero ω_r dt \[J\].
     pub energy_aero: f64,
-    /// Cumulative shaft damping dissipation ∫ c (ω_r − ω_c)² dt \[J\].
-    pub energy_damping: f64,
-    /// Cumulative energy delivered to the carrier ∫ T_shaft ω_c dt \[J\].
+    /// Cumulative energy delivered into the main shaft ∫ T_shaft ω_r dt \[J\].
     pub energy_shaft: f64,
 }
 
 /// Outputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorOutputs {
-    /// Shaft torque on the carrier T_shaft \[N·m\].
-    pub shaft_torque: f64,
     /// Rotor speed ω_r \[rad/s\].
     pub omega: f64,
     /// Aerodynamic torque \[N·m\].
@@ -225,13 +205,9 @@ pub struct RotorOutputs {
     pub cp: f64,
     /// Kinetic energy ½ J_r ω_r² \[J\].
     pub energy_kinetic: f64,
-    /// Shaft spring energy ½ k φ² \[J\].
-    pub energy_spring: f64,
     /// Cumulative aerodynamic energy \[J\].
     pub energy_aero: f64,
-    /// Cumulative shaft damping dissipation \[J\].
-    pub energy_damping: f64,
-    /// Cumulative energy delivered to the carrier \[J\].
+    /// Cumulative energy delivered into the main shaft \[J\].
     pub energy_shaft: f64,
 }
 
@@ -245,21 +221,19 @@ pub struct Rotor {
 }
 
 impl Rotor {
-    /// New rotor at the parameters' initial state, inputs (the declared start values)
-    /// v = 12 m/s, β = 0, ω_c = ω_start.
+    /// New rotor at ω_r = ω_start with zero energies; inputs at their declared start
+    /// values v = 12 m/s, β = 0, T_shaft = 0.
     pub fn new(params: RotorParams) -> Result<Self, ParameterError> {
         params.validate()?;
         let state = RotorState {
-            twist: params.twist_start,
             omega: params.omega_start,
             energy_aero: 0.0,
-            energy_damping: 0.0,
             energy_shaft: 0.0,
         };
         let inputs = RotorInputs {
-            wind_speed: 0.0,
+            wind_speed: 12.0,
             pitch: 0.0,
-            omega_carrier: params.omega_start,
+            shaft_torque: 0.0,
         };
         Ok(Self {
             params,
@@ -303,24 +277,15 @@ impl Rotor {
         }
     }
 
-    fn shaft_torque(&self, twist: f64, omega: f64) -> f64 {
-        self.params.shaft_stiffness * twist
-            + self.params.shaft_damping * (omega - self.inputs.omega_carrier)
-    }
-
-    /// Time derivative of \[twist, omega, E_aero, E_damp, E_shaft\].
-    fn derivative(&self, y: [f64; 5]) -> [f64; 5] {
-        let (twist, omega) = (y[0], y[1]);
-        let wc = self.inputs.omega_carrier;
+    /// Time derivative of \[omega, E_aero, E_shaft\].
+    fn derivative(&self, y: [f64; 3]) -> [f64; 3] {
+        let omega = y[0];
         let t_aero = self.aero(omega);
-        let t_shaft = self.shaft_torque(twist, omega);
-        let slip = omega - wc;
+        let t_shaft = self.inputs.shaft_torque;
         [
-            slip,
             (t_aero - t_shaft) / self.params.inertia,
             t_aero * omega,
-            self.params.shaft_damping * slip * slip,
-            t_shaft * wc,
+            t_shaft * omega,
         ]
     }
 
@@ -333,28 +298,20 @@ impl Rotor {
         let n = self.params.substeps;
         let h = dt / f64::from(n);
         let s = self.state;
-        let mut y = [
-            s.twist,
-            s.omega,
-            s.energy_aero,
-            s.energy_damping,
-            s.energy_shaft,
-        ];
+        let mut y = [s.omega, s.energy_aero, s.energy_shaft];
         for _ in 0..n {
             let k1 = self.derivative(y);
             let k2 = self.derivative(add(y, k1, 0.5 * h));
             let k3 = self.derivative(add(y, k2, 0.5 * h));
             let k4 = self.derivative(add(y, k3, h));
-            for i in 0..5 {
+            for i in 0..3 {
                 y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
         }
         self.state = RotorState {
-            twist: y[0],
-            omega: y[1],
-            energy_aero: y[2],
-            energy_damping: y[3],
-            energy_shaft: y[4],
+            omega: y[0],
+            energy_aero: y[1],
+            energy_shaft: y[2],
         };
         self.time += dt;
     }
@@ -367,7 +324,6 @@ impl Rotor {
         let t_aero = self.aero(s.omega);
         let lambda = if v > 0.0 { s.omega * p.radius / v } else { 0.0 };
         RotorOutputs {
-            shaft_torque: self.shaft_torque(s.twist, s.omega),
             omega: s.omega,
             aero_torque: t_aero,
             aero_power: t_aero * s.omega,
@@ -378,17 +334,15 @@ impl Rotor {
                 0.0
             },
             energy_kinetic: 0.5 * p.inertia * s.omega * s.omega,
-            energy_spring: 0.5 * p.shaft_stiffness * s.twist * s.twist,
             energy_aero: s.energy_aero,
-            energy_damping: s.energy_damping,
             energy_shaft: s.energy_shaft,
         }
     }
 }
 
-fn add(y: [f64; 5], k: [f64; 5], h: f64) -> [f64; 5] {
+fn add(y: [f64; 3], k: [f64; 3], h: f64) -> [f64; 3] {
     let mut r = y;
-    for i in 0..5 {
+    for i in 0..3 {
         r[i] += h * k[i];
     }
     r

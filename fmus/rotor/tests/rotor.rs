@@ -57,172 +57,131 @@ fn torque_is_power_over_speed() {
 }
 
 #[test]
-fn steady_state_torque_balance_in_closed_form() {
-    // With ω_c held constant the rotor settles at ω_r = ω_c and the shaft carries
-    // T_aero(ω_c): twist = T_aero / k.
+fn steady_state_when_the_shaft_carries_the_aerodynamic_torque() {
+    // T_shaft = T_aero(v, ω_0, β): ω̇_r = 0, the rotor keeps its speed and the shaft
+    // takes the whole aerodynamic power.
+    let (v, w0, beta): (f64, f64, f64) = (9.0, 1.9, 0.0);
     let params = RotorParams {
-        omega_start: 1.9,
+        omega_start: w0,
         ..RotorParams::default()
     };
-    let mut rotor = Rotor::new(params.clone()).unwrap();
-    let (v, wc, beta) = (9.0, 1.9, 0.0);
-    rotor.set_inputs(RotorInputs {
-        wind_speed: v,
-        pitch: beta,
-        omega_carrier: wc,
-    });
-    for _ in 0..3000 {
-        rotor.step(0.01);
-    }
-    let out = rotor.outputs();
     let t_aero = 0.5
         * params.rho
         * std::f64::consts::PI
         * params.radius.powi(2)
         * v.powi(3)
-        * cp::cp(wc * params.radius / v, 0.0)
-        / wc;
-    assert_relative_eq!(out.omega, wc, max_relative = 1e-9);
-    assert_relative_eq!(out.shaft_torque, t_aero, max_relative = 1e-7);
-    assert_relative_eq!(
-        rotor.state().twist,
-        t_aero / params.shaft_stiffness,
-        max_relative = 1e-7
+        * cp::cp(w0 * params.radius / v, 0.0)
+        / w0;
+    let mut rotor = Rotor::new(params.clone()).unwrap();
+    rotor.set_inputs(RotorInputs {
+        wind_speed: v,
+        pitch: beta,
+        shaft_torque: params.aero_torque(v, w0, beta),
+    });
+    for _ in 0..3000 {
+        rotor.step(0.01);
+    }
+    let out = rotor.outputs();
+    assert_eq!(out.omega, w0);
+    assert_relative_eq!(out.aero_torque, t_aero, max_relative = 1e-12);
+    assert_relative_eq!(out.aero_power, t_aero * w0, max_relative = 1e-12);
+    assert_relative_eq!(out.tip_speed_ratio, w0 * 35.0 / 9.0, max_relative = 1e-12);
+    assert_relative_eq!(out.energy_aero, out.energy_shaft, max_relative = 1e-12);
+    assert_relative_eq!(out.energy_aero, t_aero * w0 * 30.0, max_relative = 1e-9);
+
+    // The equilibrium is stable (λ = 7.39, above the maximum of Cq at λ = 6.05):
+    // started 2 % fast with the same shaft torque, the rotor returns to ω_0.
+    let mut rotor = Rotor::new(RotorParams {
+        omega_start: 1.02 * w0,
+        ..params.clone()
+    })
+    .unwrap();
+    rotor.set_inputs(RotorInputs {
+        wind_speed: v,
+        pitch: beta,
+        shaft_torque: params.aero_torque(v, w0, beta),
+    });
+    for _ in 0..60_000 {
+        rotor.step(0.01);
+    }
+    assert!(
+        (rotor.outputs().omega - w0).abs() < 1e-6 * w0,
+        "ω_r = {}",
+        rotor.outputs().omega
     );
-    assert_relative_eq!(out.tip_speed_ratio, wc * 35.0 / 9.0, max_relative = 1e-9);
 }
 
 #[test]
-fn energy_is_conserved_without_damping_and_aero() {
+fn constant_shaft_torque_without_aero_decelerates_linearly() {
+    // T_aero = 0, T_shaft constant: ω_r(t) = ω_0 − T t / J_r, which RK4 reproduces
+    // exactly (constant right-hand side) up to round-off; E_shaft = T (ω_0 t − T t² / (2 J_r)) is the
+    // integral of a linear function, also exact; and E_shaft = −ΔE_kin.
     let params = RotorParams {
-        shaft_damping: 0.0,
         aero_on: false,
-        omega_start: 2.3,
-        twist_start: 1e-4,
+        omega_start: 2.0,
+        ..RotorParams::default()
+    };
+    let (w0, j) = (params.omega_start, params.inertia);
+    for &(torque, dt) in &[(7.0e5, 0.001), (-3.0e5, 0.0137), (1.2e6, 0.25)] {
+        let mut rotor = Rotor::new(params.clone()).unwrap();
+        rotor.set_inputs(RotorInputs {
+            wind_speed: 11.0,
+            pitch: 0.1,
+            shaft_torque: torque,
+        });
+        for i in 1..=400 {
+            rotor.step(dt);
+            let t = f64::from(i) * dt;
+            let o = rotor.outputs();
+            let w = w0 - torque * t / j;
+            // Exact up to the round-off of one addition per RK4 step.
+            let round_off = 4.0 * f64::EPSILON * w0 * f64::from(i * params.substeps);
+            assert!(
+                (o.omega - w).abs() <= round_off,
+                "t = {t}: {} vs {w}",
+                o.omega
+            );
+            let e_shaft = torque * (w0 * t - torque * t * t / (2.0 * j));
+            assert_relative_eq!(o.energy_shaft, e_shaft, max_relative = 1e-11);
+            assert_relative_eq!(
+                o.energy_shaft,
+                0.5 * j * w0 * w0 - o.energy_kinetic,
+                max_relative = 1e-9
+            );
+            assert_eq!(o.energy_aero, 0.0);
+            assert_eq!(o.aero_torque, 0.0);
+        }
+    }
+}
+
+#[test]
+fn energy_balance_with_aero_and_varying_inputs() {
+    let params = RotorParams {
+        omega_start: 1.5,
         ..RotorParams::default()
     };
     let mut rotor = Rotor::new(params.clone()).unwrap();
-    let wc = 2.0;
-    rotor.set_inputs(RotorInputs {
-        wind_speed: 10.0,
-        pitch: 0.0,
-        omega_carrier: wc,
-    });
-    let o0 = rotor.outputs();
-    let e0 = o0.energy_kinetic + o0.energy_spring;
-    let mut max_err: f64 = 0.0;
-    for _ in 0..2000 {
-        rotor.step(0.005);
-        let o = rotor.outputs();
-        let e = o.energy_kinetic + o.energy_spring + o.energy_shaft;
-        max_err = max_err.max((e - e0).abs());
-        assert_eq!(o.energy_damping, 0.0);
-        assert_eq!(o.energy_aero, 0.0);
-    }
-    // RK4 on an undamped oscillator loses the fraction (ω h)⁶/72 of the oscillation
-    // energy per step: the drift must stay within that truncation bound.
-    let wn = (params.shaft_stiffness / params.inertia).sqrt();
-    let h = 0.005 / f64::from(params.substeps);
-    let e_osc =
-        0.5 * params.inertia * (2.3 - wc) * (2.3 - wc) + 0.5 * params.shaft_stiffness * 1e-8;
-    let bound = 2000.0 * f64::from(params.substeps) * (wn * h).powi(6) / 72.0 * e_osc;
-    assert!(
-        max_err < 1.2 * bound,
-        "energy drift {max_err} J, RK4 bound {bound} J"
-    );
-    assert!(max_err / e0 < 1e-9);
-    // And the motion is the closed-form oscillation about ω_c.
-    let t = rotor.time();
-    let dw0 = 2.3 - wc;
-    let phi0 = 1e-4;
-    let phi = phi0 * (wn * t).cos() + dw0 / wn * (wn * t).sin();
-    assert!((rotor.state().twist - phi).abs() < 1e-9 * (phi0.abs() + dw0.abs() / wn) * 1e3);
-}
-
-#[test]
-fn energy_balance_with_damping_and_aero() {
-    let mut rotor = Rotor::new(RotorParams {
-        omega_start: 1.5,
-        ..RotorParams::default()
-    })
-    .unwrap();
     let o0 = rotor.outputs();
     for i in 0..5000 {
         let t = f64::from(i) * 0.004;
+        let v = 8.0 + (0.7 * t).sin();
+        let pitch = 0.02 + 0.01 * (0.3 * t).sin();
         rotor.set_inputs(RotorInputs {
-            wind_speed: 8.0 + (0.7 * t).sin(),
-            pitch: 0.02,
-            omega_carrier: 1.5 + 0.05 * (3.0 * t).sin(),
+            wind_speed: v,
+            pitch,
+            shaft_torque: params.aero_torque(v, 1.5, pitch) * (1.0 + 0.3 * (3.0 * t).sin()),
         });
         rotor.step(0.004);
     }
     let o = rotor.outputs();
     let lhs = o.energy_aero;
-    let rhs = (o.energy_kinetic - o0.energy_kinetic)
-        + (o.energy_spring - o0.energy_spring)
-        + o.energy_damping
-        + o.energy_shaft;
-    assert!(o.energy_damping > 0.0);
+    let rhs = (o.energy_kinetic - o0.energy_kinetic) + o.energy_shaft;
+    assert!(o.energy_aero > 0.0 && o.energy_shaft > 0.0);
+    assert!((o.energy_kinetic - o0.energy_kinetic).abs() > 1e-3 * o.energy_aero);
     assert!(
-        (lhs - rhs).abs() < 1e-8 * o.energy_aero.abs().max(o.energy_kinetic),
+        (lhs - rhs).abs() < 1e-10 * o.energy_aero.abs().max(o.energy_kinetic),
         "{lhs} vs {rhs}"
     );
-}
-
-/// Couples the rotor with a free carrier inertia J_c (no other load) through the
-/// communication step `h` and measures the oscillation period from zero crossings of
-/// the shaft torque.
-fn free_oscillation_frequency(params: RotorParams, j_c: f64, h: f64, t_end: f64) -> f64 {
-    let mut rotor = Rotor::new(params).unwrap();
-    let mut wc = rotor.state().omega;
-    let mut crossings = Vec::new();
-    let mut last = rotor.outputs().shaft_torque;
-    let mut t = 0.0;
-    while t < t_end {
-        rotor.set_inputs(RotorInputs {
-            wind_speed: 0.0,
-            pitch: 0.0,
-            omega_carrier: wc,
-        });
-        rotor.step(h);
-        t += h;
-        let torque = rotor.outputs().shaft_torque;
-        wc += h * torque / j_c;
-        if last < 0.0 && torque >= 0.0 {
-            crossings.push(t - h * torque / (torque - last));
-        }
-        last = torque;
-    }
-    let n = crossings.len() - 1;
-    n as f64 / (crossings[n] - crossings[0]) * 2.0 * std::f64::consts::PI
-}
-
-#[test]
-fn free_shaft_oscillation_frequency_matches_closed_form() {
-    for &(k, j_r, j_c, h) in &[
-        (5.6e9, 2_962_443.75, 410_390.0, 1e-4),
-        (5.6e9, 2_962_443.75, 417.0, 2e-6),
-        (1.0e8, 1.0e5, 3.0e5, 1e-4),
-    ] {
-        let params = RotorParams {
-            shaft_stiffness: k,
-            inertia: j_r,
-            shaft_damping: 0.0,
-            aero_on: false,
-            twist_start: 1e-5,
-            substeps: 1,
-            ..RotorParams::default()
-        };
-        let expected = (k * (1.0 / j_r + 1.0 / j_c)).sqrt();
-        let periods = 20.0;
-        let w = free_oscillation_frequency(
-            params,
-            j_c,
-            h,
-            periods * 2.0 * std::f64::consts::PI / expected,
-        );
-        assert_relative_eq!(w, expected, max_relative = 1e-3);
-    }
 }
 
 #[test]
@@ -236,7 +195,7 @@ fn bad_parameters_are_refused_with_name_value_and_range() {
     assert_eq!(err.value, -3.0);
     assert!(err.to_string().contains("[1, 150]"));
     assert!(Rotor::new(RotorParams {
-        shaft_stiffness: f64::NAN,
+        inertia: f64::NAN,
         ..RotorParams::default()
     })
     .is_err());
