@@ -1,6 +1,7 @@
 //! Generator companion model (FMU `Generator`) of the closed-loop drivetrain
-//! co-simulation: converter, generator rotor and the high-speed side of the gearbox
-//! between the gear stage's sun and the generator. See [`model`].
+//! co-simulation: converter and generator rotor, driven by the high-speed-shaft torque
+//! from the gear model (the high-speed shaft's compliance is in the gear model). See
+//! [`model`].
 
 pub mod model;
 
