@@ -7,18 +7,23 @@
 //! - `documentation/index.html`: a page the FMU writes (with the helpers of [`html`]).
 //!
 //! [`write_archive`] writes the entries in this order without timestamps (zip's 1980
-//! default), so packaging the same build twice gives the same bytes. Where the
-//! archive goes (a temporary file renamed on success, beside other files) is the
-//! caller's choice.
+//! default), so packaging the same build twice gives the same bytes.
+//!
+//! [`write_fmu`] is the whole packaging step of an FMU's packaging tool: it finds the
+//! `cdylib`, writes the documentation page ([`documentation`]: a description
+//! paragraph and the variable tables) and writes the archive to a temporary file
+//! renamed on success, so that a failure never destroys an existing `.fmu`.
 
 pub mod html;
 
-use std::fs::File;
+use std::fs::{self, File};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
+
+use crate::variables::VariableInfo;
 
 /// The archive's path of the model description.
 pub const MODEL_DESCRIPTION_ENTRY: &str = "modelDescription.xml";
@@ -131,4 +136,175 @@ pub fn write_archive(file: File, contents: &Contents<'_>) -> Result<Vec<(String,
         .iter()
         .map(|(name, bytes, _)| (name.to_string(), bytes.len()))
         .collect())
+}
+
+/// What an FMU's packaging tool knows of its FMU (mostly the generated constants of
+/// its `model_description.rs`).
+#[derive(Clone, Copy, Debug)]
+pub struct FmuFiles<'a> {
+    /// The model identifier: the archive's name (`<id>.fmu`) and the binary's.
+    pub model_identifier: &'a str,
+    /// The model description's `version`.
+    pub model_version: &'a str,
+    /// The model description's GUID.
+    pub guid: &'a str,
+    /// The packaged model description (GUID filled in).
+    pub model_description: &'a str,
+    /// The crate name of the FMU's library (`my_fmu` for `libmy_fmu.so`), whose
+    /// `cdylib` is found next to the running executable ([`cdylib`]).
+    pub library: &'a str,
+    /// The generated variable table, for the documentation's tables.
+    pub variables: &'a [VariableInfo],
+    /// One paragraph of HTML describing the model (the page's text before the
+    /// tables; without the enclosing `<p>`).
+    pub description_html: &'a str,
+}
+
+/// The documentation page of `fmu`: title, version and GUID, the description
+/// paragraph and the variable tables ([`html::variable_tables`]).
+pub fn documentation(fmu: &FmuFiles<'_>) -> String {
+    let id = html::escape(fmu.model_identifier);
+    let mut page = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>{id} — FMU documentation</title>\n<style>{style}</style>\n\
+         </head>\n<body>\n<h1>{id}</h1>\n\
+         <p class=\"meta\">FMI 2.0 Co-Simulation · version {version} · GUID \
+         <code>{guid}</code></p>\n<p>{description}</p>\n",
+        style = html::STYLE,
+        version = html::escape(fmu.model_version),
+        guid = html::escape(fmu.guid),
+        description = fmu.description_html,
+    );
+    html::variable_tables(&mut page, fmu.variables);
+    page.push_str("</body>\n</html>\n");
+    page
+}
+
+/// Packages `fmu` as `dir/<model_identifier>.fmu` with the `cdylib` of
+/// [`FmuFiles::library`] built beside the running executable (see
+/// [`write_fmu_with_binary`]); returns the path written.
+pub fn write_fmu(dir: &Path, fmu: &FmuFiles<'_>) -> Result<PathBuf, Error> {
+    let path = cdylib(fmu.library)?;
+    let binary = fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    write_fmu_with_binary(dir, fmu, &binary)
+}
+
+/// Packages `fmu` with the shared library `binary` as `dir/<model_identifier>.fmu`
+/// (creating `dir`); returns the path written. The archive is written to
+/// `dir/.<model_identifier>.fmu.partial`, synced and renamed over the `.fmu` only
+/// when complete: on any failure the partial file is removed and an existing `.fmu`
+/// is left untouched.
+pub fn write_fmu_with_binary(
+    dir: &Path,
+    fmu: &FmuFiles<'_>,
+    binary: &[u8],
+) -> Result<PathBuf, Error> {
+    let id = fmu.model_identifier;
+    let binary_entry = binary_entry(id)?;
+    let documentation = documentation(fmu);
+    let contents = Contents {
+        model_description: fmu.model_description,
+        binary_entry: &binary_entry,
+        binary,
+        documentation: &documentation,
+    };
+    fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let path = dir.join(format!("{id}.fmu"));
+    let partial = dir.join(format!(".{id}.fmu.partial"));
+    let written = File::create(&partial)
+        .map_err(Into::into)
+        .and_then(|f| write_archive(f, &contents))
+        .and_then(|_| fs::rename(&partial, &path).map_err(Into::into));
+    if let Err(e) = written {
+        let _ = fs::remove_file(&partial);
+        return Err(format!("cannot write {}: {e}", path.display()).into());
+    }
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Read as _;
+
+    use super::*;
+
+    const XML: &str = "<?xml version=\"1.0\"?><fmiModelDescription/>";
+
+    fn files(id: &str) -> FmuFiles<'_> {
+        FmuFiles {
+            model_identifier: id,
+            model_version: "1.2.3",
+            guid: "{0000}",
+            model_description: XML,
+            library: "no_such_library",
+            variables: &[],
+            description_html: "A <em>test</em> model.",
+        }
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("fmi2-export-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        dir
+    }
+
+    #[test]
+    fn the_archive_holds_the_description_the_binary_and_the_page() {
+        let dir = scratch("archive");
+        let path = write_fmu_with_binary(&dir, &files("Toy"), b"\x7fELF binary").unwrap();
+        assert_eq!(path, dir.join("Toy.fmu"));
+        assert!(!dir.join(".Toy.fmu.partial").exists());
+        let mut zip = zip::ZipArchive::new(File::open(&path).unwrap()).unwrap();
+        let names: Vec<String> = zip.file_names().map(str::to_string).collect();
+        let binary = binary_entry("Toy").unwrap();
+        assert_eq!(
+            names,
+            [
+                MODEL_DESCRIPTION_ENTRY,
+                binary.as_str(),
+                DOCUMENTATION_ENTRY
+            ]
+        );
+        #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+        assert_eq!(binary, "binaries/linux64/Toy.so");
+        let read = |zip: &mut zip::ZipArchive<File>, name: &str| {
+            let mut bytes = Vec::new();
+            zip.by_name(name).unwrap().read_to_end(&mut bytes).unwrap();
+            bytes
+        };
+        assert_eq!(read(&mut zip, MODEL_DESCRIPTION_ENTRY), XML.as_bytes());
+        assert_eq!(read(&mut zip, &binary), b"\x7fELF binary");
+        let page = String::from_utf8(read(&mut zip, DOCUMENTATION_ENTRY)).unwrap();
+        assert!(page.contains("<h1>Toy</h1>"));
+        assert!(page.contains("<p>A <em>test</em> model.</p>"));
+        assert!(page.contains("version 1.2.3") && page.contains("<code>{0000}</code>"));
+        assert!(page.contains("<h2>Variables</h2>"));
+        // Packaging the same inputs again gives the same bytes.
+        let first = fs::read(&path).unwrap();
+        write_fmu_with_binary(&dir, &files("Toy"), b"\x7fELF binary").unwrap();
+        assert_eq!(fs::read(&path).unwrap(), first);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_failed_write_leaves_an_existing_fmu_untouched() {
+        let dir = scratch("failure");
+        fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("Toy.fmu");
+        fs::write(&path, b"the previous archive").unwrap();
+        // The temporary file cannot be created: a directory has its name.
+        fs::create_dir(dir.join(".Toy.fmu.partial")).unwrap();
+        let err = write_fmu_with_binary(&dir, &files("Toy"), b"binary").unwrap_err();
+        assert!(err.to_string().contains("Toy.fmu"), "{err}");
+        assert_eq!(fs::read(&path).unwrap(), b"the previous archive");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_missing_library_is_an_error_naming_it() {
+        let dir = scratch("missing");
+        let err = write_fmu(&dir, &files("Toy")).unwrap_err();
+        assert!(err.to_string().contains("no_such_library"), "{err}");
+        assert!(!dir.join("Toy.fmu").exists());
+    }
 }
