@@ -250,6 +250,9 @@ pub fn rust_source(md: &ModelDescription) -> String {
         w,
         "\n/// Every variable, in the order (and with the indices) of `ModelVariables`."
     );
+    // The declared numbers are written as declared: one may equal a constant of
+    // `std::f64::consts` (a pitch limit of 90° is 1.5707963267948966).
+    let _ = writeln!(w, "#[allow(clippy::approx_constant)]");
     let _ = writeln!(w, "pub static VARIABLES: &[VariableInfo] = &[");
     for v in &md.variables {
         let start = start_literal(&v.start);
