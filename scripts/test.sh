@@ -11,5 +11,8 @@ cargo run --release --quiet -- fmu
 # would build the library as an rlib only).
 cargo build --release --quiet -p companion-wind
 target/release/wind-fmu
+# The Controller FMU, likewise.
+cargo build --release --quiet -p companion-controller
+target/release/controller-fmu
 # -s: the tests print the wall time of the default experiment in fmpy.
 .venv/bin/python -m pytest -q -s tests/python

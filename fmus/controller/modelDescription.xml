@@ -1,18 +1,19 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Draft interface of the Controller companion FMU (model: fmus/controller/src/model.rs;
+  Interface of the Controller companion FMU (model: fmus/controller/src/model.rs;
   tuning: fmus/controller/src/tuning.rs, docs/DRIVETRAIN.md).
   The controller is sampled: it reads omega_gen at the start of each communication step
   and holds the commands computed from it (discrete outputs, no direct feedthrough).
   Some parameters are also checked against each other (speed ordering, limits).
   Value references: parameters from 0, inputs from 100, outputs from 200.
   Outputs are calculated (FMI 2.0 allows no start value on a calculated output); every
-  parameter declares min and max. Draft: the FMI layer of this FMU is not written yet.
+  parameter declares min and max. The FMI layer is fmi2-export (src/fmu.rs); the
+  build script generates the value references and the GUID from this file.
 -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Controller"
-  guid="{c2e85f9a-1b37-4d60-8e4c-5a9f0b6d3e23}"
+  guid="@GUID@"
   description="Generator-torque and gain-scheduled collective-pitch controller with the structure of the NREL 5 MW baseline controller, re-tuned for the 1.5 MW turbine"
   author="PlanetaryGear developers"
   version="0.1.0"
@@ -29,8 +30,8 @@
     canRunAsynchronuously="false"
     canBeInstantiatedOnlyOncePerProcess="false"
     canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="false"
-    canSerializeFMUstate="false"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
 
   <UnitDefinitions>
@@ -67,6 +68,14 @@
       <BaseUnit factor="0.01"/>
     </Unit>
   </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusError" description="Calls and values that were refused (fmi2Error)"/>
+    <Category name="logStatusWarning" description="Questionable but accepted calls and values (fmi2Warning)"/>
+    <Category name="logStatusFatal" description="Failures that leave the instance unusable (fmi2Fatal)"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+    <Category name="logEvents" description="Every communication step"/>
+  </LogCategories>
 
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.001"/>
 

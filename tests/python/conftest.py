@@ -4,8 +4,10 @@ The FMU is the packaged ``<target>/fmu/PlanetaryGear.fmu`` and the native refere
 is ``<target>/release/planetary-gear reference``, where ``<target>`` is
 ``$CARGO_TARGET_DIR`` (relative to the repository root) or ``target``.
 The companion ``<target>/fmu/Wind.fmu`` is packaged by
-``cargo build --release -p companion-wind && target/release/wind-fmu``. ``scripts/test.sh`` builds
-all of them before it runs pytest.
+``cargo build --release -p companion-wind && target/release/wind-fmu``, and
+``<target>/fmu/Controller.fmu`` by
+``cargo build --release -p companion-controller && target/release/controller-fmu``.
+``scripts/test.sh`` builds all of them before it runs pytest.
 """
 
 import csv
@@ -26,6 +28,7 @@ sys.path.insert(0, str(ROOT))  # the `study` package of the design-load tests
 TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 FMU = TARGET / "fmu" / "PlanetaryGear.fmu"
 WIND_FMU = TARGET / "fmu" / "Wind.fmu"
+CONTROLLER_FMU = TARGET / "fmu" / "Controller.fmu"
 BINARY = TARGET / "release" / "planetary-gear"
 
 
@@ -44,6 +47,16 @@ def wind_fmu_path():
             "`cargo build --release -p companion-wind && target/release/wind-fmu`"
         )
     return str(WIND_FMU)
+
+
+@pytest.fixture(scope="session")
+def controller_fmu_path():
+    if not CONTROLLER_FMU.is_file():
+        pytest.fail(
+            f"{CONTROLLER_FMU} is missing: build it with "
+            "`cargo build --release -p companion-controller && target/release/controller-fmu`"
+        )
+    return str(CONTROLLER_FMU)
 
 
 @pytest.fixture(scope="session")

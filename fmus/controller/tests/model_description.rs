@@ -1,4 +1,5 @@
-//! The draft modelDescription.xml against the code.
+//! modelDescription.xml against the code: the declaration (shared check), and the
+//! FMU's start values (the generated variable table) against the tuned defaults.
 
 #[path = "../../support/model_description.rs"]
 mod support;
@@ -32,4 +33,15 @@ fn declaration_matches_the_code() {
             "speed_start",
         ],
     );
+}
+
+#[test]
+fn the_fmu_starts_with_the_tuned_defaults() {
+    use companion_controller::fmu::ControllerValues;
+    use companion_controller::{ControllerParams, Tuning, TurbineData};
+    let data = TurbineData::default();
+    let tuned = ControllerParams::from_tuning(&data, &Tuning::compute(&data));
+    let fmu = ControllerValues::default();
+    assert_eq!(fmu.params, tuned);
+    assert_eq!(fmu.omega_gen, tuned.rated_speed);
 }

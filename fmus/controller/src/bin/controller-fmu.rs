@@ -1,0 +1,57 @@
+//! `cargo build --release -p companion-controller && target/release/controller-fmu [DIR]`:
+//! packages the `Controller` FMU as `DIR/Controller.fmu` (default `<target>/fmu`):
+//! the model description, the binary `binaries/linux64/Controller.so` (this crate's
+//! cdylib, which `cargo build -p companion-controller` builds beside this executable;
+//! a `cargo run` of this binary alone builds the library as an rlib only) and a
+//! documentation page with the variable tables, with
+//! `fmi2_export::package::write_fmu` (the archive is written to a temporary file and
+//! renamed, so a failure leaves an existing `.fmu` untouched).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use companion_controller::fmu::{
+    GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
+};
+use fmi2_export::package::{self, FmuFiles};
+
+const DESCRIPTION: &str = "Generator-torque and gain-scheduled collective-pitch \
+    controller with the structure of the NREL 5 MW baseline controller (Jonkman et al. \
+    2009, NREL/TP-500-38060, §7), re-tuned for the 1.5 MW turbine: a first-order \
+    low-pass filter of the generator speed, the torque law of regions 1 to 3 with \
+    torque and torque-rate limits, and a PI pitch controller with gain correction \
+    1/(1 + θ/θ<sub>K</sub>), anti-windup and a pitch-rate limit. The controller is \
+    sampled: it reads <code>omega_gen</code> at the start of each communication step \
+    and holds the commands it computes from it until the next step.";
+
+fn run() -> Result<PathBuf, package::Error> {
+    let dir = match std::env::args_os().nth(1) {
+        Some(d) => PathBuf::from(d),
+        None => package::target_dir()?.join("fmu"),
+    };
+    package::write_fmu(
+        &dir,
+        &FmuFiles {
+            model_identifier: MODEL_IDENTIFIER,
+            model_version: MODEL_VERSION,
+            guid: GUID,
+            model_description: MODEL_DESCRIPTION,
+            library: "companion_controller",
+            variables: VARIABLES,
+            description_html: DESCRIPTION,
+        },
+    )
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(path) => {
+            println!("wrote {} (GUID {GUID})", path.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("controller-fmu: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
