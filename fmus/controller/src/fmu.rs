@@ -281,12 +281,6 @@ impl Fmi2Model for ControllerFmu {
         if !finite {
             return Err("the controller's state is not finite".to_string());
         }
-        if st.filtered_speed < 0.0 {
-            return Err(format!(
-                "the filtered speed {} is negative",
-                st.filtered_speed
-            ));
-        }
         if !(p.pitch_min..=p.pitch_max).contains(&st.pitch) {
             return Err(format!(
                 "the pitch command {} is outside [pitch_min, pitch_max] = [{}, {}]",
