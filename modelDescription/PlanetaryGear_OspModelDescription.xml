@@ -7,8 +7,12 @@
 
   Sign convention: each port's torque is the torque its partner applies, as the FMU
   takes it: on the carrier positive in the direction of rotation (driving), on the sun
-  positive against the rotation (the generator's load). The ports are meant for load
-  source 7 (coupled), in which both torques are inputs and both speeds outputs.
+  positive against the rotation (the generator's load). The ports carrier and sun are
+  meant for load source 7 (coupled), in which both torques are inputs and both speeds
+  outputs. The ports rotor_shaft and generator_shaft are meant for load source 8
+  (shaft_coupled), with the opposite causality: the speeds of the rotor and the
+  generator are inputs, the torques of the main and high-speed shafts outputs
+  (T_c drives the carrier and brakes the rotor; T_hss drives the generator).
   Variable names and units are checked against modelDescription.xml by a test.
 -->
 <OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">
@@ -35,6 +39,22 @@
             </Torque>
             <AngularVelocity name="sun.angular_velocity">
                 <Variable ref="omega_s" unit="rad/s"/>
+            </AngularVelocity>
+        </AngularMechanicalPort>
+        <AngularMechanicalPort name="rotor_shaft">
+            <Torque name="rotor_shaft.torque">
+                <Variable ref="T_c" unit="N.m"/>
+            </Torque>
+            <AngularVelocity name="rotor_shaft.angular_velocity">
+                <Variable ref="omega_rotor" unit="rad/s"/>
+            </AngularVelocity>
+        </AngularMechanicalPort>
+        <AngularMechanicalPort name="generator_shaft">
+            <Torque name="generator_shaft.torque">
+                <Variable ref="T_hss" unit="N.m"/>
+            </Torque>
+            <AngularVelocity name="generator_shaft.angular_velocity">
+                <Variable ref="omega_gen" unit="rad/s"/>
             </AngularVelocity>
         </AngularMechanicalPort>
     </VariableGroups>

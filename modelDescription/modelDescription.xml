@@ -471,8 +471,8 @@
       <Real declaredType="TorsionalDamping" start="300" min="0" max="1e9"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="hss_ratio" valueReference="47" description="Speed ratio of the generator to the sun through the rigid stages after this one (load source shaft_coupled; WindPACT 1.5 MW GBRatio / ratio)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15.394" min="1e-3" max="1e3"/>
+    <ScalarVariable name="hss_ratio" valueReference="47" description="Speed ratio of the generator to the sun through the rigid stages after this one (load source shaft_coupled; WindPACT 1.5 MW GBRatio 87.965 / ratio 120/21)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="15.393875" min="1e-3" max="1e3"/>
     </ScalarVariable>
     <!-- index 85 -->
     <ScalarVariable name="omega_rotor" valueReference="104" description="Rotor speed at the rotor end of the main shaft; used by load source shaft_coupled" causality="input" variability="continuous">

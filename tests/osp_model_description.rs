@@ -1,7 +1,9 @@
 //! The OSP Interface Specification metadata (`modelDescription/
 //! PlanetaryGear_OspModelDescription.xml`) against the model description: every
-//! variable it names exists, with the unit it states, and each mechanical port takes
-//! its torque as an input and gives its angular velocity as an output.
+//! variable it names exists, with the unit it states, and each mechanical port has
+//! the causality of its load source: `carrier` and `sun` (source 7) take their torque
+//! as an input and give their angular velocity as an output, `rotor_shaft` and
+//! `generator_shaft` (source 8) the other way round.
 
 use planetary_gear::cli::package::OSP_MODEL_DESCRIPTION;
 use planetary_gear::fmu::variables::{Causality, VARIABLES};
@@ -67,6 +69,22 @@ fn ports_name_existing_variables_with_their_units_and_causalities() {
             "omega_s",
             "rad/s",
             Causality::Output,
+        ),
+        ("rotor_shaft", "Torque", "T_c", "N.m", Causality::Output),
+        (
+            "rotor_shaft",
+            "AngularVelocity",
+            "omega_rotor",
+            "rad/s",
+            Causality::Input,
+        ),
+        ("generator_shaft", "Torque", "T_hss", "N.m", Causality::Output),
+        (
+            "generator_shaft",
+            "AngularVelocity",
+            "omega_gen",
+            "rad/s",
+            Causality::Input,
         ),
     ];
     assert_eq!(found.len(), expected.len(), "{found:?}");

@@ -185,7 +185,7 @@ impl Default for Params {
             c_lss: 1.0e7,
             k_hss: 1.086e6,
             c_hss: 300.0,
-            hss_ratio: 15.394,
+            hss_ratio: 15.393875,
         }
     }
 }

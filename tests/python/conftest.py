@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))  # the `study` package of the design-load tests
+sys.path.insert(0, str(ROOT))  # the `study` and `drivetrain` packages
 TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 FMU = TARGET / "fmu" / "PlanetaryGear.fmu"
 WIND_FMU = TARGET / "fmu" / "Wind.fmu"
@@ -57,6 +57,20 @@ def controller_fmu_path():
             "`cargo build --release -p companion-controller && target/release/controller-fmu`"
         )
     return str(CONTROLLER_FMU)
+
+
+@pytest.fixture(scope="session")
+def drivetrain_fmus():
+    """The five FMUs of the drivetrain system and its operating-point tool
+    (``bash scripts/package_fmus.sh`` builds them all)."""
+    from drivetrain.system import OPERATING_POINT, fmu_paths
+    try:
+        paths = fmu_paths()
+    except FileNotFoundError as e:
+        pytest.fail(str(e))
+    if not OPERATING_POINT.is_file():
+        pytest.fail(f"{OPERATING_POINT} is missing: run `bash scripts/package_fmus.sh`")
+    return paths
 
 
 @pytest.fixture(scope="session")

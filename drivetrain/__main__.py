@@ -1,0 +1,79 @@
+"""``python -m drivetrain``: one closed-loop run of the drivetrain under libcosim.
+
+Writes ``OUT/drivetrain.csv``, ``OUT/drivetrain.png`` (default ``out/drivetrain``) and
+the system it ran, ``OUT/system/`` (the FMUs, their OSP metadata and
+``OspSystemStructure.xml``, to open in any OSP tool), and prints a summary: wall time, real-time factor, mean powers and mesh-force
+statistics. ``bash scripts/drivetrain.sh`` builds and packages the FMUs first."""
+
+import argparse
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .output import write_csv, write_png
+from .run import run_libcosim
+from .system import Scenario, write_system
+
+
+def parse(argv):
+    d = Scenario()
+    p = argparse.ArgumentParser(prog="python -m drivetrain", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--wind", choices=["steady", "turbulent"], default=d.wind,
+                   help="steady wind or IEC Kaimal turbulence about --v-mean (default %(default)s)")
+    p.add_argument("--v-mean", type=float, default=d.v_mean, help="mean wind [m/s] (default %(default)s)")
+    p.add_argument("--seed", type=int, default=d.seed, help="turbulence seed (default %(default)s)")
+    p.add_argument("--i-ref", type=float, default=d.i_ref,
+                   help="IEC reference turbulence intensity (default %(default)s, class B)")
+    p.add_argument("--step", type=float, default=d.step,
+                   help="communication step [s] (default %(default)s; see docs/DRIVETRAIN.md)")
+    p.add_argument("--stop", type=float, default=d.stop, help="end time [s] (default %(default)s)")
+    p.add_argument("--output-interval", type=float, default=0.01,
+                   help="CSV row interval [s] (default %(default)s)")
+    p.add_argument("--out", default="out/drivetrain", help="output directory (default %(default)s)")
+    return p.parse_args(argv)
+
+
+def main(argv=None):
+    a = parse(sys.argv[1:] if argv is None else argv)
+    scenario = Scenario(wind=a.wind, v_mean=a.v_mean, seed=a.seed, i_ref=a.i_ref,
+                        step=a.step, stop=a.stop)
+    try:
+        scenario.check()
+        if not a.output_interval > 0:
+            raise ValueError(f"output-interval = {a.output_interval}: allowed > 0")
+        out = Path(a.out)
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=out) as tmp:
+            write_system(tmp, scenario)
+            run, wall = run_libcosim(tmp, scenario.stop, scenario.step)
+            system = out / "system"
+            if system.exists():
+                shutil.rmtree(system)
+            shutil.move(tmp, system)
+            Path(tmp).mkdir()  # for the context manager's clean-up
+        write_csv(out / "drivetrain.csv", run, a.output_interval, scenario.step)
+        title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} ms): "
+                 f"{scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed {scenario.seed}")
+        write_png(out / "drivetrain.png", run, title)
+    except (ValueError, FileNotFoundError, RuntimeError, KeyError) as e:
+        print(f"drivetrain: {e}", file=sys.stderr)
+        return 1
+    f = np.concatenate([run[f"gear.F_sp{i}"] for i in (1, 2, 3)])
+    print(f"drivetrain: {scenario.stop:g} s of {scenario.wind} wind (mean {scenario.v_mean:g} m/s) "
+          f"in {wall:.2f} s wall, real-time factor {scenario.stop / wall:.1f}")
+    print(f"  mean aerodynamic power {run['rotor.P_aero'].mean() / 1e6:.4f} MW, "
+          f"electrical {run['generator.P_elec'].mean() / 1e6:.4f} MW; "
+          f"rotor speed {run['rotor.omega_r'].mean():.4f} rad/s "
+          f"(min {run['rotor.omega_r'].min():.4f}, max {run['rotor.omega_r'].max():.4f})")
+    print(f"  sun-planet mesh force mean {f.mean() / 1e3:.1f} kN, std {f.std() / 1e3:.1f} kN, "
+          f"max {f.max() / 1e3:.1f} kN; K_gamma,sp max {run['gear.K_gamma_sp'].max():.4f}")
+    print(f"  wrote {out / 'drivetrain.csv'}, {out / 'drivetrain.png'} and {out / 'system'}/")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,113 @@
+"""A second master for the same system: a plain Gauss-Seidel loop over fmpy's
+``FMU2Slave``, for comparison with libcosim's fixed-step (Jacobi) algorithm.
+
+Each communication step runs the FMUs in the order of the signal flow, each with the
+newest outputs of the others: wind, rotor (wind of this step, the shaft torque and
+pitch of the last), gear (this step's rotor speed, the last generator speed),
+generator (this step's shaft torque, the last command), controller (this step's
+generator speed). libcosim steps all FMUs from the values of the last communication
+point, so the two differ by the coupling's one-step delays: a difference of order
+h that shrinks with the communication step h."""
+
+import shutil
+import tempfile
+import time
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from .system import SIMULATORS, fmu_paths, initial_values
+
+# (instance, input) <- (instance, output)
+INPUTS = {
+    "rotor": {"v_wind": ("wind", "v"), "pitch": ("controller", "pitch_cmd"),
+              "T_shaft": ("gear", "T_c")},
+    "gear": {"omega_rotor": ("rotor", "omega_r"), "omega_gen": ("generator", "omega_gen")},
+    "generator": {"T_hss": ("gear", "T_hss"), "T_cmd": ("controller", "T_cmd")},
+    "controller": {"omega_gen": ("generator", "omega_gen")},
+}
+ORDER = ["wind", "rotor", "gear", "generator", "controller"]
+
+
+class _Slave:
+    def __init__(self, name, path, directory):
+        self.name = name
+        self.md = read_model_description(path)
+        unzipped = extract(path, unzipdir=f"{directory}/{name}")
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipped,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=name)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+
+    def vr(self, name):
+        return self.vars[name].valueReference
+
+    def set_start(self, values):
+        for name, x in values.items():
+            v = self.vars[name]
+            if v.type == "Integer":
+                self.fmu.setInteger([v.valueReference], [int(x)])
+            else:
+                self.fmu.setReal([v.valueReference], [float(x)])
+
+
+def run_gauss_seidel(scenario, recorded):
+    """The scenario under the Gauss-Seidel master; returns ({"time": t,
+    "instance.variable": samples}, wall seconds of the loop), sampled after every
+    communication step like ``run_libcosim``."""
+    scenario.check()
+    values = initial_values(scenario)
+    h, steps = scenario.step, int(round(scenario.stop / scenario.step))
+    tmp = tempfile.mkdtemp()
+    paths = fmu_paths()
+    slaves = {}
+    try:
+        for name in ORDER:
+            s = _Slave(name, str(paths[SIMULATORS[name]]), tmp)
+            s.fmu.instantiate()
+            s.fmu.setupExperiment(startTime=0.0)
+            s.set_start(values[name])
+            s.fmu.enterInitializationMode()
+            s.fmu.exitInitializationMode()
+            slaves[name] = s
+        outputs = {}  # (instance, output) -> value
+        needed = {src for table in INPUTS.values() for src in table.values()}
+        for inst, names in recorded.items():
+            needed |= {(inst, n) for n in names}
+        reads = {}
+        for inst, out in needed:
+            reads.setdefault(inst, []).append(out)
+        read_refs = {i: [slaves[i].vr(n) for n in names] for i, names in reads.items()}
+        input_refs = {i: [slaves[i].vr(n) for n in table] for i, table in INPUTS.items()}
+
+        def read(inst):
+            for n, x in zip(reads[inst], slaves[inst].fmu.getReal(read_refs[inst])):
+                outputs[(inst, n)] = x
+
+        for inst in ORDER:
+            read(inst)
+        record = {f"{i}.{n}": np.empty(steps) for i, names in recorded.items() for n in names}
+        start = time.perf_counter()
+        for k in range(steps):
+            t = k * h
+            for inst in ORDER:
+                if inst in INPUTS:
+                    slaves[inst].fmu.setReal(
+                        input_refs[inst], [outputs[src] for src in INPUTS[inst].values()])
+                status = slaves[inst].fmu.doStep(currentCommunicationPoint=t,
+                                                 communicationStepSize=h)
+                if status != 0:
+                    raise RuntimeError(f"{inst}: fmi2DoStep at t = {t} returned {status}")
+                read(inst)
+            for key, arr in record.items():
+                inst, name = key.split(".", 1)
+                arr[k] = outputs[(inst, name)]
+        wall = time.perf_counter() - start
+        record["time"] = h * np.arange(1, steps + 1)
+        return record, wall
+    finally:
+        for s in slaves.values():
+            s.fmu.terminate()
+            s.fmu.freeInstance()
+        shutil.rmtree(tmp, ignore_errors=True)
