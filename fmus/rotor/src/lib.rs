@@ -3,9 +3,10 @@
 //! The rotor turns the wind into aerodynamic torque on its inertia; the main-shaft
 //! torque from the gear model loads it, and its speed goes back to the gear model
 //! (the main shaft's compliance is in the gear model). See [`model`] for the equations
-//! and [`cp`] for the power-coefficient surface.
+//! and [`cp`] for the power-coefficient surface. Both are the crate
+//! `companion-rotor-model` (`fmus/rotor/model`), which the controller's tuning and the
+//! steady operating point link without the FMI layer this crate is to get.
 
-pub mod cp;
-pub mod model;
+pub use companion_rotor_model::{cp, model};
 
 pub use model::{ParameterError, Rotor, RotorInputs, RotorOutputs, RotorParams, RotorState};
