@@ -1,18 +1,19 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Draft interface of the Rotor companion FMU (model: fmus/rotor/src/model.rs).
+  Interface of the Rotor companion FMU (model: fmus/rotor/model/src/model.rs).
   Causality: main-shaft torque in, rotor speed out (the gear model, whose shaft-coupled
   load source holds the main shaft's stiffness and damping, takes omega_r and gives
   its carrier torque T_c).
   Value references: parameters from 0, inputs from 100, outputs from 200. References of
   removed variables (main shaft: 3, 4, 8, 102, 200, 207, 209) are not reused.
   Outputs are calculated (FMI 2.0 allows no start value on a calculated output); every
-  parameter declares min and max. Draft: the FMI layer of this FMU is not written yet.
+  parameter declares min and max. The FMI layer is fmi2-export (src/fmu.rs); the
+  build script generates the value references and the GUID from this file.
 -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Rotor"
-  guid="{4f0c7a52-8d1e-4c63-9a57-1b2e6f3d9a01}"
+  guid="@GUID@"
   description="Wind-turbine rotor (Cp(lambda, beta) surface) and WindPACT 1.5 MW rotor inertia, loaded by the main-shaft torque"
   author="PlanetaryGear developers"
   version="0.1.0"
@@ -29,8 +30,8 @@
     canRunAsynchronuously="false"
     canBeInstantiatedOnlyOncePerProcess="false"
     canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="false"
-    canSerializeFMUstate="false"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
 
   <UnitDefinitions>
@@ -67,6 +68,14 @@
       <BaseUnit/>
     </Unit>
   </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusError" description="Calls and values that were refused (fmi2Error)"/>
+    <Category name="logStatusWarning" description="Questionable but accepted calls and values (fmi2Warning)"/>
+    <Category name="logStatusFatal" description="Failures that leave the instance unusable (fmi2Fatal)"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+    <Category name="logEvents" description="Every communication step"/>
+  </LogCategories>
 
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.001"/>
 

@@ -1,4 +1,5 @@
-//! The draft modelDescription.xml against the code.
+//! modelDescription.xml against the code: the declaration (shared check), and the
+//! FMU's start values (the generated variable table) against the model's defaults.
 
 #[path = "../../support/model_description.rs"]
 mod support;
@@ -17,5 +18,22 @@ fn declaration_matches_the_code() {
         &|n| defaults.get(n),
         &outcome,
         &[],
+    );
+}
+
+#[test]
+fn the_fmu_starts_with_the_model_defaults() {
+    use companion_rotor::fmu::RotorValues;
+    use companion_rotor::{RotorInputs, RotorParams};
+    let fmu = RotorValues::default();
+    assert_eq!(fmu.params, RotorParams::default());
+    // The inputs' declared starts are those of `Rotor::new`.
+    assert_eq!(
+        fmu.inputs,
+        RotorInputs {
+            wind_speed: 12.0,
+            pitch: 0.0,
+            shaft_torque: 0.0,
+        }
     );
 }
