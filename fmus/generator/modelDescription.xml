@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Draft interface of the Generator companion FMU (model: fmus/generator/src/model.rs).
+  Interface of the Generator companion FMU (model: fmus/generator/src/model.rs).
   Causality: high-speed-shaft torque in, generator speed out (the gear model, whose
   shaft-coupled load source holds the high-speed shaft's stiffness, damping and ratio,
   takes omega_gen and gives T_hss).
@@ -8,12 +8,13 @@
   removed variables (high-speed shaft: 0, 2, 3, 100, 200, 201, 207, 208, 209, 210) are
   not reused.
   Outputs are calculated (FMI 2.0 allows no start value on a calculated output); every
-  parameter declares min and max. Draft: the FMI layer of this FMU is not written yet.
+  parameter declares min and max. The FMI layer is fmi2-export (src/fmu.rs); the
+  build script generates the value references and the GUID from this file.
 -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Generator"
-  guid="{9b3d1e07-52c4-4a8f-b1d6-7e0a2c4f8b12}"
+  guid="@GUID@"
   description="Generator and converter (first-order torque lag, efficiency, WindPACT 1.5 MW generator inertia) driven by the high-speed-shaft torque"
   author="PlanetaryGear developers"
   version="0.1.0"
@@ -30,8 +31,8 @@
     canRunAsynchronuously="false"
     canBeInstantiatedOnlyOncePerProcess="false"
     canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="false"
-    canSerializeFMUstate="false"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
     providesDirectionalDerivative="false"/>
 
   <UnitDefinitions>
@@ -58,6 +59,14 @@
       <BaseUnit/>
     </Unit>
   </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusError" description="Calls and values that were refused (fmi2Error)"/>
+    <Category name="logStatusWarning" description="Questionable but accepted calls and values (fmi2Warning)"/>
+    <Category name="logStatusFatal" description="Failures that leave the instance unusable (fmi2Fatal)"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+    <Category name="logEvents" description="Every communication step"/>
+  </LogCategories>
 
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.001"/>
 

@@ -1,4 +1,5 @@
-//! The draft modelDescription.xml against the code.
+//! modelDescription.xml against the code: the declaration (shared check), and the
+//! FMU's start values (the generated variable table) against the model's defaults.
 
 #[path = "../../support/model_description.rs"]
 mod support;
@@ -17,5 +18,21 @@ fn declaration_matches_the_code() {
         &|n| defaults.get(n),
         &outcome,
         &[],
+    );
+}
+
+#[test]
+fn the_fmu_starts_with_the_model_defaults() {
+    use companion_generator::fmu::GeneratorValues;
+    use companion_generator::{GeneratorInputs, GeneratorParams};
+    let fmu = GeneratorValues::default();
+    assert_eq!(fmu.params, GeneratorParams::default());
+    // The inputs' declared starts are those of `Generator::new`.
+    assert_eq!(
+        fmu.inputs,
+        GeneratorInputs {
+            shaft_torque: 0.0,
+            torque_command: 0.0,
+        }
     );
 }

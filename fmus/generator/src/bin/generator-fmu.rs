@@ -1,0 +1,56 @@
+//! `cargo build --release -p companion-generator && target/release/generator-fmu [DIR]`:
+//! packages the `Generator` FMU as `DIR/Generator.fmu` (default `<target>/fmu`):
+//! the model description, the binary `binaries/linux64/Generator.so` (this crate's
+//! cdylib, which `cargo build -p companion-generator` builds beside this executable;
+//! a `cargo run` of this binary alone builds the library as an rlib only) and a
+//! documentation page with the variable tables, with
+//! `fmi2_export::package::write_fmu` (the archive is written to a temporary file and
+//! renamed, so a failure leaves an existing `.fmu` untouched).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use companion_generator::fmu::{
+    GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
+};
+use fmi2_export::package::{self, FmuFiles};
+
+const DESCRIPTION: &str = "Generator and converter of the WindPACT 1.5 MW turbine \
+    (generator inertia GenIner = 53.036 kg·m<sup>2</sup>, efficiency GenEff = 95 %, \
+    Malcolm &amp; Hansen, NREL/SR-500-32495): the electromagnetic torque follows the \
+    command <code>T_cmd</code> through a first-order lag τ, the high-speed-shaft torque \
+    <code>T_hss</code> drives the generator inertia against it, and the electrical \
+    power is η T<sub>em</sub> ω<sub>g</sub>; integrated by fixed-step RK4 with the \
+    inputs held over each communication step.";
+
+fn run() -> Result<PathBuf, package::Error> {
+    let dir = match std::env::args_os().nth(1) {
+        Some(d) => PathBuf::from(d),
+        None => package::target_dir()?.join("fmu"),
+    };
+    package::write_fmu(
+        &dir,
+        &FmuFiles {
+            model_identifier: MODEL_IDENTIFIER,
+            model_version: MODEL_VERSION,
+            guid: GUID,
+            model_description: MODEL_DESCRIPTION,
+            library: "companion_generator",
+            variables: VARIABLES,
+            description_html: DESCRIPTION,
+        },
+    )
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(path) => {
+            println!("wrote {} (GUID {GUID})", path.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("generator-fmu: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,265 @@
+//! The `Generator` FMU: the generator of [`crate::model`] behind the FMI 2.0 layer of
+//! `fmi2-export`. Everything FMI (state machine, time, atomic set calls, ranges,
+//! logging, FMU states) is the crate's; this file is only the mapping between the
+//! value references of `modelDescription.xml` and the model.
+//!
+//! A communication step from `from` to `to` sets the model's inputs (high-speed-shaft
+//! torque, torque command) from the value store, holds them over the step, and is one
+//! [`Generator::step`] with `dt = to − from`. Every output is a function of the state
+//! (no direct feedthrough). The FMU state is the generator's [`GeneratorState`] and
+//! the time.
+
+use fmi2_export::bytes::{Reader, Writer};
+use fmi2_export::values::apply_start_values;
+use fmi2_export::variables::VariableErrorKind;
+use fmi2_export::{Fmi2Model, SavedTimes, StepResult, ValueStore};
+
+use crate::model::{Generator, GeneratorInputs, GeneratorOutputs, GeneratorParams, GeneratorState};
+
+include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
+
+/// The parameters and the inputs of one instance, as the FMU's value store.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeneratorValues {
+    pub params: GeneratorParams,
+    /// The inputs `T_hss` and `T_cmd` \[N·m\].
+    pub inputs: GeneratorInputs,
+}
+
+impl Default for GeneratorValues {
+    fn default() -> Self {
+        let mut values = GeneratorValues {
+            params: GeneratorParams::default(),
+            inputs: GeneratorInputs {
+                shaft_torque: 0.0,
+                torque_command: 0.0,
+            },
+        };
+        apply_start_values(&mut values);
+        values
+    }
+}
+
+/// The FMU name of the parameter with value reference `vr` of type `t`.
+fn name_of(vr: u32, t: VariableType) -> Option<&'static str> {
+    VARIABLES
+        .iter()
+        .find(|v| v.value_reference == vr && v.var_type == t && v.causality == Causality::Parameter)
+        .map(|v| v.name)
+}
+
+impl ValueStore for GeneratorValues {
+    fn variables() -> &'static [VariableInfo] {
+        VARIABLES
+    }
+    fn real(&self, vr: u32) -> Option<f64> {
+        match vr {
+            vr::real::T_HSS => Some(self.inputs.shaft_torque),
+            vr::real::T_CMD => Some(self.inputs.torque_command),
+            _ => self.params.get(name_of(vr, VariableType::Real)?),
+        }
+    }
+    fn store_real(&mut self, vr: u32, value: f64) -> Result<(), VariableErrorKind> {
+        match vr {
+            vr::real::T_HSS => self.inputs.shaft_torque = value,
+            vr::real::T_CMD => self.inputs.torque_command = value,
+            _ => {
+                return match name_of(vr, VariableType::Real) {
+                    Some(name) if self.params.set(name, value) => Ok(()),
+                    _ => Err(VariableErrorKind::NotMapped),
+                }
+            }
+        }
+        Ok(())
+    }
+    fn integer(&self, vr: u32) -> Option<i32> {
+        self.params
+            .get(name_of(vr, VariableType::Integer)?)
+            .map(|x| x as i32)
+    }
+    fn store_integer(&mut self, vr: u32, value: i32) -> Result<(), VariableErrorKind> {
+        match name_of(vr, VariableType::Integer) {
+            Some(name) if self.params.set(name, f64::from(value)) => Ok(()),
+            _ => Err(VariableErrorKind::NotMapped),
+        }
+    }
+}
+
+/// What a saved FMU state holds besides the values: the generator's state and the
+/// time it was taken at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GeneratorSnapshot {
+    pub time: f64,
+    pub state: GeneratorState,
+}
+
+/// The generator, the inputs held over the next step and its time.
+#[derive(Debug)]
+pub struct GeneratorFmu {
+    generator: Generator,
+    inputs: GeneratorInputs,
+    time: f64,
+}
+
+/// The names of the parameters in the order of the FMU state.
+const STATE_PARAMETERS: [&str; 6] = [
+    "J_gen",
+    "tau_conv",
+    "efficiency",
+    "substeps",
+    "omega_start",
+    "T_start",
+];
+
+impl Fmi2Model for GeneratorFmu {
+    const GUID: &'static str = GUID;
+    const MODEL_NAME: &'static str = MODEL_NAME;
+    const STATE_MAGIC: [u8; 8] = *b"GENRSTAT";
+    const STATE_FORMAT_VERSION: u32 = 1;
+    type Values = GeneratorValues;
+    type Results = GeneratorOutputs;
+    type Snapshot = GeneratorSnapshot;
+
+    fn build(values: &GeneratorValues, time: f64) -> Result<Self, String> {
+        let generator = Generator::new(values.params.clone()).map_err(|e| e.to_string())?;
+        Ok(GeneratorFmu {
+            generator,
+            inputs: values.inputs,
+            time,
+        })
+    }
+    fn set_inputs(&mut self, values: &GeneratorValues) {
+        self.inputs = values.inputs;
+    }
+    fn time(&self) -> f64 {
+        self.time
+    }
+    fn results(&self) -> GeneratorOutputs {
+        self.generator.outputs()
+    }
+    fn result(&self, o: &GeneratorOutputs, vr: u32) -> Option<f64> {
+        match vr {
+            vr::real::OMEGA_GEN => Some(o.omega),
+            vr::real::T_EM => Some(o.torque),
+            vr::real::P_ELEC => Some(o.electrical_power),
+            vr::real::P_LOSS => Some(o.losses),
+            vr::real::E_KIN => Some(o.energy_kinetic),
+            vr::real::E_HSS => Some(o.energy_hss),
+            vr::real::E_ELEC => Some(o.energy_electrical),
+            vr::real::E_LOSS => Some(o.energy_losses),
+            _ => None,
+        }
+    }
+    fn do_step(&mut self, from: f64, to: f64) -> StepResult {
+        let dt = to - from;
+        if !(dt > 0.0 && dt.is_finite()) {
+            return StepResult::Error(format!("the step size {dt} is not positive and finite"));
+        }
+        self.generator.set_inputs(self.inputs);
+        self.generator.step(dt);
+        let s = self.generator.state();
+        let finite = [
+            s.omega,
+            s.torque,
+            s.energy_hss,
+            s.energy_converted,
+            s.energy_electrical,
+        ]
+        .iter()
+        .all(|x| x.is_finite());
+        if !finite {
+            return StepResult::Error(format!("the generator's state is not finite: {s:?}"));
+        }
+        self.time = to;
+        StepResult::Done
+    }
+    fn snapshot(&self) -> GeneratorSnapshot {
+        GeneratorSnapshot {
+            time: self.time,
+            state: self.generator.state(),
+        }
+    }
+    fn rollback(&mut self, s: &GeneratorSnapshot) {
+        self.generator.set_state(s.state);
+        self.time = s.time;
+    }
+    fn from_snapshot(values: &GeneratorValues, s: &GeneratorSnapshot) -> Result<Self, String> {
+        let mut fmu = GeneratorFmu::build(values, s.time)?;
+        fmu.rollback(s);
+        Ok(fmu)
+    }
+    fn write_values(values: &GeneratorValues, w: &mut Writer) {
+        for name in STATE_PARAMETERS {
+            w.f64(values.params.get(name).expect("a generator parameter"));
+        }
+        w.f64(values.inputs.shaft_torque);
+        w.f64(values.inputs.torque_command);
+    }
+    fn read_values(r: &mut Reader<'_>) -> Result<GeneratorValues, String> {
+        let mut params = GeneratorParams::default();
+        for name in STATE_PARAMETERS {
+            let x = r.f64()?;
+            if !params.set(name, x) {
+                return Err(format!("{name} = {x} is not a value of this parameter"));
+            }
+        }
+        params.validate().map_err(|e| e.to_string())?;
+        let inputs = GeneratorInputs {
+            shaft_torque: r.f64()?,
+            torque_command: r.f64()?,
+        };
+        Ok(GeneratorValues { params, inputs })
+    }
+    fn write_snapshot(s: &GeneratorSnapshot, w: &mut Writer) {
+        w.f64(s.time);
+        w.f64(s.state.omega);
+        w.f64(s.state.torque);
+        w.f64(s.state.energy_hss);
+        w.f64(s.state.energy_converted);
+        w.f64(s.state.energy_electrical);
+    }
+    fn read_snapshot(r: &mut Reader<'_>) -> Result<GeneratorSnapshot, String> {
+        Ok(GeneratorSnapshot {
+            time: r.f64()?,
+            state: GeneratorState {
+                omega: r.f64()?,
+                torque: r.f64()?,
+                energy_hss: r.f64()?,
+                energy_converted: r.f64()?,
+                energy_electrical: r.f64()?,
+            },
+        })
+    }
+    fn validate_snapshot(
+        _values: &GeneratorValues,
+        s: &GeneratorSnapshot,
+        times: SavedTimes,
+    ) -> Result<(), String> {
+        if s.time.to_bits() != times.time.to_bits() {
+            return Err(format!(
+                "the generator's time {} is not the instance's time {}",
+                s.time, times.time
+            ));
+        }
+        let st = &s.state;
+        let finite = [
+            st.omega,
+            st.torque,
+            st.energy_hss,
+            st.energy_converted,
+            st.energy_electrical,
+        ]
+        .iter()
+        .all(|x| x.is_finite());
+        if !finite {
+            return Err("the generator's state is not finite".to_string());
+        }
+        Ok(())
+    }
+}
+
+/// The 34 exported functions (the contract of each is documented in
+/// `fmi2_export::calls`).
+pub mod exports {
+    fmi2_export::export_fmi2!(super::GeneratorFmu);
+}

@@ -1,0 +1,298 @@
+//! The `Generator` FMU through its C functions (the exports of `fmi2-export`, linked
+//! in-process): its outputs are the model's own `step` results bit for bit over a
+//! scripted sequence of shaft torque and torque command with mixed step sizes (and a
+//! set input changes no output before the next step: no direct feedthrough); a saved and a serialized FMU
+//! state continue identically; a parameter outside its declared range is refused with
+//! its name and the old value kept.
+
+use std::ffi::{c_char, CStr, CString};
+use std::ptr;
+
+use companion_generator::fmu::exports::*;
+use companion_generator::fmu::{vr, GeneratorValues, GUID};
+use companion_generator::{Generator, GeneratorInputs, GeneratorOutputs};
+use fmi2_export::abi::*;
+
+unsafe extern "C" fn log(
+    _env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    _status: fmi2Status,
+    _category: fmi2String,
+    _format: fmi2String,
+    message: *const c_char,
+) {
+    let text = unsafe { CStr::from_ptr(message) }.to_string_lossy();
+    eprintln!("Generator: {text}");
+    MESSAGES.with(|m| m.borrow_mut().push(text.into_owned()));
+}
+
+thread_local! {
+    static MESSAGES: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+fn instantiate() -> fmi2Component {
+    type Plain = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    let plain: Plain = log;
+    // SAFETY: the FMU logs with the format "%s" and one string argument, for which
+    // the non-variadic function is ABI-compatible on x86-64 System V.
+    let logger: fmi2CallbackLogger = unsafe { std::mem::transmute(plain) };
+    let callbacks = Box::leak(Box::new(fmi2CallbackFunctions {
+        logger,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: ptr::null_mut(),
+    }));
+    let guid = CString::new(GUID).unwrap();
+    let c = unsafe {
+        fmi2Instantiate(
+            c"generator".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            callbacks,
+            fmi2False,
+            fmi2False,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+const OUTPUTS: [u32; 8] = [
+    vr::real::OMEGA_GEN,
+    vr::real::T_EM,
+    vr::real::P_ELEC,
+    vr::real::P_LOSS,
+    vr::real::E_KIN,
+    vr::real::E_HSS,
+    vr::real::E_ELEC,
+    vr::real::E_LOSS,
+];
+
+/// The eight outputs as bits.
+fn outputs(c: fmi2Component) -> [u64; 8] {
+    let mut x = [f64::NAN; 8];
+    assert_eq!(
+        unsafe { fmi2GetReal(c, OUTPUTS.as_ptr(), 8, x.as_mut_ptr()) },
+        fmi2OK
+    );
+    x.map(f64::to_bits)
+}
+
+fn model_outputs(o: GeneratorOutputs) -> [u64; 8] {
+    [
+        o.omega,
+        o.torque,
+        o.electrical_power,
+        o.losses,
+        o.energy_kinetic,
+        o.energy_hss,
+        o.energy_electrical,
+        o.energy_losses,
+    ]
+    .map(f64::to_bits)
+}
+
+/// The instance's time (fmi2LastSuccessfulTime).
+fn now(c: fmi2Component) -> f64 {
+    let mut t = f64::NAN;
+    assert_eq!(
+        unsafe { fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t) },
+        fmi2OK
+    );
+    t
+}
+
+fn start(c: fmi2Component) {
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+    }
+}
+
+fn set_inputs(c: fmi2Component, u: GeneratorInputs) {
+    let refs = [vr::real::T_HSS, vr::real::T_CMD];
+    let x = [u.shaft_torque, u.torque_command];
+    assert_eq!(
+        unsafe { fmi2SetReal(c, refs.as_ptr(), 2, x.as_ptr()) },
+        fmi2OK
+    );
+}
+
+/// One communication step of `h` with the inputs `u`; returns the step the instance
+/// took (its times' difference, which the model's `dt` is).
+fn step(c: fmi2Component, u: GeneratorInputs, h: f64) -> f64 {
+    let t = now(c);
+    set_inputs(c, u);
+    assert_eq!(unsafe { fmi2DoStep(c, t, h, fmi2True) }, fmi2OK);
+    now(c) - t
+}
+
+/// The scripted inputs at `t`: a torque command that steps between 2 and 8 kN·m every
+/// 20 s with a slow swing on top, and a shaft torque that follows it with an
+/// oscillating imbalance.
+fn inputs(t: f64) -> GeneratorInputs {
+    let level = if (t / 20.0) as u64 % 2 == 0 {
+        8000.0
+    } else {
+        2000.0
+    };
+    let torque_command = level + 800.0 * (0.3 * t).sin();
+    let shaft_torque = torque_command + 400.0 * (2.1 * t).sin() - 150.0 * (0.05 * t).cos();
+    GeneratorInputs {
+        shaft_torque,
+        torque_command,
+    }
+}
+
+const SIZES: [f64; 4] = [0.01, 0.002, 0.05, 0.013];
+
+#[test]
+fn the_outputs_are_the_model_steps_bit_for_bit() {
+    let mut model = Generator::new(GeneratorValues::default().params).unwrap();
+    let c = instantiate();
+    start(c);
+    model.set_inputs(GeneratorValues::default().inputs);
+    assert_eq!(outputs(c), model_outputs(model.outputs()));
+    let mut k = 0;
+    let (mut w_min, mut w_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    while now(c) < 200.0 {
+        let u = inputs(now(c));
+        // No direct feedthrough: setting the inputs changes no output.
+        let before = outputs(c);
+        set_inputs(c, u);
+        assert_eq!(outputs(c), before, "t = {}", now(c));
+        let dt = step(c, u, SIZES[k % SIZES.len()]);
+        k += 1;
+        model.set_inputs(u);
+        model.step(dt);
+        let o = model.outputs();
+        assert_eq!(outputs(c), model_outputs(o), "t = {}", now(c));
+        w_min = w_min.min(o.omega);
+        w_max = w_max.max(o.omega);
+    }
+    assert!(k > 10_000);
+    // The sequence moves the generator.
+    assert!(w_max - w_min > 1.0, "{w_min} .. {w_max}");
+    unsafe { fmi2FreeInstance(c) };
+}
+
+#[test]
+fn a_saved_or_serialized_state_continues_identically() {
+    let c = instantiate();
+    start(c);
+    let mut k = 0;
+    while now(c) < 50.0 {
+        step(c, inputs(now(c)), SIZES[k % SIZES.len()]);
+        k += 1;
+    }
+    let t0 = now(c);
+    let at_save = outputs(c);
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    let mut size = 0;
+    let mut bytes;
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2OK);
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), fmi2OK);
+        bytes = vec![0u8; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), size),
+            fmi2OK
+        );
+    }
+    let run = |c: fmi2Component| {
+        let mut trace = Vec::new();
+        for j in 0..3000 {
+            step(c, inputs(now(c)), SIZES[j % SIZES.len()]);
+            trace.push((now(c).to_bits(), outputs(c)));
+        }
+        trace
+    };
+    let original = run(c);
+    // Back to the saved state in the same instance (inputs included).
+    unsafe { assert_eq!(fmi2SetFMUstate(c, state), fmi2OK) };
+    assert_eq!(now(c), t0);
+    assert_eq!(outputs(c), at_save);
+    assert_eq!(run(c), original);
+    // The serialized state in a new instance started with another time constant and
+    // torque command.
+    let other = instantiate();
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(other, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(other), fmi2OK);
+        assert_eq!(fmi2SetReal(other, &vr::real::TAU_CONV, 1, &0.5), fmi2OK);
+        assert_eq!(fmi2SetReal(other, &vr::real::T_CMD, 1, &100.0), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(other), fmi2OK);
+        let mut copy: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut copy),
+            fmi2OK
+        );
+        assert_eq!(fmi2SetFMUstate(other, copy), fmi2OK);
+        assert_eq!(fmi2FreeFMUstate(other, &mut copy), fmi2OK);
+    }
+    assert_eq!(now(other), t0);
+    assert_eq!(outputs(other), at_save);
+    assert_eq!(run(other), original);
+    unsafe {
+        // A mutated state is refused (checksum).
+        bytes[size - 1] ^= 1;
+        let mut broken: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(
+            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut broken),
+            fmi2Error
+        );
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), fmi2OK);
+        fmi2FreeInstance(c);
+        fmi2FreeInstance(other);
+    }
+}
+
+#[test]
+fn parameters_outside_their_ranges_are_refused_by_name() {
+    let c = instantiate();
+    let said = |name: &str| MESSAGES.with(|m| m.borrow().iter().any(|s| s.contains(name)));
+    let defaults = GeneratorValues::default().params;
+    unsafe {
+        assert_eq!(
+            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        MESSAGES.with(|m| m.borrow_mut().clear());
+        // tau_conv declares [1e-5, 10]: refused at once, the value kept.
+        assert_eq!(fmi2SetReal(c, &vr::real::TAU_CONV, 1, &20.0), fmi2Error);
+        assert!(said("tau_conv"));
+        let mut kept = f64::NAN;
+        assert_eq!(fmi2GetReal(c, &vr::real::TAU_CONV, 1, &mut kept), fmi2OK);
+        assert_eq!(kept, defaults.time_constant);
+        // efficiency declares [0.5, 1].
+        MESSAGES.with(|m| m.borrow_mut().clear());
+        assert_eq!(fmi2SetReal(c, &vr::real::EFFICIENCY, 1, &1.2), fmi2Error);
+        assert!(said("efficiency"));
+        assert_eq!(fmi2GetReal(c, &vr::real::EFFICIENCY, 1, &mut kept), fmi2OK);
+        assert_eq!(kept, defaults.efficiency);
+        // substeps declares [1, 10000].
+        MESSAGES.with(|m| m.borrow_mut().clear());
+        assert_eq!(fmi2SetInteger(c, &vr::integer::SUBSTEPS, 1, &0), fmi2Error);
+        assert!(said("substeps"));
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.01, fmi2True), fmi2OK);
+        fmi2FreeInstance(c);
+    }
+}
