@@ -46,7 +46,7 @@ class _Slave:
     def set_start(self, values):
         for name, x in values.items():
             v = self.vars[name]
-            if v.type == "Integer":
+            if v.type == "Integer":  # the names of system.INTEGERS
                 self.fmu.setInteger([v.valueReference], [int(x)])
             else:
                 self.fmu.setReal([v.valueReference], [float(x)])

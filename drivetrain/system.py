@@ -89,7 +89,7 @@ def operating_point(v):
 
 
 def initial_values(scenario):
-    """{instance: {variable: value}} for the scenario (ints are Integer values)."""
+    """{instance: {variable: value}} for the scenario (Integers: ``INTEGERS``)."""
     op = operating_point(scenario.v_mean)
     return {
         "wind": {"mode": WIND_MODES[scenario.wind], "v_mean": scenario.v_mean,
@@ -108,9 +108,13 @@ def initial_values(scenario):
     }
 
 
-def _value(x):
-    if isinstance(x, int):
-        return f'<Integer value="{x}"/>'
+# The Integer variables among the initial values (every other one is a Real).
+INTEGERS = {"mode", "seed", "load_source"}
+
+
+def _value(name, x):
+    if name in INTEGERS:
+        return f'<Integer value="{int(x)}"/>'
     return f'<Real value="{float(x)!r}"/>'
 
 
@@ -121,7 +125,7 @@ def structure(scenario):
     simulators = []
     for name, model in SIMULATORS.items():
         rows = "\n".join(
-            f'        <InitialValue variable="{k}">{_value(v)}</InitialValue>'
+            f'        <InitialValue variable="{k}">{_value(k, v)}</InitialValue>'
             for k, v in values[name].items())
         simulators.append(f'    <Simulator name="{name}" source="{model}.fmu">\n'
                           f'      <InitialValues>\n{rows}\n      </InitialValues>\n'
