@@ -14,5 +14,9 @@ target/release/wind-fmu
 # The Controller FMU, likewise.
 cargo build --release --quiet -p companion-controller
 target/release/controller-fmu
+# The Rotor and Generator FMUs, likewise.
+cargo build --release --quiet -p companion-rotor -p companion-generator
+target/release/rotor-fmu
+target/release/generator-fmu
 # -s: the tests print the wall time of the default experiment in fmpy.
 .venv/bin/python -m pytest -q -s tests/python
