@@ -1,8 +1,8 @@
-//! The check of a companion's draft `modelDescription.xml` against its model, shared
-//! by the model-description tests of the companions without an FMI layer yet (each
+//! The check of a companion's `modelDescription.xml` against its model, shared by the
+//! model-description tests of the rotor, the controller and the generator (each
 //! includes this file with `#[path]`): a small reader for the files' layout and
-//! [`check_declaration`]. A companion with an FMI layer checks its generated variable
-//! table instead (`fmus/wind/tests/model_description.rs`).
+//! [`check_declaration`]. The wind checks its generated variable table instead
+//! (`fmus/wind/tests/model_description.rs`).
 
 /// One ScalarVariable of modelDescription.xml (a small reader for this file's layout).
 #[derive(Debug)]
