@@ -10,9 +10,10 @@
   positive against the rotation (the generator's load). The ports carrier and sun are
   meant for load source 7 (coupled), in which both torques are inputs and both speeds
   outputs. The ports rotor_shaft and generator_shaft are meant for load source 8
-  (shaft_coupled), with the opposite causality: the speeds of the rotor and the
-  generator are inputs, the torques of the main and high-speed shafts outputs
-  (T_c drives the carrier and brakes the rotor; T_hss drives the generator).
+  (shaft_coupled): the rotor's speed is an input and the main shaft's torque T_c an
+  output (it drives the carrier and brakes the rotor); the generator rotor is part of
+  this FMU (on the sun), so the generator's electromagnetic torque T_em is an input
+  and the generator speed an output.
   Variable names and units are checked against modelDescription.xml by a test.
 -->
 <OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">
@@ -51,7 +52,7 @@
         </AngularMechanicalPort>
         <AngularMechanicalPort name="generator_shaft">
             <Torque name="generator_shaft.torque">
-                <Variable ref="T_hss" unit="N.m"/>
+                <Variable ref="T_em" unit="N.m"/>
             </Torque>
             <AngularVelocity name="generator_shaft.angular_velocity">
                 <Variable ref="omega_gen" unit="rad/s"/>

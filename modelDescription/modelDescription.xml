@@ -7,8 +7,8 @@
   Value references are assigned here, unique across all types: parameters 0-38,
   inputs 100-103, outputs 200-219, calculated parameters 300-309; the load-sharing
   block (indices 74-78): parameters 39-41, outputs 220-221; max_steps_per_call
-  (index 79): parameter 42; the shafts of load source shaft_coupled (indices 80-87):
-  parameters 43-47, inputs 104-105, output 222.
+  (index 79): parameter 42; the drivetrain of load source shaft_coupled (indices
+  80-86): parameters 43-46, inputs 104-105, output 222.
 
   Ranges: every parameter declares min and max; the build generates the FMU's range
   checks from them (src/model/ranges.rs), so a range is written only here.
@@ -120,7 +120,7 @@
           <Code value="5" name="torque_speed_input" description="Carrier torque T_in at carrier speed omega_in; sun load T_c / ratio"/>
           <Code value="6" name="cyclic" description="Carrier torque T_mean (1 + cyclic_amplitude sin(2 pi cyclic_frequency t)) at speed omega_const; sun load T_c / ratio"/>
           <Code value="7" name="coupled" description="Carrier torque T_in and sun load T_gen as inputs; rigid-body motion integrated from the initial carrier speed omega_in"/>
-          <Code value="8" name="shaft_coupled" description="Rotor speed omega_rotor and generator speed omega_gen as inputs, acting through the main shaft (k_lss, c_lss) on the carrier and the high-speed shaft (k_hss, c_hss, hss_ratio) on the sun; rigid-body motion integrated from the initial carrier speed omega_in, shafts starting twisted by the initial torque T_in; outputs T_c (main-shaft torque) and T_hss"/>
+          <Code value="8" name="shaft_coupled" description="Rotor speed omega_rotor through the main shaft (k_lss, c_lss) on the carrier; the generator rotor (J_gen) rigidly on the sun through hss_ratio, loaded by its torque T_em; rigid-body motion integrated from the initial carrier speed omega_in, the shaft starting twisted by the initial torque T_in; outputs T_c (main-shaft torque) and omega_gen"/>
         </Parameter>
         <Parameter name="solver">
           <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
@@ -453,7 +453,7 @@
     <ScalarVariable name="max_steps_per_call" valueReference="42" description="Budget of integrator steps (accepted and rejected) in one fmi2DoStep; when it is spent the step ends early with fmi2Discard at the time reached (fmi2LastSuccessfulTime)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="200000" min="1" max="100000000"/>
     </ScalarVariable>
-    <!-- The shafts of load source shaft_coupled, listed last so that the indices above stay as they were -->
+    <!-- The drivetrain of load source shaft_coupled, listed last so that the indices above stay as they were -->
     <!-- index 80 -->
     <ScalarVariable name="k_lss" valueReference="43" description="Main-shaft torsional stiffness between rotor and carrier (load source shaft_coupled; WindPACT 1.5 MW DTTorSpr)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TorsionalStiffness" start="5.6e9" min="1" max="1e13"/>
@@ -463,28 +463,24 @@
       <Real declaredType="TorsionalDamping" start="1e7" min="0" max="1e11"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="k_hss" valueReference="45" description="High-speed-shaft torsional stiffness between the gearbox output and the generator rotor, on the generator side (load source shaft_coupled)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TorsionalStiffness" start="1.086e6" min="1" max="1e11"/>
+    <ScalarVariable name="J_gen" valueReference="45" description="Inertia of the generator rotor, on the high-speed shaft; rigidly on the sun through hss_ratio (load source shaft_coupled; WindPACT 1.5 MW GenIner)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Inertia" start="53.036" min="0" max="1e6"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="c_hss" valueReference="46" description="High-speed-shaft torsional damping, on the generator side (load source shaft_coupled)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TorsionalDamping" start="300" min="0" max="1e9"/>
-    </ScalarVariable>
-    <!-- index 84 -->
-    <ScalarVariable name="hss_ratio" valueReference="47" description="Speed ratio of the generator to the sun through the rigid stages after this one (load source shaft_coupled; WindPACT 1.5 MW GBRatio 87.965 / ratio 120/21)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="hss_ratio" valueReference="46" description="Speed ratio of the generator to the sun through the rigid stages after this one (load source shaft_coupled; WindPACT 1.5 MW GBRatio 87.965 / ratio 120/21)" causality="parameter" variability="fixed" initial="exact">
       <Real start="15.393875" min="1e-3" max="1e3"/>
     </ScalarVariable>
-    <!-- index 85 -->
+    <!-- index 84 -->
     <ScalarVariable name="omega_rotor" valueReference="104" description="Rotor speed at the rotor end of the main shaft; used by load source shaft_coupled" causality="input" variability="continuous">
       <Real declaredType="AngularVelocity" start="2.1428"/>
     </ScalarVariable>
-    <!-- index 86 -->
-    <ScalarVariable name="omega_gen" valueReference="105" description="Generator speed at the generator end of the high-speed shaft; used by load source shaft_coupled" causality="input" variability="continuous">
-      <Real declaredType="AngularVelocity" start="188.49"/>
+    <!-- index 85 -->
+    <ScalarVariable name="T_em" valueReference="105" description="Electromagnetic (air-gap) torque of the generator on the high-speed shaft, against its rotation; the sun carries hss_ratio T_em; used by load source shaft_coupled" causality="input" variability="continuous">
+      <Real declaredType="Torque" start="8000"/>
     </ScalarVariable>
-    <!-- index 87 -->
-    <ScalarVariable name="T_hss" valueReference="222" description="High-speed-shaft torque on the generator, T_s / hss_ratio (load source shaft_coupled: k_hss (hss_ratio theta_s - theta_gen) + c_hss (hss_ratio omega_s - omega_gen))" causality="output" variability="continuous" initial="calculated">
-      <Real declaredType="Torque"/>
+    <!-- index 86 -->
+    <ScalarVariable name="omega_gen" valueReference="222" description="Generator speed hss_ratio omega_s" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity"/>
     </ScalarVariable>
   </ModelVariables>
 
@@ -498,23 +494,23 @@
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies="40 41 42 85 86"/>
-      <Unknown index="51" dependencies="40 41 42 85 86"/>
-      <Unknown index="52" dependencies="40 41 42 85 86"/>
-      <Unknown index="53" dependencies="40 41 42 85 86"/>
-      <Unknown index="54" dependencies="40 41 42 85 86"/>
-      <Unknown index="55" dependencies="40 41 42 85 86"/>
-      <Unknown index="56" dependencies="40 41 42 85 86"/>
-      <Unknown index="57" dependencies="40 41 42 43 85 86"/>
-      <Unknown index="58" dependencies="40 41 42 85 86"/>
-      <Unknown index="59" dependencies="40 41 42 85 86"/>
+      <Unknown index="50" dependencies="40 41 42 84 85"/>
+      <Unknown index="51" dependencies="40 41 42 84 85"/>
+      <Unknown index="52" dependencies="40 41 42 84 85"/>
+      <Unknown index="53" dependencies="40 41 42 84 85"/>
+      <Unknown index="54" dependencies="40 41 42 84 85"/>
+      <Unknown index="55" dependencies="40 41 42 84 85"/>
+      <Unknown index="56" dependencies="40 41 42 84 85"/>
+      <Unknown index="57" dependencies="40 41 42 43 84 85"/>
+      <Unknown index="58" dependencies="40 41 42 84 85"/>
+      <Unknown index="59" dependencies="40 41 42 84 85"/>
       <Unknown index="60" dependencies="42"/>
-      <Unknown index="61" dependencies="40 41 42 85 86"/>
+      <Unknown index="61" dependencies="40 41 42 84 85"/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="77" dependencies="40 41 42 85 86"/>
-      <Unknown index="78" dependencies="40 41 42 85 86"/>
-      <Unknown index="87" dependencies="40 41 42 43 85 86"/>
+      <Unknown index="77" dependencies="40 41 42 84 85"/>
+      <Unknown index="78" dependencies="40 41 42 84 85"/>
+      <Unknown index="86" dependencies="40 41 42 43 84 85"/>
     </Outputs>
     <!-- Outputs start in the quasi-static equilibrium of the initial load: they depend
          on (nearly) every parameter and input, so their dependencies are left unspecified. -->
@@ -551,7 +547,7 @@
       <Unknown index="73" dependencies="1 2 4 8 9"/>
       <Unknown index="77"/>
       <Unknown index="78"/>
-      <Unknown index="87"/>
+      <Unknown index="86"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -32,7 +32,6 @@
 
 use std::f64::consts::PI;
 
-use crate::load::shafts::ShaftAngles;
 use crate::load::LoadInputs;
 use crate::model::dynamics::index;
 use crate::model::{GearModel, Outputs, ParamError, Params, State, PLANETS, STATES};
@@ -116,8 +115,8 @@ pub struct SimulationSnapshot {
     pub origin: f64,
     pub inputs: LoadInputs,
     pub omega_ref: f64,
-    /// The shafts' input angles at the snapshot's time (source 8; zeros otherwise).
-    pub shaft_angles: ShaftAngles,
+    /// The main shaft's rotor angle at the snapshot's time (source 8; 0 otherwise).
+    pub shaft_angle: f64,
     /// The integrator, in time relative to `origin`.
     pub integrator: Snapshot<STATES>,
 }
@@ -132,8 +131,8 @@ pub struct Simulation {
     stepper: Stepper,
 }
 
-/// The model seen by the integrator, in time relative to `origin`; the shafts'
-/// angles hold at the relative time `shaft_epoch` (the start of the step).
+/// The model seen by the integrator, in time relative to `origin`; the main shaft's
+/// angle holds at the relative time `shaft_epoch` (the start of the step).
 struct FromOrigin<'a> {
     model: &'a GearModel,
     origin: f64,
@@ -166,8 +165,8 @@ impl Simulation {
             });
         }
         let mut model = GearModel::new(params, inputs)?;
-        let (angles, _) = model.shaft_angles();
-        model.set_shaft_angles(angles, t0);
+        let (angle, _) = model.shaft_angle();
+        model.set_shaft_angle(angle, t0);
         let y0 = model.initial_state(t0);
         if let Some(i) = y0.iter().position(|x| !x.is_finite()) {
             return Err(ParamError {
@@ -245,7 +244,7 @@ impl Simulation {
 
     /// Integrates exactly to `t_end` (at most `max_steps_per_call` trial steps).
     /// Times in the error are absolute.
-    /// The shafts' angles move on to the time reached (also when the call fails).
+    /// The main shaft's angle moves on to the time reached (also when the call fails).
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolverError> {
         let shaft_epoch = self.relative_time();
         let system = FromOrigin {
@@ -261,7 +260,7 @@ impl Simulation {
         let reached = self.relative_time();
         if reached != shaft_epoch {
             let now = self.time();
-            self.model.advance_shafts(reached - shaft_epoch, now);
+            self.model.advance_shaft(reached - shaft_epoch, now);
         }
         result.map_err(|e| self.absolute(e))
     }
@@ -293,7 +292,7 @@ impl Simulation {
 
     /// The outputs at the current time.
     pub fn outputs(&self) -> Outputs {
-        // The shafts' angles always hold at the current time.
+        // The main shaft's angle always holds at the current time.
         self.model.outputs_at(self.time(), 0.0, self.state())
     }
 
@@ -311,7 +310,7 @@ impl Simulation {
             origin: self.origin,
             inputs: *self.model.inputs(),
             omega_ref: self.model.omega_ref(),
-            shaft_angles: self.model.shaft_angles().0,
+            shaft_angle: self.model.shaft_angle().0,
             integrator: match &self.stepper {
                 Stepper::Adaptive(s) => s.snapshot(),
                 Stepper::Rk4(s) => s.snapshot(),
@@ -329,7 +328,7 @@ impl Simulation {
             Stepper::Rk4(s) => s.restore(&snapshot.integrator),
         }
         let now = self.time();
-        self.model.set_shaft_angles(snapshot.shaft_angles, now);
+        self.model.set_shaft_angle(snapshot.shaft_angle, now);
     }
 }
 

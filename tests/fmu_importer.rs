@@ -236,7 +236,7 @@ fn every_parameter_is_settable_through_the_importer() {
         .unwrap_or_else(|| panic!("{} was refused", v.name));
         set += 1;
     }
-    assert_eq!(set, 45);
+    assert_eq!(set, 44);
     let mut codes = [0; 2];
     instance
         .get_integer(&[vr::integer::LOAD_SOURCE, vr::integer::SOLVER], &mut codes)

@@ -78,7 +78,7 @@ fn every_start_value_equals_the_rust_default() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 48 + 6, "every parameter and input has a start");
+    assert_eq!(checked, 47 + 6, "every parameter and input has a start");
     assert_eq!(Variables::default(), defaults);
 }
 
@@ -141,7 +141,7 @@ fn every_parameter_declares_a_range_that_holds_its_start() {
         );
         ranged += 1;
     }
-    assert_eq!(ranged, 48);
+    assert_eq!(ranged, 47);
 }
 
 /// A value just outside each declared bound is refused at once by the set, with
@@ -286,7 +286,7 @@ fn every_parameter_and_input_round_trips_alone() {
             }
         }
     }
-    assert_eq!(settable, 54);
+    assert_eq!(settable, 53);
 }
 
 /// The Rust fields the test expects for each output and calculated parameter,
@@ -341,7 +341,7 @@ fn outputs_and_calculated_parameters_read_their_own_fields() {
         ("k_rp1", o.k_rp1),
         ("K_gamma_sp", o.k_gamma_sp),
         ("K_gamma_rp", o.k_gamma_rp),
-        ("T_hss", o.t_hss),
+        ("omega_gen", o.omega_gen),
         ("eps_sp", d.eps_sp),
         ("eps_rp", d.eps_rp),
         ("ratio", d.ratio),

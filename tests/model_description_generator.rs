@@ -72,8 +72,8 @@ fn the_real_file_is_accepted() {
     assert_eq!(md.model_name, "PlanetaryGear");
     let count = |c: Causality| md.variables.iter().filter(|v| v.causality == c).count();
     // Spec §3, the solver settings, the planet position errors of §5.1, the step
-    // budget and the shafts of the shaft-coupled source (§5.2).
-    assert_eq!(count(Causality::Parameter), 34 + 5 + 3 + 1 + 5);
+    // budget and the drivetrain of the shaft-coupled source (§5.2).
+    assert_eq!(count(Causality::Parameter), 34 + 5 + 3 + 1 + 4);
     assert_eq!(count(Causality::Input), 4 + 2);
     assert_eq!(count(Causality::Output), 20 + 2 + 1);
     assert_eq!(count(Causality::CalculatedParameter), 10);
@@ -323,8 +323,8 @@ fn bad_model_structure_indices_are_refused() {
 
     let unsorted_dependencies = edit(
         SOURCE,
-        "<Unknown index=\"50\" dependencies=\"40 41 42 85 86\"/>",
-        "<Unknown index=\"50\" dependencies=\"41 40 42 85 86\"/>",
+        "<Unknown index=\"50\" dependencies=\"40 41 42 84 85\"/>",
+        "<Unknown index=\"50\" dependencies=\"41 40 42 84 85\"/>",
     );
     assert_refused(&unsorted_dependencies, &["`F_sp1`", "strictly increasing"]);
 

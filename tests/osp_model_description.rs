@@ -2,8 +2,9 @@
 //! PlanetaryGear_OspModelDescription.xml`) against the model description: every
 //! variable it names exists, with the unit it states, and each mechanical port has
 //! the causality of its load source: `carrier` and `sun` (source 7) take their torque
-//! as an input and give their angular velocity as an output, `rotor_shaft` and
-//! `generator_shaft` (source 8) the other way round.
+//! as an input and give their angular velocity as an output, as does
+//! `generator_shaft` (source 8), while `rotor_shaft` (source 8) takes the rotor's
+//! speed and gives the main shaft's torque.
 
 use planetary_gear::cli::package::OSP_MODEL_DESCRIPTION;
 use planetary_gear::fmu::variables::{Causality, VARIABLES};
@@ -78,13 +79,13 @@ fn ports_name_existing_variables_with_their_units_and_causalities() {
             "rad/s",
             Causality::Input,
         ),
-        ("generator_shaft", "Torque", "T_hss", "N.m", Causality::Output),
+        ("generator_shaft", "Torque", "T_em", "N.m", Causality::Input),
         (
             "generator_shaft",
             "AngularVelocity",
             "omega_gen",
             "rad/s",
-            Causality::Input,
+            Causality::Output,
         ),
     ];
     assert_eq!(found.len(), expected.len(), "{found:?}");

@@ -42,7 +42,7 @@ pub fn used_inputs(source: LoadSource) -> &'static [&'static str] {
         LoadSource::SpeedInput => &["omega_in"],
         LoadSource::TorqueSpeedInput => &["T_in", "omega_in"],
         LoadSource::Coupled => &["T_in", "T_gen", "omega_in"],
-        LoadSource::ShaftCoupled => &["omega_rotor", "omega_gen"],
+        LoadSource::ShaftCoupled => &["omega_rotor", "T_em"],
     }
 }
 
@@ -370,7 +370,7 @@ mod tests {
             Some("v_wind") => inputs.v_wind = 7.0,
             Some("T_gen") => inputs.t_gen *= 0.8,
             Some("omega_rotor") => inputs.omega_rotor *= 1.01,
-            Some("omega_gen") => inputs.omega_gen *= 1.01,
+            Some("T_em") => inputs.t_em *= 0.9,
             _ => {}
         }
         sim.set_inputs(inputs);
@@ -383,14 +383,7 @@ mod tests {
     fn used_inputs_are_those_that_change_the_motion() {
         for source in LoadSource::ALL {
             let base = run(source, None);
-            for name in [
-                "T_in",
-                "omega_in",
-                "v_wind",
-                "T_gen",
-                "omega_rotor",
-                "omega_gen",
-            ] {
+            for name in ["T_in", "omega_in", "v_wind", "T_gen", "omega_rotor", "T_em"] {
                 let changed = run(source, Some(name)) != base;
                 // coupled reads omega_in only at the start (not changed here).
                 let expected = used_inputs(source).contains(&name)

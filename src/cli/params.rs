@@ -146,7 +146,7 @@ mod tests {
         assert_eq!(c.params.load_source, LoadSource::Cyclic);
         assert_eq!(c.solver.kind, SolverKind::Rk4);
         assert_eq!(c.params.rotor_radius, 500.0);
-        assert_eq!(parameter_names().count(), 48);
+        assert_eq!(parameter_names().count(), 47);
     }
 
     fn return_start(v: &VariableInfo) -> String {

@@ -113,7 +113,7 @@ fn inputs_at(
             t_in: torque,
             omega_in: curve.speed(v),
             omega_rotor: curve.speed(v),
-            omega_gen: curve.speed(v) * ratio * hss_ratio,
+            t_em: torque / (ratio * hss_ratio),
             ..defaults
         },
         LoadSource::WeibullWind | LoadSource::Cyclic => defaults,

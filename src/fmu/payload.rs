@@ -8,23 +8,23 @@
 //!
 //! | field | type |
 //! |---|---|
-//! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value, then `e_pos1..3`, then the shafts `k_lss`, `c_lss`, `k_hss`, `c_hss`, `hss_ratio`) | 44 × i32/f64 |
+//! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value, then `e_pos1..3`, then the drivetrain `k_lss`, `c_lss`, `J_gen`, `hss_ratio`) | 43 × i32/f64 |
 //! | solver settings: kind (FMU value), rtol, max_step, rk4_step, max_steps_per_call | i32, 3 × f64, i32 |
-//! | inputs: T_in, omega_in, v_wind, T_gen, omega_rotor, omega_gen | 6 × f64 |
+//! | inputs: T_in, omega_in, v_wind, T_gen, omega_rotor, T_em | 6 × f64 |
 //! | simulation present (the envelope's) | bool |
-//! | if present: start time of the simulation (origin), inputs in use (as above), omega_ref, the shafts' input angles ψr, ψg | 10 × f64 |
+//! | if present: start time of the simulation (origin), inputs in use (as above), omega_ref, the main shaft's rotor angle ψr | 9 × f64 |
 //! | integrator (time relative to the origin): state count N, t, y, h | u32, f64, N × f64, f64 |
 //! | derivative kept, derivative (zeros if not) | bool, N × f64 |
 //! | step-size controller memory `err_prev` | f64 |
 //! | counters: steps, rejected, rhs_calls | 3 × u64 |
 //!
-//! Version 4 adds the shafts of load source 8 (parameters, inputs, angles) to
+//! Version 4 adds the drivetrain of load source 8 (parameters, inputs, angle) to
 //! version 3. Reading refuses unknown codes (`load_source`, `solver`), a state
 //! count other than this model's and a derivative field that is not 0 when none is
 //! kept, so that an accepted state serializes back to the same bytes. Then
 //! [`validate_snapshot`] checks the simulation as strictly as a parameter: the
 //! simulation's origin equal to the start time and its time equal to the instance's;
-//! the inputs in use, the reference speed and the shafts' angles finite; the integrator's step positive,
+//! the inputs in use, the reference speed and the main shaft's angle finite; the integrator's step positive,
 //! finite and within `max_step` (DP5) or equal to `rk4_step` (RK4), no kept
 //! derivative, a finite non-negative controller memory. fmi2SetFMUstate then rebuilds
 //! the simulation, which checks the parameters and settings as
@@ -37,7 +37,6 @@ use fmi2_export::compact::Compact;
 use fmi2_export::SavedTimes;
 
 use super::variables::Variables;
-use crate::load::shafts::ShaftAngles;
 use crate::load::LoadInputs;
 use crate::model::{LoadSource, Params, STATES};
 use crate::simulation::{SimulationSnapshot, SolverKind, SolverSettings};
@@ -55,9 +54,9 @@ fn write_inputs(w: &mut Writer, u: &LoadInputs) {
         v_wind,
         t_gen,
         omega_rotor,
-        omega_gen,
+        t_em,
     } = *u;
-    for x in [t_in, omega_in, v_wind, t_gen, omega_rotor, omega_gen] {
+    for x in [t_in, omega_in, v_wind, t_gen, omega_rotor, t_em] {
         w.f64(x);
     }
 }
@@ -69,7 +68,7 @@ fn read_inputs(r: &mut Reader<'_>) -> Result<LoadInputs, String> {
         v_wind: r.f64()?,
         t_gen: r.f64()?,
         omega_rotor: r.f64()?,
-        omega_gen: r.f64()?,
+        t_em: r.f64()?,
     })
 }
 
@@ -122,8 +121,7 @@ fn write_params(w: &mut Writer, p: &Params) {
         e_pos,
         k_lss,
         c_lss,
-        k_hss,
-        c_hss,
+        j_gen,
         hss_ratio,
     } = *p;
     for z in [z_s, z_p, z_r] {
@@ -172,7 +170,7 @@ fn write_params(w: &mut Writer, p: &Params) {
     for x in e_pos {
         w.f64(x);
     }
-    for x in [k_lss, c_lss, k_hss, c_hss, hss_ratio] {
+    for x in [k_lss, c_lss, j_gen, hss_ratio] {
         w.f64(x);
     }
 }
@@ -221,8 +219,7 @@ fn read_params(r: &mut Reader<'_>) -> Result<Params, String> {
         e_pos: [r.f64()?, r.f64()?, r.f64()?],
         k_lss: r.f64()?,
         c_lss: r.f64()?,
-        k_hss: r.f64()?,
-        c_hss: r.f64()?,
+        j_gen: r.f64()?,
         hss_ratio: r.f64()?,
     })
 }
@@ -269,9 +266,7 @@ pub fn write_snapshot(s: &SimulationSnapshot, w: &mut Writer) {
     w.f64(s.origin);
     write_inputs(w, &s.inputs);
     w.f64(s.omega_ref);
-    let ShaftAngles { rotor, generator } = s.shaft_angles;
-    w.f64(rotor);
-    w.f64(generator);
+    w.f64(s.shaft_angle);
     let Snapshot {
         t,
         y,
@@ -302,10 +297,7 @@ pub fn read_snapshot(r: &mut Reader<'_>) -> Result<SimulationSnapshot, String> {
     let origin = r.f64()?;
     let inputs = read_inputs(r)?;
     let omega_ref = r.f64()?;
-    let shaft_angles = ShaftAngles {
-        rotor: r.f64()?,
-        generator: r.f64()?,
-    };
+    let shaft_angle = r.f64()?;
     let n = r.u32()?;
     if n as usize != STATES {
         return Err(format!("{n} integrator states, this FMU has {STATES}"));
@@ -328,7 +320,7 @@ pub fn read_snapshot(r: &mut Reader<'_>) -> Result<SimulationSnapshot, String> {
         origin,
         inputs,
         omega_ref,
-        shaft_angles,
+        shaft_angle,
         integrator: Snapshot {
             t,
             y,
@@ -368,7 +360,7 @@ pub fn validate_snapshot(
         v_wind,
         t_gen,
         omega_rotor,
-        omega_gen,
+        t_em,
     } = sim.inputs;
     for (name, x) in [
         ("T_in in use", t_in),
@@ -376,10 +368,9 @@ pub fn validate_snapshot(
         ("v_wind in use", v_wind),
         ("T_gen in use", t_gen),
         ("omega_rotor in use", omega_rotor),
-        ("omega_gen in use", omega_gen),
+        ("T_em in use", t_em),
         ("omega_ref", sim.omega_ref),
-        ("main-shaft input angle", sim.shaft_angles.rotor),
-        ("high-speed-shaft input angle", sim.shaft_angles.generator),
+        ("main-shaft rotor angle", sim.shaft_angle),
     ] {
         finite(name, x)?;
     }

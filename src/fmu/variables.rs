@@ -117,11 +117,10 @@ field_map!(real_field, real_field_mut, f64, real {
     E_POS3 => params.e_pos[2];
     K_LSS => params.k_lss;
     C_LSS => params.c_lss;
-    K_HSS => params.k_hss;
-    C_HSS => params.c_hss;
+    J_GEN => params.j_gen;
     HSS_RATIO => params.hss_ratio;
     OMEGA_ROTOR => inputs.omega_rotor;
-    OMEGA_GEN => inputs.omega_gen;
+    T_EM => inputs.t_em;
 });
 
 field_map!(integer_field, integer_field_mut, i32, integer {
@@ -159,7 +158,7 @@ pub(super) fn output(outputs: &Outputs, value_reference: u32) -> Option<f64> {
         r::K_RP1 => outputs.k_rp1,
         r::K_GAMMA_SP => outputs.k_gamma_sp,
         r::K_GAMMA_RP => outputs.k_gamma_rp,
-        r::T_HSS => outputs.t_hss,
+        r::OMEGA_GEN => outputs.omega_gen,
         _ => return None,
     })
 }
@@ -340,6 +339,6 @@ mod tests {
                 checked += 1;
             }
         }
-        assert_eq!(checked, 2 * 46 - 1);
+        assert_eq!(checked, 2 * 45 - 1);
     }
 }

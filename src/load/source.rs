@@ -10,11 +10,11 @@
 //! | 5 torque_speed_input | T_in | omega_in | Tc / i |
 //! | 6 cyclic | T_mean (1 + a sin 2πft) | omega_const | Tc / i |
 //! | 7 coupled | T_in | the reference speed (initial omega_in) | T_gen |
-//! | 8 shaft_coupled | main shaft from omega_rotor | the reference speed (initial omega_in) | hss_ratio × high-speed shaft to omega_gen |
+//! | 8 shaft_coupled | main shaft from omega_rotor | the reference speed (initial omega_in) | hss_ratio × T_em |
 //!
-//! Source 8's torques depend on the stage's state: [`Load::at`] gives the initial
-//! torque `T_in` (and `T_in / i`), which sets the quasi-static start, and the model
-//! replaces them by the shaft torques of [`super::shafts`].
+//! Source 8's carrier torque depends on the stage's state: [`Load::at`] gives the
+//! initial torque `T_in`, which sets the quasi-static start, and the model replaces
+//! it by the main shaft's torque ([`super::shafts`]).
 //! Inputs are held constant over a communication step (FMI Co-Simulation without
 //! input derivatives).
 
@@ -38,8 +38,8 @@ pub struct LoadInputs {
     pub t_gen: f64,
     /// Rotor speed at the rotor end of the main shaft [rad/s] (source 8).
     pub omega_rotor: f64,
-    /// Generator speed at the end of the high-speed shaft [rad/s] (source 8).
-    pub omega_gen: f64,
+    /// The generator's electromagnetic torque on the high-speed shaft [N·m] (source 8).
+    pub t_em: f64,
 }
 
 impl Default for LoadInputs {
@@ -51,7 +51,7 @@ impl Default for LoadInputs {
             v_wind: 12.0,
             t_gen: 700e3 / (1.0 + 99.0 / 21.0),
             omega_rotor: 2.1428,
-            omega_gen: 188.49,
+            t_em: 8000.0,
         }
     }
 }
@@ -80,6 +80,7 @@ pub struct Load {
     cyclic_amplitude: f64,
     cyclic_frequency: f64,
     omega_const: f64,
+    hss_ratio: f64,
 }
 
 impl Load {
@@ -99,6 +100,7 @@ impl Load {
             cyclic_amplitude: p.cyclic_amplitude,
             cyclic_frequency: p.cyclic_frequency,
             omega_const: p.omega_const,
+            hss_ratio: p.hss_ratio,
         }
     }
 
@@ -144,7 +146,14 @@ impl Load {
                     v: 0.0,
                 }
             }
-            LoadSource::ShaftCoupled => (u.t_in, omega_ref, 0.0),
+            LoadSource::ShaftCoupled => {
+                return LoadPoint {
+                    t_c: u.t_in,
+                    t_s: self.hss_ratio * u.t_em,
+                    omega_c: omega_ref,
+                    v: 0.0,
+                }
+            }
         };
         LoadPoint {
             t_c,

@@ -14,8 +14,9 @@
 //!
 //! The carrier angle is `θc = θnom + θdev`: `θ̇nom` is the load's nominal speed
 //! (sources 1–6) or the constant reference speed (sources 7 and 8), and the mesh phase is
-//! `Φ = zr θc`. For source 8, `shaft_coupled`, `Tc` and `Ts` are the torques of the
-//! main and high-speed shafts ([`crate::load::shafts`]), functions of the state. Equations of motion (rigid-body acceleration of the nominal motion
+//! `Φ = zr θc`. For source 8, `shaft_coupled`, `Tc` is the main shaft's torque
+//! ([`crate::load::shafts`]), a function of the state, and `Js` the sun's inertia
+//! with the generator rotor's, `Js + N2² J_gen`. Equations of motion (rigid-body acceleration of the nominal motion
 //! neglected, spec §2):
 //!
 //! ```text
@@ -51,7 +52,7 @@
 use super::derived::Derived;
 use super::mesh::{backlash, MeshState, Meshes};
 use super::params::{LoadSource, ParamError, Params, PLANETS};
-use crate::load::shafts::{ShaftAngles, Shafts, StageMotion};
+use crate::load::shafts::MainShaft;
 use crate::load::{Load, LoadInputs, LoadPoint};
 use crate::solver::{OdeSystem, Vector};
 
@@ -95,9 +96,8 @@ pub struct Outputs {
     /// Carrier and sun torque [N·m].
     pub t_c: f64,
     pub t_s: f64,
-    /// Sun torque referred to the high-speed shaft, `Ts / hss_ratio` [N·m] (the
-    /// high-speed-shaft torque of the shaft-coupled source).
-    pub t_hss: f64,
+    /// Generator speed `hss_ratio × ωs` [rad/s].
+    pub omega_gen: f64,
     /// Carrier and sun speed [rad/s].
     pub omega_c: f64,
     pub omega_s: f64,
@@ -150,11 +150,14 @@ pub struct GearModel {
     omega_ref: f64,
     /// Planet position errors on the lines of action, `e_pos_i cos α` [m].
     position_offset: [f64; PLANETS],
-    /// The shafts of the shaft-coupled source (`None` for the other sources).
-    shafts: Option<Shafts>,
-    /// Their input angles at time `shaft_epoch` [s].
-    shaft_angles: ShaftAngles,
+    /// The main shaft of the shaft-coupled source (`None` for the other sources).
+    shaft: Option<MainShaft>,
+    /// The rotor angle relative to the nominal motion at time `shaft_epoch` [s].
+    shaft_angle: f64,
     shaft_epoch: f64,
+    /// The sun's inertia, with the generator rotor's for the shaft-coupled source
+    /// [kg·m²].
+    sun_inertia: f64,
 }
 
 impl GearModel {
@@ -164,8 +167,13 @@ impl GearModel {
         let meshes = Meshes::new(&params, derived.d_sp, derived.d_rp, derived.k_rp);
         let load = Load::new(&params, derived.ratio);
         let cos_alpha = params.pressure_angle.cos();
-        let shafts = (params.load_source == LoadSource::ShaftCoupled)
-            .then(|| Shafts::new(&params, derived.rb_s, derived.rb_c));
+        let shaft_coupled = params.load_source == LoadSource::ShaftCoupled;
+        let shaft = shaft_coupled.then(|| MainShaft::new(&params));
+        let sun_inertia = if shaft_coupled {
+            params.j_s + params.hss_ratio * params.hss_ratio * params.j_gen
+        } else {
+            params.j_s
+        };
         let mut model = GearModel {
             omega_ref: inputs.omega_in,
             position_offset: params.e_pos.map(|e| e * cos_alpha),
@@ -174,13 +182,13 @@ impl GearModel {
             meshes,
             load,
             inputs,
-            shafts,
-            shaft_angles: ShaftAngles::default(),
+            shaft,
+            shaft_angle: 0.0,
             shaft_epoch: 0.0,
+            sun_inertia,
         };
-        if let Some(shafts) = &model.shafts {
-            let w_s0 = model.initial_state(0.0)[W_S];
-            model.shaft_angles = shafts.initial_angles(inputs.t_in, w_s0);
+        if let Some(shaft) = &model.shaft {
+            model.shaft_angle = shaft.initial_angle(inputs.t_in);
         }
         Ok(model)
     }
@@ -221,33 +229,27 @@ impl GearModel {
         self.omega_ref = omega_ref;
     }
 
-    /// The shafts of the shaft-coupled source, if that is the source.
-    pub fn shafts(&self) -> Option<&Shafts> {
-        self.shafts.as_ref()
+    /// The main shaft's rotor angle (relative to the nominal motion, source 8) and
+    /// the time it holds at [s].
+    pub fn shaft_angle(&self) -> (f64, f64) {
+        (self.shaft_angle, self.shaft_epoch)
     }
 
-    /// The shafts' input angles and the time they hold at [s].
-    pub fn shaft_angles(&self) -> (ShaftAngles, f64) {
-        (self.shaft_angles, self.shaft_epoch)
-    }
-
-    /// Sets the shafts' input angles at time `epoch` (restored with an FMU state).
-    pub fn set_shaft_angles(&mut self, angles: ShaftAngles, epoch: f64) {
-        self.shaft_angles = angles;
+    /// Sets the main shaft's rotor angle at time `epoch` (restored with an FMU state).
+    pub fn set_shaft_angle(&mut self, angle: f64, epoch: f64) {
+        self.shaft_angle = angle;
         self.shaft_epoch = epoch;
     }
 
-    /// Moves the shafts' input angles `dt` on under the inputs held now, to the time
-    /// `epoch` (called when a communication step ends; only the time for the other
-    /// sources).
-    pub fn advance_shafts(&mut self, dt: f64, epoch: f64) {
-        if let Some(s) = &self.shafts {
-            let u = &self.inputs;
-            self.shaft_angles = s.advance(
-                self.shaft_angles,
+    /// Moves the main shaft's rotor angle `dt` on under the input held now, to the
+    /// time `epoch` (called when a communication step ends; only the time for the
+    /// other sources).
+    pub fn advance_shaft(&mut self, dt: f64, epoch: f64) {
+        if let Some(s) = &self.shaft {
+            self.shaft_angle = s.advance(
+                self.shaft_angle,
                 dt,
-                u.omega_rotor,
-                u.omega_gen,
+                self.inputs.omega_rotor,
                 self.omega_ref,
             );
         }
@@ -289,7 +291,7 @@ impl GearModel {
     }
 
     /// Mesh kinematics and forces at `(t, y)`; `shaft_dt` is the time since the
-    /// shafts' angles (`t` − their epoch, passed separately so that a simulation can
+    /// main shaft's angle (`t` − its epoch, passed separately so that a simulation can
     /// compute it in its own relative time).
     #[inline(always)]
     fn respond(&self, t: f64, shaft_dt: f64, y: &State) -> MeshResponse {
@@ -297,24 +299,15 @@ impl GearModel {
         let p = &self.params;
         let d = &self.derived;
         let mut load = self.load.at(t, &self.inputs, self.omega_ref);
-        if let Some(shafts) = &self.shafts {
-            let motion = StageMotion {
-                theta_dev: y[THETA_DEV],
-                omega_dev: y[OMEGA_DEV],
-                w_s: y[W_S],
-                dw_s: y[DW_S],
-            };
-            let u = &self.inputs;
-            let torques = shafts.torques(
-                self.shaft_angles,
+        if let Some(shaft) = &self.shaft {
+            load.t_c = shaft.torque(
+                self.shaft_angle,
                 shaft_dt,
-                &motion,
-                u.omega_rotor,
-                u.omega_gen,
+                y[THETA_DEV],
+                y[OMEGA_DEV],
+                self.inputs.omega_rotor,
                 self.omega_ref,
             );
-            load.t_c = torques.carrier;
-            load.t_s = shafts.hss_ratio() * torques.hss;
         }
         let omega_c = load.omega_c + y[OMEGA_DEV];
         let z_r = p.z_r as f64;
@@ -350,7 +343,7 @@ impl GearModel {
         self.outputs_at(t, t - self.shaft_epoch, y)
     }
 
-    /// The outputs at `(t, y)`, `shaft_dt` after the shafts' angles.
+    /// The outputs at `(t, y)`, `shaft_dt` after the main shaft's angle.
     pub fn outputs_at(&self, t: f64, shaft_dt: f64, y: &State) -> Outputs {
         let d = &self.derived;
         let r = self.respond(t, shaft_dt, y);
@@ -364,7 +357,7 @@ impl GearModel {
             f_rp: r.f_rp,
             t_c: r.load.t_c,
             t_s: r.load.t_s,
-            t_hss: r.load.t_s / self.params.hss_ratio,
+            omega_gen: self.params.hss_ratio * omega_s,
             omega_c: r.omega_c,
             omega_s,
             v: r.load.v,
@@ -378,7 +371,7 @@ impl GearModel {
 }
 
 impl GearModel {
-    /// The right-hand side at `(t, y)`, `shaft_dt` after the shafts' angles.
+    /// The right-hand side at `(t, y)`, `shaft_dt` after the main shaft's angle.
     #[inline]
     pub fn derivatives_at(&self, t: f64, shaft_dt: f64, y: &State) -> State {
         let d = &self.derived;
@@ -396,7 +389,8 @@ impl GearModel {
         dy[THETA_DEV] = y[OMEGA_DEV];
         dy[W_S] = y[DW_S];
         dy[OMEGA_DEV] = carrier_acc;
-        dy[DW_S] = d.rb_s * (d.rb_s * sum_sp - r.load.t_s) / p.j_s - 2.0 * d.rb_c * carrier_acc;
+        dy[DW_S] =
+            d.rb_s * (d.rb_s * sum_sp - r.load.t_s) / self.sun_inertia - 2.0 * d.rb_c * carrier_acc;
         let planet_gain = d.rb_p * d.rb_p / p.j_p;
         for i in 0..PLANETS {
             dy[W_P + i] = y[DW_P + i];

@@ -26,8 +26,9 @@ pub enum LoadSource {
     Cyclic = 6,
     /// Carrier torque `T_in` and sun torque `T_gen` as inputs; rigid-body motion integrated.
     Coupled = 7,
-    /// Rotor speed `omega_rotor` and generator speed `omega_gen` as inputs, through the
-    /// compliant main and high-speed shafts; rigid-body motion integrated (spec §5.2).
+    /// Rotor speed `omega_rotor` through the compliant main shaft on the carrier and
+    /// the generator's torque `T_em` on the sun, which carries the generator rotor;
+    /// rigid-body motion integrated (spec §5.2).
     ShaftCoupled = 8,
 }
 
@@ -131,14 +132,14 @@ pub struct Params {
     /// Tangential position errors of the planet pins [m], positive in the direction
     /// of carrier rotation (spec §5.1, FMU `e_pos1..3`).
     pub e_pos: [f64; PLANETS],
-    /// Shafts of the shaft-coupled load source (8): main-shaft torsional stiffness
-    /// [N·m/rad] and damping [N·m·s/rad] between rotor and carrier, high-speed-shaft
-    /// stiffness and damping on the generator side, and the ratio `hss_ratio` of the
-    /// generator speed to the sun speed (the stages after this one, rigid).
+    /// The drivetrain of the shaft-coupled load source (8): main-shaft torsional
+    /// stiffness [N·m/rad] and damping [N·m·s/rad] between rotor and carrier, the
+    /// generator rotor's inertia [kg·m²] and the ratio `hss_ratio` of the generator
+    /// speed to the sun speed (the stages after this one and the high-speed shaft,
+    /// rigid).
     pub k_lss: f64,
     pub c_lss: f64,
-    pub k_hss: f64,
-    pub c_hss: f64,
+    pub j_gen: f64,
     pub hss_ratio: f64,
 }
 
@@ -183,8 +184,7 @@ impl Default for Params {
             e_pos: [0.0; PLANETS],
             k_lss: 5.6e9,
             c_lss: 1.0e7,
-            k_hss: 1.086e6,
-            c_hss: 300.0,
+            j_gen: 53.036,
             hss_ratio: 15.393875,
         }
     }
@@ -267,8 +267,7 @@ impl Params {
             (r::OMEGA_CONST, self.omega_const),
             (r::K_LSS, self.k_lss),
             (r::C_LSS, self.c_lss),
-            (r::K_HSS, self.k_hss),
-            (r::C_HSS, self.c_hss),
+            (r::J_GEN, self.j_gen),
             (r::HSS_RATIO, self.hss_ratio),
         ] {
             range.check(value)?;

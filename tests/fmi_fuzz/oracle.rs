@@ -176,9 +176,9 @@ pub fn times_of(bytes: &[u8]) -> Option<(f64, f64)> {
 
 /// Offset of `max_steps_per_call` after the state code: state code (4), start time
 /// (8), stop-time flag and value (9), clock and last successful time (24), the
-/// parameters (6 × i32 and 37 × f64 = 320), solver kind (4), rtol, max_step and
+/// parameters (6 × i32 and 36 × f64 = 312), solver kind (4), rtol, max_step and
 /// rk4_step (24). The fuzzer checks it against every budget it sets.
-const BUDGET_AFTER_STATE: usize = 4 + 8 + 9 + 24 + 320 + 4 + 24;
+const BUDGET_AFTER_STATE: usize = 4 + 8 + 9 + 24 + 312 + 4 + 24;
 
 /// The step budget `max_steps_per_call` recorded in a serialized FMU state.
 pub fn budget_of(bytes: &[u8]) -> Option<i32> {
