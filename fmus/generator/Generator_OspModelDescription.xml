@@ -2,9 +2,10 @@
 <!--
   OSP Interface Specification metadata of the Generator FMU: one mechanical port for a
   connection by variable group in an OSP system structure (VariableGroupConnection)
-  with the PlanetaryGear FMU's port of load source 8 (shaft_coupled). Torque in,
-  angular velocity out: the high-speed-shaft torque T_hss (the gear's T_hss) drives
-  the generator, its speed omega_gen drives the gear's omega_gen.
+  with the PlanetaryGear FMU's port of load source 8 (shaft_coupled). Speed in, torque
+  out: the gear's generator speed omega_gen (the gear FMU carries the generator rotor's
+  inertia rigidly on its sun) drives the generator, and its electromagnetic torque T_em
+  is the generator's load on the gear's high-speed shaft.
   Variable names and units are checked against modelDescription.xml by a test.
 -->
 <OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">
@@ -19,7 +20,7 @@
     <VariableGroups>
         <AngularMechanicalPort name="shaft">
             <Torque name="shaft.torque">
-                <Variable ref="T_hss" unit="N.m"/>
+                <Variable ref="T_em" unit="N.m"/>
             </Torque>
             <AngularVelocity name="shaft.angular_velocity">
                 <Variable ref="omega_gen" unit="rad/s"/>

@@ -1,21 +1,24 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   Interface of the Generator companion FMU (model: fmus/generator/src/model.rs).
-  Causality: high-speed-shaft torque in, generator speed out (the gear model, whose
-  shaft-coupled load source holds the high-speed shaft's stiffness, damping and ratio,
-  takes omega_gen and gives T_hss).
+  Causality: generator speed in, electromagnetic torque out (the gear model, whose
+  shaft-coupled load source holds the generator rotor's inertia J_gen rigidly on its
+  sun, takes T_em as the generator's load on the high-speed shaft and gives omega_gen).
   Value references: parameters from 0, inputs from 100, outputs from 200. References of
-  removed variables (high-speed shaft: 0, 2, 3, 100, 200, 201, 207, 208, 209, 210) are
-  not reused.
-  Outputs are calculated (FMI 2.0 allows no start value on a calculated output); every
-  parameter declares min and max. The FMI layer is fmi2-export (src/fmu.rs); the
-  build script generates the value references and the GUID from this file.
+  removed variables (high-speed shaft: 0, 2, 3, 100, 200, 201, 207, 208, 209, 210;
+  generator inertia: 1 J_gen, 7 omega_start, 102 T_hss, 202 omega_gen as an output,
+  206 E_kin, 213 E_hss) are not reused.
+  T_em and the energies are states; P_elec and P_loss depend on the speed input at once
+  (direct feedthrough). Outputs are calculated (FMI 2.0 allows no start value on a
+  calculated output); every parameter declares min and max. The FMI layer is
+  fmi2-export (src/fmu.rs); the build script generates the value references and the
+  GUID from this file.
 -->
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="Generator"
   guid="@GUID@"
-  description="Generator and converter (first-order torque lag, efficiency, WindPACT 1.5 MW generator inertia) driven by the high-speed-shaft torque"
+  description="Generator and converter, electrical side (first-order torque lag, WindPACT 1.5 MW efficiency) driven by the generator speed: electromagnetic torque out"
   author="PlanetaryGear developers"
   version="0.1.0"
   license="MIT OR Apache-2.0"
@@ -36,9 +39,6 @@
     providesDirectionalDerivative="false"/>
 
   <UnitDefinitions>
-    <Unit name="kg.m2">
-      <BaseUnit kg="1" m="2"/>
-    </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
@@ -72,91 +72,71 @@
 
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="J_gen" valueReference="1" description="Generator rotor inertia on the high-speed shaft (WindPACT 1.5 MW: GenIner)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="53.036" min="0.001" max="1000000.0"/>
-    </ScalarVariable>
-    <!-- index 2 -->
     <ScalarVariable name="tau_conv" valueReference="4" description="Time constant of the converter torque lag" causality="parameter" variability="fixed">
       <Real unit="s" start="0.02" min="1e-05" max="10.0"/>
     </ScalarVariable>
-    <!-- index 3 -->
+    <!-- index 2 -->
     <ScalarVariable name="efficiency" valueReference="5" description="Generator efficiency (WindPACT 1.5 MW: GenEff = 95 %)" causality="parameter" variability="fixed">
       <Real unit="1" start="0.95" min="0.5" max="1.0"/>
     </ScalarVariable>
-    <!-- index 4 -->
+    <!-- index 3 -->
     <ScalarVariable name="substeps" valueReference="6" description="Fixed-step RK4 steps per communication step" causality="parameter" variability="fixed">
       <Integer start="10" min="1" max="10000"/>
     </ScalarVariable>
-    <!-- index 5 -->
-    <ScalarVariable name="omega_start" valueReference="7" description="Initial generator speed" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="188.49555921538757" min="0.0" max="1000.0"/>
-    </ScalarVariable>
-    <!-- index 6 -->
-    <ScalarVariable name="T_start" valueReference="8" description="Initial electromagnetic torque" causality="parameter" variability="fixed">
+    <!-- index 4 -->
+    <ScalarVariable name="T_start" valueReference="8" description="Initial electromagnetic torque (and torque command)" causality="parameter" variability="fixed">
       <Real unit="N.m" start="0.0" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 7 -->
+    <!-- index 5 -->
+    <ScalarVariable name="omega_gen" valueReference="103" description="Generator speed (from the gear model, which holds the generator inertia)" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
     <ScalarVariable name="T_cmd" valueReference="101" description="Generator torque command (from the controller), high-speed side" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 8 -->
-    <ScalarVariable name="T_hss" valueReference="102" description="High-speed-shaft torque driving the generator (from the gear model)" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 9 -->
-    <ScalarVariable name="omega_gen" valueReference="202" description="Generator speed (to the gear model and the controller)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
-    </ScalarVariable>
-    <!-- index 10 -->
-    <ScalarVariable name="T_em" valueReference="203" description="Electromagnetic generator torque (lagged command)" causality="output" variability="continuous" initial="calculated">
+    <!-- index 7 -->
+    <ScalarVariable name="T_em" valueReference="203" description="Electromagnetic generator torque (lagged command): the load on the high-speed shaft, to the gear model" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 11 -->
+    <!-- index 8 -->
     <ScalarVariable name="P_elec" valueReference="204" description="Electrical power eta T_em omega_gen (T_em omega_gen / eta when motoring)" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- index 12 -->
+    <!-- index 9 -->
     <ScalarVariable name="P_loss" valueReference="205" description="Generator losses T_em omega_gen - P_elec" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- index 13 -->
-    <ScalarVariable name="E_kin" valueReference="206" description="Kinetic energy of the generator rotor 0.5 J_gen omega_gen^2" causality="output" variability="continuous" initial="calculated">
+    <!-- index 10 -->
+    <ScalarVariable name="E_conv" valueReference="214" description="Cumulative mechanical energy converted (integral of T_em omega_gen)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 14 -->
-    <ScalarVariable name="E_hss" valueReference="213" description="Cumulative energy in through the high-speed shaft (integral of T_hss omega_gen)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
-    </ScalarVariable>
-    <!-- index 15 -->
+    <!-- index 11 -->
     <ScalarVariable name="E_elec" valueReference="211" description="Cumulative electrical energy" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 16 -->
-    <ScalarVariable name="E_loss" valueReference="212" description="Cumulative generator losses" causality="output" variability="continuous" initial="calculated">
+    <!-- index 12 -->
+    <ScalarVariable name="E_loss" valueReference="212" description="Cumulative generator losses E_conv - E_elec" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="9" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies="5"/>
+      <Unknown index="9" dependencies="5"/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

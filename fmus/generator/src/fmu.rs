@@ -3,11 +3,12 @@
 //! logging, FMU states) is the crate's; this file is only the mapping between the
 //! value references of `modelDescription.xml` and the model.
 //!
-//! A communication step from `from` to `to` sets the model's inputs (high-speed-shaft
-//! torque, torque command) from the value store, holds them over the step, and is one
-//! [`Generator::step`] with `dt = to − from`. Every output is a function of the state
-//! (no direct feedthrough). The FMU state is the generator's [`GeneratorState`] and
-//! the time.
+//! Inputs set are handed to the model at once and held over the next communication
+//! step from `from` to `to`, which is one [`Generator::step`] with `dt = to − from`.
+//! The torque `T_em` and the energies are states (no direct feedthrough: the gear
+//! model's input `T_em` does not depend on the speed it returns); `P_elec` and `P_loss`
+//! depend on the speed input `omega_gen` at once (direct feedthrough). The FMU state
+//! is the generator's [`GeneratorState`] and the time (the inputs are in the values).
 
 use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::values::apply_start_values;
@@ -22,7 +23,7 @@ include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 #[derive(Clone, Debug, PartialEq)]
 pub struct GeneratorValues {
     pub params: GeneratorParams,
-    /// The inputs `T_hss` and `T_cmd` \[N·m\].
+    /// The inputs `omega_gen` \[rad/s\] and `T_cmd` \[N·m\].
     pub inputs: GeneratorInputs,
 }
 
@@ -31,7 +32,7 @@ impl Default for GeneratorValues {
         let mut values = GeneratorValues {
             params: GeneratorParams::default(),
             inputs: GeneratorInputs {
-                shaft_torque: 0.0,
+                omega: 0.0,
                 torque_command: 0.0,
             },
         };
@@ -54,14 +55,14 @@ impl ValueStore for GeneratorValues {
     }
     fn real(&self, vr: u32) -> Option<f64> {
         match vr {
-            vr::real::T_HSS => Some(self.inputs.shaft_torque),
+            vr::real::OMEGA_GEN => Some(self.inputs.omega),
             vr::real::T_CMD => Some(self.inputs.torque_command),
             _ => self.params.get(name_of(vr, VariableType::Real)?),
         }
     }
     fn store_real(&mut self, vr: u32, value: f64) -> Result<(), VariableErrorKind> {
         match vr {
-            vr::real::T_HSS => self.inputs.shaft_torque = value,
+            vr::real::OMEGA_GEN => self.inputs.omega = value,
             vr::real::T_CMD => self.inputs.torque_command = value,
             _ => {
                 return match name_of(vr, VariableType::Real) {
@@ -93,43 +94,32 @@ pub struct GeneratorSnapshot {
     pub state: GeneratorState,
 }
 
-/// The generator, the inputs held over the next step and its time.
+/// The generator (with the inputs of the value store) and its time.
 #[derive(Debug)]
 pub struct GeneratorFmu {
     generator: Generator,
-    inputs: GeneratorInputs,
     time: f64,
 }
 
 /// The names of the parameters in the order of the FMU state.
-const STATE_PARAMETERS: [&str; 6] = [
-    "J_gen",
-    "tau_conv",
-    "efficiency",
-    "substeps",
-    "omega_start",
-    "T_start",
-];
+const STATE_PARAMETERS: [&str; 4] = ["tau_conv", "efficiency", "substeps", "T_start"];
 
 impl Fmi2Model for GeneratorFmu {
     const GUID: &'static str = GUID;
     const MODEL_NAME: &'static str = MODEL_NAME;
     const STATE_MAGIC: [u8; 8] = *b"GENRSTAT";
-    const STATE_FORMAT_VERSION: u32 = 1;
+    const STATE_FORMAT_VERSION: u32 = 2;
     type Values = GeneratorValues;
     type Results = GeneratorOutputs;
     type Snapshot = GeneratorSnapshot;
 
     fn build(values: &GeneratorValues, time: f64) -> Result<Self, String> {
-        let generator = Generator::new(values.params.clone()).map_err(|e| e.to_string())?;
-        Ok(GeneratorFmu {
-            generator,
-            inputs: values.inputs,
-            time,
-        })
+        let mut generator = Generator::new(values.params.clone()).map_err(|e| e.to_string())?;
+        generator.set_inputs(values.inputs);
+        Ok(GeneratorFmu { generator, time })
     }
     fn set_inputs(&mut self, values: &GeneratorValues) {
-        self.inputs = values.inputs;
+        self.generator.set_inputs(values.inputs);
     }
     fn time(&self) -> f64 {
         self.time
@@ -139,12 +129,10 @@ impl Fmi2Model for GeneratorFmu {
     }
     fn result(&self, o: &GeneratorOutputs, vr: u32) -> Option<f64> {
         match vr {
-            vr::real::OMEGA_GEN => Some(o.omega),
             vr::real::T_EM => Some(o.torque),
             vr::real::P_ELEC => Some(o.electrical_power),
             vr::real::P_LOSS => Some(o.losses),
-            vr::real::E_KIN => Some(o.energy_kinetic),
-            vr::real::E_HSS => Some(o.energy_hss),
+            vr::real::E_CONV => Some(o.energy_converted),
             vr::real::E_ELEC => Some(o.energy_electrical),
             vr::real::E_LOSS => Some(o.energy_losses),
             _ => None,
@@ -155,18 +143,11 @@ impl Fmi2Model for GeneratorFmu {
         if !(dt > 0.0 && dt.is_finite()) {
             return StepResult::Error(format!("the step size {dt} is not positive and finite"));
         }
-        self.generator.set_inputs(self.inputs);
         self.generator.step(dt);
         let s = self.generator.state();
-        let finite = [
-            s.omega,
-            s.torque,
-            s.energy_hss,
-            s.energy_converted,
-            s.energy_electrical,
-        ]
-        .iter()
-        .all(|x| x.is_finite());
+        let finite = [s.torque, s.energy_converted, s.energy_electrical]
+            .iter()
+            .all(|x| x.is_finite());
         if !finite {
             return StepResult::Error(format!("the generator's state is not finite: {s:?}"));
         }
@@ -192,7 +173,7 @@ impl Fmi2Model for GeneratorFmu {
         for name in STATE_PARAMETERS {
             w.f64(values.params.get(name).expect("a generator parameter"));
         }
-        w.f64(values.inputs.shaft_torque);
+        w.f64(values.inputs.omega);
         w.f64(values.inputs.torque_command);
     }
     fn read_values(r: &mut Reader<'_>) -> Result<GeneratorValues, String> {
@@ -205,16 +186,14 @@ impl Fmi2Model for GeneratorFmu {
         }
         params.validate().map_err(|e| e.to_string())?;
         let inputs = GeneratorInputs {
-            shaft_torque: r.f64()?,
+            omega: r.f64()?,
             torque_command: r.f64()?,
         };
         Ok(GeneratorValues { params, inputs })
     }
     fn write_snapshot(s: &GeneratorSnapshot, w: &mut Writer) {
         w.f64(s.time);
-        w.f64(s.state.omega);
         w.f64(s.state.torque);
-        w.f64(s.state.energy_hss);
         w.f64(s.state.energy_converted);
         w.f64(s.state.energy_electrical);
     }
@@ -222,9 +201,7 @@ impl Fmi2Model for GeneratorFmu {
         Ok(GeneratorSnapshot {
             time: r.f64()?,
             state: GeneratorState {
-                omega: r.f64()?,
                 torque: r.f64()?,
-                energy_hss: r.f64()?,
                 energy_converted: r.f64()?,
                 energy_electrical: r.f64()?,
             },
@@ -242,15 +219,9 @@ impl Fmi2Model for GeneratorFmu {
             ));
         }
         let st = &s.state;
-        let finite = [
-            st.omega,
-            st.torque,
-            st.energy_hss,
-            st.energy_converted,
-            st.energy_electrical,
-        ]
-        .iter()
-        .all(|x| x.is_finite());
+        let finite = [st.torque, st.energy_converted, st.energy_electrical]
+            .iter()
+            .all(|x| x.is_finite());
         if !finite {
             return Err("the generator's state is not finite".to_string());
         }

@@ -1,41 +1,43 @@
-//! Generator and converter, driven by the high-speed-shaft torque.
+//! Generator and converter: the electrical side of the generator, driven by its speed.
 //!
-//! The high-speed-shaft torque T_hss (the gear model's output: its high-speed-shaft
-//! spring-damper, between the sun through the rigid ratio of the parallel stages and
-//! the generator) is an input; the generator speed ω_g is the output the gear model and
-//! the controller take in return.
+//! The generator speed ω_g (the gear model's output: the generator rotor's inertia
+//! J_g sits rigidly on the gear's sun, through the rigid high-speed shaft and the ratio
+//! of the parallel stages) and the torque command T_cmd (the controller's output) are
+//! the inputs; the electromagnetic torque T_em, the generator's load on the high-speed
+//! shaft, is the output the gear model takes in return.
 //!
-//! States: generator speed ω_g \[rad/s\], electromagnetic torque T_em \[N·m\] and three
-//! energies.
+//! States: electromagnetic torque T_em \[N·m\] and two energies.
 //!
 //! ```text
-//! J_g ω̇_g = T_hss − T_em
 //! τ Ṫ_em  = T_cmd − T_em                  converter torque: first-order lag
 //! P_elec = η T_em ω_g  (generating; T_em ω_g / η when motoring)
 //! P_loss = T_em ω_g − P_elec
+//! Ė_conv = T_em ω_g,  Ė_elec = P_elec,  E_loss = E_conv − E_elec
 //! ```
 //!
-//! Energies (integrated states, by the same RK4 stages as the motion):
-//! `E_hss = ∫ T_hss ω_g dt` (in through the shaft), `E_conv = ∫ T_em ω_g dt`
-//! (converted), `E_elec = ∫ P_elec dt`, `E_loss = E_conv − E_elec`; with
-//! `E_kin = ½ J_g ω_g²` the balance is `E_hss = ΔE_kin + E_elec + E_loss`.
+//! `E_conv = ∫ T_em ω_g dt` is the mechanical energy converted (taken from the shaft),
+//! `E_elec` the electrical energy delivered and `E_loss` the generator's losses, so
+//! `E_conv = E_elec + E_loss` holds by construction.
 //!
-//! The inputs (T_hss, T_cmd) are held constant over a communication step, which is
-//! divided into `substeps` classical RK4 steps.
+//! The inputs (ω_g, T_cmd) are held constant over a communication step, which is
+//! divided into `substeps` classical RK4 steps; the energies are integrated by the
+//! same RK4 stages as T_em, with the held speed (they are then exact for the RK4
+//! stages of T_em: ∫ T_em(t) ω_held dt as RK4 integrates it). P_elec and P_loss are
+//! evaluated at the current speed input (direct feedthrough); T_em and the energies
+//! are states.
 //!
-//! The high-speed shaft (stiffness 1.086·10⁶ N·m/rad, damping 300 N·m·s/rad, behind the
-//! ratio N2 = 87.965 / 5.714 = 15.395 of the parallel stages) is not part of this model:
-//! those are parameters `k_hss`, `c_hss` and `hss_ratio` of the gear model's
-//! shaft-coupled load source. Reflected to the sun the shaft has N2² k = 2.6·10⁸ N·m/rad
-//! against the sun's 3.64 kg·m²; computed here from the sun speed held over a
-//! communication step it makes the zero-order-hold coupling unstable at millisecond
-//! steps. The gear stage takes speeds and returns torques, the generator takes a torque
-//! and returns its speed.
+//! The generator rotor's inertia is not part of this model: it is the parameter
+//! `J_gen` of the gear model's shaft-coupled load source. Split from the gear stage
+//! across FMUs (the generator integrating its inertia from a held shaft torque), the
+//! Jacobi coupling leaves the 8.7 Hz drivetrain mode (damping ratio 0.011) unstable at
+//! 0.5–2 ms communication steps (spectral radius 1.00007–1.0047 per step); with the
+//! rotor's inertia rigidly on the sun (the high-speed shaft rigid, as in the WindPACT
+//! FAST model, which lumps all drivetrain compliance into its low-speed shaft) the
+//! loop is stable up to 20 ms.
 //!
 //! Default numbers:
-//! * J_g = 53.036 kg·m² (GenIner, WindPACT 1.5 MW baseline, FAST certification test 13
-//!   ElastoDyn input; model properties of Malcolm & Hansen, NREL/SR-500-32495);
-//! * η = 0.95 (GenEff = 95 % of the same model's ServoDyn input);
+//! * η = 0.95 (GenEff = 95 %, WindPACT 1.5 MW baseline, FAST certification test 13
+//!   ServoDyn input; model properties of Malcolm & Hansen, NREL/SR-500-32495);
 //! * τ = 0.02 s: a choice — a converter's torque (current) loop is much faster; 20 ms
 //!   keeps the command lag well above the drivetrain's first torsional mode and the
 //!   controller's 0.25 Hz speed filter while smoothing a sampled command.
@@ -46,28 +48,22 @@ pub use parameter_range::ParameterError;
 /// Generator parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GeneratorParams {
-    /// Generator rotor inertia J_g \[kg·m²\] (high-speed side).
-    pub inertia: f64,
     /// Converter time constant τ \[s\].
     pub time_constant: f64,
     /// Generator efficiency η \[-\].
     pub efficiency: f64,
     /// RK4 steps per communication step.
     pub substeps: u32,
-    /// Initial generator speed \[rad/s\].
-    pub omega_start: f64,
-    /// Initial electromagnetic torque \[N·m\] (and the initial command and shaft torque).
+    /// Initial electromagnetic torque \[N·m\] (and the initial command).
     pub torque_start: f64,
 }
 
 impl Default for GeneratorParams {
     fn default() -> Self {
         Self {
-            inertia: 53.036,
             time_constant: 0.02,
             efficiency: 0.95,
             substeps: 10,
-            omega_start: 1800.0 * std::f64::consts::PI / 30.0,
             torque_start: 0.0,
         }
     }
@@ -78,11 +74,9 @@ impl GeneratorParams {
     /// f64); `None` for an unknown name.
     pub fn get(&self, name: &str) -> Option<f64> {
         Some(match name {
-            "J_gen" => self.inertia,
             "tau_conv" => self.time_constant,
             "efficiency" => self.efficiency,
             "substeps" => f64::from(self.substeps),
-            "omega_start" => self.omega_start,
             "T_start" => self.torque_start,
             _ => return None,
         })
@@ -94,13 +88,11 @@ impl GeneratorParams {
     /// for the ranges.
     pub fn set(&mut self, name: &str, value: f64) -> bool {
         match name {
-            "J_gen" => self.inertia = value,
             "tau_conv" => self.time_constant = value,
             "efficiency" => self.efficiency = value,
             "substeps" if value.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&value) => {
                 self.substeps = value as u32
             }
-            "omega_start" => self.omega_start = value,
             "T_start" => self.torque_start = value,
             _ => return false,
         }
@@ -108,11 +100,9 @@ impl GeneratorParams {
     }
     /// Checks every parameter against its declared range.
     pub fn validate(&self) -> Result<(), ParameterError> {
-        check("J_gen", self.inertia, 1e-3, 1e6)?;
         check("tau_conv", self.time_constant, 1e-5, 10.0)?;
         check("efficiency", self.efficiency, 0.5, 1.0)?;
         check("substeps", f64::from(self.substeps), 1.0, 10_000.0)?;
-        check("omega_start", self.omega_start, 0.0, 1000.0)?;
         check("T_start", self.torque_start, -1e6, 1e6)?;
         Ok(())
     }
@@ -131,8 +121,8 @@ impl GeneratorParams {
 /// Inputs, held constant over a communication step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneratorInputs {
-    /// High-speed-shaft torque T_hss \[N·m\] driving the generator (gear model output).
-    pub shaft_torque: f64,
+    /// Generator speed ω_g \[rad/s\] (gear model output).
+    pub omega: f64,
     /// Generator torque command T_cmd \[N·m\] (controller output, high-speed side).
     pub torque_command: f64,
 }
@@ -140,12 +130,8 @@ pub struct GeneratorInputs {
 /// Integrated states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneratorState {
-    /// Generator speed ω_g \[rad/s\].
-    pub omega: f64,
     /// Electromagnetic torque T_em \[N·m\].
     pub torque: f64,
-    /// ∫ T_hss ω_g dt \[J\].
-    pub energy_hss: f64,
     /// ∫ T_em ω_g dt \[J\].
     pub energy_converted: f64,
     /// ∫ P_elec dt \[J\].
@@ -155,18 +141,14 @@ pub struct GeneratorState {
 /// Outputs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneratorOutputs {
-    /// Generator speed ω_g \[rad/s\].
-    pub omega: f64,
     /// Electromagnetic torque T_em \[N·m\].
     pub torque: f64,
-    /// Electrical power \[W\].
+    /// Electrical power at the current speed input \[W\].
     pub electrical_power: f64,
-    /// Generator losses \[W\].
+    /// Generator losses at the current speed input \[W\].
     pub losses: f64,
-    /// Kinetic energy of the generator rotor \[J\].
-    pub energy_kinetic: f64,
-    /// Energy in through the high-speed shaft \[J\].
-    pub energy_hss: f64,
+    /// Mechanical energy converted, ∫ T_em ω_g dt \[J\].
+    pub energy_converted: f64,
     /// Electrical energy \[J\].
     pub energy_electrical: f64,
     /// Generator losses, cumulative \[J\].
@@ -183,19 +165,17 @@ pub struct Generator {
 }
 
 impl Generator {
-    /// New generator at speed ω_start with T_em = T_start and zero energies; inputs
-    /// T_hss = T_cmd = T_start (a steady state).
+    /// New generator with T_em = T_start and zero energies; inputs ω_g = 0 and
+    /// T_cmd = T_start (a steady state).
     pub fn new(params: GeneratorParams) -> Result<Self, ParameterError> {
         params.validate()?;
         let state = GeneratorState {
-            omega: params.omega_start,
             torque: params.torque_start,
-            energy_hss: 0.0,
             energy_converted: 0.0,
             energy_electrical: 0.0,
         };
         let inputs = GeneratorInputs {
-            shaft_torque: params.torque_start,
+            omega: 0.0,
             torque_command: params.torque_start,
         };
         Ok(Self {
@@ -221,6 +201,11 @@ impl Generator {
         self.state = state;
     }
 
+    /// Current inputs.
+    pub fn inputs(&self) -> GeneratorInputs {
+        self.inputs
+    }
+
     /// Simulation time \[s\].
     pub fn time(&self) -> f64 {
         self.time
@@ -231,15 +216,13 @@ impl Generator {
         self.inputs = inputs;
     }
 
-    /// Time derivative of \[omega, T_em, E_hss, E_conv, E_elec\].
-    fn derivative(&self, y: [f64; 5]) -> [f64; 5] {
+    /// Time derivative of \[T_em, E_conv, E_elec\] at the held speed.
+    fn derivative(&self, y: [f64; 3]) -> [f64; 3] {
         let p = &self.params;
-        let (omega, torque) = (y[0], y[1]);
-        let t_hss = self.inputs.shaft_torque;
+        let torque = y[0];
+        let omega = self.inputs.omega;
         [
-            (t_hss - torque) / p.inertia,
             (self.inputs.torque_command - torque) / p.time_constant,
-            t_hss * omega,
             torque * omega,
             p.electrical_power(torque, omega),
         ]
@@ -254,53 +237,44 @@ impl Generator {
         let n = self.params.substeps;
         let h = dt / f64::from(n);
         let s = self.state;
-        let mut y = [
-            s.omega,
-            s.torque,
-            s.energy_hss,
-            s.energy_converted,
-            s.energy_electrical,
-        ];
+        let mut y = [s.torque, s.energy_converted, s.energy_electrical];
         for _ in 0..n {
             let k1 = self.derivative(y);
             let k2 = self.derivative(add(y, k1, 0.5 * h));
             let k3 = self.derivative(add(y, k2, 0.5 * h));
             let k4 = self.derivative(add(y, k3, h));
-            for i in 0..5 {
+            for i in 0..3 {
                 y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
         }
         self.state = GeneratorState {
-            omega: y[0],
-            torque: y[1],
-            energy_hss: y[2],
-            energy_converted: y[3],
-            energy_electrical: y[4],
+            torque: y[0],
+            energy_converted: y[1],
+            energy_electrical: y[2],
         };
         self.time += dt;
     }
 
-    /// Outputs at the current state.
+    /// Outputs at the current state and speed input.
     pub fn outputs(&self) -> GeneratorOutputs {
         let p = &self.params;
         let s = self.state;
-        let p_elec = p.electrical_power(s.torque, s.omega);
+        let omega = self.inputs.omega;
+        let p_elec = p.electrical_power(s.torque, omega);
         GeneratorOutputs {
-            omega: s.omega,
             torque: s.torque,
             electrical_power: p_elec,
-            losses: s.torque * s.omega - p_elec,
-            energy_kinetic: 0.5 * p.inertia * s.omega * s.omega,
-            energy_hss: s.energy_hss,
+            losses: s.torque * omega - p_elec,
+            energy_converted: s.energy_converted,
             energy_electrical: s.energy_electrical,
             energy_losses: s.energy_converted - s.energy_electrical,
         }
     }
 }
 
-fn add(y: [f64; 5], k: [f64; 5], h: f64) -> [f64; 5] {
+fn add(y: [f64; 3], k: [f64; 3], h: f64) -> [f64; 3] {
     let mut r = y;
-    for i in 0..5 {
+    for i in 0..3 {
         r[i] += h * k[i];
     }
     r

@@ -1,7 +1,8 @@
 //! The `Generator` FMU through its C functions (the exports of `fmi2-export`, linked
 //! in-process): its outputs are the model's own `step` results bit for bit over a
-//! scripted sequence of shaft torque and torque command with mixed step sizes (and a
-//! set input changes no output before the next step: no direct feedthrough); a saved and a serialized FMU
+//! scripted sequence of generator speed and torque command with mixed step sizes (a
+//! set input acts at once on P_elec and P_loss, direct feedthrough of the speed, and
+//! on neither T_em nor the energies, which are states); a saved and a serialized FMU
 //! state continue identically; a parameter outside its declared range is refused with
 //! its name and the old value kept.
 
@@ -66,35 +67,31 @@ fn instantiate() -> fmi2Component {
     c
 }
 
-const OUTPUTS: [u32; 8] = [
-    vr::real::OMEGA_GEN,
+const OUTPUTS: [u32; 6] = [
     vr::real::T_EM,
     vr::real::P_ELEC,
     vr::real::P_LOSS,
-    vr::real::E_KIN,
-    vr::real::E_HSS,
+    vr::real::E_CONV,
     vr::real::E_ELEC,
     vr::real::E_LOSS,
 ];
 
-/// The eight outputs as bits.
-fn outputs(c: fmi2Component) -> [u64; 8] {
-    let mut x = [f64::NAN; 8];
+/// The six outputs as bits (T_em, P_elec, P_loss, E_conv, E_elec, E_loss).
+fn outputs(c: fmi2Component) -> [u64; 6] {
+    let mut x = [f64::NAN; 6];
     assert_eq!(
-        unsafe { fmi2GetReal(c, OUTPUTS.as_ptr(), 8, x.as_mut_ptr()) },
+        unsafe { fmi2GetReal(c, OUTPUTS.as_ptr(), 6, x.as_mut_ptr()) },
         fmi2OK
     );
     x.map(f64::to_bits)
 }
 
-fn model_outputs(o: GeneratorOutputs) -> [u64; 8] {
+fn model_outputs(o: GeneratorOutputs) -> [u64; 6] {
     [
-        o.omega,
         o.torque,
         o.electrical_power,
         o.losses,
-        o.energy_kinetic,
-        o.energy_hss,
+        o.energy_converted,
         o.energy_electrical,
         o.energy_losses,
     ]
@@ -123,8 +120,8 @@ fn start(c: fmi2Component) {
 }
 
 fn set_inputs(c: fmi2Component, u: GeneratorInputs) {
-    let refs = [vr::real::T_HSS, vr::real::T_CMD];
-    let x = [u.shaft_torque, u.torque_command];
+    let refs = [vr::real::OMEGA_GEN, vr::real::T_CMD];
+    let x = [u.omega, u.torque_command];
     assert_eq!(
         unsafe { fmi2SetReal(c, refs.as_ptr(), 2, x.as_ptr()) },
         fmi2OK
@@ -141,8 +138,8 @@ fn step(c: fmi2Component, u: GeneratorInputs, h: f64) -> f64 {
 }
 
 /// The scripted inputs at `t`: a torque command that steps between 2 and 8 kN·m every
-/// 20 s with a slow swing on top, and a shaft torque that follows it with an
-/// oscillating imbalance.
+/// 20 s with a slow swing on top, and a generator speed swinging about 150 rad/s with
+/// an 8.7 Hz ripple.
 fn inputs(t: f64) -> GeneratorInputs {
     let level = if (t / 20.0) as u64 % 2 == 0 {
         8000.0
@@ -150,9 +147,9 @@ fn inputs(t: f64) -> GeneratorInputs {
         2000.0
     };
     let torque_command = level + 800.0 * (0.3 * t).sin();
-    let shaft_torque = torque_command + 400.0 * (2.1 * t).sin() - 150.0 * (0.05 * t).cos();
+    let omega = 150.0 + 30.0 * (0.05 * t).sin() + 2.0 * (54.7 * t).sin();
     GeneratorInputs {
-        shaft_torque,
+        omega,
         torque_command,
     }
 }
@@ -167,25 +164,30 @@ fn the_outputs_are_the_model_steps_bit_for_bit() {
     model.set_inputs(GeneratorValues::default().inputs);
     assert_eq!(outputs(c), model_outputs(model.outputs()));
     let mut k = 0;
-    let (mut w_min, mut w_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut t_min, mut t_max) = (f64::INFINITY, f64::NEG_INFINITY);
     while now(c) < 200.0 {
         let u = inputs(now(c));
-        // No direct feedthrough: setting the inputs changes no output.
+        // Setting the inputs changes P_elec and P_loss at once (the speed), not T_em
+        // and the energies.
         let before = outputs(c);
         set_inputs(c, u);
-        assert_eq!(outputs(c), before, "t = {}", now(c));
+        model.set_inputs(u);
+        let after = outputs(c);
+        assert_eq!(after, model_outputs(model.outputs()), "t = {}", now(c));
+        for i in [0, 3, 4, 5] {
+            assert_eq!(after[i], before[i], "t = {}", now(c));
+        }
         let dt = step(c, u, SIZES[k % SIZES.len()]);
         k += 1;
-        model.set_inputs(u);
         model.step(dt);
         let o = model.outputs();
         assert_eq!(outputs(c), model_outputs(o), "t = {}", now(c));
-        w_min = w_min.min(o.omega);
-        w_max = w_max.max(o.omega);
+        t_min = t_min.min(o.torque);
+        t_max = t_max.max(o.torque);
     }
     assert!(k > 10_000);
-    // The sequence moves the generator.
-    assert!(w_max - w_min > 1.0, "{w_min} .. {w_max}");
+    // The sequence moves the torque through both command levels.
+    assert!(t_min < 2500.0 && t_max > 7500.0, "{t_min} .. {t_max}");
     unsafe { fmi2FreeInstance(c) };
 }
 

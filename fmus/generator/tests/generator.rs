@@ -10,7 +10,8 @@ fn rk4_factor(z: f64) -> f64 {
 
 #[test]
 fn converter_lag_step_response_matches_the_closed_form() {
-    // τ Ṫ_em = T_cmd − T_em: T_em(t) = T_cmd + (T_0 − T_cmd) e^(−t/τ).
+    // τ Ṫ_em = T_cmd − T_em: T_em(t) = T_cmd + (T_0 − T_cmd) e^(−t/τ), whatever the
+    // speed.
     let params = GeneratorParams {
         torque_start: 1000.0,
         ..GeneratorParams::default()
@@ -18,7 +19,7 @@ fn converter_lag_step_response_matches_the_closed_form() {
     let tau = params.time_constant;
     let mut g = Generator::new(params.clone()).unwrap();
     g.set_inputs(GeneratorInputs {
-        shaft_torque: 1000.0,
+        omega: 150.0,
         torque_command: 8000.0,
     });
     let dt = 0.001;
@@ -38,7 +39,7 @@ fn converter_lag_step_response_matches_the_closed_form() {
     })
     .unwrap();
     g.set_inputs(GeneratorInputs {
-        shaft_torque: 1000.0,
+        omega: 150.0,
         torque_command: 8000.0,
     });
     let h = tau / 4.0;
@@ -70,34 +71,62 @@ fn electrical_power_and_losses_follow_the_efficiency() {
         -1e4 / 0.95,
         max_relative = 1e-15
     );
-    let g = Generator::new(GeneratorParams {
+    // The outputs at the current speed input (direct feedthrough of omega_gen).
+    let mut g = Generator::new(GeneratorParams {
         torque_start: 5000.0,
-        ..params
+        ..params.clone()
     })
     .unwrap();
     let o = g.outputs();
-    assert_relative_eq!(o.losses, 0.05 * 5000.0 * o.omega, max_relative = 1e-12);
+    assert_eq!((o.electrical_power, o.losses), (0.0, 0.0));
+    g.set_inputs(GeneratorInputs {
+        omega: 120.0,
+        torque_command: 5000.0,
+    });
+    let o = g.outputs();
+    assert_eq!(o.torque, 5000.0);
     assert_relative_eq!(
-        o.electrical_power + o.losses,
-        o.torque * o.omega,
+        o.electrical_power,
+        0.95 * 5000.0 * 120.0,
         max_relative = 1e-15
     );
+    assert_relative_eq!(o.losses, 0.05 * 5000.0 * 120.0, max_relative = 1e-12);
+    assert_relative_eq!(
+        o.electrical_power + o.losses,
+        o.torque * 120.0,
+        max_relative = 1e-15
+    );
+    // Motoring (negative torque at a positive speed): P_elec = T_em ω / η, the losses
+    // T_em ω (1 − 1/η) are positive.
+    let mut g = Generator::new(GeneratorParams {
+        torque_start: -2000.0,
+        ..params
+    })
+    .unwrap();
+    g.set_inputs(GeneratorInputs {
+        omega: 100.0,
+        torque_command: -2000.0,
+    });
+    let o = g.outputs();
+    assert_relative_eq!(o.electrical_power, -2e5 / 0.95, max_relative = 1e-15);
+    assert_relative_eq!(o.losses, 2e5 / 0.95 - 2e5, max_relative = 1e-12);
+    assert!(o.losses > 0.0);
 }
 
 #[test]
-fn rated_point_holds_its_speed_and_gives_1_5_mw() {
-    // T_hss = T_em = T_cmd: ω̇_g = 0, Ṫ_em = 0. At WindPACT's rated torque
-    // VS_RtTq = 8376.58 N·m and 1800 rpm the generator delivers 1.5 MW.
+fn rated_point_holds_its_torque_and_gives_1_5_mw() {
+    // T_em = T_cmd: Ṫ_em = 0. At WindPACT's rated torque VS_RtTq = 8376.58 N·m and
+    // 1800 rpm the generator delivers 1.5 MW.
     let w_rated = 1800.0 * std::f64::consts::PI / 30.0;
+    assert_relative_eq!(w_rated, 188.496, max_relative = 1e-5);
     let t_rated = 8376.58;
-    let params = GeneratorParams {
-        omega_start: w_rated,
+    let mut g = Generator::new(GeneratorParams {
         torque_start: t_rated,
         ..GeneratorParams::default()
-    };
-    let mut g = Generator::new(params.clone()).unwrap();
+    })
+    .unwrap();
     g.set_inputs(GeneratorInputs {
-        shaft_torque: t_rated,
+        omega: w_rated,
         torque_command: t_rated,
     });
     let dt = 0.002;
@@ -105,12 +134,15 @@ fn rated_point_holds_its_speed_and_gives_1_5_mw() {
         g.step(dt);
     }
     let o = g.outputs();
-    assert_eq!(o.omega, w_rated);
     assert_eq!(o.torque, t_rated);
     assert_relative_eq!(o.electrical_power, 1.5e6, max_relative = 1e-5);
     assert_relative_eq!(o.losses, 0.05 * t_rated * w_rated, max_relative = 1e-12);
     let t = 5000.0 * dt;
-    assert_relative_eq!(o.energy_hss, t_rated * w_rated * t, max_relative = 1e-12);
+    assert_relative_eq!(
+        o.energy_converted,
+        t_rated * w_rated * t,
+        max_relative = 1e-12
+    );
     assert_relative_eq!(
         o.energy_electrical,
         o.electrical_power * t,
@@ -118,84 +150,121 @@ fn rated_point_holds_its_speed_and_gives_1_5_mw() {
     );
     assert_relative_eq!(
         o.energy_electrical + o.energy_losses,
-        o.energy_hss,
-        max_relative = 1e-12
+        o.energy_converted,
+        max_relative = 1e-15
     );
 }
 
-#[test]
-fn speed_under_a_torque_imbalance_matches_the_coupled_closed_form() {
-    // T_hss = H and T_cmd = C constant, T_em(0) = T_0:
-    //   T_em(t) = C + (T_0 − C) e^(−t/τ)
-    //   ω_g(t)  = ω_0 + [(H − C) t − (T_0 − C) τ (1 − e^(−t/τ))] / J_g
-    // RK4's truncation at h/τ = 0.005 ((h/τ)⁵/120 = 3·10⁻¹⁴ per step) is below the
-    // round-off of the sums, so the tolerance is a round-off one.
-    let params = GeneratorParams {
-        omega_start: 120.0,
-        torque_start: 2000.0,
-        ..GeneratorParams::default()
-    };
-    let (j, tau, w0, t0) = (
-        params.inertia,
-        params.time_constant,
-        params.omega_start,
-        params.torque_start,
-    );
-    for &(hss, cmd) in &[(9000.0, 5000.0), (1000.0, 6000.0), (-500.0, 0.0)] {
-        let mut g = Generator::new(params.clone()).unwrap();
-        g.set_inputs(GeneratorInputs {
-            shaft_torque: hss,
-            torque_command: cmd,
-        });
-        let dt = 0.001;
-        for i in 1..=1000 {
-            g.step(dt);
-            let t = f64::from(i) * dt;
-            let decay = (-t / tau).exp();
-            let w = w0 + ((hss - cmd) * t - (t0 - cmd) * tau * (1.0 - decay)) / j;
-            let o = g.outputs();
-            assert!(
-                (o.omega - w).abs() < 1e-12 * w0.max(w.abs()) * f64::from(i).max(10.0),
-                "H = {hss}, C = {cmd}, t = {t}: {} vs {w}",
-                o.omega
-            );
-            let torque = cmd + (t0 - cmd) * decay;
-            assert!(
-                (o.torque - torque).abs() < 1e-12 * 10_000.0,
-                "{} vs {torque}",
-                o.torque
-            );
-        }
-    }
-}
-
-#[test]
-fn energy_balance_holds_to_integrator_accuracy() {
+/// Runs `n` steps of `dt` with the speed ramp ω(t) = ω_0 + a t held at each step's
+/// midpoint (so that a constant torque integrates the ramp exactly) and T_cmd = C;
+/// returns the generator.
+fn ramp(t0: f64, c: f64, w0: f64, a: f64, dt: f64, n: u32) -> Generator {
     let mut g = Generator::new(GeneratorParams {
-        torque_start: 4000.0,
-        omega_start: 150.0,
+        torque_start: t0,
         ..GeneratorParams::default()
     })
     .unwrap();
-    let o0 = g.outputs();
+    for i in 0..n {
+        let t_mid = (f64::from(i) + 0.5) * dt;
+        g.set_inputs(GeneratorInputs {
+            omega: w0 + a * t_mid,
+            torque_command: c,
+        });
+        g.step(dt);
+    }
+    g
+}
+
+#[test]
+fn converted_energy_follows_a_speed_ramp_in_closed_form() {
+    let (w0, a, dt, n) = (100.0, 8.0, 0.001, 10_000);
+    let t = f64::from(n) * dt;
+    // Constant torque T: E_conv = T (ω_0 t + a t²/2), exact for the midpoint-held ramp
+    // (to round-off).
+    let g = ramp(6000.0, 6000.0, w0, a, dt, n);
+    let o = g.outputs();
+    let exact = 6000.0 * (w0 * t + 0.5 * a * t * t);
+    assert_relative_eq!(o.energy_converted, exact, max_relative = 1e-12);
+    assert_relative_eq!(
+        o.energy_electrical + o.energy_losses,
+        o.energy_converted,
+        max_relative = 1e-15
+    );
+    assert_relative_eq!(o.energy_electrical, 0.95 * exact, max_relative = 1e-12);
+
+    // Lagging torque T_em = C + D e^(−t/τ), D = T_0 − C:
+    //   E_conv = C (ω_0 t + a t²/2) + D [ω_0 τ (1 − e^(−t/τ)) + a (τ² (1 − e^(−t/τ)) − τ t e^(−t/τ))].
+    // Holding the ramp at the midpoints errs by −a ∫ T_em (s − s_mid) ds per step,
+    // −a h³ Ṫ_em / 12 to leading order: in all −a h² (T_em(t) − T_0) / 12 =
+    // a h² D (1 − e^(−t/τ)) / 12, which the result shows to round-off. RK4's
+    // truncation at h/τ = 0.005 is far below it.
+    let (t0, c) = (1000.0, 7000.0);
+    let tau = GeneratorParams::default().time_constant;
+    let d = t0 - c;
+    let e = (-t / tau).exp();
+    let exact = c * (w0 * t + 0.5 * a * t * t)
+        + d * (w0 * tau * (1.0 - e) + a * (tau * tau * (1.0 - e) - tau * t * e));
+    let hold = a * dt * dt * d * (1.0 - e) / 12.0;
+    let g = ramp(t0, c, w0, a, dt, n);
+    let o = g.outputs();
+    assert!(hold.abs() < 1e-9 * exact);
+    assert!(
+        (o.energy_converted - exact - hold).abs() < 1e-12 * exact,
+        "{} vs {exact} + {hold}",
+        o.energy_converted
+    );
+    assert_relative_eq!(
+        o.energy_electrical + o.energy_losses,
+        o.energy_converted,
+        max_relative = 1e-15
+    );
+}
+
+#[test]
+fn energy_balance_holds_with_varying_inputs() {
+    // E_conv = E_elec + E_loss and P_loss ≥ 0, generating and motoring.
+    let mut g = Generator::new(GeneratorParams {
+        torque_start: 4000.0,
+        ..GeneratorParams::default()
+    })
+    .unwrap();
+    let mut motoring = false;
     for i in 0..20_000 {
         let t = f64::from(i) * 0.0005;
         g.set_inputs(GeneratorInputs {
-            shaft_torque: 4000.0 + 3000.0 * (7.0 * t).sin() + 200.0 * (2.0 * t).sin(),
+            omega: 150.0 + 30.0 * (1.3 * t).sin(),
+            torque_command: 1000.0 + 3000.0 * (7.0 * t + 0.3).sin(),
+        });
+        let o = g.outputs();
+        assert!(o.losses >= 0.0, "{o:?}");
+        motoring |= o.electrical_power < 0.0;
+        g.step(0.0005);
+    }
+    assert!(motoring);
+    let o = g.outputs();
+    assert!(o.energy_converted > 1e6);
+    assert!(o.energy_losses > 0.0);
+    assert_relative_eq!(
+        o.energy_electrical + o.energy_losses,
+        o.energy_converted,
+        max_relative = 1e-15
+    );
+
+    // Generating throughout: the losses are (1 − η)/η of the electrical energy.
+    let mut g = Generator::new(GeneratorParams {
+        torque_start: 4000.0,
+        ..GeneratorParams::default()
+    })
+    .unwrap();
+    for i in 0..20_000 {
+        let t = f64::from(i) * 0.0005;
+        g.set_inputs(GeneratorInputs {
+            omega: 150.0 + 30.0 * (1.3 * t).sin(),
             torque_command: 4000.0 + 3000.0 * (7.0 * t + 0.3).sin(),
         });
         g.step(0.0005);
     }
     let o = g.outputs();
-    let rhs = (o.energy_kinetic - o0.energy_kinetic) + o.energy_electrical + o.energy_losses;
-    assert!((o.energy_kinetic - o0.energy_kinetic).abs() > 1e3);
-    assert!(
-        (o.energy_hss - rhs).abs() < 1e-10 * o.energy_hss.abs(),
-        "{} vs {}",
-        o.energy_hss,
-        rhs
-    );
-    // Generating throughout: the losses are (1 − η)/η of the electrical energy.
     assert_relative_eq!(
         o.energy_losses,
         0.05 / 0.95 * o.energy_electrical,

@@ -24,15 +24,10 @@ fn declaration_matches_the_code() {
 #[test]
 fn the_fmu_starts_with_the_model_defaults() {
     use companion_generator::fmu::GeneratorValues;
-    use companion_generator::{GeneratorInputs, GeneratorParams};
+    use companion_generator::{Generator, GeneratorParams};
     let fmu = GeneratorValues::default();
     assert_eq!(fmu.params, GeneratorParams::default());
-    // The inputs' declared starts are those of `Generator::new`.
-    assert_eq!(
-        fmu.inputs,
-        GeneratorInputs {
-            shaft_torque: 0.0,
-            torque_command: 0.0,
-        }
-    );
+    // The inputs' declared starts are those of `Generator::new` with the defaults.
+    let model = Generator::new(GeneratorParams::default()).unwrap();
+    assert_eq!(fmu.inputs, model.inputs());
 }

@@ -15,13 +15,16 @@ use companion_generator::fmu::{
 };
 use fmi2_export::package::{self, FmuFiles};
 
-const DESCRIPTION: &str = "Generator and converter of the WindPACT 1.5 MW turbine \
-    (generator inertia GenIner = 53.036 kg·m<sup>2</sup>, efficiency GenEff = 95 %, \
-    Malcolm &amp; Hansen, NREL/SR-500-32495): the electromagnetic torque follows the \
-    command <code>T_cmd</code> through a first-order lag τ, the high-speed-shaft torque \
-    <code>T_hss</code> drives the generator inertia against it, and the electrical \
-    power is η T<sub>em</sub> ω<sub>g</sub>; integrated by fixed-step RK4 with the \
-    inputs held over each communication step.";
+const DESCRIPTION: &str = "Generator and converter of the WindPACT 1.5 MW turbine, \
+    electrical side (efficiency GenEff = 95 %, Malcolm &amp; Hansen, NREL/SR-500-32495): \
+    the electromagnetic torque <code>T_em</code> follows the command <code>T_cmd</code> \
+    through a first-order lag τ and is the generator's load on the gear's high-speed \
+    shaft; the generator speed <code>omega_gen</code> comes from the gear FMU, which \
+    carries the generator rotor's inertia (J<sub>gen</sub> = 53.036 kg·m<sup>2</sup>, \
+    GenIner) rigidly on its sun. The electrical power is η T<sub>em</sub> \
+    ω<sub>g</sub> (T<sub>em</sub> ω<sub>g</sub>/η when motoring); the torque and the \
+    energies are integrated by fixed-step RK4 with the inputs held over each \
+    communication step.";
 
 fn run() -> Result<PathBuf, package::Error> {
     let dir = match std::env::args_os().nth(1) {
