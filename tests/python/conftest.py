@@ -6,7 +6,9 @@ is ``<target>/release/planetary-gear reference``, where ``<target>`` is
 The companion ``<target>/fmu/Wind.fmu`` is packaged by
 ``cargo build --release -p companion-wind && target/release/wind-fmu``, and
 ``<target>/fmu/Controller.fmu`` by
-``cargo build --release -p companion-controller && target/release/controller-fmu``.
+``cargo build --release -p companion-controller && target/release/controller-fmu``,
+and ``<target>/fmu/Generator.fmu`` by
+``cargo build --release -p companion-generator && target/release/generator-fmu``.
 ``scripts/test.sh`` builds all of them before it runs pytest.
 """
 
@@ -29,6 +31,7 @@ TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 FMU = TARGET / "fmu" / "PlanetaryGear.fmu"
 WIND_FMU = TARGET / "fmu" / "Wind.fmu"
 CONTROLLER_FMU = TARGET / "fmu" / "Controller.fmu"
+GENERATOR_FMU = TARGET / "fmu" / "Generator.fmu"
 BINARY = TARGET / "release" / "planetary-gear"
 
 
@@ -57,6 +60,16 @@ def controller_fmu_path():
             "`cargo build --release -p companion-controller && target/release/controller-fmu`"
         )
     return str(CONTROLLER_FMU)
+
+
+@pytest.fixture(scope="session")
+def generator_fmu_path():
+    if not GENERATOR_FMU.is_file():
+        pytest.fail(
+            f"{GENERATOR_FMU} is missing: build it with "
+            "`cargo build --release -p companion-generator && target/release/generator-fmu`"
+        )
+    return str(GENERATOR_FMU)
 
 
 @pytest.fixture(scope="session")
