@@ -3,8 +3,8 @@
 
 Each communication step runs the FMUs in the order of the signal flow, each with the
 newest outputs of the others: wind, rotor (wind of this step, the shaft torque and
-pitch of the last), gear (this step's rotor speed, the last generator speed),
-generator (this step's shaft torque, the last command), controller (this step's
+pitch of the last), gear (this step's rotor speed, the last generator torque),
+generator (this step's generator speed, the last command), controller (this step's
 generator speed). libcosim steps all FMUs from the values of the last communication
 point, so the two differ by the coupling's one-step delays: a difference of order
 h that shrinks with the communication step h."""
@@ -23,9 +23,9 @@ from .system import SIMULATORS, fmu_paths, initial_values
 INPUTS = {
     "rotor": {"v_wind": ("wind", "v"), "pitch": ("controller", "pitch_cmd"),
               "T_shaft": ("gear", "T_c")},
-    "gear": {"omega_rotor": ("rotor", "omega_r"), "omega_gen": ("generator", "omega_gen")},
-    "generator": {"T_hss": ("gear", "T_hss"), "T_cmd": ("controller", "T_cmd")},
-    "controller": {"omega_gen": ("generator", "omega_gen")},
+    "gear": {"omega_rotor": ("rotor", "omega_r"), "T_em": ("generator", "T_em")},
+    "generator": {"omega_gen": ("gear", "omega_gen"), "T_cmd": ("controller", "T_cmd")},
+    "controller": {"omega_gen": ("gear", "omega_gen")},
 }
 ORDER = ["wind", "rotor", "gear", "generator", "controller"]
 
@@ -95,10 +95,8 @@ def run_gauss_seidel(scenario, recorded):
                 if inst in INPUTS:
                     slaves[inst].fmu.setReal(
                         input_refs[inst], [outputs[src] for src in INPUTS[inst].values()])
-                status = slaves[inst].fmu.doStep(currentCommunicationPoint=t,
-                                                 communicationStepSize=h)
-                if status != 0:
-                    raise RuntimeError(f"{inst}: fmi2DoStep at t = {t} returned {status}")
+                # fmpy raises on a status other than fmi2OK.
+                slaves[inst].fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
                 read(inst)
             for key, arr in record.items():
                 inst, name = key.split(".", 1)

@@ -10,11 +10,11 @@ import numpy as np
 UNITS = {
     "time": "s", "wind.v": "m/s", "rotor.omega_r": "rad/s", "rotor.T_aero": "N.m",
     "rotor.P_aero": "W", "rotor.E_aero": "J", "rotor.E_kin": "J", "rotor.E_shaft": "J",
-    "rotor.tsr": "1", "rotor.Cp": "1", "gear.T_c": "N.m", "gear.T_hss": "N.m",
+    "rotor.tsr": "1", "rotor.Cp": "1", "gear.T_c": "N.m", "gear.omega_gen": "rad/s",
     "gear.omega_c": "rad/s", "gear.omega_s": "rad/s", "gear.K_gamma_sp": "1",
-    "gear.K_gamma_rp": "1", "generator.omega_gen": "rad/s", "generator.T_em": "N.m",
-    "generator.P_elec": "W", "generator.P_loss": "W", "generator.E_kin": "J",
-    "generator.E_hss": "J", "generator.E_elec": "J", "generator.E_loss": "J",
+    "gear.K_gamma_rp": "1", "generator.T_em": "N.m",
+    "generator.P_elec": "W", "generator.P_loss": "W", "generator.E_conv": "J",
+    "generator.E_elec": "J", "generator.E_loss": "J",
     "controller.T_cmd": "N.m", "controller.pitch_cmd": "rad",
     "controller.omega_filt": "rad/s", "controller.region": "1",
 }

@@ -17,10 +17,9 @@ NANOS = 1_000_000_000
 RECORDED = {
     "wind": ["v"],
     "rotor": ["omega_r", "T_aero", "P_aero", "E_aero", "E_kin", "E_shaft", "tsr", "Cp"],
-    "gear": ["T_c", "T_hss", "omega_c", "omega_s", "F_sp1", "F_sp2", "F_sp3",
+    "gear": ["T_c", "omega_gen", "omega_c", "omega_s", "F_sp1", "F_sp2", "F_sp3",
              "F_rp1", "F_rp2", "F_rp3", "K_gamma_sp", "K_gamma_rp"],
-    "generator": ["omega_gen", "T_em", "P_elec", "P_loss", "E_kin", "E_hss", "E_elec",
-                  "E_loss"],
+    "generator": ["T_em", "P_elec", "P_loss", "E_conv", "E_elec", "E_loss"],
     "controller": ["T_cmd", "pitch_cmd", "omega_filt", "region"],
 }
 

@@ -5,12 +5,18 @@ directory: the five FMUs, the OSP metadata of the three with mechanical ports (t
 gear's ``rotor_shaft`` and ``generator_shaft``, the rotor's and the generator's
 ``shaft``) and ``OspSystemStructure.xml``. Connections:
 
-    wind.v            -> rotor.v_wind
-    rotor.shaft       <-> gear.rotor_shaft        (omega_r -> omega_rotor, T_c -> T_shaft)
-    gear.generator_shaft <-> generator.shaft      (T_hss -> T_hss, omega_gen -> omega_gen)
-    generator.omega_gen -> controller.omega_gen
-    controller.T_cmd  -> generator.T_cmd
+    wind.v               -> rotor.v_wind
+    rotor.shaft          <-> gear.rotor_shaft     (omega_r -> omega_rotor, T_c -> T_shaft)
+    gear.generator_shaft <-> generator.shaft      (omega_gen -> omega_gen, T_em -> T_em)
+    gear.omega_gen       -> controller.omega_gen
+    controller.T_cmd     -> generator.T_cmd
     controller.pitch_cmd -> rotor.pitch
+
+The gear FMU (load source 8) carries the main shaft and the generator rotor's
+inertia (rigidly on its sun); the rotor FMU the rotor's inertia; the generator FMU
+the converter. Each joint that is cut by the coupling has a heavy inertia on the
+side that receives the torque, which keeps the one-step delay of the fixed-step
+algorithm stable (docs/DRIVETRAIN.md).
 
 Every state starts at the static operating point of the scenario's mean wind
 (``operating-point``, crates/turbine-steady), so the loop starts in its equilibrium
@@ -98,11 +104,9 @@ def initial_values(scenario):
                   "pitch": op["pitch"], "T_shaft": op["aero_torque"]},
         "gear": {"load_source": SHAFT_COUPLED, "omega_in": op["rotor_speed"],
                  "T_in": op["aero_torque"], "hss_ratio": GEARBOX_RATIO / STAGE_RATIO,
-                 "omega_rotor": op["rotor_speed"], "omega_gen": op["generator_speed"]},
-        "generator": {"omega_start": op["generator_speed"],
-                      "T_start": op["generator_torque"],
-                      "T_cmd": op["generator_torque"],
-                      "T_hss": op["generator_torque"]},
+                 "omega_rotor": op["rotor_speed"], "T_em": op["generator_torque"]},
+        "generator": {"T_start": op["generator_torque"], "T_cmd": op["generator_torque"],
+                      "omega_gen": op["generator_speed"]},
         "controller": {"speed_start": op["generator_speed"], "pitch_start": op["pitch"],
                        "omega_gen": op["generator_speed"]},
     }
@@ -131,7 +135,7 @@ def structure(scenario):
                           f'      <InitialValues>\n{rows}\n      </InitialValues>\n'
                           f'    </Simulator>')
     signals = [("wind", "v", "rotor", "v_wind"),
-               ("generator", "omega_gen", "controller", "omega_gen"),
+               ("gear", "omega_gen", "controller", "omega_gen"),
                ("controller", "T_cmd", "generator", "T_cmd"),
                ("controller", "pitch_cmd", "rotor", "pitch")]
     groups = [("rotor", "shaft", "gear", "rotor_shaft"),

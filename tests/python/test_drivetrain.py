@@ -37,8 +37,14 @@ def run(tmp_path, scenario, values=None):
 
 
 def test_the_osp_ports_name_variables_of_the_right_causality(fmus):
-    """Each mechanical port: its torque an input and its angular velocity an output of
-    its FMU (rotor and generator), the other way round for the gear's shaft ports."""
+    """Each joint cut by the coupling has the heavy inertia on the side that takes the
+    torque: the rotor takes the main shaft's torque and gives its speed (the gear the
+    other way round); the gear, which carries the generator rotor, takes the
+    generator's torque and gives its speed (the generator FMU the other way round)."""
+    expected = {("Rotor", "shaft"): ("input", "output"),
+                ("PlanetaryGear", "rotor_shaft"): ("output", "input"),
+                ("PlanetaryGear", "generator_shaft"): ("input", "output"),
+                ("Generator", "shaft"): ("output", "input")}
     paths = fmu_paths()
     for model, metadata in OSP_METADATA.items():
         md = read_model_description(str(paths[model]))
@@ -52,8 +58,9 @@ def test_the_osp_ports_name_variables_of_the_right_causality(fmus):
             speed = port.find("o:AngularVelocity/o:Variable", ns).get("ref")
             if port.get("name") in ("carrier", "sun"):
                 continue  # load source 7's ports, checked in test_libcosim.py
-            expected = ("output", "input") if model == "PlanetaryGear" else ("input", "output")
-            assert (causality[torque], causality[speed]) == expected, (model, port.get("name"))
+            assert (causality[torque], causality[speed]) == expected.pop(
+                (model, port.get("name"))), (model, port.get("name"))
+    assert not expected
 
 
 STEADY = [6.0, 9.0, 12.0, 18.0]
@@ -70,7 +77,7 @@ def test_steady_wind_settles_at_the_static_operating_point(fmus, tmp_path, wind)
     start = initial_values(scenario)
     slow = {(i, n): 0.97 * start[i][n] for i, n in [
         ("rotor", "omega_start"), ("gear", "omega_in"), ("gear", "omega_rotor"),
-        ("gear", "omega_gen"), ("generator", "omega_start"), ("controller", "speed_start"),
+        ("generator", "omega_gen"), ("controller", "speed_start"),
         ("controller", "omega_gen")]}
     if op["region"] == "Three":
         slow[("controller", "pitch_start")] = op["pitch"] + np.radians(1.0)
@@ -84,6 +91,8 @@ def test_steady_wind_settles_at_the_static_operating_point(fmus, tmp_path, wind)
               ("gear.T_c", op["aero_torque"])]
     if op["region"] == "Three":
         checks.append(("controller.pitch_cmd", op["pitch"]))
+    print(f"\nsteady {wind:g} m/s: " + ", ".join(
+        f"{key} {mean[key] / expected - 1:+.2e}" for key, expected in checks))
     for key, expected in checks:
         assert abs(mean[key] / expected - 1) < 0.01, (key, mean[key], expected)
 
@@ -97,26 +106,112 @@ def turbulent_run(fmus, tmp_path_factory):
 
 def test_energy_balance_of_a_turbulent_run(turbulent_run):
     """Aerodynamic energy in = electrical energy out + converter losses + change of the
-    rotor's and generator's kinetic energy, within 0.5 % over 600 s. Each FMU
-    integrates its own energies exactly over its step; what remains is the energy the
-    gear stage stores or dissipates (kJ) and the coupling's error."""
+    rotor's and the generator rotor's kinetic energy, within 0.5 % over 600 s (from
+    the first to the last communication point). The rotor and generator FMUs
+    integrate their energies over their own steps; what remains is the energy the gear
+    stage stores or dissipates in its meshes and main shaft (kJ) and the coupling's
+    error."""
     scenario, (r, _) = turbulent_run
-    e_aero = r["rotor.E_aero"][-1]
-    kinetic = (r["rotor.E_kin"][-1] - r["rotor.E_kin"][0]
-               + r["generator.E_kin"][-1] - r["generator.E_kin"][0])
-    out = r["generator.E_elec"][-1] + r["generator.E_loss"][-1] + kinetic
+    span = lambda key: r[key][-1] - r[key][0]  # noqa: E731
+    j_gen = 53.036  # the gear FMU's J_gen (WindPACT GenIner)
+    omega_gen = r["gear.omega_gen"]
+    kinetic = span("rotor.E_kin") + 0.5 * j_gen * (omega_gen[-1] ** 2 - omega_gen[0] ** 2)
+    e_aero = span("rotor.E_aero")
+    out = span("generator.E_elec") + span("generator.E_loss") + kinetic
     assert e_aero > 5e8  # 600 s near rated
     residual = (e_aero - out) / e_aero
     print(f"\nenergy balance over {scenario.stop:g} s: E_aero {e_aero:.6e} J, "
-          f"E_elec {r['generator.E_elec'][-1]:.6e} J, E_loss {r['generator.E_loss'][-1]:.6e} J, "
+          f"E_elec {span('generator.E_elec'):.6e} J, E_loss {span('generator.E_loss'):.6e} J, "
           f"dE_kin {kinetic:.4e} J, residual {residual:.3e}")
     assert abs(residual) < 5e-3
 
 
 def test_the_turbulent_run_stays_in_operation(turbulent_run):
-    """Turbulence about 12 m/s: the rotor neither stalls nor overspeeds, the pitch
-    works, the power stays near rated."""
+    """Turbulence about 12 m/s (seed 1 has a lull to 5.5 m/s near 60 s, where the
+    torque law slows the rotor towards its region-2 speed): the rotor neither stalls
+    (a tip-speed ratio near 2, 0.5 of rated speed at 5.5 m/s) nor overspeeds by more
+    than 10 %, the pitch works, the power stays near rated."""
     _, (r, _) = turbulent_run
-    assert 0.8 * 2.1428 < r["rotor.omega_r"].min() and r["rotor.omega_r"].max() < 1.2 * 2.1428
+    assert 0.6 * 2.1428 < r["rotor.omega_r"].min() and r["rotor.omega_r"].max() < 1.1 * 2.1428
     assert r["controller.pitch_cmd"].max() > np.radians(2)
     assert 1.0e6 < r["generator.P_elec"].mean() < 1.55e6
+
+
+CONVERGENCE = {"rotor": ["omega_r"], "gear": ["T_c", "F_sp1"]}
+STEPS = [2e-3, 1e-3, 5e-4, 2.5e-4]
+GRID = 2e-3  # the common sampling grid of every comparison
+
+
+def on_grid(r, h):
+    k = int(round(GRID / h))
+    return {key: v[k - 1::k] for key, v in r.items()}
+
+
+@pytest.fixture(scope="module")
+def step_study(fmus, tmp_path_factory):
+    """10 s of the default turbulence at each communication step, sampled on the
+    common 2 ms grid (so that the statistics do not depend on the sampling rate)."""
+    runs = {}
+    for h in STEPS:
+        scenario = Scenario(stop=10.0, step=h)
+        r, _ = run_libcosim(write_system(tmp_path_factory.mktemp("h"), scenario),
+                            scenario.stop, h, CONVERGENCE)
+        runs[h] = on_grid(r, h)
+    return runs
+
+
+def rms(a, b):
+    return float(np.sqrt(np.mean((a - b) ** 2)))
+
+
+def test_mesh_force_statistics_converge_with_the_communication_step(step_study):
+    """Mean, standard deviation, 99th percentile and maximum of F_sp1 at 2, 1 and
+    0.5 ms approach those at 0.25 ms, and the trajectory itself converges (its RMS
+    difference to 0.25 ms falls by at least 1.8x per halving: first order or better,
+    as the one-step delay of the coupling predicts). The default 1 ms keeps every
+    statistic within 0.2 % and the trajectory within 0.3 % of the rated static mesh
+    force (275.9 kN)."""
+    ref = step_study[STEPS[-1]]["gear.F_sp1"]
+    stats = {"mean": np.mean, "std": np.std, "p99": lambda x: np.percentile(x, 99),
+             "max": np.max}
+    f_rated = 275.9e3
+    previous = None
+    for h in STEPS[:-1]:
+        f = step_study[h]["gear.F_sp1"]
+        errors = {name: abs(s(f) / s(ref) - 1) for name, s in stats.items()}
+        trajectory = rms(f, ref)
+        print(f"\nh = {h * 1e3:g} ms: F_sp1 statistics against 0.25 ms "
+              + ", ".join(f"{k} {v:.2e}" for k, v in errors.items())
+              + f"; trajectory RMS {trajectory:.1f} N ({trajectory / f_rated:.2e} of F_rated)")
+        assert all(e < 5e-3 for e in errors.values()), (h, errors)
+        if previous is not None:
+            assert trajectory < previous / 1.8, (h, trajectory, previous)
+        previous = trajectory
+        if h == 1e-3:
+            assert all(e < 2e-3 for e in errors.values()), errors
+            assert trajectory < 3e-3 * f_rated
+    for key in ("rotor.omega_r", "gear.T_c"):
+        d = [rms(step_study[h][key], step_study[STEPS[-1]][key]) for h in STEPS[:-1]]
+        assert d[0] > d[1] > d[2], (key, d)
+
+
+def test_a_second_master_agrees_within_the_coupling_difference(fmus, step_study):
+    """The same system under a Gauss-Seidel loop over fmpy's FMU2Slave: its difference
+    to libcosim (Jacobi) shrinks with the communication step (by at least 1.8x per
+    halving, first order), and at 1 ms the two agree within 0.5 % of the rated static
+    mesh force and 1e-4 rad/s in rotor speed."""
+    f_rated = 275.9e3
+    previous = None
+    for h in STEPS[:-1]:
+        scenario = Scenario(stop=10.0, step=h)
+        g, _ = run_gauss_seidel(scenario, CONVERGENCE)
+        g = on_grid(g, h)
+        d = {key: rms(g[key], step_study[h][key]) for key in g if key != "time"}
+        print(f"\nh = {h * 1e3:g} ms: Gauss-Seidel vs libcosim RMS "
+              + ", ".join(f"{k} {v:.4g}" for k, v in d.items()))
+        if previous is not None:
+            assert d["gear.F_sp1"] < previous["gear.F_sp1"] / 1.8, (h, d, previous)
+            assert d["rotor.omega_r"] < previous["rotor.omega_r"] / 1.8, (h, d, previous)
+        if h == 1e-3:
+            assert d["gear.F_sp1"] < 5e-3 * f_rated and d["rotor.omega_r"] < 1e-4, d
+        previous = d
