@@ -52,10 +52,11 @@ class _Slave:
                 self.fmu.setReal([v.valueReference], [float(x)])
 
 
-def run_gauss_seidel(scenario, recorded):
+def run_gauss_seidel(scenario, recorded, timings=None):
     """The scenario under the Gauss-Seidel master; returns ({"time": t,
     "instance.variable": samples}, wall seconds of the loop), sampled after every
-    communication step like ``run_libcosim``."""
+    communication step like ``run_libcosim``. With a dict ``timings``, the seconds
+    spent in each instance's fmi2DoStep are added to ``timings[instance]``."""
     scenario.check()
     values = initial_values(scenario)
     h, steps = scenario.step, int(round(scenario.stop / scenario.step))
@@ -96,7 +97,14 @@ def run_gauss_seidel(scenario, recorded):
                     slaves[inst].fmu.setReal(
                         input_refs[inst], [outputs[src] for src in INPUTS[inst].values()])
                 # fmpy raises on a status other than fmi2OK.
-                slaves[inst].fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+                if timings is None:
+                    slaves[inst].fmu.doStep(currentCommunicationPoint=t,
+                                            communicationStepSize=h)
+                else:
+                    tic = time.perf_counter()
+                    slaves[inst].fmu.doStep(currentCommunicationPoint=t,
+                                            communicationStepSize=h)
+                    timings[inst] = timings.get(inst, 0.0) + time.perf_counter() - tic
                 read(inst)
             for key, arr in record.items():
                 inst, name = key.split(".", 1)

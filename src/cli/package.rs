@@ -133,7 +133,7 @@ pub fn describe(packaged: &Packaged) -> String {
     }
     let _ = write!(
         text,
-        "\nwrote {} (OSP ports `carrier` and `sun`)",
+        "\nwrote {} (OSP ports `carrier` and `sun` of load source 7, `rotor_shaft` and `generator_shaft` of load source 8)",
         packaged.osp_path.display()
     );
     text
