@@ -62,6 +62,9 @@ def main():
     write("deserialize_state", "rk4_after_steps",
           slave(integers=[("solver", 2)], start=5.0, steps=2))
     write("deserialize_state", "coupled", slave(integers=[("load_source", 7)], steps=1))
+    write("deserialize_state", "shaft_coupled",
+          slave(reals=[("T_in", 7e5), ("T_em", 7e5 / (120 / 21) / 15.393875)],
+                integers=[("load_source", 8)], steps=2))
     write("deserialize_state", "step_discarded",
           slave(integers=[("max_steps_per_call", 10)], steps=1, h=1.0))
 
