@@ -104,7 +104,7 @@ def test_every_parameter_declares_a_range_that_holds_its_start(description):
     """fmpy reads a min and a max for every parameter, the start value lies between
     them, and the coded Integers list their codes in the description."""
     parameters = [v for v in description.modelVariables if v.causality == "parameter"]
-    assert len(parameters) == 43  # spec section 3, solver settings, e_pos1..3, step budget
+    assert len(parameters) == 47  # spec section 3, solver settings, e_pos1..3, step budget, drivetrain of source 8
     for v in parameters:
         assert v.type in ("Real", "Integer"), v.name
         assert v.min is not None and v.max is not None, v.name
@@ -112,7 +112,7 @@ def test_every_parameter_declares_a_range_that_holds_its_start(description):
         assert low <= start <= high, (v.name, low, start, high)
     codes = {v.name: v for v in parameters}
     assert "6 = cyclic" in codes["load_source"].description
-    assert (codes["load_source"].min, codes["load_source"].max) == ("1", "7")
+    assert (codes["load_source"].min, codes["load_source"].max) == ("1", "8")
     assert "2 = rk4" in codes["solver"].description
 
 
