@@ -42,7 +42,7 @@
 use crate::boundary::Refusal;
 use crate::bytes::{Reader, Writer};
 use crate::compact::Compact;
-use crate::instance::{first_non_finite_result, Instance};
+use crate::instance::{Instance, Running};
 use crate::model::{Fmi2Model, SavedTimes};
 use crate::state_machine::State;
 use crate::time::{same_time, Clock};
@@ -65,7 +65,7 @@ impl<M: Fmi2Model> Instance<M> {
     pub fn save(&self) -> FmuState<M> {
         FmuState {
             values: self.values.clone(),
-            model: self.model.as_ref().map(M::snapshot),
+            model: self.model.as_ref().map(|r| r.model().snapshot()),
             start_time: self.start_time,
             stop_time: self.stop_time,
             clock: self.clock,
@@ -82,13 +82,14 @@ impl<M: Fmi2Model> Instance<M> {
                 let model = M::from_snapshot(&saved.values, snapshot).map_err(|e| {
                     Refusal::error(format!("the saved parameters are invalid: {e}"))
                 })?;
-                if let Some((name, x)) = first_non_finite_result(&model) {
-                    return Err(Refusal::error(format!(
-                        "the saved state gives the non-finite result `{name}` = {}",
-                        Compact(x)
-                    )));
-                }
-                Some(model)
+                let running = Running::checked(model).map_err(|bad| {
+                    Refusal::error(format!(
+                        "the saved state gives the non-finite result `{}` = {}",
+                        bad.name,
+                        Compact(bad.value)
+                    ))
+                })?;
+                Some(running)
             }
         };
         self.values = saved.values.clone();

@@ -37,7 +37,7 @@ pub struct Instance<M: Fmi2Model> {
     pub(crate) state: State,
     pub(crate) values: M::Values,
     /// The running model, from fmi2ExitInitializationMode on.
-    pub(crate) model: Option<M>,
+    pub(crate) model: Option<Running<M>>,
     pub(crate) start_time: f64,
     pub(crate) stop_time: Option<f64>,
     /// Current time.
@@ -48,14 +48,94 @@ pub struct Instance<M: Fmi2Model> {
     strings: Vec<CString>,
 }
 
+/// The running model and its results in its current state, once evaluated.
+///
+/// The results are evaluated when the model is checked for non-finite results
+/// (after initialisation, a step or fmi2SetFMUstate) and kept for fmi2GetReal until
+/// the model changes: every mutable access ([`Running::model_mut`]: inputs set, a
+/// step, a rollback) drops them, so a value read is always the model's result in
+/// its current state, bit for bit the value a fresh evaluation gives.
+pub(crate) struct Running<M: Fmi2Model> {
+    model: M,
+    results: Option<M::Results>,
+}
+
+impl<M: Fmi2Model> Running<M> {
+    /// `model`, refused (with the first non-finite result, in declaration order) if
+    /// one of its outputs or calculated parameters is not finite.
+    pub(crate) fn checked(model: M) -> Result<Running<M>, NonFinite> {
+        let results = model.results();
+        match first_non_finite_result(&model, &results) {
+            Some(bad) => Err(bad),
+            None => Ok(Running {
+                model,
+                results: Some(results),
+            }),
+        }
+    }
+
+    pub(crate) fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// The model, for a change: the kept results are dropped.
+    pub(crate) fn model_mut(&mut self) -> &mut M {
+        self.results = None;
+        &mut self.model
+    }
+
+    /// Evaluates the results of the model in its current state and keeps them if they
+    /// are all finite; otherwise returns the first non-finite one.
+    ///
+    /// The model's own [`Fmi2Model::results_finite`] answers first; only a `false`
+    /// is looked into, variable by variable.
+    pub(crate) fn check(&mut self) -> Result<(), NonFinite> {
+        let results = self.model.results();
+        if !self.model.results_finite(&results) {
+            if let Some(bad) = first_non_finite_result(&self.model, &results) {
+                self.results = None;
+                return Err(bad);
+            }
+        }
+        self.results = Some(results);
+        Ok(())
+    }
+
+    /// The model and its results in its current state (evaluated now unless kept).
+    fn current(&mut self) -> (&M, &M::Results) {
+        let results = self.results.get_or_insert_with(|| self.model.results());
+        (&self.model, results)
+    }
+}
+
+/// A non-finite output or calculated parameter: its name and value, and the model's
+/// time.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct NonFinite {
+    pub(crate) name: &'static str,
+    pub(crate) value: f64,
+    pub(crate) time: f64,
+}
+
+impl NonFinite {
+    /// Why the outputs and calculated parameters cannot be reported.
+    pub(crate) fn why(&self) -> String {
+        format!(
+            "`{}` evaluates to {} at t = {} s",
+            self.name,
+            Compact(self.value),
+            Compact(self.time)
+        )
+    }
+}
+
 fn refuse_variable(error: VariableError) -> Refusal {
     Refusal::error(error.to_string())
 }
 
-/// The first output or calculated parameter (in declaration order) of `model` that
-/// is not finite, if any.
-pub(crate) fn first_non_finite_result<M: Fmi2Model>(model: &M) -> Option<(&'static str, f64)> {
-    let results = model.results();
+/// The first output or calculated parameter (in declaration order) in `results` of
+/// `model` that is not finite, if any.
+fn first_non_finite_result<M: Fmi2Model>(model: &M, results: &M::Results) -> Option<NonFinite> {
     <M::Values as ValueStore>::variables()
         .iter()
         .filter(|v| {
@@ -64,20 +144,38 @@ pub(crate) fn first_non_finite_result<M: Fmi2Model>(model: &M) -> Option<(&'stat
                 Causality::Output | Causality::CalculatedParameter
             )
         })
-        .filter_map(|v| Some((v.name, model.result(&results, v.value_reference)?)))
+        .filter_map(|v| Some((v.name, model.result(results, v.value_reference)?)))
         .find(|(_, x)| !x.is_finite())
+        .map(|(name, value)| NonFinite {
+            name,
+            value,
+            time: model.time(),
+        })
 }
 
-/// Why the outputs and calculated parameters of `model` cannot be reported, if one
-/// of them is not finite.
-pub(crate) fn non_finite_result<M: Fmi2Model>(model: &M) -> Option<String> {
-    first_non_finite_result(model).map(|(name, x)| {
-        format!(
-            "`{name}` evaluates to {} at t = {} s",
+/// The output or calculated parameter of `unavailable` from the running (or
+/// provisional) model; a non-finite value is refused.
+fn read_result<M: Fmi2Model>(
+    unavailable: VariableError,
+    model: &M,
+    results: &M::Results,
+) -> Result<f64, Refusal> {
+    let vr = unavailable.value_reference;
+    let x = model.result(results, vr).ok_or_else(|| {
+        refuse_variable(VariableError {
+            kind: VariableErrorKind::NotMapped,
+            ..unavailable
+        })
+    })?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Refusal::error(format!(
+            "value reference {vr} evaluates to {} at t = {} s, which is not a finite value",
             Compact(x),
             Compact(model.time())
-        )
-    })
+        )))
+    }
 }
 
 impl<M: Fmi2Model> Instance<M> {
@@ -160,12 +258,13 @@ impl<M: Fmi2Model> Instance<M> {
         let model = self
             .build_model()
             .map_err(|r| Refusal::error(format!("cannot start the simulation: {}", r.message)))?;
-        if let Some(why) = non_finite_result(&model) {
-            return Err(Refusal::error(format!(
-                "cannot start the simulation: the parameter set gives a non-finite result: {why}"
-            )));
-        }
-        self.model = Some(model);
+        let running = Running::checked(model).map_err(|bad| {
+            Refusal::error(format!(
+                "cannot start the simulation: the parameter set gives a non-finite result: {}",
+                bad.why()
+            ))
+        })?;
+        self.model = Some(running);
         self.last_successful_time = self.clock.now();
         self.state = State::StepComplete;
         Ok(fmi2OK)
@@ -200,20 +299,29 @@ impl<M: Fmi2Model> Instance<M> {
         vr: &[fmi2ValueReference],
         value: &mut [MaybeUninit<fmi2Real>],
     ) -> Outcome {
-        // Outputs are evaluated once per call, not once per value reference.
-        let current = self.model.as_ref().map(|m| (m, m.results()));
+        // Outputs are evaluated at most once per call, not once per value reference,
+        // and not at all while the model is unchanged since they were last evaluated.
+        let Instance {
+            values,
+            model,
+            clock,
+            ..
+        } = self;
+        let current = model.as_mut().map(Running::current);
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = match self.values.get_real(r) {
+            let x = match values.get_real(r) {
                 Err(e) if e.kind == VariableErrorKind::NotAvailable => match &current {
-                    Some((model, results)) => self.read_result(e, model, results),
+                    Some((model, results)) => read_result(e, *model, *results),
                     None => match provisional.get_or_insert_with(|| {
-                        self.build_model().map(|m| {
-                            let results = m.results();
-                            (m, results)
-                        })
+                        M::build(values, clock.now())
+                            .map_err(Refusal::error)
+                            .map(|m| {
+                                let results = m.results();
+                                (m, results)
+                            })
                     }) {
-                        Ok((model, results)) => self.read_result(e, model, results),
+                        Ok((model, results)) => read_result(e, model, results),
                         Err(why) => Err(Refusal::error(format!(
                             "{e}: the current values cannot be simulated: {}",
                             why.message
@@ -225,32 +333,6 @@ impl<M: Fmi2Model> Instance<M> {
             slot.write(x);
         }
         Ok(fmi2OK)
-    }
-
-    /// The output or calculated parameter of `unavailable` from the running (or
-    /// provisional) model; a non-finite value is refused.
-    fn read_result(
-        &self,
-        unavailable: VariableError,
-        model: &M,
-        results: &M::Results,
-    ) -> Result<f64, Refusal> {
-        let vr = unavailable.value_reference;
-        let x = model.result(results, vr).ok_or_else(|| {
-            refuse_variable(VariableError {
-                kind: VariableErrorKind::NotMapped,
-                ..unavailable
-            })
-        })?;
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(Refusal::error(format!(
-                "value reference {vr} evaluates to {} at t = {} s, which is not a finite value",
-                Compact(x),
-                Compact(model.time())
-            )))
-        }
     }
 
     /// Applies `set` to every (value reference, value) pair on a copy of the values
@@ -268,8 +350,8 @@ impl<M: Fmi2Model> Instance<M> {
             set(&mut updated, r, x, phase)?;
         }
         self.values = updated;
-        if let Some(model) = self.model.as_mut() {
-            model.set_inputs(&self.values);
+        if let Some(running) = self.model.as_mut() {
+            running.model_mut().set_inputs(&self.values);
         }
         Ok(fmi2OK)
     }

@@ -9,6 +9,7 @@ use std::fmt::Debug;
 
 use crate::bytes::{Reader, Writer};
 use crate::values::ValueStore;
+use crate::variables::Causality;
 
 /// How a communication step of the model ended.
 #[derive(Clone, Debug, PartialEq)]
@@ -56,7 +57,9 @@ pub trait Fmi2Model: Sized {
 
     /// The parameters and inputs, set by value reference.
     type Values: ValueStore;
-    /// The outputs and calculated parameters, evaluated once per fmi2GetReal.
+    /// The outputs and calculated parameters, evaluated once per state of the model
+    /// (after initialisation, each step and fmi2SetFMUstate, and after inputs are
+    /// set) and kept by the instance for fmi2GetReal until the model changes.
     type Results;
     /// A plain-data copy of everything that determines how the model continues
     /// (besides [`Fmi2Model::Values`]).
@@ -81,6 +84,26 @@ pub trait Fmi2Model: Sized {
     /// The Real output or calculated parameter `vr` of `results` (`None` if `vr` is
     /// not one).
     fn result(&self, results: &Self::Results, vr: u32) -> Option<f64>;
+
+    /// Whether every output and calculated parameter in `results` is finite: the
+    /// check of every step. The default reads each through [`Fmi2Model::result`]; a
+    /// model may answer faster from its own fields, but must check exactly the
+    /// variables the default does (a `false` is confirmed with the default, which
+    /// names the first non-finite one).
+    fn results_finite(&self, results: &Self::Results) -> bool {
+        <Self::Values as ValueStore>::variables()
+            .iter()
+            .filter(|v| {
+                matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter
+                )
+            })
+            .all(|v| {
+                self.result(results, v.value_reference)
+                    .is_none_or(f64::is_finite)
+            })
+    }
 
     /// Advances the model from `from` to exactly `to` (`to > from`, the instance's
     /// times; the inputs are held). On [`StepResult::Error`] the model may be left

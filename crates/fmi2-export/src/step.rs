@@ -26,7 +26,7 @@ use crate::abi::{
 };
 use crate::boundary::{Outcome, Refusal};
 use crate::compact::Compact;
-use crate::instance::{non_finite_result, Instance};
+use crate::instance::Instance;
 use crate::logger::Category;
 use crate::model::{Fmi2Model, StepResult};
 use crate::time::{same_time, Clock, TIME_ATOL};
@@ -86,9 +86,10 @@ impl<M: Fmi2Model> Instance<M> {
         }
         let next = self.step_end(now, h)?;
         let target = next.now();
-        let Some(model) = self.model.as_mut() else {
+        let Some(running) = self.model.as_mut() else {
             return Err(Refusal::error("no simulation (initialization did not end)"));
         };
+        let model = running.model_mut();
         let before = model.snapshot();
         model.set_inputs(&self.values);
         let result = model.do_step(now, target);
@@ -106,16 +107,19 @@ impl<M: Fmi2Model> Instance<M> {
                 )));
             }
         };
-        if let Some(why) = non_finite_result(model) {
-            model.rollback(&before);
+        // The results evaluated here are kept for fmi2GetReal.
+        if let Err(bad) = running.check() {
+            running.model_mut().rollback(&before);
             return Err(Refusal::failure(format!(
-                "the step from t = {} to {} gives a non-finite result ({why}); the instance \
+                "the step from t = {} to {} gives a non-finite result ({}); the instance \
                  keeps the state at t = {}",
                 Compact(now),
                 Compact(target),
+                bad.why(),
                 Compact(now)
             )));
         }
+        let model = running.model();
         if self.logger.is_enabled(Category::Events) {
             let statistics = model
                 .step_statistics(&before)
