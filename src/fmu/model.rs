@@ -10,7 +10,9 @@ use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::{Fmi2Model, SavedTimes, StepResult};
 
 use super::payload;
-use super::variables::{calculated, output, Variables, GUID, MODEL_NAME};
+use super::variables::{
+    calculated, calculated_finite, output, outputs_finite, Variables, GUID, MODEL_NAME,
+};
 use crate::model::Outputs;
 use crate::simulation::{Simulation, SimulationSnapshot};
 use crate::solver::SolverError;
@@ -49,6 +51,10 @@ impl Fmi2Model for PlanetaryGear {
 
     fn result(&self, outputs: &Outputs, vr: u32) -> Option<f64> {
         output(outputs, vr).or_else(|| calculated(self.0.model().derived(), vr))
+    }
+
+    fn results_finite(&self, outputs: &Outputs) -> bool {
+        outputs_finite(outputs) && calculated_finite(self.0.model().derived())
     }
 
     fn do_step(&mut self, _from: f64, to: f64) -> StepResult {

@@ -182,6 +182,62 @@ pub(super) fn calculated(derived: &Derived, value_reference: u32) -> Option<f64>
     })
 }
 
+/// Whether every value is finite, without a branch per value: a value is not finite
+/// when its exponent bits are all set (an infinity or a NaN).
+fn all_finite(values: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    !values
+        .iter()
+        .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+}
+
+/// Whether every output in `outputs` is finite: the fields [`output`] reads, read
+/// directly (the check after every communication step).
+pub(super) fn outputs_finite(o: &Outputs) -> bool {
+    all_finite(&[
+        o.x_sp[0],
+        o.x_sp[1],
+        o.x_sp[2],
+        o.x_rp[0],
+        o.x_rp[1],
+        o.x_rp[2],
+        o.f_sp[0],
+        o.f_sp[1],
+        o.f_sp[2],
+        o.f_rp[0],
+        o.f_rp[1],
+        o.f_rp[2],
+        o.t_c,
+        o.t_s,
+        o.omega_c,
+        o.omega_s,
+        o.v,
+        o.f_mesh,
+        o.k_sp1,
+        o.k_rp1,
+        o.k_gamma_sp,
+        o.k_gamma_rp,
+        o.t_hss,
+    ])
+}
+
+/// Whether every calculated parameter in `derived` is finite: the fields
+/// [`calculated`] reads, read directly.
+pub(super) fn calculated_finite(d: &Derived) -> bool {
+    all_finite(&[
+        d.eps_sp,
+        d.eps_rp,
+        d.ratio,
+        d.t_rated,
+        d.v_rated,
+        d.omega_n,
+        d.rated_mesh_force,
+        d.c_sp,
+        d.c_rp,
+        d.i_c,
+    ])
+}
+
 impl Variables {
     /// The coded Integers, whose core fields are Rust enums.
     fn coded_field(&self, value_reference: u32) -> Option<i32> {
@@ -292,6 +348,87 @@ impl ValueStore for Variables {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The output `vr` of `o`, writable (test only: each arm the one of [`output`]).
+    fn output_mut(o: &mut Outputs, value_reference: u32) -> Option<&mut f64> {
+        use vr::real as r;
+        Some(match value_reference {
+            r::X_SP1 => &mut o.x_sp[0],
+            r::X_SP2 => &mut o.x_sp[1],
+            r::X_SP3 => &mut o.x_sp[2],
+            r::X_RP1 => &mut o.x_rp[0],
+            r::X_RP2 => &mut o.x_rp[1],
+            r::X_RP3 => &mut o.x_rp[2],
+            r::F_SP1 => &mut o.f_sp[0],
+            r::F_SP2 => &mut o.f_sp[1],
+            r::F_SP3 => &mut o.f_sp[2],
+            r::F_RP1 => &mut o.f_rp[0],
+            r::F_RP2 => &mut o.f_rp[1],
+            r::F_RP3 => &mut o.f_rp[2],
+            r::T_C => &mut o.t_c,
+            r::T_S => &mut o.t_s,
+            r::OMEGA_C => &mut o.omega_c,
+            r::OMEGA_S => &mut o.omega_s,
+            r::V => &mut o.v,
+            r::F_MESH => &mut o.f_mesh,
+            r::K_SP1 => &mut o.k_sp1,
+            r::K_RP1 => &mut o.k_rp1,
+            r::K_GAMMA_SP => &mut o.k_gamma_sp,
+            r::K_GAMMA_RP => &mut o.k_gamma_rp,
+            r::T_HSS => &mut o.t_hss,
+            _ => return None,
+        })
+    }
+
+    /// The calculated parameter `vr` of `d`, writable (test only).
+    fn calculated_mut(d: &mut Derived, value_reference: u32) -> Option<&mut f64> {
+        use vr::real as r;
+        Some(match value_reference {
+            r::EPS_SP => &mut d.eps_sp,
+            r::EPS_RP => &mut d.eps_rp,
+            r::RATIO => &mut d.ratio,
+            r::T_RATED => &mut d.t_rated,
+            r::V_RATED => &mut d.v_rated,
+            r::OMEGA_N => &mut d.omega_n,
+            r::F_MESH_RATED => &mut d.rated_mesh_force,
+            r::C_SP => &mut d.c_sp,
+            r::C_RP => &mut d.c_rp,
+            r::I_C => &mut d.i_c,
+            _ => return None,
+        })
+    }
+
+    /// The fast finite checks cover every output and calculated parameter, each
+    /// through the field that `output` / `calculated` read.
+    #[test]
+    fn the_finite_checks_cover_every_result() {
+        let derived = Derived::new(&Variables::default().params).unwrap();
+        assert!(outputs_finite(&Outputs::default()) && calculated_finite(&derived));
+        let (mut outputs, mut calculated_params) = (0, 0);
+        for v in VARIABLES {
+            let r = v.value_reference;
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                match v.causality {
+                    Causality::Output => {
+                        let mut o = Outputs::default();
+                        *output_mut(&mut o, r).unwrap_or_else(|| panic!("{}", v.name)) = bad;
+                        assert_eq!(output(&o, r).map(f64::to_bits), Some(bad.to_bits()));
+                        assert!(!outputs_finite(&o), "{} = {bad}", v.name);
+                        outputs += 1;
+                    }
+                    Causality::CalculatedParameter => {
+                        let mut d = derived.clone();
+                        *calculated_mut(&mut d, r).unwrap_or_else(|| panic!("{}", v.name)) = bad;
+                        assert_eq!(calculated(&d, r).map(f64::to_bits), Some(bad.to_bits()));
+                        assert!(!calculated_finite(&d), "{} = {bad}", v.name);
+                        calculated_params += 1;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        assert_eq!((outputs, calculated_params), (3 * 23, 3 * 10));
+    }
 
     /// The model refuses every value outside a declared range by itself (for users of
     /// the crate who build `Params` without the FMI layer): each field is written
