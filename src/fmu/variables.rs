@@ -216,7 +216,7 @@ pub(super) fn outputs_finite(o: &Outputs) -> bool {
         o.k_rp1,
         o.k_gamma_sp,
         o.k_gamma_rp,
-        o.t_hss,
+        o.omega_gen,
     ])
 }
 
@@ -374,7 +374,7 @@ mod tests {
             r::K_RP1 => &mut o.k_rp1,
             r::K_GAMMA_SP => &mut o.k_gamma_sp,
             r::K_GAMMA_RP => &mut o.k_gamma_rp,
-            r::T_HSS => &mut o.t_hss,
+            r::OMEGA_GEN => &mut o.omega_gen,
             _ => return None,
         })
     }
