@@ -6,10 +6,10 @@
 //! - through FMI: `fmi2DoStep(t_{k-1}, t_k − t_{k-1})` of the packaged FMU binary
 //!   (`binaries/linux64/PlanetaryGear.so`, taken out of the `.fmu` that this
 //!   crate's executable packages, loaded with `libloading`), without and with an
-//!   `fmi2GetReal` of all 20 outputs after each step.
+//!   `fmi2GetReal` of all 23 outputs after each step.
 //!
 //! Prints medians of several runs: time per 1 ms step natively and through FMI, the
-//! overhead in % (target ≤ 5 %), and the time of one `fmi2GetReal` of all outputs.
+//! overhead in % (target ≤ 2 %, issue 11), and the time of one `fmi2GetReal` of all outputs.
 //! As a check, the outputs after the last step must be bit-identical.
 //!
 //! The host is `support/fmu_host.rs` (its assumptions are stated there).
@@ -122,7 +122,7 @@ fn main() {
     println!("  native Simulation::advance_to   {native_us:>9.3} µs per step");
     println!("  fmi2DoStep (packaged .so)       {fmi_us:>9.3} µs per step");
     println!(
-        "  FMI overhead                    {overhead:>9.2} % (target ≤ 5 %), {:.3} µs per step",
+        "  FMI overhead                    {overhead:>9.2} % (target ≤ 2 %), {:.3} µs per step",
         fmi_us - native_us
     );
     println!(
