@@ -15,7 +15,7 @@ import numpy as np
 
 from .output import write_csv, write_png
 from .run import run_libcosim
-from .system import Scenario, write_system
+from .system import Scenario, check_overrides, write_system
 
 
 def parse(argv):
@@ -34,14 +34,31 @@ def parse(argv):
     p.add_argument("--output-interval", type=float, default=0.01,
                    help="CSV row interval [s] (default %(default)s)")
     p.add_argument("--out", default="out/drivetrain", help="output directory (default %(default)s)")
+    p.add_argument("--set", action="append", default=[], metavar="INSTANCE.NAME=VALUE",
+                   help="an initial value of any parameter or input, e.g. gear.e_pos1=5e-5 "
+                        "(instances: wind, rotor, gear, generator, controller); repeatable")
     return p.parse_args(argv)
+
+
+def parse_sets(items):
+    """``INSTANCE.NAME=VALUE`` strings as (instance, name, value) triples."""
+    out = []
+    for item in items:
+        target, sep, value = item.partition("=")
+        instance, dot, name = target.partition(".")
+        if not (sep and dot and instance and name and value):
+            raise ValueError(f"--set {item!r}: expected INSTANCE.NAME=VALUE, "
+                             "e.g. gear.e_pos1=5e-5")
+        out.append((instance, name, value))
+    return out
 
 
 def main(argv=None):
     a = parse(sys.argv[1:] if argv is None else argv)
-    scenario = Scenario(wind=a.wind, v_mean=a.v_mean, seed=a.seed, i_ref=a.i_ref,
-                        step=a.step, stop=a.stop)
     try:
+        scenario = Scenario(wind=a.wind, v_mean=a.v_mean, seed=a.seed, i_ref=a.i_ref,
+                            step=a.step, stop=a.stop,
+                            overrides=check_overrides(parse_sets(a.set)))
         scenario.check()
         if not a.output_interval > 0:
             raise ValueError(f"output-interval = {a.output_interval}: allowed > 0")

@@ -68,6 +68,9 @@ class Scenario:
     i_ref: float = 0.14  # IEC class B
     step: float = 1e-3  # communication step, s
     stop: float = 600.0  # s
+    # Further initial values, ((instance, variable, value), ...), applied over the
+    # operating point's (see ``check_overrides``).
+    overrides: tuple = ()
 
     def check(self):
         if self.wind not in WIND_MODES:
@@ -94,8 +97,44 @@ def operating_point(v):
     return json.loads(out)
 
 
+def check_overrides(overrides):
+    """Refuses an override of an instance or variable the system does not have, of a
+    variable that is not a parameter or input, or with a value that is not a number of
+    the variable's type; returns them with the values converted."""
+    from fmpy import read_model_description
+
+    paths = fmu_paths()
+    checked = []
+    for instance, name, value in overrides:
+        if instance not in SIMULATORS:
+            raise ValueError(f"--set {instance}.{name}: no instance {instance!r} "
+                             f"(instances: {', '.join(SIMULATORS)})")
+        md = read_model_description(str(paths[SIMULATORS[instance]]))
+        found = [v for v in md.modelVariables if v.name == name]
+        if not found or found[0].causality not in ("parameter", "input"):
+            settable = sorted(v.name for v in md.modelVariables
+                              if v.causality in ("parameter", "input"))
+            raise ValueError(f"--set {instance}.{name}: {SIMULATORS[instance]} has no "
+                             f"parameter or input {name!r} (it has: {', '.join(settable)})")
+        try:
+            x = int(value) if found[0].type == "Integer" else float(value)
+        except ValueError:
+            raise ValueError(f"--set {instance}.{name}={value}: not a number of type "
+                             f"{found[0].type}") from None
+        checked.append((instance, name, x))
+    return tuple(checked)
+
+
 def initial_values(scenario):
-    """{instance: {variable: value}} for the scenario (Integers: ``INTEGERS``)."""
+    """{instance: {variable: value}} for the scenario (Integers: ``INTEGERS`` and the
+    overridden Integer variables)."""
+    values = _operating_point_values(scenario)
+    for instance, name, x in scenario.overrides:
+        values[instance][name] = x
+    return values
+
+
+def _operating_point_values(scenario):
     op = operating_point(scenario.v_mean)
     return {
         "wind": {"mode": WIND_MODES[scenario.wind], "v_mean": scenario.v_mean,
@@ -117,7 +156,7 @@ INTEGERS = {"mode", "seed", "load_source"}
 
 
 def _value(name, x):
-    if name in INTEGERS:
+    if name in INTEGERS or isinstance(x, int):
         return f'<Integer value="{int(x)}"/>'
     return f'<Real value="{float(x)!r}"/>'
 

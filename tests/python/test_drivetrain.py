@@ -215,3 +215,31 @@ def test_a_second_master_agrees_within_the_coupling_difference(fmus, step_study)
         if h == 1e-3:
             assert d["gear.F_sp1"] < 5e-3 * f_rated and d["rotor.omega_r"] < 1e-4, d
         previous = d
+
+
+def test_a_planet_position_error_shares_the_load_as_the_closed_form(fmus, tmp_path):
+    """Any parameter of any FMU can be set in the system (here the gear's e_pos1 by an
+    override, as ``--set gear.e_pos1=5e-5`` does): in steady 12 m/s wind, a planet
+    pin 50 um ahead carries more by 2 k_eq (p1 - p_mean), p = e_pos cos(alpha), so
+    K_gamma,sp = 1 + 2 k_eq (2/3) e cos(alpha) / F, F = T_c / (2 N r_bc)
+    (docs/LOAD_SHARING.md); the mean over the last 10 s within 2 %."""
+    from drivetrain.system import check_overrides
+    e = 5e-5
+    scenario = Scenario(wind="steady", v_mean=12.0, stop=20.0,
+                        overrides=check_overrides([("gear", "e_pos1", str(e))]))
+    r, _ = run(tmp_path, scenario)
+    md = read_model_description(str(fmu_paths()["PlanetaryGear"]))
+    start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None
+             and v.type == "Real"}
+    k_sp, k_rp = start["k_sp"], start["ki"] * start["k_sp"]
+    k_eq = k_sp * k_rp / (k_sp + k_rp)
+    alpha, module = start["pressure_angle"], start["module"]
+    r_bc = module * (21 + 39) / 2 * np.cos(alpha)
+    last = r["time"] > 10.0
+    force = r["gear.T_c"][last].mean() / (2 * 3 * r_bc)
+    expected = 1 + 2 * k_eq * (2 / 3) * e * np.cos(alpha) / force
+    measured = r["gear.K_gamma_sp"][last].mean()
+    print(f"\nK_gamma,sp with e_pos1 = 50 um: {measured:.4f}, closed form {expected:.4f}")
+    assert abs(measured / expected - 1) < 0.02, (measured, expected)
+    with pytest.raises(ValueError, match="no parameter or input 'e_pos9'"):
+        check_overrides([("gear", "e_pos9", "1")])
