@@ -71,6 +71,7 @@ def main(argv=None):
             if system.exists():
                 shutil.rmtree(system)
             shutil.move(tmp, system)
+            system.chmod(0o755)  # mkdtemp's is 0700
             Path(tmp).mkdir()  # for the context manager's clean-up
         write_csv(out / "drivetrain.csv", run, a.output_interval, scenario.step)
         title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} ms): "

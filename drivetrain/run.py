@@ -1,8 +1,18 @@
 """Running the system: OSP libcosim through libcosimpy
 (``CosimExecution.from_osp_config_file``), every recorded variable sampled at every
-communication point by a time-series observer."""
+communication point by a time-series observer.
 
+libcosim's fixed-step algorithm steps the slaves on a pool of worker threads, one per
+CPU. The five FMUs take 1 to 6 us per step each, less than handing a step to another
+core costs: on the 2-core development machine 60 s of the default scenario took
+5.6 s on both cores and 2.0-2.5 s with the process on one (real-time factor 10
+against 24-30). So the run pins the process to one CPU while libcosim runs (and
+restores its affinity afterwards); the results are the same, as every slave's step
+depends only on the values of the last communication point."""
+
+import os
 import time
+from contextlib import contextmanager
 
 import numpy as np
 from libcosimpy.CosimEnums import CosimVariableType
@@ -24,6 +34,20 @@ RECORDED = {
 }
 
 
+@contextmanager
+def one_cpu():
+    """The process on one CPU of those it may use, while the block runs."""
+    if not hasattr(os, "sched_getaffinity"):
+        yield
+        return
+    allowed = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(allowed)})
+    try:
+        yield
+    finally:
+        os.sched_setaffinity(0, allowed)
+
+
 def run_libcosim(system_dir, stop, step, recorded=None):
     """Runs the system in ``system_dir`` to ``stop`` with communication step ``step``.
 
@@ -31,6 +55,11 @@ def run_libcosim(system_dir, stop, step, recorded=None):
     simulation alone). ``step`` must be the structure's BaseStepSize."""
     recorded = RECORDED if recorded is None else recorded
     log_output_level(CosimLogLevel.WARNING)
+    with one_cpu():
+        return _run(system_dir, stop, step, recorded)
+
+
+def _run(system_dir, stop, step, recorded):
     execution = CosimExecution.from_osp_config_file(osp_path=str(system_dir))
     steps = int(round(stop / step))
     series = CosimObserver.create_time_series(buffer_size=steps + 16)
