@@ -5,65 +5,20 @@
 //! declared range, or inconsistent with each other, are refused with the
 //! parameter's name.
 
-use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 
-use companion_controller::fmu::exports::*;
+use companion_controller::fmu::exports::{self, *};
 use companion_controller::fmu::{vr, ControllerValues, GUID};
 use companion_controller::{Controller, ControllerOutputs, Region};
 use fmi2_export::abi::*;
 
-unsafe extern "C" fn log(
-    _env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _format: fmi2String,
-    message: *const c_char,
-) {
-    let text = unsafe { CStr::from_ptr(message) }.to_string_lossy();
-    eprintln!("Controller: {text}");
-    MESSAGES.with(|m| m.borrow_mut().push(text.into_owned()));
-}
+#[path = "../../support/fmu_driver.rs"]
+mod fmu_driver;
 
-thread_local! {
-    static MESSAGES: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
-}
+use fmu_driver::{clear_messages, deserialize, enter_initialization, now, said, serialize, start};
 
 fn instantiate() -> fmi2Component {
-    type Plain = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    let plain: Plain = log;
-    // SAFETY: the FMU logs with the format "%s" and one string argument, for which
-    // the non-variadic function is ABI-compatible on x86-64 System V.
-    let logger: fmi2CallbackLogger = unsafe { std::mem::transmute(plain) };
-    let callbacks = Box::leak(Box::new(fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    }));
-    let guid = CString::new(GUID).unwrap();
-    let c = unsafe {
-        fmi2Instantiate(
-            c"controller".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            callbacks,
-            fmi2False,
-            fmi2False,
-        )
-    };
-    assert!(!c.is_null());
-    c
+    fmu_driver::instantiate(c"controller", "Controller", GUID, fmi2False)
 }
 
 /// The four outputs (T_cmd, pitch_cmd, omega_filt, region) as bits.
@@ -84,27 +39,6 @@ fn outputs(c: fmi2Component) -> [u64; 4] {
 
 fn model_outputs(o: ControllerOutputs) -> [u64; 4] {
     [o.torque, o.pitch, o.filtered_speed, o.region.number()].map(f64::to_bits)
-}
-
-/// The instance's time (fmi2LastSuccessfulTime).
-fn now(c: fmi2Component) -> f64 {
-    let mut t = f64::NAN;
-    assert_eq!(
-        unsafe { fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t) },
-        fmi2OK
-    );
-    t
-}
-
-fn start(c: fmi2Component) {
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
-    }
 }
 
 /// One communication step of `h` with the measured speed `speed`; returns the step
@@ -175,18 +109,8 @@ fn a_saved_or_serialized_state_continues_identically() {
         k += 1;
     }
     let t0 = now(c);
-    let mut state: fmi2FMUstate = ptr::null_mut();
-    let mut size = 0;
-    let mut bytes;
-    unsafe {
-        assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2OK);
-        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), fmi2OK);
-        bytes = vec![0u8; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), size),
-            fmi2OK
-        );
-    }
+    let (mut state, mut bytes) = serialize(c);
+    let size = bytes.len();
     // The continuation through region 3 (pitch control active).
     let run = |c: fmi2Component| {
         let mut trace = Vec::new();
@@ -203,22 +127,15 @@ fn a_saved_or_serialized_state_continues_identically() {
     assert_eq!(run(c), original);
     // The serialized state in a new instance started with other parameters.
     let other = instantiate();
+    enter_initialization(other);
     unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(other, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(other), fmi2OK);
         assert_eq!(
             fmi2SetReal(other, &vr::real::PITCH_RATE_MAX, 1, &0.05),
             fmi2OK
         );
         assert_eq!(fmi2ExitInitializationMode(other), fmi2OK);
         let mut copy: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(
-            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut copy),
-            fmi2OK
-        );
+        assert_eq!(deserialize(other, &bytes, &mut copy), fmi2OK);
         assert_eq!(fmi2SetFMUstate(other, copy), fmi2OK);
         assert_eq!(fmi2FreeFMUstate(other, &mut copy), fmi2OK);
     }
@@ -228,10 +145,7 @@ fn a_saved_or_serialized_state_continues_identically() {
         // A mutated state is refused (checksum).
         bytes[size - 1] ^= 1;
         let mut broken: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(
-            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut broken),
-            fmi2Error
-        );
+        assert_eq!(deserialize(other, &bytes, &mut broken), fmi2Error);
         assert_eq!(fmi2FreeFMUstate(c, &mut state), fmi2OK);
         fmi2FreeInstance(c);
         fmi2FreeInstance(other);
@@ -241,14 +155,9 @@ fn a_saved_or_serialized_state_continues_identically() {
 #[test]
 fn parameters_outside_their_ranges_or_inconsistent_are_refused_by_name() {
     let c = instantiate();
-    let said = |name: &str| MESSAGES.with(|m| m.borrow().iter().any(|s| s.contains(name)));
+    enter_initialization(c);
     unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        MESSAGES.with(|m| m.borrow_mut().clear());
+        clear_messages();
         // pitch_rate_max declares [0.0001, 1]: refused at once, the value kept.
         assert_eq!(
             fmi2SetReal(c, &vr::real::PITCH_RATE_MAX, 1, &2.0),
@@ -269,7 +178,7 @@ fn parameters_outside_their_ranges_or_inconsistent_are_refused_by_name() {
         assert!(said("constant_torque_region3"));
         // In range, but region 2 starting below cut-in: refused when initialisation
         // ends, and corrected.
-        MESSAGES.with(|m| m.borrow_mut().clear());
+        clear_messages();
         assert_eq!(fmi2SetReal(c, &vr::real::REGION2_SPEED, 1, &50.0), fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
         assert!(said("region2_speed"));

@@ -5,65 +5,20 @@
 //! state continue identically; a parameter outside its declared range is refused with
 //! its name and the old value kept.
 
-use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 
-use companion_rotor::fmu::exports::*;
+use companion_rotor::fmu::exports::{self, *};
 use companion_rotor::fmu::{vr, RotorValues, GUID};
 use companion_rotor::{Rotor, RotorInputs, RotorOutputs};
 use fmi2_export::abi::*;
 
-unsafe extern "C" fn log(
-    _env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _format: fmi2String,
-    message: *const c_char,
-) {
-    let text = unsafe { CStr::from_ptr(message) }.to_string_lossy();
-    eprintln!("Rotor: {text}");
-    MESSAGES.with(|m| m.borrow_mut().push(text.into_owned()));
-}
+#[path = "../../support/fmu_driver.rs"]
+mod fmu_driver;
 
-thread_local! {
-    static MESSAGES: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
-}
+use fmu_driver::{clear_messages, deserialize, enter_initialization, now, said, serialize, start};
 
 fn instantiate() -> fmi2Component {
-    type Plain = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    let plain: Plain = log;
-    // SAFETY: the FMU logs with the format "%s" and one string argument, for which
-    // the non-variadic function is ABI-compatible on x86-64 System V.
-    let logger: fmi2CallbackLogger = unsafe { std::mem::transmute(plain) };
-    let callbacks = Box::leak(Box::new(fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    }));
-    let guid = CString::new(GUID).unwrap();
-    let c = unsafe {
-        fmi2Instantiate(
-            c"rotor".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            callbacks,
-            fmi2False,
-            fmi2False,
-        )
-    };
-    assert!(!c.is_null());
-    c
+    fmu_driver::instantiate(c"rotor", "Rotor", GUID, fmi2False)
 }
 
 const OUTPUTS: [u32; 8] = [
@@ -109,27 +64,6 @@ fn omega(c: fmi2Component) -> f64 {
         fmi2OK
     );
     w
-}
-
-/// The instance's time (fmi2LastSuccessfulTime).
-fn now(c: fmi2Component) -> f64 {
-    let mut t = f64::NAN;
-    assert_eq!(
-        unsafe { fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t) },
-        fmi2OK
-    );
-    t
-}
-
-fn start(c: fmi2Component) {
-    unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
-    }
 }
 
 fn set_inputs(c: fmi2Component, u: RotorInputs) {
@@ -206,18 +140,8 @@ fn a_saved_or_serialized_state_continues_identically() {
     }
     let t0 = now(c);
     let at_save = outputs(c);
-    let mut state: fmi2FMUstate = ptr::null_mut();
-    let mut size = 0;
-    let mut bytes;
-    unsafe {
-        assert_eq!(fmi2GetFMUstate(c, &mut state), fmi2OK);
-        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), fmi2OK);
-        bytes = vec![0u8; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), size),
-            fmi2OK
-        );
-    }
+    let (mut state, mut bytes) = serialize(c);
+    let size = bytes.len();
     let run = |c: fmi2Component| {
         let mut trace = Vec::new();
         for j in 0..3000 {
@@ -234,20 +158,13 @@ fn a_saved_or_serialized_state_continues_identically() {
     assert_eq!(run(c), original);
     // The serialized state in a new instance started with another inertia and wind.
     let other = instantiate();
+    enter_initialization(other);
     unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(other, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(other), fmi2OK);
         assert_eq!(fmi2SetReal(other, &vr::real::J_ROTOR, 1, &1.0e6), fmi2OK);
         assert_eq!(fmi2SetReal(other, &vr::real::V_WIND, 1, &5.0), fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(other), fmi2OK);
         let mut copy: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(
-            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut copy),
-            fmi2OK
-        );
+        assert_eq!(deserialize(other, &bytes, &mut copy), fmi2OK);
         assert_eq!(fmi2SetFMUstate(other, copy), fmi2OK);
         assert_eq!(fmi2FreeFMUstate(other, &mut copy), fmi2OK);
     }
@@ -258,10 +175,7 @@ fn a_saved_or_serialized_state_continues_identically() {
         // A mutated state is refused (checksum).
         bytes[size - 1] ^= 1;
         let mut broken: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(
-            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut broken),
-            fmi2Error
-        );
+        assert_eq!(deserialize(other, &bytes, &mut broken), fmi2Error);
         assert_eq!(fmi2FreeFMUstate(c, &mut state), fmi2OK);
         fmi2FreeInstance(c);
         fmi2FreeInstance(other);
@@ -271,15 +185,10 @@ fn a_saved_or_serialized_state_continues_identically() {
 #[test]
 fn parameters_outside_their_ranges_are_refused_by_name() {
     let c = instantiate();
-    let said = |name: &str| MESSAGES.with(|m| m.borrow().iter().any(|s| s.contains(name)));
     let defaults = RotorValues::default().params;
+    enter_initialization(c);
     unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        MESSAGES.with(|m| m.borrow_mut().clear());
+        clear_messages();
         // J_rotor declares [1, 1e9]: refused at once, the value kept.
         assert_eq!(fmi2SetReal(c, &vr::real::J_ROTOR, 1, &0.5), fmi2Error);
         assert!(said("J_rotor"));
@@ -296,7 +205,7 @@ fn parameters_outside_their_ranges_are_refused_by_name() {
         );
         assert_eq!(aero, 1);
         // substeps declares [1, 10000].
-        MESSAGES.with(|m| m.borrow_mut().clear());
+        clear_messages();
         assert_eq!(fmi2SetInteger(c, &vr::integer::SUBSTEPS, 1, &0), fmi2Error);
         assert!(said("substeps"));
         assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);

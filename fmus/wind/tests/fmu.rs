@@ -4,65 +4,20 @@
 //! serialized FMU state is restored; parameters outside their declared range, or
 //! inconsistent with each other, are refused with the parameter's name.
 
-use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 
-use companion_wind::fmu::exports::*;
+use companion_wind::fmu::exports::{self, *};
 use companion_wind::fmu::{vr, GUID};
 use companion_wind::{WindField, WindParams};
 use fmi2_export::abi::*;
 
-unsafe extern "C" fn log(
-    _env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _format: fmi2String,
-    message: *const c_char,
-) {
-    let text = unsafe { CStr::from_ptr(message) }.to_string_lossy();
-    eprintln!("Wind: {text}");
-    MESSAGES.with(|m| m.borrow_mut().push(text.into_owned()));
-}
+#[path = "../../support/fmu_driver.rs"]
+mod fmu_driver;
 
-thread_local! {
-    static MESSAGES: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
-}
+use fmu_driver::{clear_messages, deserialize, enter_initialization, now, said, serialize};
 
 fn instantiate() -> fmi2Component {
-    type Plain = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    let plain: Plain = log;
-    // SAFETY: the FMU logs with the format "%s" and one string argument, for which
-    // the non-variadic function is ABI-compatible on x86-64 System V.
-    let logger: fmi2CallbackLogger = unsafe { std::mem::transmute(plain) };
-    let callbacks = Box::leak(Box::new(fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    }));
-    let guid = CString::new(GUID).unwrap();
-    let c = unsafe {
-        fmi2Instantiate(
-            c"wind".as_ptr(),
-            fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            callbacks,
-            fmi2False,
-            fmi2True,
-        )
-    };
-    assert!(!c.is_null());
-    c
+    fmu_driver::instantiate(c"wind", "Wind", GUID, fmi2True)
 }
 
 fn v(c: fmi2Component) -> f64 {
@@ -71,24 +26,9 @@ fn v(c: fmi2Component) -> f64 {
     x
 }
 
-/// The instance's time (fmi2LastSuccessfulTime: the steps summed without rounding,
-/// then rounded once).
-fn now(c: fmi2Component) -> f64 {
-    let mut t = f64::NAN;
-    assert_eq!(
-        unsafe { fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t) },
-        fmi2OK
-    );
-    t
-}
-
 fn start(c: fmi2Component, seed: i32) {
+    enter_initialization(c);
     unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
         assert_eq!(fmi2SetInteger(c, &vr::integer::SEED, 1, &seed), fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
     }
@@ -134,26 +74,13 @@ fn the_output_is_the_pure_wind_field_for_any_step_pattern_and_after_a_restore() 
     }
     assert!(compared > 3000);
     // A serialized state restored in a new instance continues identically.
-    let mut state: fmi2FMUstate = ptr::null_mut();
-    let mut size = 0;
-    let mut bytes;
-    unsafe {
-        assert_eq!(fmi2GetFMUstate(fine, &mut state), fmi2OK);
-        assert_eq!(fmi2SerializedFMUstateSize(fine, state, &mut size), fmi2OK);
-        bytes = vec![0u8; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(fine, state, bytes.as_mut_ptr().cast(), size),
-            fmi2OK
-        );
-    }
+    let (_, mut bytes) = serialize(fine);
+    let size = bytes.len();
     let other = instantiate();
     start(other, 1);
     unsafe {
         let mut copy: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(
-            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut copy),
-            fmi2OK
-        );
+        assert_eq!(deserialize(other, &bytes, &mut copy), fmi2OK);
         assert_eq!(fmi2SetFMUstate(other, copy), fmi2OK);
         for _ in 0..100 {
             assert_eq!(fmi2DoStep(fine, t_fine, 0.01, fmi2True), fmi2OK);
@@ -164,10 +91,7 @@ fn the_output_is_the_pure_wind_field_for_any_step_pattern_and_after_a_restore() 
         // A mutated state is refused (checksum).
         bytes[size - 1] ^= 1;
         let mut broken: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(
-            fmi2DeSerializeFMUstate(other, bytes.as_ptr().cast(), size, &mut broken),
-            fmi2Error
-        );
+        assert_eq!(deserialize(other, &bytes, &mut broken), fmi2Error);
         for c in [fine, mixed, other] {
             fmi2FreeInstance(c);
         }
@@ -177,23 +101,19 @@ fn the_output_is_the_pure_wind_field_for_any_step_pattern_and_after_a_restore() 
 #[test]
 fn parameters_outside_their_ranges_or_inconsistent_are_refused_by_name() {
     let c = instantiate();
+    enter_initialization(c);
     unsafe {
-        assert_eq!(
-            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
-            fmi2OK
-        );
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        MESSAGES.with(|m| m.borrow_mut().clear());
+        clear_messages();
         // I_ref declares [0, 0.5]: refused at once.
         assert_eq!(fmi2SetReal(c, &vr::real::I_REF, 1, &0.9), fmi2Error);
-        assert!(MESSAGES.with(|m| m.borrow().iter().any(|s| s.contains("I_ref"))));
+        assert!(said("I_ref"));
         // A mode code outside [0, 2].
         assert_eq!(fmi2SetInteger(c, &vr::integer::MODE, 1, &3), fmi2Error);
         // In range, but not an even number of grid points per segment: refused when
         // initialisation ends, and corrected.
         assert_eq!(fmi2SetReal(c, &vr::real::GRID_STEP, 1, &0.7), fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
-        assert!(MESSAGES.with(|m| m.borrow().iter().any(|s| s.contains("grid_step"))));
+        assert!(said("grid_step"));
         assert_eq!(fmi2SetReal(c, &vr::real::GRID_STEP, 1, &0.1), fmi2OK);
         // Steady mode: the output is the mean, σ = 0.
         assert_eq!(fmi2SetInteger(c, &vr::integer::MODE, 1, &0), fmi2OK);
