@@ -13,12 +13,15 @@
 //! `cdylib`, writes the documentation page ([`documentation`]: a description
 //! paragraph and the variable tables) and writes the archive to a temporary file
 //! renamed on success, so that a failure never destroys an existing `.fmu`.
+//!
+//! [`main_with`] is the whole `main` of such a tool.
 
 pub mod html;
 
 use std::fs::{self, File};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
@@ -187,6 +190,28 @@ pub fn write_fmu(dir: &Path, fmu: &FmuFiles<'_>) -> Result<PathBuf, Error> {
     let path = cdylib(fmu.library)?;
     let binary = fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     write_fmu_with_binary(dir, fmu, &binary)
+}
+
+/// The `main` of the packaging tool `tool` of `fmu` (`tool [DIR]`): packages it with
+/// [`write_fmu`] in the directory of the first argument, by default `<target>/fmu`
+/// ([`target_dir`]), and prints `wrote PATH (GUID ...)`; on failure prints the error
+/// after `tool: ` to stderr and returns [`ExitCode::FAILURE`].
+pub fn main_with(tool: &str, fmu: &FmuFiles<'_>) -> ExitCode {
+    let written = match std::env::args_os().nth(1) {
+        Some(d) => Ok(PathBuf::from(d)),
+        None => target_dir().map(|t| t.join("fmu")),
+    }
+    .and_then(|dir| write_fmu(&dir, fmu));
+    match written {
+        Ok(path) => {
+            println!("wrote {} (GUID {})", path.display(), fmu.guid);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{tool}: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
 
 /// Packages `fmu` with the shared library `binary` as `dir/<model_identifier>.fmu`

@@ -4,10 +4,9 @@
 //! cdylib, which `cargo build -p companion-controller` builds beside this executable;
 //! a `cargo run` of this binary alone builds the library as an rlib only) and a
 //! documentation page with the variable tables, with
-//! `fmi2_export::package::write_fmu` (the archive is written to a temporary file and
+//! `fmi2_export::package::main_with` (the archive is written to a temporary file and
 //! renamed, so a failure leaves an existing `.fmu` untouched).
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use companion_controller::fmu::{
@@ -24,13 +23,9 @@ const DESCRIPTION: &str = "Generator-torque and gain-scheduled collective-pitch 
     sampled: it reads <code>omega_gen</code> at the start of each communication step \
     and holds the commands it computes from it until the next step.";
 
-fn run() -> Result<PathBuf, package::Error> {
-    let dir = match std::env::args_os().nth(1) {
-        Some(d) => PathBuf::from(d),
-        None => package::target_dir()?.join("fmu"),
-    };
-    package::write_fmu(
-        &dir,
+fn main() -> ExitCode {
+    package::main_with(
+        env!("CARGO_BIN_NAME"),
         &FmuFiles {
             model_identifier: MODEL_IDENTIFIER,
             model_version: MODEL_VERSION,
@@ -41,17 +36,4 @@ fn run() -> Result<PathBuf, package::Error> {
             description_html: DESCRIPTION,
         },
     )
-}
-
-fn main() -> ExitCode {
-    match run() {
-        Ok(path) => {
-            println!("wrote {} (GUID {GUID})", path.display());
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("controller-fmu: {e}");
-            ExitCode::FAILURE
-        }
-    }
 }

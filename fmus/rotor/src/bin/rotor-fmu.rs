@@ -4,10 +4,9 @@
 //! cdylib, which `cargo build -p companion-rotor` builds beside this executable;
 //! a `cargo run` of this binary alone builds the library as an rlib only) and a
 //! documentation page with the variable tables, with
-//! `fmi2_export::package::write_fmu` (the archive is written to a temporary file and
+//! `fmi2_export::package::main_with` (the archive is written to a temporary file and
 //! renamed, so a failure leaves an existing `.fmu` untouched).
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use companion_rotor::fmu::{GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES};
@@ -22,13 +21,9 @@ const DESCRIPTION: &str = "Wind-turbine rotor of the WindPACT 1.5 MW turbine \
     inputs held over each communication step; the rotor speed <code>omega_r</code> \
     goes to the gear model.";
 
-fn run() -> Result<PathBuf, package::Error> {
-    let dir = match std::env::args_os().nth(1) {
-        Some(d) => PathBuf::from(d),
-        None => package::target_dir()?.join("fmu"),
-    };
-    package::write_fmu(
-        &dir,
+fn main() -> ExitCode {
+    package::main_with(
+        env!("CARGO_BIN_NAME"),
         &FmuFiles {
             model_identifier: MODEL_IDENTIFIER,
             model_version: MODEL_VERSION,
@@ -39,17 +34,4 @@ fn run() -> Result<PathBuf, package::Error> {
             description_html: DESCRIPTION,
         },
     )
-}
-
-fn main() -> ExitCode {
-    match run() {
-        Ok(path) => {
-            println!("wrote {} (GUID {GUID})", path.display());
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("rotor-fmu: {e}");
-            ExitCode::FAILURE
-        }
-    }
 }

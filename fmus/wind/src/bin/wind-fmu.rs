@@ -3,11 +3,10 @@
 //! description, the binary `binaries/linux64/Wind.so` (this crate's cdylib, which
 //! `cargo build -p companion-wind` builds beside this executable; a `cargo run` of
 //! this binary alone builds the library as an rlib only) and a documentation page
-//! with the variable tables, with `fmi2_export::package::write_fmu` (the archive is
+//! with the variable tables, with `fmi2_export::package::main_with` (the archive is
 //! written to a temporary file and renamed, so a failure leaves an existing `.fmu`
 //! untouched).
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use companion_wind::fmu::{GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES};
@@ -19,13 +18,9 @@ const DESCRIPTION: &str = "Hub-height longitudinal wind: 10-minute means from a 
     an inverse FFT from a ChaCha20 stream chosen by the seed and the segment: a pure \
     function of the parameters and the time, independent of the communication step.";
 
-fn run() -> Result<PathBuf, package::Error> {
-    let dir = match std::env::args_os().nth(1) {
-        Some(d) => PathBuf::from(d),
-        None => package::target_dir()?.join("fmu"),
-    };
-    package::write_fmu(
-        &dir,
+fn main() -> ExitCode {
+    package::main_with(
+        env!("CARGO_BIN_NAME"),
         &FmuFiles {
             model_identifier: MODEL_IDENTIFIER,
             model_version: MODEL_VERSION,
@@ -36,17 +31,4 @@ fn run() -> Result<PathBuf, package::Error> {
             description_html: DESCRIPTION,
         },
     )
-}
-
-fn main() -> ExitCode {
-    match run() {
-        Ok(path) => {
-            println!("wrote {} (GUID {GUID})", path.display());
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("wind-fmu: {e}");
-            ExitCode::FAILURE
-        }
-    }
 }
