@@ -99,13 +99,13 @@ def worker_processes(parent):
     return workers
 
 
-def wait_for(predicate, timeout=120.0):
+def wait_for(predicate, timeout=120.0, interval=0.05):
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         value = predicate()
         if value:
             return value
-        time.sleep(0.05)
+        time.sleep(interval)
     raise TimeoutError
 
 
@@ -115,10 +115,15 @@ def test_killed_worker_is_replaced_and_the_tables_are_unchanged(reference, tmp_p
     killed = tmp_path / "killed-worker"
     process = subprocess.Popen(command(study, killed, fmu_path, 2), cwd=ROOT,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    # Mid-study: one task has finished, the two workers are busy with the next.
+    # Mid-study: one task has finished, the two workers are busy with the next. The
+    # workers are looked up before (a lookup after the first result took long enough
+    # on a fast machine for the whole study to end first), and the result is polled
+    # every 10 ms, so the kill lands within about 10 ms of the first result.
+    workers = wait_for(lambda: len(w := worker_processes(process.pid)) >= 2 and w)
     task_dir = killed / "tasks"
-    wait_for(lambda: task_dir.is_dir() and len(list(task_dir.glob("v*.pkl"))) >= 1)
-    victim = worker_processes(process.pid)[0]
+    wait_for(lambda: task_dir.is_dir() and len(list(task_dir.glob("v*.pkl"))) >= 1,
+             interval=0.01)
+    victim = workers[0]
     victim.send_signal(signal.SIGKILL)
     assert len(list(task_dir.glob("v*.pkl"))) < 4, "killed before the study ended"
     stdout, stderr = process.communicate(timeout=300)
