@@ -64,19 +64,23 @@ def main(argv=None):
             raise ValueError(f"output-interval = {a.output_interval}: allowed > 0")
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=out) as tmp:
-            write_system(tmp, scenario)
-            run, wall = run_libcosim(tmp, scenario.stop, scenario.step)
-            system = out / "system"
-            if system.exists():
-                shutil.rmtree(system)
-            shutil.move(tmp, system)
-            system.chmod(0o755)  # mkdtemp's is 0700
-            Path(tmp).mkdir()  # for the context manager's clean-up
-        write_csv(out / "drivetrain.csv", run, a.output_interval, scenario.step)
-        title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} ms): "
-                 f"{scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed {scenario.seed}")
-        write_png(out / "drivetrain.png", run, title)
+        # The new system replaces the old one only when the run and its files are done.
+        fresh = Path(tempfile.mkdtemp(prefix=".system-", dir=out))
+        try:
+            write_system(fresh, scenario)
+            run, wall = run_libcosim(fresh, scenario.stop, scenario.step)
+            write_csv(out / "drivetrain.csv", run, a.output_interval, scenario.step)
+            title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} ms): "
+                     f"{scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed {scenario.seed}")
+            write_png(out / "drivetrain.png", run, title)
+        except BaseException:
+            shutil.rmtree(fresh, ignore_errors=True)
+            raise
+        fresh.chmod(0o755)  # mkdtemp's is 0700
+        system = out / "system"
+        if system.exists():
+            shutil.rmtree(system)
+        fresh.rename(system)
     except (ValueError, FileNotFoundError, RuntimeError, KeyError) as e:
         print(f"drivetrain: {e}", file=sys.stderr)
         return 1

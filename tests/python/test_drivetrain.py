@@ -13,7 +13,7 @@ from lxml import etree
 from drivetrain.gauss_seidel import run_gauss_seidel
 from drivetrain.run import RECORDED, run_libcosim
 from drivetrain.system import (OSP_METADATA, Scenario, fmu_paths, initial_values,
-                               operating_point, structure, write_system)
+                               operating_point, write_system)
 
 
 @pytest.fixture(scope="module")
@@ -21,18 +21,9 @@ def fmus(drivetrain_fmus):
     return drivetrain_fmus
 
 
-def run(tmp_path, scenario, values=None):
-    """``scenario`` under libcosim, with initial values changed by ``values``."""
+def run(tmp_path, scenario):
+    """``scenario`` under libcosim."""
     write_system(tmp_path, scenario)
-    if values:
-        text = structure(scenario)
-        root = etree.fromstring(text.encode())
-        ns = {"o": root.nsmap[None]}
-        for (instance, name), x in values.items():
-            node = root.find(f".//o:Simulator[@name='{instance}']//o:InitialValue"
-                             f"[@variable='{name}']/o:Real", ns)
-            node.set("value", repr(float(x)))
-        (tmp_path / "OspSystemStructure.xml").write_bytes(etree.tostring(root))
     return run_libcosim(tmp_path, scenario.stop, scenario.step)
 
 
@@ -72,9 +63,8 @@ def test_steady_wind_settles_at_the_static_operating_point(fmus, tmp_path, wind)
     and 1 degree off the pitch, the loop settles within 1 % of the static design
     values of crates/turbine-steady: rotor speed, generator torque, electrical power,
     the main-shaft torque, and in region 3 the pitch angle the Cp surface predicts."""
-    scenario = Scenario(wind="steady", v_mean=wind, stop=60.0)
     op = operating_point(wind)
-    start = initial_values(scenario)
+    start = initial_values(Scenario(wind="steady", v_mean=wind))
     slow = {(i, n): 0.97 * start[i][n] for i, n in [
         ("rotor", "omega_start"), ("gear", "omega_in"), ("gear", "omega_rotor"),
         ("generator", "omega_gen"), ("controller", "speed_start"),
@@ -82,7 +72,9 @@ def test_steady_wind_settles_at_the_static_operating_point(fmus, tmp_path, wind)
     if op["region"] == "Three":
         slow[("controller", "pitch_start")] = op["pitch"] + np.radians(1.0)
         slow[("rotor", "pitch")] = op["pitch"] + np.radians(1.0)
-    r, _ = run(tmp_path, scenario, slow)
+    scenario = Scenario(wind="steady", v_mean=wind, stop=60.0,
+                        overrides=tuple((i, n, x) for (i, n), x in slow.items()))
+    r, _ = run(tmp_path, scenario)
     last = r["time"] > scenario.stop - 10.0
     mean = {k: v[last].mean() for k, v in r.items()}
     checks = [("rotor.omega_r", op["rotor_speed"]),

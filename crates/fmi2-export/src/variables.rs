@@ -269,6 +269,20 @@ pub fn check_declared_range(variable: &VariableInfo, value: f64) -> Result<(), V
 /// The variable of `variables` accessed by the `access` functions (Real, Integer,
 /// Boolean or String; Integer also reaches Enumerations) with value reference
 /// `value_reference`.
+/// The name of the parameter with value reference `vr` of type `t` in `variables`
+/// (`None` if there is none of that causality): the map of a model whose parameters
+/// are read and written by name.
+pub fn parameter_name(
+    variables: &'static [VariableInfo],
+    vr: u32,
+    t: VariableType,
+) -> Option<&'static str> {
+    variables
+        .iter()
+        .find(|v| v.value_reference == vr && v.var_type == t && v.causality == Causality::Parameter)
+        .map(|v| v.name)
+}
+
 pub fn lookup(
     variables: &'static [VariableInfo],
     access: VariableType,

@@ -11,7 +11,7 @@
 
 use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::values::apply_start_values;
-use fmi2_export::variables::VariableErrorKind;
+use fmi2_export::variables::{parameter_name, VariableErrorKind};
 use fmi2_export::{Fmi2Model, SavedTimes, StepResult, ValueStore};
 
 use crate::model::{Controller, ControllerOutputs, ControllerParams, ControllerState, Region};
@@ -62,14 +62,6 @@ impl Default for ControllerValues {
     }
 }
 
-/// The FMU name of the parameter with value reference `vr` of type `t`.
-fn name_of(vr: u32, t: VariableType) -> Option<&'static str> {
-    VARIABLES
-        .iter()
-        .find(|v| v.value_reference == vr && v.var_type == t && v.causality == Causality::Parameter)
-        .map(|v| v.name)
-}
-
 impl ValueStore for ControllerValues {
     fn variables() -> &'static [VariableInfo] {
         VARIABLES
@@ -78,25 +70,26 @@ impl ValueStore for ControllerValues {
         if vr == vr::real::OMEGA_GEN {
             return Some(self.omega_gen);
         }
-        self.params.get(name_of(vr, VariableType::Real)?)
+        self.params
+            .get(parameter_name(VARIABLES, vr, VariableType::Real)?)
     }
     fn store_real(&mut self, vr: u32, value: f64) -> Result<(), VariableErrorKind> {
         if vr == vr::real::OMEGA_GEN {
             self.omega_gen = value;
             return Ok(());
         }
-        match name_of(vr, VariableType::Real) {
+        match parameter_name(VARIABLES, vr, VariableType::Real) {
             Some(name) if self.params.set(name, value) => Ok(()),
             _ => Err(VariableErrorKind::NotMapped),
         }
     }
     fn integer(&self, vr: u32) -> Option<i32> {
         self.params
-            .get(name_of(vr, VariableType::Integer)?)
+            .get(parameter_name(VARIABLES, vr, VariableType::Integer)?)
             .map(|x| x as i32)
     }
     fn store_integer(&mut self, vr: u32, value: i32) -> Result<(), VariableErrorKind> {
-        match name_of(vr, VariableType::Integer) {
+        match parameter_name(VARIABLES, vr, VariableType::Integer) {
             Some(name) if self.params.set(name, f64::from(value)) => Ok(()),
             _ => Err(VariableErrorKind::NotMapped),
         }

@@ -12,7 +12,7 @@
 
 use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::values::apply_start_values;
-use fmi2_export::variables::VariableErrorKind;
+use fmi2_export::variables::{parameter_name, VariableErrorKind};
 use fmi2_export::{Fmi2Model, SavedTimes, StepResult, ValueStore};
 
 use crate::model::{Generator, GeneratorInputs, GeneratorOutputs, GeneratorParams, GeneratorState};
@@ -41,14 +41,6 @@ impl Default for GeneratorValues {
     }
 }
 
-/// The FMU name of the parameter with value reference `vr` of type `t`.
-fn name_of(vr: u32, t: VariableType) -> Option<&'static str> {
-    VARIABLES
-        .iter()
-        .find(|v| v.value_reference == vr && v.var_type == t && v.causality == Causality::Parameter)
-        .map(|v| v.name)
-}
-
 impl ValueStore for GeneratorValues {
     fn variables() -> &'static [VariableInfo] {
         VARIABLES
@@ -57,7 +49,9 @@ impl ValueStore for GeneratorValues {
         match vr {
             vr::real::OMEGA_GEN => Some(self.inputs.omega),
             vr::real::T_CMD => Some(self.inputs.torque_command),
-            _ => self.params.get(name_of(vr, VariableType::Real)?),
+            _ => self
+                .params
+                .get(parameter_name(VARIABLES, vr, VariableType::Real)?),
         }
     }
     fn store_real(&mut self, vr: u32, value: f64) -> Result<(), VariableErrorKind> {
@@ -65,7 +59,7 @@ impl ValueStore for GeneratorValues {
             vr::real::OMEGA_GEN => self.inputs.omega = value,
             vr::real::T_CMD => self.inputs.torque_command = value,
             _ => {
-                return match name_of(vr, VariableType::Real) {
+                return match parameter_name(VARIABLES, vr, VariableType::Real) {
                     Some(name) if self.params.set(name, value) => Ok(()),
                     _ => Err(VariableErrorKind::NotMapped),
                 }
@@ -75,11 +69,11 @@ impl ValueStore for GeneratorValues {
     }
     fn integer(&self, vr: u32) -> Option<i32> {
         self.params
-            .get(name_of(vr, VariableType::Integer)?)
+            .get(parameter_name(VARIABLES, vr, VariableType::Integer)?)
             .map(|x| x as i32)
     }
     fn store_integer(&mut self, vr: u32, value: i32) -> Result<(), VariableErrorKind> {
-        match name_of(vr, VariableType::Integer) {
+        match parameter_name(VARIABLES, vr, VariableType::Integer) {
             Some(name) if self.params.set(name, f64::from(value)) => Ok(()),
             _ => Err(VariableErrorKind::NotMapped),
         }
