@@ -75,7 +75,8 @@ pub struct Load {
     source: LoadSource,
     wind: WindField,
     turbine: TurbineCurve,
-    ratio: f64,
+    /// `1/i`: the sun load is `Tc/i`.
+    inverse_ratio: f64,
     t_mean: f64,
     cyclic_amplitude: f64,
     cyclic_frequency: f64,
@@ -95,7 +96,7 @@ impl Load {
                 p.wind_sample_period,
             ),
             turbine: TurbineCurve::new(p),
-            ratio,
+            inverse_ratio: 1.0 / ratio,
             t_mean: p.t_mean,
             cyclic_amplitude: p.cyclic_amplitude,
             cyclic_frequency: p.cyclic_frequency,
@@ -121,7 +122,7 @@ impl Load {
 
     /// The load at time `t` for inputs `u`; `omega_ref` is the coupled source's
     /// reference speed (ignored by the others).
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, t: f64, u: &LoadInputs, omega_ref: f64) -> LoadPoint {
         let curve = &self.turbine;
         let (t_c, omega_c, v) = match self.source {
@@ -157,7 +158,7 @@ impl Load {
         };
         LoadPoint {
             t_c,
-            t_s: t_c / self.ratio,
+            t_s: t_c * self.inverse_ratio,
             omega_c,
             v,
         }

@@ -33,18 +33,24 @@ pub struct TurbineCurve {
     v_cut_out: f64,
     t_rated: f64,
     omega_rated: f64,
+    /// `1/v_rated` and `ω_rated/v_rated`, multiplied by in region 2.
+    inverse_v_rated: f64,
+    speed_slope: f64,
 }
 
 impl TurbineCurve {
     /// The curve of a validated parameter set.
     pub fn new(p: &Params) -> Self {
         let area = std::f64::consts::PI * p.rotor_radius * p.rotor_radius;
+        let v_rated = (2.0 * p.p_rated / (p.rho * area * p.cp)).cbrt();
         TurbineCurve {
             v_cut_in: p.v_cut_in,
-            v_rated: (2.0 * p.p_rated / (p.rho * area * p.cp)).cbrt(),
+            v_rated,
             v_cut_out: p.v_cut_out,
             t_rated: p.p_rated / p.omega_rated,
             omega_rated: p.omega_rated,
+            inverse_v_rated: 1.0 / v_rated,
+            speed_slope: p.omega_rated / v_rated,
         }
     }
 
@@ -64,6 +70,7 @@ impl TurbineCurve {
     /// rated speed, so that a parameter set with `v_rated > v_cut_out` (the turbine
     /// never reaches rated power) still shuts down above the cut-out speed. A NaN
     /// wind speed counts as above cut-out (no load).
+    #[inline]
     pub fn region(&self, v: f64) -> Region {
         if v < self.v_cut_in {
             Region::BelowCutIn
@@ -81,7 +88,7 @@ impl TurbineCurve {
     pub fn torque(&self, v: f64) -> f64 {
         match self.region(v) {
             Region::PartialLoad => {
-                let r = v / self.v_rated;
+                let r = v * self.inverse_v_rated;
                 self.t_rated * r * r
             }
             Region::Rated => self.t_rated,
@@ -93,7 +100,7 @@ impl TurbineCurve {
     #[inline]
     pub fn speed(&self, v: f64) -> f64 {
         match self.region(v) {
-            Region::PartialLoad => self.omega_rated * v / self.v_rated,
+            Region::PartialLoad => self.speed_slope * v,
             Region::Rated => self.omega_rated,
             Region::BelowCutIn | Region::AboveCutOut => 0.0,
         }

@@ -55,7 +55,8 @@ pub struct WindField {
     seed: u64,
     shape_k: f64,
     scale_c: f64,
-    period: f64,
+    /// `1/Δ`, the samples per second.
+    rate: f64,
     /// The last interval used: (j, v_j, v_{j+1}); a transparent cache.
     interval: Cell<(u64, f64, f64)>,
 }
@@ -68,7 +69,7 @@ impl WindField {
             seed,
             shape_k,
             scale_c,
-            period,
+            rate: 1.0 / period,
             interval: Cell::new((0, 0.0, 0.0)),
         };
         field.interval.set((0, field.sample(0), field.sample(1)));
@@ -81,10 +82,10 @@ impl WindField {
     }
 
     /// Wind speed at time `t` [m/s].
-    #[inline]
+    #[inline(always)]
     pub fn speed(&self, t: f64) -> f64 {
         // A NaN time counts as 0; the upper bound keeps `j + 1` in range.
-        let s = t / self.period;
+        let s = t * self.rate;
         let s = if s.is_nan() {
             0.0
         } else {
@@ -96,14 +97,24 @@ impl WindField {
         let frac = s - j as f64;
         let (cached, mut v0, mut v1) = self.interval.get();
         if cached != j {
-            if j == cached + 1 {
-                v0 = v1;
-            } else {
-                v0 = self.sample(j);
-            }
-            v1 = self.sample(j + 1);
-            self.interval.set((j, v0, v1));
+            (v0, v1) = self.enter_interval(j);
         }
         v0 + frac * (v1 - v0)
+    }
+
+    /// The samples at both ends of interval `j`, cached (drawing a sample is
+    /// microseconds of work, once per sample period: kept out of line).
+    #[cold]
+    #[inline(never)]
+    fn enter_interval(&self, j: u64) -> (f64, f64) {
+        let (cached, _, v1) = self.interval.get();
+        let v0 = if j == cached.wrapping_add(1) {
+            v1
+        } else {
+            self.sample(j)
+        };
+        let v1 = self.sample(j + 1);
+        self.interval.set((j, v0, v1));
+        (v0, v1)
     }
 }

@@ -155,9 +155,12 @@ pub struct GearModel {
     /// The rotor angle relative to the nominal motion at time `shaft_epoch` [s].
     shaft_angle: f64,
     shaft_epoch: f64,
-    /// The sun's inertia, with the generator rotor's for the shaft-coupled source
-    /// [kg·m²].
-    sun_inertia: f64,
+    /// Gains of the equations of motion, multiplied instead of divided by in the
+    /// right-hand side: `1/Ic`, `rbs/Js` (`Js` with the generator rotor's inertia for
+    /// the shaft-coupled source) and `rbp²/Jp`.
+    carrier_gain: f64,
+    sun_gain: f64,
+    planet_gain: f64,
 }
 
 impl GearModel {
@@ -175,6 +178,9 @@ impl GearModel {
             params.j_s
         };
         let mut model = GearModel {
+            carrier_gain: 1.0 / derived.i_c,
+            sun_gain: derived.rb_s / sun_inertia,
+            planet_gain: derived.rb_p * derived.rb_p / params.j_p,
             omega_ref: inputs.omega_in,
             position_offset: params.e_pos.map(|e| e * cos_alpha),
             params,
@@ -185,7 +191,6 @@ impl GearModel {
             shaft,
             shaft_angle: 0.0,
             shaft_epoch: 0.0,
-            sun_inertia,
         };
         if let Some(shaft) = &model.shaft {
             model.shaft_angle = shaft.initial_angle(inputs.t_in);
@@ -375,7 +380,6 @@ impl GearModel {
     #[inline]
     pub fn derivatives_at(&self, t: f64, shaft_dt: f64, y: &State) -> State {
         let d = &self.derived;
-        let p = &self.params;
         let r = self.respond(t, shaft_dt, y);
         let y = &y.data.0[0];
         let (mut sum_sp, mut sum_all) = (0.0, 0.0);
@@ -383,18 +387,16 @@ impl GearModel {
             sum_sp += r.f_sp[i];
             sum_all += r.f_sp[i] + r.f_rp[i];
         }
-        let carrier_acc = (r.load.t_c - d.rb_c * sum_all) / d.i_c;
+        let carrier_acc = (r.load.t_c - d.rb_c * sum_all) * self.carrier_gain;
         let mut dy = [0.0; STATES];
         dy[THETA_NOM] = r.load.omega_c;
         dy[THETA_DEV] = y[OMEGA_DEV];
         dy[W_S] = y[DW_S];
         dy[OMEGA_DEV] = carrier_acc;
-        dy[DW_S] =
-            d.rb_s * (d.rb_s * sum_sp - r.load.t_s) / self.sun_inertia - 2.0 * d.rb_c * carrier_acc;
-        let planet_gain = d.rb_p * d.rb_p / p.j_p;
+        dy[DW_S] = self.sun_gain * (d.rb_s * sum_sp - r.load.t_s) - 2.0 * d.rb_c * carrier_acc;
         for i in 0..PLANETS {
             dy[W_P + i] = y[DW_P + i];
-            dy[DW_P + i] = planet_gain * (r.f_rp[i] - r.f_sp[i]) - d.rb_c * carrier_acc;
+            dy[DW_P + i] = self.planet_gain * (r.f_rp[i] - r.f_sp[i]) - d.rb_c * carrier_acc;
         }
         State::from(dy)
     }

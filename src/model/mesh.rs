@@ -85,16 +85,15 @@ impl StiffnessSeries {
     }
 }
 
-/// The backlash function g(x; b).
-#[inline]
+/// The backlash function g(x; b), as `x − clamp(x, −b, b)`: the same values
+/// (`x − b`, exactly `0`, `x + b`), but selects instead of branches, which the
+/// processor would mispredict whenever a mesh enters or leaves its gap (every mesh
+/// period in an impacting regime). A NaN `x` gives NaN.
+#[inline(always)]
 pub fn backlash(x: f64, b: f64) -> f64 {
-    if x > b {
-        x - b
-    } else if x < -b {
-        x + b
-    } else {
-        0.0
-    }
+    let upper = if x > b { b } else { x };
+    let inside = if upper < -b { -b } else { upper };
+    x - inside
 }
 
 /// Excitation of all 2N meshes at one instant.
@@ -195,19 +194,31 @@ impl Meshes {
         self.waves
     }
 
-    /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.
+    /// The stiffness of the first `W` waves (`W ≥ waves`; the others keep their
+    /// mean) at the phase of sine `s1` and cosine `c1`: a loop of constant length,
+    /// which the compiler turns into packed arithmetic.
     #[inline(always)]
-    pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
-        let (s1, c1) = sin_cos(phi);
-        let waves = self.waves.min(MESHES);
+    fn stiffness<const W: usize>(&self, s1: f64, c1: f64) -> [f64; MESHES] {
         let mut k = self.mean;
         let (mut c, mut s) = (c1, s1);
         for [cos_coeff, sin_coeff] in &self.coefficients {
-            for w in 0..waves {
+            for w in 0..W {
                 k[w] += cos_coeff[w] * c + sin_coeff[w] * s;
             }
             (c, s) = (c * c1 - s * s1, s * c1 + c * s1);
         }
+        k
+    }
+
+    /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.
+    #[inline(always)]
+    pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
+        let (s1, c1) = sin_cos(phi);
+        let k = if self.waves <= 2 {
+            self.stiffness::<2>(s1, c1)
+        } else {
+            self.stiffness::<MESHES>(s1, c1)
+        };
         let mut out = MeshState::default();
         for i in 0..PLANETS {
             let r = PLANETS + i;

@@ -10,6 +10,9 @@
 //!
 //! ```text
 //! sin r = r + r³ (S1 + r² (S2 + … + r² S6))          (|error| < 2⁻⁵⁸ on [−π/4, π/4])
+//!       (evaluated by Estrin's scheme, (S1 + z S2) + z²(S3 + z S4) + z⁴(S5 + z S6)
+//!       with z = r², whose independent pairs shorten the chain of dependent
+//!       operations: the right-hand side waits for this result)
 //! cos r = 1 − r²/2 + r⁴ (C1 + r² (C2 + … + r² C6))
 //! (sin x, cos x) = (sin r, cos r), (cos r, −sin r), (−sin r, −cos r), (−cos r, sin r)
 //!                  for n mod 4 = 0, 1, 2, 3.
@@ -56,8 +59,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let n = (x * INV_PIO2 + SHIFTER) - SHIFTER;
     let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
     let z = r * r;
-    let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
     let w = z * z;
+    // Estrin's scheme: three independent pairs, joined by z² and z⁴.
+    let s = r + (r * z) * ((S1 + z * S2) + w * (S3 + z * S4) + (w * w) * (S5 + z * S6));
     let tail = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
     let half = 0.5 * z;
     let one_minus_half = 1.0 - half;
