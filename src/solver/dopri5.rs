@@ -32,7 +32,9 @@
 //! ```
 //!
 //! and always `h_next ≤ h_max`. A trial whose error, new state or `k_7` is NaN or
-//! infinite is rejected with `h_next = 0.2 h`.
+//! infinite is rejected with `h_next = 0.2 h`. The powers are evaluated by a short
+//! series in plain arithmetic (within about 1e-9 relative, `controller_pow`), not by
+//! the library's `pow`.
 //!
 //! # Landing rule
 //!
@@ -252,24 +254,90 @@ impl<const N: usize> DormandPrince<N> {
     }
 }
 
-/// The scaled RMS norm of `err` for a step from `y` to `y_new`.
+/// The scaled RMS norm of `err` for a step from `y` to `y_new`. (The quotients
+/// first, in a loop of their own that the compiler turns into packed divisions,
+/// then their squares summed in index order.)
+#[inline(always)]
 fn error_norm<const N: usize>(
     tol: &Tolerances<N>,
     y: &Vector<N>,
     y_new: &Vector<N>,
     err: &Vector<N>,
 ) -> f64 {
-    let mut sum = 0.0;
+    let (y, y_new, err) = (&y.data.0[0], &y_new.data.0[0], &err.data.0[0]);
+    let mut quotient = [0.0; N];
     for i in 0..N {
         let scale = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
-        sum += (err[i] / scale).powi(2);
+        quotient[i] = err[i] / scale;
+    }
+    let mut sum = 0.0;
+    for q in quotient {
+        sum += q * q;
     }
     (sum / N.max(1) as f64).sqrt()
 }
 
+/// Whether every component is finite: `0·x` is `±0` for a finite `x` and NaN
+/// otherwise, and a NaN survives the sum (no early exit, no branch per component).
+#[inline(always)]
 fn all_finite<const N: usize>(v: &Vector<N>) -> bool {
-    v.iter().all(|x| x.is_finite())
+    v.iter().fold(0.0, |sum, x| sum + 0.0 * x) == 0.0
 }
+
+/// `x^p` for the step-size controller, `x` positive and finite (callers clamp it
+/// into `[2⁻¹⁰⁰⁰, 2¹⁰⁰⁰]`), as `2^(p log₂ x)` in plain arithmetic, within about
+/// `1e-9` relative of the exact power (short series: the controller sits on the
+/// path from one step to the next, so its latency counts): the controller's factors need no more, and
+/// the library `pow` was a twelfth of the time of a step. With `x = m 2^e`,
+/// `m ∈ [√½, √2)` and `t = (m − 1)/(m + 1)`,
+///
+/// ```text
+/// log₂ x = e + (2/ln 2)(t + t³/3 + … + t⁹/9)          |t| ≤ 0.172
+/// 2^y = 2^n · exp(f ln 2),  n = round(y), |f| ≤ ½,  exp by its Taylor series to f⁸
+/// ```
+#[inline(always)]
+fn controller_pow(x: f64, p: f64) -> f64 {
+    let x = x.clamp(POW_MIN, POW_MAX);
+    let bits = x.to_bits();
+    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    if m > std::f64::consts::SQRT_2 {
+        m *= 0.5;
+        e += 1;
+    }
+    let t = (m - 1.0) / (m + 1.0);
+    let t2 = t * t;
+    let series = 1.0 + t2 * (1.0 / 3.0 + t2 * (1.0 / 5.0 + t2 * (1.0 / 7.0 + t2 * (1.0 / 9.0))));
+    let log2 = e as f64 + 2.0 * std::f64::consts::LOG2_E * t * series;
+    let y = p * log2;
+    // Round to the nearest integer in plain arithmetic (|y| < 2⁵¹).
+    let n = (y + ROUNDING_SHIFT) - ROUNDING_SHIFT;
+    let f = (y - n) * std::f64::consts::LN_2;
+    let mut exp = INVERSE_FACTORIALS[8];
+    for k in (0..8).rev() {
+        exp = exp * f + INVERSE_FACTORIALS[k];
+    }
+    // |y| ≤ 1000 |p| with |p| < 1: 2^n is a normal double.
+    exp * f64::from_bits(((n as i64 + 1023) as u64) << 52)
+}
+
+/// `1.5·2⁵²`: `(y + s) − s` rounds `y` to an integer.
+const ROUNDING_SHIFT: f64 = 6_755_399_441_055_744.0;
+
+/// `1/k!`, k = 0..8.
+const INVERSE_FACTORIALS: [f64; 9] = {
+    let mut c = [1.0; 9];
+    let mut k = 1;
+    while k < 9 {
+        c[k] = c[k - 1] / k as f64;
+        k += 1;
+    }
+    c
+};
+
+/// The range `controller_pow` clamps its argument into.
+const POW_MIN: f64 = 9.332_636_185_032_189e-302; // 2⁻¹⁰⁰⁰
+const POW_MAX: f64 = 1.071_508_607_186_267_3e301; // 2¹⁰⁰⁰
 
 impl<const N: usize> Integrator<N> for DormandPrince<N> {
     fn time(&self) -> f64 {
@@ -389,12 +457,12 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             after_non_finite = false;
             if err > 1.0 {
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
-                self.h = h * (SAFETY * err.powf(-ALPHA)).max(FAC_MIN);
+                self.h = h * (SAFETY * controller_pow(err, -ALPHA)).max(FAC_MIN);
                 after_rejection = true;
                 continue;
             }
 
-            let factor = SAFETY * err.powf(-ALPHA) * self.err_prev.powf(BETA);
+            let factor = SAFETY * controller_pow(err, -ALPHA) * controller_pow(self.err_prev, BETA);
             let h_next = if shortened {
                 // Keep the proposal unless even the shortened step was too large.
                 if factor >= 1.0 {
@@ -456,5 +524,26 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.err_prev = s.err_prev.max(ERR_FLOOR);
         self.stats = s.stats;
         *self.last = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::controller_pow;
+
+    #[test]
+    fn controller_power_agrees_with_the_library_power() {
+        let mut worst = 0.0f64;
+        for p in [-0.17, 0.04, -0.2, 0.5] {
+            for k in -3000..=3000 {
+                let x = 10f64.powf(k as f64 / 100.0) * (1.0 + 1e-3 * (k % 7) as f64);
+                let exact = x.powf(p);
+                worst = worst.max((controller_pow(x, p) / exact - 1.0).abs());
+            }
+        }
+        assert!(worst < 1e-9, "worst relative error {worst:e}");
+        // Zero and overflowing errors are clamped, not propagated as inf or NaN.
+        assert!(controller_pow(0.0, -0.17).is_finite());
+        assert!(controller_pow(f64::MAX, 0.04).is_finite());
     }
 }
