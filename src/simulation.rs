@@ -25,16 +25,25 @@
 //! tolerances `atol_i = rtol·s_i`, the scales `s_i` and the initial state are finite
 //! and the tolerances are positive normal doubles.
 //!
+//! Outputs after a step cost no evaluation of their own with the adaptive solver:
+//! its last stage is the derivative at the new point (first same as last), and the
+//! step that lands on the target evaluates the outputs with it
+//! ([`crate::solver::OdeSystem::derivatives_at_target`]). [`Simulation::outputs`]
+//! returns them while the time and state are bit for bit those they were evaluated
+//! at and no input has been set since (not for source 8, whose main-shaft angle
+//! moves on at the communication point); otherwise it evaluates afresh.
+//!
 //! The default largest step, 0.25 ms, keeps `h·ω` of the stiffest mode (856 Hz for
 //! the defaults) at 1.3, inside Dormand–Prince's stability region (|hλ| ≲ 3.3):
 //! with larger steps round-off in a steady state grows until the error control
 //! catches it, leaving tolerance-level chatter in the mesh forces.
 
+use std::cell::Cell;
 use std::f64::consts::PI;
 
 use crate::load::LoadInputs;
 use crate::model::dynamics::index;
-use crate::model::{GearModel, Outputs, ParamError, Params, State, PLANETS, STATES};
+use crate::model::{GearModel, LoadSource, Outputs, ParamError, Params, State, PLANETS, STATES};
 use crate::solver::{
     DormandPrince, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats, Tolerances,
     Vector,
@@ -129,14 +138,27 @@ pub struct Simulation {
     /// Start time `t0`.
     origin: f64,
     stepper: Stepper,
+    /// The outputs evaluated with the last stage of the last step, while the
+    /// simulation is still at that point with the same inputs.
+    kept: Option<KeptOutputs>,
+}
+
+/// Outputs at the relative time `tau` and state `y`.
+#[derive(Clone, Copy, Debug)]
+struct KeptOutputs {
+    tau: f64,
+    y: State,
+    outputs: Outputs,
 }
 
 /// The model seen by the integrator, in time relative to `origin`; the main shaft's
-/// angle holds at the relative time `shaft_epoch` (the start of the step).
+/// angle holds at the relative time `shaft_epoch` (the start of the step). Keeps
+/// the outputs of the last evaluation at the target of the call.
 struct FromOrigin<'a> {
     model: &'a GearModel,
     origin: f64,
     shaft_epoch: f64,
+    at_target: Cell<Option<KeptOutputs>>,
 }
 
 impl OdeSystem<STATES> for FromOrigin<'_> {
@@ -144,6 +166,18 @@ impl OdeSystem<STATES> for FromOrigin<'_> {
     fn derivatives(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
         self.model
             .derivatives_at(self.origin + tau, tau - self.shaft_epoch, y)
+    }
+
+    fn derivatives_at_target(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
+        let (dy, outputs) =
+            self.model
+                .derivatives_and_outputs_at(self.origin + tau, tau - self.shaft_epoch, y);
+        self.at_target.set(Some(KeptOutputs {
+            tau,
+            y: *y,
+            outputs,
+        }));
+        dy
     }
 }
 
@@ -197,6 +231,7 @@ impl Simulation {
             settings,
             origin: t0,
             stepper,
+            kept: None,
         })
     }
 
@@ -240,6 +275,7 @@ impl Simulation {
     /// Sets the inputs held from now to the next communication point.
     pub fn set_inputs(&mut self, inputs: LoadInputs) {
         self.model.set_inputs(inputs);
+        self.kept = None;
     }
 
     /// Integrates exactly to `t_end` (at most `max_steps_per_call` trial steps).
@@ -251,13 +287,19 @@ impl Simulation {
             model: &self.model,
             origin: self.origin,
             shaft_epoch,
+            at_target: Cell::new(None),
         };
         let tau_end = t_end - self.origin;
         let result = match &mut self.stepper {
             Stepper::Adaptive(s) => s.advance_to(&system, tau_end),
             Stepper::Rk4(s) => s.advance_to(&system, tau_end),
         };
+        let at_target = system.at_target.take();
         let reached = self.relative_time();
+        // Moving the main shaft's angle on changes how the outputs are computed (its
+        // time is measured from there): nothing is kept for source 8.
+        let shaft_coupled = self.model.params().load_source == LoadSource::ShaftCoupled;
+        self.kept = at_target.filter(|_| !shaft_coupled);
         if reached != shaft_epoch {
             let now = self.time();
             self.model.advance_shaft(reached - shaft_epoch, now);
@@ -292,8 +334,16 @@ impl Simulation {
 
     /// The outputs at the current time.
     pub fn outputs(&self) -> Outputs {
-        // The main shaft's angle always holds at the current time.
-        self.model.outputs_at(self.time(), 0.0, self.state())
+        let (tau, y) = (self.relative_time(), self.state());
+        match &self.kept {
+            // Evaluated at this very point by the last step (bit for bit what a new
+            // evaluation gives: the same function of the same time, state and inputs).
+            Some(kept) if kept.tau.to_bits() == tau.to_bits() && same_bits(&kept.y, y) => {
+                kept.outputs
+            }
+            // The main shaft's angle always holds at the current time.
+            _ => self.model.outputs_at(self.time(), 0.0, y),
+        }
     }
 
     /// Integrator work counters.
@@ -320,6 +370,7 @@ impl Simulation {
 
     /// Continues from a snapshot of a simulation with the same parameters and settings.
     pub fn restore(&mut self, snapshot: &SimulationSnapshot) {
+        self.kept = None;
         self.origin = snapshot.origin;
         self.model.set_inputs(snapshot.inputs);
         self.model.set_omega_ref(snapshot.omega_ref);
@@ -330,6 +381,13 @@ impl Simulation {
         let now = self.time();
         self.model.set_shaft_angle(snapshot.shaft_angle, now);
     }
+}
+
+/// Whether `a` and `b` are the same vector bit for bit.
+fn same_bits(a: &State, b: &State) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// Per-component absolute tolerances from the natural scales of the model, refused

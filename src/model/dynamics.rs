@@ -350,8 +350,19 @@ impl GearModel {
 
     /// The outputs at `(t, y)`, `shaft_dt` after the main shaft's angle.
     pub fn outputs_at(&self, t: f64, shaft_dt: f64, y: &State) -> Outputs {
-        let d = &self.derived;
+        self.outputs_of(&self.respond(t, shaft_dt, y), y)
+    }
+
+    /// The right-hand side and the outputs at `(t, y)` from one evaluation of the
+    /// meshes (each bit for bit what [`GearModel::derivatives_at`] and
+    /// [`GearModel::outputs_at`] give).
+    pub fn derivatives_and_outputs_at(&self, t: f64, shaft_dt: f64, y: &State) -> (State, Outputs) {
         let r = self.respond(t, shaft_dt, y);
+        (self.derivatives_of(&r, y), self.outputs_of(&r, y))
+    }
+
+    fn outputs_of(&self, r: &MeshResponse, y: &State) -> Outputs {
+        let d = &self.derived;
         let omega_s = (y[DW_S] + 2.0 * d.rb_c * r.omega_c) / d.rb_s;
         Outputs {
             x_sp: r.x_sp,
@@ -379,8 +390,12 @@ impl GearModel {
     /// The right-hand side at `(t, y)`, `shaft_dt` after the main shaft's angle.
     #[inline]
     pub fn derivatives_at(&self, t: f64, shaft_dt: f64, y: &State) -> State {
+        self.derivatives_of(&self.respond(t, shaft_dt, y), y)
+    }
+
+    #[inline(always)]
+    fn derivatives_of(&self, r: &MeshResponse, y: &State) -> State {
         let d = &self.derived;
-        let r = self.respond(t, shaft_dt, y);
         let y = &y.data.0[0];
         let (mut sum_sp, mut sum_all) = (0.0, 0.0);
         for i in 0..PLANETS {

@@ -12,7 +12,9 @@
 //! err = h Σ_i e_i k_i,   e = b − b̂                 (y5 − y4, b̂ of order 4)
 //! ```
 //!
-//! so an accepted step costs six evaluations of `f`. The step is accepted when the
+//! so an accepted step costs six evaluations of `f`. A trial step that lands on the
+//! target of `advance_to` evaluates its `k_7` by
+//! [`OdeSystem::derivatives_at_target`](super::OdeSystem::derivatives_at_target). The step is accepted when the
 //! scaled RMS error
 //!
 //! ```text
@@ -442,7 +444,11 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             stage!(5);
             // FSAL: the seventh stage (a_7j = b_j, c_7 = 1) is f at the new point.
             let y_new = weighted_sum(&self.y, h, &DOPRI5.b, k);
-            k[6] = system.derivatives(t_new, &y_new);
+            k[6] = if lands {
+                system.derivatives_at_target(t_new, &y_new)
+            } else {
+                system.derivatives(t_new, &y_new)
+            };
             self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(6);
 
             let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, k);

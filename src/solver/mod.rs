@@ -37,6 +37,16 @@ pub type Vector<const N: usize> = SVector<f64, N>;
 pub trait OdeSystem<const N: usize> {
     /// The derivative `f(t, y)`.
     fn derivatives(&self, t: f64, y: &Vector<N>) -> Vector<N>;
+
+    /// The derivative at the target of an `advance_to` call, `t` being that target
+    /// and `y` the new state of a trial step that lands on it: the adaptive
+    /// integrator's last stage (first same as last) of every trial step that ends a
+    /// call. By default [`OdeSystem::derivatives`]; a system may keep by-products of
+    /// this evaluation (the gear model keeps its outputs, so that reading them after
+    /// a step costs no second evaluation).
+    fn derivatives_at_target(&self, t: f64, y: &Vector<N>) -> Vector<N> {
+        self.derivatives(t, y)
+    }
 }
 
 /// Work counters of an integrator since its last reset.
