@@ -19,7 +19,7 @@ mod fmu_host;
 
 use std::time::Instant;
 
-use fmu_host::{packaged_binary, Fmu, Instance};
+use fmu_host::{packaged, Instance};
 use planetary_gear::fmu::variables::{Causality, Variables, VARIABLES};
 use planetary_gear::simulation::Simulation;
 
@@ -37,9 +37,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    let binary = packaged_binary();
-    // SAFETY: the binary packaged from this crate.
-    let fmu = unsafe { Fmu::load(&binary) };
+    let fmu = packaged();
     let vrs: Vec<u32> = VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Output)
@@ -74,7 +72,7 @@ fn main() {
         (seconds, values)
     };
     let fmi_run = |read_outputs: bool| {
-        let instance = Instance::with_parameters(&fmu, stop, &[]);
+        let instance = Instance::with_settings(&fmu, stop, &[], &[]);
         let mut values = vec![0.0; vrs.len()];
         let began = Instant::now();
         for k in 0..STEPS {

@@ -8,7 +8,8 @@
 //! - the packaged FMU at its defaults and, if `SPEED_BASELINE_FMU` names a `.fmu`
 //!   (the implementation before the speed work, built by the script), that FMU at
 //!   its defaults, timed alternately (`SPEED_RUNS` runs each, default 5; medians),
-//!   and a faster setting of the current FMU (`rtol = 1e-5`, `max_step = 10 ms`);
+//!   and the two fast settings of the current FMU (`rtol = 1e-4` with
+//!   `max_step = 0.4 ms`; RK4 with `rk4_step = 0.25 ms`);
 //! - for each: wall time, real-time factor, and the largest difference of any mesh
 //!   force from the reference at any communication point, as a fraction of the
 //!   rated static mesh force `F_mesh_rated` (target ≤ 0.1 % in ≤ 0.6 s);
@@ -22,10 +23,10 @@ mod fmu_host;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use fmu_host::{extract_binary, packaged_binary, Fmu, Instance};
+use fmu_host::{packaged, Fmu, Instance};
 use planetary_gear::fmu::variables::{vr, Variables};
 use planetary_gear::model::{Derived, Params};
-use planetary_gear::simulation::Simulation;
+use planetary_gear::simulation::{Simulation, SolverKind};
 
 const STEP: f64 = 0.01;
 const STEPS: usize = 60_000;
@@ -39,9 +40,9 @@ const FORCES: [u32; 6] = [
 ];
 
 /// One 600 s run: wall time and the forces after every step.
-fn run(fmu: &Fmu, parameters: &[(u32, f64)]) -> (f64, Vec<[f64; 6]>) {
+fn run(fmu: &Fmu, parameters: &[(u32, f64)], integers: &[(u32, i32)]) -> (f64, Vec<[f64; 6]>) {
     let stop = STEPS as f64 * STEP;
-    let instance = Instance::with_parameters(fmu, stop, parameters);
+    let instance = Instance::with_settings(fmu, stop, parameters, integers);
     let mut forces = vec![[0.0; 6]; STEPS];
     let began = Instant::now();
     for (k, f) in forces.iter_mut().enumerate() {
@@ -66,19 +67,26 @@ fn worst(forces: &[[f64; 6]], reference: &[[f64; 6]]) -> (f64, f64) {
     worst
 }
 
-/// A timed configuration: an FMU and the Real parameters set on it.
+/// A timed configuration: an FMU and the Real and Integer parameters set on it.
 struct Case<'a> {
     name: &'static str,
     fmu: &'a Fmu,
     parameters: &'a [(u32, f64)],
+    integers: &'a [(u32, i32)],
 }
 
 impl<'a> Case<'a> {
-    fn new(name: &'static str, fmu: &'a Fmu, parameters: &'a [(u32, f64)]) -> Self {
+    fn new(
+        name: &'static str,
+        fmu: &'a Fmu,
+        parameters: &'a [(u32, f64)],
+        integers: &'a [(u32, i32)],
+    ) -> Self {
         Case {
             name,
             fmu,
             parameters,
+            integers,
         }
     }
 }
@@ -89,14 +97,21 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// The native core's step counts with the FMU's defaults changed by the Real
-/// settings `parameters` (`rtol`, `max_step`).
-fn native_counts(parameters: &[(u32, f64)]) -> String {
+/// settings `parameters` (`rtol`, `max_step`, `rk4_step`) and the Integer `solver`.
+fn native_counts(parameters: &[(u32, f64)], integers: &[(u32, i32)]) -> String {
     let variables = Variables::default();
     let mut settings = variables.settings;
     for &(r, x) in parameters {
         match r {
             vr::real::RTOL => settings.rtol = x,
             vr::real::MAX_STEP => settings.max_step = x,
+            vr::real::RK4_STEP => settings.rk4_step = x,
+            _ => unreachable!("only solver settings are varied"),
+        }
+    }
+    for &(r, x) in integers {
+        match r {
+            vr::integer::SOLVER => settings.kind = SolverKind::from_value(x).expect("a solver"),
             _ => unreachable!("only solver settings are varied"),
         }
     }
@@ -117,14 +132,11 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(5);
-    let current = packaged_binary();
-    // SAFETY: the binary packaged from this crate.
-    let current = unsafe { Fmu::load(&current) };
+    let current = packaged();
     let baseline = std::env::var_os("SPEED_BASELINE_FMU").map(|archive| {
         let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("speed-baseline");
-        let binary = extract_binary(&PathBuf::from(archive), &dir);
-        // SAFETY: an FMU binary of this project (the same interface).
-        unsafe { Fmu::load(&binary) }
+        // SAFETY: an FMU of this project (the same functions and value references).
+        unsafe { Fmu::open(&PathBuf::from(archive), &dir) }
     });
     let f_rated = Derived::new(&Params::default())
         .expect("default parameters")
@@ -132,30 +144,42 @@ fn main() {
 
     let tight = [(vr::real::RTOL, 1e-10)];
     let began = Instant::now();
-    let (_, reference) = run(&current, &tight);
+    let (_, reference) = run(&current, &tight, &[]);
     println!(
         "reference: current FMU, rtol 1e-10, {STEPS} steps of {STEP} s in {:.1} s ({})",
         began.elapsed().as_secs_f64(),
-        native_counts(&tight)
+        native_counts(&tight, &[])
     );
 
-    let fast = [(vr::real::RTOL, 1e-5), (vr::real::MAX_STEP, 0.01)];
+    // The two fast settings of the README ("Speed"): Dormand–Prince at a tenth of the
+    // default accuracy with the step just inside its stability limit, and RK4 at a
+    // fixed 0.25 ms.
+    let adaptive = [(vr::real::RTOL, 1e-4), (vr::real::MAX_STEP, 4e-4)];
+    let rk4 = [(vr::real::RK4_STEP, 2.5e-4)];
+    let rk4_solver = [(vr::integer::SOLVER, SolverKind::Rk4 as i32)];
     let mut cases = Vec::new();
     if let Some(b) = &baseline {
-        cases.push(Case::new("baseline FMU, defaults", b, &[]));
+        cases.push(Case::new("baseline FMU, defaults", b, &[], &[]));
     }
-    cases.push(Case::new("current FMU, defaults", &current, &[]));
+    cases.push(Case::new("current FMU, defaults", &current, &[], &[]));
     cases.push(Case::new(
-        "current FMU, rtol 1e-5, max_step 10 ms",
+        "current FMU, rtol 1e-4, max_step 0.4 ms",
         &current,
-        &fast,
+        &adaptive,
+        &[],
+    ));
+    cases.push(Case::new(
+        "current FMU, RK4, rk4_step 0.25 ms",
+        &current,
+        &rk4,
+        &rk4_solver,
     ));
     let mut times = vec![Vec::new(); cases.len()];
     let mut errors = vec![(0.0, 0.0); cases.len()];
     for _ in 0..runs.max(1) {
         // Alternating, so that drifts of the machine affect all alike.
         for (i, case) in cases.iter().enumerate() {
-            let (seconds, forces) = run(case.fmu, case.parameters);
+            let (seconds, forces) = run(case.fmu, case.parameters, case.integers);
             times[i].push(seconds);
             errors[i] = worst(&forces, &reference);
         }
@@ -168,7 +192,10 @@ fn main() {
     for (
         i,
         Case {
-            name, parameters, ..
+            name,
+            parameters,
+            integers,
+            ..
         },
     ) in cases.iter().enumerate()
     {
@@ -181,7 +208,7 @@ fn main() {
             err / f_rated
         );
         if !name.starts_with("baseline") {
-            println!("  {:<40} {}", "", native_counts(parameters));
+            println!("  {:<40} {}", "", native_counts(parameters, integers));
         }
     }
 }

@@ -16,11 +16,11 @@ use std::process::Command;
 use fmi_sys::fmi2::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2ComponentEnvironment,
     fmi2DoStepTYPE, fmi2EnterInitializationModeTYPE, fmi2ExitInitializationModeTYPE,
-    fmi2FreeInstanceTYPE, fmi2GetRealTYPE, fmi2InstantiateTYPE, fmi2SetRealTYPE,
-    fmi2SetupExperimentTYPE, fmi2Status, fmi2String, fmi2Type_fmi2CoSimulation,
+    fmi2FreeInstanceTYPE, fmi2GetRealTYPE, fmi2InstantiateTYPE, fmi2SetIntegerTYPE,
+    fmi2SetRealTYPE, fmi2SetupExperimentTYPE, fmi2Status, fmi2String, fmi2Type_fmi2CoSimulation,
 };
 use libloading::Library;
-use planetary_gear::fmu::variables::{GUID, MODEL_IDENTIFIER};
+use planetary_gear::fmu::variables::MODEL_IDENTIFIER;
 
 /// The bare function type of the `Option<fn>` aliases of `fmi-sys`.
 trait Nullable {
@@ -42,7 +42,10 @@ pub struct Fmu {
     do_step: Func<fmi2DoStepTYPE>,
     get_real: Func<fmi2GetRealTYPE>,
     set_real: Func<fmi2SetRealTYPE>,
+    set_integer: Func<fmi2SetIntegerTYPE>,
     free_instance: Func<fmi2FreeInstanceTYPE>,
+    /// The GUID instances are created with.
+    guid: CString,
     _library: Library,
 }
 
@@ -53,11 +56,26 @@ unsafe fn symbol<T: Copy>(library: &Library, name: &str) -> T {
 }
 
 impl Fmu {
+    /// Extracts the Linux binary of the `.fmu` `archive` into `dir` and loads it,
+    /// to be instantiated with the GUID of the archive's model description (an FMU
+    /// built from another commit has another GUID).
+    ///
+    /// # Safety
+    /// `archive` is an FMI 2.0 Co-Simulation FMU of this project (the same
+    /// functions and value references).
+    pub unsafe fn open(archive: &Path, dir: &Path) -> Fmu {
+        let binary = extract_binary(archive, dir);
+        // SAFETY: by the contract.
+        let mut fmu = unsafe { Fmu::load(&binary) };
+        fmu.guid = guid_of(archive);
+        fmu
+    }
+
     /// Loads the FMU binary.
     ///
     /// # Safety
     /// `path` is an FMI 2.0 Co-Simulation binary.
-    pub unsafe fn load(path: &Path) -> Fmu {
+    unsafe fn load(path: &Path) -> Fmu {
         // SAFETY: by the contract; the symbols have the standard's types.
         unsafe {
             let library = Library::new(path).expect("load the FMU binary");
@@ -69,7 +87,9 @@ impl Fmu {
                 do_step: symbol(&library, "fmi2DoStep"),
                 get_real: symbol(&library, "fmi2GetReal"),
                 set_real: symbol(&library, "fmi2SetReal"),
+                set_integer: symbol(&library, "fmi2SetInteger"),
                 free_instance: symbol(&library, "fmi2FreeInstance"),
+                guid: CString::default(),
                 _library: library,
             }
         }
@@ -106,9 +126,15 @@ pub struct Instance<'a> {
 }
 
 impl<'a> Instance<'a> {
-    /// An instance with the Real parameters `parameters` set before initialisation
-    /// (the others at their start values), initialised for `[0, stop]`.
-    pub fn with_parameters(fmu: &'a Fmu, stop: f64, parameters: &[(u32, f64)]) -> Instance<'a> {
+    /// An instance with the Real parameters `parameters` and the Integer parameters
+    /// `integers` set before initialisation (the others at their start values),
+    /// initialised for `[0, stop]`.
+    pub fn with_settings(
+        fmu: &'a Fmu,
+        stop: f64,
+        parameters: &[(u32, f64)],
+        integers: &[(u32, i32)],
+    ) -> Instance<'a> {
         type Plain = unsafe extern "C" fn(
             fmi2ComponentEnvironment,
             fmi2String,
@@ -127,7 +153,7 @@ impl<'a> Instance<'a> {
             stepFinished: None,
             componentEnvironment: std::ptr::null_mut(),
         });
-        let guid = CString::new(GUID).unwrap();
+        let guid = &fmu.guid;
         // SAFETY: valid strings and callbacks that outlive the instance.
         let component = unsafe {
             (fmu.instantiate)(
@@ -145,6 +171,9 @@ impl<'a> Instance<'a> {
         unsafe {
             for (vr, value) in parameters {
                 assert_eq!((fmu.set_real)(component, vr, 1, value), 0, "set vr {vr}");
+            }
+            for (vr, value) in integers {
+                assert_eq!((fmu.set_integer)(component, vr, 1, value), 0, "set vr {vr}");
             }
             assert_eq!((fmu.setup_experiment)(component, 0, 0.0, 0.0, 1, stop), 0);
             assert_eq!((fmu.enter_initialization_mode)(component), 0);
@@ -180,8 +209,9 @@ impl Drop for Instance<'_> {
     }
 }
 
-/// Packages the FMU with this crate's executable and extracts its binary.
-pub fn packaged_binary() -> PathBuf {
+/// Packages the FMU with this crate's executable and loads its binary (extracted
+/// next to the archive).
+pub fn packaged() -> Fmu {
     let exe = PathBuf::from(env!("CARGO_BIN_EXE_planetary-gear"));
     let status = Command::new(&exe)
         .arg("fmu")
@@ -191,11 +221,25 @@ pub fn packaged_binary() -> PathBuf {
     assert!(status.success(), "planetary-gear fmu failed");
     let fmu_dir = exe.parent().and_then(Path::parent).unwrap().join("fmu");
     let archive = fmu_dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    extract_binary(&archive, &fmu_dir.join("bench"))
+    // SAFETY: the FMU packaged from this crate.
+    unsafe { Fmu::open(&archive, &fmu_dir.join("bench")) }
+}
+
+/// The GUID of the model description in the `.fmu` `archive`.
+fn guid_of(archive: &Path) -> CString {
+    let mut zip = zip::ZipArchive::new(File::open(archive).unwrap()).unwrap();
+    let mut xml = String::new();
+    zip.by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut xml)
+        .unwrap();
+    let start = xml.find("guid=\"").expect("a guid attribute") + "guid=\"".len();
+    let end = start + xml[start..].find('"').expect("a closing quote");
+    CString::new(&xml[start..end]).unwrap()
 }
 
 /// Extracts the Linux binary of the `.fmu` `archive` into `dir`.
-pub fn extract_binary(archive: &Path, dir: &Path) -> PathBuf {
+fn extract_binary(archive: &Path, dir: &Path) -> PathBuf {
     let mut zip = zip::ZipArchive::new(File::open(archive).unwrap()).unwrap();
     let entry = format!(
         "binaries/linux64/{MODEL_IDENTIFIER}{}",
