@@ -129,8 +129,59 @@ pub struct Meshes {
     mean: [f64; MESHES],
     /// Per harmonic n = 1..H: the coefficients of cos nΦ and of sin nΦ of each wave.
     coefficients: Vec<[[f64; MESHES]; 2]>,
+    /// For up to [`MONOMIAL_HARMONICS`] harmonics, per degree j = 0..H: the
+    /// coefficients `pj` and `qj` of each wave as `k = P(cos Φ) + sin Φ Q(cos Φ)`
+    /// (empty for more harmonics).
+    monomials: Vec<[[f64; MESHES]; 2]>,
     error_sin: [f64; MESHES],
     error_cos: [f64; MESHES],
+}
+
+/// Most harmonics evaluated as polynomials in `cos Φ` ([`monomials`]): the monomial
+/// coefficients of `Tn` and `Un−1` grow like `2ⁿ⁻¹`, so that for `H ≤ 8` round-off
+/// stays within `2⁷` units of the fluctuation's last place.
+pub const MONOMIAL_HARMONICS: usize = 8;
+
+/// The waves `k = k̄ + Σn (an cos nΦ + bn sin nΦ)` (means `mean`, coefficients
+/// `coefficients[n−1] = [an, bn]`) as `k = P(cos Φ) + sin Φ Q(cos Φ)`, with
+/// `cos nΦ = Tn(cos Φ)` and `sin nΦ = sin Φ Un−1(cos Φ)` (Chebyshev polynomials of
+/// the first and second kind, `T0 = 1`, `T1 = x`, `U0 = 1`, `U1 = 2x`,
+/// `Xn+1 = 2x Xn − Xn−1`): per degree j = 0..H, `[pj, qj]` of each wave.
+fn monomials(
+    mean: &[f64; MESHES],
+    coefficients: &[[[f64; MESHES]; 2]],
+) -> Vec<[[f64; MESHES]; 2]> {
+    let h = coefficients.len();
+    // Integer coefficients of Tn and Un by degree, n = 0..H (exact in f64).
+    let next = |a: &[f64], b: &[f64]| -> Vec<f64> {
+        (0..=h)
+            .map(|j| if j > 0 { 2.0 * a[j - 1] } else { 0.0 } - b[j])
+            .collect()
+    };
+    let mut t = vec![vec![0.0; h + 1]; h + 1];
+    let mut u = vec![vec![0.0; h + 1]; h + 1];
+    t[0][0] = 1.0;
+    u[0][0] = 1.0;
+    if h >= 1 {
+        t[1][1] = 1.0;
+        u[1][1] = 2.0;
+    }
+    for n in 1..h {
+        t[n + 1] = next(&t[n], &t[n - 1]);
+        u[n + 1] = next(&u[n], &u[n - 1]);
+    }
+    let mut out = vec![[[0.0; MESHES]; 2]; h + 1];
+    for w in 0..MESHES {
+        out[0][0][w] = mean[w];
+        for (n, [a, b]) in coefficients.iter().enumerate() {
+            let n = n + 1;
+            for j in 0..=h {
+                out[j][0][w] += a[w] * t[n][j];
+                out[j][1][w] += b[w] * u[n - 1][j];
+            }
+        }
+    }
+    out
 }
 
 /// frac(x) in [0, 1).
@@ -150,6 +201,7 @@ impl Meshes {
             wave_of: [0; MESHES],
             mean: [0.0; MESHES],
             coefficients: vec![[[0.0; MESHES]; 2]; h],
+            monomials: Vec::new(),
             error_sin: [0.0; MESHES],
             error_cos: [0.0; MESHES],
         };
@@ -186,6 +238,9 @@ impl Meshes {
                 c[1][w] = series.sin_coeff[n];
             }
         }
+        if h <= MONOMIAL_HARMONICS {
+            meshes.monomials = monomials(&meshes.mean, &meshes.coefficients);
+        }
         meshes
     }
 
@@ -210,14 +265,34 @@ impl Meshes {
         k
     }
 
+    /// [`Meshes::stiffness`] as `P(cos Φ) + sin Φ Q(cos Φ)` by Horner's scheme (for
+    /// up to [`MONOMIAL_HARMONICS`] harmonics): four packed operations per degree
+    /// instead of the recurrence's rotation and two products per harmonic.
+    #[inline(always)]
+    fn stiffness_by_polynomial<const W: usize>(&self, s1: f64, c1: f64) -> [f64; MESHES] {
+        let (mut p, mut q) = ([0.0; MESHES], [0.0; MESHES]);
+        for [p_j, q_j] in self.monomials.iter().rev() {
+            for w in 0..W {
+                p[w] = p[w] * c1 + p_j[w];
+                q[w] = q[w] * c1 + q_j[w];
+            }
+        }
+        let mut k = self.mean;
+        for w in 0..W {
+            k[w] = p[w] + s1 * q[w];
+        }
+        k
+    }
+
     /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.
     #[inline(always)]
     pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
         let (s1, c1) = sin_cos(phi);
-        let k = if self.waves <= 2 {
-            self.stiffness::<2>(s1, c1)
-        } else {
-            self.stiffness::<MESHES>(s1, c1)
+        let k = match (self.waves <= 2, self.monomials.is_empty()) {
+            (true, false) => self.stiffness_by_polynomial::<2>(s1, c1),
+            (false, false) => self.stiffness_by_polynomial::<MESHES>(s1, c1),
+            (true, true) => self.stiffness::<2>(s1, c1),
+            (false, true) => self.stiffness::<MESHES>(s1, c1),
         };
         let mut out = MeshState::default();
         for i in 0..PLANETS {
@@ -335,6 +410,36 @@ mod tests {
             assert_eq!(state.k_rp[i], state.k_rp[0]);
         }
         assert!((state.k_sp[0] / sun.at_angle(1.234) - 1.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn polynomial_and_recurrence_evaluations_agree_with_the_series() {
+        // Sequentially phased planets (six waves), harmonics on both sides of
+        // MONOMIAL_HARMONICS.
+        for harmonics in 1..=12 {
+            let p = Params {
+                z_s: 22,
+                z_p: 38,
+                z_r: 98,
+                gamma_rs: 0.3,
+                harmonics,
+                ..Params::default()
+            };
+            let meshes = Meshes::new(&p, 0.6, 0.9, 1.4 * p.k_sp);
+            assert_eq!(
+                meshes.monomials.is_empty(),
+                harmonics as usize > MONOMIAL_HARMONICS
+            );
+            let sun = StiffnessSeries::new(p.k_sp, p.k_fluct, 0.6, harmonics as usize);
+            for k in 0..2000 {
+                let phi = -50.0 + 0.0613 * k as f64;
+                let state = meshes.at(phi, 0.0);
+                let gamma = frac(22.0 / 3.0);
+                let exact = sun.at_angle(phi + 2.0 * PI * gamma);
+                let error = (state.k_sp[1] / exact - 1.0).abs();
+                assert!(error < 1e-13, "H = {harmonics}, phi = {phi}: {error:e}");
+            }
+        }
     }
 
     #[test]
