@@ -132,7 +132,9 @@ pub struct Meshes {
     /// For up to [`MONOMIAL_HARMONICS`] harmonics, per degree j = 0..H: the
     /// coefficients `pj` and `qj` of each wave as `k = P(cos Φ) + sin Φ Q(cos Φ)`
     /// (empty for more harmonics).
-    monomials: Vec<[[f64; MESHES]; 2]>,
+    monomials: Box<[[[f64; MESHES]; 2]; MONOMIAL_HARMONICS + 1]>,
+    /// Whether `monomials` holds the waves (at most [`MONOMIAL_HARMONICS`]).
+    polynomial: bool,
     error_sin: [f64; MESHES],
     error_cos: [f64; MESHES],
 }
@@ -147,10 +149,7 @@ pub const MONOMIAL_HARMONICS: usize = 8;
 /// `cos nΦ = Tn(cos Φ)` and `sin nΦ = sin Φ Un−1(cos Φ)` (Chebyshev polynomials of
 /// the first and second kind, `T0 = 1`, `T1 = x`, `U0 = 1`, `U1 = 2x`,
 /// `Xn+1 = 2x Xn − Xn−1`): per degree j = 0..H, `[pj, qj]` of each wave.
-fn monomials(
-    mean: &[f64; MESHES],
-    coefficients: &[[[f64; MESHES]; 2]],
-) -> Vec<[[f64; MESHES]; 2]> {
+fn monomials(mean: &[f64; MESHES], coefficients: &[[[f64; MESHES]; 2]]) -> Vec<[[f64; MESHES]; 2]> {
     let h = coefficients.len();
     // Integer coefficients of Tn and Un by degree, n = 0..H (exact in f64).
     let next = |a: &[f64], b: &[f64]| -> Vec<f64> {
@@ -201,7 +200,8 @@ impl Meshes {
             wave_of: [0; MESHES],
             mean: [0.0; MESHES],
             coefficients: vec![[[0.0; MESHES]; 2]; h],
-            monomials: Vec::new(),
+            monomials: Box::new([[[0.0; MESHES]; 2]; MONOMIAL_HARMONICS + 1]),
+            polynomial: false,
             error_sin: [0.0; MESHES],
             error_cos: [0.0; MESHES],
         };
@@ -239,7 +239,13 @@ impl Meshes {
             }
         }
         if h <= MONOMIAL_HARMONICS {
-            meshes.monomials = monomials(&meshes.mean, &meshes.coefficients);
+            for (j, m) in monomials(&meshes.mean, &meshes.coefficients)
+                .into_iter()
+                .enumerate()
+            {
+                meshes.monomials[j] = m;
+            }
+            meshes.polynomial = true;
         }
         meshes
     }
@@ -270,16 +276,17 @@ impl Meshes {
     /// instead of the recurrence's rotation and two products per harmonic.
     #[inline(always)]
     fn stiffness_by_polynomial<const W: usize>(&self, s1: f64, c1: f64) -> [f64; MESHES] {
-        let (mut p, mut q) = ([0.0; MESHES], [0.0; MESHES]);
-        for [p_j, q_j] in self.monomials.iter().rev() {
-            for w in 0..W {
-                p[w] = p[w] * c1 + p_j[w];
-                q[w] = q[w] * c1 + q_j[w];
-            }
-        }
+        let m = &self.monomials;
+        let (c2, c4) = (c1 * c1, (c1 * c1) * (c1 * c1));
+        let c8 = c4 * c4;
         let mut k = self.mean;
         for w in 0..W {
-            k[w] = p[w] + s1 * q[w];
+            // Estrin's scheme over degree 8 (the unused degrees are zero).
+            let estrin = |x: usize| {
+                let pair = |j: usize| m[j][x][w] + m[j + 1][x][w] * c1;
+                (pair(0) + c2 * pair(2)) + c4 * (pair(4) + c2 * pair(6)) + c8 * m[8][x][w]
+            };
+            k[w] = estrin(0) + s1 * estrin(1);
         }
         k
     }
@@ -288,11 +295,11 @@ impl Meshes {
     #[inline(always)]
     pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
         let (s1, c1) = sin_cos(phi);
-        let k = match (self.waves <= 2, self.monomials.is_empty()) {
-            (true, false) => self.stiffness_by_polynomial::<2>(s1, c1),
-            (false, false) => self.stiffness_by_polynomial::<MESHES>(s1, c1),
-            (true, true) => self.stiffness::<2>(s1, c1),
-            (false, true) => self.stiffness::<MESHES>(s1, c1),
+        let k = match (self.waves <= 2, self.polynomial) {
+            (true, true) => self.stiffness_by_polynomial::<2>(s1, c1),
+            (false, true) => self.stiffness_by_polynomial::<MESHES>(s1, c1),
+            (true, false) => self.stiffness::<2>(s1, c1),
+            (false, false) => self.stiffness::<MESHES>(s1, c1),
         };
         let mut out = MeshState::default();
         for i in 0..PLANETS {
@@ -426,10 +433,7 @@ mod tests {
                 ..Params::default()
             };
             let meshes = Meshes::new(&p, 0.6, 0.9, 1.4 * p.k_sp);
-            assert_eq!(
-                meshes.monomials.is_empty(),
-                harmonics as usize > MONOMIAL_HARMONICS
-            );
+            assert_eq!(meshes.polynomial, harmonics as usize <= MONOMIAL_HARMONICS);
             let sun = StiffnessSeries::new(p.k_sp, p.k_fluct, 0.6, harmonics as usize);
             for k in 0..2000 {
                 let phi = -50.0 + 0.0613 * k as f64;
