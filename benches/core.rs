@@ -83,7 +83,7 @@ fn main() {
         }),
     );
     report(
-        "mesh excitation, rotation recurrence",
+        "mesh excitation (polynomials in cos Φ)",
         "ns",
         measure(|| {
             let start = Instant::now();

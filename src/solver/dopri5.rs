@@ -34,9 +34,10 @@
 //! ```
 //!
 //! and always `h_next ≤ h_max`. A trial whose error, new state or `k_7` is NaN or
-//! infinite is rejected with `h_next = 0.2 h`. The powers are evaluated by a short
-//! series in plain arithmetic (within about 1e-9 relative, `controller_pow`), not by
-//! the library's `pow`.
+//! infinite is rejected with `h_next = 0.2 h`. The powers are evaluated as
+//! `2^(−α log₂ E + β log₂ E_prev)` by short series in plain arithmetic (within about
+//! 1e-9 relative, `controller_log2` and `controller_exp2`), not by the library's
+//! `pow`.
 //!
 //! # Landing rule
 //!
@@ -256,11 +257,12 @@ impl<const N: usize> DormandPrince<N> {
     }
 }
 
-/// The scaled RMS norm of `err` for a step from `y` to `y_new`. (The quotients
-/// first, in a loop of their own that the compiler turns into packed divisions,
-/// then their squares summed in index order.)
+/// The square of the scaled RMS norm of `err` for a step from `y` to `y_new`. (The
+/// quotients first, in a loop of their own that the compiler turns into packed
+/// divisions, then their squares summed in four interleaved partial sums: the
+/// next step waits for this result.)
 #[inline(always)]
-fn error_norm<const N: usize>(
+fn error_norm_squared<const N: usize>(
     tol: &Tolerances<N>,
     y: &Vector<N>,
     y_new: &Vector<N>,
@@ -272,11 +274,11 @@ fn error_norm<const N: usize>(
         let scale = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
         quotient[i] = err[i] / scale;
     }
-    let mut sum = 0.0;
-    for q in quotient {
-        sum += q * q;
+    let mut sums = [0.0; 4];
+    for (i, q) in quotient.iter().enumerate() {
+        sums[i % 4] += q * q;
     }
-    (sum / N.max(1) as f64).sqrt()
+    ((sums[0] + sums[1]) + (sums[2] + sums[3])) / N.max(1) as f64
 }
 
 /// Whether every component is finite: `0·x` is `±0` for a finite `x` and NaN
@@ -286,19 +288,27 @@ fn all_finite<const N: usize>(v: &Vector<N>) -> bool {
     v.iter().fold(0.0, |sum, x| sum + 0.0 * x) == 0.0
 }
 
-/// `x^p` for the step-size controller, `x` positive and finite (callers clamp it
-/// into `[2⁻¹⁰⁰⁰, 2¹⁰⁰⁰]`), as `2^(p log₂ x)` in plain arithmetic, within about
-/// `1e-9` relative of the exact power (short series: the controller sits on the
-/// path from one step to the next, so its latency counts): the controller's factors need no more, and
-/// the library `pow` was a twelfth of the time of a step. With `x = m 2^e`,
+/// The controller's factor `s · E^(−α) · E_prev^β` for an accepted step of error
+/// `E = sqrt(err_squared)`.
+#[inline(always)]
+fn controller_factor(err_squared: f64, err_prev: f64) -> f64 {
+    let log2_err = 0.5 * controller_log2(err_squared);
+    SAFETY * controller_exp2(-ALPHA * log2_err + BETA * controller_log2(err_prev))
+}
+
+/// `log₂ x` for the step-size controller, `x` positive (clamped into
+/// `[2⁻¹⁰⁰⁰, 2¹⁰⁰⁰]`, so that zero and overflowing errors stay finite), in plain
+/// arithmetic within about `1e-9` absolute: the controller's factors need no more,
+/// and the library `pow` was a twelfth of the time of a step. With `x = m 2^e`,
 /// `m ∈ [√½, √2)` and `t = (m − 1)/(m + 1)`,
 ///
 /// ```text
 /// log₂ x = e + (2/ln 2)(t + t³/3 + … + t⁹/9)          |t| ≤ 0.172
-/// 2^y = 2^n · exp(f ln 2),  n = round(y), |f| ≤ ½,  exp by its Taylor series to f⁸
 /// ```
+///
+/// (short series by Estrin's scheme: the next step waits for the controller).
 #[inline(always)]
-fn controller_pow(x: f64, p: f64) -> f64 {
+fn controller_log2(x: f64) -> f64 {
     let x = x.clamp(POW_MIN, POW_MAX);
     let bits = x.to_bits();
     let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
@@ -309,17 +319,25 @@ fn controller_pow(x: f64, p: f64) -> f64 {
     }
     let t = (m - 1.0) / (m + 1.0);
     let t2 = t * t;
-    let series = 1.0 + t2 * (1.0 / 3.0 + t2 * (1.0 / 5.0 + t2 * (1.0 / 7.0 + t2 * (1.0 / 9.0))));
-    let log2 = e as f64 + 2.0 * std::f64::consts::LOG2_E * t * series;
-    let y = p * log2;
+    let t4 = t2 * t2;
+    let series =
+        (1.0 + t2 * (1.0 / 3.0)) + t4 * ((1.0 / 5.0 + t2 * (1.0 / 7.0)) + t4 * (1.0 / 9.0));
+    e as f64 + 2.0 * std::f64::consts::LOG2_E * t * series
+}
+
+/// `2^y` for the step-size controller, `|y| ≤ 1000`, within about `1e-9`
+/// relative: `2^y = 2^n · exp(f ln 2)` with `n = round(y)`, `|f| ≤ ½` and the
+/// exponential's Taylor series to `f⁸` (by Estrin's scheme).
+#[inline(always)]
+fn controller_exp2(y: f64) -> f64 {
+    let y = y.clamp(-1000.0, 1000.0);
     // Round to the nearest integer in plain arithmetic (|y| < 2⁵¹).
     let n = (y + ROUNDING_SHIFT) - ROUNDING_SHIFT;
     let f = (y - n) * std::f64::consts::LN_2;
-    let mut exp = INVERSE_FACTORIALS[8];
-    for k in (0..8).rev() {
-        exp = exp * f + INVERSE_FACTORIALS[k];
-    }
-    // |y| ≤ 1000 |p| with |p| < 1: 2^n is a normal double.
+    let c = &INVERSE_FACTORIALS;
+    let (f2, f4) = (f * f, (f * f) * (f * f));
+    let exp = ((c[0] + f * c[1]) + f2 * (c[2] + f * c[3]))
+        + f4 * (((c[4] + f * c[5]) + f2 * (c[6] + f * c[7])) + f4 * c[8]);
     exp * f64::from_bits(((n as i64 + 1023) as u64) << 52)
 }
 
@@ -337,7 +355,7 @@ const INVERSE_FACTORIALS: [f64; 9] = {
     c
 };
 
-/// The range `controller_pow` clamps its argument into.
+/// The range `controller_log2` clamps its argument into.
 const POW_MIN: f64 = 9.332_636_185_032_189e-302; // 2⁻¹⁰⁰⁰
 const POW_MAX: f64 = 1.071_508_607_186_267_3e301; // 2¹⁰⁰⁰
 
@@ -452,8 +470,10 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(6);
 
             let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, k);
-            let err = error_norm(&self.tol, &self.y, &y_new, &err_vec);
-            if !(err.is_finite() && all_finite(&y_new) && all_finite(&k[6])) {
+            // The controller works with E² and log₂ E² (no square root and one
+            // power on the way to the next step); E itself is kept as E_prev.
+            let err_squared = error_norm_squared(&self.tol, &self.y, &y_new, &err_vec);
+            if !(err_squared.is_finite() && all_finite(&y_new) && all_finite(&k[6])) {
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.h = h * FAC_MIN;
                 after_rejection = true;
@@ -461,14 +481,15 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 continue;
             }
             after_non_finite = false;
-            if err > 1.0 {
+            if err_squared > 1.0 {
+                let log2_err = 0.5 * controller_log2(err_squared);
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
-                self.h = h * (SAFETY * controller_pow(err, -ALPHA)).max(FAC_MIN);
+                self.h = h * (SAFETY * controller_exp2(-ALPHA * log2_err)).max(FAC_MIN);
                 after_rejection = true;
                 continue;
             }
 
-            let factor = SAFETY * controller_pow(err, -ALPHA) * controller_pow(self.err_prev, BETA);
+            let factor = controller_factor(err_squared, self.err_prev);
             let h_next = if shortened {
                 // Keep the proposal unless even the shortened step was too large.
                 if factor >= 1.0 {
@@ -477,7 +498,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                     h * factor
                 }
             } else {
-                self.err_prev = err.max(ERR_FLOOR);
+                self.err_prev = err_squared.sqrt().max(ERR_FLOOR);
                 let growth = if after_rejection { 1.0 } else { FAC_MAX };
                 h * factor.clamp(FAC_MIN, growth)
             };
@@ -535,21 +556,22 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
 
 #[cfg(test)]
 mod tests {
-    use super::controller_pow;
+    use super::{controller_exp2, controller_log2};
 
     #[test]
-    fn controller_power_agrees_with_the_library_power() {
+    fn controller_powers_agree_with_the_library_power() {
         let mut worst = 0.0f64;
         for p in [-0.17, 0.04, -0.2, 0.5] {
             for k in -3000..=3000 {
                 let x = 10f64.powf(k as f64 / 100.0) * (1.0 + 1e-3 * (k % 7) as f64);
-                let exact = x.powf(p);
-                worst = worst.max((controller_pow(x, p) / exact - 1.0).abs());
+                let power = controller_exp2(p * controller_log2(x));
+                worst = worst.max((power / x.powf(p) - 1.0).abs());
             }
         }
         assert!(worst < 1e-9, "worst relative error {worst:e}");
         // Zero and overflowing errors are clamped, not propagated as inf or NaN.
-        assert!(controller_pow(0.0, -0.17).is_finite());
-        assert!(controller_pow(f64::MAX, 0.04).is_finite());
+        assert!(controller_log2(0.0).is_finite());
+        assert!(controller_log2(f64::MAX).is_finite());
+        assert!(controller_exp2(f64::MAX).is_finite());
     }
 }
