@@ -1,10 +1,11 @@
 //! Benchmark of the physics core: `cargo bench --bench core`.
 //!
 //! Prints medians (and the spread) of several repetitions, all in this process:
-//! - ns per right-hand-side call of the gear model (target ≤ 60 ns);
+//! - ns per right-hand-side call of the gear model (target ≤ 30 ns, issue 11);
 //! - the mesh excitation against a baseline that calls sin/cos for every harmonic
-//!   of every mesh (what the rotation recurrence avoids);
-//! - ns per RK4 step and per Dormand–Prince step;
+//!   of every mesh (what evaluating the stiffness as polynomials in cos Φ avoids);
+//! - ns per RK4 step and per Dormand–Prince step, and what a step costs beyond its
+//!   4 or 6 right-hand-side calls (target: less than one call);
 //! - wall time of 600 s of the default Weibull wind at the default accuracy
 //!   (target ≤ 3 s, i.e. ≥ 200× faster than real time).
 
@@ -26,10 +27,12 @@ fn measure(mut f: impl FnMut() -> f64) -> (f64, f64, f64) {
     (v[REPEATS / 2], v[0], v[REPEATS - 1])
 }
 
-fn report(name: &str, unit: &str, (median, lo, hi): (f64, f64, f64)) {
+/// Prints a measurement and returns its median.
+fn report(name: &str, unit: &str, (median, lo, hi): (f64, f64, f64)) -> f64 {
     println!(
         "{name:<46} median {median:>10.3} {unit:<4} (min {lo:.3}, max {hi:.3}, {REPEATS} runs)"
     );
+    median
 }
 
 /// Mesh stiffness of all 2N meshes with one sin/cos per harmonic and mesh.
@@ -68,7 +71,7 @@ fn main() {
     let d = model.derived().clone();
 
     let calls = 2_000_000;
-    report(
+    let rhs = report(
         "right-hand side (default wind, 11 states)",
         "ns",
         measure(|| {
@@ -111,7 +114,7 @@ fn main() {
     );
 
     let steps = 200_000;
-    report(
+    let rk4 = report(
         "RK4 step (h = 1e-4 s)",
         "ns",
         measure(|| {
@@ -123,7 +126,7 @@ fn main() {
             start.elapsed().as_nanos() as f64 / rk4.stats().steps as f64
         }),
     );
-    report(
+    let dp5 = report(
         "Dormand-Prince step (default tolerances)",
         "ns",
         measure(|| {
@@ -138,6 +141,15 @@ fn main() {
             sim.advance_to(20.0).expect("DP5 run");
             start.elapsed().as_nanos() as f64 / sim.stats().steps as f64
         }),
+    );
+
+    // What a step costs beyond its right-hand-side calls (4 for RK4, 6 for an
+    // accepted Dormand–Prince step), the calls priced at the isolated figure above.
+    println!(
+        "  (beyond the right-hand-side calls: RK4 {:.0} ns per step, Dormand-Prince {:.0} ns \
+         per step; target: below one call)",
+        rk4 - 4.0 * rhs,
+        dp5 - 6.0 * rhs
     );
 
     let mut stats = None;

@@ -4,15 +4,26 @@
 //! 300 transient and 200 sampled mesh periods, 128 RK4 steps per period — a grid
 //! with period-1, period-2, quasi-periodic and chaotic motion).
 //!
-//! The faster sin/cos of the mesh phase changes results by round-off, and a chaotic
+//! The faster sin/cos of the mesh phase (and every later rewrite of the
+//! right-hand side's arithmetic) changes results by round-off, and a chaotic
 //! trajectory amplifies round-off: after a few hundred periods the two
 //! implementations follow different (equally valid) trajectories. The class must
-//! not change where it is robust. It may change only where the committed
-//! exponent is within the Benettin estimate's accuracy of the decision threshold:
-//! `|Λ| ≤ 3 · lyapunov_tol` (0.03 per period, [`ClassifyParams`]), at most two
-//! points of the hundred. (At Ω = 0.691, the edge of a chaotic window, the committed
-//! Λ = +0.018 per period; a change of `gamma_rs` by 1e-15 already flips that point
-//! in the old implementation.)
+//! not change where it is robust. It may change only where it is not:
+//! - where the committed exponent is within the Benettin estimate's accuracy of the
+//!   decision threshold, `|Λ| ≤ 3 · lyapunov_tol` (0.03 per period,
+//!   [`ClassifyParams`]) (at Ω = 0.691, the edge of a chaotic window, the committed
+//!   Λ = +0.018 per period; a change of `gamma_rs` by 1e-15 already flips that point
+//!   in the old implementation);
+//! - or where the current implementation itself shows the committed class under a
+//!   round-off-sized change of the start: `gamma_rs` (the ring mesh phase, 0 by
+//!   default) set to one of 1e-15 … 1e-14, which moves every ring mesh phase by
+//!   less than `1e-13` rad. There two motions coexist and round-off picks one: at
+//!   Ω = 0.7697 the committed class is period-1 (Λ = −0.126), the implementation
+//!   of commit b48cf2c gives period-1 at `gamma_rs` = 0, 1e-15,
+//!   2e-15, 5e-15, 1e-14 but chaotic (Λ = +0.020) at 3e-15, and the current one
+//!   chaotic at 0, 1e-15, 2e-15 but period-1 at 3e-15, 5e-15, 1e-14.
+//!
+//! At most two points of the hundred may change.
 
 mod cli_common;
 
@@ -40,6 +51,40 @@ fn committed() -> Vec<(f64, String, f64)> {
                 f[1].to_string(),
                 f[2].parse().unwrap(),
             )
+        })
+        .collect()
+}
+
+/// The classes at the single Ω `omega` (the check grid's settings) with `gamma_rs`
+/// moved by round-off-sized amounts.
+fn classes_near_the_start(omega: f64) -> Vec<String> {
+    ["1e-15", "2e-15", "3e-15", "5e-15", "1e-14"]
+        .iter()
+        .map(|gamma| {
+            let dir = out_dir(&format!("check_grid_{omega}_{gamma}"));
+            let w = omega.to_string();
+            let args = Wrap::parse_from([
+                "test",
+                "--out",
+                dir.to_str().unwrap(),
+                "--omega-min",
+                &w,
+                "--omega-max",
+                &w,
+                "--points",
+                "1",
+                "--check-periods",
+                "0",
+                "--set",
+                "T_mean=5e4",
+                "--set",
+                &format!("gamma_rs={gamma}"),
+            ])
+            .args;
+            bifurcation::run(&args).unwrap();
+            let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
+            let class = header.iter().position(|h| h == "class").unwrap();
+            rows[0][class].clone()
         })
         .collect()
 }
@@ -75,9 +120,14 @@ fn classification_on_the_check_grid_is_unchanged_where_it_is_robust() {
         }
     }
     for (w, c, l, now, l_now) in &changed {
+        if l.abs() <= band {
+            continue;
+        }
+        let perturbed = classes_near_the_start(*w);
         assert!(
-            l.abs() <= band,
-            "Ω = {w}: class {c} (Λ = {l}) became {now} (Λ = {l_now}), but |Λ| > {band}"
+            perturbed.contains(c),
+            "Ω = {w}: class {c} (Λ = {l}) became {now} (Λ = {l_now}), |Λ| > {band}, and \
+             round-off-sized changes of the start give only {perturbed:?}"
         );
     }
     assert!(
