@@ -1,4 +1,4 @@
-//! Accuracy of the adaptive solver against a tight reference: 600 s of the default
+//! Accuracy of the solvers against a tight reference: 600 s of the default
 //! Weibull wind at 10 ms communication steps, every mesh force at every
 //! communication point compared with the same simulation at `rtol = 1e-10`, as a
 //! fraction of the rated static mesh force `F_mesh_rated` (275.9 kN). Asked: 0.1 %.
@@ -12,16 +12,16 @@
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{Derived, Params};
-use planetary_gear::simulation::{Simulation, SolverSettings};
+use planetary_gear::simulation::{Simulation, SolverKind, SolverSettings};
 
 const STEP: f64 = 0.01;
 const STEPS: usize = 60_000;
 
-/// The six mesh forces after every step, and the number of communication points
-/// at which some mesh is inside its backlash.
-fn run(settings: SolverSettings) -> (Vec<[f64; 6]>, usize) {
+/// The six mesh forces after every step of the wind of `seed`, and the number of
+/// communication points at which some mesh is inside its backlash.
+fn run(settings: SolverSettings, seed: i32) -> (Vec<[f64; 6]>, usize) {
     let params = Params {
-        seed: 8,
+        seed,
         ..Params::default()
     };
     let b_sp = params.b_sp;
@@ -51,26 +51,70 @@ fn worst(a: &[[f64; 6]], b: &[[f64; 6]]) -> f64 {
 #[test]
 fn mesh_forces_of_600_s_of_wind_are_within_0_1_percent_of_a_tight_reference() {
     let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;
-    let (reference, in_gap) = run(SolverSettings {
+    let tight = SolverSettings {
         rtol: 1e-10,
         ..SolverSettings::default()
-    });
+    };
+    let (reference, in_gap) = run(tight, 8);
     assert!(in_gap > 0, "no backlash-active stretch in the run");
     assert!(in_gap < STEPS, "no loaded stretch in the run");
-    let (default, _) = run(SolverSettings::default());
+    let (default, _) = run(SolverSettings::default(), 8);
     let error = worst(&default, &reference) / f_rated;
     println!("default settings: {error:e} of F_mesh_rated");
     // Seed 1, always loaded, gives 1.0e-5 (bench_speed); the openings of the meshes
     // cost accuracy: 4.4e-4 here, inside the 0.1 % asked.
     assert!(error < 1e-3, "default settings: {error:e} of F_mesh_rated");
-    // The faster setting of the speed benchmark (rtol 1e-5, no cap on the step below
-    // the communication step): 2.5e-4 for seed 1, 7.9e-4 here — inside, but close.
-    let (fast, _) = run(SolverSettings {
-        rtol: 1e-5,
-        max_step: 0.01,
-        ..SolverSettings::default()
-    });
+    // The faster setting of rtol 1e-5 without a cap on the step below the
+    // communication step: 2.0e-4 for seed 1, 7.9e-4 here — inside, but close.
+    let (fast, _) = run(
+        SolverSettings {
+            rtol: 1e-5,
+            max_step: 0.01,
+            ..SolverSettings::default()
+        },
+        8,
+    );
     let error = worst(&fast, &reference) / f_rated;
     println!("rtol 1e-5, max_step 10 ms: {error:e} of F_mesh_rated");
     assert!(error < 1e-3, "rtol 1e-5: {error:e} of F_mesh_rated");
+}
+
+/// The two fastest settings of the speed benchmark (README, "Speed") hold 0.1 % for
+/// the default wind (seed 1, loaded all the 600 s: 5.8e-4 and 3.2e-4, both at the
+/// start), but not where the meshes open: for seed 8 they are off by 1.1e-2 and
+/// 4.0e-2 of F_mesh_rated at the re-loading at t = 477 s, and RK4 by 1.75e-3 for the
+/// rest of the run (its damping of the 856 Hz mode at h·ω = 1.3 leaves the loaded
+/// response after the impacts on another course). Neither is a default for that.
+#[test]
+fn the_fast_settings_keep_0_1_percent_for_the_default_wind() {
+    let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;
+    let tight = SolverSettings {
+        rtol: 1e-10,
+        ..SolverSettings::default()
+    };
+    let (reference, in_gap) = run(tight, 1);
+    assert_eq!(in_gap, 0, "the default wind keeps the meshes loaded");
+    for (name, settings) in [
+        (
+            "rtol 1e-4, max_step 0.4 ms",
+            SolverSettings {
+                rtol: 1e-4,
+                max_step: 4e-4,
+                ..SolverSettings::default()
+            },
+        ),
+        (
+            "RK4, rk4_step 0.25 ms",
+            SolverSettings {
+                kind: SolverKind::Rk4,
+                rk4_step: 2.5e-4,
+                ..SolverSettings::default()
+            },
+        ),
+    ] {
+        let (fast, _) = run(settings, 1);
+        let error = worst(&fast, &reference) / f_rated;
+        println!("{name}: {error:e} of F_mesh_rated");
+        assert!(error < 1e-3, "{name}: {error:e} of F_mesh_rated");
+    }
 }
