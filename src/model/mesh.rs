@@ -13,11 +13,19 @@
 //!
 //! The series is the rectangular wave that is `k̄(1 + κ(1 − d))` for the
 //! double-contact fraction `d` of each cycle (starting at φ = 0) and `k̄(1 − κd)`
-//! otherwise. Hot path: one `sin_cos(Φ)` per evaluation ([`super::sincos`]); the harmonics follow from
-//! the rotation recurrence `e^{i(n+1)Φ} = e^{inΦ} e^{iΦ}`, and each mesh's phase
-//! offset is folded into its coefficients once, at construction
+//! otherwise. Hot path: one `sin_cos(Φ)` per evaluation ([`super::sincos`]); each
+//! mesh's phase offset is folded into its coefficients once, at construction
 //! (`cos n(Φ + g) = cos nΦ cos ng − sin nΦ sin ng`), so there is no trigonometric
-//! call per harmonic or per mesh, and the harmonics are shared by all 2N meshes.
+//! call per harmonic or per mesh. For up to [`MONOMIAL_HARMONICS`] harmonics each
+//! wave is then a polynomial in `cos Φ`,
+//!
+//! ```text
+//! k = P(cos Φ) + sin Φ Q(cos Φ),   cos nΦ = Tn(cos Φ),  sin nΦ = sin Φ Un−1(cos Φ)
+//! ```
+//!
+//! (Chebyshev polynomials of the first and second kind, converted to monomials once
+//! and evaluated by Estrin's scheme); with more harmonics they follow from the
+//! rotation recurrence `e^{i(n+1)Φ} = e^{inΦ} e^{iΦ}`.
 
 use std::f64::consts::PI;
 
