@@ -162,7 +162,7 @@ struct FromOrigin<'a> {
 }
 
 impl OdeSystem<STATES> for FromOrigin<'_> {
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
         self.model
             .derivatives_at(self.origin + tau, tau - self.shaft_epoch, y)

@@ -388,7 +388,7 @@ impl GearModel {
 
 impl GearModel {
     /// The right-hand side at `(t, y)`, `shaft_dt` after the main shaft's angle.
-    #[inline]
+    #[inline(always)]
     pub fn derivatives_at(&self, t: f64, shaft_dt: f64, y: &State) -> State {
         self.derivatives_of(&self.respond(t, shaft_dt, y), y)
     }
@@ -418,7 +418,7 @@ impl GearModel {
 }
 
 impl OdeSystem<STATES> for GearModel {
-    #[inline]
+    #[inline(always)]
     fn derivatives(&self, t: f64, y: &State) -> State {
         self.derivatives_at(t, t - self.shaft_epoch, y)
     }

@@ -93,7 +93,7 @@
 //! heap (the stage buffer is allocated once, by `new`).
 
 use super::tableau::{weighted_sum, DOPRI5, DOPRI5_DENSE, DOPRI5_E};
-use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
+use super::{all_finite, Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
 
 /// Safety factor `s` of the controller.
 const SAFETY: f64 = 0.9;
@@ -279,13 +279,6 @@ fn error_norm_squared<const N: usize>(
         sums[i % 4] += q * q;
     }
     ((sums[0] + sums[1]) + (sums[2] + sums[3])) / N.max(1) as f64
-}
-
-/// Whether every component is finite: `0·x` is `±0` for a finite `x` and NaN
-/// otherwise, and a NaN survives the sum (no early exit, no branch per component).
-#[inline(always)]
-fn all_finite<const N: usize>(v: &Vector<N>) -> bool {
-    v.iter().fold(0.0, |sum, x| sum + 0.0 * x) == 0.0
 }
 
 /// The controller's factor `s · E^(−α) · E_prev^β` for an accepted step of error

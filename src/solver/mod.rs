@@ -49,6 +49,13 @@ pub trait OdeSystem<const N: usize> {
     }
 }
 
+/// Whether every component is finite: `0·x` is `±0` for a finite `x` and NaN
+/// otherwise, and a NaN survives the sum (no early exit, no branch per component).
+#[inline(always)]
+pub(crate) fn all_finite<const N: usize>(v: &Vector<N>) -> bool {
+    v.iter().fold(0.0, |sum, x| sum + 0.0 * x) == 0.0
+}
+
 /// Work counters of an integrator since its last reset.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolverStats {

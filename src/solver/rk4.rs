@@ -35,7 +35,7 @@
 //! from the snapshot's time alone. A step allocates nothing on the heap.
 
 use super::tableau::{weighted_sum, RK4};
-use super::{Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
+use super::{all_finite, Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
 
 /// Relative part `τ/h` of the landing tolerance `τ` (see the module documentation).
 const LANDING_FRACTION: f64 = 1e-9;
@@ -124,7 +124,7 @@ impl<const N: usize> Rk4<N> {
         stage!(3);
         self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(4);
         let y_new = weighted_sum(&self.y, h, &RK4.b, &k);
-        if !y_new.iter().all(|v| v.is_finite()) {
+        if !all_finite(&y_new) {
             self.t = t;
             return Err(SolverError::NonFinite { t });
         }
@@ -178,7 +178,7 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
         if !(t_end >= self.t && t_end.is_finite()) {
             return Err(SolverError::TargetBehind { t: self.t, t_end });
         }
-        if !self.y.iter().all(|v| v.is_finite()) {
+        if !all_finite(&self.y) {
             return Err(SolverError::NonFinite { t: self.t });
         }
         if t_end - self.t <= self.tolerance(t_end) {
