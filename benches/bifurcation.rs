@@ -8,7 +8,7 @@
 //! run (the median if there are several) and the process's peak resident memory
 //! (`getrusage` `ru_maxrss`), and the user CPU time of each run (wall time on a
 //! shared machine depends on the other load; CPU time / cores does not).
-//! Target: ≤ 30 s wall on 2 cores.
+//! Target: ≤ 10 s wall on 2 cores (issue 11).
 //!
 //! `BENCH_RUNS` sets the number of runs (default 3).
 

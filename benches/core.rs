@@ -7,7 +7,7 @@
 //! - ns per RK4 step and per Dormand–Prince step, and what a step costs beyond its
 //!   4 or 6 right-hand-side calls (target: less than one call);
 //! - wall time of 600 s of the default Weibull wind at the default accuracy
-//!   (target ≤ 3 s, i.e. ≥ 200× faster than real time).
+//!   (the accuracy-checked fast settings are in `benches/speed.rs`).
 
 use std::f64::consts::PI;
 use std::hint::black_box;
