@@ -53,8 +53,7 @@ const C6: f64 = -1.135_964_755_778_819_5e-11;
 /// `(sin x, cos x)`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    // (A NaN fails the comparison too.)
-    if !(x.abs() < REDUCTION_LIMIT) {
+    if x.is_nan() || x.abs() >= REDUCTION_LIMIT {
         return x.sin_cos();
     }
     let n = (x * INV_PIO2 + SHIFTER) - SHIFTER;
