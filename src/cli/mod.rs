@@ -25,8 +25,10 @@
 //! the rule for parameters given twice, the size limit), [`inputs`] (input tables
 //! of `reference`, applied as fmpy applies them), [`output`] (every file is
 //! written to a temporary file and renamed on success), [`columns`] (the CSV column
-//! convention), [`progress`] (bar or plain lines on standard error) and [`sweep`] (the per-Ω integration, Lyapunov exponent and classification, run
-//! in parallel and streamed in Ω order). Dimensionless quantities are defined in
+//! convention), [`progress`] (bar or plain lines on standard error), [`ordered`]
+//! (jobs run in parallel, their results handed on in order) and [`sweep`] (the per-Ω
+//! integration, Lyapunov exponent and classification, run in parallel and streamed
+//! in Ω order). Dimensionless quantities are defined in
 //! [`sweep`].
 
 pub mod bifurcation;
@@ -35,6 +37,7 @@ pub mod common;
 pub mod default_experiment;
 pub mod inputs;
 pub mod orbit;
+pub mod ordered;
 pub mod output;
 pub mod package;
 pub mod params;

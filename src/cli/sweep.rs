@@ -67,10 +67,9 @@
 //! load at an integer multiple of the mesh frequency (or without amplitude),
 //! two-frequency with `r = f T` otherwise, random for the wind.
 
-use std::collections::BTreeMap;
 use std::f64::consts::PI;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{mpsc, Condvar, Mutex};
+
+use super::ordered::for_each_in_order;
 
 use crate::analysis::classify::{classify, ClassifyParams, Forcing, Motion};
 use crate::analysis::lyapunov::{
@@ -89,7 +88,7 @@ use super::CliError;
 /// Mesh periods of the Lyapunov alignment, taken from the end of the transient.
 pub const LYAPUNOV_ALIGN: usize = 20;
 
-/// How many Ω per worker [`sweep`] may run ahead of the next result it hands on.
+/// How many Ω per worker [`sweep`] may hold ahead of the next result it hands on.
 pub const SWEEP_WINDOW: usize = 8;
 
 /// The load of a sweep.
@@ -699,74 +698,33 @@ impl Point<'_> {
 /// Runs `setup` at every Ω of `grid` on `threads` worker threads (all cores if
 /// `None`), each worker taking the next Ω as soon as it is free; every result is
 /// `map`ped on its worker (e.g. to a spectrum) and handed to `consume` in Ω order
-/// with its index, on the calling thread, then dropped. A worker waits before
-/// starting an Ω more than [`SWEEP_WINDOW`] points per worker ahead of the next
-/// one to be consumed, so memory is bounded whatever the grid size, and no worker
-/// idles at a barrier. The first error in Ω order is returned (and stops the
-/// workers after the Ω they are running).
+/// with its index, on the calling thread, then dropped. At most [`SWEEP_WINDOW`]
+/// results per worker wait to be handed on, so memory is bounded whatever the grid
+/// size ([`super::ordered`]). The first error in Ω order is returned.
 pub fn sweep<T: Send>(
     setup: &SweepSetup,
     grid: &OmegaGrid,
     threads: Option<usize>,
     map: impl Fn(PointResult) -> T + Sync,
-    mut consume: impl FnMut(usize, T) -> Result<(), CliError>,
+    consume: impl FnMut(usize, T) -> Result<(), CliError>,
 ) -> Result<(), CliError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
-    let workers = pool.current_num_threads();
-    let window = SWEEP_WINDOW * workers;
+    let window = SWEEP_WINDOW * pool.current_num_threads();
     let bar = Progress::new("Ω sweep", "Ω", grid.points as u64);
-    let next = AtomicUsize::new(0);
-    let stop = AtomicBool::new(false);
-    // The number of results consumed so far, and its change signalled to workers.
-    let consumed = (Mutex::new(0usize), Condvar::new());
-    let (sender, receiver) = mpsc::channel::<(usize, Result<T, CliError>)>();
-    let outcome = pool.in_place_scope(|scope| {
-        for _ in 0..workers {
-            let sender = sender.clone();
-            let (next, stop, consumed, bar, map) = (&next, &stop, &consumed, &bar, &map);
-            scope.spawn(move |_| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= grid.points || stop.load(Ordering::Relaxed) {
-                    break;
-                }
-                {
-                    let (count, changed) = consumed;
-                    let mut count = count.lock().unwrap_or_else(|e| e.into_inner());
-                    while i >= *count + window && !stop.load(Ordering::Relaxed) {
-                        count = changed.wait(count).unwrap_or_else(|e| e.into_inner());
-                    }
-                }
-                let r = setup.run_point(grid.at(i)).map(map);
-                bar.inc(1);
-                if sender.send((i, r)).is_err() {
-                    break;
-                }
-            });
-        }
-        drop(sender);
-        let mut pending = BTreeMap::new();
-        let mut wanted = 0;
-        let mut outcome = Ok(());
-        for (i, r) in receiver {
-            pending.insert(i, r);
-            while let Some(r) = pending.remove(&wanted) {
-                if outcome.is_ok() {
-                    outcome = r.and_then(|t| consume(wanted, t));
-                }
-                wanted += 1;
-                let (count, changed) = &consumed;
-                *count.lock().unwrap_or_else(|e| e.into_inner()) = wanted;
-                if outcome.is_err() {
-                    stop.store(true, Ordering::Relaxed);
-                }
-                changed.notify_all();
-            }
-        }
-        outcome
-    });
+    let outcome = for_each_in_order(
+        &pool,
+        grid.points,
+        window,
+        |i| {
+            let r = setup.run_point(grid.at(i)).map(&map);
+            bar.inc(1);
+            r
+        },
+        consume,
+    );
     bar.finish();
     outcome
 }
