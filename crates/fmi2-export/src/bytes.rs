@@ -24,6 +24,13 @@ impl Writer {
     pub fn bool(&mut self, x: bool) {
         self.bytes(&[u8::from(x)]);
     }
+    /// The parameters `names` in order, each `get(name)` (`None` is a programming
+    /// error: every name must be a parameter of the model).
+    pub fn named_f64s(&mut self, names: &[&str], get: impl Fn(&str) -> Option<f64>) {
+        for name in names {
+            self.f64(get(name).unwrap_or_else(|| panic!("{name} is not a parameter")));
+        }
+    }
 }
 
 /// Reads the fields of a serialized state in order; every read past the end, and a
@@ -71,5 +78,20 @@ impl<'a> Reader<'a> {
             [1] => Ok(true),
             [b] => Err(format!("byte {} is {b}, not a boolean", self.pos - 1)),
         }
+    }
+    /// The parameters `names` in order (as [`Writer::named_f64s`] wrote them), each
+    /// handed to `set(name, value)`, which refuses a value it does not take.
+    pub fn named_f64s(
+        &mut self,
+        names: &[&str],
+        mut set: impl FnMut(&str, f64) -> bool,
+    ) -> Result<(), String> {
+        for name in names {
+            let x = self.f64()?;
+            if !set(name, x) {
+                return Err(format!("{name} = {x} is not a value of this parameter"));
+            }
+        }
+        Ok(())
     }
 }

@@ -36,6 +36,21 @@ pub struct SavedTimes {
     pub time: f64,
 }
 
+impl SavedTimes {
+    /// Refuses a model time `t` of `owner` (e.g. "rotor") other than the instance's
+    /// time, bit for bit.
+    pub fn check_time(&self, owner: &str, t: f64) -> Result<(), String> {
+        if t.to_bits() == self.time.to_bits() {
+            Ok(())
+        } else {
+            Err(format!(
+                "the {owner}'s time {t} is not the instance's time {}",
+                self.time
+            ))
+        }
+    }
+}
+
 /// A model exported through the FMI 2.0 Co-Simulation interface by
 /// [`export_fmi2!`](crate::export_fmi2).
 ///

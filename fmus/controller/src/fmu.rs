@@ -211,19 +211,12 @@ impl Fmi2Model for ControllerFmu {
         Ok(fmu)
     }
     fn write_values(values: &ControllerValues, w: &mut Writer) {
-        for name in STATE_PARAMETERS {
-            w.f64(values.params.get(name).expect("a controller parameter"));
-        }
+        w.named_f64s(&STATE_PARAMETERS, |name| values.params.get(name));
         w.f64(values.omega_gen);
     }
     fn read_values(r: &mut Reader<'_>) -> Result<ControllerValues, String> {
         let mut params = unset_params();
-        for name in STATE_PARAMETERS {
-            let x = r.f64()?;
-            if !params.set(name, x) {
-                return Err(format!("{name} = {x} is not a value of this parameter"));
-            }
-        }
+        r.named_f64s(&STATE_PARAMETERS, |name, x| params.set(name, x))?;
         params.validate().map_err(|e| e.to_string())?;
         let omega_gen = r.f64()?;
         Ok(ControllerValues { params, omega_gen })
@@ -262,12 +255,7 @@ impl Fmi2Model for ControllerFmu {
     ) -> Result<(), String> {
         let p = &values.params;
         let st = &s.state;
-        if s.time.to_bits() != times.time.to_bits() {
-            return Err(format!(
-                "the controller's time {} is not the instance's time {}",
-                s.time, times.time
-            ));
-        }
+        times.check_time("controller", s.time)?;
         let finite = [st.filtered_speed, st.integral, st.pitch, st.torque]
             .iter()
             .all(|x| x.is_finite());

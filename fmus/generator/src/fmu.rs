@@ -164,20 +164,13 @@ impl Fmi2Model for GeneratorFmu {
         Ok(fmu)
     }
     fn write_values(values: &GeneratorValues, w: &mut Writer) {
-        for name in STATE_PARAMETERS {
-            w.f64(values.params.get(name).expect("a generator parameter"));
-        }
+        w.named_f64s(&STATE_PARAMETERS, |name| values.params.get(name));
         w.f64(values.inputs.omega);
         w.f64(values.inputs.torque_command);
     }
     fn read_values(r: &mut Reader<'_>) -> Result<GeneratorValues, String> {
         let mut params = GeneratorParams::default();
-        for name in STATE_PARAMETERS {
-            let x = r.f64()?;
-            if !params.set(name, x) {
-                return Err(format!("{name} = {x} is not a value of this parameter"));
-            }
-        }
+        r.named_f64s(&STATE_PARAMETERS, |name, x| params.set(name, x))?;
         params.validate().map_err(|e| e.to_string())?;
         let inputs = GeneratorInputs {
             omega: r.f64()?,
@@ -206,12 +199,7 @@ impl Fmi2Model for GeneratorFmu {
         s: &GeneratorSnapshot,
         times: SavedTimes,
     ) -> Result<(), String> {
-        if s.time.to_bits() != times.time.to_bits() {
-            return Err(format!(
-                "the generator's time {} is not the instance's time {}",
-                s.time, times.time
-            ));
-        }
+        times.check_time("generator", s.time)?;
         let st = &s.state;
         let finite = [st.torque, st.energy_converted, st.energy_electrical]
             .iter()

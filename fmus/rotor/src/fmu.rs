@@ -172,21 +172,14 @@ impl Fmi2Model for RotorFmu {
         Ok(fmu)
     }
     fn write_values(values: &RotorValues, w: &mut Writer) {
-        for name in STATE_PARAMETERS {
-            w.f64(values.params.get(name).expect("a rotor parameter"));
-        }
+        w.named_f64s(&STATE_PARAMETERS, |name| values.params.get(name));
         w.f64(values.inputs.wind_speed);
         w.f64(values.inputs.pitch);
         w.f64(values.inputs.shaft_torque);
     }
     fn read_values(r: &mut Reader<'_>) -> Result<RotorValues, String> {
         let mut params = RotorParams::default();
-        for name in STATE_PARAMETERS {
-            let x = r.f64()?;
-            if !params.set(name, x) {
-                return Err(format!("{name} = {x} is not a value of this parameter"));
-            }
-        }
+        r.named_f64s(&STATE_PARAMETERS, |name, x| params.set(name, x))?;
         params.validate().map_err(|e| e.to_string())?;
         let inputs = RotorInputs {
             wind_speed: r.f64()?,
@@ -216,12 +209,7 @@ impl Fmi2Model for RotorFmu {
         s: &RotorSnapshot,
         times: SavedTimes,
     ) -> Result<(), String> {
-        if s.time.to_bits() != times.time.to_bits() {
-            return Err(format!(
-                "the rotor's time {} is not the instance's time {}",
-                s.time, times.time
-            ));
-        }
+        times.check_time("rotor", s.time)?;
         let st = &s.state;
         if ![st.omega, st.energy_aero, st.energy_shaft]
             .iter()

@@ -134,18 +134,11 @@ impl Fmi2Model for WindFmu {
         WindFmu::build(values, *t)
     }
     fn write_values(values: &WindValues, w: &mut Writer) {
-        for name in STATE_PARAMETERS {
-            w.f64(values.params.get(name).expect("a wind parameter"));
-        }
+        w.named_f64s(&STATE_PARAMETERS, |name| values.params.get(name));
     }
     fn read_values(r: &mut Reader<'_>) -> Result<WindValues, String> {
         let mut params = WindParams::default();
-        for name in STATE_PARAMETERS {
-            let x = r.f64()?;
-            if !params.set(name, x) {
-                return Err(format!("{name} = {x} is not a value of this parameter"));
-            }
-        }
+        r.named_f64s(&STATE_PARAMETERS, |name, x| params.set(name, x))?;
         params.validate().map_err(|e| e.to_string())?;
         Ok(WindValues { params })
     }
@@ -156,14 +149,7 @@ impl Fmi2Model for WindFmu {
         r.f64()
     }
     fn validate_snapshot(_values: &WindValues, t: &f64, times: SavedTimes) -> Result<(), String> {
-        if t.to_bits() == times.time.to_bits() {
-            Ok(())
-        } else {
-            Err(format!(
-                "the wind's time {t} is not the instance's time {}",
-                times.time
-            ))
-        }
+        times.check_time("wind", *t)
     }
 }
 
