@@ -137,12 +137,10 @@ pub struct Meshes {
     mean: [f64; MESHES],
     /// Per harmonic n = 1..H: the coefficients of cos nΦ and of sin nΦ of each wave.
     coefficients: Vec<[[f64; MESHES]; 2]>,
-    /// For up to [`MONOMIAL_HARMONICS`] harmonics, per degree j = 0..H: the
+    /// For up to [`MONOMIAL_HARMONICS`] harmonics, per degree j = 0..8: the
     /// coefficients `pj` and `qj` of each wave as `k = P(cos Φ) + sin Φ Q(cos Φ)`
-    /// (empty for more harmonics).
-    monomials: Box<[[[f64; MESHES]; 2]; MONOMIAL_HARMONICS + 1]>,
-    /// Whether `monomials` holds the waves (at most [`MONOMIAL_HARMONICS`]).
-    polynomial: bool,
+    /// (zero above H, and all zero for more harmonics).
+    monomials: Box<Monomials>,
     error_sin: [f64; MESHES],
     error_cos: [f64; MESHES],
 }
@@ -152,12 +150,16 @@ pub struct Meshes {
 /// stays within `2⁷` units of the fluctuation's last place.
 pub const MONOMIAL_HARMONICS: usize = 8;
 
+/// Per degree j = 0..[`MONOMIAL_HARMONICS`], `[pj, qj]` of each wave.
+type Monomials = [[[f64; MESHES]; 2]; MONOMIAL_HARMONICS + 1];
+
 /// The waves `k = k̄ + Σn (an cos nΦ + bn sin nΦ)` (means `mean`, coefficients
 /// `coefficients[n−1] = [an, bn]`) as `k = P(cos Φ) + sin Φ Q(cos Φ)`, with
 /// `cos nΦ = Tn(cos Φ)` and `sin nΦ = sin Φ Un−1(cos Φ)` (Chebyshev polynomials of
 /// the first and second kind, `T0 = 1`, `T1 = x`, `U0 = 1`, `U1 = 2x`,
-/// `Xn+1 = 2x Xn − Xn−1`): per degree j = 0..H, `[pj, qj]` of each wave.
-fn monomials(mean: &[f64; MESHES], coefficients: &[[[f64; MESHES]; 2]]) -> Vec<[[f64; MESHES]; 2]> {
+/// `Xn+1 = 2x Xn − Xn−1`): per degree j = 0..H, `[pj, qj]` of each wave (H at most
+/// [`MONOMIAL_HARMONICS`]).
+fn monomials(mean: &[f64; MESHES], coefficients: &[[[f64; MESHES]; 2]]) -> Box<Monomials> {
     let h = coefficients.len();
     // Integer coefficients of Tn and Un by degree, n = 0..H (exact in f64).
     let next = |a: &[f64], b: &[f64]| -> Vec<f64> {
@@ -177,7 +179,7 @@ fn monomials(mean: &[f64; MESHES], coefficients: &[[[f64; MESHES]; 2]]) -> Vec<[
         t[n + 1] = next(&t[n], &t[n - 1]);
         u[n + 1] = next(&u[n], &u[n - 1]);
     }
-    let mut out = vec![[[0.0; MESHES]; 2]; h + 1];
+    let mut out = Box::new([[[0.0; MESHES]; 2]; MONOMIAL_HARMONICS + 1]);
     for w in 0..MESHES {
         out[0][0][w] = mean[w];
         for (n, [a, b]) in coefficients.iter().enumerate() {
@@ -209,7 +211,6 @@ impl Meshes {
             mean: [0.0; MESHES],
             coefficients: vec![[[0.0; MESHES]; 2]; h],
             monomials: Box::new([[[0.0; MESHES]; 2]; MONOMIAL_HARMONICS + 1]),
-            polynomial: false,
             error_sin: [0.0; MESHES],
             error_cos: [0.0; MESHES],
         };
@@ -246,16 +247,16 @@ impl Meshes {
                 c[1][w] = series.sin_coeff[n];
             }
         }
-        if h <= MONOMIAL_HARMONICS {
-            for (j, m) in monomials(&meshes.mean, &meshes.coefficients)
-                .into_iter()
-                .enumerate()
-            {
-                meshes.monomials[j] = m;
-            }
-            meshes.polynomial = true;
+        if meshes.polynomial() {
+            meshes.monomials = monomials(&meshes.mean, &meshes.coefficients);
         }
         meshes
+    }
+
+    /// Whether the stiffness is evaluated as polynomials in `cos Φ` (at most
+    /// [`MONOMIAL_HARMONICS`] harmonics).
+    fn polynomial(&self) -> bool {
+        self.coefficients.len() <= MONOMIAL_HARMONICS
     }
 
     /// Number of distinct stiffness waves (1..2N).
@@ -303,7 +304,7 @@ impl Meshes {
     #[inline(always)]
     pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
         let (s1, c1) = sin_cos(phi);
-        let k = match (self.waves <= 2, self.polynomial) {
+        let k = match (self.waves <= 2, self.polynomial()) {
             (true, true) => self.stiffness_by_polynomial::<2>(s1, c1),
             (false, true) => self.stiffness_by_polynomial::<MESHES>(s1, c1),
             (true, false) => self.stiffness::<2>(s1, c1),
@@ -441,7 +442,10 @@ mod tests {
                 ..Params::default()
             };
             let meshes = Meshes::new(&p, 0.6, 0.9, 1.4 * p.k_sp);
-            assert_eq!(meshes.polynomial, harmonics as usize <= MONOMIAL_HARMONICS);
+            assert_eq!(
+                meshes.polynomial(),
+                harmonics as usize <= MONOMIAL_HARMONICS
+            );
             let sun = StiffnessSeries::new(p.k_sp, p.k_fluct, 0.6, harmonics as usize);
             for k in 0..2000 {
                 let phi = -50.0 + 0.0613 * k as f64;
