@@ -1,7 +1,8 @@
 //! The harness of the companions' C-level FMU tests (`fmus/*/tests/fmu.rs`, each
 //! includes this file with `#[path]`): an instance made through the exported
 //! `fmi2*` functions with a logger that collects the FMU's messages, the instance's
-//! time, the start of an experiment and the saving of a serialized FMU state.
+//! time, the start of an experiment, the saving of a serialized FMU state and the
+//! check that a saved or serialized state continues identically.
 //!
 //! The including test names its crate's exports `exports` (`use
 //! companion_wind::fmu::exports;`); all companions export the same `fmi2*` symbols
@@ -141,4 +142,49 @@ pub fn serialize(c: fmi2Component) -> (fmi2FMUstate, Vec<u8>) {
 /// fmi2DeSerializeFMUstate of `bytes` into `state`.
 pub fn deserialize(c: fmi2Component, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
     unsafe { fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast(), bytes.len(), state) }
+}
+
+/// Saves the FMU state of `c` and checks that `run` continues from it identically:
+/// in `c` after fmi2SetFMUstate, and in the instance `other` (in initialization
+/// mode; `prepare` sets it up before fmi2ExitInitializationMode) after
+/// deserializing the serialized state; `restored` checks each restored instance
+/// before it runs. The serialized state with its last byte changed is refused.
+/// Frees both instances.
+pub fn assert_state_continues_identically<T: PartialEq + std::fmt::Debug>(
+    c: fmi2Component,
+    other: fmi2Component,
+    prepare: impl FnOnce(fmi2Component),
+    restored: impl Fn(fmi2Component),
+    run: impl Fn(fmi2Component) -> T,
+) {
+    let t0 = now(c);
+    let (mut state, mut bytes) = serialize(c);
+    let size = bytes.len();
+    let original = run(c);
+    // Back to the saved state in the same instance (inputs included).
+    unsafe { assert_eq!(fmi2SetFMUstate(c, state), fmi2OK) };
+    assert_eq!(now(c), t0);
+    restored(c);
+    assert_eq!(run(c), original);
+    // The serialized state in the other instance.
+    prepare(other);
+    unsafe {
+        assert_eq!(fmi2ExitInitializationMode(other), fmi2OK);
+        let mut copy: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(deserialize(other, &bytes, &mut copy), fmi2OK);
+        assert_eq!(fmi2SetFMUstate(other, copy), fmi2OK);
+        assert_eq!(fmi2FreeFMUstate(other, &mut copy), fmi2OK);
+    }
+    assert_eq!(now(other), t0);
+    restored(other);
+    assert_eq!(run(other), original);
+    unsafe {
+        // A mutated state is refused (checksum).
+        bytes[size - 1] ^= 1;
+        let mut broken: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(deserialize(other, &bytes, &mut broken), fmi2Error);
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), fmi2OK);
+        fmi2FreeInstance(c);
+        fmi2FreeInstance(other);
+    }
 }

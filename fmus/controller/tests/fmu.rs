@@ -5,8 +5,6 @@
 //! declared range, or inconsistent with each other, are refused with the
 //! parameter's name.
 
-use std::ptr;
-
 use companion_controller::fmu::exports::{self, *};
 use companion_controller::fmu::{vr, ControllerValues, GUID};
 use companion_controller::{Controller, ControllerOutputs, Region};
@@ -15,7 +13,7 @@ use fmi2_export::abi::*;
 #[path = "../../support/fmu_driver.rs"]
 mod fmu_driver;
 
-use fmu_driver::{clear_messages, deserialize, enter_initialization, now, said, serialize, start};
+use fmu_driver::{clear_messages, enter_initialization, now, said, start};
 
 fn instantiate() -> fmi2Component {
     fmu_driver::instantiate(c"controller", "Controller", GUID, fmi2False)
@@ -108,9 +106,6 @@ fn a_saved_or_serialized_state_continues_identically() {
         step(c, speed(now(c), rated), SIZES[k % SIZES.len()]);
         k += 1;
     }
-    let t0 = now(c);
-    let (mut state, mut bytes) = serialize(c);
-    let size = bytes.len();
     // The continuation through region 3 (pitch control active).
     let run = |c: fmi2Component| {
         let mut trace = Vec::new();
@@ -120,36 +115,22 @@ fn a_saved_or_serialized_state_continues_identically() {
         }
         trace
     };
-    let original = run(c);
-    // Back to the saved state in the same instance.
-    unsafe { assert_eq!(fmi2SetFMUstate(c, state), fmi2OK) };
-    assert_eq!(now(c), t0);
-    assert_eq!(run(c), original);
-    // The serialized state in a new instance started with other parameters.
-    let other = instantiate();
-    enter_initialization(other);
-    unsafe {
-        assert_eq!(
-            fmi2SetReal(other, &vr::real::PITCH_RATE_MAX, 1, &0.05),
-            fmi2OK
-        );
-        assert_eq!(fmi2ExitInitializationMode(other), fmi2OK);
-        let mut copy: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(deserialize(other, &bytes, &mut copy), fmi2OK);
-        assert_eq!(fmi2SetFMUstate(other, copy), fmi2OK);
-        assert_eq!(fmi2FreeFMUstate(other, &mut copy), fmi2OK);
-    }
-    assert_eq!(now(other), t0);
-    assert_eq!(run(other), original);
-    unsafe {
-        // A mutated state is refused (checksum).
-        bytes[size - 1] ^= 1;
-        let mut broken: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(deserialize(other, &bytes, &mut broken), fmi2Error);
-        assert_eq!(fmi2FreeFMUstate(c, &mut state), fmi2OK);
-        fmi2FreeInstance(c);
-        fmi2FreeInstance(other);
-    }
+    // The other instance starts with other parameters.
+    fmu_driver::assert_state_continues_identically(
+        c,
+        instantiate(),
+        |other| {
+            enter_initialization(other);
+            unsafe {
+                assert_eq!(
+                    fmi2SetReal(other, &vr::real::PITCH_RATE_MAX, 1, &0.05),
+                    fmi2OK
+                );
+            }
+        },
+        |_| {},
+        run,
+    );
 }
 
 #[test]

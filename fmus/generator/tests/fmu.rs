@@ -6,8 +6,6 @@
 //! state continue identically; a parameter outside its declared range is refused with
 //! its name and the old value kept.
 
-use std::ptr;
-
 use companion_generator::fmu::exports::{self, *};
 use companion_generator::fmu::{vr, GeneratorValues, GUID};
 use companion_generator::{Generator, GeneratorInputs, GeneratorOutputs};
@@ -16,7 +14,7 @@ use fmi2_export::abi::*;
 #[path = "../../support/fmu_driver.rs"]
 mod fmu_driver;
 
-use fmu_driver::{clear_messages, deserialize, enter_initialization, now, said, serialize, start};
+use fmu_driver::{clear_messages, enter_initialization, now, said, start};
 
 fn instantiate() -> fmi2Component {
     fmu_driver::instantiate(c"generator", "Generator", GUID, fmi2False)
@@ -134,10 +132,7 @@ fn a_saved_or_serialized_state_continues_identically() {
         step(c, inputs(now(c)), SIZES[k % SIZES.len()]);
         k += 1;
     }
-    let t0 = now(c);
     let at_save = outputs(c);
-    let (mut state, mut bytes) = serialize(c);
-    let size = bytes.len();
     let run = |c: fmi2Component| {
         let mut trace = Vec::new();
         for j in 0..3000 {
@@ -146,37 +141,20 @@ fn a_saved_or_serialized_state_continues_identically() {
         }
         trace
     };
-    let original = run(c);
-    // Back to the saved state in the same instance (inputs included).
-    unsafe { assert_eq!(fmi2SetFMUstate(c, state), fmi2OK) };
-    assert_eq!(now(c), t0);
-    assert_eq!(outputs(c), at_save);
-    assert_eq!(run(c), original);
-    // The serialized state in a new instance started with another time constant and
-    // torque command.
-    let other = instantiate();
-    enter_initialization(other);
-    unsafe {
-        assert_eq!(fmi2SetReal(other, &vr::real::TAU_CONV, 1, &0.5), fmi2OK);
-        assert_eq!(fmi2SetReal(other, &vr::real::T_CMD, 1, &100.0), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(other), fmi2OK);
-        let mut copy: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(deserialize(other, &bytes, &mut copy), fmi2OK);
-        assert_eq!(fmi2SetFMUstate(other, copy), fmi2OK);
-        assert_eq!(fmi2FreeFMUstate(other, &mut copy), fmi2OK);
-    }
-    assert_eq!(now(other), t0);
-    assert_eq!(outputs(other), at_save);
-    assert_eq!(run(other), original);
-    unsafe {
-        // A mutated state is refused (checksum).
-        bytes[size - 1] ^= 1;
-        let mut broken: fmi2FMUstate = ptr::null_mut();
-        assert_eq!(deserialize(other, &bytes, &mut broken), fmi2Error);
-        assert_eq!(fmi2FreeFMUstate(c, &mut state), fmi2OK);
-        fmi2FreeInstance(c);
-        fmi2FreeInstance(other);
-    }
+    // The other instance starts with another time constant and torque command.
+    fmu_driver::assert_state_continues_identically(
+        c,
+        instantiate(),
+        |other| {
+            enter_initialization(other);
+            unsafe {
+                assert_eq!(fmi2SetReal(other, &vr::real::TAU_CONV, 1, &0.5), fmi2OK);
+                assert_eq!(fmi2SetReal(other, &vr::real::T_CMD, 1, &100.0), fmi2OK);
+            }
+        },
+        |c| assert_eq!(outputs(c), at_save),
+        run,
+    );
 }
 
 #[test]
