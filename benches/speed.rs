@@ -1,8 +1,9 @@
-//! Speed and accuracy of 600 s of the default Weibull wind through `fmi2DoStep`:
+//! Speed and accuracy of 600 s of Weibull wind through `fmi2DoStep`:
 //! `bash scripts/bench_speed.sh` (which builds the baseline) or
 //! `cargo bench --bench speed`.
 //!
-//! In one process:
+//! In one process, for the default wind (seed 1, loaded all the time) and for the
+//! wind of seed 8 (whose meshes open at 338 s and 477 s):
 //! - a tight reference: the packaged FMU at `rtol = 1e-10`, 60,000 communication
 //!   steps of 10 ms, the six mesh forces after every step;
 //! - the packaged FMU at its defaults and, if `SPEED_BASELINE_FMU` names a `.fmu`
@@ -97,7 +98,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// The native core's step counts with the FMU's defaults changed by the Real
-/// settings `parameters` (`rtol`, `max_step`, `rk4_step`) and the Integer `solver`.
+/// settings `parameters` (`rtol`, `max_step`, `rk4_step`) and the Integers `solver`
+/// and `seed`.
 fn native_counts(parameters: &[(u32, f64)], integers: &[(u32, i32)]) -> String {
     let variables = Variables::default();
     let mut settings = variables.settings;
@@ -109,14 +111,15 @@ fn native_counts(parameters: &[(u32, f64)], integers: &[(u32, i32)]) -> String {
             _ => unreachable!("only solver settings are varied"),
         }
     }
+    let mut params = variables.params.clone();
     for &(r, x) in integers {
         match r {
             vr::integer::SOLVER => settings.kind = SolverKind::from_value(x).expect("a solver"),
-            _ => unreachable!("only solver settings are varied"),
+            vr::integer::SEED => params.seed = x,
+            _ => unreachable!("only the solver settings and the seed are varied"),
         }
     }
-    let mut sim =
-        Simulation::new(variables.params.clone(), settings, variables.inputs, 0.0).unwrap();
+    let mut sim = Simulation::new(params, settings, variables.inputs, 0.0).unwrap();
     for k in 1..=STEPS {
         sim.advance_to(k as f64 * STEP).unwrap();
     }
@@ -138,39 +141,56 @@ fn main() {
         // SAFETY: an FMU of this project (the same functions and value references).
         unsafe { Fmu::open(&PathBuf::from(archive), &dir) }
     });
+    // The default wind, then one whose meshes open (two samples below cut-in, as in
+    // tests/solver_accuracy_reference.rs).
+    for (seed, wind) in [
+        (1, "600 s of default Weibull wind (seed 1)"),
+        (
+            8,
+            "600 s of the Weibull wind of seed 8 (the meshes open at 338 s and 477 s)",
+        ),
+    ] {
+        bench_wind(&current, baseline.as_ref(), runs, seed, wind);
+    }
+}
+
+/// The reference and the timed cases for the wind of `seed`.
+fn bench_wind(current: &Fmu, baseline: Option<&Fmu>, runs: usize, seed: i32, wind: &str) {
     let f_rated = Derived::new(&Params::default())
         .expect("default parameters")
         .rated_mesh_force;
+    let wind_seed = (vr::integer::SEED, seed);
 
     let tight = [(vr::real::RTOL, 1e-10)];
     let began = Instant::now();
-    let (_, reference) = run(&current, &tight, &[]);
+    let (_, reference) = run(current, &tight, &[wind_seed]);
     println!(
-        "reference: current FMU, rtol 1e-10, {STEPS} steps of {STEP} s in {:.1} s ({})",
+        "{wind}: reference: current FMU, rtol 1e-10, {STEPS} steps of {STEP} s in {:.1} s ({})",
         began.elapsed().as_secs_f64(),
-        native_counts(&tight, &[])
+        native_counts(&tight, &[wind_seed])
     );
 
-    // The two fast settings of the README ("Speed"): Dormand–Prince at a tenth of the
-    // default accuracy with the step just inside its stability limit, and RK4 at a
-    // fixed 0.25 ms.
+    // The two fast settings of the README ("Speed"): Dormand–Prince at rtol 1e-4 (a
+    // hundred times the default) with the step just inside its stability limit, and
+    // RK4 at a fixed 0.25 ms.
     let adaptive = [(vr::real::RTOL, 1e-4), (vr::real::MAX_STEP, 4e-4)];
     let rk4 = [(vr::real::RK4_STEP, 2.5e-4)];
-    let rk4_solver = [(vr::integer::SOLVER, SolverKind::Rk4 as i32)];
+    let rk4_solver = [(vr::integer::SOLVER, SolverKind::Rk4 as i32), wind_seed];
+    let seed_only = [wind_seed];
     let mut cases = Vec::new();
-    if let Some(b) = &baseline {
-        cases.push(Case::new("baseline FMU, defaults", b, &[], &[]));
+    if let Some(b) = baseline {
+        cases.push(Case::new("baseline FMU, defaults", b, &[], &seed_only));
     }
-    cases.push(Case::new("current FMU, defaults", &current, &[], &[]));
+    cases.push(Case::new("current FMU, defaults", current, &[], &seed_only));
     cases.push(Case::new(
         "current FMU, rtol 1e-4, max_step 0.4 ms",
-        &current,
+        current,
         &adaptive,
-        &[],
+        &seed_only,
     ));
     cases.push(Case::new(
         "current FMU, RK4, rk4_step 0.25 ms",
-        &current,
+        current,
         &rk4,
         &rk4_solver,
     ));
@@ -185,8 +205,8 @@ fn main() {
         }
     }
     println!(
-        "600 s of default Weibull wind, {STEP} s communication steps, medians of {runs} runs \
-         (target ≤ 0.6 s with every mesh force within 0.1 % of F_mesh_rated = {:.1} kN):",
+        "{wind}, {STEP} s communication steps, medians of {runs} runs (target ≤ 0.6 s with \
+         every mesh force within 0.1 % of F_mesh_rated = {:.1} kN):",
         f_rated / 1e3
     );
     for (

@@ -168,6 +168,11 @@ impl OdeSystem<STATES> for FromOrigin<'_> {
             .derivatives_at(self.origin + tau, tau - self.shaft_epoch, y)
     }
 
+    #[inline(always)]
+    fn tolerance_scale(&self, y: &Vector<STATES>) -> f64 {
+        self.model.tolerance_scale(y)
+    }
+
     fn derivatives_at_target(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
         let (dy, outputs) =
             self.model

@@ -394,3 +394,56 @@ fn coupled_source_with_balanced_torques_keeps_its_speed() {
         out.omega_c
     );
 }
+
+#[test]
+fn tolerances_tighten_only_where_a_mesh_may_be_near_its_gap() {
+    use planetary_gear::model::CONTACT_TOLERANCE_SCALE;
+    let p = steady(0.0, 2.0);
+    let model = GearModel::new(p.clone(), LoadInputs::default()).unwrap();
+    // Without load every mesh sits in its backlash.
+    assert_eq!(
+        model.tolerance_scale(&model.initial_state(0.0)),
+        CONTACT_TOLERANCE_SCALE
+    );
+    // At the rated torque every mesh is loaded far beyond b + 2|E|.
+    let d = Derived::new(&p).unwrap();
+    let rated = d.rated_mesh_force * 2.0 * PLANETS as f64 * d.rb_c;
+    let loaded = GearModel::new(steady(rated, 2.0), LoadInputs::default()).unwrap();
+    assert_eq!(loaded.tolerance_scale(&loaded.initial_state(0.0)), 1.0);
+
+    // Every mesh deflected by `s` (δrpi = −wpi = s/2, δspi = wpi − ws = s/2), then
+    // one mesh kind moved to its threshold b + 2|E|, either side, either sign.
+    let far = 1.2e-3;
+    let apart = || {
+        let mut y = State::zeros();
+        y[W_S] = -far;
+        for i in 0..PLANETS {
+            y[W_P + i] = -far / 2.0;
+        }
+        y
+    };
+    assert_eq!(model.tolerance_scale(&apart()), 1.0);
+    let ring = p.b_rp + 2.0 * p.e_rp.abs();
+    let sun = p.b_sp + 2.0 * p.e_sp.abs();
+    for sign in [1.0, -1.0] {
+        for (factor, expected) in [(1.0 - 1e-6, CONTACT_TOLERANCE_SCALE), (1.0 + 1e-6, 1.0)] {
+            let mut y = apart();
+            y[W_P] = -sign * ring * factor; // ring–planet 1 only (sun–planet 1 stays far)
+            assert_eq!(model.tolerance_scale(&y), expected, "ring {sign} {factor}");
+            let mut y = apart();
+            y[W_S] = -far / 2.0 - sign * sun * factor; // the three sun–planet meshes
+            assert_eq!(model.tolerance_scale(&y), expected, "sun {sign} {factor}");
+        }
+    }
+    // Without backlash there is no kink to tighten for.
+    let smooth = GearModel::new(
+        Params {
+            b_sp: 0.0,
+            b_rp: 0.0,
+            ..p
+        },
+        LoadInputs::default(),
+    )
+    .unwrap();
+    assert_eq!(smooth.tolerance_scale(&smooth.initial_state(0.0)), 1.0);
+}

@@ -9,6 +9,8 @@
 //! two of its first 600 wind samples (j = 338 and one more) fall below cut-in
 //! (3 m/s): the torque drops to zero and the meshes open (the default seed 1 stays
 //! loaded for the whole 600 s; `tests/golden/wind_seed1.py 8 601` lists the samples).
+//! Seed 7 opens them once, at t = 461 s. Near the gaps the adaptive solver works at a
+//! hundredth of its tolerances (`model::CONTACT_TOLERANCE_SCALE`).
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{Derived, Params};
@@ -61,30 +63,70 @@ fn mesh_forces_of_600_s_of_wind_are_within_0_1_percent_of_a_tight_reference() {
     let (default, _) = run(SolverSettings::default(), 8);
     let error = worst(&default, &reference) / f_rated;
     println!("default settings: {error:e} of F_mesh_rated");
-    // Seed 1, always loaded, gives 1.0e-5 (bench_speed); the openings of the meshes
-    // cost accuracy: 4.4e-4 here, inside the 0.1 % asked.
+    // 7.8e-6 (seed 1, always loaded: 1.0e-5); 4.4e-4 before the tolerances tightened
+    // near the gaps.
     assert!(error < 1e-3, "default settings: {error:e} of F_mesh_rated");
-    // The faster setting of rtol 1e-5 without a cap on the step below the
-    // communication step: 2.0e-4 for seed 1, 7.9e-4 here — inside, but close.
-    let (fast, _) = run(
-        SolverSettings {
-            rtol: 1e-5,
-            max_step: 0.01,
-            ..SolverSettings::default()
-        },
-        8,
-    );
-    let error = worst(&fast, &reference) / f_rated;
-    println!("rtol 1e-5, max_step 10 ms: {error:e} of F_mesh_rated");
-    assert!(error < 1e-3, "rtol 1e-5: {error:e} of F_mesh_rated");
+    // The fast setting of the speed benchmark, and rtol 1e-5 without a cap on the
+    // step below the communication step: 5.8e-4 (at the start, as for seed 1) and
+    // 2.6e-4; before the tightening 1.1e-2 and 7.9e-4.
+    for (name, settings) in fast_adaptive_settings() {
+        let (fast, _) = run(settings, 8);
+        let error = worst(&fast, &reference) / f_rated;
+        println!("{name}: {error:e} of F_mesh_rated");
+        assert!(error < 1e-3, "{name}: {error:e} of F_mesh_rated");
+    }
+}
+
+/// The adaptive solver's fast settings: that of the speed benchmark (README,
+/// "Speed"), and rtol 1e-5 with no cap on the step below the communication step.
+fn fast_adaptive_settings() -> [(&'static str, SolverSettings); 2] {
+    [
+        (
+            "rtol 1e-4, max_step 0.4 ms",
+            SolverSettings {
+                rtol: 1e-4,
+                max_step: 4e-4,
+                ..SolverSettings::default()
+            },
+        ),
+        (
+            "rtol 1e-5, max_step 10 ms",
+            SolverSettings {
+                rtol: 1e-5,
+                max_step: 0.01,
+                ..SolverSettings::default()
+            },
+        ),
+    ]
+}
+
+/// A second wind whose meshes open (once, at t = 461 s): the fast adaptive settings
+/// give 5.7e-4 and 2.8e-4 (at the start; 2.8e-3 and — for the first — 1.7e-2 at
+/// the opening before the tolerances tightened near the gaps).
+#[test]
+fn the_fast_adaptive_settings_keep_0_1_percent_where_the_meshes_open() {
+    let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;
+    let tight = SolverSettings {
+        rtol: 1e-10,
+        ..SolverSettings::default()
+    };
+    let (reference, in_gap) = run(tight, 7);
+    assert!(in_gap > 0, "no backlash-active stretch in the run");
+    for (name, settings) in fast_adaptive_settings() {
+        let (fast, _) = run(settings, 7);
+        let error = worst(&fast, &reference) / f_rated;
+        println!("{name}: {error:e} of F_mesh_rated");
+        assert!(error < 1e-3, "{name}: {error:e} of F_mesh_rated");
+    }
 }
 
 /// The two fastest settings of the speed benchmark (README, "Speed") hold 0.1 % for
 /// the default wind (seed 1, loaded all the 600 s: 5.8e-4 and 3.2e-4, both at the
-/// start), but not where the meshes open: for seed 8 they are off by 1.1e-2 and
-/// 4.0e-2 of F_mesh_rated at the re-loading at t = 477 s, and RK4 by 1.75e-3 for the
-/// rest of the run (its damping of the 856 Hz mode at h·ω = 1.3 leaves the loaded
-/// response after the impacts on another course). Neither is a default for that.
+/// start). Where the meshes open only the adaptive one does (above): RK4's fixed step
+/// has no tolerance to tighten, and for seed 8 it is off by 4.0e-2 of F_mesh_rated
+/// at the re-loading at t = 477 s and by 1.75e-3 for the rest of the run (its
+/// damping of the 856 Hz mode at h·ω = 1.3 leaves the loaded response after the
+/// impacts on another course).
 #[test]
 fn the_fast_settings_keep_0_1_percent_for_the_default_wind() {
     let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;

@@ -204,13 +204,18 @@ fn dopri5_on_fixed_steps_converges_with_order_5() {
 /// Adaptive DOPRI5 with `rtol = atol = tol` over `[0, 2]`: the error at the end and
 /// the number of steps.
 fn adaptive<const N: usize, P: Exact<N>>(p: &P, tol: f64) -> (f64, u64) {
+    adaptive_to(p, tol, 2.0)
+}
+
+/// [`adaptive`] over `[0, t_end]`.
+fn adaptive_to<const N: usize, P: Exact<N>>(p: &P, tol: f64, t_end: f64) -> (f64, u64) {
     let tolerances = Tolerances {
         rtol: tol,
         atol: [tol; N],
     };
     let mut dp = DormandPrince::new(0.0, p.exact(0.0), tolerances, 1.0);
-    dp.advance_to(p, 2.0).unwrap();
-    (max_error(dp.state(), &p.exact(2.0)), dp.stats().steps)
+    dp.advance_to(p, t_end).unwrap();
+    (max_error(dp.state(), &p.exact(t_end)), dp.stats().steps)
 }
 
 fn assert_tolerance_proportional<const N: usize, P: Exact<N>>(p: &P, name: &str) {
@@ -312,4 +317,97 @@ fn dense_output_at_midpoints_converges_with_local_order_4() {
             "dense output error along a run ∝ h^{order}"
         );
     }
+}
+
+/// `inner` with the tolerance scale `scale` where `tight(y)` holds.
+struct Scaled<P, F> {
+    inner: P,
+    scale: f64,
+    tight: F,
+}
+
+impl<const N: usize, P: OdeSystem<N>, F: Fn(&Vector<N>) -> bool> OdeSystem<N> for Scaled<P, F> {
+    fn derivatives(&self, t: f64, y: &Vector<N>) -> Vector<N> {
+        self.inner.derivatives(t, y)
+    }
+
+    fn tolerance_scale(&self, y: &Vector<N>) -> f64 {
+        if (self.tight)(y) {
+            self.scale
+        } else {
+            1.0
+        }
+    }
+}
+
+impl<const N: usize, P: Exact<N>, F: Fn(&Vector<N>) -> bool> Exact<N> for Scaled<P, F> {
+    fn exact(&self, t: f64) -> Vector<N> {
+        self.inner.exact(t)
+    }
+}
+
+#[test]
+fn a_tolerance_scale_tightens_the_tolerances_where_the_system_asks() {
+    let oscillator = || Oscillator { omega: 2.0 };
+    let (tol, scale, t_end) = (1e-5, 1e-2, 20.0);
+    // Everywhere: the steps and the error of tolerances a hundred times tighter
+    // (not bit for bit: the error is divided by the scale instead of the tolerances
+    // multiplied by it).
+    let everywhere = Scaled {
+        inner: oscillator(),
+        scale,
+        tight: |_: &Vector<2>| true,
+    };
+    let (error, steps) = adaptive_to(&everywhere, tol, t_end);
+    let (tight_error, tight_steps) = adaptive_to(&oscillator(), tol * scale, t_end);
+    println!(
+        "scaled everywhere: {error:e} in {steps} steps; tolerance {:e}: {tight_error:e} in \
+         {tight_steps} steps",
+        tol * scale
+    );
+    assert!(
+        steps.abs_diff(tight_steps) <= 1 + tight_steps / 50,
+        "{steps} vs {tight_steps} steps"
+    );
+    assert!(
+        (error / tight_error - 1.0).abs() < 0.2,
+        "error {error:e} vs {tight_error:e}"
+    );
+    // Where x > 0 only, half of the time: about halfway between in steps, a little
+    // above (a step across x = 0 is judged by the tighter of its two ends, and the
+    // first step into the tight half is rejected), and more accurate than without.
+    let (loose_error, loose_steps) = adaptive_to(&oscillator(), tol, t_end);
+    let half = Scaled {
+        inner: oscillator(),
+        scale,
+        tight: |y: &Vector<2>| y[0] > 0.0,
+    };
+    let (half_error, half_steps) = adaptive_to(&half, tol, t_end);
+    println!(
+        "scaled where x > 0: {half_error:e} in {half_steps} steps; unscaled: {loose_error:e} \
+         in {loose_steps} steps"
+    );
+    let midway = 0.5 * (loose_steps + tight_steps) as f64;
+    let spread = (tight_steps - loose_steps) as f64;
+    assert!(
+        half_steps as f64 > midway - 0.1 * spread && (half_steps as f64) < midway + 0.25 * spread,
+        "{half_steps} steps, midway between {loose_steps} and {tight_steps} is {midway}"
+    );
+    assert!(
+        half_error < loose_error,
+        "{half_error:e} vs {loose_error:e}"
+    );
+
+    // No scale takes the relative tolerance below 1e-10: at 1e-9 the hundredth acts as
+    // a tenth, at 1e-11 not at all (bit for bit the unscaled run).
+    let (_, floored_steps) = adaptive_to(&everywhere, 1e-9, t_end);
+    let (_, steps_at_floor) = adaptive_to(&oscillator(), 1e-10, t_end);
+    assert!(
+        floored_steps.abs_diff(steps_at_floor) <= 1 + steps_at_floor / 50,
+        "{floored_steps} vs {steps_at_floor} steps"
+    );
+    assert_eq!(
+        adaptive_to(&everywhere, 1e-11, t_end),
+        adaptive_to(&oscillator(), 1e-11, t_end)
+    );
 }

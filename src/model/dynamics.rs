@@ -48,6 +48,23 @@
 //! sits in its backlash: `wpi = pi`, `ws = 2p̄` (so `xrpi = 0`, `xspi = 2(pi − p̄)`).
 //!
 //! State vector `y = [θnom, θdev, ws, wp1, wp2, wp3, θ̇dev, ẇs, ẇp1, ẇp2, ẇp3]`.
+//!
+//! Near a backlash edge the right-hand side has a kink, across which an adaptive
+//! step's error estimate is unreliable, and an error made while a mesh is open
+//! stays: the carrier's phase `θdev` drifts freely in the gap. The model asks the
+//! adaptive integrator for tolerances [`CONTACT_TOLERANCE_SCALE`] times its own
+//! wherever some mesh may be near its gap ([`OdeSystem::tolerance_scale`]):
+//!
+//! ```text
+//! s(y) = 1/100  if |δ + p| < b + 2|E| for some mesh (b > 0),   else 1
+//! ```
+//!
+//! (`|δ + p| > b + |E|` proves contact whatever the phase, as `|e| ≤ |E|`; the second
+//! `|E|` is a margin for the approach within one step). Loaded meshes stay far
+//! from it (at the rated torque `|δ + p| ≈ b + F/k`, with `F/k` = 2.3e-4 m for the
+//! default sun–planet meshes), so the tighter tolerance costs only where meshes
+//! open or nearly open; without backlash (`b = 0`) there is no kink and no
+//! tightening. (The integrator takes no tolerance below `rtol = 1e-10` this way.)
 
 use super::derived::Derived;
 use super::mesh::{backlash, MeshState, Meshes};
@@ -125,6 +142,13 @@ pub fn load_sharing(forces: &[f64; PLANETS]) -> f64 {
     }
 }
 
+/// The factor on the adaptive integrator's tolerances near a backlash edge (module
+/// documentation): a hundredth. Chosen on the wind of seeds 2, 7 and 8, whose meshes
+/// open: at the fast setting `rtol = 1e-4`, `max_step = 0.4 ms`, a tenth still left
+/// 2.4e-3 to 3.6e-3 of the rated mesh force against `rtol = 1e-10`, a hundredth
+/// leaves none beyond the start-up transient's 5.8e-4, for 0.2 % more steps.
+pub const CONTACT_TOLERANCE_SCALE: f64 = 0.01;
+
 /// Mesh kinematics and forces at one instant.
 struct MeshResponse {
     load: LoadPoint,
@@ -161,6 +185,10 @@ pub struct GearModel {
     carrier_gain: f64,
     sun_gain: f64,
     planet_gain: f64,
+    /// `|δ + p|` below which a sun–planet or ring–planet mesh may be near its gap,
+    /// `b + 2|E|` (−∞ without backlash: never).
+    near_gap_sp: f64,
+    near_gap_rp: f64,
 }
 
 impl GearModel {
@@ -177,7 +205,16 @@ impl GearModel {
         } else {
             params.j_s
         };
+        let near_gap = |b: f64, e: f64| {
+            if b > 0.0 {
+                b + 2.0 * e.abs()
+            } else {
+                f64::NEG_INFINITY
+            }
+        };
         let mut model = GearModel {
+            near_gap_sp: near_gap(params.b_sp, params.e_sp),
+            near_gap_rp: near_gap(params.b_rp, params.e_rp),
             carrier_gain: 1.0 / derived.i_c,
             sun_gain: derived.rb_s / sun_inertia,
             planet_gain: derived.rb_p * derived.rb_p / params.j_p,
@@ -343,6 +380,31 @@ impl GearModel {
         r
     }
 
+    /// Whether some mesh may be near its backlash edge at `y`: `|δ + p| < b + 2|E|`
+    /// (module documentation).
+    #[inline(always)]
+    pub fn near_gap(&self, y: &State) -> bool {
+        let y = &y.data.0[0];
+        let mut near = false;
+        for i in 0..PLANETS {
+            let offset = self.position_offset[i];
+            near |= (y[W_P + i] - y[W_S] + offset).abs() < self.near_gap_sp;
+            near |= (offset - y[W_P + i]).abs() < self.near_gap_rp;
+        }
+        near
+    }
+
+    /// The factor on the adaptive integrator's tolerances at `y`:
+    /// [`CONTACT_TOLERANCE_SCALE`] near a gap, else 1.
+    #[inline(always)]
+    pub fn tolerance_scale(&self, y: &State) -> f64 {
+        if self.near_gap(y) {
+            CONTACT_TOLERANCE_SCALE
+        } else {
+            1.0
+        }
+    }
+
     /// The outputs of spec §4 at `(t, y)`.
     pub fn outputs(&self, t: f64, y: &State) -> Outputs {
         self.outputs_at(t, t - self.shaft_epoch, y)
@@ -421,5 +483,10 @@ impl OdeSystem<STATES> for GearModel {
     #[inline(always)]
     fn derivatives(&self, t: f64, y: &State) -> State {
         self.derivatives_at(t, t - self.shaft_epoch, y)
+    }
+
+    #[inline(always)]
+    fn tolerance_scale(&self, y: &State) -> f64 {
+        GearModel::tolerance_scale(self, y)
     }
 }

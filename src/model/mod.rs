@@ -10,6 +10,6 @@ pub mod ranges;
 pub mod sincos;
 
 pub use derived::Derived;
-pub use dynamics::{GearModel, Outputs, State, STATES};
+pub use dynamics::{GearModel, Outputs, State, CONTACT_TOLERANCE_SCALE, STATES};
 pub use params::{LoadSource, ParamError, Params, PLANETS};
 pub use ranges::DeclaredRange;

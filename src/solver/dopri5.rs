@@ -18,8 +18,17 @@
 //! scaled RMS error
 //!
 //! ```text
-//! E = sqrt( (1/N) Σ_i ( err_i / (atol_i + rtol·max(|y_i|, |y_new,i|)) )² ) ≤ 1.
+//! E = sqrt( (1/N) Σ_i ( err_i / (s·(atol_i + rtol·max(|y_i|, |y_new,i|))) )² ) ≤ 1,
+//! s = min(s(y), s(y_new))
 //! ```
+//!
+//! with `s(y)` the system's [`OdeSystem::tolerance_scale`](super::OdeSystem::tolerance_scale)
+//! (1 unless the system asks for tighter tolerances at `y`; the scale of a step's end
+//! is kept as that of the next step's start), but never below `1e-10/rtol`: no scale
+//! takes the relative tolerance below `1e-10` (or below `rtol` itself if that is
+//! smaller). Tighter, a step across a kink of the right-hand side would have to
+//! shrink to the round-off limit (a gear model near its backlash edges at
+//! `rtol = 1e-12`), where the integration stops.
 //!
 //! # Step-size controller
 //!
@@ -111,9 +120,12 @@ const ERR_FLOOR: f64 = 1e-4;
 const LANDING_FRACTION: f64 = 1e-9;
 /// Round-off limit of a step, relative to the magnitude of the time.
 const ROUND_OFF: f64 = 16.0 * f64::EPSILON;
+/// The tightest relative tolerance a system's tolerance scale leads to.
+const TIGHTEST_RTOL: f64 = 1e-10;
 
 /// Error tolerances: a step is accepted when the scaled RMS error
-/// `sqrt(mean(((y5 − y4)_i / (atol_i + rtol·max(|y_i|, |y_new,i|)))²)) ≤ 1`.
+/// `sqrt(mean(((y5 − y4)_i / (atol_i + rtol·max(|y_i|, |y_new,i|)))²)) ≤ 1`, both
+/// tolerances times the system's tolerance scale where it is below 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerances<const N: usize> {
     pub rtol: f64,
@@ -141,6 +153,8 @@ pub struct DormandPrince<const N: usize> {
     h_init: f64,
     h_max: f64,
     tol: Tolerances<N>,
+    /// The smallest tolerance scale applied, `min(1, 1e-10/rtol)`.
+    scale_floor: f64,
     /// Controller memory `E_prev`.
     err_prev: f64,
     /// Trial steps one `advance_to` may take.
@@ -180,6 +194,11 @@ impl<const N: usize> DormandPrince<N> {
             h_init: 0.0,
             h_max,
             tol,
+            scale_floor: if tol.rtol > TIGHTEST_RTOL {
+                TIGHTEST_RTOL / tol.rtol
+            } else {
+                1.0
+            },
             err_prev: ERR_FLOOR,
             budget: u64::MAX,
             stats: SolverStats::default(),
@@ -402,6 +421,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         }
         let k = &mut *self.k;
         k[0] = f0;
+        let mut scale_here = system.tolerance_scale(&self.y);
         let mut after_rejection = false;
         let mut after_non_finite = false;
         let mut trials: u64 = 0;
@@ -465,7 +485,12 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, k);
             // The controller works with E² and log₂ E² (no square root and one
             // power on the way to the next step); E itself is kept as E_prev.
-            let err_squared = error_norm_squared(&self.tol, &self.y, &y_new, &err_vec);
+            let mut err_squared = error_norm_squared(&self.tol, &self.y, &y_new, &err_vec);
+            let scale_new = system.tolerance_scale(&y_new);
+            let scale = scale_here.min(scale_new).max(self.scale_floor);
+            if scale < 1.0 {
+                err_squared /= scale * scale;
+            }
             if !(err_squared.is_finite() && all_finite(&y_new) && all_finite(&k[6])) {
                 self.stats.rejected = self.stats.rejected.saturating_add(1);
                 self.h = h * FAC_MIN;
@@ -509,6 +534,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             self.h = h_next.min(self.h_max);
             self.stats.steps = self.stats.steps.saturating_add(1);
             after_rejection = false;
+            scale_here = scale_new;
             if lands {
                 return Ok(());
             }

@@ -47,6 +47,16 @@ pub trait OdeSystem<const N: usize> {
     fn derivatives_at_target(&self, t: f64, y: &Vector<N>) -> Vector<N> {
         self.derivatives(t, y)
     }
+
+    /// The factor `s ∈ (0, 1]` on the adaptive integrator's tolerances at `y`: a step
+    /// from `y` to `y_new` is judged against `min(s(y), s(y_new))` times the
+    /// tolerances. By default 1. A system whose right-hand side has kinks asks for
+    /// tighter tolerances near them, where a step's error estimate is least
+    /// reliable (the gear model near its backlash edges).
+    #[inline(always)]
+    fn tolerance_scale(&self, _y: &Vector<N>) -> f64 {
+        1.0
+    }
 }
 
 /// Whether every component is finite: `0·x` is `±0` for a finite `x` and NaN
