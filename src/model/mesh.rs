@@ -24,8 +24,11 @@
 //! ```
 //!
 //! (Chebyshev polynomials of the first and second kind, converted to monomials once
-//! and evaluated by Estrin's scheme); with more harmonics they follow from the
-//! rotation recurrence `e^{i(n+1)Φ} = e^{inΦ} e^{iΦ}`.
+//! and evaluated by Estrin's scheme, over degree 5 for up to 5 harmonics and over
+//! degree 8 above); with more harmonics they follow from the rotation recurrence
+//! `e^{i(n+1)Φ} = e^{inΦ} e^{iΦ}`. With the planets in phase (all sun–planet
+//! meshes alike, all ring–planet meshes alike: the default tooth numbers) one mesh
+//! of each kind is evaluated and its values copied to the others.
 
 use std::f64::consts::PI;
 
@@ -143,12 +146,21 @@ pub struct Meshes {
     monomials: Box<Monomials>,
     error_sin: [f64; MESHES],
     error_cos: [f64; MESHES],
+    /// Planets in phase: the sun–planet meshes share wave 0 and one error, the
+    /// ring–planet meshes wave 1 and one error (the default tooth numbers), so that
+    /// one sun and one ring mesh are evaluated and copied to the others. (Found once,
+    /// at construction: deciding it per evaluation would cost what it saves.)
+    in_phase: bool,
 }
 
 /// Most harmonics evaluated as polynomials in `cos Φ` ([`monomials`]): the monomial
 /// coefficients of `Tn` and `Un−1` grow like `2ⁿ⁻¹`, so that for `H ≤ 8` round-off
 /// stays within `2⁷` units of the fluctuation's last place.
 pub const MONOMIAL_HARMONICS: usize = 8;
+
+/// Most harmonics whose polynomials are evaluated over degree 5 only (the default
+/// number of harmonics); up to [`MONOMIAL_HARMONICS`] over degree 8.
+const LOW_DEGREE: usize = 5;
 
 /// Per degree j = 0..[`MONOMIAL_HARMONICS`], `[pj, qj]` of each wave.
 type Monomials = [[[f64; MESHES]; 2]; MONOMIAL_HARMONICS + 1];
@@ -213,6 +225,7 @@ impl Meshes {
             monomials: Box::new([[[0.0; MESHES]; 2]; MONOMIAL_HARMONICS + 1]),
             error_sin: [0.0; MESHES],
             error_cos: [0.0; MESHES],
+            in_phase: false,
         };
         let mut distinct: Vec<StiffnessSeries> = Vec::with_capacity(MESHES);
         for m in 0..MESHES {
@@ -250,6 +263,12 @@ impl Meshes {
         if meshes.polynomial() {
             meshes.monomials = monomials(&meshes.mean, &meshes.coefficients);
         }
+        let shared = |m: usize, first: usize| {
+            meshes.error_sin[m] == meshes.error_sin[first]
+                && meshes.error_cos[m] == meshes.error_cos[first]
+        };
+        meshes.in_phase = meshes.wave_of == [0, 0, 0, 1, 1, 1]
+            && (0..PLANETS).all(|i| shared(i, 0) && shared(PLANETS + i, PLANETS));
         meshes
     }
 
@@ -284,41 +303,81 @@ impl Meshes {
     /// up to [`MONOMIAL_HARMONICS`] harmonics): four packed operations per degree
     /// instead of the recurrence's rotation and two products per harmonic.
     #[inline(always)]
-    fn stiffness_by_polynomial<const W: usize>(&self, s1: f64, c1: f64) -> [f64; MESHES] {
+    fn stiffness_by_polynomial<const W: usize, const FULL: bool>(
+        &self,
+        s1: f64,
+        c1: f64,
+    ) -> [f64; MESHES] {
         let m = &self.monomials;
         let (c2, c4) = (c1 * c1, (c1 * c1) * (c1 * c1));
-        let c8 = c4 * c4;
         let mut k = self.mean;
         for w in 0..W {
-            // Estrin's scheme over degree 8 (the unused degrees are zero).
+            let pair = |j: usize, x: usize| m[j][x][w] + m[j + 1][x][w] * c1;
+            // Estrin's scheme over degree 8 (`FULL`) or 5: the same value where the
+            // degrees above 5 are zero (a product with zero and its sum are exact).
             let estrin = |x: usize| {
-                let pair = |j: usize| m[j][x][w] + m[j + 1][x][w] * c1;
-                (pair(0) + c2 * pair(2)) + c4 * (pair(4) + c2 * pair(6)) + c8 * m[8][x][w]
+                if FULL {
+                    let c8 = c4 * c4;
+                    (pair(0, x) + c2 * pair(2, x))
+                        + c4 * (pair(4, x) + c2 * pair(6, x))
+                        + c8 * m[8][x][w]
+                } else {
+                    (pair(0, x) + c2 * pair(2, x)) + c4 * pair(4, x)
+                }
             };
             k[w] = estrin(0) + s1 * estrin(1);
         }
         k
     }
 
+    /// The stiffness of the first `W` waves by the evaluation that fits the number of
+    /// harmonics.
+    #[inline(always)]
+    fn waves_at<const W: usize>(&self, s1: f64, c1: f64) -> [f64; MESHES] {
+        match (self.polynomial(), self.coefficients.len() <= LOW_DEGREE) {
+            (true, true) => self.stiffness_by_polynomial::<W, false>(s1, c1),
+            (true, false) => self.stiffness_by_polynomial::<W, true>(s1, c1),
+            (false, _) => self.stiffness::<W>(s1, c1),
+        }
+    }
+
+    /// The error of mesh `m` and its rate.
+    #[inline(always)]
+    fn error(&self, m: usize, s1: f64, c1: f64, phi_dot: f64) -> (f64, f64) {
+        let (a, b) = (self.error_sin[m], self.error_cos[m]);
+        (a * s1 + b * c1, (a * c1 - b * s1) * phi_dot)
+    }
+
     /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.
     #[inline(always)]
     pub fn at(&self, phi: f64, phi_dot: f64) -> MeshState {
         let (s1, c1) = sin_cos(phi);
-        let k = match (self.waves <= 2, self.polynomial()) {
-            (true, true) => self.stiffness_by_polynomial::<2>(s1, c1),
-            (false, true) => self.stiffness_by_polynomial::<MESHES>(s1, c1),
-            (true, false) => self.stiffness::<2>(s1, c1),
-            (false, false) => self.stiffness::<MESHES>(s1, c1),
+        if self.in_phase {
+            // The same values as below, computed once per mesh kind.
+            let k = self.waves_at::<2>(s1, c1);
+            let (e_s, de_s) = self.error(0, s1, c1, phi_dot);
+            let (e_r, de_r) = self.error(PLANETS, s1, c1, phi_dot);
+            return MeshState {
+                k_sp: [k[0]; PLANETS],
+                k_rp: [k[1]; PLANETS],
+                e_sp: [e_s; PLANETS],
+                e_rp: [e_r; PLANETS],
+                de_sp: [de_s; PLANETS],
+                de_rp: [de_r; PLANETS],
+            };
+        }
+        let k = if self.waves <= 2 {
+            self.waves_at::<2>(s1, c1)
+        } else {
+            self.waves_at::<MESHES>(s1, c1)
         };
         let mut out = MeshState::default();
         for i in 0..PLANETS {
             let r = PLANETS + i;
             out.k_sp[i] = k[self.wave_of[i] % MESHES];
             out.k_rp[i] = k[self.wave_of[r] % MESHES];
-            out.e_sp[i] = self.error_sin[i] * s1 + self.error_cos[i] * c1;
-            out.e_rp[i] = self.error_sin[r] * s1 + self.error_cos[r] * c1;
-            out.de_sp[i] = (self.error_sin[i] * c1 - self.error_cos[i] * s1) * phi_dot;
-            out.de_rp[i] = (self.error_sin[r] * c1 - self.error_cos[r] * s1) * phi_dot;
+            (out.e_sp[i], out.de_sp[i]) = self.error(i, s1, c1, phi_dot);
+            (out.e_rp[i], out.de_rp[i]) = self.error(r, s1, c1, phi_dot);
         }
         out
     }
@@ -426,6 +485,75 @@ mod tests {
             assert_eq!(state.k_rp[i], state.k_rp[0]);
         }
         assert!((state.k_sp[0] / sun.at_angle(1.234) - 1.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn in_phase_meshes_are_evaluated_once_per_kind_with_the_same_bits() {
+        let default = Params::default();
+        let sequential = Params {
+            z_s: 22,
+            z_p: 38,
+            z_r: 98,
+            ..Params::default()
+        };
+        // Without fluctuation every stiffness wave is the same, but the errors of
+        // sequentially phased planets are not.
+        let flat_sequential = Params {
+            k_fluct: 0.0,
+            ..sequential.clone()
+        };
+        for (p, in_phase) in [
+            (default.clone(), true),
+            (
+                Params {
+                    harmonics: 8,
+                    ..default.clone()
+                },
+                true,
+            ),
+            (
+                Params {
+                    harmonics: 12,
+                    ..default
+                },
+                true,
+            ),
+            (sequential, false),
+            (flat_sequential, false),
+        ] {
+            let meshes = Meshes::new(&p, 0.639, 0.937, 1.5 * p.k_sp);
+            assert_eq!(meshes.in_phase, in_phase, "{p:?}");
+            let general = Meshes {
+                in_phase: false,
+                ..meshes.clone()
+            };
+            for k in 0..1000 {
+                let phi = -300.0 + 0.6137 * k as f64;
+                assert_eq!(meshes.at(phi, 7.5), general.at(phi, 7.5), "phi = {phi}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_degree_5_evaluation_gives_the_bits_of_the_degree_8_one() {
+        for harmonics in 1..=LOW_DEGREE as i32 {
+            let p = Params {
+                z_s: 22,
+                z_p: 38,
+                z_r: 98,
+                harmonics,
+                ..Params::default()
+            };
+            let meshes = Meshes::new(&p, 0.6, 0.9, 1.4 * p.k_sp);
+            for k in 0..1000 {
+                let (s1, c1) = sin_cos(-30.0 + 0.0613 * k as f64);
+                assert_eq!(
+                    meshes.stiffness_by_polynomial::<MESHES, false>(s1, c1),
+                    meshes.stiffness_by_polynomial::<MESHES, true>(s1, c1),
+                    "H = {harmonics}"
+                );
+            }
+        }
     }
 
     #[test]
