@@ -46,7 +46,11 @@
 //! infinite is rejected with `h_next = 0.2 h`. The powers are evaluated as
 //! `2^(−α log₂ E + β log₂ E_prev)` by short series in plain arithmetic (within about
 //! 1e-9 relative, `controller_log2` and `controller_exp2`), not by the library's
-//! `pow`.
+//! `pow`; and not at all where the result cannot matter: for `E² ≤ 0.003` the
+//! factor is at least 1.02 whatever `E_prev` (`SURE_GROWTH`), so an accepted step
+//! of `h_max` is followed by `h_max` and a shortened one by the unshortened proposal
+//! without evaluating it (the same steps; the next step then does not wait for the
+//! error norm).
 //!
 //! # Landing rule
 //!
@@ -367,6 +371,12 @@ const INVERSE_FACTORIALS: [f64; 9] = {
     c
 };
 
+/// `E²` up to which the controller's factor `s · E^(−α) · E_prev^β` is surely at
+/// least 1: with `E_prev ≥ 1e-4` (its floor), `E_prev^β ≥ 0.6918`, and
+/// `E ≤ √0.003 = 0.0548` gives `E^(−α) ≥ 1.638`, so the factor is at least
+/// `0.9 · 0.6918 · 1.638 = 1.0199` (2 % above 1, against the series' 1e-9).
+const SURE_GROWTH: f64 = 0.003;
+
 /// The range `controller_log2` clamps its argument into.
 const POW_MIN: f64 = 9.332_636_185_032_189e-302; // 2⁻¹⁰⁰⁰
 const POW_MAX: f64 = 1.071_508_607_186_267_3e301; // 2¹⁰⁰⁰
@@ -507,18 +517,33 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 continue;
             }
 
-            let factor = controller_factor(err_squared, self.err_prev);
+            // Below SURE_GROWTH the factor is at least 1, so a step at h_max (the
+            // usual case, the step pinned at the cap) or a shortened step needs no
+            // power: the next step then waits for a predicted branch, not for the
+            // error norm and the controller.
+            let grows = err_squared <= SURE_GROWTH;
             let h_next = if shortened {
                 // Keep the proposal unless even the shortened step was too large.
+                let factor = if grows {
+                    1.0
+                } else {
+                    controller_factor(err_squared, self.err_prev)
+                };
                 if factor >= 1.0 {
                     self.h
                 } else {
                     h * factor
                 }
             } else {
+                let h_next = if grows && h >= self.h_max {
+                    self.h_max
+                } else {
+                    let factor = controller_factor(err_squared, self.err_prev);
+                    let growth = if after_rejection { 1.0 } else { FAC_MAX };
+                    h * factor.clamp(FAC_MIN, growth)
+                };
                 self.err_prev = err_squared.sqrt().max(ERR_FLOOR);
-                let growth = if after_rejection { 1.0 } else { FAC_MAX };
-                h * factor.clamp(FAC_MIN, growth)
+                h_next
             };
             if lands {
                 // The step that ends the call: its stages stay in `k` for `dense`.
@@ -575,7 +600,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
 
 #[cfg(test)]
 mod tests {
-    use super::{controller_exp2, controller_log2};
+    use super::{controller_exp2, controller_factor, controller_log2, ERR_FLOOR, SURE_GROWTH};
 
     #[test]
     fn controller_powers_agree_with_the_library_power() {
@@ -588,6 +613,22 @@ mod tests {
             }
         }
         assert!(worst < 1e-9, "worst relative error {worst:e}");
+        // Up to SURE_GROWTH the factor is at least 1 whatever the previous error.
+        for i in 0..=300 {
+            let err_squared = SURE_GROWTH * i as f64 / 300.0;
+            for k in -40..=30 {
+                let err_prev = 10f64.powf(k as f64 / 10.0).max(ERR_FLOOR);
+                let factor = controller_factor(err_squared, err_prev);
+                assert!(
+                    factor >= 1.0,
+                    "{factor} at E² = {err_squared:e}, E_prev = {err_prev:e}"
+                );
+            }
+        }
+        assert!(
+            controller_factor(0.004, ERR_FLOOR) < 1.0,
+            "SURE_GROWTH is not tight"
+        );
         // Zero and overflowing errors are clamped, not propagated as inf or NaN.
         assert!(controller_log2(0.0).is_finite());
         assert!(controller_log2(f64::MAX).is_finite());
