@@ -4,8 +4,11 @@
 //! - ns per right-hand-side call of the gear model (target ≤ 30 ns, issue 11);
 //! - the mesh excitation against a baseline that calls sin/cos for every harmonic
 //!   of every mesh (what evaluating the stiffness as polynomials in cos Φ avoids);
+//! - the right-hand side and the RK4 step also in their AVX copy (`solver::avx`,
+//!   what RK4 runs where the processor has AVX);
 //! - ns per RK4 step and per Dormand–Prince step, and what a step costs beyond its
-//!   4 or 6 right-hand-side calls (target: less than one call);
+//!   4 or 6 right-hand-side calls (target: less than one call; RK4's in its AVX
+//!   copy against the AVX right-hand side);
 //! - wall time of 600 s of the default Weibull wind at the default accuracy
 //!   (the accuracy-checked fast settings are in `benches/speed.rs`).
 
@@ -16,7 +19,7 @@ use std::time::Instant;
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{GearModel, Params, State, PLANETS};
 use planetary_gear::simulation::{Simulation, SolverSettings};
-use planetary_gear::solver::{Integrator, OdeSystem, Rk4};
+use planetary_gear::solver::{avx, Integrator, OdeSystem, Rk4};
 
 const REPEATS: usize = 7;
 
@@ -62,6 +65,29 @@ fn baseline_stiffness(p: &Params, d_sp: f64, d_rp: f64, phi: f64) -> f64 {
         }
     }
     sum
+}
+
+/// ns per right-hand-side call of `calls` calls, compiled for AVX.
+///
+/// # Safety
+/// The processor must support AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn rhs_loop_avx(model: &GearModel, y0: &State, calls: usize) -> f64 {
+    let start = Instant::now();
+    let mut acc = 0.0;
+    for k in 0..calls {
+        let t = black_box(1e-5 * k as f64);
+        acc += model.derivatives(t, black_box(y0))[7];
+    }
+    black_box(acc);
+    start.elapsed().as_nanos() as f64 / calls as f64
+}
+
+/// Never called: the AVX copy exists on x86-64 only.
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn rhs_loop_avx(_: &GearModel, _: &State, _: usize) -> f64 {
+    unreachable!("no AVX copy on this architecture")
 }
 
 fn main() {
@@ -113,19 +139,41 @@ fn main() {
         }),
     );
 
+    let rhs_avx = if avx::available() {
+        report(
+            "right-hand side, AVX copy (as RK4 runs it)",
+            "ns",
+            measure(|| {
+                // SAFETY: the processor has AVX (checked above).
+                unsafe { rhs_loop_avx(&model, &y0, calls) }
+            }),
+        )
+    } else {
+        rhs
+    };
+
     let steps = 200_000;
-    let rk4 = report(
-        "RK4 step (h = 1e-4 s)",
+    let rk4_run = |use_avx: bool| {
+        let mut rk4 = Rk4::new(0.0, y0, 1e-4);
+        let start = Instant::now();
+        avx::advance(&mut rk4, &model, steps as f64 * 1e-4, use_avx).expect("RK4 run");
+        black_box(rk4.state());
+        start.elapsed().as_nanos() as f64 / rk4.stats().steps as f64
+    };
+    let rk4_baseline = report(
+        "RK4 step (h = 1e-4 s), baseline x86-64 copy",
         "ns",
-        measure(|| {
-            let mut rk4 = Rk4::new(0.0, y0, 1e-4);
-            let start = Instant::now();
-            rk4.advance_to(&model, steps as f64 * 1e-4)
-                .expect("RK4 run");
-            black_box(rk4.state());
-            start.elapsed().as_nanos() as f64 / rk4.stats().steps as f64
-        }),
+        measure(|| rk4_run(false)),
     );
+    let rk4 = if avx::available() {
+        report(
+            "RK4 step (h = 1e-4 s), AVX copy (the default)",
+            "ns",
+            measure(|| rk4_run(true)),
+        )
+    } else {
+        rk4_baseline
+    };
     let dp5 = report(
         "Dormand-Prince step (default tolerances)",
         "ns",
@@ -148,7 +196,7 @@ fn main() {
     println!(
         "  (beyond the right-hand-side calls: RK4 {:.0} ns per step, Dormand-Prince {:.0} ns \
          per step; target: below one call)",
-        rk4 - 4.0 * rhs,
+        rk4 - 4.0 * rhs_avx,
         dp5 - 6.0 * rhs
     );
 

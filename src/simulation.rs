@@ -45,7 +45,7 @@ use crate::load::LoadInputs;
 use crate::model::dynamics::index;
 use crate::model::{GearModel, LoadSource, Outputs, ParamError, Params, State, PLANETS, STATES};
 use crate::solver::{
-    DormandPrince, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats, Tolerances,
+    avx, DormandPrince, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats, Tolerances,
     Vector,
 };
 use fmi2_export::compact::Compact;
@@ -141,6 +141,9 @@ pub struct Simulation {
     /// The outputs evaluated with the last stage of the last step, while the
     /// simulation is still at that point with the same inputs.
     kept: Option<KeptOutputs>,
+    /// Whether RK4 runs in its AVX copy where the processor has AVX
+    /// ([`crate::solver::avx`]; the same bits either way).
+    avx: bool,
 }
 
 /// Outputs at the relative time `tau` and state `y`.
@@ -237,6 +240,7 @@ impl Simulation {
             origin: t0,
             stepper,
             kept: None,
+            avx: true,
         })
     }
 
@@ -249,6 +253,13 @@ impl Simulation {
         let mut sim = Simulation::new(params, settings, snapshot.inputs, snapshot.origin)?;
         sim.restore(snapshot);
         Ok(sim)
+    }
+
+    /// Runs RK4 in its AVX copy (`true`, the default) where the processor has AVX,
+    /// or always in the baseline x86-64 copy (`false`): the results are the same
+    /// bits; for tests and benchmarks that compare the two.
+    pub fn set_avx(&mut self, enabled: bool) {
+        self.avx = enabled;
     }
 
     pub fn model(&self) -> &GearModel {
@@ -295,9 +306,11 @@ impl Simulation {
             at_target: Cell::new(None),
         };
         let tau_end = t_end - self.origin;
+        // RK4 in its AVX copy where the processor has one; Dormand–Prince always in
+        // the baseline copy (its AVX copy measured 7 % slower: `solver::avx`).
         let result = match &mut self.stepper {
             Stepper::Adaptive(s) => s.advance_to(&system, tau_end),
-            Stepper::Rk4(s) => s.advance_to(&system, tau_end),
+            Stepper::Rk4(s) => avx::advance(s, &system, tau_end, self.avx),
         };
         let at_target = system.at_target.take();
         let reached = self.relative_time();

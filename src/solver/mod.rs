@@ -19,6 +19,7 @@
 //! spent before `t_end`, the integrator stays at the last step it completed and
 //! returns [`SolverError::BudgetExhausted`] with that time.
 
+pub mod avx;
 mod dopri5;
 mod rk4;
 pub mod tableau;

@@ -97,6 +97,7 @@ impl<const N: usize> Rk4<N> {
 
     /// One RK4 step from `(t, self.y)` to `t_next`. On a non-finite result the state
     /// is kept, the time set to `t` and the error returned.
+    #[inline(always)]
     fn step<S: OdeSystem<N>>(
         &mut self,
         system: &S,
@@ -174,6 +175,7 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
     /// becomes NaN or infinite (the integrator stays at the last finite state, at the
     /// start of the failing step); [`SolverError::BudgetExhausted`] when the step
     /// budget is spent (the integrator stays at the grid point reached).
+    #[inline(always)]
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
         if !(t_end >= self.t && t_end.is_finite()) {
             return Err(SolverError::TargetBehind { t: self.t, t_end });
