@@ -43,6 +43,18 @@ fn run(settings: SolverSettings, seed: i32) -> (Vec<[f64; 6]>, usize) {
     (forces, in_gap)
 }
 
+/// The tight reference: the default settings at `rtol = 1e-10`.
+fn tight() -> SolverSettings {
+    SolverSettings {
+        rtol: 1e-10,
+        ..SolverSettings::default()
+    }
+}
+
+fn rated_mesh_force() -> f64 {
+    Derived::new(&Params::default()).unwrap().rated_mesh_force
+}
+
 fn worst(a: &[[f64; 6]], b: &[[f64; 6]]) -> f64 {
     a.iter()
         .zip(b)
@@ -52,12 +64,8 @@ fn worst(a: &[[f64; 6]], b: &[[f64; 6]]) -> f64 {
 
 #[test]
 fn mesh_forces_of_600_s_of_wind_are_within_0_1_percent_of_a_tight_reference() {
-    let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;
-    let tight = SolverSettings {
-        rtol: 1e-10,
-        ..SolverSettings::default()
-    };
-    let (reference, in_gap) = run(tight, 8);
+    let f_rated = rated_mesh_force();
+    let (reference, in_gap) = run(tight(), 8);
     assert!(in_gap > 0, "no backlash-active stretch in the run");
     assert!(in_gap < STEPS, "no loaded stretch in the run");
     let (default, _) = run(SolverSettings::default(), 8);
@@ -105,12 +113,8 @@ fn fast_adaptive_settings() -> [(&'static str, SolverSettings); 2] {
 /// the opening before the tolerances tightened near the gaps).
 #[test]
 fn the_fast_adaptive_settings_keep_0_1_percent_where_the_meshes_open() {
-    let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;
-    let tight = SolverSettings {
-        rtol: 1e-10,
-        ..SolverSettings::default()
-    };
-    let (reference, in_gap) = run(tight, 7);
+    let f_rated = rated_mesh_force();
+    let (reference, in_gap) = run(tight(), 7);
     assert!(in_gap > 0, "no backlash-active stretch in the run");
     for (name, settings) in fast_adaptive_settings() {
         let (fast, _) = run(settings, 7);
@@ -129,12 +133,8 @@ fn the_fast_adaptive_settings_keep_0_1_percent_where_the_meshes_open() {
 /// impacts on another course).
 #[test]
 fn the_fast_settings_keep_0_1_percent_for_the_default_wind() {
-    let f_rated = Derived::new(&Params::default()).unwrap().rated_mesh_force;
-    let tight = SolverSettings {
-        rtol: 1e-10,
-        ..SolverSettings::default()
-    };
-    let (reference, in_gap) = run(tight, 1);
+    let f_rated = rated_mesh_force();
+    let (reference, in_gap) = run(tight(), 1);
     assert_eq!(in_gap, 0, "the default wind keeps the meshes loaded");
     for (name, settings) in [
         (

@@ -490,12 +490,7 @@ mod tests {
     #[test]
     fn in_phase_meshes_are_evaluated_once_per_kind_with_the_same_bits() {
         let default = Params::default();
-        let sequential = Params {
-            z_s: 22,
-            z_p: 38,
-            z_r: 98,
-            ..Params::default()
-        };
+        let sequential = sequential(default.harmonics);
         // Without fluctuation every stiffness wave is the same, but the errors of
         // sequentially phased planets are not.
         let flat_sequential = Params {
@@ -534,16 +529,21 @@ mod tests {
         }
     }
 
+    /// Sequentially phased planets (z_s = 22, z_r = 98: six waves) with `harmonics`.
+    fn sequential(harmonics: i32) -> Params {
+        Params {
+            z_s: 22,
+            z_p: 38,
+            z_r: 98,
+            harmonics,
+            ..Params::default()
+        }
+    }
+
     #[test]
     fn the_degree_5_evaluation_gives_the_bits_of_the_degree_8_one() {
         for harmonics in 1..=LOW_DEGREE as i32 {
-            let p = Params {
-                z_s: 22,
-                z_p: 38,
-                z_r: 98,
-                harmonics,
-                ..Params::default()
-            };
+            let p = sequential(harmonics);
             let meshes = Meshes::new(&p, 0.6, 0.9, 1.4 * p.k_sp);
             for k in 0..1000 {
                 let (s1, c1) = sin_cos(-30.0 + 0.0613 * k as f64);
@@ -562,12 +562,8 @@ mod tests {
         // MONOMIAL_HARMONICS.
         for harmonics in 1..=12 {
             let p = Params {
-                z_s: 22,
-                z_p: 38,
-                z_r: 98,
                 gamma_rs: 0.3,
-                harmonics,
-                ..Params::default()
+                ..sequential(harmonics)
             };
             let meshes = Meshes::new(&p, 0.6, 0.9, 1.4 * p.k_sp);
             assert_eq!(
