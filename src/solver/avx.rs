@@ -9,7 +9,8 @@
 //! so both copies give the same bits (determinism does not depend on the
 //! processor; `tests/solver_machine_code.rs` compares them). The simulation uses it
 //! for RK4 only: Dormand–Prince's AVX copy measured 7 % slower (302–312 → 322–335 ns
-//! per step; its 11-component stage sums become 256-bit vectors of 4 + 4 + 3).
+//! per step), and no faster with its landing step's output evaluation inlined too
+//! (`docs/DECISIONS.md`, "An AVX copy of RK4").
 
 use super::{Integrator, OdeSystem, SolverError};
 
