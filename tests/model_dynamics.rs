@@ -6,7 +6,7 @@ use planetary_gear::load::LoadInputs;
 use planetary_gear::model::dynamics::index::*;
 use planetary_gear::model::{Derived, GearModel, LoadSource, Params, State, PLANETS};
 use planetary_gear::simulation::{Simulation, SolverKind, SolverSettings};
-use planetary_gear::solver::{DormandPrince, Integrator, Rk4, Tolerances};
+use planetary_gear::solver::{DormandPrince, Integrator, OdeSystem, Rk4, Tolerances};
 
 /// Cyclic source with a constant torque `torque` at carrier speed `omega`.
 fn steady(torque: f64, omega: f64) -> Params {

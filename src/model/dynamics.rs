@@ -383,7 +383,7 @@ impl GearModel {
     /// Whether some mesh may be near its backlash edge at `y`: `|δ + p| < b + 2|E|`
     /// (module documentation).
     #[inline(always)]
-    pub fn near_gap(&self, y: &State) -> bool {
+    fn near_gap(&self, y: &State) -> bool {
         let y = &y.data.0[0];
         let mut near = false;
         for i in 0..PLANETS {
@@ -392,17 +392,6 @@ impl GearModel {
             near |= (offset - y[W_P + i]).abs() < self.near_gap_rp;
         }
         near
-    }
-
-    /// The factor on the adaptive integrator's tolerances at `y`:
-    /// [`CONTACT_TOLERANCE_SCALE`] near a gap, else 1.
-    #[inline(always)]
-    pub fn tolerance_scale(&self, y: &State) -> f64 {
-        if self.near_gap(y) {
-            CONTACT_TOLERANCE_SCALE
-        } else {
-            1.0
-        }
     }
 
     /// The outputs of spec §4 at `(t, y)`.
@@ -485,8 +474,13 @@ impl OdeSystem<STATES> for GearModel {
         self.derivatives_at(t, t - self.shaft_epoch, y)
     }
 
+    /// [`CONTACT_TOLERANCE_SCALE`] where some mesh may be near its gap, else 1.
     #[inline(always)]
     fn tolerance_scale(&self, y: &State) -> f64 {
-        GearModel::tolerance_scale(self, y)
+        if self.near_gap(y) {
+            CONTACT_TOLERANCE_SCALE
+        } else {
+            1.0
+        }
     }
 }
