@@ -6,9 +6,11 @@
 //!   of every mesh (what evaluating the stiffness as polynomials in cos Φ avoids);
 //! - the right-hand side and the RK4 step also in their AVX copy (`solver::avx`,
 //!   what RK4 runs where the processor has AVX);
-//! - ns per RK4 step and per Dormand–Prince step, and what a step costs beyond its
-//!   4 or 6 right-hand-side calls (target: less than one call; RK4's in its AVX
-//!   copy against the AVX right-hand side);
+//! - ns per RK4 step, per guarded RK4 step (its error estimate and checks; 20 s of
+//!   the default wind, in which every step is RK4's) and per Dormand–Prince step,
+//!   and what a step costs beyond its 4 or 6 right-hand-side calls (target: less
+//!   than one call; RK4's and the guarded RK4's in their AVX copy against the AVX
+//!   right-hand side);
 //! - wall time of 600 s of the default Weibull wind at the default accuracy
 //!   (the accuracy-checked fast settings are in `benches/speed.rs`).
 
@@ -18,7 +20,7 @@ use std::time::Instant;
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{GearModel, Params, State, PLANETS};
-use planetary_gear::simulation::{Simulation, SolverSettings};
+use planetary_gear::simulation::{Simulation, SolverKind, SolverSettings};
 use planetary_gear::solver::{avx, Integrator, OdeSystem, Rk4};
 
 const REPEATS: usize = 7;
@@ -174,6 +176,26 @@ fn main() {
     } else {
         rk4_baseline
     };
+    // The guarded RK4 of the speed benchmark's fast setting, loaded all the time (the
+    // default wind's first 20 s): RK4 steps with their error estimate and checks.
+    let guarded = report(
+        "guarded RK4 step (h = 2.5e-4 s, rtol 1e-4)",
+        "ns",
+        measure(|| {
+            let settings = SolverSettings {
+                kind: SolverKind::Rk4Guarded,
+                rk4_step: 2.5e-4,
+                rtol: 1e-4,
+                max_step: 4e-4,
+                ..SolverSettings::default()
+            };
+            let mut sim = Simulation::new(params.clone(), settings, LoadInputs::default(), 0.0)
+                .expect("guarded simulation");
+            let start = Instant::now();
+            sim.advance_to(20.0).expect("guarded RK4 run");
+            start.elapsed().as_nanos() as f64 / sim.stats().steps as f64
+        }),
+    );
     let dp5 = report(
         "Dormand-Prince step (default tolerances)",
         "ns",
@@ -194,9 +216,10 @@ fn main() {
     // What a step costs beyond its right-hand-side calls (4 for RK4, 6 for an
     // accepted Dormand–Prince step), the calls priced at the isolated figure above.
     println!(
-        "  (beyond the right-hand-side calls: RK4 {:.0} ns per step, Dormand-Prince {:.0} ns \
-         per step; target: below one call)",
+        "  (beyond the right-hand-side calls: RK4 {:.0} ns per step, guarded RK4 {:.0} ns per \
+         step, Dormand-Prince {:.0} ns per step; target: below one call)",
         rk4 - 4.0 * rhs_avx,
+        guarded - 4.0 * rhs_avx,
         dp5 - 6.0 * rhs
     );
 

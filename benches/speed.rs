@@ -9,8 +9,8 @@
 //! - the packaged FMU at its defaults and, if `SPEED_BASELINE_FMU` names a `.fmu`
 //!   (the implementation before the speed work, built by the script), that FMU at
 //!   its defaults, timed alternately (`SPEED_RUNS` runs each, default 5; medians),
-//!   and the two fast settings of the current FMU (`rtol = 1e-4` with
-//!   `max_step = 0.4 ms`; RK4 with `rk4_step = 0.25 ms`);
+//!   and the three fast settings of the current FMU (`rtol = 1e-4` with
+//!   `max_step = 0.4 ms`; RK4 with `rk4_step = 0.25 ms`; the guarded RK4 with both);
 //! - for each: wall time, real-time factor, and the largest difference of any mesh
 //!   force from the reference at any communication point, as a fraction of the
 //!   rated static mesh force `F_mesh_rated` (target ≤ 0.1 % in ≤ 0.6 s);
@@ -170,12 +170,21 @@ fn bench_wind(current: &Fmu, baseline: Option<&Fmu>, runs: usize, seed: i32, win
         native_counts(&tight, &[wind_seed])
     );
 
-    // The two fast settings of the README ("Speed"): Dormand–Prince at rtol 1e-4 (a
-    // hundred times the default) with the step just inside its stability limit, and
-    // RK4 at a fixed 0.25 ms.
+    // The three fast settings of the README ("Speed"): Dormand–Prince at rtol 1e-4 (a
+    // hundred times the default) with the step just inside its stability limit, RK4
+    // at a fixed 0.25 ms, and the guarded RK4 with both.
     let adaptive = [(vr::real::RTOL, 1e-4), (vr::real::MAX_STEP, 4e-4)];
     let rk4 = [(vr::real::RK4_STEP, 2.5e-4)];
     let rk4_solver = [(vr::integer::SOLVER, SolverKind::Rk4 as i32), wind_seed];
+    let guarded = [
+        (vr::real::RK4_STEP, 2.5e-4),
+        (vr::real::RTOL, 1e-4),
+        (vr::real::MAX_STEP, 4e-4),
+    ];
+    let guarded_solver = [
+        (vr::integer::SOLVER, SolverKind::Rk4Guarded as i32),
+        wind_seed,
+    ];
     let seed_only = [wind_seed];
     let mut cases = Vec::new();
     if let Some(b) = baseline {
@@ -193,6 +202,12 @@ fn bench_wind(current: &Fmu, baseline: Option<&Fmu>, runs: usize, seed: i32, win
         current,
         &rk4,
         &rk4_solver,
+    ));
+    cases.push(Case::new(
+        "current FMU, guarded RK4, same settings",
+        current,
+        &guarded,
+        &guarded_solver,
     ));
     let mut times = vec![Vec::new(); cases.len()];
     let mut errors = vec![(0.0, 0.0); cases.len()];

@@ -125,6 +125,7 @@
         <Parameter name="solver">
           <Code value="1" name="adaptive" description="Embedded Dormand-Prince 5(4) with step-size control (rtol, max_step)"/>
           <Code value="2" name="rk4" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step"/>
+          <Code value="3" name="rk4_guarded" description="Classical fourth-order Runge-Kutta with the fixed step rk4_step while every mesh is firmly in contact; Dormand-Prince 5(4) (rtol, max_step) over the steps where a mesh may be near its backlash edges"/>
         </Parameter>
       </Codes>
     </Tool>
@@ -273,19 +274,19 @@
       <Integer start="1" min="1" max="8"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="solver" valueReference="35" description="Integrator advancing the model between communication points: 1 = adaptive, 2 = rk4" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1" min="1" max="2"/>
+    <ScalarVariable name="solver" valueReference="35" description="Integrator advancing the model between communication points: 1 = adaptive, 2 = rk4, 3 = rk4_guarded" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1" min="1" max="3"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="rtol" valueReference="36" description="Relative tolerance of the adaptive solver" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rtol" valueReference="36" description="Relative tolerance of the adaptive solver (and of rk4_guarded near the backlash edges)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-6" min="1e-12" max="1e-2"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="max_step" valueReference="37" description="Largest step of the adaptive solver" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="max_step" valueReference="37" description="Largest step of the adaptive solver (and of rk4_guarded near the backlash edges)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" start="2.5e-4" min="1e-6" max="1"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="rk4_step" valueReference="38" description="Fixed step of the RK4 solver" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="rk4_step" valueReference="38" description="Fixed step of the RK4 solver (and of rk4_guarded where every mesh is in contact)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" start="1e-4" min="1e-7" max="1e-2"/>
     </ScalarVariable>
     <!-- Inputs -->

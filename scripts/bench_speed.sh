@@ -10,12 +10,16 @@ cd "$(dirname "$0")/.."
 baseline="${BASELINE:-24fb666}"
 fmu="$PWD/target/baseline/PlanetaryGear-$baseline.fmu"
 if [ ! -f "$fmu" ]; then
-    src="$PWD/target/baseline/src-$baseline"
-    rm -rf "$src"
-    mkdir -p "$(dirname "$src")"
+    # The baseline is built in a temporary folder outside this checkout: inside it,
+    # cargo would take the baseline's manifest for a member of this workspace.
+    src="$(mktemp -d)/src-$baseline"
+    mkdir -p "$(dirname "$fmu")"
     git worktree add --detach --force "$src" "$baseline" >/dev/null
-    (cd "$src" && cargo run --release --quiet -- fmu >/dev/null)
+    (cd "$src" && cargo build --release --quiet --lib --bins && cargo run --release --quiet -- fmu >/dev/null)
     cp "$src/target/fmu/PlanetaryGear.fmu" "$fmu.tmp" && mv "$fmu.tmp" "$fmu"
     git worktree remove --force "$src"
+    rmdir "$(dirname "$src")"
 fi
+# The benchmark packages this checkout's FMU from its shared library: build it first.
+cargo build --release --quiet --lib --bins
 SPEED_BASELINE_FMU="$fmu" SPEED_RUNS="${1:-5}" cargo bench --bench speed

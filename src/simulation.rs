@@ -45,8 +45,8 @@ use crate::load::LoadInputs;
 use crate::model::dynamics::index;
 use crate::model::{GearModel, LoadSource, Outputs, ParamError, Params, State, PLANETS, STATES};
 use crate::solver::{
-    avx, DormandPrince, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats, Tolerances,
-    Vector,
+    avx, DormandPrince, GuardedRk4, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats,
+    Tolerances, Vector,
 };
 use fmi2_export::compact::Compact;
 
@@ -57,6 +57,10 @@ pub enum SolverKind {
     Adaptive = 1,
     /// Classical RK4 with the fixed step `rk4_step`.
     Rk4 = 2,
+    /// RK4 with the fixed step `rk4_step` where every mesh is firmly in contact,
+    /// Dormand–Prince (`rtol`, `max_step`) over the steps where a mesh may be near
+    /// its backlash edges ([`GuardedRk4`]).
+    Rk4Guarded = 3,
 }
 
 impl SolverKind {
@@ -65,6 +69,7 @@ impl SolverKind {
         match value {
             1 => Some(SolverKind::Adaptive),
             2 => Some(SolverKind::Rk4),
+            3 => Some(SolverKind::Rk4Guarded),
             _ => None,
         }
     }
@@ -115,6 +120,7 @@ impl SolverSettings {
 enum Stepper {
     Adaptive(DormandPrince<STATES>),
     Rk4(Rk4<STATES>),
+    Guarded(GuardedRk4<STATES>),
 }
 
 /// Everything needed to continue a simulation bit-identically.
@@ -141,7 +147,7 @@ pub struct Simulation {
     /// The outputs evaluated with the last stage of the last step, while the
     /// simulation is still at that point with the same inputs.
     kept: Option<KeptOutputs>,
-    /// Whether RK4 runs in its AVX copy where the processor has AVX
+    /// Whether RK4 (also the guarded RK4's) runs in its AVX copy where the processor has AVX
     /// ([`crate::solver::avx`]; the same bits either way).
     avx: bool,
 }
@@ -229,10 +235,18 @@ impl Simulation {
                 settings.max_step,
             )),
             SolverKind::Rk4 => Stepper::Rk4(Rk4::new(0.0, y0, settings.rk4_step)),
+            SolverKind::Rk4Guarded => Stepper::Guarded(GuardedRk4::new(
+                0.0,
+                y0,
+                settings.rk4_step,
+                tolerances(&model, settings.rtol)?,
+                settings.max_step,
+            )),
         };
         match &mut stepper {
             Stepper::Adaptive(s) => s.set_step_budget(budget),
             Stepper::Rk4(s) => s.set_step_budget(budget),
+            Stepper::Guarded(s) => s.set_step_budget(budget),
         }
         Ok(Simulation {
             model,
@@ -255,7 +269,7 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Runs RK4 in its AVX copy (`true`, the default) where the processor has AVX,
+    /// Runs RK4 and the guarded RK4 in their AVX copy (`true`, the default) where the processor has AVX,
     /// or always in the baseline x86-64 copy (`false`): the results are the same
     /// bits; for tests and benchmarks that compare the two.
     pub fn set_avx(&mut self, enabled: bool) {
@@ -285,6 +299,7 @@ impl Simulation {
         match &self.stepper {
             Stepper::Adaptive(s) => s.state(),
             Stepper::Rk4(s) => s.state(),
+            Stepper::Guarded(s) => s.state(),
         }
     }
 
@@ -306,11 +321,14 @@ impl Simulation {
             at_target: Cell::new(None),
         };
         let tau_end = t_end - self.origin;
-        // RK4 in its AVX copy where the processor has one; Dormand–Prince always in
-        // the baseline copy (its AVX copy measured 7 % slower: `solver::avx`).
+        // RK4 and the guarded RK4 in their AVX copy where the processor has one;
+        // Dormand–Prince in the baseline copy (its AVX copy measured 7 % slower:
+        // `solver::avx`), also over the guarded RK4's careful intervals, where it is
+        // called, not inlined.
         let result = match &mut self.stepper {
             Stepper::Adaptive(s) => s.advance_to(&system, tau_end),
             Stepper::Rk4(s) => avx::advance(s, &system, tau_end, self.avx),
+            Stepper::Guarded(s) => avx::advance(s, &system, tau_end, self.avx),
         };
         let at_target = system.at_target.take();
         let reached = self.relative_time();
@@ -330,6 +348,7 @@ impl Simulation {
         match &self.stepper {
             Stepper::Adaptive(s) => s.time(),
             Stepper::Rk4(s) => s.time(),
+            Stepper::Guarded(s) => s.time(),
         }
     }
 
@@ -369,6 +388,7 @@ impl Simulation {
         match &self.stepper {
             Stepper::Adaptive(s) => s.stats(),
             Stepper::Rk4(s) => s.stats(),
+            Stepper::Guarded(s) => s.stats(),
         }
     }
 
@@ -382,6 +402,7 @@ impl Simulation {
             integrator: match &self.stepper {
                 Stepper::Adaptive(s) => s.snapshot(),
                 Stepper::Rk4(s) => s.snapshot(),
+                Stepper::Guarded(s) => s.snapshot(),
             },
         }
     }
@@ -395,6 +416,7 @@ impl Simulation {
         match &mut self.stepper {
             Stepper::Adaptive(s) => s.restore(&snapshot.integrator),
             Stepper::Rk4(s) => s.restore(&snapshot.integrator),
+            Stepper::Guarded(s) => s.restore(&snapshot.integrator),
         }
         let now = self.time();
         self.model.set_shaft_angle(snapshot.shaft_angle, now);

@@ -246,6 +246,7 @@ fn the_default_budget_bounds_extreme_systems_and_rk4() {
         ("huge module", vec![(vr::MODULE, 15000.0)], 1),
         ("tiny max_step", vec![(vr::MAX_STEP, 1e-8)], 1),
         ("tiny rk4_step", vec![(vr::RK4_STEP, 1e-8)], 2),
+        ("tiny rk4_step, guarded", vec![(vr::RK4_STEP, 1e-8)], 3),
     ] {
         let fmu = Fmu::new(name);
         assert_eq!(fmu.set_integer(vr::SOLVER, solver), fmi2OK);

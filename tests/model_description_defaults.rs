@@ -105,7 +105,7 @@ fn codes_match_the_core_enums() {
         let kind = SolverKind::from_value(code.value).unwrap();
         assert_eq!(kind as i32, code.value);
     }
-    assert_eq!(solver.codes.len(), 2);
+    assert_eq!(solver.codes.len(), 3);
     // Coded parameters are plain Integers with their codes as the declared range:
     // hosts that ignore Enumerations (OSP libcosim) can set them.
     for v in [load, solver] {
@@ -505,12 +505,15 @@ fn coded_values_must_be_codes() {
         );
     }
     let err = vars
-        .set_integer(vr::integer::SOLVER, 3, Phase::Instantiated)
+        .set_integer(vr::integer::SOLVER, 4, Phase::Instantiated)
         .unwrap_err();
-    assert_eq!(err.kind, VariableErrorKind::OutOfRange { value: 3.0 });
+    assert_eq!(err.kind, VariableErrorKind::OutOfRange { value: 4.0 });
     vars.set_integer(vr::integer::SOLVER, 2, Phase::Instantiated)
         .unwrap();
     assert_eq!(vars.settings.kind, SolverKind::Rk4);
+    vars.set_integer(vr::integer::SOLVER, 3, Phase::Instantiated)
+        .unwrap();
+    assert_eq!(vars.settings.kind, SolverKind::Rk4Guarded);
 }
 
 #[test]

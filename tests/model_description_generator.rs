@@ -426,8 +426,8 @@ fn inconsistent_codes_are_refused() {
     let source = edit_variable(SOURCE, "load_source", "6 = cyclic, ", "");
     assert_refused(&source, &["`load_source`", "`6 = cyclic`"]);
     // Codes that do not cover min..=max.
-    let source = edit_variable(SOURCE, "solver", "max=\"2\"", "max=\"3\"");
-    assert_refused(&source, &["`solver`", "exactly the values 1..=3"]);
+    let source = edit_variable(SOURCE, "solver", "max=\"3\"", "max=\"4\"");
+    assert_refused(&source, &["`solver`", "exactly the values 1..=4"]);
     // A repeated code.
     let source = edit(
         SOURCE,

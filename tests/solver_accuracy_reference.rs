@@ -74,10 +74,11 @@ fn mesh_forces_of_600_s_of_wind_are_within_0_1_percent_of_a_tight_reference() {
     // 7.8e-6 (seed 1, always loaded: 1.0e-5); 4.4e-4 before the tolerances tightened
     // near the gaps.
     assert!(error < 1e-3, "default settings: {error:e} of F_mesh_rated");
-    // The fast setting of the speed benchmark, and rtol 1e-5 without a cap on the
-    // step below the communication step: 5.8e-4 (at the start, as for seed 1) and
-    // 2.6e-4; before the tightening 1.1e-2 and 7.9e-4.
-    for (name, settings) in fast_adaptive_settings() {
+    // The fast settings of the speed benchmark, and rtol 1e-5 without a cap on the
+    // step below the communication step: guarded RK4 2.7e-4 (at the re-loading,
+    // t = 477 s), adaptive 5.8e-4 (at the start, as for seed 1) and 2.6e-4; the
+    // adaptive ones before the tightening 1.1e-2 and 7.9e-4.
+    for (name, settings) in fast_error_controlled_settings() {
         let (fast, _) = run(settings, 8);
         let error = worst(&fast, &reference) / f_rated;
         println!("{name}: {error:e} of F_mesh_rated");
@@ -85,10 +86,12 @@ fn mesh_forces_of_600_s_of_wind_are_within_0_1_percent_of_a_tight_reference() {
     }
 }
 
-/// The adaptive solver's fast settings: that of the speed benchmark (README,
-/// "Speed"), and rtol 1e-5 with no cap on the step below the communication step.
-fn fast_adaptive_settings() -> [(&'static str, SolverSettings); 2] {
+/// The error-controlled fast settings: the adaptive solver's of the speed
+/// benchmark (README, "Speed"), rtol 1e-5 with no cap on the step below the
+/// communication step, and the guarded RK4 of the speed benchmark.
+fn fast_error_controlled_settings() -> [(&'static str, SolverSettings); 3] {
     [
+        guarded_rk4_setting(),
         (
             "rtol 1e-4, max_step 0.4 ms",
             SolverSettings {
@@ -108,15 +111,32 @@ fn fast_adaptive_settings() -> [(&'static str, SolverSettings); 2] {
     ]
 }
 
-/// A second wind whose meshes open (once, at t = 461 s): the fast adaptive settings
-/// give 5.7e-4 and 2.8e-4 (at the start; 2.8e-3 and — for the first — 1.7e-2 at
-/// the opening before the tolerances tightened near the gaps).
+/// The guarded RK4 of the speed benchmark: RK4 at 0.25 ms where every mesh is in
+/// contact and its error estimate within rtol 1e-4, Dormand–Prince at rtol 1e-4 and
+/// `max_step` 0.4 ms over the other steps.
+fn guarded_rk4_setting() -> (&'static str, SolverSettings) {
+    (
+        "guarded RK4, rk4_step 0.25 ms, rtol 1e-4, max_step 0.4 ms",
+        SolverSettings {
+            kind: SolverKind::Rk4Guarded,
+            rk4_step: 2.5e-4,
+            rtol: 1e-4,
+            max_step: 4e-4,
+            ..SolverSettings::default()
+        },
+    )
+}
+
+/// A second wind whose meshes open (once, at t = 461 s): the guarded RK4 gives
+/// 2.5e-4 (at the opening; 3.5e-3 without its error estimate and stage checks), the
+/// fast adaptive settings 5.7e-4 and 2.8e-4 (at the start; 2.8e-3 and — for the
+/// first — 1.7e-2 at the opening before the tolerances tightened near the gaps).
 #[test]
-fn the_fast_adaptive_settings_keep_0_1_percent_where_the_meshes_open() {
+fn the_fast_error_controlled_settings_keep_0_1_percent_where_the_meshes_open() {
     let f_rated = rated_mesh_force();
     let (reference, in_gap) = run(tight(), 7);
     assert!(in_gap > 0, "no backlash-active stretch in the run");
-    for (name, settings) in fast_adaptive_settings() {
+    for (name, settings) in fast_error_controlled_settings() {
         let (fast, _) = run(settings, 7);
         let error = worst(&fast, &reference) / f_rated;
         println!("{name}: {error:e} of F_mesh_rated");
@@ -124,9 +144,10 @@ fn the_fast_adaptive_settings_keep_0_1_percent_where_the_meshes_open() {
     }
 }
 
-/// The two fastest settings of the speed benchmark (README, "Speed") hold 0.1 % for
-/// the default wind (seed 1, loaded all the 600 s: 5.8e-4 and 3.2e-4, both at the
-/// start). Where the meshes open only the adaptive one does (above): RK4's fixed step
+/// The fast settings of the speed benchmark (README, "Speed") hold 0.1 % for the
+/// default wind (seed 1, loaded all the 600 s: adaptive 5.8e-4 and RK4 3.2e-4, both
+/// at the start; guarded RK4 2.4e-4). Where the meshes open only the error-controlled
+/// ones do (above): RK4's fixed step
 /// has no tolerance to tighten, and for seed 8 it is off by 4.0e-2 of F_mesh_rated
 /// at the re-loading at t = 477 s and by 1.75e-3 for the rest of the run (its
 /// damping of the 856 Hz mode at h·ω = 1.3 leaves the loaded response after the
@@ -153,6 +174,7 @@ fn the_fast_settings_keep_0_1_percent_for_the_default_wind() {
                 ..SolverSettings::default()
             },
         ),
+        guarded_rk4_setting(),
     ] {
         let (fast, _) = run(settings, 1);
         let error = worst(&fast, &reference) / f_rated;

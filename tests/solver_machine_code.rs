@@ -1,7 +1,7 @@
 //! The integrators' AVX copy (`solver::avx`) against the baseline x86-64 copy: the
 //! same bits at every communication point over 60 s of the default wind and of the
-//! cyclic load. (The simulation runs only RK4 in the AVX copy; Dormand–Prince is
-//! compared too, so that a change of that choice stays checked.)
+//! cyclic load. (The simulation runs RK4 and the guarded RK4 in the AVX copy;
+//! Dormand–Prince is compared too, so that a change of that choice stays checked.)
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{LoadSource, Params};
@@ -41,7 +41,11 @@ fn the_avx_copy_gives_the_bits_of_the_baseline_copy() {
         ..Params::default()
     };
     for params in [Params::default(), cyclic] {
-        for kind in [SolverKind::Rk4, SolverKind::Adaptive] {
+        for kind in [
+            SolverKind::Rk4,
+            SolverKind::Rk4Guarded,
+            SolverKind::Adaptive,
+        ] {
             let baseline = trace(&params, kind, false);
             let with_avx = trace(&params, kind, true);
             let first = baseline.iter().zip(&with_avx).position(|(a, b)| a != b);

@@ -189,7 +189,8 @@ fn documentation() -> String {
     codes_table(&mut html, VARIABLES, "solver");
     html.push_str(
         "<p>Settings: <code>rtol</code> and <code>max_step</code> for the adaptive solver, \
-         <code>rk4_step</code> for RK4 (see the variable table). The experiment tolerance of \
+         <code>rk4_step</code> for RK4, all three for <code>rk4_guarded</code> (see the \
+         variable table). The experiment tolerance of \
          <code>fmi2SetupExperiment</code> is not used; the accuracy is <code>rtol</code>.</p>\n\
          <p><code>max_steps_per_call</code> bounds the integrator steps (accepted and \
          rejected) of one <code>fmi2DoStep</code> (default 200,000: 50 s of adaptive steps at \

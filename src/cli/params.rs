@@ -174,7 +174,7 @@ mod tests {
                 &["module", "15000", "range [0.0001, 0.1] m"],
             ),
             ("b_sp=1e308", &["b_sp", "1e308", "range [0, 0.01] m"]),
-            ("solver=3", &["solver", "3", "2 (rk4)"]),
+            ("solver=4", &["solver", "4", "3 (rk4_guarded)"]),
         ] {
             let message = c.assign(assignment).unwrap_err().to_string();
             for needle in needles {

@@ -25,7 +25,8 @@
 //! [`validate_snapshot`] checks the simulation as strictly as a parameter: the
 //! simulation's origin equal to the start time and its time equal to the instance's;
 //! the inputs in use, the reference speed and the main shaft's angle finite; the integrator's step positive,
-//! finite and within `max_step` (DP5) or equal to `rk4_step` (RK4), no kept
+//! finite and within `max_step` (DP5, and the guarded RK4's DP5) or equal to
+//! `rk4_step` (RK4), no kept
 //! derivative, a finite non-negative controller memory. fmi2SetFMUstate then rebuilds
 //! the simulation, which checks the parameters and settings as
 //! fmi2ExitInitializationMode does. Versions 1 and 2 (without the planet position
@@ -381,7 +382,7 @@ pub fn validate_snapshot(
     // point tolerance would let a mutated state sit far from its time at large t.
     let scale = t.abs().max(sim.origin.abs()).max(i.t.abs());
     let mut tolerance = 16.0 * f64::EPSILON * scale;
-    if v.settings.kind == SolverKind::Rk4 {
+    if matches!(v.settings.kind, SolverKind::Rk4 | SolverKind::Rk4Guarded) {
         tolerance += 1e-9 * v.settings.rk4_step;
     }
     if !(i.t >= 0.0 && (sim.origin + i.t - t).abs() <= tolerance) {
@@ -400,12 +401,15 @@ pub fn validate_snapshot(
     }
     let settings = &v.settings;
     let step_ok = match settings.kind {
-        SolverKind::Adaptive => i.h.is_finite() && i.h >= 0.0 && i.h <= settings.max_step,
+        // (The guarded RK4 keeps its Dormand–Prince's proposal.)
+        SolverKind::Adaptive | SolverKind::Rk4Guarded => {
+            i.h.is_finite() && i.h >= 0.0 && i.h <= settings.max_step
+        }
         SolverKind::Rk4 => i.h.to_bits() == settings.rk4_step.to_bits(),
     };
     if !step_ok {
         return Err(format!(
-            "integrator step {} is not allowed by the solver settings (adaptive: [0,              max_step = {}]; rk4: rk4_step = {})",
+            "integrator step {} is not allowed by the solver settings (adaptive, rk4_guarded: [0, max_step = {}]; rk4: rk4_step = {})",
             Compact(i.h),
             Compact(settings.max_step),
             Compact(settings.rk4_step)

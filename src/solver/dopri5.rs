@@ -244,6 +244,14 @@ impl<const N: usize> DormandPrince<N> {
         Some(d.y0 + (ydiff + (bspl + (r4 + r5 * theta1) * theta) * theta1) * theta)
     }
 
+    /// Moves to `(t, y)`, keeping the proposal, the controller memory and the
+    /// counters (for [`super::GuardedRk4`]); the dense output is gone.
+    pub(super) fn set_point(&mut self, t: f64, y: Vector<N>) {
+        self.t = t;
+        self.y = y;
+        *self.last = None;
+    }
+
     /// The RMS norm of `v` scaled by `atol_i + rtol·|y_i|`.
     fn start_norm(&self, v: &Vector<N>) -> f64 {
         let mut sum = 0.0;
@@ -285,7 +293,7 @@ impl<const N: usize> DormandPrince<N> {
 /// divisions, then their squares summed in four interleaved partial sums: the
 /// next step waits for this result.)
 #[inline(always)]
-fn error_norm_squared<const N: usize>(
+pub(super) fn error_norm_squared<const N: usize>(
     tol: &Tolerances<N>,
     y: &Vector<N>,
     y_new: &Vector<N>,

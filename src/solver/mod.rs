@@ -4,10 +4,12 @@
 //! [`OdeSystem::derivatives`]. State vectors are nalgebra static vectors
 //! (`SVector<f64, N>`), so a step allocates nothing on the heap.
 //!
-//! Two integrators share the [`Integrator`] interface:
+//! Three integrators share the [`Integrator`] interface:
 //! - [`Rk4`]: classical fourth-order Runge–Kutta with a fixed step `h`;
 //! - [`DormandPrince`]: the embedded Dormand–Prince 5(4) pair with step-size control
-//!   and dense output (the default in the FMU).
+//!   and dense output (the default in the FMU);
+//! - [`GuardedRk4`]: RK4's steps where the system is smooth and RK4's own error
+//!   estimate is within the tolerances, Dormand–Prince over the other steps.
 //!
 //! Both advance *exactly* to a requested `t_end` (the last step is shortened, never
 //! overshoots), can be snapshotted and restored as plain data, and count steps,
@@ -21,10 +23,12 @@
 
 pub mod avx;
 mod dopri5;
+mod guarded;
 mod rk4;
 pub mod tableau;
 
 pub use dopri5::{DormandPrince, Tolerances};
+pub use guarded::GuardedRk4;
 pub use rk4::Rk4;
 
 use nalgebra::SVector;

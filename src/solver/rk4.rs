@@ -42,6 +42,29 @@ const LANDING_FRACTION: f64 = 1e-9;
 /// Bound of the grid index: 2⁵³, the end of the doubles' contiguous integers.
 const MAX_INDEX: f64 = 9_007_199_254_740_992.0;
 
+/// The landing tolerance `τ(t) = 1e-9·h + 16·ε·|t|` of the grid of step `h` at `t`.
+pub(super) fn landing_tolerance(h: f64, t: f64) -> f64 {
+    LANDING_FRACTION * h + 16.0 * f64::EPSILON * t.abs()
+}
+
+/// The index `n` of `t` on the grid of step `h` and whether `t` is on the grid
+/// (within `τ(t)` of `n·h`); off the grid, `n` is the index of the grid point just
+/// before `t`. Indices are integers below 2⁵³ in magnitude, where `n·h` and
+/// `(n + 1)·h` are distinct doubles; beyond that the grid is refused.
+pub(super) fn locate(h: f64, t: f64) -> Result<(i64, bool), SolverError> {
+    let s = t / h;
+    if s.is_nan() || s.abs() >= MAX_INDEX {
+        return Err(SolverError::GridTooLong { t, h });
+    }
+    let nearest = s.round();
+    // Exact conversions: |s| < 2⁵³.
+    if (t - nearest * h).abs() <= landing_tolerance(h, t) {
+        Ok((nearest as i64, true))
+    } else {
+        Ok((s.floor() as i64, false))
+    }
+}
+
 /// Fixed-step classical RK4 on the grid of multiples of `h`.
 #[derive(Clone, Debug)]
 pub struct Rk4<const N: usize> {
@@ -74,25 +97,11 @@ impl<const N: usize> Rk4<N> {
 
     /// The landing tolerance `τ(t)` at time `t`.
     fn tolerance(&self, t: f64) -> f64 {
-        LANDING_FRACTION * self.h + 16.0 * f64::EPSILON * t.abs()
+        landing_tolerance(self.h, t)
     }
 
-    /// The grid index `n` of `t` and whether `t` is on the grid (within `τ(t)` of
-    /// `n·h`); off the grid, `n` is the index of the grid point just before `t`.
-    /// Indices are integers below 2⁵³ in magnitude, where `n·h` and `(n + 1)·h` are
-    /// distinct doubles; beyond that the grid is refused.
     fn locate(&self, t: f64) -> Result<(i64, bool), SolverError> {
-        let s = t / self.h;
-        if s.is_nan() || s.abs() >= MAX_INDEX {
-            return Err(SolverError::GridTooLong { t, h: self.h });
-        }
-        let nearest = s.round();
-        // Exact conversions: |s| < 2⁵³.
-        if (t - nearest * self.h).abs() <= self.tolerance(t) {
-            Ok((nearest as i64, true))
-        } else {
-            Ok((s.floor() as i64, false))
-        }
+        locate(self.h, t)
     }
 
     /// One RK4 step from `(t, self.y)` to `t_next`. On a non-finite result the state

@@ -114,6 +114,7 @@ def test_every_parameter_declares_a_range_that_holds_its_start(description):
     assert "6 = cyclic" in codes["load_source"].description
     assert (codes["load_source"].min, codes["load_source"].max) == ("1", "8")
     assert "2 = rk4" in codes["solver"].description
+    assert (codes["solver"].min, codes["solver"].max) == ("1", "3")
 
 
 def test_a_value_outside_its_range_is_refused_at_once(fmu_path, description):
@@ -175,6 +176,15 @@ def test_same_seed_gives_identical_results_and_another_seed_differs(fmu_path, ou
 def test_other_seed_matches_the_native_core(fmu_path, outputs, reference):
     result, _ = simulate(fmu_path, outputs, "weibull_wind", start_values={"seed": 7})
     ref = reference("weibull_wind", STOP, H, settings=[("seed", 7)])
+    assert_bit_identical(result, ref, outputs)
+
+
+def test_guarded_rk4_matches_the_native_core(fmu_path, outputs, reference):
+    """solver = 3 (rk4_guarded) in fmpy: the fast setting of the speed benchmark,
+    over the start-up transient where some grid intervals go to Dormand-Prince."""
+    settings = {"solver": 3, "rk4_step": 2.5e-4, "rtol": 1e-4, "max_step": 4e-4}
+    result, _ = simulate(fmu_path, outputs, "weibull_wind", start_values=settings)
+    ref = reference("weibull_wind", STOP, H, settings=list(settings.items()))
     assert_bit_identical(result, ref, outputs)
 
 
