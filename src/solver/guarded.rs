@@ -131,17 +131,19 @@ impl<const N: usize> GuardedRk4<N> {
             system.derivatives(t_next, &y_new)
         };
         self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(4);
-        // y4 − y3 of the embedded order-3 weights (1/6, 1/3, 1/3, 0, 1/6).
-        let err = (k[3] - k5) * (h / 6.0);
-        // The scales are at least atol: within the tolerances measured by atol alone
-        // is within them (no division); otherwise the exact norm decides.
+        // y4 − y3 = h/6 (k4 − k5). The scales are at least atol: within the
+        // tolerances measured by atol alone is within them (no division, and h/6
+        // applied to the bound, not to each component); otherwise the exact norm
+        // decides.
+        let difference = k[3] - k5;
         let mut bound = 0.0;
         for i in 0..N {
-            let q = err[i] * self.inverse_atol[i];
+            let q = difference[i] * self.inverse_atol[i];
             bound += q * q;
         }
-        let within =
-            bound <= N as f64 || error_norm_squared(&self.tol, &self.y, &y_new, &err) <= 1.0;
+        let sixth = h / 6.0;
+        let within = bound * (sixth * sixth) <= N as f64
+            || error_norm_squared(&self.tol, &self.y, &y_new, &(difference * sixth)) <= 1.0;
         (within && all_finite(&k5)).then_some((y_new, k5))
     }
 
@@ -163,7 +165,8 @@ impl<const N: usize> GuardedRk4<N> {
                 steps: *taken,
             });
         }
-        if system.tolerance_scale(&self.y) >= 1.0 {
+        // (A carried k1 is that of a kept RK4 step's end, which was found smooth.)
+        if k1.is_some() || system.tolerance_scale(&self.y) >= 1.0 {
             *taken += 1;
             let f0 = match k1.take() {
                 Some(f0) => f0,
