@@ -25,13 +25,17 @@
 //! tolerances `atol_i = rtol·s_i`, the scales `s_i` and the initial state are finite
 //! and the tolerances are positive normal doubles.
 //!
-//! Outputs after a step cost no evaluation of their own with the adaptive solver:
-//! its last stage is the derivative at the new point (first same as last), and the
-//! step that lands on the target evaluates the outputs with it
+//! Outputs after a step cost no evaluation of their own with the adaptive solver
+//! and the guarded RK4: their last stage is the derivative at the new point (first
+//! same as last), and the step that lands on the target evaluates the outputs with it
 //! ([`crate::solver::OdeSystem::derivatives_at_target`]). [`Simulation::outputs`]
 //! returns them while the time and state are bit for bit those they were evaluated
 //! at and no input has been set since (not for source 8, whose main-shaft angle
 //! moves on at the communication point); otherwise it evaluates afresh.
+//!
+//! RK4 and the guarded RK4 see the model through `SharingLoad`: the load, a
+//! function of time alone while the inputs hold, is evaluated once per time and
+//! shared by the stages at that time (the same bits; `docs/DECISIONS.md`).
 //!
 //! The default largest step, 0.25 ms, keeps `h·ω` of the stiffest mode (856 Hz for
 //! the defaults) at 1.3, inside Dormand–Prince's stability region (|hλ| ≲ 3.3):
@@ -41,7 +45,7 @@
 use std::cell::Cell;
 use std::f64::consts::PI;
 
-use crate::load::LoadInputs;
+use crate::load::{LoadInputs, LoadPoint};
 use crate::model::dynamics::index;
 use crate::model::{GearModel, LoadSource, Outputs, ParamError, Params, State, PLANETS, STATES};
 use crate::solver::{
@@ -183,15 +187,75 @@ impl OdeSystem<STATES> for FromOrigin<'_> {
     }
 
     fn derivatives_at_target(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
+        self.keep_outputs(tau, y, self.model.load_at(self.origin + tau))
+    }
+}
+
+impl FromOrigin<'_> {
+    /// The derivative at the target, keeping the outputs of the same evaluation.
+    fn keep_outputs(&self, tau: f64, y: &Vector<STATES>, load: LoadPoint) -> Vector<STATES> {
         let (dy, outputs) =
             self.model
-                .derivatives_and_outputs_at(self.origin + tau, tau - self.shaft_epoch, y);
+                .derivatives_and_outputs_with(load, tau - self.shaft_epoch, y);
         self.at_target.set(Some(KeptOutputs {
             tau,
             y: *y,
             outputs,
         }));
         dy
+    }
+}
+
+/// [`FromOrigin`] with the load shared by the evaluations at one time (RK4's two
+/// midpoint stages, a step's last stage and the next step's first): the load is a
+/// function of the time alone while the inputs hold, which they do for one
+/// `advance_to`, so it gives the same bits as evaluating it again. For RK4 and the
+/// guarded RK4, half of whose evaluations find it: the cyclic load's sine was 15 %
+/// of the time of a bifurcation sweep. (Not for Dormand–Prince, where one evaluation
+/// in six would: its integration measured 4 % slower with it.)
+struct SharingLoad<'a, 'b> {
+    system: &'b FromOrigin<'a>,
+    /// The last load evaluated, with its relative time's bits.
+    last: Cell<Option<(u64, LoadPoint)>>,
+}
+
+impl<'a, 'b> SharingLoad<'a, 'b> {
+    fn new(system: &'b FromOrigin<'a>) -> Self {
+        SharingLoad {
+            system,
+            last: Cell::new(None),
+        }
+    }
+
+    #[inline(always)]
+    fn load_at(&self, tau: f64) -> LoadPoint {
+        if let Some((key, load)) = self.last.get() {
+            if key == tau.to_bits() {
+                return load;
+            }
+        }
+        let load = self.system.model.load_at(self.system.origin + tau);
+        self.last.set(Some((tau.to_bits(), load)));
+        load
+    }
+}
+
+impl OdeSystem<STATES> for SharingLoad<'_, '_> {
+    #[inline(always)]
+    fn derivatives(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
+        let system = self.system;
+        system
+            .model
+            .derivatives_with(self.load_at(tau), tau - system.shaft_epoch, y)
+    }
+
+    #[inline(always)]
+    fn tolerance_scale(&self, y: &Vector<STATES>) -> f64 {
+        self.system.tolerance_scale(y)
+    }
+
+    fn derivatives_at_target(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
+        self.system.keep_outputs(tau, y, self.load_at(tau))
     }
 }
 
@@ -327,8 +391,8 @@ impl Simulation {
         // called, not inlined.
         let result = match &mut self.stepper {
             Stepper::Adaptive(s) => s.advance_to(&system, tau_end),
-            Stepper::Rk4(s) => avx::advance(s, &system, tau_end, self.avx),
-            Stepper::Guarded(s) => avx::advance(s, &system, tau_end, self.avx),
+            Stepper::Rk4(s) => avx::advance(s, &SharingLoad::new(&system), tau_end, self.avx),
+            Stepper::Guarded(s) => avx::advance(s, &SharingLoad::new(&system), tau_end, self.avx),
         };
         let at_target = system.at_target.take();
         let reached = self.relative_time();

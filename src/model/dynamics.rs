@@ -332,15 +332,28 @@ impl GearModel {
         y
     }
 
+    /// The load at time `t` with the inputs held now (before the main shaft's
+    /// torque, which depends on the state): a function of `t` alone while the inputs
+    /// hold, which an integrator's stages at one time may share.
+    #[inline(always)]
+    pub fn load_at(&self, t: f64) -> LoadPoint {
+        self.load.at(t, &self.inputs, self.omega_ref)
+    }
+
     /// Mesh kinematics and forces at `(t, y)`; `shaft_dt` is the time since the
     /// main shaft's angle (`t` − its epoch, passed separately so that a simulation can
     /// compute it in its own relative time).
     #[inline(always)]
     fn respond(&self, t: f64, shaft_dt: f64, y: &State) -> MeshResponse {
+        self.respond_to(self.load_at(t), shaft_dt, y)
+    }
+
+    /// [`GearModel::respond`] with the load `load` = [`GearModel::load_at`]`(t)`.
+    #[inline(always)]
+    fn respond_to(&self, mut load: LoadPoint, shaft_dt: f64, y: &State) -> MeshResponse {
         let y = &y.data.0[0];
         let p = &self.params;
         let d = &self.derived;
-        let mut load = self.load.at(t, &self.inputs, self.omega_ref);
         if let Some(shaft) = &self.shaft {
             load.t_c = shaft.torque(
                 self.shaft_angle,
@@ -408,7 +421,18 @@ impl GearModel {
     /// meshes (each bit for bit what [`GearModel::derivatives_at`] and
     /// [`GearModel::outputs_at`] give).
     pub fn derivatives_and_outputs_at(&self, t: f64, shaft_dt: f64, y: &State) -> (State, Outputs) {
-        let r = self.respond(t, shaft_dt, y);
+        self.derivatives_and_outputs_with(self.load_at(t), shaft_dt, y)
+    }
+
+    /// [`GearModel::derivatives_and_outputs_at`] with the load `load` =
+    /// [`GearModel::load_at`]`(t)` (the same bits).
+    pub fn derivatives_and_outputs_with(
+        &self,
+        load: LoadPoint,
+        shaft_dt: f64,
+        y: &State,
+    ) -> (State, Outputs) {
+        let r = self.respond_to(load, shaft_dt, y);
         (self.derivatives_of(&r, y), self.outputs_of(&r, y))
     }
 
@@ -442,6 +466,13 @@ impl GearModel {
     #[inline(always)]
     pub fn derivatives_at(&self, t: f64, shaft_dt: f64, y: &State) -> State {
         self.derivatives_of(&self.respond(t, shaft_dt, y), y)
+    }
+
+    /// [`GearModel::derivatives_at`] with the load `load` = [`GearModel::load_at`]`(t)`
+    /// (the same bits).
+    #[inline(always)]
+    pub fn derivatives_with(&self, load: LoadPoint, shaft_dt: f64, y: &State) -> State {
+        self.derivatives_of(&self.respond_to(load, shaft_dt, y), y)
     }
 
     #[inline(always)]
