@@ -348,6 +348,13 @@ impl Simulation {
         &self.settings
     }
 
+    /// The error tolerances of the adaptive solver and of the guarded RK4: `rtol`
+    /// and the absolute tolerances from the model's natural scales (module docs).
+    pub fn tolerances(&self) -> Tolerances<STATES> {
+        tolerances(&self.model, self.settings.rtol)
+            .expect("the tolerances were checked when the simulation was built")
+    }
+
     /// Start time `t0` [s].
     pub fn origin(&self) -> f64 {
         self.origin
