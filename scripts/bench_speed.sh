@@ -12,13 +12,14 @@ fmu="$PWD/target/baseline/PlanetaryGear-$baseline.fmu"
 if [ ! -f "$fmu" ]; then
     # The baseline is built in a temporary folder outside this checkout: inside it,
     # cargo would take the baseline's manifest for a member of this workspace.
-    src="$(mktemp -d)/src-$baseline"
+    # (Removed again whether the build succeeds or fails.)
+    tmp="$(mktemp -d)"
+    src="$tmp/src-$baseline"
+    trap 'git worktree remove --force "$src" 2>/dev/null; rm -rf "$tmp"' EXIT
     mkdir -p "$(dirname "$fmu")"
     git worktree add --detach --force "$src" "$baseline" >/dev/null
     (cd "$src" && cargo build --release --quiet --lib --bins && cargo run --release --quiet -- fmu >/dev/null)
     cp "$src/target/fmu/PlanetaryGear.fmu" "$fmu.tmp" && mv "$fmu.tmp" "$fmu"
-    git worktree remove --force "$src"
-    rmdir "$(dirname "$src")"
 fi
 # The benchmark packages this checkout's FMU from its shared library: build it first.
 cargo build --release --quiet --lib --bins
