@@ -244,6 +244,11 @@ impl<const N: usize> DormandPrince<N> {
         Some(d.y0 + (ydiff + (bspl + (r4 + r5 * theta1) * theta) * theta1) * theta)
     }
 
+    /// The error tolerances.
+    pub(super) fn tolerances(&self) -> &Tolerances<N> {
+        &self.tol
+    }
+
     /// Moves to `(t, y)`, keeping the proposal, the controller memory and the
     /// counters (for [`super::GuardedRk4`]); the dense output is gone.
     pub(super) fn set_point(&mut self, t: f64, y: Vector<N>) {

@@ -66,8 +66,7 @@ pub struct GuardedRk4<const N: usize> {
     t: f64,
     y: Vector<N>,
     h: f64,
-    tol: Tolerances<N>,
-    /// `1/atol_i`.
+    /// `1/atol_i` (the tolerances themselves are Dormand–Prince's).
     inverse_atol: [f64; N],
     /// Boxed: it runs only over the careful intervals (and keeps the integrator
     /// small to move).
@@ -91,7 +90,6 @@ impl<const N: usize> GuardedRk4<N> {
             t: t0,
             y: y0,
             h,
-            tol,
             inverse_atol: tol.atol.map(|a| 1.0 / a),
             dp5: Box::new(DormandPrince::new(t0, y0, tol, h_max)),
             budget: u64::MAX,
@@ -143,7 +141,12 @@ impl<const N: usize> GuardedRk4<N> {
         }
         let sixth = h / 6.0;
         let within = bound * (sixth * sixth) <= N as f64
-            || error_norm_squared(&self.tol, &self.y, &y_new, &(difference * sixth)) <= 1.0;
+            || error_norm_squared(
+                self.dp5.tolerances(),
+                &self.y,
+                &y_new,
+                &(difference * sixth),
+            ) <= 1.0;
         (within && all_finite(&k5)).then_some((y_new, k5))
     }
 
@@ -189,17 +192,7 @@ impl<const N: usize> GuardedRk4<N> {
         self.dp5.set_point(self.t, self.y);
         self.dp5.set_step_budget(self.budget.saturating_sub(*taken));
         let result = self.dp5.advance_to(system, t_next);
-        let after = self.dp5.stats();
-        *taken += (after.steps - before.steps) + (after.rejected - before.rejected);
-        self.stats.steps = self.stats.steps.saturating_add(after.steps - before.steps);
-        self.stats.rejected = self
-            .stats
-            .rejected
-            .saturating_add(after.rejected - before.rejected);
-        self.stats.rhs_calls = self
-            .stats
-            .rhs_calls
-            .saturating_add(after.rhs_calls - before.rhs_calls);
+        *taken += self.stats.add_work_since(&before, &self.dp5.stats());
         self.t = self.dp5.time();
         self.y = *self.dp5.state();
         result.map_err(|e| match e {
@@ -235,19 +228,12 @@ impl<const N: usize> Integrator<N> for GuardedRk4<N> {
     /// continue either.
     #[inline(always)]
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
-        if !(t_end >= self.t && t_end.is_finite()) {
-            return Err(SolverError::TargetBehind { t: self.t, t_end });
-        }
-        if !all_finite(&self.y) {
-            return Err(SolverError::NonFinite { t: self.t });
-        }
-        if t_end - self.t <= rk4::landing_tolerance(self.h, t_end) {
+        let Some(span) = rk4::grid_span(self.h, self.t, &self.y, t_end)? else {
             self.t = t_end;
             return Ok(());
-        }
-        let (mut n, start_on_grid) = rk4::locate(self.h, self.t)?;
-        let (n_end, end_on_grid) = rk4::locate(self.h, t_end)?;
-        if start_on_grid {
+        };
+        let (mut n, n_end) = (span.start, span.end);
+        if span.start_on_grid {
             self.t = n as f64 * self.h;
         }
         let mut taken = 0;
@@ -255,12 +241,12 @@ impl<const N: usize> Integrator<N> for GuardedRk4<N> {
         // last call), then carried from step to step.
         let mut k1 = None;
         while n < n_end {
-            let lands = n + 1 == n_end && end_on_grid;
+            let lands = n + 1 == n_end && span.end_on_grid;
             let t_next = (n + 1) as f64 * self.h;
             self.interval(system, t_next, lands, &mut k1, &mut taken)?;
             n += 1;
         }
-        if !end_on_grid && t_end > self.t {
+        if !span.end_on_grid && t_end > self.t {
             self.interval(system, t_end, true, &mut k1, &mut taken)?;
         }
         self.t = t_end;

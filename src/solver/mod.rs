@@ -82,6 +82,21 @@ pub struct SolverStats {
     pub rhs_calls: u64,
 }
 
+impl SolverStats {
+    /// Adds the work an integrator did between its counters `before` and `after`;
+    /// returns its trial steps (accepted and rejected).
+    pub(crate) fn add_work_since(&mut self, before: &SolverStats, after: &SolverStats) -> u64 {
+        let steps = after.steps - before.steps;
+        let rejected = after.rejected - before.rejected;
+        self.steps = self.steps.saturating_add(steps);
+        self.rejected = self.rejected.saturating_add(rejected);
+        self.rhs_calls = self
+            .rhs_calls
+            .saturating_add(after.rhs_calls - before.rhs_calls);
+        steps + rejected
+    }
+}
+
 /// Why an integration could not reach its target time.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SolverError {

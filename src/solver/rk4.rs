@@ -43,7 +43,7 @@ const LANDING_FRACTION: f64 = 1e-9;
 const MAX_INDEX: f64 = 9_007_199_254_740_992.0;
 
 /// The landing tolerance `τ(t) = 1e-9·h + 16·ε·|t|` of the grid of step `h` at `t`.
-pub(super) fn landing_tolerance(h: f64, t: f64) -> f64 {
+fn landing_tolerance(h: f64, t: f64) -> f64 {
     LANDING_FRACTION * h + 16.0 * f64::EPSILON * t.abs()
 }
 
@@ -51,7 +51,7 @@ pub(super) fn landing_tolerance(h: f64, t: f64) -> f64 {
 /// (within `τ(t)` of `n·h`); off the grid, `n` is the index of the grid point just
 /// before `t`. Indices are integers below 2⁵³ in magnitude, where `n·h` and
 /// `(n + 1)·h` are distinct doubles; beyond that the grid is refused.
-pub(super) fn locate(h: f64, t: f64) -> Result<(i64, bool), SolverError> {
+fn locate(h: f64, t: f64) -> Result<(i64, bool), SolverError> {
     let s = t / h;
     if s.is_nan() || s.abs() >= MAX_INDEX {
         return Err(SolverError::GridTooLong { t, h });
@@ -63,6 +63,44 @@ pub(super) fn locate(h: f64, t: f64) -> Result<(i64, bool), SolverError> {
     } else {
         Ok((s.floor() as i64, false))
     }
+}
+
+/// Where a call from `(t, y)` to `t_end` runs on the grid of step `h`: the grid
+/// indices of both ends and whether they are on the grid ([`locate`]), or `None`
+/// if `t_end` is within the landing tolerance of `t` (the call only sets the time).
+/// Refuses a target behind `t` or not finite, a non-finite `y` and a grid beyond
+/// 2⁵³ steps (for [`Rk4`] and [`super::GuardedRk4`], whose calls walk the same grid).
+pub(super) fn grid_span<const N: usize>(
+    h: f64,
+    t: f64,
+    y: &Vector<N>,
+    t_end: f64,
+) -> Result<Option<GridSpan>, SolverError> {
+    if !(t_end >= t && t_end.is_finite()) {
+        return Err(SolverError::TargetBehind { t, t_end });
+    }
+    if !all_finite(y) {
+        return Err(SolverError::NonFinite { t });
+    }
+    if t_end - t <= landing_tolerance(h, t_end) {
+        return Ok(None);
+    }
+    let (start, start_on_grid) = locate(h, t)?;
+    let (end, end_on_grid) = locate(h, t_end)?;
+    Ok(Some(GridSpan {
+        start,
+        start_on_grid,
+        end,
+        end_on_grid,
+    }))
+}
+
+/// The grid indices of a call's ends ([`grid_span`]).
+pub(super) struct GridSpan {
+    pub start: i64,
+    pub start_on_grid: bool,
+    pub end: i64,
+    pub end_on_grid: bool,
 }
 
 /// Fixed-step classical RK4 on the grid of multiples of `h`.
@@ -93,15 +131,6 @@ impl<const N: usize> Rk4<N> {
             budget: u64::MAX,
             stats: SolverStats::default(),
         }
-    }
-
-    /// The landing tolerance `τ(t)` at time `t`.
-    fn tolerance(&self, t: f64) -> f64 {
-        landing_tolerance(self.h, t)
-    }
-
-    fn locate(&self, t: f64) -> Result<(i64, bool), SolverError> {
-        locate(self.h, t)
     }
 
     /// One RK4 step from `(t, self.y)` to `t_next`. On a non-finite result the state
@@ -186,19 +215,12 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
     /// budget is spent (the integrator stays at the grid point reached).
     #[inline(always)]
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
-        if !(t_end >= self.t && t_end.is_finite()) {
-            return Err(SolverError::TargetBehind { t: self.t, t_end });
-        }
-        if !all_finite(&self.y) {
-            return Err(SolverError::NonFinite { t: self.t });
-        }
-        if t_end - self.t <= self.tolerance(t_end) {
+        let Some(span) = grid_span(self.h, self.t, &self.y, t_end)? else {
             self.t = t_end;
             return Ok(());
-        }
-        let (mut n, start_on_grid) = self.locate(self.t)?;
-        let (n_end, end_on_grid) = self.locate(t_end)?;
-        let mut t = if start_on_grid {
+        };
+        let (mut n, n_end) = (span.start, span.end);
+        let mut t = if span.start_on_grid {
             n as f64 * self.h
         } else {
             self.t
@@ -213,7 +235,7 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
         }
         // (`t_end ≤ t` is possible here only for negative times, within `τ` of the
         // grid point `t`: that counts as landed.)
-        if !end_on_grid && t_end > t {
+        if !span.end_on_grid && t_end > t {
             self.spend(&mut taken, t)?;
             self.step(system, t, t_end)?;
         }
