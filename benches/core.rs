@@ -11,6 +11,12 @@
 //!   and what a step costs beyond its 4 or 6 right-hand-side calls (target: less
 //!   than one call; RK4's and the guarded RK4's in their AVX copy against the AVX
 //!   right-hand side);
+//! - the integrators alone, on an 11-state test system whose right-hand side costs
+//!   a few ns (five oscillators and a clock; Dormand–Prince's step chosen by its
+//!   error control, as in the gear runs): each integrator's own work per step, which
+//!   the difference above overstates, as the isolated call runs at its throughput
+//!   (consecutive calls overlap) and an integrator's stages, each waiting for the
+//!   last, at its latency (the right-hand side chained so is measured too);
 //! - wall time of 600 s of the default Weibull wind at the default accuracy
 //!   (the accuracy-checked fast settings are in `benches/speed.rs`).
 
@@ -21,7 +27,9 @@ use std::time::Instant;
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{GearModel, Params, State, PLANETS};
 use planetary_gear::simulation::{Simulation, SolverKind, SolverSettings};
-use planetary_gear::solver::{avx, Integrator, OdeSystem, Rk4};
+use planetary_gear::solver::{
+    avx, DormandPrince, GuardedRk4, Integrator, OdeSystem, Rk4, SolverStats, Tolerances, Vector,
+};
 
 const REPEATS: usize = 7;
 
@@ -83,6 +91,42 @@ unsafe fn rhs_loop_avx(model: &GearModel, y0: &State, calls: usize) -> f64 {
         acc += model.derivatives(t, black_box(y0))[7];
     }
     black_box(acc);
+    start.elapsed().as_nanos() as f64 / calls as f64
+}
+
+/// The integrators' test system: five undamped oscillators `ẍ = −ωi² x`,
+/// `ωi = ω (1 + i/10)`, and a clock `ż = 1` (11 states, like the gear model, whose
+/// first state is an angle growing at a nearly constant rate).
+struct TestSystem {
+    omega: f64,
+}
+
+impl OdeSystem<11> for TestSystem {
+    #[inline(always)]
+    fn derivatives(&self, _t: f64, y: &Vector<11>) -> Vector<11> {
+        let mut dy = Vector::<11>::zeros();
+        for i in 0..5 {
+            let w = self.omega * (1.0 + 0.1 * i as f64);
+            dy[i] = y[i + 5];
+            dy[i + 5] = -(w * w) * y[i];
+        }
+        dy[10] = 1.0;
+        dy
+    }
+}
+
+/// ns per call of `system`'s right-hand side, each call's state depending on the
+/// last result (`y + 0·f`, which the compiler cannot drop): the latency that an
+/// integrator's stages, each waiting for the last, see.
+fn chained_ns<S: OdeSystem<11>>(system: &S, y0: &Vector<11>, calls: usize) -> f64 {
+    let zero = black_box(0.0);
+    let mut y = *y0;
+    let start = Instant::now();
+    for k in 0..calls {
+        let dy = system.derivatives(1e-5 * k as f64, &y);
+        y = y0 + dy * zero;
+    }
+    black_box(y);
     start.elapsed().as_nanos() as f64 / calls as f64
 }
 
@@ -221,6 +265,75 @@ fn main() {
         rk4 - 4.0 * rhs_avx,
         guarded - 4.0 * rhs_avx,
         dp5 - 6.0 * rhs
+    );
+
+    // The integrators alone. RK4 and the guarded RK4 as the simulation runs them
+    // (the AVX copy where there is one), Dormand–Prince in the baseline copy.
+    // ω = 100 rad/s: RK4's error estimate within the tolerances, every step RK4's.
+    let test = TestSystem { omega: 100.0 };
+    let y_test = Vector::<11>::from_fn(|i, _| 1.0 + 0.1 * i as f64);
+    let test_rhs = report(
+        "test system's right-hand side, chained",
+        "ns",
+        measure(|| chained_ns(&test, &y_test, calls)),
+    );
+    let gear_chained = report(
+        "gear right-hand side, chained (an integrator's view)",
+        "ns",
+        measure(|| chained_ns(&model, &y0, calls)),
+    );
+    let tolerances = Tolerances {
+        rtol: 1e-6,
+        atol: [1e-6; 11],
+    };
+    // Reports ns per step (or trial) of `run` and returns what remains after
+    // `calls_per_step` test-system calls at their chained cost.
+    let own_work = |name: &str, calls_per_step: f64, run: &dyn Fn() -> (f64, SolverStats)| {
+        let mut stats = SolverStats::default();
+        let (median, lo, hi) = measure(|| {
+            let (ns, s) = run();
+            stats = s;
+            ns
+        });
+        println!(
+            "{name:<46} median {median:>10.3} ns   (min {lo:.3}, max {hi:.3}; {} steps, {} rejected)",
+            stats.steps, stats.rejected
+        );
+        median - calls_per_step * test_rhs
+    };
+    let rk4_alone = own_work("RK4 alone, per step (h = 1e-4 s)", 4.0, &|| {
+        let mut rk4 = Rk4::new(0.0, y_test, 1e-4);
+        let start = Instant::now();
+        avx::advance(&mut rk4, &test, 100.0, true).expect("RK4 run");
+        let s = rk4.stats();
+        (start.elapsed().as_nanos() as f64 / s.steps as f64, s)
+    });
+    let guarded_alone = own_work("guarded RK4 alone, per step (rtol 1e-6)", 4.0, &|| {
+        let mut guarded = GuardedRk4::new(0.0, y_test, 1e-4, tolerances, 1e-4);
+        let start = Instant::now();
+        avx::advance(&mut guarded, &test, 100.0, true).expect("guarded RK4 run");
+        let s = guarded.stats();
+        (start.elapsed().as_nanos() as f64 / s.steps as f64, s)
+    });
+    // ω = 1e4 rad/s and no largest step: the error control holds the step near
+    // 17 µs, with a few per cent rejected and the controller's powers evaluated at
+    // every step, as in the gear runs.
+    let fast = TestSystem { omega: 1.0e4 };
+    let dp5_alone = own_work("Dormand-Prince alone, per trial (rtol 1e-6)", 6.0, &|| {
+        let mut dp5 = DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY);
+        let start = Instant::now();
+        dp5.advance_to(&fast, 10.0).expect("DP5 run");
+        let s = dp5.stats();
+        (
+            start.elapsed().as_nanos() as f64 / (s.steps + s.rejected) as f64,
+            s,
+        )
+    });
+    println!(
+        "  (each integrator's own work, its test-system calls deducted: RK4 {rk4_alone:.0} \
+         ns, guarded RK4 {guarded_alone:.0} ns, Dormand-Prince {dp5_alone:.0} ns per trial; \
+         target: below one gear right-hand-side call, {rhs_avx:.0} ns isolated (AVX), \
+         {gear_chained:.0} ns chained)"
     );
 
     let mut stats = None;
