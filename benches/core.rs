@@ -31,6 +31,9 @@ use planetary_gear::solver::{
     avx, DormandPrince, GuardedRk4, Integrator, OdeSystem, Rk4, SolverStats, Tolerances, Vector,
 };
 
+#[path = "shared/rhs_loops.rs"]
+mod rhs_loops;
+
 const REPEATS: usize = 7;
 
 /// Median, minimum and maximum of `REPEATS` runs of `f`, each returning one figure.
@@ -146,16 +149,7 @@ fn main() {
     let rhs = report(
         "right-hand side (default wind, 11 states)",
         "ns",
-        measure(|| {
-            let start = Instant::now();
-            let mut acc = 0.0;
-            for k in 0..calls {
-                let t = black_box(1e-5 * k as f64);
-                acc += model.derivatives(t, black_box(&y0))[7];
-            }
-            black_box(acc);
-            start.elapsed().as_nanos() as f64 / calls as f64
-        }),
+        measure(|| rhs_loops::bench_rhs(calls as u64)),
     );
     report(
         "mesh excitation (polynomials in cos Φ)",
@@ -280,7 +274,7 @@ fn main() {
     let gear_chained = report(
         "gear right-hand side, chained (an integrator's view)",
         "ns",
-        measure(|| chained_ns(&model, &y0, calls)),
+        measure(|| rhs_loops::bench_rhs_chained(calls as u64)),
     );
     let tolerances = Tolerances {
         rtol: 1e-6,

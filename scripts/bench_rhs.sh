@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The gear model's right-hand side against the implementation before the speed work
 # (BASELINE, default 24fb666), in one process: builds the loops of
-# scripts/rhs_bench/lib.rs against each version into a shared library (the
+# benches/shared/rhs_loops.rs against each version into a shared library (the
 # baseline's once, into target/baseline/; this checkout's each time), then
 # scripts/bench_rhs.py loads both and times them in turn.
 #   bash scripts/bench_rhs.sh [ROUNDS]
@@ -18,7 +18,7 @@ build() {
     local crate="$1" out="$2" dir
     dir="$(mktemp -d -p "$tmp")"
     mkdir -p "$dir/src"
-    cp scripts/rhs_bench/lib.rs "$dir/src/lib.rs"
+    cp benches/shared/rhs_loops.rs "$dir/src/lib.rs"
     cp "$crate/Cargo.lock" "$dir/Cargo.lock"
     cat > "$dir/Cargo.toml" <<TOML
 [package]

@@ -1,7 +1,8 @@
-//! The right-hand-side benchmark loops, compiled against one version of the
-//! `planetary-gear` crate into a shared library (`scripts/bench_rhs.sh`), so that
-//! one process can time two versions' right-hand sides with the same loops.
-//! (Each function aborts the process if the default parameters are refused.)
+//! The right-hand-side benchmark loops of `cargo bench --bench core`, also compiled
+//! on their own against one version of the `planetary-gear` crate into a shared
+//! library (`scripts/bench_rhs.sh`), so that one process can time two versions'
+//! right-hand sides with the same loops. (Each function aborts the process if the
+//! default parameters are refused.)
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -15,7 +16,7 @@ fn default_model() -> GearModel {
 }
 
 /// ns per right-hand-side call of the default model, `calls` independent calls
-/// with the time moving 10 µs per call (the loop of `cargo bench --bench core`).
+/// with the time moving 10 µs per call.
 #[no_mangle]
 pub extern "C" fn bench_rhs(calls: u64) -> f64 {
     let model = default_model();
