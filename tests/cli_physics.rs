@@ -30,7 +30,7 @@ fn orbit_with(name: &str, omega: f64, set: &[&str]) -> (OrbitReport, Vec<f64>, V
     let out = out_dir(name);
     let args = OrbitArgs {
         common: CommonArgs {
-            out: out.clone(),
+            out: out.to_path_buf(),
             ki: None,
             seed: None,
             set: set.iter().map(|s| s.to_string()).collect(),
@@ -122,9 +122,10 @@ fn heavy_load_far_from_resonance_is_period_one_and_stable() {
 #[test]
 fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
     let run = |name: &str, solver: SolverChoice| {
+        let out = out_dir(name);
         let args = OrbitArgs {
             common: CommonArgs {
-                out: out_dir(name),
+                out: out.to_path_buf(),
                 ki: None,
                 seed: None,
                 set: vec!["T_mean=1.4e6".to_string()],

@@ -5,12 +5,34 @@
 
 use std::path::{Path, PathBuf};
 
+/// A test's output directory: removed when it goes out of scope, unless the test
+/// is failing (then it is kept for a look, and its path printed).
+pub struct OutDir(PathBuf);
+
+impl std::ops::Deref for OutDir {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for OutDir {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            eprintln!("test output kept in {}", self.0.display());
+        } else {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
 /// A fresh, empty output directory for one test.
-pub fn out_dir(name: &str) -> PathBuf {
+pub fn out_dir(name: &str) -> OutDir {
     let dir = std::env::temp_dir().join(format!("planetary-gear-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    OutDir(dir)
 }
 
 /// Reads a CSV file: header and rows of fields, checking every row has the header's
