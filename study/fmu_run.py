@@ -10,11 +10,16 @@ FMU holds its inputs. The sample after that step stands for the interval
 ``(t_k, t_k + h]``, so ``n = T/h`` samples cover the run exactly once.
 
 The extracted FMU is cached per process by the SHA-256 of its bytes, so a worker
-extracts it once however many tasks it runs.
+extracts it once however many tasks it runs. It goes into the Dask worker's own
+folder, which Dask removes with the worker (and purges, should a worker have been
+killed, when the next one starts); outside a worker into a temporary folder removed
+when the process exits.
 """
 
+import atexit
 import hashlib
 import os
+import shutil
 import tempfile
 
 import numpy as np
@@ -50,10 +55,23 @@ def check_parameters(fmu_path, study):
                                  f"range [{v.min}, {v.max}]")
 
 
+def _scratch_folder():
+    """A new folder that goes with this process (see the module documentation)."""
+    try:
+        from distributed import get_worker
+
+        return tempfile.mkdtemp(prefix="planetary-gear-study-",
+                                dir=get_worker().local_directory)
+    except (ImportError, ValueError):  # not in a Dask worker
+        directory = tempfile.mkdtemp(prefix="planetary-gear-study-")
+        atexit.register(shutil.rmtree, directory, ignore_errors=True)
+        return directory
+
+
 def _unpacked(fmu_bytes):
     key = hashlib.sha256(fmu_bytes).hexdigest()
     if key not in _extracted:
-        directory = tempfile.mkdtemp(prefix="planetary-gear-study-")
+        directory = _scratch_folder()
         path = os.path.join(directory, "PlanetaryGear.fmu")
         with open(path, "wb") as f:
             f.write(fmu_bytes)

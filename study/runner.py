@@ -27,12 +27,13 @@ from study import store, task
 
 def _upload_package(client):
     package = Path(__file__).resolve().parent
-    directory = tempfile.mkdtemp(prefix="study-upload-")
-    archive = os.path.join(directory, "study.zip")
-    with zipfile.ZipFile(archive, "w") as z:
-        for source in sorted(package.glob("*.py")):
-            z.write(source, f"study/{source.name}")
-    client.upload_file(archive)
+    # (The client sends the archive's bytes: the folder can go when it returns.)
+    with tempfile.TemporaryDirectory(prefix="study-upload-") as directory:
+        archive = os.path.join(directory, "study.zip")
+        with zipfile.ZipFile(archive, "w") as z:
+            for source in sorted(package.glob("*.py")):
+                z.write(source, f"study/{source.name}")
+        client.upload_file(archive)
 
 
 def run(study, out, fmu_path, workers=None, scheduler=None, log=print):
