@@ -232,22 +232,14 @@ impl<const N: usize> Integrator<N> for GuardedRk4<N> {
             self.t = t_end;
             return Ok(());
         };
-        let (mut n, n_end) = (span.start, span.end);
-        if span.start_on_grid {
-            self.t = n as f64 * self.h;
-        }
         let mut taken = 0;
         // f at the start is evaluated afresh (the inputs may have changed since the
         // last call), then carried from step to step.
         let mut k1 = None;
-        while n < n_end {
-            let lands = n + 1 == n_end && span.end_on_grid;
-            let t_next = (n + 1) as f64 * self.h;
+        for (t, t_next, lands) in span.steps(self.h, self.t, t_end) {
+            // (The time each interval leaves, but for the grid point at the start.)
+            self.t = t;
             self.interval(system, t_next, lands, &mut k1, &mut taken)?;
-            n += 1;
-        }
-        if !span.end_on_grid && t_end > self.t {
-            self.interval(system, t_end, true, &mut k1, &mut taken)?;
         }
         self.t = t_end;
         Ok(())

@@ -103,6 +103,35 @@ pub(super) struct GridSpan {
     pub end_on_grid: bool,
 }
 
+impl GridSpan {
+    /// The steps of the call from `t` to `t_end` on the grid of step `h`, in order,
+    /// as `(t_step, t_next, lands)` (the landing rule of the module documentation):
+    /// from the grid point at `t` (or from `t` itself, off the grid) from grid point
+    /// to grid point, then a shortened step to an off-grid `t_end`; `lands` marks
+    /// the step that ends the call at `t_end`. (`t_end` at or before the last grid
+    /// point, possible only for negative times within `τ` of it, counts as landed.)
+    #[inline(always)]
+    pub fn steps(&self, h: f64, t: f64, t_end: f64) -> impl Iterator<Item = (f64, f64, bool)> {
+        let (mut n, end, end_on_grid) = (self.start, self.end, self.end_on_grid);
+        let mut t = if self.start_on_grid { n as f64 * h } else { t };
+        let mut shortened_taken = false;
+        std::iter::from_fn(move || {
+            if n < end {
+                let t_next = (n + 1) as f64 * h;
+                let step = (t, t_next, n + 1 == end && end_on_grid);
+                n += 1;
+                t = t_next;
+                Some(step)
+            } else if !end_on_grid && !shortened_taken && t_end > t {
+                shortened_taken = true;
+                Some((t, t_end, true))
+            } else {
+                None
+            }
+        })
+    }
+}
+
 /// Fixed-step classical RK4 on the grid of multiples of `h`.
 #[derive(Clone, Debug)]
 pub struct Rk4<const N: usize> {
@@ -219,25 +248,10 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
             self.t = t_end;
             return Ok(());
         };
-        let (mut n, n_end) = (span.start, span.end);
-        let mut t = if span.start_on_grid {
-            n as f64 * self.h
-        } else {
-            self.t
-        };
         let mut taken = 0;
-        while n < n_end {
+        for (t, t_next, _) in span.steps(self.h, self.t, t_end) {
             self.spend(&mut taken, t)?;
-            let t_next = (n + 1) as f64 * self.h;
             self.step(system, t, t_next)?;
-            n += 1;
-            t = t_next;
-        }
-        // (`t_end ≤ t` is possible here only for negative times, within `τ` of the
-        // grid point `t`: that counts as landed.)
-        if !span.end_on_grid && t_end > t {
-            self.spend(&mut taken, t)?;
-            self.step(system, t, t_end)?;
         }
         self.t = t_end;
         Ok(())
