@@ -5,12 +5,11 @@
 //! - the mesh excitation against a baseline that calls sin/cos for every harmonic
 //!   of every mesh (what evaluating the stiffness as polynomials in cos Φ avoids);
 //! - the right-hand side and the RK4 step also in their AVX copy (`solver::avx`,
-//!   what RK4 runs where the processor has AVX);
+//!   what the integrators run where the processor has AVX);
 //! - ns per RK4 step, per guarded RK4 step (its error estimate and checks; 20 s of
 //!   the default wind, in which every step is RK4's) and per Dormand–Prince step,
 //!   and what a step costs beyond its 4 or 6 right-hand-side calls (target: less
-//!   than one call; RK4's and the guarded RK4's in their AVX copy against the AVX
-//!   right-hand side);
+//!   than one call; each in its AVX copy against the AVX right-hand side);
 //! - the integrators alone, on an 11-state test system whose right-hand side costs
 //!   a few ns (five oscillators and a clock; Dormand–Prince's step chosen by its
 //!   error control, as in the gear runs): each integrator's own work per step, which
@@ -258,11 +257,11 @@ fn main() {
          step, Dormand-Prince {:.0} ns per step; target: below one call)",
         rk4 - 4.0 * rhs_avx,
         guarded - 4.0 * rhs_avx,
-        dp5 - 6.0 * rhs
+        dp5 - 6.0 * rhs_avx
     );
 
-    // The integrators alone. RK4 and the guarded RK4 as the simulation runs them
-    // (the AVX copy where there is one), Dormand–Prince in the baseline copy.
+    // The integrators alone, as the simulation runs them (the AVX copy where there
+    // is one).
     // ω = 100 rad/s: RK4's error estimate within the tolerances, every step RK4's.
     let test = TestSystem { omega: 100.0 };
     let y_test = Vector::<11>::from_fn(|i, _| 1.0 + 0.1 * i as f64);
@@ -316,7 +315,7 @@ fn main() {
     let dp5_alone = own_work("Dormand-Prince alone, per trial (rtol 1e-6)", 6.0, &|| {
         let mut dp5 = DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY);
         let start = Instant::now();
-        dp5.advance_to(&fast, 10.0).expect("DP5 run");
+        avx::advance(&mut dp5, &fast, 10.0, true).expect("DP5 run");
         let s = dp5.stats();
         (
             start.elapsed().as_nanos() as f64 / (s.steps + s.rejected) as f64,

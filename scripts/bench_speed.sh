@@ -7,6 +7,8 @@
 #   bash scripts/bench_speed.sh [SPEED_RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# The benchmark needs the test tools (libclang for the `fmi` crate's bindings).
+bash scripts/setup.sh --test
 baseline="${BASELINE:-24fb666}"
 fmu="$PWD/target/baseline/PlanetaryGear-$baseline.fmu"
 if [ ! -f "$fmu" ]; then

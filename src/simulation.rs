@@ -151,7 +151,7 @@ pub struct Simulation {
     /// The outputs evaluated with the last stage of the last step, while the
     /// simulation is still at that point with the same inputs.
     kept: Option<KeptOutputs>,
-    /// Whether RK4 (also the guarded RK4's) runs in its AVX copy where the processor has AVX
+    /// Whether the integrator runs in its AVX copy where the processor has AVX
     /// ([`crate::solver::avx`]; the same bits either way).
     avx: bool,
 }
@@ -333,7 +333,7 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Runs RK4 and the guarded RK4 in their AVX copy (`true`, the default) where the processor has AVX,
+    /// Runs the integrator in its AVX copy (`true`, the default) where the processor has AVX,
     /// or always in the baseline x86-64 copy (`false`): the results are the same
     /// bits; for tests and benchmarks that compare the two.
     pub fn set_avx(&mut self, enabled: bool) {
@@ -392,12 +392,10 @@ impl Simulation {
             at_target: Cell::new(None),
         };
         let tau_end = t_end - self.origin;
-        // RK4 and the guarded RK4 in their AVX copy where the processor has one;
-        // Dormand–Prince in the baseline copy (its AVX copy measured 7 % slower:
-        // `solver::avx`), also over the guarded RK4's careful intervals, where it is
-        // called, not inlined.
+        // Each integrator in its AVX copy where the processor has one (`solver::avx`);
+        // the guarded RK4's Dormand–Prince intervals are inlined into its copy.
         let result = match &mut self.stepper {
-            Stepper::Adaptive(s) => s.advance_to(&system, tau_end),
+            Stepper::Adaptive(s) => avx::advance(s, &system, tau_end, self.avx),
             Stepper::Rk4(s) => avx::advance(s, &SharingLoad::new(&system), tau_end, self.avx),
             Stepper::Guarded(s) => avx::advance(s, &SharingLoad::new(&system), tau_end, self.avx),
         };

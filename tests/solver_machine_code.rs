@@ -1,7 +1,7 @@
 //! The integrators' AVX copy (`solver::avx`) against the baseline x86-64 copy: the
 //! same bits at every communication point over 60 s of the default wind and of the
-//! cyclic load. (The simulation runs RK4 and the guarded RK4 in the AVX copy;
-//! Dormand–Prince is compared too, so that a change of that choice stays checked.)
+//! cyclic load, for each of the three integrators (the simulation runs all of them
+//! in the AVX copy where the processor has AVX).
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{LoadSource, Params};

@@ -7,10 +7,10 @@
 //! the same operations needs no copies: RK4 step 157 → 137–142 ns. Only AVX is
 //! enabled, not FMA: the copy performs the same IEEE operations in the same order,
 //! so both copies give the same bits (determinism does not depend on the
-//! processor; `tests/solver_machine_code.rs` compares them). The simulation uses it
-//! for RK4 only: Dormand–Prince's AVX copy measured 7 % slower (302–312 → 322–335 ns
-//! per step), and no faster with its landing step's output evaluation inlined too
-//! (`docs/DECISIONS.md`, "An AVX copy of RK4").
+//! processor; `tests/solver_machine_code.rs` compares them). The simulation runs
+//! all three integrators in it: 600 s of the default wind at the default
+//! tolerances (Dormand–Prince, `advance_to` inlined into the copy) 1.32 → 1.25 s
+//! through the FMU (`docs/DECISIONS.md`, "An AVX copy of the integrators").
 
 use super::{Integrator, OdeSystem, SolverError};
 

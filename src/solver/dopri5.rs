@@ -419,6 +419,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
     /// [`SolverError::StepTooSmall`] as in the module documentation (the integrator
     /// stays at its last accepted point); [`SolverError::BudgetExhausted`] when the
     /// step budget is spent (it stays at its last accepted point).
+    #[inline(always)]
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
         if !(t_end >= self.t && t_end.is_finite()) {
             return Err(SolverError::TargetBehind { t: self.t, t_end });
