@@ -166,12 +166,13 @@ struct KeptOutputs {
 
 /// The model seen by the integrator, in time relative to `origin`; the main shaft's
 /// angle holds at the relative time `shaft_epoch` (the start of the step). Keeps
-/// the outputs of the last evaluation at the target of the call.
+/// the outputs of the last evaluation at the target of the call in `at_target`
+/// (the simulation's own `kept`, written in place).
 struct FromOrigin<'a> {
     model: &'a GearModel,
     origin: f64,
     shaft_epoch: f64,
-    at_target: Cell<Option<KeptOutputs>>,
+    at_target: &'a Cell<Option<KeptOutputs>>,
 }
 
 impl OdeSystem<STATES> for FromOrigin<'_> {
@@ -385,11 +386,13 @@ impl Simulation {
     /// The main shaft's angle moves on to the time reached (also when the call fails).
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolverError> {
         let shaft_epoch = self.relative_time();
+        let kept = Cell::from_mut(&mut self.kept);
+        kept.set(None);
         let system = FromOrigin {
             model: &self.model,
             origin: self.origin,
             shaft_epoch,
-            at_target: Cell::new(None),
+            at_target: kept,
         };
         let tau_end = t_end - self.origin;
         // Each integrator in its AVX copy where the processor has one (`solver::avx`);
@@ -399,12 +402,12 @@ impl Simulation {
             Stepper::Rk4(s) => avx::advance(s, &SharingLoad::new(&system), tau_end, self.avx),
             Stepper::Guarded(s) => avx::advance(s, &SharingLoad::new(&system), tau_end, self.avx),
         };
-        let at_target = system.at_target.take();
         let reached = self.relative_time();
         // Moving the main shaft's angle on changes how the outputs are computed (its
         // time is measured from there): nothing is kept for source 8.
-        let shaft_coupled = self.model.params().load_source == LoadSource::ShaftCoupled;
-        self.kept = at_target.filter(|_| !shaft_coupled);
+        if self.model.params().load_source == LoadSource::ShaftCoupled {
+            self.kept = None;
+        }
         if reached != shaft_epoch {
             let now = self.time();
             self.model.advance_shaft(reached - shaft_epoch, now);
