@@ -119,15 +119,15 @@ impl<M: Fmi2Model> Running<M> {
     ///
     /// The model's own [`Fmi2Model::results_finite`] answers first; only a `false`
     /// is looked into, variable by variable.
+    /// (Evaluated into their place: no copy on the way.)
     pub(crate) fn check(&mut self) -> Result<(), NonFinite> {
-        let results = self.model.results();
-        if !self.model.results_finite(&results) {
-            if let Some(bad) = first_non_finite_result(&self.model, &results) {
+        let results = self.results.insert(self.model.results());
+        if !self.model.results_finite(results) {
+            if let Some(bad) = first_non_finite_result(&self.model, results) {
                 self.results = None;
                 return Err(bad);
             }
         }
-        self.results = Some(results);
         Ok(())
     }
 
