@@ -1,7 +1,7 @@
 //! Per-step FMI overhead: `cargo bench --bench fmi_overhead`.
 //!
-//! Runs the same 1 ms communication steps of the default experiment (Weibull wind,
-//! seed 1, start values) in this process, twice:
+//! Runs the same 20,000 communication steps of 1 ms (20 s of the default
+//! experiment: Weibull wind, seed 1, start values) in this process, twice:
 //! - natively: `Simulation::advance_to(t_k)`;
 //! - through FMI: `fmi2DoStep(t_{k-1}, t_k − t_{k-1})` of the packaged FMU binary
 //!   (`binaries/linux64/PlanetaryGear.so`, taken out of the `.fmu` that this
@@ -24,8 +24,10 @@ use planetary_gear::fmu::variables::{Causality, Variables, VARIABLES};
 use planetary_gear::simulation::Simulation;
 
 const STEP: f64 = 1e-3;
-const STEPS: usize = 2000;
-const RUNS: usize = 7;
+// 50 ms per run, 11 runs of each, interleaved: with runs of 2,000 steps (5 ms) the median
+// moved by ±2.5 % from one invocation to the next, more than the overhead itself.
+const STEPS: usize = 20_000;
+const RUNS: usize = 11;
 
 fn point(k: usize) -> f64 {
     k as f64 * STEP
