@@ -115,11 +115,11 @@ impl<M: Fmi2Model> Running<M> {
     }
 
     /// Evaluates the results of the model in its current state and keeps them if they
-    /// are all finite; otherwise returns the first non-finite one.
+    /// are all finite; otherwise returns the first non-finite one. (They are
+    /// evaluated into the place they are kept in, and dropped again if refused.)
     ///
     /// The model's own [`Fmi2Model::results_finite`] answers first; only a `false`
     /// is looked into, variable by variable.
-    /// (Evaluated into their place: no copy on the way.)
     pub(crate) fn check(&mut self) -> Result<(), NonFinite> {
         let results = self.results.insert(self.model.results());
         if !self.model.results_finite(results) {
