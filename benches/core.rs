@@ -15,7 +15,9 @@
 //!   error control, as in the gear runs): each integrator's own work per step, which
 //!   the difference above overstates, as the isolated call runs at its throughput
 //!   (consecutive calls overlap) and an integrator's stages, each waiting for the
-//!   last, at its latency (the right-hand side chained so is measured too);
+//!   last, at its latency (the right-hand side chained so is measured too); and
+//!   Dormand–Prince once more with its step held, which tells what its controller,
+//!   for whose result the next step waits, costs;
 //! - wall time of 600 s of the default Weibull wind at the default accuracy
 //!   (the accuracy-checked fast settings are in `benches/speed.rs`).
 
@@ -322,11 +324,31 @@ fn main() {
             s,
         )
     });
+    // The same system with the step held at that length (the largest step, loose
+    // tolerances): every error is far below the bound beyond which the controller's
+    // powers are evaluated, so the next step waits for no error norm. The
+    // difference to the run above is what the controller on the path costs.
+    let loose = Tolerances {
+        rtol: 1.0,
+        atol: [1.0; 11],
+    };
+    let dp5_held = own_work("Dormand-Prince, step held at 17 µs", 6.0, &|| {
+        let mut dp5 = DormandPrince::new(0.0, y_test, loose, 1.7e-5).with_initial_step(1.7e-5);
+        let start = Instant::now();
+        avx::advance(&mut dp5, &fast, 10.0, true).expect("DP5 run");
+        let s = dp5.stats();
+        (
+            start.elapsed().as_nanos() as f64 / (s.steps + s.rejected) as f64,
+            s,
+        )
+    });
     println!(
         "  (each integrator's own work, its test-system calls deducted: RK4 {rk4_alone:.0} \
-         ns, guarded RK4 {guarded_alone:.0} ns, Dormand-Prince {dp5_alone:.0} ns per trial; \
+         ns, guarded RK4 {guarded_alone:.0} ns, Dormand-Prince {dp5_alone:.0} ns per trial, \
+         {dp5_held:.0} ns with the step held, so {:.0} ns for the controller on the path; \
          target: below one gear right-hand-side call, {rhs_avx:.0} ns isolated (AVX), \
-         {gear_chained:.0} ns chained)"
+         {gear_chained:.0} ns chained)",
+        dp5_alone - dp5_held
     );
 
     let mut stats = None;
