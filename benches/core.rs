@@ -314,8 +314,8 @@ fn main() {
     // 17 µs, with a few per cent rejected and the controller's powers evaluated at
     // every step, as in the gear runs.
     let fast = TestSystem { omega: 1.0e4 };
-    let dp5_alone = own_work("Dormand-Prince alone, per trial (rtol 1e-6)", 6.0, &|| {
-        let mut dp5 = DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY);
+    // ns per trial of 10 s of the fast test system.
+    let dp5_trials = |mut dp5: DormandPrince<11>| {
         let start = Instant::now();
         avx::advance(&mut dp5, &fast, 10.0, true).expect("DP5 run");
         let s = dp5.stats();
@@ -323,6 +323,9 @@ fn main() {
             start.elapsed().as_nanos() as f64 / (s.steps + s.rejected) as f64,
             s,
         )
+    };
+    let dp5_alone = own_work("Dormand-Prince alone, per trial (rtol 1e-6)", 6.0, &|| {
+        dp5_trials(DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY))
     });
     // The same system with the step held at that length (the largest step, loose
     // tolerances): every error is far below the bound beyond which the controller's
@@ -333,14 +336,7 @@ fn main() {
         atol: [1.0; 11],
     };
     let dp5_held = own_work("Dormand-Prince, step held at 17 µs", 6.0, &|| {
-        let mut dp5 = DormandPrince::new(0.0, y_test, loose, 1.7e-5).with_initial_step(1.7e-5);
-        let start = Instant::now();
-        avx::advance(&mut dp5, &fast, 10.0, true).expect("DP5 run");
-        let s = dp5.stats();
-        (
-            start.elapsed().as_nanos() as f64 / (s.steps + s.rejected) as f64,
-            s,
-        )
+        dp5_trials(DormandPrince::new(0.0, y_test, loose, 1.7e-5).with_initial_step(1.7e-5))
     });
     println!(
         "  (each integrator's own work, its test-system calls deducted: RK4 {rk4_alone:.0} \
