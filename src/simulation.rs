@@ -495,11 +495,14 @@ impl Simulation {
     }
 }
 
-/// Whether `a` and `b` are the same vector bit for bit.
+/// Whether `a` and `b` are the same vector bit for bit (an `or` of the differing
+/// bits of all components, without a branch per component: it runs after every
+/// communication step).
 fn same_bits(a: &State, b: &State) -> bool {
     a.iter()
         .zip(b.iter())
-        .all(|(x, y)| x.to_bits() == y.to_bits())
+        .fold(0, |differ, (x, y)| differ | (x.to_bits() ^ y.to_bits()))
+        == 0
 }
 
 /// Per-component absolute tolerances from the natural scales of the model, refused
@@ -544,4 +547,29 @@ fn tolerances(model: &GearModel, rtol: f64) -> Result<Tolerances<STATES>, ParamE
         });
     }
     Ok(Tolerances { rtol, atol })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{same_bits, State};
+
+    /// Bit-for-bit equality: signed zeros differ, a NaN equals its own bits, and a
+    /// difference in any one component (its lowest bit) is found.
+    #[test]
+    fn same_bits_compares_every_component_bit_for_bit() {
+        let a = State::from_fn(|i, _| 1.0 + i as f64);
+        assert!(same_bits(&a, &a));
+        for i in 0..a.len() {
+            let mut b = a;
+            b[i] = f64::from_bits(a[i].to_bits() ^ 1);
+            assert!(!same_bits(&a, &b), "component {i}");
+        }
+        let (mut z, mut nz) = (a, a);
+        z[3] = 0.0;
+        nz[3] = -0.0;
+        assert!(!same_bits(&z, &nz));
+        let mut nan = a;
+        nan[5] = f64::NAN;
+        assert!(same_bits(&nan, &nan));
+    }
 }
