@@ -43,14 +43,18 @@
 //! ```
 //!
 //! and always `h_next ≤ h_max`. A trial whose error, new state or `k_7` is NaN or
-//! infinite is rejected with `h_next = 0.2 h`. The powers are evaluated as
-//! `2^(−α log₂ E + β log₂ E_prev)` by short series in plain arithmetic (within about
-//! 1e-9 relative, `controller_log2` and `controller_exp2`), not by the library's
-//! `pow`; and not at all where the result cannot matter: for `E² ≤ 0.003` the
-//! factor is at least 1.02 whatever `E_prev` (`SURE_GROWTH`), so an accepted step
-//! of `h_max` is followed by `h_max` and a shortened one by the unshortened proposal
-//! without evaluating it (the same steps; the next step then does not wait for the
-//! error norm).
+//! infinite is rejected with `h_next = 0.2 h`. The powers are not the library's
+//! `pow`. After an accepted step, whose factor the next step waits for, they come
+//! from tables ([`PowerTable`]): `E^(−α) = (E²)^(−α/2)` by the exponent and the
+//! leading 8 mantissa bits of `E²` (within 1.7e-4 relative), and `s · E_prev^β`,
+//! known before the step, likewise from `E_prev` (within 7.8e-5). A step size
+//! needs no better: the controller's safety factor is 0.9. After a rejection
+//! `2^(−α log₂ E)` is evaluated by short series in plain arithmetic (within about
+//! 1e-9 relative, `controller_log2` and `controller_exp2`, which also build the
+//! tables at compile time). The factor is not evaluated at all where it cannot
+//! matter: for `E² ≤ 0.003` it is at least 1.02 whatever `E_prev`
+//! (`SURE_GROWTH`), so an accepted step of `h_max` is followed by `h_max` and a
+//! shortened one by the unshortened proposal.
 //!
 //! # Landing rule
 //!
@@ -161,6 +165,8 @@ pub struct DormandPrince<const N: usize> {
     scale_floor: f64,
     /// Controller memory `E_prev`.
     err_prev: f64,
+    /// `s · E_prev^β` ([`memory_factor`]).
+    memory: f64,
     /// Trial steps one `advance_to` may take.
     budget: u64,
     stats: SolverStats,
@@ -204,6 +210,7 @@ impl<const N: usize> DormandPrince<N> {
                 1.0
             },
             err_prev: ERR_FLOOR,
+            memory: memory_factor(ERR_FLOOR),
             budget: u64::MAX,
             stats: SolverStats::default(),
             k: Box::new([Vector::zeros(); 7]),
@@ -318,11 +325,72 @@ pub(super) fn error_norm_squared<const N: usize>(
 }
 
 /// The controller's factor `s · E^(−α) · E_prev^β` for an accepted step of error
-/// `E = sqrt(err_squared)`.
+/// `E = sqrt(err_squared)`, given `memory = s · E_prev^β` ([`memory_factor`]).
+/// `E^(−α) = (E²)^(−α/2)` is taken from a [`PowerTable`]: below `2⁻⁶⁴`, where it
+/// is taken as at `2⁻⁶⁴`, the factor `2^(32 α) s E_prev^β ≥ 27` is clamped to
+/// `FAC_MAX = 10` (or keeps a shortened step's proposal) all the same.
 #[inline(always)]
-fn controller_factor(err_squared: f64, err_prev: f64) -> f64 {
-    let log2_err = 0.5 * controller_log2(err_squared);
-    SAFETY * controller_exp2(-ALPHA * log2_err + BETA * controller_log2(err_prev))
+fn controller_factor(err_squared: f64, memory: f64) -> f64 {
+    ERROR_POWER.at(err_squared) * memory
+}
+
+/// `s · E_prev^β`, the part of the controller's factor known before a step
+/// (`E_prev ∈ [1e-4, 1]`, from a [`PowerTable`]).
+#[inline(always)]
+fn memory_factor(err_prev: f64) -> f64 {
+    SAFETY * MEMORY_POWER.at(err_prev)
+}
+
+/// `x^(−α/2)`, which is `E^(−α)` for `x = E²`.
+static ERROR_POWER: PowerTable = PowerTable::new(-0.5 * ALPHA);
+/// `x^β`.
+static MEMORY_POWER: PowerTable = PowerTable::new(BETA);
+
+/// `x^p` for `x ∈ [2⁻⁶⁴, 1]` (clamped into it) from two tables indexed by the bits
+/// of `x = m 2^e`: `2^(p e)` for `e = −64..0` and `m^p` at the centre of each of
+/// 256 equal bins of `m ∈ [1, 2)`; within `(1 + 1/512)^|p| − 1` relative (`1.7e-4`
+/// for `p = −α/2`), which a step size does not need to be better than (its safety
+/// factor is 0.9). Two loads and a product, where the series' logarithm and
+/// exponential take some 90 cycles: the next step waits for the controller.
+/// (The tables are built by those series at compile time.)
+struct PowerTable {
+    octaves: [f64; OCTAVES + 1],
+    bins: [f64; BINS],
+}
+
+/// Octaves below 1 that a [`PowerTable`] covers.
+const OCTAVES: usize = 64;
+/// Bits of the mantissa that choose a bin.
+const BIN_BITS: u32 = 8;
+const BINS: usize = 1 << BIN_BITS;
+/// `2⁻⁶⁴`.
+const SMALLEST_TABULATED: f64 = 5.421_010_862_427_522e-20;
+
+impl PowerTable {
+    const fn new(p: f64) -> Self {
+        let mut octaves = [0.0; OCTAVES + 1];
+        let mut i = 0;
+        while i <= OCTAVES {
+            octaves[i] = controller_exp2(p * (i as f64 - OCTAVES as f64));
+            i += 1;
+        }
+        let mut bins = [0.0; BINS];
+        let mut j = 0;
+        while j < BINS {
+            let centre = 1.0 + (j as f64 + 0.5) / BINS as f64;
+            bins[j] = controller_exp2(p * controller_log2(centre));
+            j += 1;
+        }
+        PowerTable { octaves, bins }
+    }
+
+    #[inline(always)]
+    fn at(&self, x: f64) -> f64 {
+        let bits = x.clamp(SMALLEST_TABULATED, 1.0).to_bits();
+        let octave = (bits >> 52) as usize + OCTAVES - 1023;
+        let bin = ((bits >> (52 - BIN_BITS)) as usize) & (BINS - 1);
+        self.octaves[octave] * self.bins[bin]
+    }
 }
 
 /// `log₂ x` for the step-size controller, `x` positive (clamped into
@@ -337,7 +405,7 @@ fn controller_factor(err_squared: f64, err_prev: f64) -> f64 {
 ///
 /// (short series by Estrin's scheme: the next step waits for the controller).
 #[inline(always)]
-fn controller_log2(x: f64) -> f64 {
+const fn controller_log2(x: f64) -> f64 {
     let x = x.clamp(POW_MIN, POW_MAX);
     let bits = x.to_bits();
     let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
@@ -358,7 +426,7 @@ fn controller_log2(x: f64) -> f64 {
 /// relative: `2^y = 2^n · exp(f ln 2)` with `n = round(y)`, `|f| ≤ ½` and the
 /// exponential's Taylor series to `f⁸` (by Estrin's scheme).
 #[inline(always)]
-fn controller_exp2(y: f64) -> f64 {
+const fn controller_exp2(y: f64) -> f64 {
     let y = y.clamp(-1000.0, 1000.0);
     // Round to the nearest integer in plain arithmetic (|y| < 2⁵¹).
     let n = (y + ROUNDING_SHIFT) - ROUNDING_SHIFT;
@@ -408,6 +476,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.y = y0;
         self.h = self.h_init;
         self.err_prev = ERR_FLOOR;
+        self.memory = memory_factor(ERR_FLOOR);
         self.stats = SolverStats::default();
         *self.last = None;
     }
@@ -541,7 +610,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 let factor = if grows {
                     1.0
                 } else {
-                    controller_factor(err_squared, self.err_prev)
+                    controller_factor(err_squared, self.memory)
                 };
                 if factor >= 1.0 {
                     self.h
@@ -552,11 +621,12 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 let h_next = if grows && h >= self.h_max {
                     self.h_max
                 } else {
-                    let factor = controller_factor(err_squared, self.err_prev);
+                    let factor = controller_factor(err_squared, self.memory);
                     let growth = if after_rejection { 1.0 } else { FAC_MAX };
                     h * factor.clamp(FAC_MIN, growth)
                 };
                 self.err_prev = err_squared.sqrt().max(ERR_FLOOR);
+                self.memory = memory_factor(self.err_prev);
                 h_next
             };
             if lands {
@@ -607,6 +677,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.y = Vector::from(s.y);
         self.h = s.h;
         self.err_prev = s.err_prev.max(ERR_FLOOR);
+        self.memory = memory_factor(self.err_prev);
         self.stats = s.stats;
         *self.last = None;
     }
@@ -614,7 +685,58 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
 
 #[cfg(test)]
 mod tests {
-    use super::{controller_exp2, controller_factor, controller_log2, ERR_FLOOR, SURE_GROWTH};
+    use super::{
+        controller_exp2, controller_factor, controller_log2, memory_factor, PowerTable, ALPHA,
+        BETA, ERR_FLOOR, FAC_MAX, SAFETY, SURE_GROWTH,
+    };
+
+    #[test]
+    fn power_tables_agree_with_the_library_power_within_their_bins() {
+        for p in [-0.5 * ALPHA, BETA, -0.5] {
+            let table = PowerTable::new(p);
+            let bound = (1.0f64 + 1.0 / 512.0).powf(p.abs()) - 1.0 + 1e-9;
+            let mut worst = 0.0f64;
+            // Every octave, both edges and the middle of every bin, and 1 itself.
+            for e in -64..0 {
+                for j in 0..256 {
+                    for offset in [0.0, 0.5, 1.0 - 1e-12] {
+                        let x = (1.0 + (j as f64 + offset) / 256.0) * 2f64.powi(e);
+                        worst = worst.max((table.at(x) / x.powf(p) - 1.0).abs());
+                    }
+                }
+            }
+            worst = worst.max((table.at(1.0) - 1.0).abs());
+            assert!(worst <= bound, "p = {p}: worst {worst:e} > {bound:e}");
+            assert!(
+                worst > 0.5 * bound,
+                "p = {p}: the bound {bound:e} is not tight"
+            );
+            // Outside [2⁻⁶⁴, 1] the ends are taken.
+            assert_eq!(table.at(0.0), table.at(2f64.powi(-64)));
+            assert_eq!(table.at(1e-300), table.at(2f64.powi(-64)));
+            assert_eq!(table.at(3.0), table.at(1.0));
+        }
+    }
+
+    #[test]
+    fn errors_below_the_table_give_the_largest_growth() {
+        // Where E² < 2⁻⁶⁴ is taken as 2⁻⁶⁴ the factor is clamped to FAC_MAX anyway,
+        // whatever the previous error.
+        for k in -40..=0 {
+            let err_prev = 10f64.powf(k as f64 / 10.0).max(ERR_FLOOR);
+            let factor = controller_factor(0.0, memory_factor(err_prev));
+            assert!(factor >= FAC_MAX, "{factor} at E_prev = {err_prev:e}");
+        }
+        // And the factor itself is s · E^(−α) · E_prev^β.
+        for (err_squared, err_prev) in [(0.5, 0.3), (1e-3, 1e-4), (1.0, 1.0), (0.03, 0.2)] {
+            let exact = SAFETY * f64::powf(err_squared, -0.5 * ALPHA) * f64::powf(err_prev, BETA);
+            let factor = controller_factor(err_squared, memory_factor(err_prev));
+            assert!(
+                (factor / exact - 1.0).abs() < 2.5e-4,
+                "{factor} against {exact}"
+            );
+        }
+    }
 
     #[test]
     fn controller_powers_agree_with_the_library_power() {
@@ -632,7 +754,7 @@ mod tests {
             let err_squared = SURE_GROWTH * i as f64 / 300.0;
             for k in -40..=30 {
                 let err_prev = 10f64.powf(k as f64 / 10.0).max(ERR_FLOOR);
-                let factor = controller_factor(err_squared, err_prev);
+                let factor = controller_factor(err_squared, memory_factor(err_prev));
                 assert!(
                     factor >= 1.0,
                     "{factor} at E² = {err_squared:e}, E_prev = {err_prev:e}"
@@ -640,7 +762,7 @@ mod tests {
             }
         }
         assert!(
-            controller_factor(0.004, ERR_FLOOR) < 1.0,
+            controller_factor(0.004, memory_factor(ERR_FLOOR)) < 1.0,
             "SURE_GROWTH is not tight"
         );
         // Zero and overflowing errors are clamped, not propagated as inf or NaN.
