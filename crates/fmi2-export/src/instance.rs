@@ -26,12 +26,11 @@ use crate::boundary::{Outcome, Refusal};
 use crate::compact::Compact;
 use crate::logger::Logger;
 use crate::model::Fmi2Model;
+use crate::result_index::ResultIndex;
 use crate::state_machine::State;
 use crate::time::Clock;
 use crate::values::ValueStore;
-use crate::variables::{
-    Causality, Phase, VariableError, VariableErrorKind, VariableInfo, VariableType,
-};
+use crate::variables::{Causality, Phase, VariableError, VariableErrorKind, VariableType};
 
 /// One instance of the FMU of the model `M`.
 pub struct Instance<M: Fmi2Model> {
@@ -48,34 +47,8 @@ pub struct Instance<M: Fmi2Model> {
     pub(crate) last_successful_time: f64,
     /// The strings handed out by the last fmi2GetString.
     strings: Vec<CString>,
-    /// The Real outputs and calculated parameters, sorted by value reference.
-    real_results: Box<[(fmi2ValueReference, &'static VariableInfo)]>,
-}
-
-/// The variables that fmi2GetReal reads from the model's results, sorted by value
-/// reference: for each value reference, the variable the value store's lookup finds
-/// for a Real access (the first of the Real type in declaration order), if it is an
-/// output or a calculated parameter. The store searches its table linearly; this
-/// answers the reads of outputs, which a host repeats after every step, by a binary
-/// search.
-fn real_results(
-    variables: &'static [VariableInfo],
-) -> Box<[(fmi2ValueReference, &'static VariableInfo)]> {
-    let family = VariableType::Real.access();
-    let mut found: Vec<(fmi2ValueReference, &'static VariableInfo)> = Vec::new();
-    for v in variables {
-        if v.var_type.access() == family && !found.iter().any(|(r, _)| *r == v.value_reference) {
-            found.push((v.value_reference, v));
-        }
-    }
-    found.retain(|(_, v)| {
-        matches!(
-            v.causality,
-            Causality::Output | Causality::CalculatedParameter
-        )
-    });
-    found.sort_by_key(|(r, _)| *r);
-    found.into_boxed_slice()
+    /// The Real outputs and calculated parameters by value reference.
+    real_results: ResultIndex,
 }
 
 /// The running model and its results in its current state, once evaluated.
@@ -221,7 +194,7 @@ impl<M: Fmi2Model> Instance<M> {
             clock: Clock::at(0.0),
             last_successful_time: 0.0,
             strings: Vec::new(),
-            real_results: real_results(<M::Values as ValueStore>::variables()),
+            real_results: ResultIndex::new(<M::Values as ValueStore>::variables()),
         }
     }
 
@@ -343,13 +316,13 @@ impl<M: Fmi2Model> Instance<M> {
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
             // What the store answers for an output, found faster.
-            let read = match real_results.binary_search_by_key(&r, |(vr, _)| *vr) {
-                Ok(i) => Err(VariableError::new(
-                    real_results[i].1,
+            let read = match real_results.get(r) {
+                Some(result) => Err(VariableError::new(
+                    result,
                     VariableType::Real,
                     VariableErrorKind::NotAvailable,
                 )),
-                Err(_) => values.get_real(r),
+                None => values.get_real(r),
             };
             let x = match read {
                 Err(e) if e.kind == VariableErrorKind::NotAvailable => match &current {
@@ -484,71 +457,5 @@ impl<M: Fmi2Model> Instance<M> {
             })?;
             v.set_string(r, s, phase).map_err(refuse_variable)
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::variables::{lookup, Variability};
-
-    const fn variable(
-        name: &'static str,
-        var_type: VariableType,
-        value_reference: u32,
-        causality: Causality,
-    ) -> VariableInfo {
-        VariableInfo {
-            name,
-            var_type,
-            value_reference,
-            index: 0,
-            causality,
-            variability: Variability::Continuous,
-            initial: None,
-            start: None,
-            declared_type: None,
-            min: None,
-            max: None,
-            codes: &[],
-            unit: None,
-            display_unit: None,
-            description: "",
-        }
-    }
-
-    /// Value references shared across types and between aliases, outputs before and
-    /// after other causalities.
-    static TABLE: [VariableInfo; 8] = [
-        variable("p", VariableType::Real, 0, Causality::Parameter),
-        variable("p_alias_out", VariableType::Real, 0, Causality::Output),
-        variable("y", VariableType::Real, 1, Causality::Output),
-        variable("y_alias_in", VariableType::Real, 1, Causality::Input),
-        variable("n", VariableType::Integer, 2, Causality::Output),
-        variable("c", VariableType::Real, 2, Causality::CalculatedParameter),
-        variable("e", VariableType::Enumeration, 3, Causality::Output),
-        variable("z", VariableType::Real, 7, Causality::Output),
-    ];
-
-    /// The index finds exactly the variables for which the store's lookup of a Real
-    /// finds an output or calculated parameter, and the same ones.
-    #[test]
-    fn the_result_index_agrees_with_the_lookup() {
-        let index = real_results(&TABLE);
-        for r in 0..10 {
-            let expected = lookup(&TABLE, VariableType::Real, r).ok().filter(|v| {
-                matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                )
-            });
-            let found = index
-                .binary_search_by_key(&r, |(vr, _)| *vr)
-                .ok()
-                .map(|i| index[i].1);
-            assert_eq!(found.map(|v| v.name), expected.map(|v| v.name), "vr {r}");
-        }
-        let names: Vec<_> = index.iter().map(|(_, v)| v.name).collect();
-        assert_eq!(names, ["y", "c", "z"]);
     }
 }

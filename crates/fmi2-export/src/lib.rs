@@ -12,7 +12,8 @@
 //! - [`state_machine`]: the Co-Simulation states and the table of allowed calls;
 //! - [`instance`], [`step`], [`instantiate`]: one instance — values, time and stop
 //!   time, atomic set calls, communication steps, fmi2Discard with
-//!   `fmi2LastSuccessfulTime`;
+//!   `fmi2LastSuccessfulTime`; `result_index`: the outputs by value reference, for
+//!   fmi2GetReal;
 //! - [`fmu_state`], [`bytes`]: FMU states and their versioned, checksummed envelope;
 //! - [`logger`]: messages to the host (always as `"%s"`), filtered by category;
 //! - [`variables`], [`values`]: the generated variable table and the rules for one
@@ -43,6 +44,7 @@ pub mod model;
 #[cfg(feature = "package")]
 pub mod package;
 pub mod params;
+mod result_index;
 pub mod state_machine;
 pub mod step;
 pub mod time;
