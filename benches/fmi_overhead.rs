@@ -1,15 +1,18 @@
 //! Per-step FMI overhead: `cargo bench --bench fmi_overhead`.
 //!
 //! Runs the same 20,000 communication steps of 1 ms (20 s of the default
-//! experiment: Weibull wind, seed 1, start values) in this process, twice:
+//! experiment: Weibull wind, seed 1, start values) in this process:
 //! - natively: `Simulation::advance_to(t_k)`;
 //! - through FMI: `fmi2DoStep(t_{k-1}, t_k − t_{k-1})` of the packaged FMU binary
 //!   (`binaries/linux64/PlanetaryGear.so`, taken out of the `.fmu` that this
-//!   crate's executable packages, loaded with `libloading`), without and with an
-//!   `fmi2GetReal` of all 23 outputs after each step.
+//!   crate's executable packages, loaded with `libloading`), alone, with an
+//!   `fmi2GetReal` of all 23 outputs after each step, and also with an
+//!   `fmi2SetReal` of all 6 inputs before it (at their start values, which the
+//!   default experiment does not use: a host's full communication step).
 //!
 //! Prints medians of several runs: time per 1 ms step natively and through FMI, the
-//! overhead in % (target ≤ 2 %, issue 11), and the time of one `fmi2GetReal` of all outputs.
+//! overhead in % (target ≤ 2 %, issue 11), and the time of one `fmi2GetReal` of all
+//! outputs and of one `fmi2SetReal` of all inputs.
 //! As a check, the outputs after the last step must be bit-identical.
 //!
 //! The host is `support/fmu_host.rs` (its assumptions are stated there).
@@ -33,6 +36,17 @@ fn point(k: usize) -> f64 {
     k as f64 * STEP
 }
 
+/// What the host does at each communication point.
+#[derive(Clone, Copy, PartialEq)]
+enum Host {
+    /// fmi2DoStep only.
+    Step,
+    /// fmi2DoStep, then fmi2GetReal of every output.
+    StepGet,
+    /// fmi2SetReal of every input, fmi2DoStep, fmi2GetReal of every output.
+    SetStepGet,
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
@@ -47,6 +61,18 @@ fn main() {
         .collect();
     let stop = point(STEPS);
     let variables = Variables::default();
+    // The inputs at their start values, which the default experiment (Weibull wind)
+    // does not use: setting them changes nothing but costs what a host's setting
+    // does.
+    let input_vrs: Vec<u32> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .map(|v| v.value_reference)
+        .collect();
+    let input_values: Vec<f64> = input_vrs
+        .iter()
+        .map(|&r| variables.get_real_with(r, None, None).unwrap())
+        .collect();
 
     let native_run = || {
         let mut sim = Simulation::new(
@@ -73,14 +99,17 @@ fn main() {
             .collect();
         (seconds, values)
     };
-    let fmi_run = |read_outputs: bool| {
+    let fmi_run = |host: Host| {
         let instance = Instance::with_settings(&fmu, stop, &[], &[]);
         let mut values = vec![0.0; vrs.len()];
         let began = Instant::now();
         for k in 0..STEPS {
             let (t, next) = (point(k), point(k + 1));
+            if host == Host::SetStepGet {
+                instance.set_real(&input_vrs, &input_values);
+            }
             instance.do_step(t, next - t);
-            if read_outputs {
+            if host != Host::Step {
                 instance.get_real(&vrs, &mut values);
             }
         }
@@ -92,19 +121,22 @@ fn main() {
     let mut native = Vec::new();
     let mut fmi = Vec::new();
     let mut fmi_get = Vec::new();
+    let mut fmi_set_get = Vec::new();
     let mut last = None;
     for _ in 0..RUNS {
-        // Interleaved, so that drifts of the machine affect both alike.
+        // Interleaved, so that drifts of the machine affect all alike.
         let (s, a) = native_run();
         native.push(s);
-        let (s, b) = fmi_run(false);
+        let (s, b) = fmi_run(Host::Step);
         fmi.push(s);
-        let (s, c) = fmi_run(true);
+        let (s, c) = fmi_run(Host::StepGet);
         fmi_get.push(s);
+        let (s, d) = fmi_run(Host::SetStepGet);
+        fmi_set_get.push(s);
         let identical =
             |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
         assert!(
-            identical(&a, &b) && identical(&a, &c),
+            identical(&a, &b) && identical(&a, &c) && identical(&a, &d),
             "FMU and core differ"
         );
         last = Some(a);
@@ -113,6 +145,7 @@ fn main() {
     let native_us = per_step(&native);
     let fmi_us = per_step(&fmi);
     let fmi_get_us = per_step(&fmi_get);
+    let fmi_set_get_us = per_step(&fmi_set_get);
     let overhead = 100.0 * (fmi_us - native_us) / native_us;
     println!(
         "{STEPS} communication steps of {} ms (default experiment, adaptive solver), \
@@ -130,6 +163,12 @@ fn main() {
          fmi2GetReal)",
         vrs.len(),
         fmi_get_us - fmi_us
+    );
+    println!(
+        "  fmi2SetReal of {} inputs + fmi2DoStep + fmi2GetReal  {fmi_set_get_us:>9.3} µs per step \
+         ({:.3} µs per fmi2SetReal)",
+        input_vrs.len(),
+        fmi_set_get_us - fmi_get_us
     );
     println!(
         "  outputs after the last step bit-identical natively and through FMI ({} values)",

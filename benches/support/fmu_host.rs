@@ -1,11 +1,15 @@
 //! A minimal FMI 2.0 host for the benchmarks: loads an FMU binary with
-//! `libloading` and drives one instance through `fmi2DoStep`.
+//! `libloading` and drives one instance through `fmi2SetReal`, `fmi2DoStep` and
+//! `fmi2GetReal`.
 //!
 //! Host assumptions: the library outlives the function pointers taken from it (both
 //! live in [`Fmu`]); the non-variadic logger is transmuted to the variadic
 //! `fmi2CallbackLogger`, which is ABI-compatible on x86-64 System V because the FMU
 //! logs with the format `"%s"` and exactly one `const char*` argument; each instance
 //! is freed exactly once.
+
+// Each benchmark that includes this host uses a part of it.
+#![allow(dead_code)]
 
 use std::ffi::{c_char, CStr, CString};
 use std::fs::{self, File};
@@ -190,6 +194,15 @@ impl<'a> Instance<'a> {
         // SAFETY: a live, initialised component.
         let status = unsafe { (self.fmu.do_step)(self.component, t, h, 1) };
         assert_eq!(status, 0, "fmi2DoStep at t = {t}");
+    }
+
+    pub fn set_real(&self, vrs: &[u32], values: &[f64]) {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: arrays of equal length.
+        let status = unsafe {
+            (self.fmu.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        assert_eq!(status, 0, "fmi2SetReal");
     }
 
     pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) {
