@@ -26,7 +26,7 @@ use crate::boundary::{Outcome, Refusal};
 use crate::compact::Compact;
 use crate::logger::Logger;
 use crate::model::Fmi2Model;
-use crate::result_index::ResultIndex;
+use crate::real_index::RealIndex;
 use crate::state_machine::State;
 use crate::time::Clock;
 use crate::values::ValueStore;
@@ -47,8 +47,8 @@ pub struct Instance<M: Fmi2Model> {
     pub(crate) last_successful_time: f64,
     /// The strings handed out by the last fmi2GetString.
     strings: Vec<CString>,
-    /// The Real outputs and calculated parameters by value reference.
-    real_results: ResultIndex,
+    /// The Real variables by value reference.
+    reals: RealIndex,
 }
 
 /// The running model and its results in its current state, once evaluated.
@@ -194,7 +194,7 @@ impl<M: Fmi2Model> Instance<M> {
             clock: Clock::at(0.0),
             last_successful_time: 0.0,
             strings: Vec::new(),
-            real_results: ResultIndex::new(<M::Values as ValueStore>::variables()),
+            reals: RealIndex::new(<M::Values as ValueStore>::variables()),
         }
     }
 
@@ -309,20 +309,27 @@ impl<M: Fmi2Model> Instance<M> {
             values,
             model,
             clock,
-            real_results,
+            reals,
             ..
         } = self;
         let current = model.as_mut().map(Running::current);
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
             // What the store answers for an output, found faster.
-            let read = match real_results.get(r) {
-                Some(result) => Err(VariableError::new(
-                    result,
-                    VariableType::Real,
-                    VariableErrorKind::NotAvailable,
-                )),
-                None => values.get_real(r),
+            let read = match reals.get(r) {
+                Some(result)
+                    if matches!(
+                        result.causality,
+                        Causality::Output | Causality::CalculatedParameter
+                    ) =>
+                {
+                    Err(VariableError::new(
+                        result,
+                        VariableType::Real,
+                        VariableErrorKind::NotAvailable,
+                    ))
+                }
+                _ => values.get_real(r),
             };
             let x = match read {
                 Err(e) if e.kind == VariableErrorKind::NotAvailable => match &current {
@@ -356,12 +363,12 @@ impl<M: Fmi2Model> Instance<M> {
         &mut self,
         vr: &[fmi2ValueReference],
         values: &[T],
-        set: impl Fn(&mut M::Values, fmi2ValueReference, T, Phase) -> Result<(), Refusal>,
+        set: impl Fn(&mut M::Values, &RealIndex, fmi2ValueReference, T, Phase) -> Result<(), Refusal>,
     ) -> Outcome {
         let phase = self.phase();
         let mut updated = self.values.clone();
         for (&r, &x) in vr.iter().zip(values) {
-            set(&mut updated, r, x, phase)?;
+            set(&mut updated, &self.reals, r, x, phase)?;
         }
         self.values = updated;
         if let Some(running) = self.model.as_mut() {
@@ -375,8 +382,13 @@ impl<M: Fmi2Model> Instance<M> {
     /// feedthrough (declared in the ModelStructure) reflect them at the current
     /// communication point, and they are held over the next step.
     pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {
-        self.set_all(vr, value, |v, r, x, phase| {
-            v.set_real(r, x, phase).map_err(refuse_variable)
+        self.set_all(vr, value, |v, reals, r, x, phase| {
+            match reals.get(r) {
+                Some(real) => v.set_real_of(real, x, phase),
+                // The lookup names what is wrong with `r`.
+                None => v.set_real(r, x, phase),
+            }
+            .map_err(refuse_variable)
         })
     }
 
@@ -393,7 +405,7 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub fn set_integer(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Integer]) -> Outcome {
-        self.set_all(vr, value, |v, r, x, phase| {
+        self.set_all(vr, value, |v, _, r, x, phase| {
             v.set_integer(r, x, phase).map_err(refuse_variable)
         })
     }
@@ -411,7 +423,7 @@ impl<M: Fmi2Model> Instance<M> {
     }
 
     pub fn set_boolean(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Boolean]) -> Outcome {
-        self.set_all(vr, value, |v, r, x, phase| {
+        self.set_all(vr, value, |v, _, r, x, phase| {
             v.set_boolean(r, x != fmi2False, phase)
                 .map_err(refuse_variable)
         })
@@ -445,7 +457,7 @@ impl<M: Fmi2Model> Instance<M> {
         vr: &[fmi2ValueReference],
         value: &[fmi2String],
     ) -> Outcome {
-        self.set_all(vr, value, |v, r, p, phase| {
+        self.set_all(vr, value, |v, _, r, p, phase| {
             if p.is_null() {
                 return Err(Refusal::error(format!(
                     "value reference {r}: the value is a null pointer"

@@ -54,11 +54,23 @@ pub trait ValueStore: Clone + Debug + Default {
 
     /// Sets a Real parameter or input in `phase`.
     fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), VariableError> {
-        let access = VariableType::Real;
+        let v = lookup(Self::variables(), VariableType::Real, vr)?;
+        self.set_real_of(v, value, phase)
+    }
+
+    /// [`ValueStore::set_real`] of `v`, the variable that the lookup of a Real at
+    /// its value reference finds (which an index may have found faster).
+    fn set_real_of(
+        &mut self,
+        v: &'static VariableInfo,
+        value: f64,
+        phase: Phase,
+    ) -> Result<(), VariableError> {
+        let (access, vr) = (VariableType::Real, v.value_reference);
         let unchanged = |s: &Self| s.real(vr).is_some_and(|x| x.to_bits() == value.to_bits());
-        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+        if !may_set(self, v, access, phase, unchanged)? {
             return Ok(());
-        };
+        }
         let stored = if value.is_finite() {
             check_declared_range(v, value).and_then(|()| self.store_real(vr, value))
         } else {
@@ -171,11 +183,23 @@ fn for_set<V: ValueStore>(
     unchanged: impl FnOnce(&V) -> bool,
 ) -> Result<Option<&'static VariableInfo>, VariableError> {
     let v = lookup(V::variables(), access, vr)?;
+    Ok(may_set(values, v, access, phase, unchanged)?.then_some(v))
+}
+
+/// Whether `v` is to be set in `phase` (`false`: a fixed parameter set to the value
+/// it has, which changes nothing), or the refusal.
+fn may_set<V: ValueStore>(
+    values: &V,
+    v: &'static VariableInfo,
+    access: VariableType,
+    phase: Phase,
+    unchanged: impl FnOnce(&V) -> bool,
+) -> Result<bool, VariableError> {
     if settable(v, phase) {
-        return Ok(Some(v));
+        return Ok(true);
     }
     if phase == Phase::Running && v.causality == Causality::Parameter && unchanged(values) {
-        return Ok(None);
+        return Ok(false);
     }
     Err(VariableError::new(
         v,

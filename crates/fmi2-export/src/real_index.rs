@@ -1,33 +1,34 @@
-//! The Real outputs and calculated parameters by value reference, for fmi2GetReal.
+//! The Real variables by value reference, for fmi2GetReal and fmi2SetReal.
 //!
-//! For each value reference, the variable that the value store's lookup finds for a
-//! Real access (the first variable of the Real type family in declaration order),
-//! if it is an output or a calculated parameter. A host reads the outputs after
-//! every step: a value reference below [`DENSE_LIMIT`] is found by one indexed load
-//! (a table as long as the largest such value reference of a result), any other by
-//! a binary search among the few results above it. (The binary search over all
-//! results it replaces took most of the time of a read of the gear's 23 outputs,
-//! and the table's linear search before that still more.)
+//! For each value reference, the variable that the variable table's lookup finds
+//! for a Real access (the first variable of the Real type family in declaration
+//! order), of any causality. A host sets the inputs and reads the outputs at every
+//! communication point: a value reference below [`DENSE_LIMIT`] is found by one
+//! indexed load (a table as long as the largest such value reference of a Real), any
+//! other by a binary search among the few Reals above it. (The table's linear
+//! search took most of a read of the gear's 23 outputs, and a binary search over
+//! the outputs still half of it.) A value reference the index does not know is left
+//! to the lookup, which names what is wrong with it.
 
 use crate::abi::fmi2ValueReference;
-use crate::variables::{Causality, VariableInfo, VariableType};
+use crate::variables::{VariableInfo, VariableType};
 
 /// Value references below this are indexed directly (the table then takes at most
 /// 32 KiB).
 pub(crate) const DENSE_LIMIT: fmi2ValueReference = 4096;
 
-/// The results of a model's variable table, by value reference.
+/// The Real variables of a model's variable table, by value reference.
 #[derive(Debug)]
-pub(crate) struct ResultIndex {
-    /// At `vr`: the result of value reference `vr`, for `vr` below the largest
-    /// value reference of a result under [`DENSE_LIMIT`].
+pub(crate) struct RealIndex {
+    /// At `vr`: the Real of value reference `vr`, for `vr` up to the largest value
+    /// reference of a Real under [`DENSE_LIMIT`].
     dense: Box<[Option<&'static VariableInfo>]>,
-    /// The results of value references from [`DENSE_LIMIT`] on, sorted.
+    /// The Reals of value references from [`DENSE_LIMIT`] on, sorted.
     sparse: Box<[(fmi2ValueReference, &'static VariableInfo)]>,
 }
 
-impl ResultIndex {
-    pub(crate) fn new(variables: &'static [VariableInfo]) -> ResultIndex {
+impl RealIndex {
+    pub(crate) fn new(variables: &'static [VariableInfo]) -> RealIndex {
         let family = VariableType::Real.access();
         let mut found: Vec<(fmi2ValueReference, &'static VariableInfo)> = Vec::new();
         for v in variables {
@@ -36,12 +37,6 @@ impl ResultIndex {
                 found.push((v.value_reference, v));
             }
         }
-        found.retain(|(_, v)| {
-            matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            )
-        });
         found.sort_by_key(|(r, _)| *r);
         let split = found.partition_point(|(r, _)| *r < DENSE_LIMIT);
         let length = found[..split].last().map_or(0, |(r, _)| *r as usize + 1);
@@ -49,13 +44,14 @@ impl ResultIndex {
         for (r, v) in &found[..split] {
             dense[*r as usize] = Some(*v);
         }
-        ResultIndex {
+        RealIndex {
             dense: dense.into_boxed_slice(),
             sparse: found[split..].into(),
         }
     }
 
-    /// The output or calculated parameter of value reference `vr`, if it is one.
+    /// The Real of value reference `vr`: `lookup(variables, Real, vr)` where that
+    /// finds one.
     #[inline]
     pub(crate) fn get(&self, vr: fmi2ValueReference) -> Option<&'static VariableInfo> {
         match self.dense.get(vr as usize) {
@@ -73,7 +69,7 @@ impl ResultIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::{lookup, Variability};
+    use crate::variables::{lookup, Causality, Variability};
 
     const fn variable(
         name: &'static str,
@@ -133,19 +129,14 @@ mod tests {
         variable("top", VariableType::Real, u32::MAX, Causality::Output),
     ];
 
-    /// The index finds exactly the variables for which the store's lookup of a Real
-    /// finds an output or calculated parameter, and the same ones.
+    /// The index finds exactly the variables that the lookup of a Real finds, and
+    /// the same ones.
     #[test]
-    fn the_result_index_agrees_with_the_lookup() {
+    fn the_real_index_agrees_with_the_lookup() {
         let check = |table: &'static [VariableInfo], references: &[u32]| {
-            let index = ResultIndex::new(table);
+            let index = RealIndex::new(table);
             for &r in references {
-                let expected = lookup(table, VariableType::Real, r).ok().filter(|v| {
-                    matches!(
-                        v.causality,
-                        Causality::Output | Causality::CalculatedParameter
-                    )
-                });
+                let expected = lookup(table, VariableType::Real, r).ok();
                 assert_eq!(
                     index.get(r).map(|v| v.name),
                     expected.map(|v| v.name),
@@ -170,12 +161,12 @@ mod tests {
         assert_eq!(index.dense.len(), DENSE_LIMIT as usize);
         let sparse: Vec<_> = index.sparse.iter().map(|(_, v)| v.name).collect();
         assert_eq!(sparse, ["first_sparse", "far", "top"]);
-        // Only small value references: the table ends at the largest result.
+        // Only small value references: the table ends at the largest Real.
         let index = check(&TABLE[..9], &references);
-        assert_eq!(index.dense.len(), 8);
+        assert_eq!(index.dense.len(), 10);
         assert!(index.sparse.is_empty());
-        // No results at all.
-        let index = check(&TABLE[..1], &references);
+        // No Reals at all.
+        let index = check(&TABLE[4..5], &references);
         assert!(index.dense.is_empty() && index.sparse.is_empty());
     }
 }
