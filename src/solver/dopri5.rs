@@ -165,8 +165,6 @@ pub struct DormandPrince<const N: usize> {
     scale_floor: f64,
     /// Controller memory `E_prev`.
     err_prev: f64,
-    /// `s · E_prev^β` ([`memory_factor`]).
-    memory: f64,
     /// Trial steps one `advance_to` may take.
     budget: u64,
     stats: SolverStats,
@@ -210,7 +208,6 @@ impl<const N: usize> DormandPrince<N> {
                 1.0
             },
             err_prev: ERR_FLOOR,
-            memory: memory_factor(ERR_FLOOR),
             budget: u64::MAX,
             stats: SolverStats::default(),
             k: Box::new([Vector::zeros(); 7]),
@@ -325,20 +322,14 @@ pub(super) fn error_norm_squared<const N: usize>(
 }
 
 /// The controller's factor `s · E^(−α) · E_prev^β` for an accepted step of error
-/// `E = sqrt(err_squared)`, given `memory = s · E_prev^β` ([`memory_factor`]).
-/// `E^(−α) = (E²)^(−α/2)` is taken from a [`PowerTable`]: below `2⁻⁶⁴`, where it
-/// is taken as at `2⁻⁶⁴`, the factor `2^(32 α) s E_prev^β ≥ 27` is clamped to
-/// `FAC_MAX = 10` (or keeps a shortened step's proposal) all the same.
+/// `E = sqrt(err_squared)`, both powers from a [`PowerTable`] (`E_prev ∈ [1e-4, 1]`
+/// is known before the step, so its power is off the path to the next one).
+/// `E^(−α) = (E²)^(−α/2)`: below `2⁻⁶⁴`, where it is taken as at `2⁻⁶⁴`, the factor
+/// `2^(32 α) s E_prev^β ≥ 27` is clamped to `FAC_MAX = 10` (or keeps a shortened
+/// step's proposal) all the same.
 #[inline(always)]
-fn controller_factor(err_squared: f64, memory: f64) -> f64 {
-    ERROR_POWER.at(err_squared) * memory
-}
-
-/// `s · E_prev^β`, the part of the controller's factor known before a step
-/// (`E_prev ∈ [1e-4, 1]`, from a [`PowerTable`]).
-#[inline(always)]
-fn memory_factor(err_prev: f64) -> f64 {
-    SAFETY * MEMORY_POWER.at(err_prev)
+fn controller_factor(err_squared: f64, err_prev: f64) -> f64 {
+    ERROR_POWER.at(err_squared) * (SAFETY * MEMORY_POWER.at(err_prev))
 }
 
 /// `x^(−α/2)`, which is `E^(−α)` for `x = E²`.
@@ -476,7 +467,6 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.y = y0;
         self.h = self.h_init;
         self.err_prev = ERR_FLOOR;
-        self.memory = memory_factor(ERR_FLOOR);
         self.stats = SolverStats::default();
         *self.last = None;
     }
@@ -610,7 +600,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 let factor = if grows {
                     1.0
                 } else {
-                    controller_factor(err_squared, self.memory)
+                    controller_factor(err_squared, self.err_prev)
                 };
                 if factor >= 1.0 {
                     self.h
@@ -621,12 +611,11 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 let h_next = if grows && h >= self.h_max {
                     self.h_max
                 } else {
-                    let factor = controller_factor(err_squared, self.memory);
+                    let factor = controller_factor(err_squared, self.err_prev);
                     let growth = if after_rejection { 1.0 } else { FAC_MAX };
                     h * factor.clamp(FAC_MIN, growth)
                 };
                 self.err_prev = err_squared.sqrt().max(ERR_FLOOR);
-                self.memory = memory_factor(self.err_prev);
                 h_next
             };
             if lands {
@@ -677,7 +666,6 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.y = Vector::from(s.y);
         self.h = s.h;
         self.err_prev = s.err_prev.max(ERR_FLOOR);
-        self.memory = memory_factor(self.err_prev);
         self.stats = s.stats;
         *self.last = None;
     }
@@ -686,8 +674,8 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
 #[cfg(test)]
 mod tests {
     use super::{
-        controller_exp2, controller_factor, controller_log2, memory_factor, PowerTable, ALPHA,
-        BETA, ERR_FLOOR, FAC_MAX, SAFETY, SURE_GROWTH,
+        controller_exp2, controller_factor, controller_log2, PowerTable, ALPHA, BETA, ERR_FLOOR,
+        FAC_MAX, SAFETY, SURE_GROWTH,
     };
 
     #[test]
@@ -724,13 +712,13 @@ mod tests {
         // whatever the previous error.
         for k in -40..=0 {
             let err_prev = 10f64.powf(k as f64 / 10.0).max(ERR_FLOOR);
-            let factor = controller_factor(0.0, memory_factor(err_prev));
+            let factor = controller_factor(0.0, err_prev);
             assert!(factor >= FAC_MAX, "{factor} at E_prev = {err_prev:e}");
         }
         // And the factor itself is s · E^(−α) · E_prev^β.
         for (err_squared, err_prev) in [(0.5, 0.3), (1e-3, 1e-4), (1.0, 1.0), (0.03, 0.2)] {
             let exact = SAFETY * f64::powf(err_squared, -0.5 * ALPHA) * f64::powf(err_prev, BETA);
-            let factor = controller_factor(err_squared, memory_factor(err_prev));
+            let factor = controller_factor(err_squared, err_prev);
             assert!(
                 (factor / exact - 1.0).abs() < 2.5e-4,
                 "{factor} against {exact}"
@@ -754,7 +742,7 @@ mod tests {
             let err_squared = SURE_GROWTH * i as f64 / 300.0;
             for k in -40..=30 {
                 let err_prev = 10f64.powf(k as f64 / 10.0).max(ERR_FLOOR);
-                let factor = controller_factor(err_squared, memory_factor(err_prev));
+                let factor = controller_factor(err_squared, err_prev);
                 assert!(
                     factor >= 1.0,
                     "{factor} at E² = {err_squared:e}, E_prev = {err_prev:e}"
@@ -762,7 +750,7 @@ mod tests {
             }
         }
         assert!(
-            controller_factor(0.004, memory_factor(ERR_FLOOR)) < 1.0,
+            controller_factor(0.004, ERR_FLOOR) < 1.0,
             "SURE_GROWTH is not tight"
         );
         // Zero and overflowing errors are clamped, not propagated as inf or NaN.

@@ -30,7 +30,7 @@ use crate::real_index::RealIndex;
 use crate::state_machine::State;
 use crate::time::Clock;
 use crate::values::ValueStore;
-use crate::variables::{Causality, Phase, VariableError, VariableErrorKind, VariableType};
+use crate::variables::{Causality, Phase, VariableError, VariableErrorKind};
 
 /// One instance of the FMU of the model `M`.
 pub struct Instance<M: Fmi2Model> {
@@ -315,21 +315,12 @@ impl<M: Fmi2Model> Instance<M> {
         let current = model.as_mut().map(Running::current);
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            // What the store answers for an output, found faster.
+            // What the store answers, the variable found through the index (an
+            // output is not the store's: it is read from the model below).
             let read = match reals.get(r) {
-                Some(result)
-                    if matches!(
-                        result.causality,
-                        Causality::Output | Causality::CalculatedParameter
-                    ) =>
-                {
-                    Err(VariableError::new(
-                        result,
-                        VariableType::Real,
-                        VariableErrorKind::NotAvailable,
-                    ))
-                }
-                _ => values.get_real(r),
+                Some(real) => values.get_real_of(real),
+                // The lookup names what is wrong with `r`.
+                None => values.get_real(r),
             };
             let x = match read {
                 Err(e) if e.kind == VariableErrorKind::NotAvailable => match &current {

@@ -122,6 +122,12 @@ pub trait ValueStore: Clone + Debug + Default {
         get(self, VariableType::Real, vr, Self::real)
     }
 
+    /// [`ValueStore::get_real`] of `v`, the variable that the lookup of a Real at
+    /// its value reference finds (which an index may have found faster).
+    fn get_real_of(&self, v: &'static VariableInfo) -> Result<f64, VariableError> {
+        get_of(self, v, VariableType::Real, Self::real)
+    }
+
     /// Reads an Integer (a coded one as its code).
     fn get_integer(&self, vr: u32) -> Result<i32, VariableError> {
         get(self, VariableType::Integer, vr, Self::integer)
@@ -215,9 +221,20 @@ fn get<V: ValueStore, T>(
     read: impl FnOnce(&V, u32) -> Option<T>,
 ) -> Result<T, VariableError> {
     let v = lookup(V::variables(), access, vr)?;
+    get_of(values, v, access, read)
+}
+
+/// The value of `v`, found by the lookup of `access`; outputs and calculated
+/// parameters are not the store's ([`VariableErrorKind::NotAvailable`]).
+fn get_of<V: ValueStore, T>(
+    values: &V,
+    v: &'static VariableInfo,
+    access: VariableType,
+    read: impl FnOnce(&V, u32) -> Option<T>,
+) -> Result<T, VariableError> {
     let kind = match v.causality {
         Causality::Output | Causality::CalculatedParameter => VariableErrorKind::NotAvailable,
-        _ => match read(values, vr) {
+        _ => match read(values, v.value_reference) {
             Some(x) => return Ok(x),
             None => VariableErrorKind::NotMapped,
         },
