@@ -12,7 +12,9 @@
 //!
 //! Prints medians of several runs: time per 1 ms step natively and through FMI, the
 //! overhead in % (target ≤ 2 %, issue 11), and the time of one `fmi2GetReal` of all
-//! outputs and of one `fmi2SetReal` of all inputs.
+//! outputs and of one `fmi2SetReal` of all inputs; and the overhead of the same 20 s
+//! in 2,000 steps of 10 ms, the default experiment's step size (the layer's cost is
+//! per call, so it weighs a tenth as much there).
 //! As a check, the outputs after the last step must be bit-identical.
 //!
 //! The host is `support/fmu_host.rs` (its assumptions are stated there).
@@ -27,13 +29,15 @@ use planetary_gear::fmu::variables::{Causality, Variables, VARIABLES};
 use planetary_gear::simulation::Simulation;
 
 const STEP: f64 = 1e-3;
+/// The default experiment's communication step size (`modelDescription.xml`).
+const DEFAULT_STEP: f64 = 1e-2;
 // 50 ms per run, 11 runs of each, interleaved: with runs of 2,000 steps (5 ms) the median
 // moved by ±2.5 % from one invocation to the next, more than the overhead itself.
 const STEPS: usize = 20_000;
 const RUNS: usize = 11;
 
-fn point(k: usize) -> f64 {
-    k as f64 * STEP
+fn point(k: usize, step: f64) -> f64 {
+    k as f64 * step
 }
 
 /// What the host does at each communication point.
@@ -45,6 +49,11 @@ enum Host {
     StepGet,
     /// fmi2SetReal of every input, fmi2DoStep, fmi2GetReal of every output.
     SetStepGet,
+}
+
+/// The number of steps of `step` in the 20 s that every run covers.
+fn steps_of(step: f64) -> usize {
+    (STEPS as f64 * STEP / step).round() as usize
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -59,7 +68,7 @@ fn main() {
         .filter(|v| v.causality == Causality::Output)
         .map(|v| v.value_reference)
         .collect();
-    let stop = point(STEPS);
+    let stop = point(STEPS, STEP);
     let variables = Variables::default();
     // The inputs at their start values, which the default experiment (Weibull wind)
     // does not use: setting them changes nothing but costs what a host's setting
@@ -74,7 +83,7 @@ fn main() {
         .map(|&r| variables.get_real_with(r, None, None).unwrap())
         .collect();
 
-    let native_run = || {
+    let native_run = |step: f64| {
         let mut sim = Simulation::new(
             variables.params.clone(),
             variables.settings,
@@ -83,8 +92,8 @@ fn main() {
         )
         .unwrap();
         let began = Instant::now();
-        for k in 1..=STEPS {
-            sim.advance_to(point(k)).unwrap();
+        for k in 1..=steps_of(step) {
+            sim.advance_to(point(k, step)).unwrap();
         }
         let seconds = began.elapsed().as_secs_f64();
         let outputs = sim.outputs();
@@ -99,12 +108,12 @@ fn main() {
             .collect();
         (seconds, values)
     };
-    let fmi_run = |host: Host| {
+    let fmi_run = |host: Host, step: f64| {
         let instance = Instance::with_settings(&fmu, stop, &[], &[]);
         let mut values = vec![0.0; vrs.len()];
         let began = Instant::now();
-        for k in 0..STEPS {
-            let (t, next) = (point(k), point(k + 1));
+        for k in 0..steps_of(step) {
+            let (t, next) = (point(k, step), point(k + 1, step));
             if host == Host::SetStepGet {
                 instance.set_real(&input_vrs, &input_values);
             }
@@ -122,23 +131,28 @@ fn main() {
     let mut fmi = Vec::new();
     let mut fmi_get = Vec::new();
     let mut fmi_set_get = Vec::new();
+    let (mut native_default, mut fmi_default) = (Vec::new(), Vec::new());
     let mut last = None;
+    let identical = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
     for _ in 0..RUNS {
         // Interleaved, so that drifts of the machine affect all alike.
-        let (s, a) = native_run();
+        let (s, a) = native_run(STEP);
         native.push(s);
-        let (s, b) = fmi_run(Host::Step);
+        let (s, b) = fmi_run(Host::Step, STEP);
         fmi.push(s);
-        let (s, c) = fmi_run(Host::StepGet);
+        let (s, c) = fmi_run(Host::StepGet, STEP);
         fmi_get.push(s);
-        let (s, d) = fmi_run(Host::SetStepGet);
+        let (s, d) = fmi_run(Host::SetStepGet, STEP);
         fmi_set_get.push(s);
-        let identical =
-            |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
         assert!(
             identical(&a, &b) && identical(&a, &c) && identical(&a, &d),
             "FMU and core differ"
         );
+        let (s, e) = native_run(DEFAULT_STEP);
+        native_default.push(s);
+        let (s, f) = fmi_run(Host::Step, DEFAULT_STEP);
+        fmi_default.push(s);
+        assert!(identical(&e, &f), "FMU and core differ at 10 ms steps");
         last = Some(a);
     }
     let per_step = |v: &[f64]| median(v.to_vec()) / STEPS as f64 * 1e6;
@@ -170,8 +184,26 @@ fn main() {
         input_vrs.len(),
         fmi_set_get_us - fmi_get_us
     );
+    let per_default_step = |v: &[f64]| median(v.to_vec()) / steps_of(DEFAULT_STEP) as f64 * 1e6;
+    let (native_default_us, fmi_default_us) = (
+        per_default_step(&native_default),
+        per_default_step(&fmi_default),
+    );
     println!(
-        "  outputs after the last step bit-identical natively and through FMI ({} values)",
+        "the same {} s in {} steps of {} ms (the default experiment's step size):",
+        stop,
+        steps_of(DEFAULT_STEP),
+        DEFAULT_STEP * 1e3
+    );
+    println!(
+        "  native {native_default_us:.3} µs, fmi2DoStep {fmi_default_us:.3} µs per step: FMI \
+         overhead {:.2} %, {:.3} µs per step",
+        100.0 * (fmi_default_us - native_default_us) / native_default_us,
+        fmi_default_us - native_default_us
+    );
+    println!(
+        "  outputs after the last step bit-identical natively and through FMI ({} values, \
+         at both step sizes)",
         last.map_or(0, |v| v.len())
     );
 }
