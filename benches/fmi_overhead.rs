@@ -8,7 +8,10 @@
 //!   crate's executable packages, loaded with `libloading`), alone, with an
 //!   `fmi2GetReal` of all 23 outputs after each step, and also with an
 //!   `fmi2SetReal` of all 6 inputs before it (at their start values, which the
-//!   default experiment does not use: a host's full communication step).
+//!   default experiment does not use: a host's full communication step); and with
+//!   an `fmi2GetReal` of every Real and an `fmi2GetInteger` of every Integer after
+//!   each step, as an observer that records all variables reads them (OSP
+//!   libcosim's).
 //!
 //! Prints medians of several runs: time per 1 ms step natively and through FMI, the
 //! overhead in % (target ≤ 2 %, issue 11), and the time of one `fmi2GetReal` of all
@@ -25,7 +28,7 @@ mod fmu_host;
 use std::time::Instant;
 
 use fmu_host::{packaged, Instance};
-use planetary_gear::fmu::variables::{Causality, Variables, VARIABLES};
+use planetary_gear::fmu::variables::{Causality, VariableType, Variables, VARIABLES};
 use planetary_gear::simulation::Simulation;
 
 const STEP: f64 = 1e-3;
@@ -49,6 +52,9 @@ enum Host {
     StepGet,
     /// fmi2SetReal of every input, fmi2DoStep, fmi2GetReal of every output.
     SetStepGet,
+    /// fmi2DoStep, then fmi2GetReal of every Real and fmi2GetInteger of every
+    /// Integer.
+    StepObserve,
 }
 
 /// The number of steps of `step` in the 20 s that every run covers.
@@ -68,6 +74,14 @@ fn main() {
         .filter(|v| v.causality == Causality::Output)
         .map(|v| v.value_reference)
         .collect();
+    let of_type = |t: VariableType| -> Vec<u32> {
+        VARIABLES
+            .iter()
+            .filter(|v| v.var_type == t)
+            .map(|v| v.value_reference)
+            .collect()
+    };
+    let (all_reals, all_integers) = (of_type(VariableType::Real), of_type(VariableType::Integer));
     let stop = point(STEPS, STEP);
     let variables = Variables::default();
     // The inputs at their start values, which the default experiment (Weibull wind)
@@ -111,6 +125,7 @@ fn main() {
     let fmi_run = |host: Host, step: f64| {
         let instance = Instance::with_settings(&fmu, stop, &[], &[]);
         let mut values = vec![0.0; vrs.len()];
+        let (mut reals, mut integers) = (vec![0.0; all_reals.len()], vec![0; all_integers.len()]);
         let began = Instant::now();
         for k in 0..steps_of(step) {
             let (t, next) = (point(k, step), point(k + 1, step));
@@ -118,8 +133,13 @@ fn main() {
                 instance.set_real(&input_vrs, &input_values);
             }
             instance.do_step(t, next - t);
-            if host != Host::Step {
-                instance.get_real(&vrs, &mut values);
+            match host {
+                Host::Step => {}
+                Host::StepGet | Host::SetStepGet => instance.get_real(&vrs, &mut values),
+                Host::StepObserve => {
+                    instance.get_real(&all_reals, &mut reals);
+                    instance.get_integer(&all_integers, &mut integers);
+                }
             }
         }
         let seconds = began.elapsed().as_secs_f64();
@@ -131,6 +151,7 @@ fn main() {
     let mut fmi = Vec::new();
     let mut fmi_get = Vec::new();
     let mut fmi_set_get = Vec::new();
+    let mut fmi_observe = Vec::new();
     let (mut native_default, mut fmi_default) = (Vec::new(), Vec::new());
     let mut last = None;
     let identical = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
@@ -144,6 +165,7 @@ fn main() {
         fmi_get.push(s);
         let (s, d) = fmi_run(Host::SetStepGet, STEP);
         fmi_set_get.push(s);
+        fmi_observe.push(fmi_run(Host::StepObserve, STEP).0);
         assert!(
             identical(&a, &b) && identical(&a, &c) && identical(&a, &d),
             "FMU and core differ"
@@ -160,6 +182,7 @@ fn main() {
     let fmi_us = per_step(&fmi);
     let fmi_get_us = per_step(&fmi_get);
     let fmi_set_get_us = per_step(&fmi_set_get);
+    let fmi_observe_us = per_step(&fmi_observe);
     let overhead = 100.0 * (fmi_us - native_us) / native_us;
     println!(
         "{STEPS} communication steps of {} ms (default experiment, adaptive solver), \
@@ -183,6 +206,13 @@ fn main() {
          ({:.3} µs per fmi2SetReal)",
         input_vrs.len(),
         fmi_set_get_us - fmi_get_us
+    );
+    println!(
+        "  fmi2DoStep + fmi2GetReal of all {} Reals + fmi2GetInteger of all {} Integers  \
+         {fmi_observe_us:>9.3} µs per step ({:.3} µs per observation)",
+        all_reals.len(),
+        all_integers.len(),
+        fmi_observe_us - fmi_us
     );
     let per_default_step = |v: &[f64]| median(v.to_vec()) / steps_of(DEFAULT_STEP) as f64 * 1e6;
     let (native_default_us, fmi_default_us) = (

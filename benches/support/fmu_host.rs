@@ -1,6 +1,6 @@
 //! A minimal FMI 2.0 host for the benchmarks: loads an FMU binary with
-//! `libloading` and drives one instance through `fmi2SetReal`, `fmi2DoStep` and
-//! `fmi2GetReal`.
+//! `libloading` and drives one instance through `fmi2SetReal`, `fmi2DoStep`,
+//! `fmi2GetReal` and `fmi2GetInteger`.
 //!
 //! Host assumptions: the library outlives the function pointers taken from it (both
 //! live in [`Fmu`]); the non-variadic logger is transmuted to the variadic
@@ -20,8 +20,9 @@ use std::process::Command;
 use fmi_sys::fmi2::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2ComponentEnvironment,
     fmi2DoStepTYPE, fmi2EnterInitializationModeTYPE, fmi2ExitInitializationModeTYPE,
-    fmi2FreeInstanceTYPE, fmi2GetRealTYPE, fmi2InstantiateTYPE, fmi2SetIntegerTYPE,
-    fmi2SetRealTYPE, fmi2SetupExperimentTYPE, fmi2Status, fmi2String, fmi2Type_fmi2CoSimulation,
+    fmi2FreeInstanceTYPE, fmi2GetIntegerTYPE, fmi2GetRealTYPE, fmi2InstantiateTYPE,
+    fmi2SetIntegerTYPE, fmi2SetRealTYPE, fmi2SetupExperimentTYPE, fmi2Status, fmi2String,
+    fmi2Type_fmi2CoSimulation,
 };
 use libloading::Library;
 use planetary_gear::fmu::variables::MODEL_IDENTIFIER;
@@ -46,6 +47,7 @@ pub struct Fmu {
     do_step: Func<fmi2DoStepTYPE>,
     get_real: Func<fmi2GetRealTYPE>,
     set_real: Func<fmi2SetRealTYPE>,
+    get_integer: Func<fmi2GetIntegerTYPE>,
     set_integer: Func<fmi2SetIntegerTYPE>,
     free_instance: Func<fmi2FreeInstanceTYPE>,
     /// The GUID instances are created with.
@@ -91,6 +93,7 @@ impl Fmu {
                 do_step: symbol(&library, "fmi2DoStep"),
                 get_real: symbol(&library, "fmi2GetReal"),
                 set_real: symbol(&library, "fmi2SetReal"),
+                get_integer: symbol(&library, "fmi2GetInteger"),
                 set_integer: symbol(&library, "fmi2SetInteger"),
                 free_instance: symbol(&library, "fmi2FreeInstance"),
                 guid: CString::default(),
@@ -212,6 +215,15 @@ impl<'a> Instance<'a> {
             (self.fmu.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
         };
         assert_eq!(status, 0, "fmi2GetReal");
+    }
+
+    pub fn get_integer(&self, vrs: &[u32], values: &mut [i32]) {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: arrays of equal length.
+        let status = unsafe {
+            (self.fmu.get_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        assert_eq!(status, 0, "fmi2GetInteger");
     }
 }
 

@@ -26,11 +26,11 @@ use crate::boundary::{Outcome, Refusal};
 use crate::compact::Compact;
 use crate::logger::Logger;
 use crate::model::Fmi2Model;
-use crate::real_index::RealIndex;
 use crate::state_machine::State;
 use crate::time::Clock;
 use crate::values::ValueStore;
-use crate::variables::{Causality, Phase, VariableError, VariableErrorKind};
+use crate::variable_index::VariableIndex;
+use crate::variables::{Causality, Phase, VariableError, VariableErrorKind, VariableType};
 
 /// One instance of the FMU of the model `M`.
 pub struct Instance<M: Fmi2Model> {
@@ -47,8 +47,8 @@ pub struct Instance<M: Fmi2Model> {
     pub(crate) last_successful_time: f64,
     /// The strings handed out by the last fmi2GetString.
     strings: Vec<CString>,
-    /// The Real variables by value reference.
-    reals: RealIndex,
+    /// The variables by type family and value reference.
+    index: VariableIndex,
 }
 
 /// The running model and its results in its current state, once evaluated.
@@ -194,7 +194,7 @@ impl<M: Fmi2Model> Instance<M> {
             clock: Clock::at(0.0),
             last_successful_time: 0.0,
             strings: Vec::new(),
-            reals: RealIndex::new(<M::Values as ValueStore>::variables()),
+            index: VariableIndex::new(<M::Values as ValueStore>::variables()),
         }
     }
 
@@ -309,15 +309,15 @@ impl<M: Fmi2Model> Instance<M> {
             values,
             model,
             clock,
-            reals,
+            index,
             ..
         } = self;
         let current = model.as_mut().map(Running::current);
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            // What the store answers, the variable found through the index (an
-            // output is not the store's: it is read from the model below).
-            let read = match reals.get(r) {
+            // What the store answers (an output is not the store's: it is read
+            // from the model below).
+            let read = match index.get(VariableType::Real, r) {
                 Some(real) => values.get_real_of(real),
                 // The lookup names what is wrong with `r`.
                 None => values.get_real(r),
@@ -354,12 +354,18 @@ impl<M: Fmi2Model> Instance<M> {
         &mut self,
         vr: &[fmi2ValueReference],
         values: &[T],
-        set: impl Fn(&mut M::Values, &RealIndex, fmi2ValueReference, T, Phase) -> Result<(), Refusal>,
+        set: impl Fn(
+            &mut M::Values,
+            &VariableIndex,
+            fmi2ValueReference,
+            T,
+            Phase,
+        ) -> Result<(), Refusal>,
     ) -> Outcome {
         let phase = self.phase();
         let mut updated = self.values.clone();
         for (&r, &x) in vr.iter().zip(values) {
-            set(&mut updated, &self.reals, r, x, phase)?;
+            set(&mut updated, &self.index, r, x, phase)?;
         }
         self.values = updated;
         if let Some(running) = self.model.as_mut() {
@@ -373,8 +379,8 @@ impl<M: Fmi2Model> Instance<M> {
     /// feedthrough (declared in the ModelStructure) reflect them at the current
     /// communication point, and they are held over the next step.
     pub fn set_real(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Real]) -> Outcome {
-        self.set_all(vr, value, |v, reals, r, x, phase| {
-            match reals.get(r) {
+        self.set_all(vr, value, |v, index, r, x, phase| {
+            match index.get(VariableType::Real, r) {
                 Some(real) => v.set_real_of(real, x, phase),
                 // The lookup names what is wrong with `r`.
                 None => v.set_real(r, x, phase),
@@ -389,15 +395,23 @@ impl<M: Fmi2Model> Instance<M> {
         value: &mut [MaybeUninit<fmi2Integer>],
     ) -> Outcome {
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = self.values.get_integer(r).map_err(refuse_variable)?;
+            let x = match self.index.get(VariableType::Integer, r) {
+                Some(integer) => self.values.get_integer_of(integer),
+                None => self.values.get_integer(r),
+            }
+            .map_err(refuse_variable)?;
             slot.write(x);
         }
         Ok(fmi2OK)
     }
 
     pub fn set_integer(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Integer]) -> Outcome {
-        self.set_all(vr, value, |v, _, r, x, phase| {
-            v.set_integer(r, x, phase).map_err(refuse_variable)
+        self.set_all(vr, value, |v, index, r, x, phase| {
+            match index.get(VariableType::Integer, r) {
+                Some(integer) => v.set_integer_of(integer, x, phase),
+                None => v.set_integer(r, x, phase),
+            }
+            .map_err(refuse_variable)
         })
     }
 
@@ -407,16 +421,24 @@ impl<M: Fmi2Model> Instance<M> {
         value: &mut [MaybeUninit<fmi2Boolean>],
     ) -> Outcome {
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = self.values.get_boolean(r).map_err(refuse_variable)?;
+            let x = match self.index.get(VariableType::Boolean, r) {
+                Some(boolean) => self.values.get_boolean_of(boolean),
+                None => self.values.get_boolean(r),
+            }
+            .map_err(refuse_variable)?;
             slot.write(if x { fmi2True } else { fmi2False });
         }
         Ok(fmi2OK)
     }
 
     pub fn set_boolean(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Boolean]) -> Outcome {
-        self.set_all(vr, value, |v, _, r, x, phase| {
-            v.set_boolean(r, x != fmi2False, phase)
-                .map_err(refuse_variable)
+        self.set_all(vr, value, |v, index, r, x, phase| {
+            let x = x != fmi2False;
+            match index.get(VariableType::Boolean, r) {
+                Some(boolean) => v.set_boolean_of(boolean, x, phase),
+                None => v.set_boolean(r, x, phase),
+            }
+            .map_err(refuse_variable)
         })
     }
 
@@ -429,7 +451,11 @@ impl<M: Fmi2Model> Instance<M> {
     ) -> Outcome {
         let mut strings = Vec::with_capacity(vr.len());
         for &r in vr {
-            let s = self.values.get_string(r).map_err(refuse_variable)?;
+            let s = match self.index.get(VariableType::String, r) {
+                Some(string) => self.values.get_string_of(string),
+                None => self.values.get_string(r),
+            }
+            .map_err(refuse_variable)?;
             strings.push(CString::new(s.replace('\0', "")).unwrap_or_default());
         }
         for (slot, s) in value.iter_mut().zip(&strings) {
@@ -448,7 +474,7 @@ impl<M: Fmi2Model> Instance<M> {
         vr: &[fmi2ValueReference],
         value: &[fmi2String],
     ) -> Outcome {
-        self.set_all(vr, value, |v, _, r, p, phase| {
+        self.set_all(vr, value, |v, index, r, p, phase| {
             if p.is_null() {
                 return Err(Refusal::error(format!(
                     "value reference {r}: the value is a null pointer"
@@ -458,7 +484,11 @@ impl<M: Fmi2Model> Instance<M> {
             let s = unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| {
                 Refusal::error(format!("value reference {r}: the value is not UTF-8"))
             })?;
-            v.set_string(r, s, phase).map_err(refuse_variable)
+            match index.get(VariableType::String, r) {
+                Some(string) => v.set_string_of(string, s, phase),
+                None => v.set_string(r, s, phase),
+            }
+            .map_err(refuse_variable)
         })
     }
 }

@@ -12,8 +12,8 @@
 //! - [`state_machine`]: the Co-Simulation states and the table of allowed calls;
 //! - [`instance`], [`step`], [`instantiate`]: one instance — values, time and stop
 //!   time, atomic set calls, communication steps, fmi2Discard with
-//!   `fmi2LastSuccessfulTime`; `real_index`: the Real variables by value
-//!   reference, for fmi2GetReal and fmi2SetReal;
+//!   `fmi2LastSuccessfulTime`; `variable_index`: the variables by type and value
+//!   reference, for every fmi2Get and fmi2Set;
 //! - [`fmu_state`], [`bytes`]: FMU states and their versioned, checksummed envelope;
 //! - [`logger`]: messages to the host (always as `"%s"`), filtered by category;
 //! - [`variables`], [`values`]: the generated variable table and the rules for one
@@ -44,12 +44,12 @@ pub mod model;
 #[cfg(feature = "package")]
 pub mod package;
 pub mod params;
-mod real_index;
 pub mod state_machine;
 pub mod step;
 pub mod time;
 pub mod types;
 pub mod values;
+mod variable_index;
 pub mod variables;
 
 pub use model::{Fmi2Model, SavedTimes, StepResult};

@@ -59,7 +59,8 @@ pub trait ValueStore: Clone + Debug + Default {
     }
 
     /// [`ValueStore::set_real`] of `v`, the variable that the lookup of a Real at
-    /// its value reference finds (which an index may have found faster).
+    /// its value reference finds (which an index may have found faster); so for
+    /// each `…_of` below.
     fn set_real_of(
         &mut self,
         v: &'static VariableInfo,
@@ -81,11 +82,21 @@ pub trait ValueStore: Clone + Debug + Default {
 
     /// Sets an Integer parameter or input in `phase`.
     fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), VariableError> {
-        let access = VariableType::Integer;
+        let v = lookup(Self::variables(), VariableType::Integer, vr)?;
+        self.set_integer_of(v, value, phase)
+    }
+
+    fn set_integer_of(
+        &mut self,
+        v: &'static VariableInfo,
+        value: i32,
+        phase: Phase,
+    ) -> Result<(), VariableError> {
+        let (access, vr) = (VariableType::Integer, v.value_reference);
         let unchanged = |s: &Self| s.integer(vr) == Some(value);
-        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+        if !may_set(self, v, access, phase, unchanged)? {
             return Ok(());
-        };
+        }
         let stored = if v.var_type == VariableType::Integer {
             check_declared_range(v, f64::from(value)).and_then(|()| self.store_integer(vr, value))
         } else {
@@ -96,22 +107,42 @@ pub trait ValueStore: Clone + Debug + Default {
 
     /// Sets a Boolean parameter or input in `phase`.
     fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), VariableError> {
-        let access = VariableType::Boolean;
+        let v = lookup(Self::variables(), VariableType::Boolean, vr)?;
+        self.set_boolean_of(v, value, phase)
+    }
+
+    fn set_boolean_of(
+        &mut self,
+        v: &'static VariableInfo,
+        value: bool,
+        phase: Phase,
+    ) -> Result<(), VariableError> {
+        let (access, vr) = (VariableType::Boolean, v.value_reference);
         let unchanged = |s: &Self| s.boolean(vr) == Some(value);
-        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+        if !may_set(self, v, access, phase, unchanged)? {
             return Ok(());
-        };
+        }
         self.store_boolean(vr, value)
             .map_err(|kind| VariableError::new(v, access, kind))
     }
 
     /// Sets a String parameter or input in `phase`.
     fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), VariableError> {
-        let access = VariableType::String;
+        let v = lookup(Self::variables(), VariableType::String, vr)?;
+        self.set_string_of(v, value, phase)
+    }
+
+    fn set_string_of(
+        &mut self,
+        v: &'static VariableInfo,
+        value: &str,
+        phase: Phase,
+    ) -> Result<(), VariableError> {
+        let (access, vr) = (VariableType::String, v.value_reference);
         let unchanged = |s: &Self| s.string(vr) == Some(value);
-        let Some(v) = for_set(self, access, vr, phase, unchanged)? else {
+        if !may_set(self, v, access, phase, unchanged)? {
             return Ok(());
-        };
+        }
         self.store_string(vr, value)
             .map_err(|kind| VariableError::new(v, access, kind))
     }
@@ -119,29 +150,38 @@ pub trait ValueStore: Clone + Debug + Default {
     /// Reads a Real parameter or input; an output or calculated parameter is
     /// [`VariableErrorKind::NotAvailable`] here (the model computes those).
     fn get_real(&self, vr: u32) -> Result<f64, VariableError> {
-        get(self, VariableType::Real, vr, Self::real)
+        self.get_real_of(lookup(Self::variables(), VariableType::Real, vr)?)
     }
 
-    /// [`ValueStore::get_real`] of `v`, the variable that the lookup of a Real at
-    /// its value reference finds (which an index may have found faster).
     fn get_real_of(&self, v: &'static VariableInfo) -> Result<f64, VariableError> {
         get_of(self, v, VariableType::Real, Self::real)
     }
 
     /// Reads an Integer (a coded one as its code).
     fn get_integer(&self, vr: u32) -> Result<i32, VariableError> {
-        get(self, VariableType::Integer, vr, Self::integer)
+        self.get_integer_of(lookup(Self::variables(), VariableType::Integer, vr)?)
+    }
+
+    fn get_integer_of(&self, v: &'static VariableInfo) -> Result<i32, VariableError> {
+        get_of(self, v, VariableType::Integer, Self::integer)
     }
 
     /// Reads a Boolean.
     fn get_boolean(&self, vr: u32) -> Result<bool, VariableError> {
-        get(self, VariableType::Boolean, vr, Self::boolean)
+        self.get_boolean_of(lookup(Self::variables(), VariableType::Boolean, vr)?)
+    }
+
+    fn get_boolean_of(&self, v: &'static VariableInfo) -> Result<bool, VariableError> {
+        get_of(self, v, VariableType::Boolean, Self::boolean)
     }
 
     /// Reads a String.
     fn get_string(&self, vr: u32) -> Result<&str, VariableError> {
-        let v = lookup(Self::variables(), VariableType::String, vr)?;
-        self.string(vr).ok_or_else(|| {
+        self.get_string_of(lookup(Self::variables(), VariableType::String, vr)?)
+    }
+
+    fn get_string_of(&self, v: &'static VariableInfo) -> Result<&str, VariableError> {
+        self.string(v.value_reference).ok_or_else(|| {
             VariableError::new(v, VariableType::String, VariableErrorKind::NotMapped)
         })
     }
@@ -176,24 +216,11 @@ pub fn apply_start_values<V: ValueStore>(values: &mut V) {
     }
 }
 
-/// The variable for a set in `phase`: `Some` if it may be set then, `None` for a
-/// fixed parameter set again, after initialisation, to the value it already has — a
+/// Whether `v` is to be set in `phase`, or the refusal: `false` for a fixed
+/// parameter set again, after initialisation, to the value it already has — a
 /// no-op, so that hosts that send every start value before each step (the FMU
 /// Compliance Checker with an input file) can still set parameters before
 /// initialisation. Any other value stays refused.
-fn for_set<V: ValueStore>(
-    values: &V,
-    access: VariableType,
-    vr: u32,
-    phase: Phase,
-    unchanged: impl FnOnce(&V) -> bool,
-) -> Result<Option<&'static VariableInfo>, VariableError> {
-    let v = lookup(V::variables(), access, vr)?;
-    Ok(may_set(values, v, access, phase, unchanged)?.then_some(v))
-}
-
-/// Whether `v` is to be set in `phase` (`false`: a fixed parameter set to the value
-/// it has, which changes nothing), or the refusal.
 fn may_set<V: ValueStore>(
     values: &V,
     v: &'static VariableInfo,
@@ -212,16 +239,6 @@ fn may_set<V: ValueStore>(
         access,
         VariableErrorKind::NotSettable { phase },
     ))
-}
-
-fn get<V: ValueStore, T>(
-    values: &V,
-    access: VariableType,
-    vr: u32,
-    read: impl FnOnce(&V, u32) -> Option<T>,
-) -> Result<T, VariableError> {
-    let v = lookup(V::variables(), access, vr)?;
-    get_of(values, v, access, read)
 }
 
 /// The value of `v`, found by the lookup of `access`; outputs and calculated

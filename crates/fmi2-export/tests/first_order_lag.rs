@@ -1,5 +1,7 @@
-//! A toy model — a first-order lag `τ ẏ = u − y` — exported with `export_fmi2!` and
-//! driven through its C functions: the crate is independent of any particular model.
+//! A toy model — a first-order lag `τ ẏ = u − y`, whose output a Boolean input
+//! `hold` freezes, with a String parameter `label` — exported with `export_fmi2!`
+//! and driven through its C functions: the crate is independent of any particular
+//! model.
 //! Also checks every export against the bindgen types of `fmi-sys` at compile time
 //! (see `fmi2_export::abi` for why an FMU does not link `fmi-sys` itself).
 
@@ -18,6 +20,8 @@ const GUID: &str = "{00000000-0000-0000-0000-00000000001a}";
 const TAU: u32 = 0;
 const U: u32 = 1;
 const Y: u32 = 2;
+const HOLD: u32 = 3;
+const LABEL: u32 = 4;
 
 const fn variable(
     name: &'static str,
@@ -77,13 +81,37 @@ static VARIABLES: &[VariableInfo] = &[
         Some(Initial::Calculated),
         None,
     ),
+    VariableInfo {
+        var_type: VariableType::Boolean,
+        ..variable(
+            "hold",
+            HOLD,
+            Causality::Input,
+            Variability::Discrete,
+            None,
+            Some(Start::Boolean(false)),
+        )
+    },
+    VariableInfo {
+        var_type: VariableType::String,
+        ..variable(
+            "label",
+            LABEL,
+            Causality::Parameter,
+            Variability::Fixed,
+            Some(Initial::Exact),
+            Some(Start::String("lag")),
+        )
+    },
 ];
 
-/// Parameter and input of the lag.
+/// Parameters and inputs of the lag.
 #[derive(Clone, Debug, PartialEq)]
 struct LagValues {
     tau: f64,
     u: f64,
+    hold: bool,
+    label: String,
 }
 
 impl Default for LagValues {
@@ -91,6 +119,8 @@ impl Default for LagValues {
         let mut values = LagValues {
             tau: f64::NAN,
             u: f64::NAN,
+            hold: true,
+            label: String::new(),
         };
         apply_start_values(&mut values);
         values
@@ -122,6 +152,26 @@ impl ValueStore for LagValues {
     fn store_integer(&mut self, _vr: u32, _value: i32) -> Result<(), VariableErrorKind> {
         Err(VariableErrorKind::NotMapped)
     }
+    fn boolean(&self, vr: u32) -> Option<bool> {
+        (vr == HOLD).then_some(self.hold)
+    }
+    fn store_boolean(&mut self, vr: u32, value: bool) -> Result<(), VariableErrorKind> {
+        if vr != HOLD {
+            return Err(VariableErrorKind::NotMapped);
+        }
+        self.hold = value;
+        Ok(())
+    }
+    fn string(&self, vr: u32) -> Option<&str> {
+        (vr == LABEL).then_some(self.label.as_str())
+    }
+    fn store_string(&mut self, vr: u32, value: &str) -> Result<(), VariableErrorKind> {
+        if vr != LABEL {
+            return Err(VariableErrorKind::NotMapped);
+        }
+        self.label = value.to_owned();
+        Ok(())
+    }
 }
 
 /// The lag's state: time and output.
@@ -131,10 +181,12 @@ struct LagState {
     y: f64,
 }
 
-/// The first-order lag, stepped exactly: `y(t + h) = u + (y − u) e^(−h/τ)`.
+/// The first-order lag, stepped exactly: `y(t + h) = u + (y − u) e^(−h/τ)`, or
+/// `y(t + h) = y` while held.
 struct Lag {
     tau: f64,
     u: f64,
+    hold: bool,
     state: LagState,
 }
 
@@ -154,11 +206,13 @@ impl Fmi2Model for Lag {
         Ok(Lag {
             tau: values.tau,
             u: values.u,
+            hold: values.hold,
             state: LagState { t: time, y: 0.0 },
         })
     }
     fn set_inputs(&mut self, values: &LagValues) {
         self.u = values.u;
+        self.hold = values.hold;
     }
     fn time(&self) -> f64 {
         self.state.t
@@ -175,7 +229,9 @@ impl Fmi2Model for Lag {
         }
         // A budget of one time unit per step.
         let end = to.min(from + 1.0);
-        self.state.y = self.u + (self.state.y - self.u) * (-(end - from) / self.tau).exp();
+        if !self.hold {
+            self.state.y = self.u + (self.state.y - self.u) * (-(end - from) / self.tau).exp();
+        }
         self.state.t = end;
         if end < to {
             StepResult::Discard {
@@ -200,11 +256,19 @@ impl Fmi2Model for Lag {
     fn write_values(values: &LagValues, w: &mut Writer) {
         w.f64(values.tau);
         w.f64(values.u);
+        w.bool(values.hold);
+        w.u32(values.label.len() as u32);
+        w.bytes(values.label.as_bytes());
     }
     fn read_values(r: &mut Reader<'_>) -> Result<LagValues, String> {
         Ok(LagValues {
             tau: r.f64()?,
             u: r.f64()?,
+            hold: r.bool()?,
+            label: {
+                let n = r.u32()? as usize;
+                String::from_utf8(r.slice(n)?.to_vec()).map_err(|e| e.to_string())?
+            },
         })
     }
     fn write_snapshot(s: &LagState, w: &mut Writer) {
@@ -256,6 +320,37 @@ fn get_y(c: fmi2Component) -> (fmi2Status, f64) {
     (status, y)
 }
 
+/// The Boolean input and the String parameter after initialisation: read, set, and
+/// refused by type, by variability and for a value reference of another type.
+unsafe fn check_boolean_and_string(c: fmi2Component) {
+    unsafe {
+        let mut hold = fmi2True;
+        assert_eq!(fmi2GetBoolean(c, &HOLD, 1, &mut hold), fmi2OK);
+        assert_eq!(hold, fmi2False);
+        let mut label: fmi2String = ptr::null();
+        assert_eq!(fmi2GetString(c, &LABEL, 1, &mut label), fmi2OK);
+        assert_eq!(std::ffi::CStr::from_ptr(label).to_str(), Ok("lag"));
+        // A fixed parameter set again to its value changes nothing; another value is
+        // refused.
+        assert_eq!(fmi2SetString(c, &LABEL, 1, &c"lag".as_ptr()), fmi2OK);
+        assert_eq!(fmi2SetString(c, &LABEL, 1, &c"gal".as_ptr()), fmi2Error);
+        // Wrong types, and a value reference no variable of the type has.
+        let mut n = 0;
+        assert_eq!(fmi2GetInteger(c, &HOLD, 1, &mut n), fmi2Error);
+        assert_eq!(fmi2GetBoolean(c, &LABEL, 1, &mut hold), fmi2Error);
+        assert_eq!(fmi2GetString(c, &TAU, 1, &mut label), fmi2Error);
+        assert_eq!(fmi2SetBoolean(c, &U, 1, &fmi2True), fmi2Error);
+        // A refused element leaves the whole call without effect.
+        let (refs, values) = ([HOLD, LABEL], [fmi2True, fmi2True]);
+        assert_eq!(
+            fmi2SetBoolean(c, refs.as_ptr(), 2, values.as_ptr()),
+            fmi2Error
+        );
+        assert_eq!(fmi2GetBoolean(c, &HOLD, 1, &mut hold), fmi2OK);
+        assert_eq!(hold, fmi2False);
+    }
+}
+
 #[test]
 fn the_lag_runs_through_its_c_functions() {
     assert!(instantiate("{not the lag}").is_null());
@@ -285,6 +380,7 @@ fn the_lag_runs_through_its_c_functions() {
         assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
         // A fixed parameter cannot change after initialisation.
         assert_eq!(fmi2SetReal(c, &TAU, 1, &0.7), fmi2Error);
+        check_boolean_and_string(c);
         for k in 0..10 {
             let t = f64::from(k) * 0.1;
             assert_eq!(fmi2DoStep(c, t, 0.1, fmi2True), fmi2OK, "t = {t}");
@@ -341,6 +437,19 @@ fn the_lag_runs_through_its_c_functions() {
         );
         assert_eq!(reached, 1.0);
         assert_eq!(fmi2DoStep(c, 1.0, 0.1, fmi2True), fmi2Error); // stepFailed
+        assert_eq!(fmi2Reset(c), fmi2OK);
+
+        // Held, a step leaves the output as it is.
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2SetBoolean(c, &HOLD, 1, &fmi2True), fmi2OK);
+        assert_eq!(fmi2SetReal(c, &U, 1, &1.0), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, fmi2True), fmi2OK);
+        assert_eq!(get_y(c), (fmi2OK, 0.0));
+        assert_eq!(fmi2SetBoolean(c, &HOLD, 1, &fmi2False), fmi2OK);
+        assert_eq!(fmi2DoStep(c, 0.1, 0.1, fmi2True), fmi2OK);
+        let (_, y) = get_y(c);
+        assert!((y - (1.0 - (-0.1f64).exp())).abs() < 1e-12, "y = {y}");
         assert_eq!(fmi2Reset(c), fmi2OK);
 
         // A failed step rolls back and enters the state error.

@@ -15,6 +15,9 @@ fn the_lag_description_generates_its_interface() {
         "pub const TAU: u32 = 0;",
         "pub const U: u32 = 1;",
         "pub const Y: u32 = 2;",
+        "pub const HOLD: u32 = 3;",
+        "pub const LABEL: u32 = 4;",
+        "start: Some(Start::Boolean(false)),",
         "min: Some(Start::Real(0.001)),",
     ] {
         assert!(rust.contains(line), "{line} not in\n{rust}");

@@ -36,6 +36,14 @@
     <ScalarVariable name="y" valueReference="2" description="Output" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="hold" valueReference="3" description="Holds the output while true" causality="input" variability="discrete">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="label" valueReference="4" description="A name, kept and read back" causality="parameter" variability="fixed" initial="exact">
+      <String start="lag"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
