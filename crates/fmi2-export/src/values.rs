@@ -67,17 +67,15 @@ pub trait ValueStore: Clone + Debug + Default {
         value: f64,
         phase: Phase,
     ) -> Result<(), VariableError> {
-        let (access, vr) = (VariableType::Real, v.value_reference);
+        let vr = v.value_reference;
         let unchanged = |s: &Self| s.real(vr).is_some_and(|x| x.to_bits() == value.to_bits());
-        if !may_set(self, v, access, phase, unchanged)? {
-            return Ok(());
-        }
-        let stored = if value.is_finite() {
-            check_declared_range(v, value).and_then(|()| self.store_real(vr, value))
-        } else {
-            Err(VariableErrorKind::NotFinite { value })
-        };
-        stored.map_err(|kind| VariableError::new(v, access, kind))
+        set_of(self, v, VariableType::Real, phase, unchanged, |s| {
+            if value.is_finite() {
+                check_declared_range(v, value).and_then(|()| s.store_real(vr, value))
+            } else {
+                Err(VariableErrorKind::NotFinite { value })
+            }
+        })
     }
 
     /// Sets an Integer parameter or input in `phase`.
@@ -92,17 +90,15 @@ pub trait ValueStore: Clone + Debug + Default {
         value: i32,
         phase: Phase,
     ) -> Result<(), VariableError> {
-        let (access, vr) = (VariableType::Integer, v.value_reference);
+        let vr = v.value_reference;
         let unchanged = |s: &Self| s.integer(vr) == Some(value);
-        if !may_set(self, v, access, phase, unchanged)? {
-            return Ok(());
-        }
-        let stored = if v.var_type == VariableType::Integer {
-            check_declared_range(v, f64::from(value)).and_then(|()| self.store_integer(vr, value))
-        } else {
-            Err(VariableErrorKind::NotMapped)
-        };
-        stored.map_err(|kind| VariableError::new(v, access, kind))
+        set_of(self, v, VariableType::Integer, phase, unchanged, |s| {
+            if v.var_type == VariableType::Integer {
+                check_declared_range(v, f64::from(value)).and_then(|()| s.store_integer(vr, value))
+            } else {
+                Err(VariableErrorKind::NotMapped)
+            }
+        })
     }
 
     /// Sets a Boolean parameter or input in `phase`.
@@ -117,13 +113,11 @@ pub trait ValueStore: Clone + Debug + Default {
         value: bool,
         phase: Phase,
     ) -> Result<(), VariableError> {
-        let (access, vr) = (VariableType::Boolean, v.value_reference);
+        let vr = v.value_reference;
         let unchanged = |s: &Self| s.boolean(vr) == Some(value);
-        if !may_set(self, v, access, phase, unchanged)? {
-            return Ok(());
-        }
-        self.store_boolean(vr, value)
-            .map_err(|kind| VariableError::new(v, access, kind))
+        set_of(self, v, VariableType::Boolean, phase, unchanged, |s| {
+            s.store_boolean(vr, value)
+        })
     }
 
     /// Sets a String parameter or input in `phase`.
@@ -138,13 +132,11 @@ pub trait ValueStore: Clone + Debug + Default {
         value: &str,
         phase: Phase,
     ) -> Result<(), VariableError> {
-        let (access, vr) = (VariableType::String, v.value_reference);
+        let vr = v.value_reference;
         let unchanged = |s: &Self| s.string(vr) == Some(value);
-        if !may_set(self, v, access, phase, unchanged)? {
-            return Ok(());
-        }
-        self.store_string(vr, value)
-            .map_err(|kind| VariableError::new(v, access, kind))
+        set_of(self, v, VariableType::String, phase, unchanged, |s| {
+            s.store_string(vr, value)
+        })
     }
 
     /// Reads a Real parameter or input; an output or calculated parameter is
@@ -216,29 +208,30 @@ pub fn apply_start_values<V: ValueStore>(values: &mut V) {
     }
 }
 
-/// Whether `v` is to be set in `phase`, or the refusal: `false` for a fixed
-/// parameter set again, after initialisation, to the value it already has — a
-/// no-op, so that hosts that send every start value before each step (the FMU
-/// Compliance Checker with an input file) can still set parameters before
-/// initialisation. Any other value stays refused.
-fn may_set<V: ValueStore>(
-    values: &V,
+/// Sets `v` (accessed as `access`) by `store` if it may be set in `phase`, or
+/// refuses it. A fixed parameter set again, after initialisation, to the value it
+/// already has (`unchanged`) is a no-op, so that hosts that send every start value
+/// before each step (the FMU Compliance Checker with an input file) can still set
+/// parameters before initialisation. Any other value stays refused.
+fn set_of<V: ValueStore>(
+    values: &mut V,
     v: &'static VariableInfo,
     access: VariableType,
     phase: Phase,
     unchanged: impl FnOnce(&V) -> bool,
-) -> Result<bool, VariableError> {
-    if settable(v, phase) {
-        return Ok(true);
+    store: impl FnOnce(&mut V) -> Result<(), VariableErrorKind>,
+) -> Result<(), VariableError> {
+    if !settable(v, phase) {
+        if phase == Phase::Running && v.causality == Causality::Parameter && unchanged(values) {
+            return Ok(());
+        }
+        return Err(VariableError::new(
+            v,
+            access,
+            VariableErrorKind::NotSettable { phase },
+        ));
     }
-    if phase == Phase::Running && v.causality == Causality::Parameter && unchanged(values) {
-        return Ok(false);
-    }
-    Err(VariableError::new(
-        v,
-        access,
-        VariableErrorKind::NotSettable { phase },
-    ))
+    store(values).map_err(|kind| VariableError::new(v, access, kind))
 }
 
 /// The value of `v`, found by the lookup of `access`; outputs and calculated
