@@ -20,30 +20,14 @@ use crate::variables::{VariableInfo, VariableType};
 /// most 32 KiB).
 pub(crate) const DENSE_LIMIT: fmi2ValueReference = 4096;
 
-/// The families of the fmi2Get/fmi2Set functions, in the order of
-/// [`VariableIndex`]'s tables.
-const FAMILIES: [VariableType; 4] = [
-    VariableType::Real,
-    VariableType::Integer,
-    VariableType::Boolean,
-    VariableType::String,
-];
-
-/// The place of `access`'s family in [`FAMILIES`].
-const fn slot(access: VariableType) -> usize {
-    match access {
-        VariableType::Real => 0,
-        VariableType::Integer | VariableType::Enumeration => 1,
-        VariableType::Boolean => 2,
-        VariableType::String => 3,
-    }
-}
-
 /// A model's variable table, indexed by family and value reference.
 #[derive(Debug)]
 pub(crate) struct VariableIndex {
-    /// One per entry of [`FAMILIES`].
-    families: [ByReference; 4],
+    real: ByReference,
+    /// Integers and Enumerations.
+    integer: ByReference,
+    boolean: ByReference,
+    string: ByReference,
 }
 
 /// The variables of one family, by value reference.
@@ -59,7 +43,10 @@ struct ByReference {
 impl VariableIndex {
     pub(crate) fn new(variables: &'static [VariableInfo]) -> VariableIndex {
         VariableIndex {
-            families: FAMILIES.map(|family| ByReference::new(variables, family)),
+            real: ByReference::new(variables, VariableType::Real),
+            integer: ByReference::new(variables, VariableType::Integer),
+            boolean: ByReference::new(variables, VariableType::Boolean),
+            string: ByReference::new(variables, VariableType::String),
         }
     }
 
@@ -71,7 +58,13 @@ impl VariableIndex {
         access: VariableType,
         vr: fmi2ValueReference,
     ) -> Option<&'static VariableInfo> {
-        self.families[slot(access)].get(vr)
+        let family = match access {
+            VariableType::Real => &self.real,
+            VariableType::Integer | VariableType::Enumeration => &self.integer,
+            VariableType::Boolean => &self.boolean,
+            VariableType::String => &self.string,
+        };
+        family.get(vr)
     }
 }
 
@@ -216,7 +209,8 @@ mod tests {
                 .collect()
         };
         let index = check(&TABLE, &references);
-        let [real, integer, boolean, string] = &index.families;
+        let (real, integer, boolean, string) =
+            (&index.real, &index.integer, &index.boolean, &index.string);
         assert_eq!(real.dense.len(), DENSE_LIMIT as usize);
         assert_eq!(
             names(real),
@@ -240,19 +234,11 @@ mod tests {
         assert_eq!(names(string), ["s"]);
         // Only small value references: each table ends at its family's largest.
         let index = check(&TABLE[..11], &references);
-        assert_eq!(index.families[0].dense.len(), 10);
-        assert!(index.families.iter().all(|f| f.sparse.is_empty()));
+        assert_eq!(index.real.dense.len(), 10);
+        let families = [&index.real, &index.integer, &index.boolean, &index.string];
+        assert!(families.iter().all(|f| f.sparse.is_empty()));
         // No Reals at all.
         let index = check(&TABLE[4..5], &references);
-        assert!(index.families[0].dense.is_empty() && index.families[0].sparse.is_empty());
-    }
-
-    /// The tables are in the order of the families' slots.
-    #[test]
-    fn each_family_has_its_slot() {
-        for (at, family) in FAMILIES.iter().enumerate() {
-            assert_eq!(slot(*family), at);
-        }
-        assert_eq!(slot(VariableType::Enumeration), slot(VariableType::Integer));
+        assert!(index.real.dense.is_empty() && index.real.sparse.is_empty());
     }
 }
