@@ -31,7 +31,11 @@
 //! ([`crate::solver::OdeSystem::derivatives_at_target`]). [`Simulation::outputs`]
 //! returns them while the time and state are bit for bit those they were evaluated
 //! at and no input has been set since (not for source 8, whose main-shaft angle
-//! moves on at the communication point); otherwise it evaluates afresh.
+//! moves on at the communication point); otherwise it evaluates afresh. Whether
+//! they are all finite is judged as they are kept, from the values in registers
+//! ([`Simulation::outputs_known_finite`]), so that the FMU's check after a step
+//! neither copies nor reads them (`docs/DECISIONS.md`, "What the FMI overhead at
+//! 1 ms steps is").
 //!
 //! RK4 and the guarded RK4 see the model through `SharingLoad`: the load, a
 //! function of time alone while the inputs hold, is evaluated once per time and
@@ -162,6 +166,8 @@ struct KeptOutputs {
     tau: f64,
     y: State,
     outputs: Outputs,
+    /// Whether every field of `outputs` is finite, judged as they were evaluated.
+    finite: bool,
 }
 
 /// The model seen by the integrator, in time relative to `origin`; the main shaft's
@@ -201,6 +207,7 @@ impl FromOrigin<'_> {
         self.at_target.set(Some(KeptOutputs {
             tau,
             y: *y,
+            finite: outputs.all_finite(),
             outputs,
         }));
         dy
@@ -443,16 +450,28 @@ impl Simulation {
 
     /// The outputs at the current time.
     pub fn outputs(&self) -> Outputs {
-        let (tau, y) = (self.relative_time(), self.state());
-        match &self.kept {
-            // Evaluated at this very point by the last step (bit for bit what a new
-            // evaluation gives: the same function of the same time, state and inputs).
-            Some(kept) if kept.tau.to_bits() == tau.to_bits() && same_bits(&kept.y, y) => {
-                kept.outputs
-            }
+        match self.kept_here() {
+            Some(kept) => kept.outputs,
             // The main shaft's angle always holds at the current time.
-            _ => self.model.outputs_at(self.time(), 0.0, y),
+            None => self.model.outputs_at(self.time(), 0.0, self.state()),
         }
+    }
+
+    /// Whether the outputs at the current time are known to be finite without
+    /// evaluating or reading them: those the last step evaluated here were found
+    /// finite, every field, as they were evaluated. `false` where that is not known.
+    pub fn outputs_known_finite(&self) -> bool {
+        self.kept_here().is_some_and(|kept| kept.finite)
+    }
+
+    /// The outputs the last step evaluated at this very point, if any (bit for bit
+    /// what a new evaluation gives: the same function of the same time, state and
+    /// inputs).
+    fn kept_here(&self) -> Option<&KeptOutputs> {
+        let (tau, y) = (self.relative_time(), self.state());
+        self.kept
+            .as_ref()
+            .filter(|kept| kept.tau.to_bits() == tau.to_bits() && same_bits(&kept.y, y))
     }
 
     /// Integrator work counters.

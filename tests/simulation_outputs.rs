@@ -96,3 +96,80 @@ fn one_evaluation_gives_both_derivatives_and_outputs() {
         assert!(same(&outputs, &model.outputs_at(t, 0.0, &y)));
     }
 }
+
+/// The outputs are known finite (so that the FMU's check after a step reads nothing)
+/// exactly while the outputs kept by the last step hold: after every adaptive step,
+/// not after inputs are set or a snapshot is restored.
+#[test]
+fn outputs_are_known_finite_while_the_kept_ones_hold() {
+    for kind in [
+        SolverKind::Adaptive,
+        SolverKind::Rk4,
+        SolverKind::Rk4Guarded,
+    ] {
+        let settings = SolverSettings {
+            kind,
+            ..SolverSettings::default()
+        };
+        let inputs = LoadInputs::default();
+        let mut sim = Simulation::new(Params::default(), settings, inputs, 0.0).unwrap();
+        assert!(
+            !sim.outputs_known_finite(),
+            "{kind:?}: nothing evaluated yet"
+        );
+        for k in 1..=50 {
+            sim.advance_to(0.01 * k as f64).unwrap();
+            assert!(fresh(&sim).all_finite());
+            // Dormand–Prince evaluates its last stage at the end of the step; RK4's
+            // steps end without an evaluation there; the guarded RK4 ends on one of
+            // either.
+            let known = sim.outputs_known_finite();
+            match kind {
+                SolverKind::Adaptive => assert!(known, "{kind:?}, step {k}"),
+                SolverKind::Rk4 => assert!(!known, "{kind:?}, step {k}"),
+                SolverKind::Rk4Guarded => {}
+            }
+        }
+        let snapshot = sim.snapshot();
+        sim.advance_to(0.6).unwrap();
+        sim.restore(&snapshot);
+        assert!(!sim.outputs_known_finite(), "{kind:?}: restored");
+        sim.advance_to(0.61).unwrap();
+        sim.set_inputs(inputs);
+        assert!(!sim.outputs_known_finite(), "{kind:?}: inputs set");
+    }
+}
+
+/// `Outputs::all_finite` looks at every field.
+#[test]
+fn all_finite_outputs_cover_every_field() {
+    let setters: [fn(&mut Outputs, f64); 17] = [
+        |o, x| o.x_sp[2] = x,
+        |o, x| o.x_rp[1] = x,
+        |o, x| o.dx_sp[0] = x,
+        |o, x| o.dx_rp[2] = x,
+        |o, x| o.f_sp[1] = x,
+        |o, x| o.f_rp[0] = x,
+        |o, x| o.t_c = x,
+        |o, x| o.t_s = x,
+        |o, x| o.omega_gen = x,
+        |o, x| o.omega_c = x,
+        |o, x| o.omega_s = x,
+        |o, x| o.v = x,
+        |o, x| o.f_mesh = x,
+        |o, x| o.k_sp1 = x,
+        |o, x| o.k_rp1 = x,
+        |o, x| o.k_gamma_sp = x,
+        |o, x| o.k_gamma_rp = x,
+    ];
+    assert!(Outputs::default().all_finite());
+    for (i, set) in setters.iter().enumerate() {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut o = Outputs::default();
+            set(&mut o, bad);
+            assert!(!o.all_finite(), "field {i} = {bad}");
+            set(&mut o, f64::MAX);
+            assert!(o.all_finite(), "field {i} = MAX");
+        }
+    }
+}

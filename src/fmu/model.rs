@@ -4,7 +4,9 @@
 //! solver settings judged as a whole by the core), it advances to each communication
 //! point with at most `max_steps_per_call` integrator steps: a spent budget ends the
 //! step early (fmi2Discard at the time reached). The outputs are the core's
-//! [`Outputs`] and the calculated parameters its `Derived` quantities.
+//! [`Outputs`] and the calculated parameters its `Derived` quantities; they are
+//! known finite after a step when the simulation found the outputs it kept finite
+//! and the calculated parameters are finite.
 
 use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::{Fmi2Model, SavedTimes, StepResult};
@@ -55,6 +57,10 @@ impl Fmi2Model for PlanetaryGear {
 
     fn results_finite(&self, outputs: &Outputs) -> bool {
         outputs_finite(outputs) && calculated_finite(self.0.model().derived())
+    }
+
+    fn results_known_finite(&self) -> bool {
+        self.0.outputs_known_finite() && calculated_finite(self.0.model().derived())
     }
 
     fn do_step(&mut self, _from: f64, to: f64) -> StepResult {

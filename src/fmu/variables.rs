@@ -25,6 +25,7 @@ pub use fmi2_export::variables::{
 pub use fmi2_export::ValueStore;
 
 use crate::load::LoadInputs;
+use crate::model::finite::all_finite;
 use crate::model::{Derived, LoadSource, Outputs, Params};
 use crate::simulation::{SolverKind, SolverSettings};
 
@@ -179,20 +180,6 @@ pub(super) fn calculated(derived: &Derived, value_reference: u32) -> Option<f64>
         r::I_C => derived.i_c,
         _ => return None,
     })
-}
-
-/// Whether every value is finite, without a branch per value: a value is not finite
-/// when its exponent bits are all set (an infinity or a NaN), and exactly then does
-/// adding one to its exponent field carry into the sign bit. An `or` of those sums
-/// over all values, which the compiler turns into packed integer operations.
-fn all_finite(values: &[f64]) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    const EXPONENT_ONE: u64 = 0x0010_0000_0000_0000;
-    const CARRY: u64 = 1 << 63;
-    let carries = values
-        .iter()
-        .fold(0, |any, x| any | ((x.to_bits() & EXPONENT) + EXPONENT_ONE));
-    carries & CARRY == 0
 }
 
 /// Whether every output in `outputs` is finite: the fields [`output`] reads, read
@@ -400,43 +387,6 @@ mod tests {
             r::I_C => &mut d.i_c,
             _ => return None,
         })
-    }
-
-    /// The exponent-carry test agrees with `f64::is_finite` on the edges of the
-    /// exponent range (the largest finite value, subnormals, signed zeros, NaNs with
-    /// payloads and either sign), alone and among finite values.
-    #[test]
-    fn all_finite_agrees_with_is_finite() {
-        let edges = [
-            0.0,
-            -0.0,
-            f64::MIN_POSITIVE,
-            -f64::MIN_POSITIVE / 4.0,
-            f64::from_bits(1),
-            f64::MAX,
-            f64::MIN,
-            f64::from_bits(0x7fef_ffff_ffff_ffff),
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NAN,
-            -f64::NAN,
-            f64::from_bits(0x7ff0_0000_0000_0001),
-            f64::from_bits(0xfff8_0000_dead_beef),
-        ];
-        for x in edges {
-            assert_eq!(
-                all_finite(&[x]),
-                x.is_finite(),
-                "{x:e} ({:#x})",
-                x.to_bits()
-            );
-            for at in 0..5 {
-                let mut values = [1.5, -f64::MAX, 0.0, 3e-310, 7.0];
-                values[at] = x;
-                assert_eq!(all_finite(&values), x.is_finite(), "{x:e} at {at}");
-            }
-        }
-        assert!(all_finite(&[]));
     }
 
     /// The fast finite checks cover every output and calculated parameter, each

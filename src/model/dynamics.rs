@@ -67,6 +67,7 @@
 //! tightening. (The integrator takes no tolerance below `rtol = 1e-10` this way.)
 
 use super::derived::Derived;
+use super::finite::all_finite;
 use super::mesh::{backlash, MeshState, Meshes};
 use super::params::{LoadSource, ParamError, Params, PLANETS};
 use crate::load::shafts::MainShaft;
@@ -129,6 +130,38 @@ pub struct Outputs {
     /// summed force is not positive).
     pub k_gamma_sp: f64,
     pub k_gamma_rp: f64,
+}
+
+impl Outputs {
+    /// Whether every field is finite (one `or` over all of them, [`all_finite`]; the
+    /// pattern names every field, so a new one cannot be left out).
+    #[inline]
+    pub fn all_finite(&self) -> bool {
+        let Outputs {
+            x_sp,
+            x_rp,
+            dx_sp,
+            dx_rp,
+            f_sp,
+            f_rp,
+            t_c,
+            t_s,
+            omega_gen,
+            omega_c,
+            omega_s,
+            v,
+            f_mesh,
+            k_sp1,
+            k_rp1,
+            k_gamma_sp,
+            k_gamma_rp,
+        } = *self;
+        let per_planet = [x_sp, x_rp, dx_sp, dx_rp, f_sp, f_rp];
+        let scalars = [
+            t_c, t_s, omega_gen, omega_c, omega_s, v, f_mesh, k_sp1, k_rp1, k_gamma_sp, k_gamma_rp,
+        ];
+        all_finite(per_planet.iter().flatten().chain(&scalars))
+    }
 }
 
 /// Load-sharing factor `N max_i Fi / Σi Fi`, or 0 where `Σi Fi ≤ 0`.
@@ -436,6 +469,7 @@ impl GearModel {
         (self.derivatives_of(&r, y), self.outputs_of(&r, y))
     }
 
+    #[inline]
     fn outputs_of(&self, r: &MeshResponse, y: &State) -> Outputs {
         let d = &self.derived;
         let omega_s = (y[DW_S] + 2.0 * d.rb_c * r.omega_c) / d.rb_s;

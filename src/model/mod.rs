@@ -3,6 +3,7 @@
 
 pub mod derived;
 pub mod dynamics;
+pub mod finite;
 pub mod mesh;
 pub mod modes;
 pub mod params;

@@ -54,8 +54,9 @@ pub struct Instance<M: Fmi2Model> {
 /// The running model and its results in its current state, once evaluated.
 ///
 /// The results are evaluated when the model is checked for non-finite results
-/// (after initialisation, a step or fmi2SetFMUstate) and kept for fmi2GetReal until
-/// the model changes: every mutable access ([`Running::model_mut`]: inputs set, a
+/// (after initialisation, a step or fmi2SetFMUstate), or at their first read after
+/// a step whose results the model knows finite ([`Fmi2Model::results_known_finite`]),
+/// and kept for fmi2GetReal until the model changes: every mutable access ([`Running::model_mut`]: inputs set, a
 /// step, a rollback) drops them, so a value read is always the model's result in
 /// its current state, bit for bit the value a fresh evaluation gives.
 pub(crate) struct Running<M: Fmi2Model> {
@@ -91,9 +92,14 @@ impl<M: Fmi2Model> Running<M> {
     /// are all finite; otherwise returns the first non-finite one. (They are
     /// evaluated into the place they are kept in, and dropped again if refused.)
     ///
-    /// The model's own [`Fmi2Model::results_finite`] answers first; only a `false`
-    /// is looked into, variable by variable.
+    /// Where the model knows its results finite ([`Fmi2Model::results_known_finite`])
+    /// they are neither evaluated nor read here (they are evaluated at their first
+    /// read). Otherwise the model's own [`Fmi2Model::results_finite`] answers first;
+    /// only a `false` is looked into, variable by variable.
     pub(crate) fn check(&mut self) -> Result<(), NonFinite> {
+        if self.model.results_known_finite() {
+            return Ok(());
+        }
         let results = self.results.insert(self.model.results());
         if !self.model.results_finite(results) {
             if let Some(bad) = first_non_finite_result(&self.model, results) {

@@ -72,9 +72,10 @@ pub trait Fmi2Model: Sized {
 
     /// The parameters and inputs, set by value reference.
     type Values: ValueStore;
-    /// The outputs and calculated parameters, evaluated once per state of the model
-    /// (after initialisation, each step and fmi2SetFMUstate, and after inputs are
-    /// set) and kept by the instance for fmi2GetReal until the model changes.
+    /// The outputs and calculated parameters, evaluated at most once per state of
+    /// the model (after initialisation, each step and fmi2SetFMUstate, and after
+    /// inputs are set; after a step whose results the model knows finite, at their
+    /// first read) and kept by the instance for fmi2GetReal until the model changes.
     type Results;
     /// A plain-data copy of everything that determines how the model continues
     /// (besides [`Fmi2Model::Values`]).
@@ -118,6 +119,16 @@ pub trait Fmi2Model: Sized {
                 self.result(results, v.value_reference)
                     .is_none_or(f64::is_finite)
             })
+    }
+
+    /// Whether every output and calculated parameter in the model's current state is
+    /// already known to be finite without evaluating them (for example, found so as
+    /// its last step evaluated them). Then the check after a step neither evaluates
+    /// nor reads the results, and they are evaluated at their first read. A `true`
+    /// must be certain; `false` (the default) has the instance evaluate and check
+    /// them ([`Fmi2Model::results_finite`]).
+    fn results_known_finite(&self) -> bool {
+        false
     }
 
     /// Advances the model from `from` to exactly `to` (`to > from`, the instance's

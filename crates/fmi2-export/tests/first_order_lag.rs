@@ -1,10 +1,11 @@
 //! A toy model — a first-order lag `τ ẏ = u − y`, whose output a Boolean input
-//! `hold` freezes, with a String parameter `label` — exported with `export_fmi2!`
-//! and driven through its C functions: the crate is independent of any particular
-//! model.
+//! `hold` freezes, with a String parameter `label` and its rate `ẏ` as a second
+//! output — exported with `export_fmi2!` and driven through its C functions: the
+//! crate is independent of any particular model.
 //! Also checks every export against the bindgen types of `fmi-sys` at compile time
 //! (see `fmi2_export::abi` for why an FMU does not link `fmi-sys` itself).
 
+use std::cell::Cell;
 use std::ffi::CString;
 use std::ptr;
 
@@ -22,6 +23,7 @@ const U: u32 = 1;
 const Y: u32 = 2;
 const HOLD: u32 = 3;
 const LABEL: u32 = 4;
+const RATE: u32 = 5;
 
 const fn variable(
     name: &'static str,
@@ -103,6 +105,14 @@ static VARIABLES: &[VariableInfo] = &[
             Some(Start::String("lag")),
         )
     },
+    variable(
+        "rate",
+        RATE,
+        Causality::Output,
+        Variability::Continuous,
+        Some(Initial::Calculated),
+        None,
+    ),
 ];
 
 /// Parameters and inputs of the lag.
@@ -182,12 +192,31 @@ struct LagState {
 }
 
 /// The first-order lag, stepped exactly: `y(t + h) = u + (y − u) e^(−h/τ)`, or
-/// `y(t + h) = y` while held.
+/// `y(t + h) = y` while held. Its rate `(u − y)/τ` overflows for inputs near the
+/// largest double.
 struct Lag {
     tau: f64,
     u: f64,
     hold: bool,
     state: LagState,
+    /// Whether both outputs were found finite at the end of the last step (and
+    /// nothing changed since): the instance then neither evaluates nor checks them.
+    known_finite: bool,
+}
+
+impl Lag {
+    fn rate(&self) -> f64 {
+        (self.u - self.state.y) / self.tau
+    }
+}
+
+thread_local! {
+    /// How many times this thread's lags evaluated their results.
+    static EVALUATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn evaluations() -> usize {
+    EVALUATIONS.with(Cell::get)
 }
 
 impl Fmi2Model for Lag {
@@ -196,7 +225,8 @@ impl Fmi2Model for Lag {
     const STATE_MAGIC: [u8; 8] = *b"LAGSTATE";
     const STATE_FORMAT_VERSION: u32 = 1;
     type Values = LagValues;
-    type Results = f64;
+    /// `y` and the rate.
+    type Results = (f64, f64);
     type Snapshot = LagState;
 
     fn build(values: &LagValues, time: f64) -> Result<Self, String> {
@@ -208,20 +238,30 @@ impl Fmi2Model for Lag {
             u: values.u,
             hold: values.hold,
             state: LagState { t: time, y: 0.0 },
+            known_finite: false,
         })
     }
     fn set_inputs(&mut self, values: &LagValues) {
         self.u = values.u;
         self.hold = values.hold;
+        self.known_finite = false;
     }
     fn time(&self) -> f64 {
         self.state.t
     }
-    fn results(&self) -> f64 {
-        self.state.y
+    fn results(&self) -> (f64, f64) {
+        EVALUATIONS.with(|n| n.set(n.get() + 1));
+        (self.state.y, self.rate())
     }
-    fn result(&self, y: &f64, vr: u32) -> Option<f64> {
-        (vr == Y).then_some(*y)
+    fn result(&self, &(y, rate): &(f64, f64), vr: u32) -> Option<f64> {
+        match vr {
+            Y => Some(y),
+            RATE => Some(rate),
+            _ => None,
+        }
+    }
+    fn results_known_finite(&self) -> bool {
+        self.known_finite
     }
     fn do_step(&mut self, from: f64, to: f64) -> StepResult {
         if self.u > 1e6 {
@@ -233,6 +273,7 @@ impl Fmi2Model for Lag {
             self.state.y = self.u + (self.state.y - self.u) * (-(end - from) / self.tau).exp();
         }
         self.state.t = end;
+        self.known_finite = self.state.y.is_finite() && self.rate().is_finite();
         if end < to {
             StepResult::Discard {
                 reached: end,
@@ -247,6 +288,7 @@ impl Fmi2Model for Lag {
     }
     fn rollback(&mut self, to: &LagState) {
         self.state = *to;
+        self.known_finite = false;
     }
     fn from_snapshot(values: &LagValues, snapshot: &LagState) -> Result<Self, String> {
         let mut lag = Lag::build(values, snapshot.t)?;
@@ -450,6 +492,30 @@ fn the_lag_runs_through_its_c_functions() {
         assert_eq!(fmi2DoStep(c, 0.1, 0.1, fmi2True), fmi2OK);
         let (_, y) = get_y(c);
         assert!((y - (1.0 - (-0.1f64).exp())).abs() < 1e-12, "y = {y}");
+        assert_eq!(fmi2Reset(c), fmi2OK);
+
+        // After a step whose results the lag knows finite they are evaluated at the
+        // first read, once; a step ending on a non-finite output (the rate overflows)
+        // is refused, rolled back, and puts the instance in the state error.
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
+        assert_eq!(fmi2SetReal(c, &TAU, 1, &0.01), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        let evaluated = evaluations();
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, fmi2True), fmi2OK);
+        assert_eq!(evaluations(), evaluated);
+        let mut outputs = [f64::NAN; 2];
+        assert_eq!(
+            fmi2GetReal(c, [Y, RATE].as_ptr(), 2, outputs.as_mut_ptr()),
+            fmi2OK
+        );
+        assert_eq!(outputs, [0.0, 0.0]);
+        assert_eq!(fmi2GetReal(c, &RATE, 1, &mut outputs[1]), fmi2OK);
+        assert_eq!(evaluations(), evaluated + 1);
+        assert_eq!(fmi2SetReal(c, &U, 1, &-f64::MAX), fmi2OK);
+        assert_eq!(fmi2DoStep(c, 0.1, 1e-12, fmi2True), fmi2Error);
+        assert_eq!(evaluations(), evaluated + 2);
+        assert_eq!(get_y(c), (fmi2OK, 0.0));
+        assert_eq!(fmi2DoStep(c, 0.1, 0.1, fmi2True), fmi2Error); // state error
         assert_eq!(fmi2Reset(c), fmi2OK);
 
         // A failed step rolls back and enters the state error.

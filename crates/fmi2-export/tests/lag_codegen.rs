@@ -17,6 +17,7 @@ fn the_lag_description_generates_its_interface() {
         "pub const Y: u32 = 2;",
         "pub const HOLD: u32 = 3;",
         "pub const LABEL: u32 = 4;",
+        "pub const RATE: u32 = 5;",
         "start: Some(Start::Boolean(false)),",
         "min: Some(Start::Real(0.001)),",
     ] {

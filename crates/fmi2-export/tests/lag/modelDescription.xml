@@ -44,13 +44,19 @@
     <ScalarVariable name="label" valueReference="4" description="A name, kept and read back" causality="parameter" variability="fixed" initial="exact">
       <String start="lag"/>
     </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="rate" valueReference="5" description="Rate (u - y)/tau" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="3" dependencies=""/>
+      <Unknown index="6" dependencies="2"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3" dependencies="1 2"/>
+      <Unknown index="6" dependencies="1 2"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
