@@ -30,7 +30,7 @@ use crate::state_machine::State;
 use crate::time::Clock;
 use crate::values::ValueStore;
 use crate::variable_index::VariableIndex;
-use crate::variables::{Causality, Phase, VariableError, VariableErrorKind, VariableType};
+use crate::variables::{Phase, VariableError, VariableErrorKind, VariableType};
 
 /// One instance of the FMU of the model `M`.
 pub struct Instance<M: Fmi2Model> {
@@ -147,12 +147,7 @@ fn refuse_variable(error: VariableError) -> Refusal {
 fn first_non_finite_result<M: Fmi2Model>(model: &M, results: &M::Results) -> Option<NonFinite> {
     <M::Values as ValueStore>::variables()
         .iter()
-        .filter(|v| {
-            matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            )
-        })
+        .filter(|v| v.causality.is_result())
         .filter_map(|v| Some((v.name, model.result(results, v.value_reference)?)))
         .find(|(_, x)| !x.is_finite())
         .map(|(name, value)| NonFinite {
@@ -321,9 +316,21 @@ impl<M: Fmi2Model> Instance<M> {
         let current = model.as_mut().map(Running::current);
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
+            let found = index.get(VariableType::Real, r);
+            // A finite output or calculated parameter of the running model, read
+            // straight from its results (anything else takes the general path below,
+            // which also names what is wrong).
+            if let (Some(real), Some((model, results))) = (found, &current) {
+                if real.causality.is_result() {
+                    if let Some(x) = model.result(results, r).filter(|x| x.is_finite()) {
+                        slot.write(x);
+                        continue;
+                    }
+                }
+            }
             // What the store answers (an output is not the store's: it is read
             // from the model below).
-            let read = match index.get(VariableType::Real, r) {
+            let read = match found {
                 Some(real) => values.get_real_of(real),
                 // The lookup names what is wrong with `r`.
                 None => values.get_real(r),

@@ -9,7 +9,6 @@ use std::fmt::Debug;
 
 use crate::bytes::{Reader, Writer};
 use crate::values::ValueStore;
-use crate::variables::Causality;
 
 /// How a communication step of the model ended.
 #[derive(Clone, Debug, PartialEq)]
@@ -109,12 +108,7 @@ pub trait Fmi2Model: Sized {
     fn results_finite(&self, results: &Self::Results) -> bool {
         <Self::Values as ValueStore>::variables()
             .iter()
-            .filter(|v| {
-                matches!(
-                    v.causality,
-                    Causality::Output | Causality::CalculatedParameter
-                )
-            })
+            .filter(|v| v.causality.is_result())
             .all(|v| {
                 self.result(results, v.value_reference)
                     .is_none_or(f64::is_finite)

@@ -58,6 +58,12 @@ pub enum Causality {
 }
 
 impl Causality {
+    /// Whether a variable of this causality is one of the model's results (an output
+    /// or a calculated parameter), read from the model rather than the values.
+    pub fn is_result(self) -> bool {
+        matches!(self, Causality::Output | Causality::CalculatedParameter)
+    }
+
     pub const ALL: [Causality; 6] = [
         Causality::Parameter,
         Causality::CalculatedParameter,

@@ -242,12 +242,13 @@ fn get_of<V: ValueStore, T>(
     access: VariableType,
     read: impl FnOnce(&V, u32) -> Option<T>,
 ) -> Result<T, VariableError> {
-    let kind = match v.causality {
-        Causality::Output | Causality::CalculatedParameter => VariableErrorKind::NotAvailable,
-        _ => match read(values, v.value_reference) {
+    let kind = if v.causality.is_result() {
+        VariableErrorKind::NotAvailable
+    } else {
+        match read(values, v.value_reference) {
             Some(x) => return Ok(x),
             None => VariableErrorKind::NotMapped,
-        },
+        }
     };
     Err(VariableError::new(v, access, kind))
 }

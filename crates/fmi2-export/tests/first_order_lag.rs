@@ -495,8 +495,9 @@ fn the_lag_runs_through_its_c_functions() {
         assert_eq!(fmi2Reset(c), fmi2OK);
 
         // After a step whose results the lag knows finite they are evaluated at the
-        // first read, once; a step ending on a non-finite output (the rate overflows)
-        // is refused, rolled back, and puts the instance in the state error.
+        // first read, once; a non-finite output (the rate overflows) is refused when
+        // read, and a step ending on one is refused, rolled back, and puts the
+        // instance in the state error.
         assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
         assert_eq!(fmi2SetReal(c, &TAU, 1, &0.01), fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
@@ -512,8 +513,13 @@ fn the_lag_runs_through_its_c_functions() {
         assert_eq!(fmi2GetReal(c, &RATE, 1, &mut outputs[1]), fmi2OK);
         assert_eq!(evaluations(), evaluated + 1);
         assert_eq!(fmi2SetReal(c, &U, 1, &-f64::MAX), fmi2OK);
-        assert_eq!(fmi2DoStep(c, 0.1, 1e-12, fmi2True), fmi2Error);
+        // The rate follows the input at once, and its overflow is refused when read.
+        let mut rate = 0.0;
+        assert_eq!(fmi2GetReal(c, &RATE, 1, &mut rate), fmi2Error);
+        assert_eq!(rate, 0.0);
         assert_eq!(evaluations(), evaluated + 2);
+        assert_eq!(fmi2DoStep(c, 0.1, 1e-12, fmi2True), fmi2Error);
+        assert_eq!(evaluations(), evaluated + 3);
         assert_eq!(get_y(c), (fmi2OK, 0.0));
         assert_eq!(fmi2DoStep(c, 0.1, 0.1, fmi2True), fmi2Error); // state error
         assert_eq!(fmi2Reset(c), fmi2OK);
