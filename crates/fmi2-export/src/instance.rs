@@ -55,10 +55,11 @@ pub struct Instance<M: Fmi2Model> {
 ///
 /// The results are evaluated when the model is checked for non-finite results
 /// (after initialisation, a step or fmi2SetFMUstate), or at their first read after
-/// a step whose results the model knows finite ([`Fmi2Model::results_known_finite`]),
-/// and kept for fmi2GetReal until the model changes: every mutable access ([`Running::model_mut`]: inputs set, a
-/// step, a rollback) drops them, so a value read is always the model's result in
-/// its current state, bit for bit the value a fresh evaluation gives.
+/// a step whose results the model knows finite
+/// ([`Fmi2Model::results_known_finite`]), and kept for fmi2GetReal until the model
+/// changes: every mutable access ([`Running::model_mut`]: inputs set, a step, a
+/// rollback) drops them, so a value read is always the model's result in its
+/// current state, bit for bit the value a fresh evaluation gives.
 pub(crate) struct Running<M: Fmi2Model> {
     model: M,
     results: Option<M::Results>,
