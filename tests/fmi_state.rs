@@ -5,6 +5,7 @@ mod fmi_support;
 use fmi2_export::abi::*;
 use fmi_support::{bits, vr, Fmu, GUID};
 use planetary_gear::fmu::exports::*;
+use planetary_gear::model::STATES;
 
 fn started(name: &str) -> Fmu {
     let fmu = Fmu::new(name);
@@ -176,6 +177,29 @@ fn bad_bytes_are_refused_with_a_message() {
                 reseal(b)
             },
             "GUID",
+        ),
+        // The integrator's derivative flag and its first field, before the
+        // controller memory (f64), the counters (3 × u64) and the checksum (u64).
+        (
+            "derivative kept",
+            {
+                let mut b = bytes.clone();
+                let flag = b.len() - 8 - 24 - 8 - 8 * STATES - 1;
+                assert_eq!(b[flag], 0);
+                b[flag] = 1;
+                reseal(b)
+            },
+            "keep no derivative",
+        ),
+        (
+            "derivative field",
+            {
+                let mut b = bytes.clone();
+                let field = b.len() - 8 - 24 - 8 - 8 * STATES;
+                b[field] = 1;
+                reseal(b)
+            },
+            "its fields are not 0",
         ),
     ];
     for (what, bad, message) in cases {

@@ -279,7 +279,6 @@ fn set_state(sim: &mut Simulation, t: f64, y: &State) {
     // The integrator's time is relative to the simulation's start (its origin).
     s.integrator.t = t - s.origin;
     s.integrator.y = (*y).into();
-    s.integrator.dydt = None;
     sim.restore(&s);
 }
 

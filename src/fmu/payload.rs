@@ -14,20 +14,19 @@
 //! | simulation present (the envelope's) | bool |
 //! | if present: start time of the simulation (origin), inputs in use (as above), omega_ref, the main shaft's rotor angle ψr | 9 × f64 |
 //! | integrator (time relative to the origin): state count N, t, y, h | u32, f64, N × f64, f64 |
-//! | derivative kept, derivative (zeros if not) | bool, N × f64 |
+//! | derivative kept (always false: no integrator keeps one), derivative (zeros) | bool, N × f64 |
 //! | step-size controller memory `err_prev` | f64 |
 //! | counters: steps, rejected, rhs_calls | 3 × u64 |
 //!
 //! Version 4 adds the drivetrain of load source 8 (parameters, inputs, angle) to
 //! version 3. Reading refuses unknown codes (`load_source`, `solver`), a state
-//! count other than this model's and a derivative field that is not 0 when none is
-//! kept, so that an accepted state serializes back to the same bytes. Then
+//! count other than this model's, a kept derivative and a derivative field that is
+//! not 0, so that an accepted state serializes back to the same bytes. Then
 //! [`validate_snapshot`] checks the simulation as strictly as a parameter: the
 //! simulation's origin equal to the start time and its time equal to the instance's;
 //! the inputs in use, the reference speed and the main shaft's angle finite; the integrator's step positive,
 //! finite and within `max_step` (DP5, and the guarded RK4's DP5) or equal to
-//! `rk4_step` (RK4), no kept
-//! derivative, a finite non-negative controller memory. fmi2SetFMUstate then rebuilds
+//! `rk4_step` (RK4), a finite non-negative controller memory. fmi2SetFMUstate then rebuilds
 //! the simulation, which checks the parameters and settings as
 //! fmi2ExitInitializationMode does. Versions 1 and 2 (without the planet position
 //! errors, the origin or `max_steps_per_call`) and 3 (without the shafts) are no
@@ -272,7 +271,6 @@ pub fn write_snapshot(s: &SimulationSnapshot, w: &mut Writer) {
         t,
         y,
         h,
-        dydt,
         err_prev,
         stats,
     } = s.integrator;
@@ -280,8 +278,9 @@ pub fn write_snapshot(s: &SimulationSnapshot, w: &mut Writer) {
     w.f64(t);
     y.iter().for_each(|&x| w.f64(x));
     w.f64(h);
-    w.bool(dydt.is_some());
-    dydt.unwrap_or([0.0; STATES]).iter().for_each(|&x| w.f64(x));
+    // No derivative is kept (the field of a format that allowed one).
+    w.bool(false);
+    (0..STATES).for_each(|_| w.f64(0.0));
     w.f64(err_prev);
     let SolverStats {
         steps,
@@ -306,9 +305,10 @@ pub fn read_snapshot(r: &mut Reader<'_>) -> Result<SimulationSnapshot, String> {
     let t = r.f64()?;
     let y = read_states(r)?;
     let h = r.f64()?;
-    let has_dydt = r.bool()?;
-    let dydt = read_states(r)?;
-    if !has_dydt && dydt.iter().any(|x| x.to_bits() != 0) {
+    if r.bool()? {
+        return Err("the integrators of this FMU keep no derivative, but one is saved".into());
+    }
+    if read_states(r)?.iter().any(|x| x.to_bits() != 0) {
         return Err("no derivative is kept, but its fields are not 0".into());
     }
     let err_prev = r.f64()?;
@@ -326,7 +326,6 @@ pub fn read_snapshot(r: &mut Reader<'_>) -> Result<SimulationSnapshot, String> {
             t,
             y,
             h,
-            dydt: has_dydt.then_some(dydt),
             err_prev,
             stats,
         },
@@ -414,9 +413,6 @@ pub fn validate_snapshot(
             Compact(settings.max_step),
             Compact(settings.rk4_step)
         ));
-    }
-    if i.dydt.is_some() {
-        return Err("the integrators of this FMU keep no derivative, but one is saved".into());
     }
     if !(i.err_prev.is_finite() && i.err_prev >= 0.0) {
         return Err(format!(

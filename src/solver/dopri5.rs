@@ -101,7 +101,7 @@
 //! the state or `f(t, y)` is); the integrator then stays at its last accepted point.
 //! A [`Snapshot`] holds `t`, `y`, the proposal `h`, `E_prev` (`err_prev`) and the
 //! counters — all the state a continuation depends on, so restoring it continues
-//! bit-identically; `dydt` is `None`, as `k_1` is recomputed at the start of a call.
+//! bit-identically (no derivative: `k_1` is recomputed at the start of a call).
 //! [`DormandPrince::dense`] evaluates the order-4 continuous extension
 //! ([`tableau::DOPRI5_DENSE`](super::tableau::DOPRI5_DENSE)) within the step that
 //! ended the last `advance_to`, computed on demand from that step's stages (so a
@@ -653,7 +653,6 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             t: self.t,
             y: self.y.into(),
             h: self.h,
-            dydt: None,
             err_prev: self.err_prev,
             stats: self.stats,
         }

@@ -259,7 +259,6 @@ impl<const N: usize> Integrator<N> for GuardedRk4<N> {
             t: self.t,
             y: self.y.into(),
             h: dp5.h,
-            dydt: None,
             err_prev: dp5.err_prev,
             stats: self.stats,
         }

@@ -160,8 +160,6 @@ pub struct Snapshot<const N: usize> {
     pub y: [f64; N],
     /// Step size the integrator will try next (RK4: its fixed step).
     pub h: f64,
-    /// Derivative at `(t, y)` if the integrator keeps it (first-same-as-last).
-    pub dydt: Option<[f64; N]>,
     /// Memory of the step-size controller: the scaled error norm of the last accepted
     /// step (adaptive solver; `0` for RK4).
     pub err_prev: f64,

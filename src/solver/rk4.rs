@@ -270,7 +270,6 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
             t: self.t,
             y: self.y.into(),
             h: self.h,
-            dydt: None,
             err_prev: 0.0,
             stats: self.stats,
         }
