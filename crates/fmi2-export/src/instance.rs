@@ -30,7 +30,7 @@ use crate::state_machine::State;
 use crate::time::Clock;
 use crate::values::ValueStore;
 use crate::variable_index::VariableIndex;
-use crate::variables::{Phase, VariableError, VariableErrorKind, VariableType};
+use crate::variables::{Phase, VariableError, VariableErrorKind, VariableInfo, VariableType};
 
 /// One instance of the FMU of the model `M`.
 pub struct Instance<M: Fmi2Model> {
@@ -158,28 +158,27 @@ fn first_non_finite_result<M: Fmi2Model>(model: &M, results: &M::Results) -> Opt
         })
 }
 
-/// The output or calculated parameter of `unavailable` from the running (or
-/// provisional) model; a non-finite value is refused.
+/// The output or calculated parameter `v` from the running (or provisional) model;
+/// a non-finite value is refused.
+#[inline]
 fn read_result<M: Fmi2Model>(
-    unavailable: VariableError,
+    v: &'static VariableInfo,
     model: &M,
     results: &M::Results,
 ) -> Result<f64, Refusal> {
-    let vr = unavailable.value_reference;
-    let x = model.result(results, vr).ok_or_else(|| {
-        refuse_variable(VariableError {
-            kind: VariableErrorKind::NotMapped,
-            ..unavailable
-        })
-    })?;
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Refusal::error(format!(
+    let vr = v.value_reference;
+    match model.result(results, vr) {
+        Some(x) if x.is_finite() => Ok(x),
+        Some(x) => Err(Refusal::error(format!(
             "value reference {vr} evaluates to {} at t = {} s, which is not a finite value",
             Compact(x),
             Compact(model.time())
-        )))
+        ))),
+        None => Err(refuse_variable(VariableError::new(
+            v,
+            VariableType::Real,
+            VariableErrorKind::NotMapped,
+        ))),
     }
 }
 
@@ -317,28 +316,10 @@ impl<M: Fmi2Model> Instance<M> {
         let current = model.as_mut().map(Running::current);
         let mut provisional = None;
         for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let found = index.get(VariableType::Real, r);
-            // A finite output or calculated parameter of the running model, read
-            // straight from its results (anything else takes the general path below,
-            // which also names what is wrong).
-            if let (Some(real), Some((model, results))) = (found, &current) {
-                if real.causality.is_result() {
-                    if let Some(x) = model.result(results, r).filter(|x| x.is_finite()) {
-                        slot.write(x);
-                        continue;
-                    }
-                }
-            }
-            // What the store answers (an output is not the store's: it is read
-            // from the model below).
-            let read = match found {
-                Some(real) => values.get_real_of(real),
-                // The lookup names what is wrong with `r`.
-                None => values.get_real(r),
-            };
-            let x = match read {
-                Err(e) if e.kind == VariableErrorKind::NotAvailable => match &current {
-                    Some((model, results)) => read_result(e, *model, *results),
+            let x = match index.get(VariableType::Real, r) {
+                // An output or calculated parameter is the model's, not the store's.
+                Some(real) if real.causality.is_result() => match &current {
+                    Some((model, results)) => read_result(real, *model, *results),
                     None => match provisional.get_or_insert_with(|| {
                         M::build(values, clock.now())
                             .map_err(Refusal::error)
@@ -347,14 +328,21 @@ impl<M: Fmi2Model> Instance<M> {
                                 (m, results)
                             })
                     }) {
-                        Ok((model, results)) => read_result(e, model, results),
+                        Ok((model, results)) => read_result(real, model, results),
                         Err(why) => Err(Refusal::error(format!(
-                            "{e}: the current values cannot be simulated: {}",
+                            "{}: the current values cannot be simulated: {}",
+                            VariableError::new(
+                                real,
+                                VariableType::Real,
+                                VariableErrorKind::NotAvailable
+                            ),
                             why.message
                         ))),
                     },
                 },
-                other => other.map_err(refuse_variable),
+                Some(real) => values.get_real_of(real).map_err(refuse_variable),
+                // The lookup names what is wrong with `r`.
+                None => values.get_real(r).map_err(refuse_variable),
             }?;
             slot.write(x);
         }

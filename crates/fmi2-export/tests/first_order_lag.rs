@@ -199,9 +199,6 @@ struct Lag {
     u: f64,
     hold: bool,
     state: LagState,
-    /// Whether both outputs were found finite at the end of the last step (and
-    /// nothing changed since): the instance then neither evaluates nor checks them.
-    known_finite: bool,
 }
 
 impl Lag {
@@ -238,13 +235,11 @@ impl Fmi2Model for Lag {
             u: values.u,
             hold: values.hold,
             state: LagState { t: time, y: 0.0 },
-            known_finite: false,
         })
     }
     fn set_inputs(&mut self, values: &LagValues) {
         self.u = values.u;
         self.hold = values.hold;
-        self.known_finite = false;
     }
     fn time(&self) -> f64 {
         self.state.t
@@ -260,8 +255,10 @@ impl Fmi2Model for Lag {
             _ => None,
         }
     }
+    /// Known from the state and input without evaluating the results (which
+    /// [`evaluations`] counts): the instance then neither evaluates nor checks them.
     fn results_known_finite(&self) -> bool {
-        self.known_finite
+        self.state.y.is_finite() && self.rate().is_finite()
     }
     fn do_step(&mut self, from: f64, to: f64) -> StepResult {
         if self.u > 1e6 {
@@ -273,7 +270,6 @@ impl Fmi2Model for Lag {
             self.state.y = self.u + (self.state.y - self.u) * (-(end - from) / self.tau).exp();
         }
         self.state.t = end;
-        self.known_finite = self.state.y.is_finite() && self.rate().is_finite();
         if end < to {
             StepResult::Discard {
                 reached: end,
@@ -288,7 +284,6 @@ impl Fmi2Model for Lag {
     }
     fn rollback(&mut self, to: &LagState) {
         self.state = *to;
-        self.known_finite = false;
     }
     fn from_snapshot(values: &LagValues, snapshot: &LagState) -> Result<Self, String> {
         let mut lag = Lag::build(values, snapshot.t)?;
