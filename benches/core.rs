@@ -81,12 +81,13 @@ fn baseline_stiffness(p: &Params, d_sp: f64, d_rp: f64, phi: f64) -> f64 {
     sum
 }
 
-/// ns per right-hand-side call of `calls` calls, compiled for AVX.
+/// ns per right-hand-side call of `calls` calls, compiled as the integrators' AVX
+/// copy is (AVX and FMA).
 ///
 /// # Safety
-/// The processor must support AVX.
+/// The processor must support AVX and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
+#[target_feature(enable = "avx,fma")]
 unsafe fn rhs_loop_avx(model: &GearModel, y0: &State, calls: usize) -> f64 {
     let start = Instant::now();
     let mut acc = 0.0;
@@ -185,7 +186,7 @@ fn main() {
             "right-hand side, AVX copy (as RK4 runs it)",
             "ns",
             measure(|| {
-                // SAFETY: the processor has AVX (checked above).
+                // SAFETY: the processor has AVX and FMA (checked above).
                 unsafe { rhs_loop_avx(&model, &y0, calls) }
             }),
         )

@@ -1,7 +1,9 @@
 //! The integrators' AVX copy (`solver::avx`) against the baseline x86-64 copy: the
 //! same bits at every communication point over 60 s of the default wind and of the
 //! cyclic load, for each of the three integrators (the simulation runs all of them
-//! in the AVX copy where the processor has AVX).
+//! in the AVX copy where the processor has AVX and FMA). Dormand–Prince's fused
+//! multiply-adds are FMA instructions in one copy and the library's `fma` in the
+//! other: both round once, so the bits agree.
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{LoadSource, Params};
@@ -33,7 +35,7 @@ fn trace(params: &Params, kind: SolverKind, use_avx: bool) -> Vec<Vec<u64>> {
 #[test]
 fn the_avx_copy_gives_the_bits_of_the_baseline_copy() {
     if !avx::available() {
-        eprintln!("this processor has no AVX: there is no second copy to compare");
+        eprintln!("this processor lacks AVX or FMA: there is no second copy to compare");
         return;
     }
     let cyclic = Params {

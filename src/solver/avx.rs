@@ -1,21 +1,28 @@
 //! A second machine-code copy of an integrator (with the right-hand side inlined
-//! into it) for x86-64 processors with AVX, chosen at run time.
+//! into it) for x86-64 processors with AVX and FMA (Intel since Haswell, AMD since
+//! Piledriver, 2012–2013), chosen at run time.
 //!
 //! The baseline x86-64 instruction set (SSE2) has two-operand vector instructions:
 //! a right-hand side of the gear model spends about an eighth of its instructions
 //! copying registers before they are overwritten. AVX's three-operand encoding of
-//! the same operations needs no copies: RK4 step 157 → 137–142 ns. Only AVX is
-//! enabled, not FMA: the copy performs the same IEEE operations in the same order,
-//! so both copies give the same bits (determinism does not depend on the
-//! processor; `tests/solver_machine_code.rs` compares them). The simulation runs
-//! all three integrators in it: 600 s of the default wind at the default
-//! tolerances (Dormand–Prince, `advance_to` inlined into the copy) 1.32 → 1.25 s
-//! through the FMU (`docs/DECISIONS.md`, "An AVX copy of the integrators").
+//! the same operations needs no copies: RK4 step 157 → 137–142 ns. Dormand–Prince's
+//! stage sums, error estimate and error norm (and the guarded RK4's error bound) are
+//! fused multiply-adds (`f64::mul_add`, IEEE 754's `fusedMultiplyAdd`, one
+//! rounding), which this copy executes as FMA instructions and the baseline copy as
+//! the library's `fma` (exactly rounded as the C standard requires, in software
+//! where the processor has no FMA): both copies perform the same operations in the
+//! same order and give the same bits, so determinism does not depend on the
+//! processor (`tests/solver_machine_code.rs` compares them); only the baseline
+//! copy's speed does. RK4's sums and the right-hand side have no fused operations
+//! (RK4 measured slower fused; the model is also evaluated outside an integrator,
+//! for outputs and analyses, where each would be a library call). The
+//! simulation runs all three integrators in this copy (`docs/DECISIONS.md`, "An
+//! AVX copy of the integrators" and "Fused multiply-adds in Dormand–Prince").
 
 use super::{Integrator, OdeSystem, SolverError};
 
 /// `integrator.advance_to(system, t_end)`, through the AVX copy if `avx` and the
-/// processor supports AVX, else through the baseline copy.
+/// processor supports AVX and FMA, else through the baseline copy.
 #[inline(always)]
 pub fn advance<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(
     integrator: &mut I,
@@ -25,19 +32,19 @@ pub fn advance<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(
 ) -> Result<(), SolverError> {
     #[cfg(target_arch = "x86_64")]
     if avx && available() {
-        // SAFETY: the processor supports AVX (checked just above).
+        // SAFETY: the processor supports AVX and FMA (checked just above).
         return unsafe { advance_with_avx(integrator, system, t_end) };
     }
     let _ = avx;
     integrator.advance_to(system, t_end)
 }
 
-/// Whether this processor can run the AVX copy (detected once, then cached by the
-/// standard library).
+/// Whether this processor can run the AVX copy, which needs AVX and FMA (detected
+/// once, then cached by the standard library).
 pub fn available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::arch::is_x86_feature_detected!("avx")
+        std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -45,12 +52,12 @@ pub fn available() -> bool {
     }
 }
 
-/// The AVX copy: `advance_to` and everything it inlines compiled for AVX.
+/// The AVX copy: `advance_to` and everything it inlines compiled for AVX and FMA.
 ///
 /// # Safety
-/// The processor must support AVX.
+/// The processor must support AVX and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
+#[target_feature(enable = "avx,fma")]
 unsafe fn advance_with_avx<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(
     integrator: &mut I,
     system: &S,

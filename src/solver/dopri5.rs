@@ -242,7 +242,9 @@ impl<const N: usize> DormandPrince<N> {
         let ydiff = self.y - d.y0;
         let bspl = k[0] * d.h - ydiff;
         let r4 = ydiff - k[6] * d.h - bspl;
-        let r5 = weighted_sum(&Vector::zeros(), d.h, &DOPRI5_DENSE, k);
+        // Not fused: evaluated outside the integrators' machine-code copies, where a
+        // fused multiply-add would be a library call.
+        let r5 = weighted_sum::<false, _, _>(&Vector::zeros(), d.h, &DOPRI5_DENSE, k);
         let theta = (t - d.t0) / d.h;
         let theta1 = 1.0 - theta;
         Some(d.y0 + (ydiff + (bspl + (r4 + r5 * theta1) * theta) * theta1) * theta)
@@ -300,7 +302,8 @@ impl<const N: usize> DormandPrince<N> {
 /// The square of the scaled RMS norm of `err` for a step from `y` to `y_new`. (The
 /// quotients first, in a loop of their own that the compiler turns into packed
 /// divisions, then their squares summed in four interleaved partial sums: the
-/// next step waits for this result.)
+/// next step waits for this result. The scales and the sums by fused
+/// multiply-adds, as the stage sums.)
 #[inline(always)]
 pub(super) fn error_norm_squared<const N: usize>(
     tol: &Tolerances<N>,
@@ -311,12 +314,14 @@ pub(super) fn error_norm_squared<const N: usize>(
     let (y, y_new, err) = (&y.data.0[0], &y_new.data.0[0], &err.data.0[0]);
     let mut quotient = [0.0; N];
     for i in 0..N {
-        let scale = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
+        let scale = tol
+            .rtol
+            .mul_add(y[i].abs().max(y_new[i].abs()), tol.atol[i]);
         quotient[i] = err[i] / scale;
     }
     let mut sums = [0.0; 4];
     for (i, q) in quotient.iter().enumerate() {
-        sums[i % 4] += q * q;
+        sums[i % 4] = q.mul_add(*q, sums[i % 4]);
     }
     ((sums[0] + sums[1]) + (sums[2] + sums[3])) / N.max(1) as f64
 }
@@ -541,7 +546,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             // Stages 2..6, unrolled so that each row of A is a constant.
             macro_rules! stage {
                 ($i:literal) => {
-                    let y_stage = weighted_sum(&self.y, h, &DOPRI5.a[$i], k);
+                    let y_stage = weighted_sum::<true, _, _>(&self.y, h, &DOPRI5.a[$i], k);
                     // Nodes c = 1 are evaluated at the end time itself.
                     let t_stage = if DOPRI5.c[$i] == 1.0 {
                         t_new
@@ -557,7 +562,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             stage!(4);
             stage!(5);
             // FSAL: the seventh stage (a_7j = b_j, c_7 = 1) is f at the new point.
-            let y_new = weighted_sum(&self.y, h, &DOPRI5.b, k);
+            let y_new = weighted_sum::<true, _, _>(&self.y, h, &DOPRI5.b, k);
             k[6] = if lands {
                 system.derivatives_at_target(t_new, &y_new)
             } else {
@@ -565,7 +570,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             };
             self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(6);
 
-            let err_vec = weighted_sum(&Vector::zeros(), h, &DOPRI5_E, k);
+            let err_vec = weighted_sum::<true, _, _>(&Vector::zeros(), h, &DOPRI5_E, k);
             // The controller works with E² and log₂ E² (no square root and one
             // power on the way to the next step); E itself is kept as E_prev.
             let mut err_squared = error_norm_squared(&self.tol, &self.y, &y_new, &err_vec);

@@ -113,10 +113,19 @@ impl<const N: usize> GuardedRk4<N> {
             rough: Cell::new(false),
         };
         let mut k = [*k1, Vector::zeros(), Vector::zeros(), Vector::zeros()];
-        k[1] = watched.derivatives(t + 0.5 * h, &weighted_sum(&self.y, h, &RK4.a[1], &k));
-        k[2] = watched.derivatives(t + 0.5 * h, &weighted_sum(&self.y, h, &RK4.a[2], &k));
-        k[3] = watched.derivatives(t_next, &weighted_sum(&self.y, h, &RK4.a[3], &k));
-        let y_new = weighted_sum(&self.y, h, &RK4.b, &k);
+        k[1] = watched.derivatives(
+            t + 0.5 * h,
+            &weighted_sum::<false, _, _>(&self.y, h, &RK4.a[1], &k),
+        );
+        k[2] = watched.derivatives(
+            t + 0.5 * h,
+            &weighted_sum::<false, _, _>(&self.y, h, &RK4.a[2], &k),
+        );
+        k[3] = watched.derivatives(
+            t_next,
+            &weighted_sum::<false, _, _>(&self.y, h, &RK4.a[3], &k),
+        );
+        let y_new = weighted_sum::<false, _, _>(&self.y, h, &RK4.b, &k);
         let smooth =
             !watched.rough.get() && all_finite(&y_new) && system.tolerance_scale(&y_new) >= 1.0;
         if !smooth {
@@ -137,7 +146,7 @@ impl<const N: usize> GuardedRk4<N> {
         let mut bound = 0.0;
         for i in 0..N {
             let q = difference[i] * self.inverse_atol[i];
-            bound += q * q;
+            bound = q.mul_add(q, bound);
         }
         let sixth = h / 6.0;
         let within = bound * (sixth * sixth) <= N as f64

@@ -176,7 +176,7 @@ impl<const N: usize> Rk4<N> {
         // The four stages, unrolled so that each row of A is a constant.
         macro_rules! stage {
             ($i:literal) => {
-                let y_stage = weighted_sum(&self.y, h, &RK4.a[$i], &k);
+                let y_stage = weighted_sum::<false, _, _>(&self.y, h, &RK4.a[$i], &k);
                 // The last node is c = 1: evaluate at the grid time itself.
                 let t_stage = if RK4.c[$i] == 1.0 {
                     t_next
@@ -191,7 +191,7 @@ impl<const N: usize> Rk4<N> {
         stage!(2);
         stage!(3);
         self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(4);
-        let y_new = weighted_sum(&self.y, h, &RK4.b, &k);
+        let y_new = weighted_sum::<false, _, _>(&self.y, h, &RK4.b, &k);
         if !all_finite(&y_new) {
             self.t = t;
             return Err(SolverError::NonFinite { t });

@@ -135,9 +135,13 @@ pub const DOPRI5_DENSE: [f64; 7] = [
 
 /// `y + h Σ_j w_j k_j`, skipping zero weights: the argument of a stage (with `w` a row
 /// of `A`) or the new state (with `w = b`). Always inlined: called with a constant
-/// row, the zero weights and the loop over them vanish at compile time.
+/// row, the zero weights and the loop over them vanish at compile time. With `FUSED`
+/// each term is one fused multiply-add, `(h w_j) k_j + sum` rounded once (IEEE 754's
+/// `fusedMultiplyAdd`: the same bits wherever it runs, [`super::avx`]), else a
+/// product and a sum. Dormand–Prince takes the fused form (its step 11–16 % faster);
+/// RK4 and the guarded RK4's RK4 steps the other (RK4 measured 2–4 % slower fused).
 #[inline(always)]
-pub(crate) fn weighted_sum<const S: usize, const N: usize>(
+pub(crate) fn weighted_sum<const FUSED: bool, const S: usize, const N: usize>(
     y: &Vector<N>,
     h: f64,
     w: &[f64; S],
@@ -148,7 +152,7 @@ pub(crate) fn weighted_sum<const S: usize, const N: usize>(
         if *wj != 0.0 {
             let c = h * wj;
             for (s, x) in sum.iter_mut().zip(&kj.data.0[0]) {
-                *s += c * x;
+                *s = if FUSED { c.mul_add(*x, *s) } else { *s + c * x };
             }
         }
     }
