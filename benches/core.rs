@@ -1,11 +1,14 @@
 //! Benchmark of the physics core: `cargo bench --bench core`.
 //!
 //! Prints medians (and the spread) of several repetitions, all in this process:
-//! - ns per right-hand-side call of the gear model (target ≤ 30 ns, issue 11);
-//! - the mesh excitation against a baseline that calls sin/cos for every harmonic
-//!   of every mesh (what evaluating the stiffness as polynomials in cos Φ avoids);
-//! - the right-hand side and the RK4 step also in their AVX copy (`solver::avx`,
-//!   what the integrators run where the processor has AVX);
+//! - ns per right-hand-side call of the gear model (target ≤ 30 ns, issue 11), as
+//!   the integrators run it: in their AVX and FMA copy (`solver::avx`) where the
+//!   processor has both (outside it the model's fused multiply-adds are library
+//!   calls);
+//! - the mesh excitation (in that copy too) against a baseline that calls sin/cos
+//!   for every harmonic of every mesh (what evaluating the stiffness as polynomials
+//!   in cos Φ avoids);
+//! - the RK4 step in the baseline x86-64 copy and in the AVX copy;
 //! - ns per RK4 step, per guarded RK4 step (its error estimate and checks; 20 s of
 //!   the default wind, in which every step is RK4's) and per Dormand–Prince step,
 //!   and what a step costs beyond its 4 or 6 right-hand-side calls (target: less
@@ -52,6 +55,35 @@ fn report(name: &str, unit: &str, (median, lo, hi): (f64, f64, f64)) -> f64 {
     median
 }
 
+/// ns per evaluation of the mesh excitation, `calls` evaluations.
+#[inline(always)]
+fn mesh_loop(model: &GearModel, calls: usize) -> f64 {
+    let start = Instant::now();
+    let mut acc = 0.0;
+    for k in 0..calls {
+        let s = model.meshes().at(black_box(1e-3 * k as f64), 200.0);
+        acc += s.k_sp.iter().sum::<f64>() + s.k_rp.iter().sum::<f64>();
+    }
+    black_box(acc);
+    start.elapsed().as_nanos() as f64 / calls as f64
+}
+
+/// [`mesh_loop`] compiled as the integrators' AVX copy is.
+///
+/// # Safety
+/// The processor must support AVX and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx,fma")]
+unsafe fn mesh_loop_with_fma(model: &GearModel, calls: usize) -> f64 {
+    mesh_loop(model, calls)
+}
+
+/// Never called: the AVX copy exists on x86-64 only.
+#[cfg(not(target_arch = "x86_64"))]
+unsafe fn mesh_loop_with_fma(_: &GearModel, _: usize) -> f64 {
+    unreachable!("no AVX copy on this architecture")
+}
+
 /// Mesh stiffness of all 2N meshes with one sin/cos per harmonic and mesh.
 fn baseline_stiffness(p: &Params, d_sp: f64, d_rp: f64, phi: f64) -> f64 {
     let mut sum = 0.0;
@@ -79,24 +111,6 @@ fn baseline_stiffness(p: &Params, d_sp: f64, d_rp: f64, phi: f64) -> f64 {
         }
     }
     sum
-}
-
-/// ns per right-hand-side call of `calls` calls, compiled as the integrators' AVX
-/// copy is (AVX and FMA).
-///
-/// # Safety
-/// The processor must support AVX and FMA.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,fma")]
-unsafe fn rhs_loop_avx(model: &GearModel, y0: &State, calls: usize) -> f64 {
-    let start = Instant::now();
-    let mut acc = 0.0;
-    for k in 0..calls {
-        let t = black_box(1e-5 * k as f64);
-        acc += model.derivatives(t, black_box(y0))[7];
-    }
-    black_box(acc);
-    start.elapsed().as_nanos() as f64 / calls as f64
 }
 
 /// The integrators' test system: five undamped oscillators `ẍ = −ωi² x`,
@@ -135,12 +149,6 @@ fn chained_ns<S: OdeSystem<11>>(system: &S, y0: &Vector<11>, calls: usize) -> f6
     start.elapsed().as_nanos() as f64 / calls as f64
 }
 
-/// Never called: the AVX copy exists on x86-64 only.
-#[cfg(not(target_arch = "x86_64"))]
-unsafe fn rhs_loop_avx(_: &GearModel, _: &State, _: usize) -> f64 {
-    unreachable!("no AVX copy on this architecture")
-}
-
 fn main() {
     let params = Params::default();
     let model = GearModel::new(params.clone(), LoadInputs::default()).expect("default parameters");
@@ -148,6 +156,7 @@ fn main() {
     let d = model.derived().clone();
 
     let calls = 2_000_000;
+    // As the integrators run it: in their AVX and FMA copy where there is one.
     let rhs = report(
         "right-hand side (default wind, 11 states)",
         "ns",
@@ -157,14 +166,12 @@ fn main() {
         "mesh excitation (polynomials in cos Φ)",
         "ns",
         measure(|| {
-            let start = Instant::now();
-            let mut acc = 0.0;
-            for k in 0..calls {
-                let s = model.meshes().at(black_box(1e-3 * k as f64), 200.0);
-                acc += s.k_sp.iter().sum::<f64>() + s.k_rp.iter().sum::<f64>();
+            if avx::available() {
+                // SAFETY: the processor has AVX and FMA (checked just above).
+                unsafe { mesh_loop_with_fma(&model, calls) }
+            } else {
+                mesh_loop(&model, calls)
             }
-            black_box(acc);
-            start.elapsed().as_nanos() as f64 / calls as f64
         }),
     );
     report(
@@ -180,19 +187,6 @@ fn main() {
             start.elapsed().as_nanos() as f64 / calls as f64
         }),
     );
-
-    let rhs_avx = if avx::available() {
-        report(
-            "right-hand side, AVX copy (as RK4 runs it)",
-            "ns",
-            measure(|| {
-                // SAFETY: the processor has AVX and FMA (checked above).
-                unsafe { rhs_loop_avx(&model, &y0, calls) }
-            }),
-        )
-    } else {
-        rhs
-    };
 
     let steps = 200_000;
     let rk4_run = |use_avx: bool| {
@@ -258,9 +252,9 @@ fn main() {
     println!(
         "  (beyond the right-hand-side calls: RK4 {:.0} ns per step, guarded RK4 {:.0} ns per \
          step, Dormand-Prince {:.0} ns per step; target: below one call)",
-        rk4 - 4.0 * rhs_avx,
-        guarded - 4.0 * rhs_avx,
-        dp5 - 6.0 * rhs_avx
+        rk4 - 4.0 * rhs,
+        guarded - 4.0 * rhs,
+        dp5 - 6.0 * rhs
     );
 
     // The integrators alone, as the simulation runs them (the AVX copy where there
@@ -343,7 +337,7 @@ fn main() {
         "  (each integrator's own work, its test-system calls deducted: RK4 {rk4_alone:.0} \
          ns, guarded RK4 {guarded_alone:.0} ns, Dormand-Prince {dp5_alone:.0} ns per trial, \
          {dp5_held:.0} ns with the step held, so {:.0} ns for the controller on the path; \
-         target: below one gear right-hand-side call, {rhs_avx:.0} ns isolated (AVX), \
+         target: below one gear right-hand-side call, {rhs:.0} ns isolated, \
          {gear_chained:.0} ns chained)",
         dp5_alone - dp5_held
     );

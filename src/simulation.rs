@@ -193,6 +193,7 @@ impl OdeSystem<STATES> for FromOrigin<'_> {
         self.model.tolerance_scale(y)
     }
 
+    #[inline(always)]
     fn derivatives_at_target(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
         self.keep_outputs(tau, y, self.model.load_at(self.origin + tau))
     }
@@ -200,6 +201,9 @@ impl OdeSystem<STATES> for FromOrigin<'_> {
 
 impl FromOrigin<'_> {
     /// The derivative at the target, keeping the outputs of the same evaluation.
+    /// (Always inlined, as the whole evaluation down to the mesh excitation: inside
+    /// the integrators' AVX copy, so that its fused multiply-adds are instructions.)
+    #[inline(always)]
     fn keep_outputs(&self, tau: f64, y: &Vector<STATES>, load: LoadPoint) -> Vector<STATES> {
         let (dy, outputs) =
             self.model
@@ -262,6 +266,7 @@ impl OdeSystem<STATES> for SharingLoad<'_, '_> {
         self.system.tolerance_scale(y)
     }
 
+    #[inline(always)]
     fn derivatives_at_target(&self, tau: f64, y: &Vector<STATES>) -> Vector<STATES> {
         self.system.keep_outputs(tau, y, self.load_at(tau))
     }
@@ -452,9 +457,34 @@ impl Simulation {
     pub fn outputs(&self) -> Outputs {
         match self.kept_here() {
             Some(kept) => kept.outputs,
-            // The main shaft's angle always holds at the current time.
-            None => self.model.outputs_at(self.time(), 0.0, self.state()),
+            None => {
+                // In the integrators' machine-code copy where there is one: outside
+                // it the model's fused multiply-adds are library calls.
+                #[cfg(target_arch = "x86_64")]
+                if self.avx && avx::available() {
+                    // SAFETY: the processor supports AVX and FMA (checked just above).
+                    return unsafe { self.evaluate_outputs_with_avx() };
+                }
+                self.evaluate_outputs()
+            }
         }
+    }
+
+    /// The outputs evaluated at the current time (the main shaft's angle always
+    /// holds there).
+    #[inline(always)]
+    fn evaluate_outputs(&self) -> Outputs {
+        self.model.outputs_at(self.time(), 0.0, self.state())
+    }
+
+    /// [`Simulation::evaluate_outputs`] compiled as the integrators' AVX copy is.
+    ///
+    /// # Safety
+    /// The processor must support AVX and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx,fma")]
+    unsafe fn evaluate_outputs_with_avx(&self) -> Outputs {
+        self.evaluate_outputs()
     }
 
     /// Whether the outputs at the current time are known to be finite without

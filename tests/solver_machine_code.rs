@@ -1,9 +1,9 @@
 //! The integrators' AVX copy (`solver::avx`) against the baseline x86-64 copy: the
 //! same bits at every communication point over 60 s of the default wind and of the
 //! cyclic load, for each of the three integrators (the simulation runs all of them
-//! in the AVX copy where the processor has AVX and FMA). Dormand–Prince's fused
-//! multiply-adds are FMA instructions in one copy and the library's `fma` in the
-//! other: both round once, so the bits agree (the second test checks both against
+//! in the AVX copy where the processor has AVX and FMA). The fused multiply-adds of
+//! Dormand–Prince and of the mesh excitation are FMA instructions in one copy and
+//! the library's `fma` in the other: both round once, so the bits agree (the second test checks both against
 //! exact rounding in integer arithmetic).
 
 use planetary_gear::load::LoadInputs;

@@ -446,6 +446,7 @@ impl GearModel {
     }
 
     /// The outputs at `(t, y)`, `shaft_dt` after the main shaft's angle.
+    #[inline(always)]
     pub fn outputs_at(&self, t: f64, shaft_dt: f64, y: &State) -> Outputs {
         self.outputs_of(&self.respond(t, shaft_dt, y), y)
     }
@@ -459,6 +460,7 @@ impl GearModel {
 
     /// [`GearModel::derivatives_and_outputs_at`] with the load `load` =
     /// [`GearModel::load_at`]`(t)` (the same bits).
+    #[inline(always)]
     pub fn derivatives_and_outputs_with(
         &self,
         load: LoadPoint,
@@ -469,7 +471,7 @@ impl GearModel {
         (self.derivatives_of(&r, y), self.outputs_of(&r, y))
     }
 
-    #[inline]
+    #[inline(always)]
     fn outputs_of(&self, r: &MeshResponse, y: &State) -> Outputs {
         let d = &self.derived;
         let omega_s = (y[DW_S] + 2.0 * d.rb_c * r.omega_c) / d.rb_s;

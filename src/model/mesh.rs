@@ -24,8 +24,9 @@
 //! ```
 //!
 //! (Chebyshev polynomials of the first and second kind, converted to monomials once
-//! and evaluated by Estrin's scheme, over degree 5 for up to 5 harmonics and over
-//! degree 8 above); with more harmonics they follow from the rotation recurrence
+//! and evaluated by Estrin's scheme in fused multiply-adds, over degree 5 for up to
+//! 5 harmonics and over degree 8 above); with more harmonics they follow from the
+//! rotation recurrence
 //! `e^{i(n+1)Φ} = e^{inΦ} e^{iΦ}`. With the planets in phase (all sun–planet
 //! meshes alike, all ring–planet meshes alike: the default tooth numbers) one mesh
 //! of each kind is evaluated and its values copied to the others.
@@ -312,20 +313,20 @@ impl Meshes {
         let (c2, c4) = (c1 * c1, (c1 * c1) * (c1 * c1));
         let mut k = self.mean;
         for w in 0..W {
-            let pair = |j: usize, x: usize| m[j][x][w] + m[j + 1][x][w] * c1;
+            let pair = |j: usize, x: usize| m[j + 1][x][w].mul_add(c1, m[j][x][w]);
             // Estrin's scheme over degree 8 (`FULL`) or 5: the same value where the
             // degrees above 5 are zero (a product with zero and its sum are exact).
             let estrin = |x: usize| {
+                let low = c2.mul_add(pair(2, x), pair(0, x));
                 if FULL {
                     let c8 = c4 * c4;
-                    (pair(0, x) + c2 * pair(2, x))
-                        + c4 * (pair(4, x) + c2 * pair(6, x))
-                        + c8 * m[8][x][w]
+                    let high = c2.mul_add(pair(6, x), pair(4, x));
+                    c8.mul_add(m[8][x][w], c4.mul_add(high, low))
                 } else {
-                    (pair(0, x) + c2 * pair(2, x)) + c4 * pair(4, x)
+                    c4.mul_add(pair(4, x), low)
                 }
             };
-            k[w] = estrin(0) + s1 * estrin(1);
+            k[w] = s1.mul_add(estrin(1), estrin(0));
         }
         k
     }
@@ -345,7 +346,7 @@ impl Meshes {
     #[inline(always)]
     fn error(&self, m: usize, s1: f64, c1: f64, phi_dot: f64) -> (f64, f64) {
         let (a, b) = (self.error_sin[m], self.error_cos[m]);
-        (a * s1 + b * c1, (a * c1 - b * s1) * phi_dot)
+        (a.mul_add(s1, b * c1), a.mul_add(c1, -(b * s1)) * phi_dot)
     }
 
     /// Stiffness and errors of every mesh at mesh phase `phi` with rate `phi_dot`.

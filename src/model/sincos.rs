@@ -21,8 +21,11 @@
 //! The result is within a few units in the last place of the exact value (the tests
 //! compare with the standard library over the whole range). For `|x| ≥ 2²⁰·π/2 ≈
 //! 1.6·10⁶` (a mesh phase after about an hour at rated speed) or a non-finite `x`
-//! the standard library's `sin_cos` is used. Plain arithmetic only: the same bits
-//! on every platform.
+//! the standard library's `sin_cos` is used. Plain arithmetic and fused
+//! multiply-adds only (the reduction's three steps `r ← r − n·Pi`, the rounding to
+//! `n` and the polynomials' steps, each rounded once: FMA instructions in the
+//! integrators' AVX copy, the library's exactly rounded `fma` elsewhere,
+//! [`crate::solver::avx`]): the same bits on every platform.
 
 /// π/2 in three parts: the first 33 bits, the next 33 bits, the rest.
 const PIO2_1: f64 = 1.570_796_326_734_125_6;
@@ -56,16 +59,22 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= REDUCTION_LIMIT {
         return x.sin_cos();
     }
-    let n = (x * INV_PIO2 + SHIFTER) - SHIFTER;
-    let r = ((x - n * PIO2_1) - n * PIO2_2) - n * PIO2_3;
+    let n = x.mul_add(INV_PIO2, SHIFTER) - SHIFTER;
+    let r = (-n).mul_add(PIO2_3, (-n).mul_add(PIO2_2, (-n).mul_add(PIO2_1, x)));
     let z = r * r;
     let w = z * z;
     // Estrin's scheme: three independent pairs, joined by z² and z⁴.
-    let s = r + (r * z) * ((S1 + z * S2) + w * (S3 + z * S4) + (w * w) * (S5 + z * S6));
-    let tail = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let s = (r * z).mul_add(
+        w.mul_add(z.mul_add(S4, S3), z.mul_add(S2, S1)) + (w * w) * z.mul_add(S6, S5),
+        r,
+    );
+    let tail = z.mul_add(
+        z.mul_add(z.mul_add(C3, C2), C1),
+        (w * w) * z.mul_add(z.mul_add(C6, C5), C4),
+    );
     let half = 0.5 * z;
     let one_minus_half = 1.0 - half;
-    let c = one_minus_half + (((1.0 - one_minus_half) - half) + z * tail);
+    let c = one_minus_half + z.mul_add(tail, (1.0 - one_minus_half) - half);
     match (n as i64) & 3 {
         0 => (s, c),
         1 => (c, -s),

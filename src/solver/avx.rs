@@ -6,18 +6,23 @@
 //! a right-hand side of the gear model spends about an eighth of its instructions
 //! copying registers before they are overwritten. AVX's three-operand encoding of
 //! the same operations needs no copies: RK4 step 157 → 137–142 ns. Dormand–Prince's
-//! stage sums, error estimate and error norm (and the guarded RK4's error bound) are
-//! fused multiply-adds (`f64::mul_add`, IEEE 754's `fusedMultiplyAdd`, one
-//! rounding), which this copy executes as FMA instructions and the baseline copy as
-//! the library's `fma` (exactly rounded as the C standard requires, in software
-//! where the processor has no FMA): both copies perform the same operations in the
-//! same order and give the same bits, so determinism does not depend on the
-//! processor (`tests/solver_machine_code.rs` compares them); only the baseline
-//! copy's speed does. RK4's sums and the right-hand side have no fused operations
-//! (RK4 measured slower fused; the model is also evaluated outside an integrator,
-//! for outputs and analyses, where each would be a library call). The
-//! simulation runs all three integrators in this copy (`docs/DECISIONS.md`, "An
-//! AVX copy of the integrators" and "Fused multiply-adds in Dormand–Prince").
+//! stage sums, error estimate and error norm, the guarded RK4's error bound and the
+//! model's mesh excitation (sin/cos, stiffness polynomials, mesh errors) are fused
+//! multiply-adds (`f64::mul_add`, IEEE 754's `fusedMultiplyAdd`, one rounding),
+//! which this copy executes as FMA instructions and the baseline copy as the
+//! library's `fma` (exactly rounded as the C standard requires, in software where
+//! the processor has no FMA): both copies perform the same operations in the same
+//! order and give the same bits, so determinism does not depend on the processor
+//! (`tests/solver_machine_code.rs` compares them); only the baseline copy's speed
+//! does. So that the model's evaluations run here too, everything from an
+//! integrator's stage down to the mesh excitation is inlined (`#[inline(always)]`),
+//! and `Simulation::outputs` evaluates the outputs between steps in a copy of its
+//! own compiled the same way; an evaluation elsewhere (a test calling the model
+//! directly) gives the same bits through library calls. RK4's own sums stay
+//! unfused (measured slower fused). The simulation runs all three integrators in
+//! this copy (`docs/DECISIONS.md`, "An AVX copy of the integrators", "Fused
+//! multiply-adds in Dormand–Prince" and "Fused multiply-adds in the mesh
+//! excitation").
 
 use super::{Integrator, OdeSystem, SolverError};
 
