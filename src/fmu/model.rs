@@ -12,9 +12,7 @@ use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::{Fmi2Model, SavedTimes, StepResult};
 
 use super::payload;
-use super::variables::{
-    calculated, calculated_finite, output, outputs_finite, Variables, GUID, MODEL_NAME,
-};
+use super::variables::{calculated, calculated_finite, output, Variables, GUID, MODEL_NAME};
 use crate::model::Outputs;
 use crate::simulation::{Simulation, SimulationSnapshot};
 use crate::solver::SolverError;
@@ -55,8 +53,11 @@ impl Fmi2Model for PlanetaryGear {
         output(outputs, vr).or_else(|| calculated(self.0.model().derived(), vr))
     }
 
+    /// Every field of the outputs (the FMU's outputs and the mesh rates they are
+    /// computed from) and every calculated parameter: a `false` is confirmed
+    /// variable by variable by the layer.
     fn results_finite(&self, outputs: &Outputs) -> bool {
-        outputs_finite(outputs) && calculated_finite(self.0.model().derived())
+        outputs.all_finite() && calculated_finite(self.0.model().derived())
     }
 
     fn results_known_finite(&self) -> bool {

@@ -182,36 +182,6 @@ pub(super) fn calculated(derived: &Derived, value_reference: u32) -> Option<f64>
     })
 }
 
-/// Whether every output in `outputs` is finite: the fields [`output`] reads, read
-/// directly (the check after every communication step).
-pub(super) fn outputs_finite(o: &Outputs) -> bool {
-    all_finite(&[
-        o.x_sp[0],
-        o.x_sp[1],
-        o.x_sp[2],
-        o.x_rp[0],
-        o.x_rp[1],
-        o.x_rp[2],
-        o.f_sp[0],
-        o.f_sp[1],
-        o.f_sp[2],
-        o.f_rp[0],
-        o.f_rp[1],
-        o.f_rp[2],
-        o.t_c,
-        o.t_s,
-        o.omega_c,
-        o.omega_s,
-        o.v,
-        o.f_mesh,
-        o.k_sp1,
-        o.k_rp1,
-        o.k_gamma_sp,
-        o.k_gamma_rp,
-        o.omega_gen,
-    ])
-}
-
 /// Whether every calculated parameter in `derived` is finite: the fields
 /// [`calculated`] reads, read directly.
 pub(super) fn calculated_finite(d: &Derived) -> bool {
@@ -389,12 +359,13 @@ mod tests {
         })
     }
 
-    /// The fast finite checks cover every output and calculated parameter, each
-    /// through the field that `output` / `calculated` read.
+    /// The fast finite checks (`Outputs::all_finite`, over every field of the
+    /// outputs, and `calculated_finite`) cover every output and calculated
+    /// parameter, each through the field that `output` / `calculated` read.
     #[test]
     fn the_finite_checks_cover_every_result() {
         let derived = Derived::new(&Variables::default().params).unwrap();
-        assert!(outputs_finite(&Outputs::default()) && calculated_finite(&derived));
+        assert!(Outputs::default().all_finite() && calculated_finite(&derived));
         let (mut outputs, mut calculated_params) = (0, 0);
         for v in VARIABLES {
             let r = v.value_reference;
@@ -404,7 +375,7 @@ mod tests {
                         let mut o = Outputs::default();
                         *output_mut(&mut o, r).unwrap_or_else(|| panic!("{}", v.name)) = bad;
                         assert_eq!(output(&o, r).map(f64::to_bits), Some(bad.to_bits()));
-                        assert!(!outputs_finite(&o), "{} = {bad}", v.name);
+                        assert!(!o.all_finite(), "{} = {bad}", v.name);
                         outputs += 1;
                     }
                     Causality::CalculatedParameter => {
