@@ -91,10 +91,12 @@ impl WindField {
         } else {
             s.clamp(0.0, LAST_INDEX)
         };
-        // s ≥ 0: truncation is the floor (and, unlike `floor`, a single instruction
-        // on every x86-64).
-        let j = s as u64;
-        let frac = s - j as f64;
+        // s ≥ 0: truncation is the floor. Through i64 (s < 2⁵²): a single
+        // instruction each way on every x86-64, where `floor` and the conversions
+        // between f64 and u64 are several.
+        let whole = s as i64;
+        let frac = s - whole as f64;
+        let j = whole as u64;
         let (cached, mut v0, mut v1) = self.interval.get();
         if cached != j {
             (v0, v1) = self.enter_interval(j);
