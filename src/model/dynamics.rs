@@ -213,9 +213,11 @@ pub struct GearModel {
     shaft_angle: f64,
     shaft_epoch: f64,
     /// Gains of the equations of motion, multiplied instead of divided by in the
-    /// right-hand side: `1/Ic`, `rbs/Js` (`Js` with the generator rotor's inertia for
-    /// the shaft-coupled source) and `rbp²/Jp`.
+    /// right-hand side: `1/Ic`, `rbc/Ic` (the carrier's acceleration on the lines of
+    /// action, `rbc θ̈dev`), `rbs/Js` (`Js` with the generator rotor's inertia for the
+    /// shaft-coupled source) and `rbp²/Jp`.
     carrier_gain: f64,
+    carrier_line_gain: f64,
     sun_gain: f64,
     planet_gain: f64,
     /// `|δ + p|` below which a sun–planet or ring–planet mesh may be near its gap,
@@ -249,6 +251,7 @@ impl GearModel {
             near_gap_sp: near_gap(params.b_sp, params.e_sp),
             near_gap_rp: near_gap(params.b_rp, params.e_rp),
             carrier_gain: 1.0 / derived.i_c,
+            carrier_line_gain: derived.rb_c / derived.i_c,
             sun_gain: derived.rb_s / sun_inertia,
             planet_gain: derived.rb_p * derived.rb_p / params.j_p,
             omega_ref: inputs.omega_in,
@@ -401,7 +404,7 @@ impl GearModel {
         let z_r = p.z_r as f64;
         let mesh = self
             .meshes
-            .at(z_r * (y[THETA_NOM] + y[THETA_DEV]), z_r * omega_c);
+            .at(z_r.mul_add(y[THETA_NOM], z_r * y[THETA_DEV]), z_r * omega_c);
         let mut r = MeshResponse {
             load,
             mesh,
@@ -420,8 +423,8 @@ impl GearModel {
             r.dx_sp[i] = dw - y[DW_S] - mesh.de_sp[i];
             r.x_rp[i] = -w + offset - mesh.e_rp[i];
             r.dx_rp[i] = -dw - mesh.de_rp[i];
-            r.f_sp[i] = mesh.k_sp[i] * backlash(r.x_sp[i], p.b_sp) + d.c_sp * r.dx_sp[i];
-            r.f_rp[i] = mesh.k_rp[i] * backlash(r.x_rp[i], p.b_rp) + d.c_rp * r.dx_rp[i];
+            r.f_sp[i] = mesh.k_sp[i].mul_add(backlash(r.x_sp[i], p.b_sp), d.c_sp * r.dx_sp[i]);
+            r.f_rp[i] = mesh.k_rp[i].mul_add(backlash(r.x_rp[i], p.b_rp), d.c_rp * r.dx_rp[i]);
         }
         r
     }
@@ -515,21 +518,26 @@ impl GearModel {
     fn derivatives_of(&self, r: &MeshResponse, y: &State) -> State {
         let d = &self.derived;
         let y = &y.data.0[0];
-        let (mut sum_sp, mut sum_all) = (0.0, 0.0);
-        for i in 0..PLANETS {
-            sum_sp += r.f_sp[i];
-            sum_all += r.f_sp[i] + r.f_rp[i];
-        }
-        let carrier_acc = (r.load.t_c - d.rb_c * sum_all) * self.carrier_gain;
+        // Every acceleration waits for the forces, which wait for the mesh
+        // excitation: the operations after the forces are arranged for a short chain
+        // of dependent ones. The two kinds of mesh summed separately, then together;
+        // `Tc − rbc ΣF` as one fused multiply-add; `rbc θ̈dev` from it directly, beside
+        // `θ̈dev`, not as a further product of `θ̈dev`.
+        let sum = |f: &[f64; PLANETS]| f[1..].iter().fold(f[0], |s, x| s + x);
+        let sum_sp = sum(&r.f_sp);
+        let sum_all = sum_sp + sum(&r.f_rp);
+        let torque_left = (-d.rb_c).mul_add(sum_all, r.load.t_c);
+        let carrier_acc = torque_left * self.carrier_gain;
+        let line_acc = torque_left * self.carrier_line_gain;
         let mut dy = [0.0; STATES];
         dy[THETA_NOM] = r.load.omega_c;
         dy[THETA_DEV] = y[OMEGA_DEV];
         dy[W_S] = y[DW_S];
         dy[OMEGA_DEV] = carrier_acc;
-        dy[DW_S] = self.sun_gain * (d.rb_s * sum_sp - r.load.t_s) - 2.0 * d.rb_c * carrier_acc;
+        dy[DW_S] = self.sun_gain * (d.rb_s * sum_sp - r.load.t_s) - 2.0 * line_acc;
         for i in 0..PLANETS {
             dy[W_P + i] = y[DW_P + i];
-            dy[DW_P + i] = self.planet_gain * (r.f_rp[i] - r.f_sp[i]) - d.rb_c * carrier_acc;
+            dy[DW_P + i] = self.planet_gain * (r.f_rp[i] - r.f_sp[i]) - line_acc;
         }
         State::from(dy)
     }

@@ -5,8 +5,14 @@
 //! Method (fdlibm's, whose coefficients are used): with `n` the integer nearest to
 //! `x · 2/π` (ties to even) the
 //! reduced argument `r = x − n π/2 ∈ [−π/4, π/4]` is computed with π/2 split into
-//! three parts (Cody–Waite: `π/2 = P1 + P2 + P3`, `P1` and `P2` with 33 significant
-//! bits, so `n·P1` and `n·P2` are exact for `|n| < 2²⁰`), then
+//! two parts, `π/2 = P_hi + P_lo` (`P_hi` the nearest double, `P_lo` the nearest
+//! double to the rest), by two fused multiply-adds: `r₁ = x − n·P_hi` is exact (for
+//! `|x| ≥ 1` both `x` and `n·P_hi` are multiples of 2⁻⁵², and so is `r₁`, with
+//! `|r₁| < 1`; below, `n ∈ {0, ±1}` and Sterbenz's lemma applies), then
+//! `r = r₁ − n·P_lo` is rounded once; what is left out, `n·(π/2 − P_hi − P_lo)`, is
+//! below `2⁻⁸⁵` for `|n| < 2²⁰`. (Two dependent steps, where Cody–Waite's
+//! three-part split without fused multiply-adds takes three: the right-hand side
+//! waits for this result.) Then
 //!
 //! ```text
 //! sin r = r + r³ (S1 + r² (S2 + … + r² S6))          (|error| < 2⁻⁵⁸ on [−π/4, π/4])
@@ -22,21 +28,21 @@
 //! compare with the standard library over the whole range). For `|x| ≥ 2²⁰·π/2 ≈
 //! 1.6·10⁶` (a mesh phase after about an hour at rated speed) or a non-finite `x`
 //! the standard library's `sin_cos` is used. Plain arithmetic and fused
-//! multiply-adds only (the reduction's three steps `r ← r − n·Pi`, the rounding to
+//! multiply-adds only (the reduction's two steps, the rounding to
 //! `n` and the polynomials' steps, each rounded once: FMA instructions in the
 //! integrators' AVX copy, the library's exactly rounded `fma` elsewhere,
 //! [`crate::solver::avx`]): the same bits on every platform.
 
-/// π/2 in three parts: the first 33 bits, the next 33 bits, the rest.
-const PIO2_1: f64 = 1.570_796_326_734_125_6;
-const PIO2_2: f64 = 6.077_100_506_303_966e-11;
-const PIO2_3: f64 = 2.022_266_248_711_166_5e-21;
+/// π/2 in two parts: the nearest double and the nearest double to the rest.
+const PIO2_HI: f64 = std::f64::consts::FRAC_PI_2;
+const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
 /// 2/π.
 const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 /// 1.5·2⁵²: `(y + SHIFTER) − SHIFTER` rounds `y` (|y| < 2⁵¹) to the nearest
 /// integer in plain arithmetic (`f64::round` is a library call on baseline x86-64).
 const SHIFTER: f64 = 6_755_399_441_055_744.0;
-/// Largest |x| reduced here (|n| < 2²⁰, so that n·PIO2_1 and n·PIO2_2 are exact).
+/// Largest |x| reduced here (|n| < 2²⁰, so that the part of π/2 that the two
+/// parts leave out contributes below 2⁻⁸⁵).
 const REDUCTION_LIMIT: f64 = 1_048_576.0 * std::f64::consts::FRAC_PI_2;
 
 const S1: f64 = -1.666_666_666_666_663_2e-1;
@@ -60,7 +66,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         return x.sin_cos();
     }
     let n = x.mul_add(INV_PIO2, SHIFTER) - SHIFTER;
-    let r = (-n).mul_add(PIO2_3, (-n).mul_add(PIO2_2, (-n).mul_add(PIO2_1, x)));
+    let r = (-n).mul_add(PIO2_LO, (-n).mul_add(PIO2_HI, x));
     let z = r * r;
     let w = z * z;
     // Estrin's scheme: three independent pairs, joined by z² and z⁴.
