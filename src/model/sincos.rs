@@ -10,7 +10,7 @@
 //! `|x| ≥ 1` both `x` and `n·P_hi` are multiples of 2⁻⁵², and so is `r₁`, with
 //! `|r₁| < 1`; below, `n ∈ {0, ±1}` and Sterbenz's lemma applies), then
 //! `r = r₁ − n·P_lo` is rounded once; what is left out, `n·(π/2 − P_hi − P_lo)`, is
-//! below `2⁻⁸⁵` for `|n| < 2²⁰`. (Two dependent steps, where Cody–Waite's
+//! below `2⁻⁸⁹` for `|n| < 2²⁰` (`π/2 − P_hi − P_lo = −1.497·10⁻³³`). (Two dependent steps, where Cody–Waite's
 //! three-part split without fused multiply-adds takes three: the right-hand side
 //! waits for this result.) Then
 //!
@@ -42,7 +42,7 @@ const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 /// integer in plain arithmetic (`f64::round` is a library call on baseline x86-64).
 const SHIFTER: f64 = 6_755_399_441_055_744.0;
 /// Largest |x| reduced here (|n| < 2²⁰, so that the part of π/2 that the two
-/// parts leave out contributes below 2⁻⁸⁵).
+/// parts leave out contributes below 2⁻⁸⁹).
 const REDUCTION_LIMIT: f64 = 1_048_576.0 * std::f64::consts::FRAC_PI_2;
 
 const S1: f64 = -1.666_666_666_666_663_2e-1;
@@ -65,8 +65,8 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= REDUCTION_LIMIT {
         return x.sin_cos();
     }
-    let n = x.mul_add(INV_PIO2, SHIFTER) - SHIFTER;
-    let r = (-n).mul_add(PIO2_LO, (-n).mul_add(PIO2_HI, x));
+    let (n, r1) = first_reduction(x);
+    let r = (-n).mul_add(PIO2_LO, r1);
     let z = r * r;
     let w = z * z;
     // Estrin's scheme: three independent pairs, joined by z² and z⁴.
@@ -87,6 +87,13 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// `n`, the integer nearest to `x · 2/π`, and `r₁ = x − n·P_hi` (exact).
+#[inline(always)]
+fn first_reduction(x: f64) -> (f64, f64) {
+    let n = x.mul_add(INV_PIO2, SHIFTER) - SHIFTER;
+    (n, (-n).mul_add(PIO2_HI, x))
 }
 
 #[cfg(test)]
@@ -112,9 +119,48 @@ mod tests {
                 worst = worst.max(ulps_of_one(s, s_ref)).max(ulps_of_one(c, c_ref));
             }
         }
-        // The reduction of |x| ~ 1e6 loses what the exact product n·π/2 would keep
-        // below 2⁻⁷⁰·|x|; the kernels add about one unit.
+        // The reduced argument is rounded once (what the two parts of π/2 leave out
+        // is below 2⁻⁸⁹); the kernels add about one unit.
         assert!(worst <= 2.0, "worst difference {worst} ulp of 1");
+    }
+
+    /// `x` as an integer multiple of 2⁻⁶⁴ (exact for 2⁻¹² ≤ |x| < 2⁶³).
+    fn in_units_of_2_pow_minus_64(x: f64) -> i128 {
+        let scaled = x * 18_446_744_073_709_551_616.0; // 2⁶⁴: exact scaling
+        assert_eq!(scaled.fract(), 0.0, "{x} is no multiple of 2⁻⁶⁴");
+        scaled as i128
+    }
+
+    #[test]
+    fn the_first_reduction_step_is_exact() {
+        // r₁ = x − n·P_hi, one fused multiply-add, equals the exact difference,
+        // computed here in integers (all three are multiples of 2⁻⁶⁴ for the |x|
+        // tested; below 2⁻¹², n = 0 and r₁ = x). Random x over the range and x next
+        // to multiples of π/2, where the difference cancels most.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let mut xs: Vec<f64> = (0..200_000)
+            .map(|i| {
+                let scale = [1.0, 10.0, 1e3, 1e5, REDUCTION_LIMIT][i % 5];
+                rng.random_range(-scale..scale)
+            })
+            .collect();
+        for k in 1..2000i64 {
+            let near = (k * 523) as f64 * PIO2_HI;
+            let mut x = near;
+            for _ in 0..4 {
+                xs.extend([x, -x]);
+                x = x.next_up();
+            }
+        }
+        let mut tested = 0;
+        for x in xs.into_iter().filter(|x| x.abs() >= 2f64.powi(-12)) {
+            let (n, r1) = first_reduction(x);
+            let exact =
+                in_units_of_2_pow_minus_64(x) - n as i128 * in_units_of_2_pow_minus_64(PIO2_HI);
+            assert_eq!(in_units_of_2_pow_minus_64(r1), exact, "x = {x:e}");
+            tested += 1;
+        }
+        assert!(tested > 200_000);
     }
 
     #[test]
