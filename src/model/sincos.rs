@@ -10,9 +10,9 @@
 //! `|x| ≥ 1` both `x` and `n·P_hi` are multiples of 2⁻⁵², and so is `r₁`, with
 //! `|r₁| < 1`; below, `n ∈ {0, ±1}` and Sterbenz's lemma applies), then
 //! `r = r₁ − n·P_lo` is rounded once; what is left out, `n·(π/2 − P_hi − P_lo)`, is
-//! below `2⁻⁸⁹` for `|n| < 2²⁰` (`π/2 − P_hi − P_lo = −1.497·10⁻³³`). (Two dependent steps, where Cody–Waite's
-//! three-part split without fused multiply-adds takes three: the right-hand side
-//! waits for this result.) Then
+//! below `2⁻⁸⁹` for `|n| < 2²⁰` (`π/2 − P_hi − P_lo = −1.497·10⁻³³`). Two dependent
+//! steps, where Cody–Waite's three-part split without fused multiply-adds takes
+//! three: the right-hand side waits for this result. Then
 //!
 //! ```text
 //! sin r = r + r³ (S1 + r² (S2 + … + r² S6))          (|error| < 2⁻⁵⁸ on [−π/4, π/4])
