@@ -3,8 +3,8 @@
 //! cyclic load, for each of the three integrators (the simulation runs all of them
 //! in the AVX copy where the processor has AVX and FMA). The fused multiply-adds of
 //! Dormand–Prince and of the mesh excitation are FMA instructions in one copy and
-//! the library's `fma` in the other: both round once, so the bits agree (the second test checks both against
-//! exact rounding in integer arithmetic).
+//! the library's `fma` in the other: both round once, so the bits agree (the second
+//! test checks both against exact rounding in integer arithmetic).
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{LoadSource, Params};

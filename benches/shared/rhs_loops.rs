@@ -18,7 +18,9 @@ fn default_model() -> GearModel {
     GearModel::new(Params::default(), LoadInputs::default()).expect("default parameters")
 }
 
-/// Whether the loops run in their AVX and FMA copy.
+/// Whether the loops run in their AVX and FMA copy: the test of
+/// `solver::avx::available`, written here because the baseline version these loops
+/// are also built against has no `solver::avx`.
 fn fma_copy() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
