@@ -299,11 +299,14 @@ impl<const N: usize> DormandPrince<N> {
     }
 }
 
-/// The square of the scaled RMS norm of `err` for a step from `y` to `y_new`. (The
-/// quotients first, in a loop of their own that the compiler turns into packed
-/// divisions, then their squares summed in four interleaved partial sums: the
-/// next step waits for this result. The scales and the sums by fused
-/// multiply-adds, as the stage sums.)
+/// The square of the scaled RMS norm of `err` for a step from a finite `y` to
+/// `y_new`. (The quotients first, in a loop of their own that the compiler turns
+/// into packed divisions, then their squares summed in four interleaved partial
+/// sums, and the mean taken as a product by the constant `1/N`, not as a division,
+/// whose latency the next step waited for: `docs/DECISIONS.md`, "The error norm's
+/// tail". The larger magnitude by a comparison, which for a finite `|y_i|`
+/// is `f64::max` (a NaN `y_new_i` gives `|y_i|`) in one instruction instead of
+/// three. The scales and the sums by fused multiply-adds, as the stage sums.)
 #[inline(always)]
 pub(super) fn error_norm_squared<const N: usize>(
     tol: &Tolerances<N>,
@@ -314,16 +317,16 @@ pub(super) fn error_norm_squared<const N: usize>(
     let (y, y_new, err) = (&y.data.0[0], &y_new.data.0[0], &err.data.0[0]);
     let mut quotient = [0.0; N];
     for i in 0..N {
-        let scale = tol
-            .rtol
-            .mul_add(y[i].abs().max(y_new[i].abs()), tol.atol[i]);
+        let (a, b) = (y[i].abs(), y_new[i].abs());
+        let larger = if b > a { b } else { a };
+        let scale = tol.rtol.mul_add(larger, tol.atol[i]);
         quotient[i] = err[i] / scale;
     }
     let mut sums = [0.0; 4];
     for (i, q) in quotient.iter().enumerate() {
         sums[i % 4] = q.mul_add(*q, sums[i % 4]);
     }
-    ((sums[0] + sums[1]) + (sums[2] + sums[3])) / N.max(1) as f64
+    ((sums[0] + sums[1]) + (sums[2] + sums[3])) * (1.0 / N.max(1) as f64)
 }
 
 /// The controller's factor `s · E^(−α) · E_prev^β` for an accepted step of error
