@@ -681,9 +681,58 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
 #[cfg(test)]
 mod tests {
     use super::{
-        controller_exp2, controller_factor, controller_log2, PowerTable, ALPHA, BETA, ERR_FLOOR,
-        FAC_MAX, SAFETY, SURE_GROWTH,
+        controller_exp2, controller_factor, controller_log2, error_norm_squared, PowerTable,
+        Tolerances, ALPHA, BETA, ERR_FLOOR, FAC_MAX, SAFETY, SURE_GROWTH,
     };
+    use crate::solver::Vector;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The norm as the module documentation states it: `f64::max` of the
+    /// magnitudes, the squares summed in order, divided by `N`.
+    fn error_norm_squared_by_definition<const N: usize>(
+        tol: &Tolerances<N>,
+        y: &Vector<N>,
+        y_new: &Vector<N>,
+        err: &Vector<N>,
+    ) -> f64 {
+        let mut sum = 0.0;
+        for i in 0..N {
+            let scale = tol.atol[i] + tol.rtol * y[i].abs().max(y_new[i].abs());
+            sum += (err[i] / scale).powi(2);
+        }
+        sum / N as f64
+    }
+
+    #[test]
+    fn the_error_norm_is_its_definition() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut worst = 0.0f64;
+        for trial in 0..20_000 {
+            let mut value = |scale: f64| scale * rng.random_range(-1.0..1.0);
+            let tol = Tolerances {
+                rtol: 10f64.powf(value(5.0) - 6.0),
+                atol: std::array::from_fn(|_| 10f64.powf(value(4.0) - 6.0)),
+            };
+            let y = Vector::<11>::from_fn(|_, _| value(1e3));
+            let mut y_new = Vector::<11>::from_fn(|_, _| value(1e3));
+            let err = Vector::<11>::from_fn(|_, _| value(1e-4));
+            // A NaN y_new_i: its scale is taken from |y_i| alone (then the step is
+            // rejected by the finite check of y_new).
+            if trial % 10 == 0 {
+                y_new[trial % 11] = f64::NAN;
+            }
+            let fast = error_norm_squared(&tol, &y, &y_new, &err);
+            let exact = error_norm_squared_by_definition(&tol, &y, &y_new, &err);
+            assert!(
+                fast.is_finite() && exact.is_finite(),
+                "{fast} against {exact}"
+            );
+            worst = worst.max((fast / exact - 1.0).abs());
+        }
+        // Rounding only: the order of the sums, fused multiply-adds, 1/N as a factor.
+        assert!(worst < 1e-14, "worst relative difference {worst:e}");
+    }
 
     #[test]
     fn power_tables_agree_with_the_library_power_within_their_bins() {
