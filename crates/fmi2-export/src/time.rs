@@ -6,9 +6,13 @@ pub const TIME_RTOL: f64 = 1e-9;
 /// Absolute tolerance when comparing communication points, in seconds.
 pub const TIME_ATOL: f64 = 1e-12;
 
-/// Whether two instants are the same communication point.
+/// Whether two instants are the same communication point. (Equal finite doubles, a
+/// host's usual case, are answered without the tolerance's arithmetic, which accepts
+/// them too: their difference is zero. Infinite or NaN instants give a NaN
+/// difference, and the tolerance refuses them.)
 pub fn same_time(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_ATOL + TIME_RTOL * a.abs().max(b.abs())
+    let difference = a - b;
+    difference == 0.0 || difference.abs() <= TIME_ATOL + TIME_RTOL * a.abs().max(b.abs())
 }
 
 /// A time as the unevaluated sum `hi + lo` of two doubles: steps added to it are
@@ -42,5 +46,61 @@ impl Clock {
             hi,
             lo: lo - (hi - s),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{same_time, TIME_ATOL, TIME_RTOL};
+
+    /// The tolerance alone, as `same_time` was before its quick answer for equal
+    /// instants.
+    fn within_tolerance(a: f64, b: f64) -> bool {
+        (a - b).abs() <= TIME_ATOL + TIME_RTOL * a.abs().max(b.abs())
+    }
+
+    #[test]
+    fn equal_instants_are_answered_quickly_as_the_tolerance_answers() {
+        let special = [
+            0.0,
+            -0.0,
+            1e-300,
+            0.01,
+            0.009999999999999998,
+            1.0,
+            1.0 + 1e-9,
+            1.0 + 2e-9,
+            1e12,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let mut cases = Vec::new();
+        for &a in &special {
+            for &b in &special {
+                cases.push((a, b));
+                cases.push((-a, b));
+            }
+        }
+        // Random instants in [0, 1e12), their neighbours and instants within a few
+        // tolerances of them.
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..10_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let a = (x >> 11) as f64 * 2f64.powi(-53) * 10f64.powi((x % 13) as i32);
+            let b = a + (x % 2001) as f64 * 1e-12 - 1e-9;
+            cases.extend([(a, a), (a, b), (b, a), (a, f64::from_bits(a.to_bits() + 1))]);
+        }
+        for (a, b) in cases {
+            assert_eq!(
+                same_time(a, b),
+                within_tolerance(a, b),
+                "a = {a:e}, b = {b:e}"
+            );
+        }
+        assert!(same_time(0.0, -0.0) && !same_time(f64::INFINITY, f64::INFINITY));
     }
 }
