@@ -6,7 +6,8 @@
 //! step early (fmi2Discard at the time reached). The outputs are the core's
 //! [`Outputs`] and the calculated parameters its `Derived` quantities; they are
 //! known finite after a step when the simulation found the outputs it kept finite
-//! and the calculated parameters are finite.
+//! and the calculated parameters are finite (judged once, when the simulation is
+//! built: they are fixed for its life).
 
 use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::{Fmi2Model, SavedTimes, StepResult};
@@ -19,7 +20,22 @@ use crate::solver::SolverError;
 
 /// The FMU's model: one running simulation.
 #[derive(Clone, Debug)]
-pub struct PlanetaryGear(Simulation);
+pub struct PlanetaryGear {
+    simulation: Simulation,
+    /// Whether every calculated parameter is finite: they are fixed for the
+    /// simulation's life, so this is judged once, not after every step.
+    calculated_finite: bool,
+}
+
+impl PlanetaryGear {
+    fn new(simulation: Simulation) -> PlanetaryGear {
+        let calculated_finite = calculated_finite(simulation.model().derived());
+        PlanetaryGear {
+            simulation,
+            calculated_finite,
+        }
+    }
+}
 
 impl Fmi2Model for PlanetaryGear {
     const GUID: &'static str = GUID;
@@ -33,39 +49,39 @@ impl Fmi2Model for PlanetaryGear {
 
     fn build(v: &Variables, time: f64) -> Result<Self, String> {
         Simulation::new(v.params.clone(), v.settings, v.inputs, time)
-            .map(PlanetaryGear)
+            .map(PlanetaryGear::new)
             .map_err(|e| e.to_string())
     }
 
     fn set_inputs(&mut self, values: &Variables) {
-        self.0.set_inputs(values.inputs);
+        self.simulation.set_inputs(values.inputs);
     }
 
     fn time(&self) -> f64 {
-        self.0.time()
+        self.simulation.time()
     }
 
     fn results(&self) -> Outputs {
-        self.0.outputs()
+        self.simulation.outputs()
     }
 
     fn result(&self, outputs: &Outputs, vr: u32) -> Option<f64> {
-        output(outputs, vr).or_else(|| calculated(self.0.model().derived(), vr))
+        output(outputs, vr).or_else(|| calculated(self.simulation.model().derived(), vr))
     }
 
     /// Every field of the outputs (the FMU's outputs and the mesh rates they are
     /// computed from) and every calculated parameter: a `false` is confirmed
     /// variable by variable by the layer.
     fn results_finite(&self, outputs: &Outputs) -> bool {
-        outputs.all_finite() && calculated_finite(self.0.model().derived())
+        outputs.all_finite() && self.calculated_finite
     }
 
     fn results_known_finite(&self) -> bool {
-        self.0.outputs_known_finite() && calculated_finite(self.0.model().derived())
+        self.calculated_finite && self.simulation.outputs_known_finite()
     }
 
     fn do_step(&mut self, _from: f64, to: f64) -> StepResult {
-        match self.0.advance_to(to) {
+        match self.simulation.advance_to(to) {
             Ok(()) => StepResult::Done,
             Err(e @ SolverError::BudgetExhausted { t, .. }) => StepResult::Discard {
                 reached: t,
@@ -76,7 +92,7 @@ impl Fmi2Model for PlanetaryGear {
     }
 
     fn step_statistics(&self, before: &SimulationSnapshot) -> Option<String> {
-        let (stats, before) = (self.0.stats(), before.integrator.stats);
+        let (stats, before) = (self.simulation.stats(), before.integrator.stats);
         Some(format!(
             "{} steps, {} rejected, {} right-hand-side calls (total {} / {} / {})",
             stats.steps.saturating_sub(before.steps),
@@ -89,16 +105,16 @@ impl Fmi2Model for PlanetaryGear {
     }
 
     fn snapshot(&self) -> SimulationSnapshot {
-        self.0.snapshot()
+        self.simulation.snapshot()
     }
 
     fn rollback(&mut self, snapshot: &SimulationSnapshot) {
-        self.0.restore(snapshot);
+        self.simulation.restore(snapshot);
     }
 
     fn from_snapshot(v: &Variables, snapshot: &SimulationSnapshot) -> Result<Self, String> {
         Simulation::from_snapshot(v.params.clone(), v.settings, snapshot)
-            .map(PlanetaryGear)
+            .map(PlanetaryGear::new)
             .map_err(|e| e.to_string())
     }
 
