@@ -60,9 +60,15 @@ pub struct Instance<M: Fmi2Model> {
 /// changes: every mutable access ([`Running::model_mut`]: inputs set, a step, a
 /// rollback) drops them, so a value read is always the model's result in its
 /// current state, bit for bit the value a fresh evaluation gives.
+///
+/// It also keeps the model's state at the start of the step in progress (or of
+/// the last one), to which a failed step is rolled back. It is kept here rather
+/// than on the stack across the model's step: fmi2DoStep then costs measurably
+/// less (`docs/DECISIONS.md`, "What the FMI overhead at 1 ms steps is").
 pub(crate) struct Running<M: Fmi2Model> {
     model: M,
     results: Option<M::Results>,
+    rollback_point: M::Snapshot,
 }
 
 impl<M: Fmi2Model> Running<M> {
@@ -73,6 +79,7 @@ impl<M: Fmi2Model> Running<M> {
         match first_non_finite_result(&model, &results) {
             Some(bad) => Err(bad),
             None => Ok(Running {
+                rollback_point: model.snapshot(),
                 model,
                 results: Some(results),
             }),
@@ -87,6 +94,22 @@ impl<M: Fmi2Model> Running<M> {
     pub(crate) fn model_mut(&mut self) -> &mut M {
         self.results = None;
         &mut self.model
+    }
+
+    /// Keeps the model's state as the point a failed step is rolled back to.
+    pub(crate) fn keep_rollback_point(&mut self) {
+        self.rollback_point = self.model.snapshot();
+    }
+
+    /// The state kept by [`Running::keep_rollback_point`].
+    pub(crate) fn rollback_point(&self) -> &M::Snapshot {
+        &self.rollback_point
+    }
+
+    /// Puts the model back to the state kept by [`Running::keep_rollback_point`].
+    pub(crate) fn roll_back(&mut self) {
+        self.results = None;
+        self.model.rollback(&self.rollback_point);
     }
 
     /// Evaluates the results of the model in its current state and keeps them if they

@@ -89,15 +89,15 @@ impl<M: Fmi2Model> Instance<M> {
         let Some(running) = self.model.as_mut() else {
             return Err(Refusal::error("no simulation (initialization did not end)"));
         };
+        running.keep_rollback_point();
         let model = running.model_mut();
-        let before = model.snapshot();
         model.set_inputs(&self.values);
         let result = model.do_step(now, target);
         let reached = match &result {
             StepResult::Done => target,
             StepResult::Discard { reached, .. } => *reached,
             StepResult::Error(e) => {
-                model.rollback(&before);
+                running.roll_back();
                 return Err(Refusal::failure(format!(
                     "the integration from t = {} to {} failed: {e}; the instance keeps the \
                      state at t = {}",
@@ -109,7 +109,7 @@ impl<M: Fmi2Model> Instance<M> {
         };
         // The results evaluated here are kept for fmi2GetReal.
         if let Err(bad) = running.check() {
-            running.model_mut().rollback(&before);
+            running.roll_back();
             return Err(Refusal::failure(format!(
                 "the step from t = {} to {} gives a non-finite result ({}); the instance \
                  keeps the state at t = {}",
@@ -119,10 +119,10 @@ impl<M: Fmi2Model> Instance<M> {
                 Compact(now)
             )));
         }
-        let model = running.model();
         if self.logger.is_enabled(Category::Events) {
-            let statistics = model
-                .step_statistics(&before)
+            let statistics = running
+                .model()
+                .step_statistics(running.rollback_point())
                 .map_or(String::new(), |s| format!(": {s}"));
             let message = format!(
                 "fmi2DoStep: t = {} -> {}{statistics}",
