@@ -1,7 +1,7 @@
 //! Per-step FMI overhead: `cargo bench --bench fmi_overhead`.
 //!
-//! Runs the same 20,000 communication steps of 1 ms (20 s of the default
-//! experiment: Weibull wind, seed 1, start values) in this process:
+//! Runs the same 2,000 communication steps of 1 ms (2 s of the default
+//! experiment: Weibull wind, seed 1, start values) in this process, 151 times:
 //! - natively: `Simulation::advance_to(t_k)`;
 //! - through FMI: `fmi2DoStep(t_{k-1}, t_k − t_{k-1})` of the packaged FMU binary
 //!   (`binaries/linux64/PlanetaryGear.so`, taken out of the `.fmu` that this
@@ -13,11 +13,17 @@
 //!   each step, as an observer that records all variables reads them (OSP
 //!   libcosim's).
 //!
-//! Prints medians of several runs: time per 1 ms step natively and through FMI, the
-//! overhead in % (target ≤ 2 %, issue 11), and the time of one `fmi2GetReal` of all
-//! outputs and of one `fmi2SetReal` of all inputs; and the overhead of the same 20 s
-//! in 2,000 steps of 10 ms, the default experiment's step size (the layer's cost is
-//! per call, so it weighs a tenth as much there).
+//! Prints the overhead in % (target ≤ 2 %, issue 11) as the median over the rounds
+//! of each round's ratio of the run through FMI to the native run beside it (the
+//! two in alternating order): the machine's slow and fast stretches, seconds apart,
+//! then touch both runs of a pair alike. (The ratio of the medians of all native
+//! and all FMI runs, printed beside it, moved by ±3 % from one invocation to the
+//! next; the paired median by a few tenths, `docs/DECISIONS.md`, "What the FMI
+//! overhead at 1 ms steps is".) Also medians of the time per 1 ms step natively and
+//! through FMI, and of the time of one `fmi2GetReal` of all outputs and of one
+//! `fmi2SetReal` of all inputs; and the overhead of the same 2 s in 200 steps of
+//! 10 ms, the default experiment's step size (the layer's cost is per call, so it
+//! weighs a tenth as much there).
 //! As a check, the outputs after the last step must be bit-identical.
 //!
 //! The host is `support/fmu_host.rs` (its assumptions are stated there).
@@ -34,10 +40,10 @@ use planetary_gear::simulation::Simulation;
 const STEP: f64 = 1e-3;
 /// The default experiment's communication step size (`modelDescription.xml`).
 const DEFAULT_STEP: f64 = 1e-2;
-// 50 ms per run, 11 runs of each, interleaved: with runs of 2,000 steps (5 ms) the median
-// moved by ±2.5 % from one invocation to the next, more than the overhead itself.
-const STEPS: usize = 20_000;
-const RUNS: usize = 11;
+// About 3.5 ms per run, 151 rounds: many short pairs, each within one stretch of the
+// machine.
+const STEPS: usize = 2_000;
+const RUNS: usize = 151;
 
 fn point(k: usize, step: f64) -> f64 {
     k as f64 * step
@@ -57,7 +63,7 @@ enum Host {
     StepObserve,
 }
 
-/// The number of steps of `step` in the 20 s that every run covers.
+/// The number of steps of `step` in the 2 s that every run covers.
 fn steps_of(step: f64) -> usize {
     (STEPS as f64 * STEP / step).round() as usize
 }
@@ -155,12 +161,21 @@ fn main() {
     let (mut native_default, mut fmi_default) = (Vec::new(), Vec::new());
     let mut last = None;
     let identical = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
-    for _ in 0..RUNS {
-        // Interleaved, so that drifts of the machine affect all alike.
-        let (s, a) = native_run(STEP);
-        native.push(s);
-        let (s, b) = fmi_run(Host::Step, STEP);
-        fmi.push(s);
+    // Each round's ratio of the FMI run to the native run beside it, at 1 ms and 10 ms.
+    let (mut paired, mut paired_default) = (Vec::new(), Vec::new());
+    for round in 0..RUNS {
+        // Interleaved, so that drifts of the machine affect all alike; the native run
+        // and the FMI run beside it in alternating order.
+        let ((native_s, a), (fmi_s, b)) = if round % 2 == 0 {
+            let native = native_run(STEP);
+            (native, fmi_run(Host::Step, STEP))
+        } else {
+            let fmi = fmi_run(Host::Step, STEP);
+            (native_run(STEP), fmi)
+        };
+        paired.push(fmi_s / native_s);
+        native.push(native_s);
+        fmi.push(fmi_s);
         let (s, c) = fmi_run(Host::StepGet, STEP);
         fmi_get.push(s);
         let (s, d) = fmi_run(Host::SetStepGet, STEP);
@@ -170,10 +185,16 @@ fn main() {
             identical(&a, &b) && identical(&a, &c) && identical(&a, &d),
             "FMU and core differ"
         );
-        let (s, e) = native_run(DEFAULT_STEP);
-        native_default.push(s);
-        let (s, f) = fmi_run(Host::Step, DEFAULT_STEP);
-        fmi_default.push(s);
+        let ((native_s, e), (fmi_s, f)) = if round % 2 == 0 {
+            let native = native_run(DEFAULT_STEP);
+            (native, fmi_run(Host::Step, DEFAULT_STEP))
+        } else {
+            let fmi = fmi_run(Host::Step, DEFAULT_STEP);
+            (native_run(DEFAULT_STEP), fmi)
+        };
+        paired_default.push(fmi_s / native_s);
+        native_default.push(native_s);
+        fmi_default.push(fmi_s);
         assert!(identical(&e, &f), "FMU and core differ at 10 ms steps");
         last = Some(a);
     }
@@ -183,17 +204,19 @@ fn main() {
     let fmi_get_us = per_step(&fmi_get);
     let fmi_set_get_us = per_step(&fmi_set_get);
     let fmi_observe_us = per_step(&fmi_observe);
-    let overhead = 100.0 * (fmi_us - native_us) / native_us;
+    let overhead = 100.0 * (median(paired) - 1.0);
     println!(
         "{STEPS} communication steps of {} ms (default experiment, adaptive solver), \
-         medians of {RUNS} runs, one process:",
+         {RUNS} rounds, one process:",
         STEP * 1e3
     );
-    println!("  native Simulation::advance_to   {native_us:>9.3} µs per step");
-    println!("  fmi2DoStep (packaged .so)       {fmi_us:>9.3} µs per step");
+    println!("  native Simulation::advance_to   {native_us:>9.3} µs per step (median)");
+    println!("  fmi2DoStep (packaged .so)       {fmi_us:>9.3} µs per step (median)");
     println!(
-        "  FMI overhead                    {overhead:>9.2} % (target ≤ 2 %), {:.3} µs per step",
-        fmi_us - native_us
+        "  FMI overhead                    {overhead:>9.2} % (target ≤ 2 %; median of the \
+         rounds' paired ratios), {:.3} µs per step; the ratio of the medians {:.2} %",
+        overhead / 100.0 * native_us,
+        100.0 * (fmi_us - native_us) / native_us
     );
     println!(
         "  fmi2DoStep + fmi2GetReal of {} outputs  {fmi_get_us:>9.3} µs per step ({:.3} µs per \
@@ -225,11 +248,13 @@ fn main() {
         steps_of(DEFAULT_STEP),
         DEFAULT_STEP * 1e3
     );
+    let overhead_default = 100.0 * (median(paired_default) - 1.0);
     println!(
-        "  native {native_default_us:.3} µs, fmi2DoStep {fmi_default_us:.3} µs per step: FMI \
-         overhead {:.2} %, {:.3} µs per step",
-        100.0 * (fmi_default_us - native_default_us) / native_default_us,
-        fmi_default_us - native_default_us
+        "  native {native_default_us:.3} µs, fmi2DoStep {fmi_default_us:.3} µs per step \
+         (medians): FMI overhead {overhead_default:.2} % (median of the paired ratios), \
+         {:.3} µs per step; the ratio of the medians {:.2} %",
+        overhead_default / 100.0 * native_default_us,
+        100.0 * (fmi_default_us - native_default_us) / native_default_us
     );
     println!(
         "  outputs after the last step bit-identical natively and through FMI ({} values, \
