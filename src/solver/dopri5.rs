@@ -599,9 +599,11 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             }
 
             // Below SURE_GROWTH the factor is at least 1, so a step at h_max (the
-            // usual case, the step pinned at the cap) or a shortened step needs no
-            // power: the next step then waits for a predicted branch, not for the
-            // error norm and the controller.
+            // step pinned at the cap, as at loose tolerances; at the default
+            // tolerance the accuracy sets most steps, `docs/DECISIONS.md`, "What
+            // limits Dormand–Prince's step at the defaults") or a shortened step
+            // needs no power: the next step then waits for a predicted branch, not
+            // for the error norm and the controller.
             let grows = err_squared <= SURE_GROWTH;
             let h_next = if shortened {
                 // Keep the proposal unless even the shortened step was too large.
