@@ -161,18 +161,22 @@ fn main() {
     let (mut native_default, mut fmi_default) = (Vec::new(), Vec::new());
     let mut last = None;
     let identical = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits());
+    // The native run and the FMI run (fmi2DoStep alone) of a round, side by side in
+    // alternating order.
+    let side_by_side = |round: usize, step: f64| {
+        if round % 2 == 0 {
+            let native = native_run(step);
+            (native, fmi_run(Host::Step, step))
+        } else {
+            let fmi = fmi_run(Host::Step, step);
+            (native_run(step), fmi)
+        }
+    };
     // Each round's ratio of the FMI run to the native run beside it, at 1 ms and 10 ms.
     let (mut paired, mut paired_default) = (Vec::new(), Vec::new());
     for round in 0..RUNS {
-        // Interleaved, so that drifts of the machine affect all alike; the native run
-        // and the FMI run beside it in alternating order.
-        let ((native_s, a), (fmi_s, b)) = if round % 2 == 0 {
-            let native = native_run(STEP);
-            (native, fmi_run(Host::Step, STEP))
-        } else {
-            let fmi = fmi_run(Host::Step, STEP);
-            (native_run(STEP), fmi)
-        };
+        // Interleaved, so that drifts of the machine affect all alike.
+        let ((native_s, a), (fmi_s, b)) = side_by_side(round, STEP);
         paired.push(fmi_s / native_s);
         native.push(native_s);
         fmi.push(fmi_s);
@@ -185,13 +189,7 @@ fn main() {
             identical(&a, &b) && identical(&a, &c) && identical(&a, &d),
             "FMU and core differ"
         );
-        let ((native_s, e), (fmi_s, f)) = if round % 2 == 0 {
-            let native = native_run(DEFAULT_STEP);
-            (native, fmi_run(Host::Step, DEFAULT_STEP))
-        } else {
-            let fmi = fmi_run(Host::Step, DEFAULT_STEP);
-            (native_run(DEFAULT_STEP), fmi)
-        };
+        let ((native_s, e), (fmi_s, f)) = side_by_side(round, DEFAULT_STEP);
         paired_default.push(fmi_s / native_s);
         native_default.push(native_s);
         fmi_default.push(fmi_s);
