@@ -387,10 +387,14 @@ impl Simulation {
         }
     }
 
-    /// Sets the inputs held from now to the next communication point.
+    /// Sets the inputs held from now to the next communication point. (The same
+    /// inputs again, bit for bit, change nothing: the outputs kept at this point
+    /// stay.)
     pub fn set_inputs(&mut self, inputs: LoadInputs) {
-        self.model.set_inputs(inputs);
-        self.kept = None;
+        if !inputs.same_bits(self.model.inputs()) {
+            self.model.set_inputs(inputs);
+            self.kept = None;
+        }
     }
 
     /// Integrates exactly to `t_end` (at most `max_steps_per_call` trial steps).
@@ -398,6 +402,14 @@ impl Simulation {
     /// The main shaft's angle moves on to the time reached (also when the call fails).
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SolverError> {
         let shaft_epoch = self.relative_time();
+        // The outputs kept by the last call's landing evaluation are those of this
+        // very point with the same inputs (nothing has changed since, and not source
+        // 8): Dormand–Prince may start from that evaluation's derivative.
+        if self.kept_here().is_some() {
+            if let Stepper::Adaptive(s) = &mut self.stepper {
+                s.continue_unchanged();
+            }
+        }
         let kept = Cell::from_mut(&mut self.kept);
         kept.set(None);
         let system = FromOrigin {

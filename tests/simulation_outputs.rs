@@ -1,7 +1,8 @@
 //! The outputs a simulation hands on after a step (evaluated with the adaptive
 //! solver's last stage) are those of a fresh evaluation at the time, state and
 //! inputs it is at, bit for bit — also after inputs are set, a snapshot is restored
-//! or the fixed-step solver runs.
+//! or the fixed-step solver runs. Where nothing has changed since, the adaptive
+//! solver starts the next call from that last stage, with the same bits.
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::dynamics::index::OMEGA_DEV;
@@ -58,6 +59,41 @@ fn outputs_follow_inputs_set_after_a_step() {
     );
     assert_eq!(after.omega_c, changed.omega_in + sim.state()[OMEGA_DEV]);
     assert!(same(&after, &fresh(&sim)));
+}
+
+#[test]
+fn unchanged_inputs_let_the_next_call_start_from_the_last_stage() {
+    // The default source (Weibull wind) does not read the carrier torque input:
+    // setting another one changes the inputs but not the dynamics, so it only
+    // keeps each call from starting from the last call's last stage.
+    let inputs = LoadInputs::default();
+    let other = LoadInputs {
+        t_in: 0.5 * inputs.t_in,
+        ..inputs
+    };
+    let new =
+        || Simulation::new(Params::default(), SolverSettings::default(), inputs, 0.0).unwrap();
+    let (mut unchanged, mut alternating) = (new(), new());
+    let calls = 300;
+    for k in 1..=calls {
+        unchanged.set_inputs(inputs);
+        alternating.set_inputs(if k % 2 == 0 { inputs } else { other });
+        let t = 1e-3 * k as f64;
+        unchanged.advance_to(t).unwrap();
+        alternating.advance_to(t).unwrap();
+        let bits = |sim: &Simulation| sim.state().map(f64::to_bits);
+        assert_eq!(bits(&unchanged), bits(&alternating), "call {k}");
+        let (outputs, alternating_outputs) = (unchanged.outputs(), alternating.outputs());
+        assert_eq!(
+            outputs.f_sp.map(f64::to_bits),
+            alternating_outputs.f_sp.map(f64::to_bits)
+        );
+        assert!(same(&outputs, &fresh(&unchanged)), "call {k}");
+    }
+    let (a, b) = (unchanged.stats(), alternating.stats());
+    assert_eq!((a.steps, a.rejected), (b.steps, b.rejected));
+    // Every call but the first: one evaluation fewer.
+    assert_eq!(b.rhs_calls - a.rhs_calls, calls - 1);
 }
 
 #[test]
@@ -135,8 +171,18 @@ fn outputs_are_known_finite_while_the_kept_ones_hold() {
         sim.restore(&snapshot);
         assert!(!sim.outputs_known_finite(), "{kind:?}: restored");
         sim.advance_to(0.61).unwrap();
+        let known = sim.outputs_known_finite();
         sim.set_inputs(inputs);
-        assert!(!sim.outputs_known_finite(), "{kind:?}: inputs set");
+        assert_eq!(
+            sim.outputs_known_finite(),
+            known,
+            "{kind:?}: the same inputs set again change nothing"
+        );
+        sim.set_inputs(LoadInputs {
+            t_in: 0.5 * inputs.t_in,
+            ..inputs
+        });
+        assert!(!sim.outputs_known_finite(), "{kind:?}: other inputs set");
     }
 }
 

@@ -249,6 +249,42 @@ fn dopri5_counts_six_evaluations_per_trial_plus_one_per_call() {
     assert_eq!(s.rhs_calls, 6 * (s.steps + s.rejected) + integrating_calls);
 }
 
+#[test]
+fn dopri5_continuing_unchanged_takes_the_last_stage_as_the_first() {
+    // Calls that integrate (the repeated 0.3 does not), told before each that the
+    // system is unchanged, against the same calls told nothing.
+    let targets = [0.3, 0.3, 0.9, 1.7, 4.0, 4.5];
+    let (told, plain) = (Recorder::new(Duffing), Recorder::new(Duffing));
+    let (mut a, mut b) = (dopri5(1e-7), dopri5(1e-7));
+    for t_end in targets {
+        a.continue_unchanged();
+        a.advance_to(&told, t_end).unwrap();
+        b.advance_to(&plain, t_end).unwrap();
+        assert_eq!(a.time().to_bits(), b.time().to_bits());
+        assert_eq!(bits(a.state()), bits(b.state()), "t = {t_end}");
+    }
+    let (sa, sb) = (a.stats(), b.stats());
+    assert_eq!((sa.steps, sa.rejected), (sb.steps, sb.rejected));
+    // The calls to 0.9, 1.7, 4.0 and 4.5 start where the last step landed (the
+    // repeated 0.3 leaves it as it was): four evaluations fewer.
+    assert_eq!(sb.rhs_calls - sa.rhs_calls, 4);
+    assert_eq!(sa.rhs_calls, told.calls.get());
+
+    // Not after a restore (the stages are not part of a snapshot): the call
+    // evaluates its first stage.
+    let snapshot = a.snapshot();
+    a.restore(&snapshot);
+    let before = told.calls.get();
+    a.continue_unchanged();
+    a.advance_to(&told, 5.0).unwrap();
+    b.advance_to(&plain, 5.0).unwrap();
+    assert_eq!(
+        told.calls.get() - before,
+        6 * (a.stats().steps + a.stats().rejected - sa.steps - sa.rejected) + 1
+    );
+    assert_eq!(bits(a.state()), bits(b.state()));
+}
+
 /// Advances `i` through `targets`.
 fn run<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(i: &mut I, system: &S, targets: &[f64]) {
     for t_end in targets {

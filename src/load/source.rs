@@ -42,6 +42,33 @@ pub struct LoadInputs {
     pub t_em: f64,
 }
 
+impl LoadInputs {
+    /// Whether `self` and `other` are the same inputs bit for bit (a NaN is its own
+    /// bits, and 0 and −0 differ; the pattern names every field, so a new one cannot
+    /// be left out).
+    pub fn same_bits(&self, other: &LoadInputs) -> bool {
+        let LoadInputs {
+            t_in,
+            omega_in,
+            v_wind,
+            t_gen,
+            omega_rotor,
+            t_em,
+        } = *self;
+        [t_in, omega_in, v_wind, t_gen, omega_rotor, t_em]
+            .iter()
+            .zip([
+                other.t_in,
+                other.omega_in,
+                other.v_wind,
+                other.t_gen,
+                other.omega_rotor,
+                other.t_em,
+            ])
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+}
+
 impl Default for LoadInputs {
     /// The FMU's start values: rated torque and speed, rated-region wind.
     fn default() -> Self {

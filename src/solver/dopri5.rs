@@ -79,7 +79,11 @@
 //! Each `advance_to` evaluates `k_1 = f(t, y)` afresh: the system may have changed
 //! since the last call (in co-simulation its inputs change at every communication
 //! point), and a derivative carried over from before would then be stale. Within a
-//! call, `k_7` of an accepted step is reused as the next `k_1`. If the proposed step
+//! call, `k_7` of an accepted step is reused as the next `k_1`; across calls only
+//! when the caller says the system is unchanged
+//! ([`DormandPrince::continue_unchanged`]) and the last call's landing step ended
+//! where the next call starts (not after `reset` or `restore`): `k_7` is then
+//! `f(t, y)` bit for bit. If the proposed step
 //! is `0` (a new integrator, unless [`DormandPrince::with_initial_step`] set one) it
 //! is chosen by Hairer's starting-step algorithm (one more evaluation of `f`), with
 //! `‖·‖` the RMS norm scaled by `atol_i + rtol·|y_i|`:
@@ -92,7 +96,7 @@
 //! ```
 //!
 //! Hence the right-hand-side count is `6·(steps + rejected)` plus one per call that
-//! integrates (the fresh `k_1`) plus one per automatic initial step.
+//! integrates and evaluates a fresh `k_1` plus one per automatic initial step.
 //!
 //! # Errors, snapshots, dense output
 //!
@@ -174,6 +178,8 @@ pub struct DormandPrince<const N: usize> {
     k: Box<[Vector<N>; 7]>,
     /// The last accepted step, while its stages are in `k`.
     last: Box<Option<LastStep<N>>>,
+    /// Set by [`DormandPrince::continue_unchanged`] for the next `advance_to`.
+    unchanged: bool,
 }
 
 impl<const N: usize> DormandPrince<N> {
@@ -212,7 +218,16 @@ impl<const N: usize> DormandPrince<N> {
             stats: SolverStats::default(),
             k: Box::new([Vector::zeros(); 7]),
             last: Box::new(None),
+            unchanged: false,
         }
+    }
+
+    /// Tells the next `advance_to` that the system is unchanged since the last one
+    /// (the same function of time and state: the same inputs): if that call ended
+    /// here, its last stage `k_7 = f(t, y)` is the next call's `k_1`, which is then
+    /// not evaluated again (the same bits, one evaluation less).
+    pub fn continue_unchanged(&mut self) {
+        self.unchanged = true;
     }
 
     /// Uses `h0` (capped by `h_max`) as the first trial step, now and after every
@@ -477,6 +492,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.err_prev = ERR_FLOOR;
         self.stats = SolverStats::default();
         *self.last = None;
+        self.unchanged = false;
     }
 
     /// Integrates to `t_end` by the landing rule of the module documentation.
@@ -488,6 +504,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
     /// step budget is spent (it stays at its last accepted point).
     #[inline(always)]
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
+        let unchanged = std::mem::take(&mut self.unchanged);
         if !(t_end >= self.t && t_end.is_finite()) {
             return Err(SolverError::TargetBehind { t: self.t, t_end });
         }
@@ -501,9 +518,20 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             self.t = t_end;
             return Ok(());
         }
+        // The last call's landing step ended here, and the system is unchanged since.
+        let landed_here = unchanged
+            && self
+                .last
+                .as_ref()
+                .as_ref()
+                .is_some_and(|last| last.t1.to_bits() == self.t.to_bits());
         *self.last = None;
-        let f0 = system.derivatives(self.t, &self.y);
-        self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(1);
+        let f0 = if landed_here {
+            self.k[6]
+        } else {
+            self.stats.rhs_calls = self.stats.rhs_calls.saturating_add(1);
+            system.derivatives(self.t, &self.y)
+        };
         if !all_finite(&f0) {
             return Err(SolverError::NonFinite { t: self.t });
         }
@@ -677,6 +705,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
         self.err_prev = s.err_prev.max(ERR_FLOOR);
         self.stats = s.stats;
         *self.last = None;
+        self.unchanged = false;
     }
 }
 
