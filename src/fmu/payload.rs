@@ -48,15 +48,7 @@ pub const MAGIC: [u8; 8] = *b"PGEARFMU";
 pub const FORMAT_VERSION: u32 = 4;
 
 fn write_inputs(w: &mut Writer, u: &LoadInputs) {
-    let LoadInputs {
-        t_in,
-        omega_in,
-        v_wind,
-        t_gen,
-        omega_rotor,
-        t_em,
-    } = *u;
-    for x in [t_in, omega_in, v_wind, t_gen, omega_rotor, t_em] {
+    for x in u.to_array() {
         w.f64(x);
     }
 }
@@ -354,14 +346,7 @@ pub fn validate_snapshot(
             Compact(times.start_time)
         ));
     }
-    let LoadInputs {
-        t_in,
-        omega_in,
-        v_wind,
-        t_gen,
-        omega_rotor,
-        t_em,
-    } = sim.inputs;
+    let [t_in, omega_in, v_wind, t_gen, omega_rotor, t_em] = sim.inputs.to_array();
     for (name, x) in [
         ("T_in in use", t_in),
         ("omega_in in use", omega_in),

@@ -43,10 +43,9 @@ pub struct LoadInputs {
 }
 
 impl LoadInputs {
-    /// Whether `self` and `other` are the same inputs bit for bit (a NaN is its own
-    /// bits, and 0 and −0 differ; the pattern names every field, so a new one cannot
-    /// be left out).
-    pub fn same_bits(&self, other: &LoadInputs) -> bool {
+    /// The inputs in declaration order (the pattern names every field, so a new one
+    /// cannot be left out).
+    pub fn to_array(&self) -> [f64; 6] {
         let LoadInputs {
             t_in,
             omega_in,
@@ -56,15 +55,14 @@ impl LoadInputs {
             t_em,
         } = *self;
         [t_in, omega_in, v_wind, t_gen, omega_rotor, t_em]
+    }
+
+    /// Whether `self` and `other` are the same inputs bit for bit (a NaN is its own
+    /// bits, and 0 and −0 differ).
+    pub fn same_bits(&self, other: &LoadInputs) -> bool {
+        self.to_array()
             .iter()
-            .zip([
-                other.t_in,
-                other.omega_in,
-                other.v_wind,
-                other.t_gen,
-                other.omega_rotor,
-                other.t_em,
-            ])
+            .zip(other.to_array())
             .all(|(a, b)| a.to_bits() == b.to_bits())
     }
 }
