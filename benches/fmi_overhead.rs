@@ -19,11 +19,11 @@
 //! then touch both runs of a pair alike. (The ratio of the medians of all native
 //! and all FMI runs, printed beside it, moved by ±3 % from one invocation to the
 //! next; the paired median by a few tenths on a quiet stretch, by more on a busy
-//! one, `docs/DECISIONS.md`, "What the FMI overhead at 1 ms steps is".) Also medians of the time per 1 ms step natively and
-//! through FMI, and of the time of one `fmi2GetReal` of all outputs and of one
-//! `fmi2SetReal` of all inputs; and the overhead of the same 2 s in 200 steps of
-//! 10 ms, the default experiment's step size (the layer's cost is per call, so it
-//! weighs a tenth as much there).
+//! one, `docs/DECISIONS.md`, "What the FMI overhead at 1 ms steps is".) Also
+//! medians of the time per 1 ms step natively and through FMI, and of the time of
+//! one `fmi2GetReal` of all outputs and of one `fmi2SetReal` of all inputs; and the
+//! overhead of the same 2 s in 200 steps of 10 ms, the default experiment's step
+//! size (the layer's cost is per call, so it weighs a tenth as much there).
 //! As a check, the outputs after the last step must be bit-identical.
 //!
 //! The host is `support/fmu_host.rs` (its assumptions are stated there).
