@@ -391,7 +391,7 @@ impl Simulation {
     /// inputs again, bit for bit, change nothing: the outputs kept at this point
     /// stay.)
     pub fn set_inputs(&mut self, inputs: LoadInputs) {
-        if !inputs.same_bits(self.model.inputs()) {
+        if !same_bits(&inputs.to_array(), &self.model.inputs().to_array()) {
             self.model.set_inputs(inputs);
             self.kept = None;
         }
@@ -556,12 +556,15 @@ impl Simulation {
     }
 }
 
-/// Whether `a` and `b` are the same vector bit for bit (an `or` of the differing
-/// bits of all components, without a branch per component: it runs after every
-/// communication step).
-fn same_bits(a: &State, b: &State) -> bool {
-    a.iter()
-        .zip(b.iter())
+/// Whether `a` and `b` (two states, or two sets of inputs as arrays) are the same
+/// bit for bit (an `or` of the differing bits of all components, without a branch
+/// per component: it runs at every communication step).
+fn same_bits<'a, V: ?Sized>(a: &'a V, b: &'a V) -> bool
+where
+    &'a V: IntoIterator<Item = &'a f64>,
+{
+    a.into_iter()
+        .zip(b)
         .fold(0, |differ, (x, y)| differ | (x.to_bits() ^ y.to_bits()))
         == 0
 }

@@ -56,15 +56,6 @@ impl LoadInputs {
         } = *self;
         [t_in, omega_in, v_wind, t_gen, omega_rotor, t_em]
     }
-
-    /// Whether `self` and `other` are the same inputs bit for bit (a NaN is its own
-    /// bits, and 0 and −0 differ).
-    pub fn same_bits(&self, other: &LoadInputs) -> bool {
-        self.to_array()
-            .iter()
-            .zip(other.to_array())
-            .all(|(a, b)| a.to_bits() == b.to_bits())
-    }
 }
 
 impl Default for LoadInputs {
