@@ -143,37 +143,58 @@ fn run<M: Fmi2Model>(
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
     if instance.logger.is_enabled(Category::Calls) {
-        let message = format!("{}({args})", call.name());
-        instance.logger.log(fmi2OK, Category::Calls, &message);
+        log_call(instance, call, args);
     }
     let outcome = if call.is_allowed_in(instance.state) {
         body(instance)
     } else {
-        Err(Refusal::error(format!(
-            "illegal call sequence in state {}",
-            instance.state
-        )))
+        Err(illegal(instance.state))
     };
     match outcome {
         Ok(status) => status,
-        Err(refusal) => {
-            let category = if refusal.status == fmi2Error {
-                Category::StatusError
-            } else if refusal.status == fmi2Fatal {
-                Category::StatusFatal
-            } else {
-                Category::StatusWarning
-            };
-            let message = format!("{}: {}", call.name(), refusal.message);
-            instance.logger.log(refusal.status, category, &message);
-            if refusal.status == fmi2Fatal {
-                instance.state = State::Fatal;
-            } else if let Some(next) = refusal.enters {
-                instance.state = next;
-            }
-            refusal.status
-        }
+        Err(refusal) => refused(instance, call, refusal),
     }
+}
+
+// The logging and refusal paths below are out of line (`#[cold]`): the path of an
+// accepted call then holds none of their formatting code (`docs/DECISIONS.md`,
+// "What the FMI overhead at 1 ms steps is").
+
+/// Logs the call with its arguments (category logCalls).
+#[cold]
+#[inline(never)]
+fn log_call<M: Fmi2Model>(instance: &Instance<M>, call: Call, args: fmt::Arguments<'_>) {
+    let message = format!("{}({args})", call.name());
+    instance.logger.log(fmi2OK, Category::Calls, &message);
+}
+
+/// The refusal of a call the state table does not allow in `state`.
+#[cold]
+#[inline(never)]
+fn illegal(state: State) -> Refusal {
+    Refusal::error(format!("illegal call sequence in state {state}"))
+}
+
+/// Logs the reason of a refused call, moves the instance to the state the refusal
+/// enters, and returns its status.
+#[cold]
+#[inline(never)]
+fn refused<M: Fmi2Model>(instance: &mut Instance<M>, call: Call, refusal: Refusal) -> fmi2Status {
+    let category = if refusal.status == fmi2Error {
+        Category::StatusError
+    } else if refusal.status == fmi2Fatal {
+        Category::StatusFatal
+    } else {
+        Category::StatusWarning
+    };
+    let message = format!("{}: {}", call.name(), refusal.message);
+    instance.logger.log(refusal.status, category, &message);
+    if refusal.status == fmi2Fatal {
+        instance.state = State::Fatal;
+    } else if let Some(next) = refusal.enters {
+        instance.state = next;
+    }
+    refusal.status
 }
 
 fn panic_message(payload: &(dyn Any + Send)) -> &str {

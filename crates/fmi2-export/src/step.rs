@@ -27,7 +27,7 @@ use crate::abi::{
 use crate::boundary::{Outcome, Refusal};
 use crate::compact::Compact;
 use crate::instance::Instance;
-use crate::logger::Category;
+use crate::logger::{Category, Logger};
 use crate::model::{Fmi2Model, StepResult};
 use crate::time::{same_time, Clock, TIME_ATOL};
 
@@ -45,25 +45,13 @@ impl<M: Fmi2Model> Instance<M> {
             if (end - stop).abs() <= snap {
                 next = Clock::at(stop);
             } else if next.now() > stop {
-                return Err(Refusal::error(format!(
-                    "the step from {} by {} ends at {}, after the stop time {}",
-                    Compact(now),
-                    Compact(h),
-                    Compact(next.now()),
-                    Compact(stop)
-                )));
+                return Err(past_stop(now, h, next.now(), stop));
             }
         }
         // Checked after the stop time is applied: a step that ends at the stop time
         // must still end after its start.
         if next.now() <= now {
-            return Err(Refusal::error(format!(
-                "communicationStepSize = {} does not advance the time t = {} s in double \
-                 precision (the step would end at {})",
-                Compact(h),
-                Compact(now),
-                Compact(next.now())
-            )));
+            return Err(no_advance(now, h, next.now()));
         }
         Ok(next)
     }
@@ -71,18 +59,11 @@ impl<M: Fmi2Model> Instance<M> {
     /// fmi2DoStep from `t_c` over `h`.
     pub fn do_step(&mut self, t_c: f64, h: f64) -> Outcome {
         if !(h.is_finite() && h > 0.0) {
-            return Err(Refusal::error(format!(
-                "communicationStepSize = {} must be finite and > 0",
-                Compact(h)
-            )));
+            return Err(bad_step_size(h));
         }
         let now = self.clock.now();
         if !same_time(t_c, now) {
-            return Err(Refusal::error(format!(
-                "currentCommunicationPoint = {} differs from the instance's time {}",
-                Compact(t_c),
-                Compact(now)
-            )));
+            return Err(other_time(t_c, now));
         }
         let next = self.step_end(now, h)?;
         let target = next.now();
@@ -98,38 +79,17 @@ impl<M: Fmi2Model> Instance<M> {
             StepResult::Discard { reached, .. } => *reached,
             StepResult::Error(e) => {
                 running.roll_back();
-                return Err(Refusal::failure(format!(
-                    "the integration from t = {} to {} failed: {e}; the instance keeps the \
-                     state at t = {}",
-                    Compact(now),
-                    Compact(target),
-                    Compact(now)
-                )));
+                return Err(integration_failed(now, target, e));
             }
         };
         // The results evaluated here are kept for fmi2GetReal.
         if let Err(bad) = running.check() {
             running.roll_back();
-            return Err(Refusal::failure(format!(
-                "the step from t = {} to {} gives a non-finite result ({}); the instance \
-                 keeps the state at t = {}",
-                Compact(now),
-                Compact(target),
-                bad.why(),
-                Compact(now)
-            )));
+            return Err(non_finite_result(now, target, bad.why()));
         }
         if self.logger.is_enabled(Category::Events) {
-            let statistics = running
-                .model()
-                .step_statistics(running.rollback_point())
-                .map_or(String::new(), |s| format!(": {s}"));
-            let message = format!(
-                "fmi2DoStep: t = {} -> {}{statistics}",
-                Compact(now),
-                Compact(reached)
-            );
-            self.logger.log(fmi2OK, Category::Events, &message);
+            let statistics = running.model().step_statistics(running.rollback_point());
+            log_step(&self.logger, now, reached, statistics);
         }
         if let StepResult::Discard { reason, .. } = result {
             if reached > now {
@@ -139,13 +99,7 @@ impl<M: Fmi2Model> Instance<M> {
             // integrator may sit on a grid point just before the instance's time).
             // (`now` when they are equal: `max` may pick +0 over the instance's −0.)
             self.last_successful_time = if reached > now { reached } else { now };
-            return Err(Refusal::step_discarded(format!(
-                "the step from t = {} to {} ended early: {reason}; the instance stays at \
-                 fmi2LastSuccessfulTime = {} s",
-                Compact(now),
-                Compact(target),
-                Compact(self.last_successful_time)
-            )));
+            return Err(ended_early(now, target, self.last_successful_time, &reason));
         }
         self.clock = next;
         self.last_successful_time = target;
@@ -203,4 +157,110 @@ impl<M: Fmi2Model> Instance<M> {
     pub fn get_string_status(&self, kind: fmi2StatusKind) -> Outcome {
         Err(self.no_status(kind))
     }
+}
+
+// The messages of refused and failed steps and of the step log are built out of line
+// (`#[cold]`): the path of an accepted step then holds none of their formatting code
+// (`docs/DECISIONS.md`, "What the FMI overhead at 1 ms steps is").
+
+/// A communication step size that is not finite and positive.
+#[cold]
+#[inline(never)]
+fn bad_step_size(h: f64) -> Refusal {
+    Refusal::error(format!(
+        "communicationStepSize = {} must be finite and > 0",
+        Compact(h)
+    ))
+}
+
+/// A communication point other than the instance's time `now`.
+#[cold]
+#[inline(never)]
+fn other_time(t_c: f64, now: f64) -> Refusal {
+    Refusal::error(format!(
+        "currentCommunicationPoint = {} differs from the instance's time {}",
+        Compact(t_c),
+        Compact(now)
+    ))
+}
+
+/// A step from `now` by `h` ending at `end`, past the stop time.
+#[cold]
+#[inline(never)]
+fn past_stop(now: f64, h: f64, end: f64, stop: f64) -> Refusal {
+    Refusal::error(format!(
+        "the step from {} by {} ends at {}, after the stop time {}",
+        Compact(now),
+        Compact(h),
+        Compact(end),
+        Compact(stop)
+    ))
+}
+
+/// A step from `now` by `h` whose end `end` does not advance the time.
+#[cold]
+#[inline(never)]
+fn no_advance(now: f64, h: f64, end: f64) -> Refusal {
+    Refusal::error(format!(
+        "communicationStepSize = {} does not advance the time t = {} s in double \
+         precision (the step would end at {})",
+        Compact(h),
+        Compact(now),
+        Compact(end)
+    ))
+}
+
+/// The model's step from `now` to `target` failed with `error` (rolled back).
+#[cold]
+#[inline(never)]
+fn integration_failed(now: f64, target: f64, error: &str) -> Refusal {
+    Refusal::failure(format!(
+        "the integration from t = {} to {} failed: {error}; the instance keeps the \
+         state at t = {}",
+        Compact(now),
+        Compact(target),
+        Compact(now)
+    ))
+}
+
+/// The step from `now` to `target` gave a non-finite result, as `why` says (rolled
+/// back).
+#[cold]
+#[inline(never)]
+fn non_finite_result(now: f64, target: f64, why: String) -> Refusal {
+    Refusal::failure(format!(
+        "the step from t = {} to {} gives a non-finite result ({why}); the instance \
+         keeps the state at t = {}",
+        Compact(now),
+        Compact(target),
+        Compact(now)
+    ))
+}
+
+/// The step from `now` to `target` ended early at `stays` (the instance's
+/// fmi2LastSuccessfulTime) for `reason`.
+#[cold]
+#[inline(never)]
+fn ended_early(now: f64, target: f64, stays: f64, reason: &str) -> Refusal {
+    Refusal::step_discarded(format!(
+        "the step from t = {} to {} ended early: {reason}; the instance stays at \
+         fmi2LastSuccessfulTime = {} s",
+        Compact(now),
+        Compact(target),
+        Compact(stays)
+    ))
+}
+
+/// Logs a step from `now` that reached `reached`, with the model's statistics of
+/// the step if it has any (category logEvents).
+#[cold]
+#[inline(never)]
+fn log_step(logger: &Logger, now: f64, reached: f64, statistics: Option<String>) {
+    let statistics = statistics.map_or(String::new(), |s| format!(": {s}"));
+    let message = format!(
+        "fmi2DoStep: t = {} -> {}{statistics}",
+        Compact(now),
+        Compact(reached)
+    );
+    logger.log(fmi2OK, Category::Events, &message);
 }
