@@ -234,9 +234,17 @@ impl Drop for Instance<'_> {
     }
 }
 
-/// Packages the FMU with this crate's executable and loads its binary (extracted
-/// next to the archive).
+/// Builds the FMU binary, packages the FMU with this crate's executable and loads
+/// its binary (extracted next to the archive). (`cargo bench` builds the library
+/// only as an rlib: without the build here, the executable would package whatever
+/// cdylib an earlier `cargo build` left, the binary of older code after a change.)
 pub fn packaged() -> Fmu {
+    let status = Command::new(env!("CARGO"))
+        .args(["build", "--release", "--quiet", "--lib", "--manifest-path"])
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"))
+        .status()
+        .expect("run cargo build --lib");
+    assert!(status.success(), "cargo build --release --lib failed");
     let exe = PathBuf::from(env!("CARGO_BIN_EXE_planetary-gear"));
     let status = Command::new(&exe)
         .arg("fmu")
