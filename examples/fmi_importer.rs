@@ -1,8 +1,8 @@
 //! PlanetaryGear through the Rust `fmi` crate's FMI 2.0 importer.
 //!
 //! ```sh
-//! cargo run --release -- fmu                       # package target/fmu/PlanetaryGear.fmu
-//! cargo run --release --example fmi_importer       # or: … -- path/to/PlanetaryGear.fmu
+//! cargo build --release && target/release/planetary-gear fmu  # target/fmu/PlanetaryGear.fmu
+//! cargo run --release --example fmi_importer  # or: … -- path/to/PlanetaryGear.fmu
 //! ```
 //!
 //! Imports the packaged FMU, instantiates it for Co-Simulation, selects the

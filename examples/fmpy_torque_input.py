@@ -2,7 +2,7 @@
 signal, and plot the mesh response.
 
 Run from the repository root after `bash scripts/test.sh` (or `bash scripts/setup.sh
---test` and `cargo run --release -- fmu`):
+--test` and `cargo build --release && target/release/planetary-gear fmu`):
 
     .venv/bin/python examples/fmpy_torque_input.py [--out DIR]
 

@@ -1,7 +1,7 @@
 """PlanetaryGear in OSP libcosim (libcosimpy): an execution with observers.
 
 Run from the repository root after `bash scripts/test.sh` (or `bash scripts/setup.sh
---test` and `cargo run --release -- fmu`):
+--test` and `cargo build --release && target/release/planetary-gear fmu`):
 
     .venv/bin/python examples/libcosim_execution.py
 

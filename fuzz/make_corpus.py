@@ -6,7 +6,8 @@ a target input: control byte 1 | stage << 1 (the target appends the checksum), t
 the state without its 8-byte checksum. parameter_set: a start time and
 (selector, value) records (see fuzz_targets/parameter_set.rs).
 
-Run from the repository root after `cargo run --release -- fmu`:
+Run from the repository root after
+`cargo build --release && target/release/planetary-gear fmu`:
     .venv/bin/python fuzz/make_corpus.py
 """
 

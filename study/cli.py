@@ -42,7 +42,8 @@ def main(argv=None):
         return 2
     if not Path(args.fmu).is_file():
         print(f"study: the FMU {args.fmu} is missing (build it with "
-              f"`cargo run --release -- fmu`)", file=sys.stderr)
+              "`cargo build --release && target/release/planetary-gear fmu`)",
+              file=sys.stderr)
         return 2
     try:
         fmu_run.check_parameters(args.fmu, study)

@@ -40,7 +40,8 @@ BINARY = TARGET / "release" / "planetary-gear"
 @pytest.fixture(scope="session")
 def fmu_path():
     if not FMU.is_file():
-        pytest.fail(f"{FMU} is missing: build it with `cargo run --release -- fmu`")
+        pytest.fail(f"{FMU} is missing: build it with "
+                    "`cargo build --release && target/release/planetary-gear fmu`")
     return str(FMU)
 
 
