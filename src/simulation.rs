@@ -153,7 +153,10 @@ pub struct Simulation {
     origin: f64,
     stepper: Stepper,
     /// The outputs evaluated with the last stage of the last step, while the
-    /// simulation is still at that point with the same inputs.
+    /// simulation is still at that point with the same inputs: `advance_to` keeps
+    /// them only if its last landing evaluation was at the point it ended at (time
+    /// and state bit for bit), and every other change of the state or the inputs
+    /// drops them.
     kept: Option<KeptOutputs>,
     /// Whether the integrator runs in its AVX copy where the processor has AVX
     /// ([`crate::solver::avx`]; the same bits either way).
@@ -405,7 +408,7 @@ impl Simulation {
         // The outputs kept by the last call's landing evaluation are those of this
         // very point with the same inputs (nothing has changed since, and not source
         // 8): Dormand–Prince may start from that evaluation's derivative.
-        if self.kept_here().is_some() {
+        if self.kept.is_some() {
             if let Stepper::Adaptive(s) = &mut self.stepper {
                 s.continue_unchanged();
             }
@@ -427,9 +430,13 @@ impl Simulation {
             Stepper::Guarded(s) => avx::advance(s, &SharingLoad::new(&system), tau_end, self.avx),
         };
         let reached = self.relative_time();
-        // Moving the main shaft's angle on changes how the outputs are computed (its
-        // time is measured from there): nothing is kept for source 8.
-        if self.model.params().load_source == LoadSource::ShaftCoupled {
+        // Kept only where the landing evaluation was at the point reached (not after
+        // a rejected landing trial, a failed call or a call without a step). Moving
+        // the main shaft's angle on changes how the outputs are computed (its time
+        // is measured from there): nothing is kept for source 8.
+        if !self.kept_at_current_point()
+            || self.model.params().load_source == LoadSource::ShaftCoupled
+        {
             self.kept = None;
         }
         if reached != shaft_epoch {
@@ -508,12 +515,19 @@ impl Simulation {
 
     /// The outputs the last step evaluated at this very point, if any (bit for bit
     /// what a new evaluation gives: the same function of the same time, state and
-    /// inputs).
+    /// inputs; `kept` holds only such outputs).
     fn kept_here(&self) -> Option<&KeptOutputs> {
+        self.kept.as_ref()
+    }
+
+    /// Whether the kept outputs, if any, were evaluated at the integrator's time and
+    /// state, bit for bit. (Judged once per `advance_to`, at its end, where the
+    /// outputs are kept or dropped.)
+    fn kept_at_current_point(&self) -> bool {
         let (tau, y) = (self.relative_time(), self.state());
         self.kept
             .as_ref()
-            .filter(|kept| kept.tau.to_bits() == tau.to_bits() && same_bits(&kept.y, y))
+            .is_none_or(|kept| kept.tau.to_bits() == tau.to_bits() && same_bits(&kept.y, y))
     }
 
     /// Integrator work counters.

@@ -186,6 +186,43 @@ fn outputs_are_known_finite_while_the_kept_ones_hold() {
     }
 }
 
+/// A call that ends on a rejected trial of the step to its target (its budget
+/// spent) stays where it was: the outputs that trial's last stage evaluated at the
+/// target are not kept, and those handed on are a fresh evaluation's.
+#[test]
+fn outputs_after_a_rejected_landing_trial_are_those_of_the_point_reached() {
+    let params = Params::default();
+    let settings = SolverSettings::default();
+    let mut sim = Simulation::new(params.clone(), settings, LoadInputs::default(), 0.0).unwrap();
+    sim.advance_to(0.5).unwrap();
+    assert!(sim.outputs_known_finite(), "kept at the end of a call");
+    // The same point with a proposal of 10 ms, some fifty times what the accuracy
+    // allows here, and a budget of one trial: the one trial lands on the target, and
+    // is rejected.
+    let mut snapshot = sim.snapshot();
+    snapshot.integrator.h = 0.01;
+    let one_trial = SolverSettings {
+        max_steps_per_call: 1,
+        ..settings
+    };
+    let mut sim = Simulation::from_snapshot(params, one_trial, &snapshot).unwrap();
+    let before = sim.stats();
+    assert!(
+        sim.advance_to(0.51).is_err(),
+        "the budget of one trial is spent"
+    );
+    let after = sim.stats();
+    assert_eq!(
+        after.rejected,
+        before.rejected + 1,
+        "the landing trial is rejected"
+    );
+    assert_eq!(after.steps, before.steps);
+    assert_eq!(sim.time().to_bits(), 0.5f64.to_bits(), "stays where it was");
+    assert!(!sim.outputs_known_finite(), "nothing kept");
+    assert!(same(&sim.outputs(), &fresh(&sim)));
+}
+
 /// `Outputs::all_finite` looks at every field.
 #[test]
 fn all_finite_outputs_cover_every_field() {
