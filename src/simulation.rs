@@ -474,7 +474,9 @@ impl Simulation {
 
     /// The outputs at the current time.
     pub fn outputs(&self) -> Outputs {
-        match self.kept_here() {
+        // The kept outputs are those of this very point (`kept`), bit for bit what a
+        // new evaluation gives.
+        match &self.kept {
             Some(kept) => kept.outputs,
             None => {
                 // In the integrators' machine-code copy where there is one: outside
@@ -510,14 +512,7 @@ impl Simulation {
     /// evaluating or reading them: those the last step evaluated here were found
     /// finite, every field, as they were evaluated. `false` where that is not known.
     pub fn outputs_known_finite(&self) -> bool {
-        self.kept_here().is_some_and(|kept| kept.finite)
-    }
-
-    /// The outputs the last step evaluated at this very point, if any (bit for bit
-    /// what a new evaluation gives: the same function of the same time, state and
-    /// inputs; `kept` holds only such outputs).
-    fn kept_here(&self) -> Option<&KeptOutputs> {
-        self.kept.as_ref()
+        self.kept.as_ref().is_some_and(|kept| kept.finite)
     }
 
     /// Whether the kept outputs, if any, were evaluated at the integrator's time and
