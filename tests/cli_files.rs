@@ -435,6 +435,7 @@ fn help_says_what_runs_without_a_command_and_every_command_takes_out() {
 
 #[test]
 fn fmu_out_writes_the_archive_into_the_directory() {
+    cli_common::build_fmu_binary();
     let dir = scratch("fmu");
     let out = dir.join("pkg");
     let (ok, err) = run(&["fmu", "--out", out.to_str().unwrap()]);
@@ -445,5 +446,66 @@ fn fmu_out_writes_the_archive_into_the_directory() {
     );
     let bytes = fs::read(out.join("PlanetaryGear.fmu")).unwrap();
     assert_eq!(&bytes[..4], b"PK\x03\x04");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn fmu_refuses_a_binary_built_from_other_sources_and_keeps_the_archive() {
+    use planetary_gear::fmu::variables::BUILD_ID;
+    let exe = cli_common::build_fmu_binary();
+    let library = format!(
+        "{}planetary_gear{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    );
+    let binary = fs::read(exe.with_file_name(&library)).unwrap();
+    // The executable beside a copy of the FMU binary of other sources: the same
+    // bytes with the build ID changed (as a `cargo run` after an edit leaves it).
+    let dir = scratch("stale");
+    let release = dir.join("target").join("release");
+    fs::create_dir_all(&release).unwrap();
+    let copy = release.join(exe.file_name().unwrap());
+    fs::copy(&exe, &copy).unwrap();
+    let other = if BUILD_ID.starts_with('0') { "1" } else { "0" };
+    let other_id = format!("{other}{}", &BUILD_ID[1..]);
+    let mut stale = binary.clone();
+    let id = BUILD_ID.as_bytes();
+    let mut replaced = 0;
+    for at in 0..stale.len().saturating_sub(id.len()) {
+        if &stale[at..at + id.len()] == id {
+            stale[at..at + id.len()].copy_from_slice(other_id.as_bytes());
+            replaced += 1;
+        }
+    }
+    assert!(replaced > 0, "the FMU binary lacks its build ID {BUILD_ID}");
+    fs::write(release.join(&library), &stale).unwrap();
+    let out = dir.join("pkg");
+    fs::create_dir_all(&out).unwrap();
+    fs::write(out.join("PlanetaryGear.fmu"), "precious\n").unwrap();
+    let result = Command::new(&copy)
+        .args(["fmu", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    assert!(!result.status.success(), "packaged a stale binary");
+    assert!(err.contains("built from other sources"), "{err}");
+    assert!(err.contains(BUILD_ID), "{err}");
+    assert!(err.contains("`cargo build --release`"), "{err}");
+    assert_eq!(
+        fs::read_to_string(out.join("PlanetaryGear.fmu")).unwrap(),
+        "precious\n"
+    );
+    assert_eq!(entries(&out), ["PlanetaryGear.fmu"]);
+    // The same copy with the FMU binary of its own sources packages.
+    fs::write(release.join(&library), &binary).unwrap();
+    let result = Command::new(&copy)
+        .args(["fmu", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
     fs::remove_dir_all(&dir).unwrap();
 }

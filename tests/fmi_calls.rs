@@ -336,6 +336,12 @@ fn unsupported_derivatives_are_errors() {
 
 #[test]
 fn logging_categories() {
+    // Logging on at instantiation: the call is logged with the build ID of the
+    // sources (which keeps that ID in the FMU binary for the packaging check).
+    let on = Fmu::try_new(Some("on"), fmi2CoSimulation, GUID, true);
+    assert!(!on.c.is_null());
+    let build = format!("build {}", planetary_gear::fmu::variables::BUILD_ID);
+    assert!(on.logged(&["fmi2Instantiate(instanceName = \"on\"", &build]));
     let fmu = Fmu::new("logging");
     // Logging off: calls are not logged, errors are.
     assert_eq!(fmu.setup(0.0, None), fmi2OK);

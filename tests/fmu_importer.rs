@@ -7,6 +7,8 @@
 //! tests work from a clean checkout. Each instance is owned by the importer, which
 //! frees its saved FMU states and the instance when dropped.
 
+mod cli_common;
+
 use std::path::PathBuf;
 use std::process::Command;
 use std::sync::OnceLock;
@@ -14,7 +16,7 @@ use std::sync::OnceLock;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiInstance, FmiStatus};
-use planetary_gear::fmu::variables::{vr, Causality, GUID, VARIABLES};
+use planetary_gear::fmu::variables::{vr, Causality, BUILD_ID, GUID, VARIABLES};
 
 const STEP: f64 = 0.01;
 
@@ -24,15 +26,7 @@ const STEP: f64 = 0.01;
 fn fmu() -> &'static PathBuf {
     static FMU: OnceLock<PathBuf> = OnceLock::new();
     FMU.get_or_init(|| {
-        let exe = PathBuf::from(env!("CARGO_BIN_EXE_planetary-gear"));
-        let mut build = Command::new(env!("CARGO"));
-        build.args(["build", "--quiet", "--lib", "--manifest-path"]);
-        build.arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
-        if exe.parent().and_then(|p| p.file_name()) == Some("release".as_ref()) {
-            build.arg("--release");
-        }
-        let status = build.status().expect("run cargo build --lib");
-        assert!(status.success(), "cargo build --lib failed");
+        let exe = cli_common::build_fmu_binary();
         let output = Command::new(&exe)
             .arg("fmu")
             .output()
@@ -105,6 +99,25 @@ fn the_importer_reads_the_packaged_description() {
             .as_ref()
             .map(|cs| cs.model_identifier.as_str()),
         Some("PlanetaryGear")
+    );
+}
+
+#[test]
+fn the_packaged_binary_carries_the_build_id_of_these_sources() {
+    use std::io::Read as _;
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(fmu()).unwrap()).unwrap();
+    let entry = planetary_gear::cli::package::binary_entry().unwrap();
+    let mut binary = Vec::new();
+    archive
+        .by_name(&entry)
+        .unwrap()
+        .read_to_end(&mut binary)
+        .unwrap();
+    let id = BUILD_ID.as_bytes();
+    assert_eq!(id.len(), 16);
+    assert!(
+        binary.windows(id.len()).any(|w| w == id),
+        "{entry} lacks the build ID {BUILD_ID}"
     );
 }
 

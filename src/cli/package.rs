@@ -7,7 +7,11 @@
 //!   `build.rs`, byte for byte;
 //! - `binaries/<platform>/PlanetaryGear.<ext>`: the crate's `cdylib`
 //!   (`libplanetary_gear.so` on Linux), taken from the directory of the running
-//!   executable, i.e. built by the same `cargo build` with the same profile;
+//!   executable, i.e. built by the same `cargo build` with the same profile, and
+//!   packaged only if it carries this executable's build ID
+//!   ([`BUILD_ID`], `fmi2_export::package::read_cdylib`): `cargo run` rebuilds the
+//!   library only as the executable's `rlib`, and an older `cdylib` left beside it
+//!   is refused with the command that rebuilds it;
 //! - `documentation/index.html`: a self-contained page generated from [`VARIABLES`]
 //!   and the [`default_experiment`].
 //!
@@ -28,8 +32,8 @@ use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 
 use crate::fmu::variables::{
-    default_experiment, GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_NAME, MODEL_VERSION,
-    VARIABLES,
+    default_experiment, BUILD_ID, GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_NAME,
+    MODEL_VERSION, VARIABLES,
 };
 use fmi2_export::package::html::{codes_table, escape, variable_tables, STYLE};
 use fmi2_export::package::{self as fmu_package, Contents};
@@ -81,9 +85,7 @@ pub fn default_dir() -> Result<PathBuf, BoxError> {
 
 /// Writes `<out_dir>/PlanetaryGear.fmu` and the OSP metadata beside it.
 pub fn package(out_dir: &Path) -> Result<Packaged, BoxError> {
-    let binary = fmu_package::cdylib("planetary_gear")?;
-    let library =
-        fs::read(&binary).map_err(|e| format!("cannot read {}: {e}", binary.display()))?;
+    let library = fmu_package::read_cdylib("planetary_gear", BUILD_ID)?;
     let mut files = OutputFiles::begin(out_dir)?;
     let file = files.file(&format!("{MODEL_IDENTIFIER}.fmu"))?;
     let (partial, path) = (file.temp, file.target);
@@ -164,7 +166,7 @@ fn documentation() -> String {
          <title>{MODEL_IDENTIFIER} — FMU documentation</title>\n<style>{STYLE}</style>\n\
          </head>\n<body>\n<h1>{MODEL_IDENTIFIER}</h1>\n\
          <p class=\"meta\">FMI 2.0 Co-Simulation · version {MODEL_VERSION} · GUID \
-         <code>{GUID}</code></p>\n"
+         <code>{GUID}</code> · build <code>{BUILD_ID}</code></p>\n"
     );
     html.push_str(
         "<h2>Model</h2>\n<p>Nonlinear torsional dynamics of the planetary stage of a 1.5 MW \

@@ -13,7 +13,9 @@ use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::{Fmi2Model, SavedTimes, StepResult};
 
 use super::payload;
-use super::variables::{calculated, calculated_finite, output, Variables, GUID, MODEL_NAME};
+use super::variables::{
+    calculated, calculated_finite, output, Variables, BUILD_ID, GUID, MODEL_NAME,
+};
 use crate::model::Outputs;
 use crate::simulation::{Simulation, SimulationSnapshot};
 use crate::solver::SolverError;
@@ -39,6 +41,7 @@ impl PlanetaryGear {
 
 impl Fmi2Model for PlanetaryGear {
     const GUID: &'static str = GUID;
+    const BUILD_ID: &'static str = BUILD_ID;
     const MODEL_NAME: &'static str = MODEL_NAME;
     const STATE_MAGIC: [u8; 8] = payload::MAGIC;
     const STATE_FORMAT_VERSION: u32 = payload::FORMAT_VERSION;

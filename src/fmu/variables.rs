@@ -1,13 +1,14 @@
 //! The FMU's variables, declared once in `modelDescription/modelDescription.xml`.
 //!
 //! The build script (`fmi2_export::build`) checks that file and generates what is
-//! included here: [`GUID`], [`MODEL_IDENTIFIER`], [`MODEL_DESCRIPTION`] (the XML to
-//! package), the value references per type in [`vr`] (`vr::real::K_SP`,
-//! `vr::integer::Z_S`, `vr::integer::LOAD_SOURCE`, …), the table [`VARIABLES`] (with
-//! each parameter's declared `min`/`max` and the named [`Code`]s of the coded Integers
-//! `load_source` and `solver`), the enumeration types [`ENUMERATIONS`] (none are
-//! declared: some hosts ignore Enumeration variables), the log categories
-//! ([`LOG_CATEGORIES`], [`log_category`]) and the [`default_experiment`].
+//! included here: [`GUID`], [`BUILD_ID`] (of the sources), [`MODEL_IDENTIFIER`],
+//! [`MODEL_DESCRIPTION`] (the XML to package), the value references per type in
+//! [`vr`] (`vr::real::K_SP`, `vr::integer::Z_S`, `vr::integer::LOAD_SOURCE`, …), the
+//! table [`VARIABLES`] (with each parameter's declared `min`/`max` and the named
+//! [`Code`]s of the coded Integers `load_source` and `solver`), the enumeration types
+//! [`ENUMERATIONS`] (none are declared: some hosts ignore Enumeration variables), the
+//! log categories ([`LOG_CATEGORIES`], [`log_category`]) and the
+//! [`default_experiment`].
 //!
 //! Below is the only mapping between value references and the core's structures:
 //! [`Variables`] holds the parameters, solver settings and inputs (starting from the

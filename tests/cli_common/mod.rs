@@ -1,5 +1,6 @@
 //! Helpers shared by the command-line tests: CSV and PNG checks, temporary output
-//! directories and argument parsing.
+//! directories, argument parsing and the FMU binary that `planetary-gear fmu`
+//! packages.
 
 #![allow(dead_code)]
 
@@ -25,6 +26,23 @@ impl Drop for OutDir {
             let _ = std::fs::remove_dir_all(&self.0);
         }
     }
+}
+
+/// Builds the FMU binary (the crate's `cdylib`) beside the executable, in the
+/// executable's profile, and returns the executable's path: `cargo test` builds the
+/// library only as the executable's `rlib`, and `planetary-gear fmu` refuses a
+/// `cdylib` built from other sources (as a missing one).
+pub fn build_fmu_binary() -> PathBuf {
+    let exe = PathBuf::from(env!("CARGO_BIN_EXE_planetary-gear"));
+    let mut build = std::process::Command::new(env!("CARGO"));
+    build.args(["build", "--quiet", "--lib", "--manifest-path"]);
+    build.arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"));
+    if exe.parent().and_then(|p| p.file_name()) == Some("release".as_ref()) {
+        build.arg("--release");
+    }
+    let status = build.status().expect("run cargo build --lib");
+    assert!(status.success(), "cargo build --lib failed");
+    exe
 }
 
 /// A fresh, empty output directory for one test.

@@ -65,8 +65,9 @@ pub unsafe fn instantiate<M: Fmi2Model>(
     }
     if logger.is_enabled(Category::Calls) {
         let message = format!(
-            "fmi2Instantiate(instanceName = \"{}\", fmuType = {fmu_type}, fmuGUID = {ours}, loggingOn = {logging_on})",
-            logger.instance_name().to_string_lossy()
+            "fmi2Instantiate(instanceName = \"{}\", fmuType = {fmu_type}, fmuGUID = {ours}, loggingOn = {logging_on}): build {}",
+            logger.instance_name().to_string_lossy(),
+            M::BUILD_ID
         );
         logger.log(fmi2OK, Category::Calls, &message);
     }

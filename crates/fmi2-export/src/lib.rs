@@ -22,8 +22,10 @@
 //! - [`params`]: declared parameter ranges and the error naming a refused parameter;
 //! - [`compact`], [`time`]: compact numbers in messages; communication-point times;
 //! - `build` (feature `build`): the code generator an FMU's `build.rs` runs on its
-//!   `modelDescription.xml` (value references, variable table, GUID, declared ranges);
-//! - `package` (feature `package`): the `.fmu` archive.
+//!   `modelDescription.xml` (value references, variable table, GUID, declared ranges)
+//!   and the build ID of the library's sources;
+//! - `package` (feature `package`): the `.fmu` archive, with a `cdylib` that carries
+//!   the packaging tool's build ID.
 //!
 //! There is no global mutable state: everything lives in the instances, so several
 //! instances can be used at once, on different threads.

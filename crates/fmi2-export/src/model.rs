@@ -61,6 +61,10 @@ impl SavedTimes {
 pub trait Fmi2Model: Sized {
     /// The GUID of the model description (generated).
     const GUID: &'static str;
+    /// The build ID of the library's sources (generated, `BUILD_ID`): logged by
+    /// fmi2Instantiate, which keeps it in the FMU binary, where the packaging tool
+    /// looks for it (`fmi2_export::build::sources`).
+    const BUILD_ID: &'static str;
     /// The model's name in messages ("not a serialized NAME FMU state").
     const MODEL_NAME: &'static str;
     /// The first 8 bytes of a serialized FMU state of this model.

@@ -218,6 +218,7 @@ fn evaluations() -> usize {
 
 impl Fmi2Model for Lag {
     const GUID: &'static str = GUID;
+    const BUILD_ID: &'static str = "0000000000000000";
     const MODEL_NAME: &'static str = "Lag";
     const STATE_MAGIC: [u8; 8] = *b"LAGSTATE";
     const STATE_FORMAT_VERSION: u32 = 1;

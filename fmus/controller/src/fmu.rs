@@ -153,6 +153,7 @@ fn region_of_code(code: u32) -> Option<Region> {
 
 impl Fmi2Model for ControllerFmu {
     const GUID: &'static str = GUID;
+    const BUILD_ID: &'static str = BUILD_ID;
     const MODEL_NAME: &'static str = MODEL_NAME;
     const STATE_MAGIC: [u8; 8] = *b"CTRLSTAT";
     const STATE_FORMAT_VERSION: u32 = 1;

@@ -100,6 +100,7 @@ const STATE_PARAMETERS: [&str; 4] = ["tau_conv", "efficiency", "substeps", "T_st
 
 impl Fmi2Model for GeneratorFmu {
     const GUID: &'static str = GUID;
+    const BUILD_ID: &'static str = BUILD_ID;
     const MODEL_NAME: &'static str = MODEL_NAME;
     const STATE_MAGIC: [u8; 8] = *b"GENRSTAT";
     const STATE_FORMAT_VERSION: u32 = 2;

@@ -109,6 +109,7 @@ const STATE_PARAMETERS: [&str; 6] = ["rho", "R", "J_rotor", "aero_on", "substeps
 
 impl Fmi2Model for RotorFmu {
     const GUID: &'static str = GUID;
+    const BUILD_ID: &'static str = BUILD_ID;
     const MODEL_NAME: &'static str = MODEL_NAME;
     const STATE_MAGIC: [u8; 8] = *b"ROTRSTAT";
     const STATE_FORMAT_VERSION: u32 = 1;

@@ -91,6 +91,7 @@ const STATE_PARAMETERS: [&str; 10] = [
 
 impl Fmi2Model for WindFmu {
     const GUID: &'static str = GUID;
+    const BUILD_ID: &'static str = BUILD_ID;
     const MODEL_NAME: &'static str = MODEL_NAME;
     const STATE_MAGIC: [u8; 8] = *b"WINDSTAT";
     const STATE_FORMAT_VERSION: u32 = 1;

@@ -6,7 +6,8 @@
 //! - `modelDescription.xml`: the description to package, GUID filled in;
 //! - `model_description.rs`: GUID, model identifier, value references per type
 //!   (`vr::real::NAME`), the variable table, log categories, default experiment (see
-//!   [`codegen`]), for `include!` in the FMU;
+//!   [`codegen`]), and the build ID `BUILD_ID` of the package's sources
+//!   ([`sources`]), for `include!` in the FMU;
 //! - `parameter_ranges.rs`: one [`DeclaredRange`](crate::params::DeclaredRange)
 //!   constant per parameter (named like its value reference), for `include!` in a
 //!   module of the model where `DeclaredRange` is in scope; the model checks its
@@ -17,6 +18,7 @@
 
 pub mod codegen;
 pub mod model_description;
+pub mod sources;
 
 use std::path::Path;
 use std::{env, fs};
@@ -44,11 +46,23 @@ pub fn run(source: &str) {
             generated.description.version
         );
     }
+    let package_dir = env::var("CARGO_MANIFEST_DIR").expect("error: CARGO_MANIFEST_DIR is not set");
+    let (build_id, watched) = sources::build_id(Path::new(&package_dir), source)
+        .unwrap_or_else(|message| panic!("{message}"));
+    for path in watched {
+        println!("cargo:rerun-if-changed={path}");
+    }
+    let rust = format!(
+        "{}\n/// The build ID of the sources this library is built from (`fmi2_export::build::sources`):\n\
+         /// the packaging tool packages a `cdylib` only if it carries the same.\n\
+         pub const BUILD_ID: &str = {build_id:?};\n",
+        generated.rust
+    );
     let out_dir = env::var("OUT_DIR").expect("error: OUT_DIR is not set");
     let out_dir = Path::new(&out_dir);
     for (file, text) in [
         (codegen::XML_FILE, &generated.xml),
-        (RUST_FILE, &generated.rust),
+        (RUST_FILE, &rust),
         (RANGES_FILE, &generated.ranges),
     ] {
         let path = out_dir.join(file);

@@ -3,7 +3,8 @@
 //! An FMU is a zip archive (deflate) of what an FMI 2.0 host needs:
 //! - `modelDescription.xml`: the description the code generator wrote, byte for byte;
 //! - `binaries/<platform>/<modelIdentifier>.<ext>` ([`binary_entry`]): the FMU's
-//!   `cdylib`, found next to the running executable ([`cdylib`]);
+//!   `cdylib`, found next to the running executable ([`cdylib`]) and packaged only
+//!   if it carries the build ID of the running tool's sources ([`read_cdylib`]);
 //! - `documentation/index.html`: a page the FMU writes (with the helpers of [`html`]).
 //!
 //! [`write_archive`] writes the entries in this order without timestamps (zip's 1980
@@ -97,6 +98,46 @@ pub fn cdylib(lib_name: &str) -> Result<PathBuf, Error> {
     Ok(path)
 }
 
+/// The bytes of the `cdylib` of `lib_name` ([`cdylib`]), checked to carry
+/// `build_id`, the build ID of the running packaging tool (the generated
+/// `BUILD_ID`, `fmi2_export::build::sources`): a `cdylib` without it was built from
+/// other sources than the tool (`cargo run` and `cargo build --bin` rebuild only the
+/// library's `rlib`), and packaging it would put the binary of other code into the
+/// FMU.
+pub fn read_cdylib(lib_name: &str, build_id: &str) -> Result<Vec<u8>, Error> {
+    let path = cdylib(lib_name)?;
+    let bytes = fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    check_build_id(&path, &bytes, build_id)?;
+    Ok(bytes)
+}
+
+/// Whether `binary` (the file at `path`) carries `build_id`; the error says how to
+/// rebuild it.
+fn check_build_id(path: &Path, binary: &[u8], build_id: &str) -> Result<(), Error> {
+    let id = build_id.as_bytes();
+    if !id.is_empty() && binary.windows(id.len()).any(|w| w == id) {
+        return Ok(());
+    }
+    let profile = path
+        .parent()
+        .and_then(Path::file_name)
+        .and_then(|n| n.to_str())
+        .unwrap_or("");
+    let build = if profile == "debug" {
+        "cargo build"
+    } else {
+        "cargo build --release"
+    };
+    Err(format!(
+        "the FMU binary {} was built from other sources than this executable (it lacks \
+         this build's ID {build_id}: `cargo run` and `cargo build --bin` rebuild the library \
+         only for the executable); build both with `{build}` (the same profile as this \
+         executable; `-p PACKAGE` for a member of a workspace) and package again",
+        path.display()
+    )
+    .into())
+}
+
 /// What goes into an `.fmu`.
 #[derive(Clone, Copy, Debug)]
 pub struct Contents<'a> {
@@ -156,6 +197,9 @@ pub struct FmuFiles<'a> {
     /// The crate name of the FMU's library (`my_fmu` for `libmy_fmu.so`), whose
     /// `cdylib` is found next to the running executable ([`cdylib`]).
     pub library: &'a str,
+    /// The build ID of the library's sources (the generated `BUILD_ID`), which that
+    /// `cdylib` must carry ([`read_cdylib`]).
+    pub build_id: &'a str,
     /// The generated variable table, for the documentation's tables.
     pub variables: &'a [VariableInfo],
     /// One paragraph of HTML describing the model (the page's text before the
@@ -163,7 +207,7 @@ pub struct FmuFiles<'a> {
     pub description_html: &'a str,
 }
 
-/// The documentation page of `fmu`: title, version and GUID, the description
+/// The documentation page of `fmu`: title, version, GUID and build ID, the description
 /// paragraph and the variable tables ([`html::variable_tables`]).
 pub fn documentation(fmu: &FmuFiles<'_>) -> String {
     let id = html::escape(fmu.model_identifier);
@@ -172,10 +216,11 @@ pub fn documentation(fmu: &FmuFiles<'_>) -> String {
          <title>{id} — FMU documentation</title>\n<style>{style}</style>\n\
          </head>\n<body>\n<h1>{id}</h1>\n\
          <p class=\"meta\">FMI 2.0 Co-Simulation · version {version} · GUID \
-         <code>{guid}</code></p>\n<p>{description}</p>\n",
+         <code>{guid}</code> · build <code>{build}</code></p>\n<p>{description}</p>\n",
         style = html::STYLE,
         version = html::escape(fmu.model_version),
         guid = html::escape(fmu.guid),
+        build = html::escape(fmu.build_id),
         description = fmu.description_html,
     );
     html::variable_tables(&mut page, fmu.variables);
@@ -184,11 +229,10 @@ pub fn documentation(fmu: &FmuFiles<'_>) -> String {
 }
 
 /// Packages `fmu` as `dir/<model_identifier>.fmu` with the `cdylib` of
-/// [`FmuFiles::library`] built beside the running executable (see
-/// [`write_fmu_with_binary`]); returns the path written.
+/// [`FmuFiles::library`] built beside the running executable from the same sources
+/// ([`read_cdylib`]; see [`write_fmu_with_binary`]); returns the path written.
 pub fn write_fmu(dir: &Path, fmu: &FmuFiles<'_>) -> Result<PathBuf, Error> {
-    let path = cdylib(fmu.library)?;
-    let binary = fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let binary = read_cdylib(fmu.library, fmu.build_id)?;
     write_fmu_with_binary(dir, fmu, &binary)
 }
 
@@ -262,6 +306,7 @@ mod tests {
             guid: "{0000}",
             model_description: XML,
             library: "no_such_library",
+            build_id: "0123456789abcdef",
             variables: &[],
             description_html: "A <em>test</em> model.",
         }
@@ -303,6 +348,7 @@ mod tests {
         assert!(page.contains("<h1>Toy</h1>"));
         assert!(page.contains("<p>A <em>test</em> model.</p>"));
         assert!(page.contains("version 1.2.3") && page.contains("<code>{0000}</code>"));
+        assert!(page.contains("build <code>0123456789abcdef</code>"));
         assert!(page.contains("<h2>Variables</h2>"));
         // Packaging the same inputs again gives the same bytes.
         let first = fs::read(&path).unwrap();
@@ -331,5 +377,23 @@ mod tests {
         let err = write_fmu(&dir, &files("Toy")).unwrap_err();
         assert!(err.to_string().contains("no_such_library"), "{err}");
         assert!(!dir.join("Toy.fmu").exists());
+    }
+
+    #[test]
+    fn a_binary_without_the_build_id_is_refused_with_the_command_that_rebuilds_it() {
+        let id = "0123456789abcdef";
+        let release = Path::new("target/release/libtoy.so");
+        let carrying = b"\x7fELF ... build 0123456789abcdef ...".as_slice();
+        assert!(check_build_id(release, carrying, id).is_ok());
+        let stale = b"\x7fELF ... build 0123456789abcdee ...".as_slice();
+        let err = check_build_id(release, stale, id).unwrap_err().to_string();
+        assert!(err.contains("target/release/libtoy.so"), "{err}");
+        assert!(err.contains(id), "{err}");
+        assert!(err.contains("`cargo build --release`"), "{err}");
+        let debug = Path::new("target/debug/libtoy.so");
+        let err = check_build_id(debug, stale, id).unwrap_err().to_string();
+        assert!(err.contains("`cargo build`"), "{err}");
+        // An empty ID is in every binary: it proves nothing and is refused.
+        assert!(check_build_id(release, carrying, "").is_err());
     }
 }

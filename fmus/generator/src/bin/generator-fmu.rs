@@ -1,8 +1,9 @@
 //! `cargo build --release -p companion-generator && target/release/generator-fmu [DIR]`:
-//! packages the `Generator` FMU as `DIR/Generator.fmu` (default `<target>/fmu`):
-//! the model description, the binary `binaries/linux64/Generator.so` (this crate's
-//! cdylib, which `cargo build -p companion-generator` builds beside this executable;
-//! a `cargo run` of this binary alone builds the library as an rlib only) and a
+//! packages the `Generator` FMU as `DIR/Generator.fmu` (default `<target>/fmu`): the model
+//! description, the binary `binaries/linux64/Generator.so` (this crate's cdylib, which
+//! `cargo build -p companion-generator` builds beside this executable; a `cargo run` of
+//! this binary alone builds the library as an rlib only, and the packaging then
+//! refuses the older cdylib left beside it, which lacks this build's ID) and a
 //! documentation page with the variable tables, with
 //! `fmi2_export::package::main_with` (the archive is written to a temporary file and
 //! renamed, so a failure leaves an existing `.fmu` untouched).
@@ -10,7 +11,7 @@
 use std::process::ExitCode;
 
 use companion_generator::fmu::{
-    GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
+    BUILD_ID, GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
 };
 use fmi2_export::package::{self, FmuFiles};
 
@@ -34,6 +35,7 @@ fn main() -> ExitCode {
             guid: GUID,
             model_description: MODEL_DESCRIPTION,
             library: "companion_generator",
+            build_id: BUILD_ID,
             variables: VARIABLES,
             description_html: DESCRIPTION,
         },

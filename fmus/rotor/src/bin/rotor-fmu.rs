@@ -1,15 +1,18 @@
 //! `cargo build --release -p companion-rotor && target/release/rotor-fmu [DIR]`:
-//! packages the `Rotor` FMU as `DIR/Rotor.fmu` (default `<target>/fmu`):
-//! the model description, the binary `binaries/linux64/Rotor.so` (this crate's
-//! cdylib, which `cargo build -p companion-rotor` builds beside this executable;
-//! a `cargo run` of this binary alone builds the library as an rlib only) and a
+//! packages the `Rotor` FMU as `DIR/Rotor.fmu` (default `<target>/fmu`): the model
+//! description, the binary `binaries/linux64/Rotor.so` (this crate's cdylib, which
+//! `cargo build -p companion-rotor` builds beside this executable; a `cargo run` of
+//! this binary alone builds the library as an rlib only, and the packaging then
+//! refuses the older cdylib left beside it, which lacks this build's ID) and a
 //! documentation page with the variable tables, with
 //! `fmi2_export::package::main_with` (the archive is written to a temporary file and
 //! renamed, so a failure leaves an existing `.fmu` untouched).
 
 use std::process::ExitCode;
 
-use companion_rotor::fmu::{GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES};
+use companion_rotor::fmu::{
+    BUILD_ID, GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
+};
 use fmi2_export::package::{self, FmuFiles};
 
 const DESCRIPTION: &str = "Wind-turbine rotor of the WindPACT 1.5 MW turbine \
@@ -30,6 +33,7 @@ fn main() -> ExitCode {
             guid: GUID,
             model_description: MODEL_DESCRIPTION,
             library: "companion_rotor",
+            build_id: BUILD_ID,
             variables: VARIABLES,
             description_html: DESCRIPTION,
         },

@@ -2,14 +2,17 @@
 //! packages the `Wind` FMU as `DIR/Wind.fmu` (default `<target>/fmu`): the model
 //! description, the binary `binaries/linux64/Wind.so` (this crate's cdylib, which
 //! `cargo build -p companion-wind` builds beside this executable; a `cargo run` of
-//! this binary alone builds the library as an rlib only) and a documentation page
-//! with the variable tables, with `fmi2_export::package::main_with` (the archive is
-//! written to a temporary file and renamed, so a failure leaves an existing `.fmu`
-//! untouched).
+//! this binary alone builds the library as an rlib only, and the packaging then
+//! refuses the older cdylib left beside it, which lacks this build's ID) and a
+//! documentation page with the variable tables, with
+//! `fmi2_export::package::main_with` (the archive is written to a temporary file and
+//! renamed, so a failure leaves an existing `.fmu` untouched).
 
 use std::process::ExitCode;
 
-use companion_wind::fmu::{GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES};
+use companion_wind::fmu::{
+    BUILD_ID, GUID, MODEL_DESCRIPTION, MODEL_IDENTIFIER, MODEL_VERSION, VARIABLES,
+};
 use fmi2_export::package::{self, FmuFiles};
 
 const DESCRIPTION: &str = "Hub-height longitudinal wind: 10-minute means from a \
@@ -27,6 +30,7 @@ fn main() -> ExitCode {
             guid: GUID,
             model_description: MODEL_DESCRIPTION,
             library: "companion_wind",
+            build_id: BUILD_ID,
             variables: VARIABLES,
             description_html: DESCRIPTION,
         },
