@@ -253,15 +253,16 @@ mod tests {
         write(&package.join("tests/t.rs"), "#[test] fn t2() {}\n");
         assert_eq!(build_id(&package, "modelDescription.xml").unwrap().0, id);
         // Each source changes it.
-        let mut ids = vec![id];
-        for (file, text) in [
+        let edits = [
             ("fmu/src/lib.rs", "pub fn f2() {}\n"),
             ("fmu/src/new/deep.rs", "\n"),
             ("fmu/modelDescription.xml", "<fmiModelDescription />\n"),
             ("fmu/build.rs", "fn main() {}\n"),
             ("helper/src/lib.rs", "pub fn g2() {}\n"),
             ("Cargo.lock", "# lock 2\n"),
-        ] {
+        ];
+        let mut ids = vec![id];
+        for (file, text) in edits {
             write(&root.join(file), text);
             let id = build_id(&package, "modelDescription.xml").unwrap().0;
             assert!(!ids.contains(&id), "{file} did not change the ID");
@@ -269,14 +270,7 @@ mod tests {
         }
         // The same sources elsewhere: the same ID.
         let copy = workspace("covers-copy");
-        for (file, text) in [
-            ("fmu/src/lib.rs", "pub fn f2() {}\n"),
-            ("fmu/src/new/deep.rs", "\n"),
-            ("fmu/modelDescription.xml", "<fmiModelDescription />\n"),
-            ("fmu/build.rs", "fn main() {}\n"),
-            ("helper/src/lib.rs", "pub fn g2() {}\n"),
-            ("Cargo.lock", "# lock 2\n"),
-        ] {
+        for (file, text) in edits {
             write(&copy.join(file), text);
         }
         assert_eq!(
