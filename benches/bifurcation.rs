@@ -6,8 +6,9 @@
 //! cores, without the convergence-check window (`--check-periods 0`), CSV and PNG
 //! written to a temporary directory. Prints the wall time of each
 //! run (the median if there are several) and the process's peak resident memory
-//! (`getrusage` `ru_maxrss`), and the user CPU time of each run (wall time on a
-//! shared machine depends on the other load; CPU time / cores does not).
+//! (`VmHWM` of `/proc/self/status`, see [`peak_memory_mib`]), and the user CPU time
+//! of each run (wall time on a shared machine depends on the other load; CPU time /
+//! cores does not).
 //! Target: ≤ 10 s wall on 2 cores (issue 11).
 //!
 //! `BENCH_RUNS` sets the number of runs (default 3).
@@ -32,7 +33,25 @@ fn usage() -> (f64, f64) {
     // SAFETY: initialised by the successful call above (and zeroed before).
     let usage = unsafe { usage.assume_init() };
     let cpu = usage.ru_utime.tv_sec as f64 + usage.ru_utime.tv_usec as f64 * 1e-6;
-    (usage.ru_maxrss as f64 / 1024.0, cpu) // ru_maxrss in kB on Linux
+    let peak = peak_memory_mib().unwrap_or(usage.ru_maxrss as f64 / 1024.0); // kB on Linux
+    (peak, cpu)
+}
+
+/// The high-water mark of this program's resident memory [MiB], `VmHWM` of
+/// `/proc/self/status` (Linux). Not `ru_maxrss`: Linux carries into it the peak of
+/// the process before it executed this program, which under `cargo bench` is the
+/// forked cargo's (about 74 MiB, against 17–21 MiB of the sweep itself).
+fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line
+        .trim_start_matches("VmHWM:")
+        .trim()
+        .strip_suffix("kB")?
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kb / 1024.0)
 }
 
 fn main() {
