@@ -3,8 +3,8 @@
 //! An FMU is a zip archive (deflate) of what an FMI 2.0 host needs:
 //! - `modelDescription.xml`: the description the code generator wrote, byte for byte;
 //! - `binaries/<platform>/<modelIdentifier>.<ext>` ([`binary_entry`]): the FMU's
-//!   `cdylib`, found next to the running executable ([`cdylib`]) and packaged only
-//!   if it carries the build ID of the running tool's sources ([`read_cdylib`]);
+//!   `cdylib`, found next to the running executable and packaged only if it
+//!   carries the build ID of the running tool's sources ([`read_cdylib`]);
 //! - `documentation/index.html`: a page the FMU writes (with the helpers of [`html`]).
 //!
 //! [`write_archive`] writes the entries in this order without timestamps (zip's 1980
@@ -72,8 +72,9 @@ pub fn binary_entry(model_identifier: &str) -> Result<String, Error> {
 
 /// The `cdylib` of the library `lib_name` (its crate name, `my_fmu` for
 /// `libmy_fmu.so`) next to the running executable, i.e. built by the same
-/// `cargo build` with the same profile.
-pub fn cdylib(lib_name: &str) -> Result<PathBuf, Error> {
+/// `cargo build` with the same profile. (Private: a packaging tool reads it through
+/// [`read_cdylib`], which checks its build ID.)
+fn cdylib(lib_name: &str) -> Result<PathBuf, Error> {
     use std::env::consts::{DLL_PREFIX, DLL_SUFFIX};
     let exe = std::env::current_exe()
         .map_err(|e| format!("cannot locate the running executable: {e}"))?;
@@ -82,12 +83,7 @@ pub fn cdylib(lib_name: &str) -> Result<PathBuf, Error> {
         .ok_or_else(|| format!("{} has no parent directory", exe.display()))?;
     let path = dir.join(format!("{DLL_PREFIX}{lib_name}{DLL_SUFFIX}"));
     if !path.is_file() {
-        let profile = dir.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        let build = if profile == "debug" {
-            "cargo build --lib"
-        } else {
-            "cargo build --release --lib"
-        };
+        let build = format!("{} --lib", build_command(dir));
         return Err(format!(
             "the FMU binary {} is missing; build it with `{build}` (the same profile as this \
              executable; `-p PACKAGE` for a member of a workspace)",
@@ -98,7 +94,8 @@ pub fn cdylib(lib_name: &str) -> Result<PathBuf, Error> {
     Ok(path)
 }
 
-/// The bytes of the `cdylib` of `lib_name` ([`cdylib`]), checked to carry
+/// The bytes of the `cdylib` of `lib_name` next to the running executable (built
+/// by the same `cargo build` with the same profile), checked to carry
 /// `build_id`, the build ID of the running packaging tool (the generated
 /// `BUILD_ID`, `fmi2_export::build::sources`): a `cdylib` without it was built from
 /// other sources than the tool (`cargo run` and `cargo build --bin` rebuild only the
@@ -118,16 +115,7 @@ fn check_build_id(path: &Path, binary: &[u8], build_id: &str) -> Result<(), Erro
     if !id.is_empty() && binary.windows(id.len()).any(|w| w == id) {
         return Ok(());
     }
-    let profile = path
-        .parent()
-        .and_then(Path::file_name)
-        .and_then(|n| n.to_str())
-        .unwrap_or("");
-    let build = if profile == "debug" {
-        "cargo build"
-    } else {
-        "cargo build --release"
-    };
+    let build = build_command(path.parent().unwrap_or(path));
     Err(format!(
         "the FMU binary {} was built from other sources than this executable (it lacks \
          this build's ID {build_id}: `cargo run` and `cargo build --bin` rebuild the library \
@@ -136,6 +124,16 @@ fn check_build_id(path: &Path, binary: &[u8], build_id: &str) -> Result<(), Erro
         path.display()
     )
     .into())
+}
+
+/// The `cargo build` command of the profile whose output directory is `dir`
+/// (`<target>/debug`: the dev profile; any other: `--release`).
+fn build_command(dir: &Path) -> &'static str {
+    if dir.file_name().and_then(|n| n.to_str()) == Some("debug") {
+        "cargo build"
+    } else {
+        "cargo build --release"
+    }
 }
 
 /// What goes into an `.fmu`.
@@ -195,7 +193,7 @@ pub struct FmuFiles<'a> {
     /// The packaged model description (GUID filled in).
     pub model_description: &'a str,
     /// The crate name of the FMU's library (`my_fmu` for `libmy_fmu.so`), whose
-    /// `cdylib` is found next to the running executable ([`cdylib`]).
+    /// `cdylib` is found next to the running executable ([`read_cdylib`]).
     pub library: &'a str,
     /// The build ID of the library's sources (the generated `BUILD_ID`), which that
     /// `cdylib` must carry ([`read_cdylib`]).
