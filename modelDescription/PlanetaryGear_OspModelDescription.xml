@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8" ?>
 <!--
-  OSP Interface Specification metadata of the PlanetaryGear FMU: its two mechanical
+  OSP Interface Specification metadata of the PlanetaryGear FMU: its four mechanical
   ports, for connections by variable group in an OSP system structure
   (VariableGroupConnection). Packaging the FMU (the `fmu` subcommand) writes it beside it as
   PlanetaryGear_OspModelDescription.xml, where libcosim looks for it.

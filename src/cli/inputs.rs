@@ -1,11 +1,11 @@
 //! Input signals of `reference --inputs`, applied as fmpy applies an input table.
 //!
 //! File: CSV with a header `time,<input>,…` naming any of the FMU's Real inputs
-//! (`T_in`, `omega_in`, `v_wind`, `T_gen`), separated by `,` or `;` (decimal points
-//! in either case); header fields may carry their unit (`time [s]`, `T_in [N.m]`,
-//! the convention of [`super::columns`]), which must then be the FMU's unit, and may
-//! be quoted (as fmpy's `write_csv` writes them). Times must not decrease; a time
-//! given twice is a step (an "event" in fmpy).
+//! (`T_in`, `omega_in`, `v_wind`, `T_gen`, `omega_rotor`, `T_em`), separated by `,`
+//! or `;` (decimal points in either case); header fields may carry their unit
+//! (`time [s]`, `T_in [N.m]`, the convention of [`super::columns`]), which must then
+//! be the FMU's unit, and may be quoted (as fmpy's `write_csv` writes them). Times
+//! must not decrease; a time given twice is a step (an "event" in fmpy).
 //!
 //! Values: before each communication step from `t` the inputs are set to the table
 //! at `t`, computed exactly as `fmpy.simulation.Input.interpolate(t,
@@ -44,6 +44,11 @@ pub fn used_inputs(source: LoadSource) -> &'static [&'static str] {
         LoadSource::Coupled => &["T_in", "T_gen", "omega_in"],
         LoadSource::ShaftCoupled => &["omega_rotor", "T_em"],
     }
+}
+
+/// Whether `v` is one of the FMU's Real inputs, the columns an input table may have.
+fn is_real_input(v: &VariableInfo) -> bool {
+    v.causality == Causality::Input && v.var_type == VariableType::Real
 }
 
 /// An input table read from a CSV file.
@@ -96,10 +101,15 @@ impl InputSignals {
         let mut columns: Vec<&'static VariableInfo> = Vec::new();
         for &(name, unit) in &fields[1..] {
             let v = variable(name)?;
-            if v.causality != Causality::Input || v.var_type != VariableType::Real {
+            if !is_real_input(v) {
+                let inputs: Vec<&str> = <Variables as ValueStore>::variables()
+                    .iter()
+                    .filter(|v| is_real_input(v))
+                    .map(|v| v.name)
+                    .collect();
                 return Err(format!(
-                    "inputs file: `{name}` is not an input of the FMU (inputs: T_in, \
-                     omega_in, v_wind, T_gen)"
+                    "inputs file: `{name}` is not an input of the FMU (inputs: {})",
+                    inputs.join(", ")
                 )
                 .into());
             }

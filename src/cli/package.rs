@@ -16,9 +16,10 @@
 //!   and the [`default_experiment`].
 //!
 //! Beside the archive it writes `PlanetaryGear_OspModelDescription.xml`
-//! ([`OSP_MODEL_DESCRIPTION`]), the OSP Interface Specification metadata with the two
-//! mechanical ports, where OSP's libcosim looks for it (`<modelName>` +
-//! `_OspModelDescription.xml` in the FMU's directory).
+//! ([`OSP_MODEL_DESCRIPTION`]), the OSP Interface Specification metadata with the four
+//! mechanical ports (`carrier` and `sun` for load source 7, `rotor_shaft` and
+//! `generator_shaft` for load source 8), where OSP's libcosim looks for it
+//! (`<modelName>` + `_OspModelDescription.xml` in the FMU's directory).
 //!
 //! Location: the executable lives in `<target>/<profile>/planetary-gear`, so
 //! `<target>` (the cargo target directory, `CARGO_TARGET_DIR` included) is its

@@ -48,9 +48,9 @@ use super::BoxError;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Load source: an item name of the enumeration LoadSource (weibull_wind,
-    /// wind_input, torque_input, speed_input, torque_speed_input, cyclic, coupled) or
-    /// its value 1..7; the same as `--set load_source=…` [default: the start value,
-    /// weibull_wind].
+    /// wind_input, torque_input, speed_input, torque_speed_input, cyclic, coupled,
+    /// shaft_coupled) or its value 1..8; the same as `--set load_source=…` [default:
+    /// the start value, weibull_wind].
     #[arg(long, value_name = "NAME")]
     pub source: Option<String>,
     /// Stop time [s] (the start time is 0).
@@ -63,9 +63,9 @@ pub struct Args {
     /// name at most once); enumerations take an item name or value.
     #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
-    /// CSV of input signals: columns time and any of T_in, omega_in, v_wind, T_gen
-    /// (separated by `,` or `;`, units in the header allowed), interpolated as fmpy
-    /// does.
+    /// CSV of input signals: columns time and any of T_in, omega_in, v_wind, T_gen,
+    /// omega_rotor, T_em (separated by `,` or `;`, units in the header allowed),
+    /// interpolated as fmpy does.
     #[arg(long, value_name = "FILE.csv")]
     pub inputs: Option<PathBuf>,
     /// Directory for reference.csv (created if missing).

@@ -13,6 +13,8 @@
 //! each output step: `wind_input` gets `v_wind = v`, `torque_input` / `speed_input`
 //! / `torque_speed_input` the curve's torque and/or speed, `coupled` the curve's
 //! torque as `T_in` and `T_in / i` as `T_gen` (starting at the curve's speed of
+//! `v(0)`), `shaft_coupled` the curve's speed as `omega_rotor` and the curve's torque
+//! over `i · hss_ratio` as `T_em` (starting at the curve's speed and torque of
 //! `v(0)`). The solver is the FMU's (`--set solver=rk4`, `rtol`, `max_step`,
 //! `rk4_step`).
 //!
@@ -44,8 +46,8 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub common: CommonArgs,
     /// Load source by its FMU name (weibull_wind, wind_input, torque_input,
-    /// speed_input, torque_speed_input, cyclic, coupled) or value; the same as
-    /// `--set load_source=…` [default: weibull_wind].
+    /// speed_input, torque_speed_input, cyclic, coupled, shaft_coupled) or value; the
+    /// same as `--set load_source=…` [default: weibull_wind].
     #[arg(long, value_name = "NAME")]
     pub source: Option<String>,
     /// Simulated time [s].

@@ -3,7 +3,7 @@
 //!
 //! Every field is named after its FMU variable (lower-cased: `J_s` → `j_s`,
 //! `R` → `rotor_radius`). Validation reports the first offending parameter with its
-//! value and the allowed range; the derived quantities are in [`super::geometry`].
+//! value and the allowed range; the derived quantities are in [`super::derived`].
 
 use std::fmt;
 
