@@ -235,6 +235,67 @@ fn serialize_checks_the_size() {
     assert_eq!(fmu.reset(), fmi2OK);
 }
 
+#[test]
+fn a_handle_that_names_no_live_state_of_the_instance_is_refused_and_changes_nothing() {
+    let fmu = started("owner");
+    let other = started("other");
+    trace(&fmu, 0.0, 5);
+    let saved = fmu.get_state();
+    let expected = trace(&fmu, 0.005, 10);
+    let freed = fmu.get_state();
+    fmu.free_state(freed);
+    // A state of another instance, a freed one and an arbitrary address: the handle
+    // is compared with the live states, never read.
+    let garbage = 0x1234_5678_usize as fmi2FMUstate;
+    for (what, handle) in [
+        ("another's", saved),
+        ("freed", freed),
+        ("arbitrary", garbage),
+    ] {
+        let owner = if what == "another's" { &other } else { &fmu };
+        owner.clear_log();
+        assert_eq!(owner.set_state(handle), fmi2Error, "{what}");
+        assert!(owner.logged(&["fmi2SetFMUstate", "is not a live state of this instance"]));
+        let mut size = 7;
+        assert_eq!(
+            unsafe { fmi2SerializedFMUstateSize(owner.c, handle, &mut size) },
+            fmi2Error,
+            "{what}"
+        );
+        assert_eq!(size, 7);
+        let mut buffer = [0u8; 16];
+        assert_eq!(
+            unsafe { fmi2SerializeFMUstate(owner.c, handle, buffer.as_mut_ptr().cast(), 16) },
+            fmi2Error,
+            "{what}"
+        );
+        // Neither overwritten nor freed: the slot keeps the handle.
+        let mut slot = handle;
+        assert_eq!(unsafe { fmi2GetFMUstate(owner.c, &mut slot) }, fmi2Error);
+        assert_eq!(slot, handle);
+        let bytes = fmu.serialize(saved);
+        assert_eq!(
+            unsafe {
+                fmi2DeSerializeFMUstate(owner.c, bytes.as_ptr().cast(), bytes.len(), &mut slot)
+            },
+            fmi2Error
+        );
+        assert_eq!(slot, handle);
+        assert_eq!(unsafe { fmi2FreeFMUstate(owner.c, &mut slot) }, fmi2Error);
+        assert_eq!(slot, handle);
+        assert!(owner.logged(&["fmi2FreeFMUstate", "is not a live state of this instance"]));
+    }
+    // The refusals changed nothing: the owner's state still restores its run, and the
+    // other instance still steps.
+    assert_eq!(fmu.set_state(saved), fmi2OK);
+    assert_eq!(trace(&fmu, 0.005, 10), expected);
+    trace(&other, 0.0, 3);
+    // A state not freed by the host is freed with its instance (leak checks:
+    // `scripts/valgrind.sh`).
+    let _kept = other.get_state();
+    fmu.free_state(saved);
+}
+
 /// Runs the continuation of a serialized state in a child process (this test binary
 /// again, selected by an environment variable) and compares its trace bit by bit.
 #[test]

@@ -13,8 +13,9 @@
 //! fmi2Instantiate to fmi2FreeInstance, and the host must not call two functions on
 //! the same instance at the same time (different instances may be used from
 //! different threads at once). Arrays passed in are borrowed for the duration of the
-//! call only. Nothing the FMU returns has to be freed by the host except FMU states
-//! (with fmi2FreeFMUstate) and the instance (with fmi2FreeInstance).
+//! call only. Nothing the FMU returns has to be freed by the host except the instance
+//! (with fmi2FreeInstance); an FMU state is the instance's, freed by fmi2FreeFMUstate
+//! or with the instance, and known by its handle only ([`crate::state_handles`]).
 
 #![allow(non_snake_case)]
 
@@ -28,7 +29,7 @@ use crate::abi::{
 };
 use crate::boundary::{guard, in_out, input, output, release, target, with_instance, Refusal};
 use crate::compact::Compact;
-use crate::fmu_state::{deserialize, serialize, FmuState};
+use crate::fmu_state::{deserialize, serialize};
 use crate::instantiate::instantiate;
 use crate::model::Fmi2Model;
 use crate::state_machine::Call;
@@ -109,9 +110,9 @@ pub unsafe fn fmi2Instantiate<M: Fmi2Model>(
     })
 }
 
-/// Releases the instance and everything it owns (strings returned by fmi2GetString
-/// become invalid; FMU states stay valid and must still be freed, by fmi2FreeFMUstate
-/// on another instance of this FMU or before this call). Null is ignored.
+/// Releases the instance and everything it owns: strings returned by fmi2GetString
+/// and the FMU states not yet freed by fmi2FreeFMUstate become invalid. Null is
+/// ignored.
 ///
 /// # Safety
 /// `c` is null or a live instance, not used afterwards.
@@ -340,92 +341,74 @@ pub unsafe fn fmi2SetString<M: Fmi2Model>(
 }
 
 /// Saves the instance's state. If `*FMUstate` is null, a new state is allocated and
-/// stored there; otherwise `*FMUstate` must be a state from this FMU, which is
-/// overwritten. The state is owned by the host until fmi2FreeFMUstate.
+/// its handle stored there; otherwise `*FMUstate` must be a live state of this
+/// instance, which is overwritten. The state is owned by the instance, which frees
+/// it at fmi2FreeFMUstate or, at the latest, at fmi2FreeInstance; the handle is
+/// only ever compared, never dereferenced (a handle the instance did not hand out
+/// is refused, [`crate::state_handles`]).
 ///
 /// # Safety
-/// `c` is a live instance; `FMUstate` points to null or to a live FMU state.
+/// `c` is a live instance; `FMUstate` is writable.
 pub unsafe fn fmi2GetFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
         with_instance::<M>(c, Call::GetFmuState, format_args!(""), |i| {
-            store(in_out(FMUstate, "FMUstate")?, i.save());
+            let slot = in_out(FMUstate, "FMUstate")?;
+            let state = i.save();
+            i.fmu_states.store(slot, state)?;
             Ok(fmi2OK)
         })
     }
 }
 
-/// Stores `state` in the slot `slot`: into the state it points to, or a new one.
+/// Restores the live state `FMUstate` of this instance (which keeps it).
 ///
 /// # Safety
-/// `*slot` is null or a live FMU state.
-unsafe fn store<M: Fmi2Model>(slot: &mut fmi2FMUstate, state: FmuState<M>) {
-    match unsafe { slot.cast::<FmuState<M>>().as_mut() } {
-        Some(existing) => *existing = state,
-        None => *slot = Box::into_raw(Box::new(state)).cast(),
-    }
-}
-
-/// Restores the state `FMUstate` (borrowed for the call; still owned by the host).
-///
-/// # Safety
-/// `c` is a live instance; `FMUstate` is a live FMU state of this FMU.
+/// `c` is a live instance (`FMUstate` is not dereferenced).
 pub unsafe fn fmi2SetFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
         with_instance::<M>(c, Call::SetFmuState, format_args!(""), |i| {
-            let saved = FMUstate
-                .cast::<FmuState<M>>()
-                .as_ref()
-                .ok_or_else(|| Refusal::error("FMUstate is a null pointer"))?;
-            i.restore(saved)?;
+            i.restore(FMUstate)?;
             Ok(fmi2OK)
         })
     }
 }
 
-/// Frees the state `*FMUstate` and sets `*FMUstate` to null; a null `*FMUstate` is
-/// ignored.
+/// Frees the live state `*FMUstate` of this instance and sets `*FMUstate` to null; a
+/// null `*FMUstate` is ignored.
 ///
 /// # Safety
-/// `c` is a live instance; `FMUstate` points to null or to a live FMU state, which
-/// must not be used afterwards.
+/// `c` is a live instance; `FMUstate` is writable.
 pub unsafe fn fmi2FreeFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        with_instance::<M>(c, Call::FreeFmuState, format_args!(""), |_| {
-            let slot = in_out(FMUstate, "FMUstate")?;
-            if !slot.is_null() {
-                drop(Box::from_raw(slot.cast::<FmuState<M>>()));
-                *slot = ptr::null_mut();
-            }
+        with_instance::<M>(c, Call::FreeFmuState, format_args!(""), |i| {
+            i.fmu_states.free(in_out(FMUstate, "FMUstate")?)?;
             Ok(fmi2OK)
         })
     }
 }
 
-/// Writes into `*size` the number of bytes fmi2SerializeFMUstate needs for
-/// `FMUstate` (borrowed).
+/// Writes into `*size` the number of bytes fmi2SerializeFMUstate needs for the live
+/// state `FMUstate` of this instance.
 ///
 /// # Safety
-/// `c` is a live instance; `FMUstate` is a live FMU state; `size` is writable.
+/// `c` is a live instance; `size` is writable.
 pub unsafe fn fmi2SerializedFMUstateSize<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
     unsafe {
-        with_instance::<M>(c, Call::SerializedFmuStateSize, format_args!(""), |_| {
-            let saved = FMUstate
-                .cast::<FmuState<M>>()
-                .as_ref()
-                .ok_or_else(|| Refusal::error("FMUstate is a null pointer"))?;
+        with_instance::<M>(c, Call::SerializedFmuStateSize, format_args!(""), |i| {
+            let saved = i.fmu_states.get(FMUstate)?;
             let size = target(size, "size")?;
             size.write(serialize(saved).len());
             Ok(fmi2OK)
@@ -433,12 +416,12 @@ pub unsafe fn fmi2SerializedFMUstateSize<M: Fmi2Model>(
     }
 }
 
-/// Serializes `FMUstate` (borrowed) into the host's buffer `serializedState` of
-/// `size` bytes, which must be exactly the size from fmi2SerializedFMUstateSize.
+/// Serializes the live state `FMUstate` of this instance into the host's buffer
+/// `serializedState` of `size` bytes, which must be exactly the size from
+/// fmi2SerializedFMUstateSize.
 ///
 /// # Safety
-/// `c` is a live instance; `FMUstate` is a live FMU state; `serializedState` holds
-/// `size` writable bytes.
+/// `c` is a live instance; `serializedState` holds `size` writable bytes.
 pub unsafe fn fmi2SerializeFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     FMUstate: fmi2FMUstate,
@@ -450,12 +433,8 @@ pub unsafe fn fmi2SerializeFMUstate<M: Fmi2Model>(
             c,
             Call::SerializeFmuState,
             format_args!("size = {size}"),
-            |_| {
-                let saved = FMUstate
-                    .cast::<FmuState<M>>()
-                    .as_ref()
-                    .ok_or_else(|| Refusal::error("FMUstate is a null pointer"))?;
-                let bytes = serialize(saved);
+            |i| {
+                let bytes = serialize(i.fmu_states.get(FMUstate)?);
                 if size != bytes.len() {
                     return Err(Refusal::error(format!(
                         "size = {size}, but the state takes {} bytes (fmi2SerializedFMUstateSize)",
@@ -473,13 +452,13 @@ pub unsafe fn fmi2SerializeFMUstate<M: Fmi2Model>(
 }
 
 /// Reads a state from the `size` bytes `serializedState` (borrowed) into
-/// `*FMUstate`: into the state it points to, or a new one if it is null (owned by the
-/// host until fmi2FreeFMUstate). Bytes that are not a complete state of this FMU's
-/// format version and GUID are refused with fmi2Error.
+/// `*FMUstate`: into the live state of this instance it names, or a new one if it is
+/// null (owned by the instance as fmi2GetFMUstate's). Bytes that are not a complete
+/// state of this FMU's format version and GUID are refused with fmi2Error.
 ///
 /// # Safety
-/// `c` is a live instance; `serializedState` holds `size` bytes; `FMUstate` points
-/// to null or to a live FMU state.
+/// `c` is a live instance; `serializedState` holds `size` bytes; `FMUstate` is
+/// writable.
 pub unsafe fn fmi2DeSerializeFMUstate<M: Fmi2Model>(
     c: fmi2Component,
     serializedState: *const fmi2Byte,
@@ -491,11 +470,12 @@ pub unsafe fn fmi2DeSerializeFMUstate<M: Fmi2Model>(
             c,
             Call::DeSerializeFmuState,
             format_args!("size = {size}"),
-            |_| {
+            |i| {
                 let bytes = input(serializedState.cast::<u8>(), size, "serializedState")?;
+                let slot = in_out(FMUstate, "FMUstate")?;
                 let state = deserialize::<M>(bytes)
                     .map_err(|e| Refusal::error(format!("cannot read the state: {e}")))?;
-                store(in_out(FMUstate, "FMUstate")?, state);
+                i.fmu_states.store(slot, state)?;
                 Ok(fmi2OK)
             },
         )

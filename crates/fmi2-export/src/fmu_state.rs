@@ -39,6 +39,7 @@
 //! then rebuilds the model, which checks the values as fmi2ExitInitializationMode
 //! does.
 
+use crate::abi::fmi2FMUstate;
 use crate::boundary::Refusal;
 use crate::bytes::{Reader, Writer};
 use crate::compact::Compact;
@@ -74,8 +75,10 @@ impl<M: Fmi2Model> Instance<M> {
         }
     }
 
-    /// fmi2SetFMUstate: continues from `saved`.
-    pub fn restore(&mut self, saved: &FmuState<M>) -> Result<(), Refusal> {
+    /// fmi2SetFMUstate: continues from the live state `handle` names
+    /// ([`StateHandles`](crate::state_handles::StateHandles)).
+    pub fn restore(&mut self, handle: fmi2FMUstate) -> Result<(), Refusal> {
+        let saved = self.fmu_states.get(handle)?;
         let model = match &saved.model {
             None => None,
             Some(snapshot) => {

@@ -26,6 +26,7 @@ use crate::boundary::{Outcome, Refusal};
 use crate::compact::Compact;
 use crate::logger::Logger;
 use crate::model::Fmi2Model;
+use crate::state_handles::StateHandles;
 use crate::state_machine::State;
 use crate::time::Clock;
 use crate::values::ValueStore;
@@ -49,6 +50,8 @@ pub struct Instance<M: Fmi2Model> {
     strings: Vec<CString>,
     /// The variables by type family and value reference.
     index: VariableIndex,
+    /// The FMU states handed to the host and not yet freed (freed with the instance).
+    pub(crate) fmu_states: StateHandles<M>,
 }
 
 /// The running model and its results in its current state, once evaluated.
@@ -219,6 +222,7 @@ impl<M: Fmi2Model> Instance<M> {
             last_successful_time: 0.0,
             strings: Vec::new(),
             index: VariableIndex::new(<M::Values as ValueStore>::variables()),
+            fmu_states: StateHandles::default(),
         }
     }
 

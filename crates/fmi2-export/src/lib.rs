@@ -46,6 +46,7 @@ pub mod model;
 #[cfg(feature = "package")]
 pub mod package;
 pub mod params;
+pub mod state_handles;
 pub mod state_machine;
 pub mod step;
 pub mod time;

@@ -30,6 +30,12 @@
 //! fatal too. The standard forbids every call after fmi2Fatal because a C FMU's memory
 //! may be corrupt; here fatal means a panic was caught at the boundary, the instance's
 //! memory is intact, and releasing it is the only useful thing the host can still do.
+//! And a call the boundary *rejects* with fmi2Error (an illegal call sequence, a bad
+//! argument or value) leaves the instance in its state, so that the host may correct
+//! the call; only a failed step enters the state error ([`crate::boundary`]). After
+//! fmi2Error the standard (§2.1.3) has the master continue only through
+//! fmi2SetFMUstate, fmi2Reset or fmi2FreeInstance; it does not ask the FMU to refuse
+//! other calls.
 //!
 //! Which variables may be set in which state (the variability rules) is decided by
 //! the variable table, not here.
