@@ -35,6 +35,12 @@ fn instantiate_refuses_wrong_guid_type_and_name() {
     let unnamed = Fmu::try_new(None, fmi2CoSimulation, GUID, false);
     assert!(unnamed.c.is_null());
     assert!(unnamed.logged(&["instanceName is a null pointer"]));
+    // FMI 2.0 §2.1.5: at least one character that is not white space.
+    for blank in ["", " \t"] {
+        let nameless = Fmu::try_new(Some(blank), fmi2CoSimulation, GUID, false);
+        assert!(nameless.c.is_null(), "{blank:?}");
+        assert!(nameless.logged(&["fmi2Instantiate", "instanceName", "white space"]));
+    }
 }
 
 #[test]

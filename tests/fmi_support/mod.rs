@@ -107,7 +107,7 @@ pub struct Fmu {
     pub c: fmi2Component,
     pub log: Box<Log>,
     _callbacks: Box<fmi2CallbackFunctions>,
-    _name: CString,
+    _name: Option<CString>,
 }
 
 impl Fmu {
@@ -121,15 +121,11 @@ impl Fmu {
             stepFinished: None,
             componentEnvironment: &*log as *const Log as *mut c_void,
         });
-        let name = CString::new(name.unwrap_or("")).unwrap();
+        let name = name.map(|n| CString::new(n).unwrap());
         let guid = CString::new(guid).unwrap();
         let c = unsafe {
             fmi2Instantiate(
-                if name.as_bytes().is_empty() {
-                    ptr::null()
-                } else {
-                    name.as_ptr()
-                },
+                name.as_ref().map_or(ptr::null(), |n| n.as_ptr()),
                 fmu_type,
                 guid.as_ptr(),
                 c"file:///nowhere".as_ptr(),

@@ -197,7 +197,8 @@ fn refused<M: Fmi2Model>(instance: &mut Instance<M>, call: Call, refusal: Refusa
     refusal.status
 }
 
-fn panic_message(payload: &(dyn Any + Send)) -> &str {
+/// The text of a caught panic's payload.
+pub(crate) fn panic_message(payload: &(dyn Any + Send)) -> &str {
     if let Some(s) = payload.downcast_ref::<&str>() {
         s
     } else if let Some(s) = payload.downcast_ref::<String>() {

@@ -82,8 +82,8 @@ pub unsafe fn fmi2SetDebugLogging<M: Fmi2Model>(
 /// Creates an instance. The strings and `functions` are borrowed for the call only,
 /// except the logger callback and `componentEnvironment`, which the FMU keeps and
 /// calls until fmi2FreeInstance. Returns null, with the reason logged, if
-/// `instanceName` is null, `fmuType` is not fmi2CoSimulation or `fmuGUID` is not this
-/// FMU's GUID. The returned component is owned by the FMU and released by
+/// `instanceName` is null or white space only, `fmuType` is not fmi2CoSimulation or
+/// `fmuGUID` is not this FMU's GUID. The returned component is owned by the FMU and released by
 /// fmi2FreeInstance. `fmuResourceLocation` and `visible` are not used.
 ///
 /// # Safety

@@ -1,11 +1,13 @@
 //! fmi2Instantiate: checks the arguments against the FMU and creates an instance.
 
 use std::ffi::CStr;
+use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::abi::{
-    fmi2CallbackFunctions, fmi2CoSimulation, fmi2Error, fmi2ModelExchange, fmi2OK, fmi2String,
-    fmi2Type,
+    fmi2CallbackFunctions, fmi2CoSimulation, fmi2Error, fmi2Fatal, fmi2ModelExchange, fmi2OK,
+    fmi2String, fmi2Type,
 };
+use crate::boundary::panic_message;
 use crate::instance::Instance;
 use crate::logger::{Category, Logger};
 use crate::model::Fmi2Model;
@@ -31,12 +33,44 @@ pub unsafe fn instantiate<M: Fmi2Model>(
     });
     // SAFETY: null or NUL-terminated by the contract.
     let name = (!instance_name.is_null()).then(|| unsafe { CStr::from_ptr(instance_name) });
-    let logger = Logger::new(
-        callback,
-        environment,
-        name.map(CStr::to_owned).unwrap_or_default(),
-        logging_on,
-    );
+    let new_logger = || {
+        Logger::new(
+            callback,
+            environment,
+            name.map(CStr::to_owned).unwrap_or_default(),
+            logging_on,
+        )
+    };
+    // The boundary's guard would return null without a word: a panic is logged here,
+    // where the host's logger is known.
+    // SAFETY: `guid` is null or NUL-terminated by the contract.
+    let created = catch_unwind(AssertUnwindSafe(|| unsafe {
+        checked::<M>(new_logger(), name, fmu_type, guid, logging_on)
+    }));
+    created.unwrap_or_else(|payload| {
+        let message = format!(
+            "fmi2Instantiate: internal error, no instance created: {}",
+            panic_message(payload.as_ref())
+        );
+        // A panicking logger must not escape either.
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            new_logger().log(fmi2Fatal, Category::StatusFatal, &message)
+        }));
+        None
+    })
+}
+
+/// The instance for checked arguments, or null with the reason logged by `logger`.
+///
+/// # Safety
+/// `guid` is null or a NUL-terminated string.
+unsafe fn checked<M: Fmi2Model>(
+    logger: Logger,
+    name: Option<&CStr>,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    logging_on: bool,
+) -> Option<Box<Instance<M>>> {
     let refuse = |message: String| {
         logger.log(
             fmi2Error,
@@ -45,8 +79,14 @@ pub unsafe fn instantiate<M: Fmi2Model>(
         );
         None
     };
-    if name.is_none() {
+    let Some(name) = name else {
         return refuse("instanceName is a null pointer".into());
+    };
+    if name.to_bytes().iter().all(u8::is_ascii_whitespace) {
+        return refuse(format!(
+            "instanceName = {:?} has no character that is not white space (FMI 2.0 §2.1.5)",
+            name.to_string_lossy()
+        ));
     }
     if fmu_type != fmi2CoSimulation {
         return refuse(format!(

@@ -124,8 +124,18 @@ struct LagValues {
     label: String,
 }
 
+thread_local! {
+    /// Makes this thread's start values panic: a model that fails inside
+    /// fmi2Instantiate.
+    static BROKEN_START_VALUES: Cell<bool> = const { Cell::new(false) };
+}
+
 impl Default for LagValues {
     fn default() -> Self {
+        assert!(
+            !BROKEN_START_VALUES.with(Cell::get),
+            "the lag's start values are broken"
+        );
         let mut values = LagValues {
             tau: f64::NAN,
             u: f64::NAN,
@@ -350,6 +360,81 @@ fn instantiate(guid: &str) -> fmi2Component {
             fmi2False,
         )
     }
+}
+
+/// The messages logged through [`record`], whose environment is a `Messages`.
+type Messages = std::cell::RefCell<Vec<(fmi2Status, String)>>;
+
+/// A logger callback for a "%s" message (`tests/fmi_support/mod.rs` of the FMU
+/// explains the fixed signature behind the variadic type).
+unsafe extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    _instance_name: fmi2String,
+    status: fmi2Status,
+    _category: fmi2String,
+    _format: fmi2String,
+    message: *const std::ffi::c_char,
+) {
+    let text = unsafe { std::ffi::CStr::from_ptr(message) }.to_string_lossy();
+    unsafe { &*(env as *const Messages) }
+        .borrow_mut()
+        .push((status, text.into_owned()));
+}
+
+#[test]
+fn a_panic_inside_fmi2instantiate_is_logged_and_gives_no_instance() {
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const std::ffi::c_char,
+    );
+    let messages = Messages::default();
+    let callbacks = fmi2CallbackFunctions {
+        // SAFETY: both are `extern "C"` function pointers (see `record`).
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                Fixed,
+                unsafe extern "C" fn(
+                    fmi2ComponentEnvironment,
+                    fmi2String,
+                    fmi2Status,
+                    fmi2String,
+                    fmi2String,
+                    ...
+                ),
+            >(record as Fixed)
+        }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: ptr::from_ref(&messages).cast_mut().cast(),
+    };
+    let guid = CString::new(GUID).unwrap();
+    BROKEN_START_VALUES.with(|b| b.set(true));
+    let c = unsafe {
+        fmi2Instantiate(
+            c"lag".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            &callbacks,
+            fmi2False,
+            fmi2False,
+        )
+    };
+    BROKEN_START_VALUES.with(|b| b.set(false));
+    assert!(c.is_null());
+    let logged = messages.borrow();
+    assert_eq!(logged.len(), 1, "{logged:?}");
+    assert_eq!(logged[0].0, fmi2Fatal);
+    assert!(
+        logged[0].1.starts_with("fmi2Instantiate: internal error")
+            && logged[0].1.ends_with("the lag's start values are broken"),
+        "{logged:?}"
+    );
 }
 
 fn get_y(c: fmi2Component) -> (fmi2Status, f64) {
