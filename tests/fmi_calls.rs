@@ -188,10 +188,17 @@ fn parameters_set_before_initialisation_are_used() {
 fn nan_and_infinite_values_are_refused() {
     let fmu = Fmu::new("nan");
     assert_eq!(fmu.set_real(vr::T_IN, f64::NAN), fmi2Error);
-    assert!(fmu.logged(&["fmi2SetReal", "`T_in`", "non-finite value NaN"]));
+    assert!(fmu.logged(&[
+        "fmi2SetReal",
+        "`T_in`",
+        "non-finite value NaN: allowed any finite value"
+    ]));
     fmu.reset();
     assert_eq!(fmu.set_real(vr::K_SP, f64::INFINITY), fmi2Error);
-    assert!(fmu.logged(&["`k_sp`", "non-finite value inf"]));
+    assert!(fmu.logged(&[
+        "`k_sp`",
+        "non-finite value inf: allowed range [1000, 1e12] N/m, finite"
+    ]));
 }
 
 #[test]

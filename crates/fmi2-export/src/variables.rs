@@ -189,7 +189,14 @@ impl fmt::Display for VariableError {
                 phase.describe()
             ),
             VariableErrorKind::NotFinite { value } => {
-                write!(f, "`{name}` (vr {vr}) refuses the non-finite value {value}")
+                let finite = match declared_range(v) {
+                    (None, None) if v.codes.is_empty() => "any finite value".to_string(),
+                    _ => format!("{}, finite", allowed(v)),
+                };
+                write!(
+                    f,
+                    "`{name}` (vr {vr}) refuses the non-finite value {value}: allowed {finite}"
+                )
             }
             VariableErrorKind::OutOfRange { value } => {
                 write!(
