@@ -299,6 +299,19 @@ fn a_step_that_does_not_advance_the_time_is_refused() {
         "{:?}",
         fmu.messages()
     );
+    // Nor one whose end overflows: refused, not handed to the model to fail.
+    let fmu = Fmu::new("overflow");
+    fmu.start(1e308, None);
+    assert_eq!(fmu.do_step(1e308, 1e308), fmi2Error);
+    assert!(
+        fmu.logged(&["from t = 1e308 s would end beyond the largest double"]),
+        "{:?}",
+        fmu.messages()
+    );
+    assert_eq!(fmu.last_successful_time(), 1e308);
+    // Only rejected: the instance is not in the state error, where fmi2Terminate is
+    // illegal.
+    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, fmi2OK);
     let fmu = Fmu::new("tiny-step");
     fmu.start(1.0, None);
     assert_eq!(fmu.do_step(1.0, 1e-300), fmi2Error);

@@ -10,7 +10,8 @@
 //! as one step of 0.01, and outputs at common communication points of different
 //! step sizes are evaluated at bit-identical times.
 //!
-//! A step whose end `t + h` rounds to `t` is refused (the time would not advance).
+//! A step whose end `t + h` rounds to `t` (the time would not advance) or overflows
+//! the doubles is refused.
 //! A model that stops early ([`StepResult::Discard`], e.g. its budget of integrator
 //! steps is spent) makes fmi2DoStep return fmi2Discard: the instance stays at the
 //! time reached (fmi2LastSuccessfulTime, with its outputs) in the state stepFailed,
@@ -36,6 +37,9 @@ impl<M: Fmi2Model> Instance<M> {
     /// time within rounding, refused past it or when it does not advance the time.
     fn step_end(&self, now: f64, h: f64) -> Result<Clock, Refusal> {
         let mut next = self.clock.after(h);
+        if !next.now().is_finite() {
+            return Err(beyond_doubles(now, h));
+        }
         if let Some(stop) = self.stop_time {
             // A step ending within rounding (a few ulps, or 1e-9 of the step) of the stop
             // time ends on it; the communication-point tolerance, relative to |t|, would
@@ -207,6 +211,17 @@ fn no_advance(now: f64, h: f64, end: f64) -> Refusal {
         Compact(h),
         Compact(now),
         Compact(end)
+    ))
+}
+
+/// A step from `now` by `h` whose end overflows the doubles.
+#[cold]
+#[inline(never)]
+fn beyond_doubles(now: f64, h: f64) -> Refusal {
+    Refusal::error(format!(
+        "communicationStepSize = {} from t = {} s would end beyond the largest double",
+        Compact(h),
+        Compact(now)
     ))
 }
 
