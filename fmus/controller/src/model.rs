@@ -349,11 +349,12 @@ impl Controller {
     /// integrator), torque command from the torque law at these values.
     pub fn new(params: ControllerParams) -> Result<Self, ParameterError> {
         params.validate()?;
-        let gk = params.gain_correction(params.pitch_start);
-        let integral = if params.ki > 0.0 {
-            params.pitch_start / (gk * params.ki)
-        } else {
-            0.0
+        let gain = params.gain_correction(params.pitch_start) * params.ki;
+        // (A start pitch that needs an integral beyond the doubles, with a `ki` near
+        // the smallest double, is not held: the integral starts at 0.)
+        let integral = match params.pitch_start / gain {
+            held if gain > 0.0 && held.is_finite() => held,
+            _ => 0.0,
         };
         let (torque, region) = params.torque_law(params.speed_start, params.pitch_start);
         Ok(Self {
@@ -419,10 +420,11 @@ impl Controller {
         let gk = p.gain_correction(self.pitch);
         let error = w - p.rated_speed;
         self.integral += error * dt;
-        if p.ki > 0.0 {
-            self.integral = self
-                .integral
-                .clamp(p.pitch_min / (gk * p.ki), p.pitch_max / (gk * p.ki));
+        // Anti-windup. `GK·ki` is tested, not `ki`: for a `ki` near the smallest
+        // double the product underflows to 0, and the bounds would be 0/0.
+        let gain = gk * p.ki;
+        if gain > 0.0 {
+            self.integral = self.integral.clamp(p.pitch_min / gain, p.pitch_max / gain);
         }
         let demanded = (gk * (p.kp * error + p.ki * self.integral)).clamp(p.pitch_min, p.pitch_max);
         let max_move = p.pitch_rate_max * dt;

@@ -298,6 +298,33 @@ fn anti_windup_keeps_the_integrator_within_the_pitch_limits() {
 }
 
 #[test]
+fn an_integral_gain_near_the_smallest_double_keeps_the_commands_finite() {
+    let (_, _, p) = default_params();
+    // ki within its range [0, 100] whose product with GK underflows to 0 once the
+    // pitch passes theta_k (the anti-windup bounds would be 0/0, which `clamp` refuses
+    // with a panic), and a start pitch its integral cannot hold in doubles.
+    for pitch_start in [0.0, 0.3] {
+        let params = ControllerParams {
+            ki: f64::from_bits(1), // 4.9e-324
+            theta_k: 1e-3,
+            pitch_min: 0.0,
+            pitch_start,
+            speed_start: 1.5 * p.rated_speed,
+            ..p.clone()
+        };
+        let mut c = Controller::new(params.clone()).expect("valid parameters");
+        assert!(c.integral().is_finite());
+        for _ in 0..2_000 {
+            let out = c.step(0.01, 1.5 * p.rated_speed);
+            assert!(out.pitch.is_finite() && out.torque.is_finite());
+            assert!((params.pitch_min..=params.pitch_max).contains(&out.pitch));
+        }
+        // Overspeed pitches, by the proportional term.
+        assert!(c.outputs().pitch > 0.01);
+    }
+}
+
+#[test]
 fn torque_rate_limit_is_honoured() {
     let (_, _, p) = default_params();
     let mut c = Controller::new(ControllerParams {
