@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-/// A parameter outside its allowed range.
+/// A parameter outside its allowed range, or inside it but failing a condition that
+/// ties it to other parameters (`rule`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParameterError {
     /// Parameter name (as in modelDescription.xml).
@@ -14,15 +15,23 @@ pub struct ParameterError {
     pub min: f64,
     /// Allowed closed range.
     pub max: f64,
+    /// The condition the value fails, where it is not the range.
+    pub rule: Option<&'static str>,
 }
 
 impl fmt::Display for ParameterError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "parameter {} = {} is outside its allowed range [{}, {}]",
-            self.name, self.value, self.min, self.max
-        )
+        let (name, value, min, max) = (self.name, self.value, self.min, self.max);
+        match self.rule {
+            None => write!(
+                f,
+                "parameter {name} = {value} is outside its allowed range [{min}, {max}]"
+            ),
+            Some(rule) => write!(
+                f,
+                "parameter {name} = {value} is refused: {rule} (allowed range [{min}, {max}])"
+            ),
+        }
     }
 }
 
@@ -36,6 +45,7 @@ pub fn check(name: &'static str, value: f64, min: f64, max: f64) -> Result<(), P
             value,
             min,
             max,
+            rule: None,
         })
     } else {
         Ok(())

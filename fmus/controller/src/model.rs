@@ -231,6 +231,10 @@ impl ControllerParams {
                 value: self.theta_k,
                 min: -100.0,
                 max: 100.0,
+                rule: Some(
+                    "|theta_k| must be at least 0.001 and 1 + pitch_schedule_max / theta_k \
+                     above 0.1, so that GK stays positive and finite",
+                ),
             });
         }
         check("pitch_min", self.pitch_min, -0.2, 0.5)?;

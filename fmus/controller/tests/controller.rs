@@ -354,9 +354,25 @@ fn bad_parameters_are_refused() {
     assert_eq!(err.value, 0.0);
     assert!(Controller::new(ControllerParams {
         region2_speed: 0.5 * p.cut_in_speed,
-        ..p
+        ..p.clone()
     })
     .is_err());
+    // In its range, but with a gain correction that changes sign over the schedule:
+    // the message says which condition fails.
+    let err = Controller::new(ControllerParams {
+        theta_k: -0.5,
+        pitch_schedule_max: 0.6,
+        ..p
+    })
+    .unwrap_err();
+    assert_eq!(err.name, "theta_k");
+    assert!(
+        err.to_string().starts_with(
+            "parameter theta_k = -0.5 is refused: |theta_k| must be at least 0.001 and 1 + \
+             pitch_schedule_max / theta_k above 0.1"
+        ),
+        "{err}"
+    );
 }
 
 #[test]

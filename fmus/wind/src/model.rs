@@ -75,6 +75,7 @@ impl WindMode {
                 value: f64::from(code),
                 min: 0.0,
                 max: 2.0,
+                rule: None,
             }),
         }
     }
@@ -214,6 +215,10 @@ impl WindParams {
                 value: self.grid_step,
                 min: 0.001,
                 max: 1.0,
+                rule: Some(
+                    "segment_length / grid_step must be an even whole number of grid \
+                     points, at most 10,000,000",
+                ),
             });
         }
         Ok(())

@@ -113,7 +113,9 @@ fn parameters_outside_their_ranges_or_inconsistent_are_refused_by_name() {
         // initialisation ends, and corrected.
         assert_eq!(fmi2SetReal(c, &vr::real::GRID_STEP, 1, &0.7), fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Error);
-        assert!(said("grid_step"));
+        assert!(said(
+            "grid_step = 0.7 is refused: segment_length / grid_step must be an even whole number"
+        ));
         assert_eq!(fmi2SetReal(c, &vr::real::GRID_STEP, 1, &0.1), fmi2OK);
         // Steady mode: the output is the mean, σ = 0.
         assert_eq!(fmi2SetInteger(c, &vr::integer::MODE, 1, &0), fmi2OK);
