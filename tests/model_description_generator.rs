@@ -574,3 +574,43 @@ fn other_mistakes_are_refused() {
         assert_refused(&source, &needles);
     }
 }
+
+#[test]
+fn capabilities_the_fmi_layer_does_not_provide_are_refused() {
+    for flag in [
+        "needsExecutionTool",
+        "canInterpolateInputs",
+        "canRunAsynchronuously",
+        "providesDirectionalDerivative",
+    ] {
+        let source = edit(
+            SOURCE,
+            &format!("{flag}=\"false\""),
+            &format!("{flag}=\"true\""),
+        );
+        assert_refused(&source, &["CoSimulation", flag, "does not provide it"]);
+    }
+    let source = edit(
+        SOURCE,
+        "maxOutputDerivativeOrder=\"0\"",
+        "maxOutputDerivativeOrder=\"1\"",
+    );
+    assert_refused(
+        &source,
+        &["maxOutputDerivativeOrder", "no output derivatives"],
+    );
+    // Declaring less than is provided is allowed: a host then does not rely on it.
+    for flag in [
+        "canHandleVariableCommunicationStepSize",
+        "canNotUseMemoryManagementFunctions",
+        "canGetAndSetFMUstate",
+        "canSerializeFMUstate",
+    ] {
+        let source = edit(
+            SOURCE,
+            &format!("{flag}=\"true\""),
+            &format!("{flag}=\"false\""),
+        );
+        codegen::generate(&source).unwrap_or_else(|e| panic!("{flag}: {e}"));
+    }
+}

@@ -1332,6 +1332,22 @@ fn default_experiment(root: &Element) -> Result<Option<DefaultExperiment>, Strin
     Ok(Some(experiment))
 }
 
+/// The Co-Simulation capability flags and whether the FMI layer provides what each
+/// declares: a description may declare `false` for any (a host then does not rely
+/// on it), `true` only where it is provided. `needsExecutionTool` is no capability
+/// but a need, which no FMU of this layer has.
+const CAPABILITIES: [(&str, bool); 9] = [
+    ("needsExecutionTool", false),
+    ("canHandleVariableCommunicationStepSize", true),
+    ("canInterpolateInputs", false),
+    ("canRunAsynchronuously", false),
+    ("canBeInstantiatedOnlyOncePerProcess", true),
+    ("canNotUseMemoryManagementFunctions", true),
+    ("canGetAndSetFMUstate", true),
+    ("canSerializeFMUstate", true),
+    ("providesDirectionalDerivative", false),
+];
+
 /// Parses and checks a model description (with the GUID placeholder).
 pub fn parse(xml: &str) -> Result<ModelDescription, String> {
     let (root, digest) = parse_tree(xml)?;
@@ -1400,23 +1416,24 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
             "error: CoSimulation: modelIdentifier `{model_identifier}` is not a C identifier"
         ));
     }
-    for flag in [
-        "needsExecutionTool",
-        "canHandleVariableCommunicationStepSize",
-        "canInterpolateInputs",
-        "canRunAsynchronuously",
-        "canBeInstantiatedOnlyOncePerProcess",
-        "canNotUseMemoryManagementFunctions",
-        "canGetAndSetFMUstate",
-        "canSerializeFMUstate",
-        "providesDirectionalDerivative",
-    ] {
+    for (flag, implemented) in CAPABILITIES {
         if let Some(v) = co_simulation.attr(flag) {
-            parse_bool("CoSimulation", flag, v)?;
+            if parse_bool("CoSimulation", flag, v)? && !implemented {
+                return Err(format!(
+                    "error: CoSimulation: {flag} = \"{v}\", but the FMI layer (fmi2-export) \
+                     does not provide it: declare it false or leave it out"
+                ));
+            }
         }
     }
     if let Some(v) = co_simulation.attr("maxOutputDerivativeOrder") {
-        parse_i32("CoSimulation", "maxOutputDerivativeOrder", v)?;
+        if parse_i32("CoSimulation", "maxOutputDerivativeOrder", v)? != 0 {
+            return Err(format!(
+                "error: CoSimulation: maxOutputDerivativeOrder = \"{v}\", but the FMI layer \
+                 (fmi2-export) provides no output derivatives (fmi2GetRealOutputDerivatives \
+                 returns fmi2Error): declare 0 or leave it out"
+            ));
+        }
     }
 
     let units = units(&root)?;
