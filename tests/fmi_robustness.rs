@@ -186,6 +186,12 @@ fn a_huge_step_ends_early_with_discard_at_the_last_successful_time() {
         "budget of 1000 integrator steps",
         "max_steps_per_call"
     ]));
+    // Under the category FMI 2.0 §2.2.4 recommends for it.
+    let discarded = fmu.messages().into_iter().find(|m| m.status == fmi2Discard);
+    assert_eq!(
+        discarded.map(|m| m.category).as_deref(),
+        Some("logStatusDiscard")
+    );
     // 1000 steps of at most max_step = 0.25 ms.
     let reached = fmu.last_successful_time();
     assert!(

@@ -136,6 +136,7 @@ fn the_real_file_is_accepted() {
         [
             "logStatusError",
             "logStatusWarning",
+            "logStatusDiscard",
             "logStatusFatal",
             "logCalls",
             "logEvents"

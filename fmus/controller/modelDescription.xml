@@ -72,6 +72,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Calls and values that were refused (fmi2Error)"/>
     <Category name="logStatusWarning" description="Questionable but accepted calls and values (fmi2Warning)"/>
+    <Category name="logStatusDiscard" description="Steps that ended early (fmi2Discard)"/>
     <Category name="logStatusFatal" description="Failures that leave the instance unusable (fmi2Fatal)"/>
     <Category name="logCalls" description="Every FMI function call with its arguments"/>
     <Category name="logEvents" description="Every communication step"/>

@@ -184,6 +184,8 @@ fn refused<M: Fmi2Model>(instance: &mut Instance<M>, call: Call, refusal: Refusa
         Category::StatusError
     } else if refusal.status == fmi2Fatal {
         Category::StatusFatal
+    } else if refusal.status == fmi2Discard {
+        Category::StatusDiscard
     } else {
         Category::StatusWarning
     };

@@ -6,7 +6,8 @@
 //!
 //! Categories (which every model description declares in `LogCategories`; the code
 //! generator checks it):
-//! `logStatusError`, `logStatusWarning`, `logStatusFatal`, `logCalls`, `logEvents`.
+//! `logStatusError`, `logStatusWarning`, `logStatusDiscard`, `logStatusFatal`, `logCalls`,
+//! `logEvents` (the status categories those FMI 2.0 §2.2.4 recommends).
 //! `fmi2SetDebugLogging(loggingOn, n, categories)` switches the listed categories on
 //! or off (all of them when `n = 0`); the instance starts with all of them set to
 //! fmi2Instantiate's `loggingOn`.
@@ -29,6 +30,8 @@ pub enum Category {
     StatusError,
     /// Questionable but accepted calls and values (fmi2Warning).
     StatusWarning,
+    /// Steps that ended early (fmi2Discard).
+    StatusDiscard,
     /// Failures that leave the instance unusable (fmi2Fatal).
     StatusFatal,
     /// Every FMI function call with its arguments.
@@ -39,9 +42,10 @@ pub enum Category {
 
 impl Category {
     /// Every category, in the order of the modelDescription.
-    pub const ALL: [Category; 5] = [
+    pub const ALL: [Category; 6] = [
         Category::StatusError,
         Category::StatusWarning,
+        Category::StatusDiscard,
         Category::StatusFatal,
         Category::Calls,
         Category::Events,
@@ -52,6 +56,7 @@ impl Category {
         match self {
             Category::StatusError => "logStatusError",
             Category::StatusWarning => "logStatusWarning",
+            Category::StatusDiscard => "logStatusDiscard",
             Category::StatusFatal => "logStatusFatal",
             Category::Calls => "logCalls",
             Category::Events => "logEvents",

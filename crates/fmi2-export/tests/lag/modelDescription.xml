@@ -18,6 +18,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Refused calls (fmi2Error)"/>
     <Category name="logStatusWarning" description="Warnings (fmi2Warning)"/>
+    <Category name="logStatusDiscard" description="Steps that ended early (fmi2Discard)"/>
     <Category name="logStatusFatal" description="Fatal errors (fmi2Fatal)"/>
     <Category name="logCalls" description="Every FMI function call"/>
     <Category name="logEvents" description="Every communication step"/>
