@@ -258,6 +258,8 @@ fn file_uri(path: &Path) -> String {
 /// Unpacks the FMU into `dir` (replacing what was there) and checks that its model
 /// description is the one this executable knows. The archive is extracted into a
 /// temporary sibling directory first, so a failed unpacking leaves `dir` as it was.
+/// A `dir` that exists and holds no model description (so is no earlier unpacking)
+/// is refused, not replaced.
 fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
     let name = dir
         .file_name()
@@ -283,10 +285,24 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
         let _ = fs::remove_dir_all(&partial);
         return Err(e);
     }
+    // An earlier unpacking is replaced: moved aside, the new one moved in, then the
+    // old removed, so that no moment holds neither. Anything else of that name is
+    // left alone.
+    let aside = dir.with_file_name(format!(".{name}.old-{}", std::process::id()));
     if dir.exists() {
-        fs::remove_dir_all(dir).map_err(|e| format!("cannot clear {}: {e}", dir.display()))?;
+        if !dir.join(MODEL_DESCRIPTION_ENTRY).is_file() {
+            let _ = fs::remove_dir_all(&partial);
+            return Err(format!(
+                "{} exists and is not an unpacked FMU (no {MODEL_DESCRIPTION_ENTRY}): \
+                 move it away, it is where the FMU is unpacked",
+                dir.display()
+            )
+            .into());
+        }
+        fs::rename(dir, &aside).map_err(|e| format!("cannot move {} aside: {e}", dir.display()))?;
     }
     fs::rename(&partial, dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let _ = fs::remove_dir_all(&aside);
     Ok(())
 }
 
@@ -629,6 +645,48 @@ mod tests {
     #[test]
     fn file_uris_are_percent_encoded() {
         assert_eq!(file_uri(Path::new("/a b/ü")), "file:///a%20b/%C3%BC");
+    }
+
+    #[test]
+    fn unpacking_replaces_an_earlier_unpacking_and_nothing_else() {
+        use std::io::Write as _;
+        let root = std::env::temp_dir().join(format!("pg-unpack-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&root);
+        fs::create_dir_all(&root).unwrap();
+        let fmu = root.join("PlanetaryGear.fmu");
+        let mut zip = zip::ZipWriter::new(File::create(&fmu).unwrap());
+        zip.start_file(
+            MODEL_DESCRIPTION_ENTRY,
+            zip::write::SimpleFileOptions::default(),
+        )
+        .unwrap();
+        zip.write_all(crate::fmu::variables::MODEL_DESCRIPTION.as_bytes())
+            .unwrap();
+        zip.finish().unwrap();
+        let dir = root.join("PlanetaryGear");
+        let entries = || -> Vec<String> {
+            let mut names: Vec<String> = fs::read_dir(&root)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            names
+        };
+        // Fresh, then over an earlier unpacking (whose stale file goes).
+        unpack(&fmu, &dir).unwrap();
+        fs::write(dir.join("stale"), "x").unwrap();
+        unpack(&fmu, &dir).unwrap();
+        assert!(dir.join(MODEL_DESCRIPTION_ENTRY).is_file() && !dir.join("stale").exists());
+        assert_eq!(entries(), ["PlanetaryGear", "PlanetaryGear.fmu"]);
+        // A directory of that name that is no unpacked FMU is refused, kept as it was.
+        fs::remove_dir_all(&dir).unwrap();
+        fs::create_dir(&dir).unwrap();
+        fs::write(dir.join("precious"), "keep").unwrap();
+        let error = unpack(&fmu, &dir).unwrap_err().to_string();
+        assert!(error.contains("is not an unpacked FMU"), "{error}");
+        assert_eq!(fs::read_to_string(dir.join("precious")).unwrap(), "keep");
+        assert_eq!(entries(), ["PlanetaryGear", "PlanetaryGear.fmu"]);
+        fs::remove_dir_all(&root).unwrap();
     }
 
     #[test]
