@@ -8,9 +8,12 @@
 //! for itself: the next result to hand on, index `consumed`, is below the bound, so
 //! its job runs. The first error in index order (of a job or of the consumer) is
 //! returned; the workers then finish the jobs they are running and start no more,
-//! and nothing after the error is handed on.
+//! and nothing after the error is handed on. A job that panics stops the workers
+//! likewise, and the panic is raised again on the calling thread (without this, the
+//! workers waiting for its result would wait for ever).
 
 use std::collections::BTreeMap;
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{mpsc, Condvar, Mutex};
 
@@ -48,7 +51,20 @@ pub fn for_each_in_order<T: Send, E: Send>(
                         count = changed.wait(count).unwrap_or_else(|e| e.into_inner());
                     }
                 }
-                if stop.load(Ordering::Relaxed) || sender.send((i, job(i))).is_err() {
+                if stop.load(Ordering::Relaxed) {
+                    break;
+                }
+                let result = match catch_unwind(AssertUnwindSafe(|| job(i))) {
+                    Ok(result) => result,
+                    Err(panic) => {
+                        // The consumer will never see index i: stop every worker
+                        // (none may wait for it), then let the scope re-raise the
+                        // panic on the calling thread.
+                        halt(consumed, stop, None);
+                        resume_unwind(panic);
+                    }
+                };
+                if sender.send((i, result)).is_err() {
                     break;
                 }
             });
@@ -66,16 +82,31 @@ pub fn for_each_in_order<T: Send, E: Send>(
                     outcome = r.and_then(|t| consume(wanted, t));
                 }
                 wanted += 1;
-                let (count, changed) = &consumed;
-                *count.lock().unwrap_or_else(|e| e.into_inner()) = wanted;
                 if outcome.is_err() {
-                    stop.store(true, Ordering::Relaxed);
+                    halt(&consumed, &stop, Some(wanted));
+                } else {
+                    let (count, changed) = &consumed;
+                    *count.lock().unwrap_or_else(|e| e.into_inner()) = wanted;
+                    changed.notify_all();
                 }
-                changed.notify_all();
             }
         }
         outcome
     })
+}
+
+/// Tells every worker to stop (and sets the count of results handed on to
+/// `consumed`, if given): under the count's lock, so that a worker about to wait
+/// sees `stop` or is waiting when the change is signalled.
+fn halt(consumed: &(Mutex<usize>, Condvar), stop: &AtomicBool, count: Option<usize>) {
+    let (lock, changed) = consumed;
+    let mut guard = lock.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(count) = count {
+        *guard = count;
+    }
+    stop.store(true, Ordering::Relaxed);
+    drop(guard);
+    changed.notify_all();
 }
 
 #[cfg(test)]
@@ -181,5 +212,31 @@ mod tests {
         );
         assert_eq!(outcome, Err(5));
         assert!(ran.load(Ordering::SeqCst) <= 5 + 2 + 2);
+    }
+
+    #[test]
+    fn a_panicking_job_stops_the_workers_and_is_raised_again() {
+        // Before, the workers waiting for the panicked job's result waited for ever:
+        // run in a thread, so that a hang fails the test instead of stalling it.
+        let (done, finished) = mpsc::channel();
+        std::thread::spawn(move || {
+            let outcome = catch_unwind(|| {
+                for_each_in_order(
+                    &pool(2),
+                    50,
+                    2,
+                    |i| {
+                        assert!(i != 3, "job 3 panics");
+                        Ok::<_, ()>(uneven(i))
+                    },
+                    |_, _| Ok(()),
+                )
+            });
+            let _ = done.send(outcome.is_err());
+        });
+        let raised = finished
+            .recv_timeout(Duration::from_secs(20))
+            .expect("the sweep hung after a panicking job");
+        assert!(raised, "the panic was not raised on the calling thread");
     }
 }
