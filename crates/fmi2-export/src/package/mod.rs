@@ -19,6 +19,7 @@
 
 pub mod html;
 
+use std::ffi::OsString;
 use std::fs::{self, File};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -235,15 +236,25 @@ pub fn write_fmu(dir: &Path, fmu: &FmuFiles<'_>) -> Result<PathBuf, Error> {
 }
 
 /// The `main` of the packaging tool `tool` of `fmu` (`tool [DIR]`): packages it with
-/// [`write_fmu`] in the directory of the first argument, by default `<target>/fmu`
-/// ([`target_dir`]), and prints `wrote PATH (GUID ...)`; on failure prints the error
-/// after `tool: ` to stderr and returns [`ExitCode::FAILURE`].
+/// [`write_fmu`] in the directory of the one argument, by default `<target>/fmu`
+/// ([`target_dir`]), and prints `wrote PATH (GUID ...)`; `-h` or `--help` prints the
+/// usage. On failure, or for arguments it does not take ([`request`]), prints the
+/// error after `tool: ` to stderr and returns [`ExitCode::FAILURE`].
 pub fn main_with(tool: &str, fmu: &FmuFiles<'_>) -> ExitCode {
-    let written = match std::env::args_os().nth(1) {
-        Some(d) => Ok(PathBuf::from(d)),
-        None => target_dir().map(|t| t.join("fmu")),
-    }
-    .and_then(|dir| write_fmu(&dir, fmu));
+    let args: Vec<OsString> = std::env::args_os().skip(1).collect();
+    let usage = format!(
+        "usage: {tool} [DIR]   writes DIR/{}.fmu (default DIR: <target>/fmu)",
+        fmu.model_identifier
+    );
+    let written = match request(&args) {
+        Ok(Request::Help) => {
+            println!("{usage}");
+            return ExitCode::SUCCESS;
+        }
+        Ok(Request::Package(Some(dir))) => write_fmu(&dir, fmu),
+        Ok(Request::Package(None)) => target_dir().and_then(|t| write_fmu(&t.join("fmu"), fmu)),
+        Err(e) => Err(format!("{e}\n{usage}").into()),
+    };
     match written {
         Ok(path) => {
             println!("wrote {} (GUID {})", path.display(), fmu.guid);
@@ -256,9 +267,40 @@ pub fn main_with(tool: &str, fmu: &FmuFiles<'_>) -> ExitCode {
     }
 }
 
+/// What a packaging tool's command line asks for.
+#[derive(Debug, PartialEq)]
+pub enum Request {
+    /// `-h` or `--help`: the usage.
+    Help,
+    /// The `.fmu`, into the directory given, or the default one.
+    Package(Option<PathBuf>),
+}
+
+/// The request of a packaging tool's arguments (after the program name): none, one
+/// directory, or `-h`/`--help`. Anything else beginning with `-` is an unknown
+/// option, and a second argument is refused (a typo must not become a directory).
+pub fn request(args: &[OsString]) -> Result<Request, String> {
+    match args {
+        [] => Ok(Request::Package(None)),
+        [one] if one == "-h" || one == "--help" => Ok(Request::Help),
+        [one] if one.to_string_lossy().starts_with('-') => Err(format!(
+            "unknown option {} (the one argument is the output directory; for a \
+             directory whose name begins with `-`, write ./{})",
+            one.to_string_lossy(),
+            one.to_string_lossy()
+        )),
+        [one] => Ok(Request::Package(Some(PathBuf::from(one)))),
+        _ => Err(format!(
+            "{} arguments, but the tool takes at most one, the output directory",
+            args.len()
+        )),
+    }
+}
+
 /// Packages `fmu` with the shared library `binary` as `dir/<model_identifier>.fmu`
 /// (creating `dir`); returns the path written. The archive is written to
-/// `dir/.<model_identifier>.fmu.partial`, synced and renamed over the `.fmu` only
+/// `dir/.<model_identifier>.fmu.partial-<process ID>` (two packaging runs at once do
+/// not write into one file), synced and renamed over the `.fmu` only
 /// when complete: on any failure the partial file is removed and an existing `.fmu`
 /// is left untouched.
 pub fn write_fmu_with_binary(
@@ -277,7 +319,7 @@ pub fn write_fmu_with_binary(
     };
     fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let path = dir.join(format!("{id}.fmu"));
-    let partial = dir.join(format!(".{id}.fmu.partial"));
+    let partial = dir.join(format!(".{id}.fmu.partial-{}", std::process::id()));
     let written = File::create(&partial)
         .map_err(Into::into)
         .and_then(|f| write_archive(f, &contents))
@@ -321,7 +363,7 @@ mod tests {
         let dir = scratch("archive");
         let path = write_fmu_with_binary(&dir, &files("Toy"), b"\x7fELF binary").unwrap();
         assert_eq!(path, dir.join("Toy.fmu"));
-        assert!(!dir.join(".Toy.fmu.partial").exists());
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1, "only Toy.fmu");
         let mut zip = zip::ZipArchive::new(File::open(&path).unwrap()).unwrap();
         let names: Vec<String> = zip.file_names().map(str::to_string).collect();
         let binary = binary_entry("Toy").unwrap();
@@ -356,13 +398,29 @@ mod tests {
     }
 
     #[test]
+    fn a_packaging_tool_takes_one_directory_or_asks_for_help() {
+        let args = |a: &[&str]| -> Vec<OsString> { a.iter().map(OsString::from).collect() };
+        assert_eq!(request(&args(&[])), Ok(Request::Package(None)));
+        assert_eq!(
+            request(&args(&["out/fmu"])),
+            Ok(Request::Package(Some(PathBuf::from("out/fmu"))))
+        );
+        assert_eq!(request(&args(&["--help"])), Ok(Request::Help));
+        assert_eq!(request(&args(&["-h"])), Ok(Request::Help));
+        let unknown = request(&args(&["--out"])).unwrap_err();
+        assert!(unknown.contains("unknown option --out"), "{unknown}");
+        let two = request(&args(&["a", "b"])).unwrap_err();
+        assert!(two.contains("2 arguments"), "{two}");
+    }
+
+    #[test]
     fn a_failed_write_leaves_an_existing_fmu_untouched() {
         let dir = scratch("failure");
         fs::create_dir_all(&dir).unwrap();
         let path = dir.join("Toy.fmu");
         fs::write(&path, b"the previous archive").unwrap();
         // The temporary file cannot be created: a directory has its name.
-        fs::create_dir(dir.join(".Toy.fmu.partial")).unwrap();
+        fs::create_dir(dir.join(format!(".Toy.fmu.partial-{}", std::process::id()))).unwrap();
         let err = write_fmu_with_binary(&dir, &files("Toy"), b"binary").unwrap_err();
         assert!(err.to_string().contains("Toy.fmu"), "{err}");
         assert_eq!(fs::read(&path).unwrap(), b"the previous archive");
