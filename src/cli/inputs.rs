@@ -100,8 +100,8 @@ impl InputSignals {
         }
         let mut columns: Vec<&'static VariableInfo> = Vec::new();
         for &(name, unit) in &fields[1..] {
-            let v = variable(name)?;
-            if !is_real_input(v) {
+            let v = variable(name).ok().filter(|v| is_real_input(v));
+            let Some(v) = v else {
                 let inputs: Vec<&str> = <Variables as ValueStore>::variables()
                     .iter()
                     .filter(|v| is_real_input(v))
@@ -112,7 +112,7 @@ impl InputSignals {
                     inputs.join(", ")
                 )
                 .into());
-            }
+            };
             if let (Some(unit), Some(declared)) = (unit, v.unit) {
                 if unit != declared {
                     return Err(format!(
@@ -238,8 +238,8 @@ impl InputSignals {
         if used.is_empty() {
             return Err(format!(
                 "--inputs: load source {} takes no inputs; choose one that does \
-                 (--source wind_input, torque_input, speed_input, torque_speed_input or \
-                 coupled)",
+                 (--source wind_input, torque_input, speed_input, torque_speed_input, \
+                 coupled or shaft_coupled)",
                 source.name()
             )
             .into());

@@ -25,12 +25,49 @@ pub struct Config {
     pub solver: SolverSettings,
 }
 
-/// The variable called `name`.
+/// The variable called `name`; for an unknown name, the message suggests the names
+/// closest to it, if they are within one edit (two for names of six characters or
+/// more; a letter's case counts as no edit).
 pub(super) fn variable(name: &str) -> Result<&'static VariableInfo, BoxError> {
-    VARIABLES
+    if let Some(v) = VARIABLES.iter().find(|v| v.name == name) {
+        return Ok(v);
+    }
+    let distance = |v: &VariableInfo| edits(&v.name.to_lowercase(), &name.to_lowercase());
+    let nearest = VARIABLES.iter().map(distance).min().unwrap_or(usize::MAX);
+    let within = if name.chars().count() >= 6 { 2 } else { 1 };
+    let close: Vec<String> = VARIABLES
         .iter()
-        .find(|v| v.name == name)
-        .ok_or_else(|| format!("the FMU has no variable `{name}`").into())
+        .filter(|v| nearest <= within && distance(v) == nearest)
+        .map(|v| format!("`{}`", v.name))
+        .collect();
+    Err(if close.is_empty() {
+        format!("the FMU has no variable `{name}`")
+    } else {
+        format!(
+            "the FMU has no variable `{name}` (did you mean {}?)",
+            close.join(" or ")
+        )
+    }
+    .into())
+}
+
+/// The Levenshtein distance of `a` and `b` (insertions, deletions, substitutions of
+/// characters).
+fn edits(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (diagonal + usize::from(ca != *cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
 }
 
 /// Sets the variable called `name` from its text, as an FMI host would in `phase`.
@@ -123,6 +160,27 @@ mod tests {
     use crate::fmu::variables::Start;
     use crate::model::LoadSource;
     use crate::simulation::SolverKind;
+
+    #[test]
+    fn an_unknown_name_is_answered_with_the_close_ones() {
+        assert_eq!(edits("kitten", "sitting"), 3);
+        assert_eq!(edits("", "abc"), 3);
+        assert_eq!(edits("k_sp", "k_sp"), 0);
+        let message = |name: &str| variable(name).unwrap_err().to_string();
+        assert_eq!(
+            message("K_SP"),
+            "the FMU has no variable `K_SP` (did you mean `k_sp`?)"
+        );
+        assert!(
+            message("omega_i").contains("`omega_in`"),
+            "{}",
+            message("omega_i")
+        );
+        assert_eq!(
+            message("no_such_thing"),
+            "the FMU has no variable `no_such_thing`"
+        );
+    }
 
     #[test]
     fn every_parameter_of_the_model_description_is_accepted() {
