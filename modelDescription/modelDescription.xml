@@ -292,7 +292,7 @@
     </ScalarVariable>
     <!-- Inputs -->
     <!-- index 40 -->
-    <ScalarVariable name="T_in" valueReference="100" description="Carrier (rotor) torque; used by load sources torque_input, torque_speed_input and coupled" causality="input" variability="continuous">
+    <ScalarVariable name="T_in" valueReference="100" description="Carrier (rotor) torque; used by load sources torque_input, torque_speed_input and coupled, and by shaft_coupled as the initial main-shaft torque" causality="input" variability="continuous">
       <Real declaredType="Torque" start="700000"/>
     </ScalarVariable>
     <!-- index 41 -->
@@ -478,7 +478,7 @@
     </ScalarVariable>
     <!-- index 85 -->
     <ScalarVariable name="T_em" valueReference="105" description="Electromagnetic (air-gap) torque of the generator on the high-speed shaft, against its rotation; the sun carries hss_ratio T_em; used by load source shaft_coupled" causality="input" variability="continuous">
-      <Real declaredType="Torque" start="8000"/>
+      <Real declaredType="Torque" start="7957.710453021088"/>
     </ScalarVariable>
     <!-- index 86 -->
     <ScalarVariable name="omega_gen" valueReference="222" description="Generator speed hss_ratio omega_s" causality="output" variability="continuous" initial="calculated">

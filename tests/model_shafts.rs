@@ -67,6 +67,23 @@ fn a_balanced_drivetrain_keeps_the_initial_torque() {
     }
 }
 
+/// The FMU's start values are such a balanced start: `T_em`'s is `T_in`'s through the
+/// default ratios.
+#[test]
+fn the_start_values_balance_the_drivetrain() {
+    let p = params();
+    let d = Derived::new(&p).unwrap();
+    let start = LoadInputs::default();
+    assert_eq!(start.omega_rotor, OMEGA0);
+    assert_eq!(start.t_in, T0);
+    let balance = inputs(&p, &d, OMEGA0, 1.0).t_em;
+    assert!(
+        (start.t_em / balance - 1.0).abs() < 1e-14,
+        "{} against {balance}",
+        start.t_em
+    );
+}
+
 /// A 5 % drop of the generator torque rings the drivetrain mode: the generator rotor
 /// on the sun (`i² (Js + N2² J_gen)` at the carrier) and the carrier (`Ic`) on the main
 /// shaft and the meshes (carrier side, sun held: `(1/k_sp + 1/k_rp) / (4 N rbc²)`),

@@ -67,7 +67,9 @@ impl Default for LoadInputs {
             v_wind: 12.0,
             t_gen: 700e3 / (1.0 + 99.0 / 21.0),
             omega_rotor: 2.1428,
-            t_em: 8000.0,
+            // The generator torque that balances `t_in` through the default ratios
+            // (i = 1 + 99/21, hss_ratio): source 8 starts in equilibrium.
+            t_em: 700e3 / (1.0 + 99.0 / 21.0) / 15.393875,
         }
     }
 }
