@@ -67,8 +67,8 @@ impl TurbineCurve {
     }
 
     /// The operating region at wind speed `v`. The cut-out is tested before the
-    /// rated speed, so that a parameter set with `v_rated > v_cut_out` (the turbine
-    /// never reaches rated power) still shuts down above the cut-out speed. A NaN
+    /// rated speed (a curve with `v_rated > v_cut_out` would still shut down above
+    /// the cut-out speed, though `Derived::new` refuses such parameter sets). A NaN
     /// wind speed counts as above cut-out (no load).
     #[inline]
     pub fn region(&self, v: f64) -> Region {
