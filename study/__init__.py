@@ -11,5 +11,6 @@ Modules: ``config`` (the TOML study description), ``wind`` (pluggable wind
 signals), ``fmu_run`` (one FMU run), ``rainflow`` (ASTM E1049-85), ``loads``
 (LDD, rainflow matrix, DEL), ``task`` (one task's result), ``store`` (per-task
 files, resume), ``aggregate`` (climate weighting), ``report`` (CSV and PNG),
-``runner`` (Dask), ``cli`` (the command).
+``runner`` (Dask; ``quiet``, its local workers' log filter), ``cli`` (the
+command).
 """

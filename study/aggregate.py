@@ -58,12 +58,17 @@ class Accumulator:
         self.count[cell] = self.count.get(cell, 0) + 1
 
 
-def accumulate(study, out, each=None):
+def accumulate(study, out, digest, each=None):
     """Reads every task result in key order into an ``Accumulator``, handing each
-    result to ``each`` (e.g. to write its row of the run table) before dropping it."""
+    result to ``each`` (e.g. to write its row of the run table) before dropping it.
+    Refuses (``store.ForeignResults``) a result of another digest than ``digest``."""
     acc = Accumulator(study)
     for name, *_ in task.tasks(study):
         result = store.read(out, name)
+        if result.get("digest") != digest:
+            raise store.ForeignResults(f"{store.path(out, name)} holds a result of digest "
+                                       f"{result.get('digest')}, not of this study's "
+                                       f"{digest}")
         acc.add(result)
         if each is not None:
             each(result)

@@ -7,7 +7,10 @@ Computes the unfinished tasks (``study.runner``), then aggregates every task
 result into the tables and plots (``study.report``). ``--out`` defaults to
 ``out/study/<name>``; ``--fmu`` to ``target/fmu/PlanetaryGear.fmu``. Existing
 tables are replaced only by complete new ones (atomic writes); a refused study
-description changes nothing.
+description changes nothing. Every error (a refused description, an ``--out``
+holding another study's results, a failed task, an unreachable scheduler, a disk
+error) is one ``study: …`` line on standard error and exit status 2 (refused
+before running) or 1 (failed while running or writing).
 """
 
 import argparse
@@ -15,9 +18,17 @@ import os
 import sys
 from pathlib import Path
 
-from study import config, fmu_run, report, runner
+from study import config, fmu_run, report, runner, store
 
 ROOT = Path(__file__).resolve().parents[1]
+OWN = (config.StudyError, store.ForeignResults, runner.TaskError)  # messages of their own
+
+
+def _message(e):
+    """An exception as one line: its message, with its type unless it is one of ours
+    or an OSError (whose message names the errno and the file)."""
+    text = " ".join(str(e).split()) or repr(e)
+    return text if isinstance(e, OWN + (OSError,)) else f"{type(e).__name__}: {text}"
 
 
 def main(argv=None):
@@ -34,7 +45,7 @@ def main(argv=None):
     try:
         study = config.load(args.study)
     except (OSError, config.StudyError) as e:
-        print(f"study: {e}", file=sys.stderr)
+        print(f"study: {_message(e)}", file=sys.stderr)
         return 2
     if args.workers is not None and args.workers < 1:
         print(f"study: invalid --workers = {args.workers}: allowed integer >= 1",
@@ -47,11 +58,36 @@ def main(argv=None):
         return 2
     try:
         fmu_run.check_parameters(args.fmu, study)
-    except ValueError as e:
-        print(f"study: {e}", file=sys.stderr)
+    except ValueError as e:  # a refused parameter (names the key)
+        print(f"study: {' '.join(str(e).split())}", file=sys.stderr)
+        return 2
+    except Exception as e:  # not a readable FMU
+        print(f"study: the FMU {args.fmu} cannot be read: {_message(e)}", file=sys.stderr)
         return 2
     out = Path(args.out or ROOT / "out" / "study" / study.name)
-    runner.run(study, out, args.fmu, workers=args.workers, scheduler=args.scheduler)
-    report.write(study, out)
+    if out.exists() and not out.is_dir():
+        print(f"study: --out {out} is not a folder", file=sys.stderr)
+        return 2
+    try:
+        _, _, digest = runner.run(study, out, args.fmu, workers=args.workers,
+                                  scheduler=args.scheduler)
+    except store.ForeignResults as e:
+        print(f"study: {_message(e)}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"study: interrupted; the finished tasks are kept in {out}, the same "
+              f"command resumes", file=sys.stderr)
+        return 130
+    except Exception as e:
+        where = f" (scheduler {args.scheduler})" if args.scheduler else ""
+        print(f"study: running the study into {out}{where} failed: {_message(e)}",
+              file=sys.stderr)
+        return 1
+    try:
+        report.write(study, out, digest)
+    except Exception as e:
+        print(f"study: writing the tables and plots into {out} failed: {_message(e)}",
+              file=sys.stderr)
+        return 1
     print(f"study: tables and plots in {out}")
     return 0

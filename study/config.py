@@ -23,14 +23,21 @@ Defaults and their sources:
   1.2 MN·m, rainflow ranges 5 kN up to 600 kN and means 10 kN from −100 kN to 800 kN.
 
 Every refused value names its key, its value and the allowed range.
+
+The study's digest (``Study.digest``) covers the description and the SHA-256 of
+the FMU file it runs (``fmu_sha256``): a task result is reused, and the results of
+an output folder belong together, only for the same description and the same FMU
+build.
 """
 
 import hashlib
 import json
+import re
 import tomllib
 from dataclasses import asdict, dataclass, field
 
 WIND_MODELS = ("kaimal", "constant")
+NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9._-]*")  # a study name: one folder, not hidden
 TURBULENCE_CLASSES = {"A": 0.16, "B": 0.14, "C": 0.12}  # IEC 61400-1 ed. 3, I_ref
 
 
@@ -74,11 +81,22 @@ class Study:
             out.append((lo, hi, 0.5 * (lo + hi)))
         return out
 
-    def digest(self):
-        """A hash of everything that determines the results (a task result written
-        under another description is not reused)."""
-        text = json.dumps(asdict(self), sort_keys=True, default=list)
+    def digest(self, fmu_sha256):
+        """A hash of everything that determines the results: the description and the
+        FMU, given by the SHA-256 (hex) of its file (``fmu_sha256``). A task result
+        written under another description or by another FMU build is not reused."""
+        text = json.dumps({"study": asdict(self), "fmu_sha256": fmu_sha256},
+                          sort_keys=True, default=list)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def fmu_sha256(path, chunk=1 << 20):
+    """The SHA-256 (hex) of the file ``path``, read in chunks of ``chunk`` bytes."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        while block := f.read(chunk):
+            h.update(block)
+    return h.hexdigest()
 
 
 def _number(section, key, value, low, high, integer=False, open_low=False):
@@ -103,6 +121,14 @@ def _bins(section, key, value):
     return tuple(float(v) for v in value)
 
 
+def _table(doc, key):
+    """The table ``doc[key]`` (empty if absent), refusing any other type."""
+    value = doc.get(key, {})
+    if not isinstance(value, dict):
+        raise StudyError(f"invalid {key} = {value!r}: allowed a table ([{key}])")
+    return value
+
+
 def _known(section, table, keys):
     for key in table:
         if key not in keys:
@@ -120,10 +146,13 @@ def parse(text):
     d = Study()
     kw = {}
     if "name" in doc:
-        if not isinstance(doc["name"], str) or not doc["name"]:
-            raise StudyError(f"invalid name = {doc['name']!r}: allowed a non-empty string")
-        kw["name"] = doc["name"]
-    wind = doc.get("wind", {})
+        name = doc["name"]
+        if not isinstance(name, str) or not NAME.fullmatch(name):
+            raise StudyError(f"invalid name = {name!r}: allowed letters, digits, '_', '-' "
+                             f"and '.', not starting with '.' (it names the output folder "
+                             f"out/study/<name>)")
+        kw["name"] = name
+    wind = _table(doc, "wind")
     _known("wind", wind, {"v_min", "v_max", "bin_width", "seeds", "base_seed", "model",
                           "turbulence_class", "dt"})
     kw["v_min"] = float(_number("wind", "v_min", wind.get("v_min", d.v_min), 0.0, 50.0))
@@ -135,16 +164,16 @@ def parse(text):
     kw["base_seed"] = _number("wind", "base_seed", wind.get("base_seed", d.base_seed), 0,
                               2**63 - 1, integer=True)
     model = wind.get("model", d.wind_model)
-    if model not in WIND_MODELS:
+    if not isinstance(model, str) or model not in WIND_MODELS:
         raise StudyError(f"invalid wind.model = {model!r}: allowed {', '.join(WIND_MODELS)}")
     kw["wind_model"] = model
     tclass = wind.get("turbulence_class", d.turbulence_class)
-    if tclass not in TURBULENCE_CLASSES:
+    if not isinstance(tclass, str) or tclass not in TURBULENCE_CLASSES:
         raise StudyError(f"invalid wind.turbulence_class = {tclass!r}: allowed A, B, C")
     kw["turbulence_class"] = tclass
     kw["wind_dt"] = float(_number("wind", "dt", wind.get("dt", d.wind_dt), 0.0, 10.0,
                                   open_low=True))
-    run = doc.get("run", {})
+    run = _table(doc, "run")
     _known("run", run, {"duration", "output_interval"})
     kw["duration"] = float(_number("run", "duration", run.get("duration", d.duration), 0.0,
                                    36_000.0, open_low=True))
@@ -158,7 +187,7 @@ def parse(text):
     if kw["wind_dt"] < kw["output_interval"]:
         raise StudyError(f"invalid wind.dt = {kw['wind_dt']}: allowed >= run.output_interval "
                          f"= {kw['output_interval']}")
-    climate = doc.get("climate", {})
+    climate = _table(doc, "climate")
     _known("climate", climate, {"weibull_k", "weibull_c", "lifetime_years"})
     kw["weibull_k"] = float(_number("climate", "weibull_k",
                                     climate.get("weibull_k", d.weibull_k), 0.0, 20.0,
@@ -169,7 +198,7 @@ def parse(text):
     kw["lifetime_years"] = float(_number("climate", "lifetime_years",
                                          climate.get("lifetime_years", d.lifetime_years),
                                          0.0, 100.0, open_low=True))
-    res = doc.get("results", {})
+    res = _table(doc, "results")
     _known("results", res, {"wohler_exponents", "reference_cycles", "force_bins",
                             "torque_bins", "range_bins", "mean_bins", "torque_range_bins"})
     exps = res.get("wohler_exponents", list(d.wohler_exponents))
@@ -184,13 +213,19 @@ def parse(text):
     for key in ("force_bins", "torque_bins", "range_bins", "mean_bins", "torque_range_bins"):
         if key in res:
             kw[key] = _bins("results", key, res[key])
-    fmu = doc.get("fmu", {})
+    fmu = _table(doc, "fmu")
     _known("fmu", fmu, {"parameters"})
     kw["parameters"] = _parameters("fmu.parameters", fmu.get("parameters", {}))
     variants = doc.get("variants", [])
+    if not isinstance(variants, list):
+        raise StudyError(f"invalid variants = {variants!r}: allowed an array of tables "
+                         f"([[variants]])")
     if variants:
         out, names = [], set()
         for j, v in enumerate(variants):
+            if not isinstance(v, dict):
+                raise StudyError(f"invalid variants[{j}] = {v!r}: allowed a table with "
+                                 f"name and parameters ([[variants]])")
             _known(f"variants[{j}]", v, {"name", "parameters"})
             name = v.get("name")
             if not isinstance(name, str) or not name.isidentifier() or name in names:
@@ -221,4 +256,10 @@ def _parameters(section, table):
 def load(path):
     """The study described in the TOML file ``path``."""
     with open(path, "rb") as f:
-        return parse(f.read().decode())
+        data = f.read()
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise StudyError(f"study description {path} is not UTF-8 text (byte {e.start}: "
+                         f"{e.reason})") from e
+    return parse(text)

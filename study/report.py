@@ -73,8 +73,9 @@ def short_term_del(damage, study, exponent):
     return loads.damage_equivalent_load(damage, exponent, study.duration * 1.0)
 
 
-def write(study, out):
-    """Aggregates the task results of ``out`` and writes every table and plot."""
+def write(study, out, digest):
+    """Aggregates the task results of ``out`` (all of ``digest``, the study's digest
+    for its FMU) and writes every table and plot."""
     out = Path(out)
     variants = [v[0] for v in study.variants]
     bins = study.bins()
@@ -99,7 +100,7 @@ def write(study, out):
                     row += [short_term_del(d, study, m) for d, m in zip(r[f"{s}/damage"], exps)]
                 runs.write(_csv([], [row]).lstrip("\n"))
 
-            acc = aggregate.accumulate(study, out, each)
+            acc = aggregate.accumulate(study, out, digest, each)
         os.replace(tmp, out / "runs.csv")
     except BaseException:
         if os.path.exists(tmp):
@@ -171,7 +172,7 @@ def write(study, out):
                    f"{k}_share_above_1.1 [1]", f"{k}_share_above_1.25 [1]"]
     atomic_write(out / "load_sharing.csv", _csv(header, rows))
 
-    summary = [f"study {study.name} (digest {study.digest()})",
+    summary = [f"study {study.name} (digest {digest})",
                f"variants: {', '.join(variants)}",
                f"wind bins: {len(bins)} from {study.v_min} to {study.v_max} m/s, "
                f"{study.seeds} seeds, {study.duration} s per run, model {study.wind_model}",

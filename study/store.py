@@ -1,7 +1,13 @@
-"""Per-task result files: ``<out>/tasks/<key>.pkl`` (a pickled dict of numpy arrays), written atomically (a
-temporary file renamed into place) as each task finishes, so a killed study
-leaves only complete files. A file counts as finished when it holds the study's
-digest; a result of another study description is recomputed.
+"""Per-task result files: ``<out>/tasks/<key>.pkl`` (a pickled dict of numpy
+arrays), written atomically (a temporary file renamed into place) as each task
+finishes, so a killed study leaves only complete files. A file counts as finished
+when it holds the study's digest (``Study.digest``: the description and the FMU
+build).
+
+One output folder holds the results of one digest: a study whose ``<out>/tasks``
+holds results of another digest is refused (``check_digest``) before anything is
+written, so a new run never overwrites, one task at a time, the results of an
+earlier study; the user deletes that folder or gives another ``--out``.
 
 Wall times are kept in the files (for the benchmark) but never enter the tables.
 """
@@ -10,6 +16,10 @@ import os
 import pickle
 import tempfile
 from pathlib import Path
+
+
+class ForeignResults(Exception):
+    """The output folder holds task results of another study digest."""
 
 
 def task_dir(out):
@@ -41,15 +51,42 @@ def read(out, key):
         return pickle.load(f)
 
 
-def finished(out, key, digest):
-    """Whether the task's result is on disk for this study description."""
-    p = path(out, key)
-    if not p.is_file():
-        return False
+def _digest_of(p):
+    """The digest a result file holds, or None if it cannot be read as a result."""
     try:
-        return read(out, key).get("digest") == digest
-    except (OSError, EOFError, pickle.UnpicklingError):
-        return False
+        with open(p, "rb") as f:
+            result = pickle.load(f)
+        return result.get("digest") if isinstance(result, dict) else None
+    except Exception:  # a damaged file: pickle raises many kinds
+        return None
+
+
+def digests(out):
+    """{key: digest} of every result file in ``<out>/tasks`` (None: unreadable)."""
+    directory = task_dir(out)
+    if not directory.is_dir():
+        return {}
+    return {p.stem: _digest_of(p) for p in sorted(directory.glob("*.pkl"))
+            if not p.name.startswith(".tmp-")}
+
+
+def check_digest(out, digest, found=None):
+    """Refuses (``ForeignResults``) an output folder whose results were written for
+    another digest; ``found`` is ``digests(out)`` if already read."""
+    found = digests(out) if found is None else found
+    other = sorted({d for d in found.values() if d is not None and d != digest})
+    if other:
+        n = sum(1 for d in found.values() if d in other)
+        raise ForeignResults(
+            f"{task_dir(out)} holds {n} task result(s) of another study description or "
+            f"FMU build (digest {', '.join(other)}; this study's is {digest}); they are "
+            f"kept: give another --out, or delete {task_dir(out)} to recompute there")
+
+
+def finished(out, key, digest):
+    """Whether the task's result is on disk for this study description and FMU."""
+    p = path(out, key)
+    return p.is_file() and _digest_of(p) == digest
 
 
 def size(out, key):

@@ -11,6 +11,7 @@ defined (> 0), their sums and maxima. The task's wind seed is
 the same in whatever process or order it runs.
 """
 
+import hashlib
 import time
 
 import numpy as np
@@ -53,7 +54,8 @@ def parameters(study, variant):
 
 
 def compute(task, study, fmu_bytes):
-    """The result of one task: a dict of numpy arrays and numbers."""
+    """The result of one task: a dict of numpy arrays and numbers, stamped with the
+    study's digest for the FMU it ran (``fmu_bytes``)."""
     began = time.perf_counter()
     name, variant, bin_index, seed = task
     v_mean = study.bins()[bin_index][2]
@@ -61,7 +63,8 @@ def compute(task, study, fmu_bytes):
                               [study.base_seed, variant, bin_index, seed])
     simulated = time.perf_counter() - began
     h = study.output_interval
-    result = {"key": name, "digest": study.digest(), "variant": variant, "bin": bin_index,
+    digest = study.digest(hashlib.sha256(fmu_bytes).hexdigest())
+    result = {"key": name, "digest": digest, "variant": variant, "bin": bin_index,
               "seed": seed, "duration": h * series["v"].size,
               "mean_wind": float(np.mean(series["v"]))}
     for signal in SIGNALS:

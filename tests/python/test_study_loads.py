@@ -109,6 +109,8 @@ def test_ldd_of_an_fmu_run_sums_to_the_simulated_time(fmu_path):
     with open(fmu_path, "rb") as f:
         result = task.compute(task.tasks(study)[0], study, f.read())
     assert result["duration"] == 1.0
+    # The result is stamped with the digest of the description and this FMU file.
+    assert result["digest"] == study.digest(config.fmu_sha256(fmu_path))
     for signal in task.SIGNALS:
         assert math.isclose(result[f"{signal}/time"].sum(), 1.0, rel_tol=1e-12), signal
         assert result[f"{signal}/time"][[0, -1]].sum() == 0.0, "no load outside the bins"
@@ -130,11 +132,46 @@ def test_ldd_of_an_fmu_run_sums_to_the_simulated_time(fmu_path):
     ("[results]\nwohler_exponents = []", "invalid results.wohler_exponents"),
     ("[fmu.parameters]\nload_source = 1", "load_source wind_input"),
     ("[colour]\nx = 1", "unknown key colour"),
+    # A section given as a scalar or an array: named, no TypeError or AttributeError.
+    ("wind = 5", "invalid wind = 5: allowed a table"),
+    ("run = 'long'", "invalid run = 'long': allowed a table"),
+    ("climate = [1]", "invalid climate = [1]: allowed a table"),
+    ("results = 1.5", "invalid results = 1.5: allowed a table"),
+    ("fmu = 3", "invalid fmu = 3: allowed a table"),
+    ("fmu = {parameters = 3}", "invalid fmu.parameters: allowed a table"),
+    ("variants = [1]", "invalid variants[0] = 1: allowed a table"),
+    ("variants = 5", "invalid variants = 5: allowed an array of tables"),
+    ("[variants]\nname = 'a'", "invalid variants = {'name': 'a'}: allowed an array"),
+    ("[[variants]]\nname = 'a'\nparameters = 2", "invalid variants[0].parameters"),
+    ("[wind]\nturbulence_class = ['A']", "invalid wind.turbulence_class = ['A']"),
+    ("[wind]\nmodel = ['kaimal']", "invalid wind.model = ['kaimal']"),
+    # The name is one folder under out/study/.
+    ("name = '../../x'", "invalid name = '../../x': allowed letters, digits"),
+    ("name = '/tmp/x'", "invalid name = '/tmp/x'"),
+    ("name = 'a/b'", "invalid name = 'a/b'"),
+    ("name = '.hidden'", "not starting with '.'"),
+    ("name = '..'", "invalid name = '..'"),
+    ("name = ''", "invalid name = ''"),
+    ("name = 'a b'", "invalid name = 'a b'"),
+    ("name = 3", "invalid name = 3"),
 ])
 def test_invalid_study_descriptions_are_refused_naming_key_value_and_range(text, message):
     with pytest.raises(config.StudyError, match=None) as e:
         config.parse(text)
     assert message in str(e.value)
+
+
+@pytest.mark.parametrize("name", ["study", "turbine-B_2024.v2", "_x", "-x", "7"])
+def test_identifier_like_names_are_accepted(name):
+    assert config.parse(f"name = '{name}'").name == name
+
+
+def test_a_description_that_is_not_utf8_is_refused_naming_the_file(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes('name = "Windpark Süd"\n'.encode("latin-1"))
+    with pytest.raises(config.StudyError) as e:
+        config.load(path)
+    assert f"study description {path} is not UTF-8 text" in str(e.value)
 
 
 @pytest.mark.parametrize("parameters, message", [
