@@ -3,10 +3,17 @@
 Writes ``OUT/drivetrain.csv``, ``OUT/drivetrain.png`` (default ``out/drivetrain``) and
 the system it ran, ``OUT/system/`` (the FMUs, their OSP metadata and
 ``OspSystemStructure.xml``, to open in any OSP tool), and prints a summary: wall time, real-time factor, mean powers and mesh-force
-statistics. ``bash scripts/drivetrain.sh`` builds and packages the FMUs first."""
+statistics. ``bash scripts/drivetrain.sh`` builds and packages the FMUs first.
+
+``OUT/system/`` is replaced only if this command wrote it (it holds
+``OspSystemStructure.xml`` and the marker ``.drivetrain-system``); a ``system/``
+folder of anything else is refused before the run and left as it is. The new
+system replaces the old by renames: the old moved aside, the new moved in, then
+the old deleted, so no moment holds neither."""
 
 import argparse
 import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -53,6 +60,63 @@ def parse_sets(items):
     return out
 
 
+MARKER = ".drivetrain-system"  # in OUT/system/: this command wrote the folder
+
+
+def ours(system):
+    """Whether ``system`` is a system folder this command wrote (not a link)."""
+    return (system.is_dir() and not system.is_symlink()
+            and (system / "OspSystemStructure.xml").is_file()
+            and (system / MARKER).is_file())
+
+
+def check_replaceable(system):
+    """Refuses a ``system`` path that exists and is not a system folder of ours."""
+    if (system.exists() or system.is_symlink()) and not ours(system):
+        raise FileExistsError(
+            f"{system} exists and was not written by this command (no "
+            f"OspSystemStructure.xml and {MARKER} in it): it is left as it is; move or "
+            f"delete it, or give another --out")
+
+
+def replace_system(fresh, system):
+    """Moves the folder ``fresh`` to ``system``, replacing a system folder of ours:
+    the old one is renamed aside, the new one renamed in, then the old one deleted
+    (if the rename in fails, the old one is put back)."""
+    check_replaceable(system)
+    if not system.exists():
+        fresh.rename(system)
+        return
+    aside = Path(tempfile.mkdtemp(prefix=".system-old-", dir=system.parent))
+    old = aside / "system"
+    try:
+        system.rename(old)
+    except BaseException:
+        aside.rmdir()
+        raise
+    try:
+        fresh.rename(system)
+    except BaseException:
+        old.rename(system)
+        aside.rmdir()
+        raise
+    try:
+        shutil.rmtree(aside)
+    except OSError as e:  # the new system is in place: only the old one is left over
+        print(f"drivetrain: the old system could not be deleted ({e}): delete {aside}",
+              file=sys.stderr)
+
+
+def _one_line(e):
+    if isinstance(e, subprocess.CalledProcessError):
+        detail = " ".join((e.stderr or "").split()) if isinstance(e.stderr, str) else ""
+        text = f"{' '.join(map(str, e.cmd))} exited with status {e.returncode}"
+        return f"{text}: {detail}" if detail else text
+    text = " ".join(str(e.args[0] if isinstance(e, KeyError) and e.args else e).split())
+    return text if isinstance(e, (ValueError, OSError, RuntimeError)) \
+        else f"{type(e).__name__}: {text}"
+
+
 def main(argv=None):
     a = parse(sys.argv[1:] if argv is None else argv)
     try:
@@ -63,26 +127,30 @@ def main(argv=None):
         if not a.output_interval > 0:
             raise ValueError(f"output-interval = {a.output_interval}: allowed > 0")
         out = Path(a.out)
+        if out.exists() and not out.is_dir():
+            raise NotADirectoryError(f"--out {out} is not a folder")
         out.mkdir(parents=True, exist_ok=True)
+        system = out / "system"
+        check_replaceable(system)  # before the run, not after it
         # The new system replaces the old one only when the run and its files are done.
         fresh = Path(tempfile.mkdtemp(prefix=".system-", dir=out))
         try:
             write_system(fresh, scenario)
+            (fresh / MARKER).write_text("written by python -m drivetrain; this folder is "
+                                        "replaced by its next run\n")
             run, wall = run_libcosim(fresh, scenario.stop, scenario.step)
             write_csv(out / "drivetrain.csv", run, a.output_interval, scenario.step)
             title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} ms): "
                      f"{scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed {scenario.seed}")
             write_png(out / "drivetrain.png", run, title)
+            fresh.chmod(0o755)  # mkdtemp's is 0700
+            replace_system(fresh, system)
         except BaseException:
             shutil.rmtree(fresh, ignore_errors=True)
             raise
-        fresh.chmod(0o755)  # mkdtemp's is 0700
-        system = out / "system"
-        if system.exists():
-            shutil.rmtree(system)
-        fresh.rename(system)
-    except (ValueError, FileNotFoundError, RuntimeError, KeyError) as e:
-        print(f"drivetrain: {e}", file=sys.stderr)
+    except (ValueError, OSError, RuntimeError, KeyError,
+            subprocess.CalledProcessError) as e:
+        print(f"drivetrain: {_one_line(e)}", file=sys.stderr)
         return 1
     f = np.concatenate([run[f"gear.F_sp{i}"] for i in (1, 2, 3)])
     print(f"drivetrain: {scenario.stop:g} s of {scenario.wind} wind (mean {scenario.v_mean:g} m/s) "
