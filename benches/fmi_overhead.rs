@@ -164,7 +164,7 @@ fn main() {
     // The native run and the FMI run (fmi2DoStep alone) of a round, side by side in
     // alternating order.
     let side_by_side = |round: usize, step: f64| {
-        if round % 2 == 0 {
+        if round.is_multiple_of(2) {
             let native = native_run(step);
             (native, fmi_run(Host::Step, step))
         } else {

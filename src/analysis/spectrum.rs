@@ -66,7 +66,7 @@ pub fn amplitude_spectrum(signal: &[f64], sample_rate: f64) -> Spectrum {
     let resolution = sample_rate / n as f64;
     let amplitudes = (0..=half)
         .map(|k| {
-            let one_sided = if k == 0 || (n % 2 == 0 && k == half) {
+            let one_sided = if k == 0 || (n.is_multiple_of(2) && k == half) {
                 1.0
             } else {
                 2.0

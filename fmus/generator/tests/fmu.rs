@@ -73,7 +73,7 @@ fn step(c: fmi2Component, u: GeneratorInputs, h: f64) -> f64 {
 /// 20 s with a slow swing on top, and a generator speed swinging about 150 rad/s with
 /// an 8.7 Hz ripple.
 fn inputs(t: f64) -> GeneratorInputs {
-    let level = if (t / 20.0) as u64 % 2 == 0 {
+    let level = if ((t / 20.0) as u64).is_multiple_of(2) {
         8000.0
     } else {
         2000.0

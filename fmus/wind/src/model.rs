@@ -209,7 +209,10 @@ impl WindParams {
             0.5 * self.segment_length,
         )?;
         let n = self.segment_length / self.grid_step;
-        if (n - n.round()).abs() > 1e-6 * n || (n.round() as u64) % 2 != 0 || n.round() > 1e7 {
+        if (n - n.round()).abs() > 1e-6 * n
+            || !(n.round() as u64).is_multiple_of(2)
+            || n.round() > 1e7
+        {
             return Err(ParameterError {
                 name: "grid_step",
                 value: self.grid_step,
