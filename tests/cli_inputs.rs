@@ -118,47 +118,33 @@ fn an_inputs_file_for_a_source_without_inputs_is_refused() {
         "{err}"
     );
     assert!(!out.exists());
-    fs::write(&path, "time;T_in\n0;1,5\n").unwrap();
-    let (ok, err) = reference(&[
-        "--source",
-        "torque_input",
-        "--stop",
-        "0.1",
-        "--step",
-        "0.01",
-        "--inputs",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(!ok);
-    assert!(
-        err.contains("line 2, column T_in: `1,5` is not a number (use a decimal point"),
-        "{err}"
+    // Tables refused for source torque_input, with the message and no output.
+    let refused = |table: &str, message: &str| {
+        fs::write(&path, table).unwrap();
+        let (ok, err) = reference(&[
+            "--source",
+            "torque_input",
+            "--stop",
+            "0.1",
+            "--step",
+            "0.01",
+            "--inputs",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(!ok && err.contains(message), "{err}");
+        assert!(!out.exists());
+    };
+    refused(
+        "time;T_in\n0;1,5\n",
+        "line 2, column T_in: `1,5` is not a number (use a decimal point",
     );
-    assert!(!out.exists());
     // A column that is no input: the message lists every Real input of the FMU.
-    fs::write(&path, "time,k_sp\n0,1e9\n").unwrap();
-    let (ok, err) = reference(&[
-        "--source",
-        "torque_input",
-        "--stop",
-        "0.1",
-        "--step",
-        "0.01",
-        "--inputs",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(!ok);
-    assert!(
-        err.contains(
-            "`k_sp` is not an input of the FMU (inputs: T_in, omega_in, v_wind, T_gen, \
-             omega_rotor, T_em)"
-        ),
-        "{err}"
+    refused(
+        "time,k_sp\n0,1e9\n",
+        "`k_sp` is not an input of the FMU (inputs: T_in, omega_in, v_wind, T_gen, \
+         omega_rotor, T_em)",
     );
-    assert!(!out.exists());
     fs::remove_dir_all(&dir).unwrap();
 }
