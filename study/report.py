@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from study import aggregate, loads, task
+from study import aggregate, loads, store, task
 from study.task import MESHES, SHARING, SIGNALS
 
 HOUR = 3600.0
@@ -45,6 +45,7 @@ def atomic_write(path, data):
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
     try:
+        os.fchmod(fd, store.file_mode())
         with os.fdopen(fd, "wb") as f:
             f.write(data if isinstance(data, bytes) else data.encode())
         os.replace(tmp, path)
@@ -88,6 +89,7 @@ def write(study, out, digest):
     out.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=out, prefix=".tmp-runs-")
     try:
+        os.fchmod(fd, store.file_mode())
         with os.fdopen(fd, "w") as runs:
             runs.write(_csv(header, []))
 

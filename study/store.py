@@ -30,11 +30,21 @@ def path(out, key):
     return task_dir(out) / f"{key}.pkl"
 
 
+def file_mode():
+    """The mode of a new file under the process's umask (``0o666 & ~umask``), which
+    the temporary files of the atomic writes get instead of ``mkstemp``'s 0600, so
+    that the results are as readable as any file the user writes."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
 def write(out, result):
     directory = task_dir(out)
     directory.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=".pkl")
     try:
+        os.fchmod(fd, file_mode())
         with os.fdopen(fd, "wb") as f:
             pickle.dump(result, f, protocol=pickle.HIGHEST_PROTOCOL)
             f.flush()

@@ -6,10 +6,11 @@ scheduler, a disk error) instead of a traceback."""
 
 import hashlib
 import os
+import stat
 
 import pytest
 
-from study import aggregate, cli, config, runner, store, task
+from study import aggregate, cli, config, report, runner, store, task
 
 SMALL = """
 name = "small"
@@ -219,3 +220,15 @@ def test_a_failing_task_is_named(tmp_path, capfd):
     err = capfd.readouterr().err
     assert "Compute Failed" not in err and "Traceback" not in err, err
 
+
+
+def test_results_and_tables_are_as_readable_as_the_umask_allows(tmp_path):
+    # mkstemp creates its files 0600; the atomic writes give them the usual mode.
+    old = os.umask(0o022)
+    try:
+        store.write(tmp_path, {"key": "v000-b000-s0000", "digest": "d"})
+        report.atomic_write(tmp_path / "table.csv", "a\n")
+    finally:
+        os.umask(old)
+    for p in (store.path(tmp_path, "v000-b000-s0000"), tmp_path / "table.csv"):
+        assert stat.S_IMODE(p.stat().st_mode) == 0o644, p
