@@ -5,6 +5,8 @@
 
 mod cli_common;
 
+use std::f64::consts::PI;
+
 use clap::Parser;
 use cli_common::{assert_convention, check_png, column, out_dir, read_csv};
 use planetary_gear::analysis::classify::Motion;
@@ -314,6 +316,14 @@ fn orbit_files() {
     for (t, tau) in time.iter().zip(&tau) {
         assert!((tau / t - omega_n).abs() <= 1e-9 * omega_n);
     }
+    // The window recorded is the last: after 100 transient, 64 sampled and the 600
+    // periods of the default check window (τ per mesh period 2π/Ω).
+    let first = (100.0 + 64.0 + 600.0 + 1.0 / orbit::ORBIT_SAMPLES as f64) * 2.0 * PI / 1.5;
+    assert!(
+        (tau[0] / first - 1.0).abs() < 1e-12,
+        "τ0 = {}, expected {first}",
+        tau[0]
+    );
     let (header, rows) = read_csv(&dir.join("orbit_poincare.csv"));
     assert_eq!(header, ["k [1]", "X [1]", "dX_dtau [1]"]);
     assert_eq!(rows.len(), 64);

@@ -120,7 +120,10 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
 
     let mut files = OutputFiles::begin(&args.common.out)?;
     let (mut csv, phase_path) = files.csv("orbit_phase.csv", &phase_header)?;
-    let tau_start = setup.transient as f64 * r.period * derived.omega_n;
+    // The recorded window is the run's last `sampled` periods (after the transient,
+    // and after the first window and the check window when there is one): it ends
+    // where the fiducial trajectory ends.
+    let tau_start = (r.end.t - setup.sampled as f64 * r.period) * derived.omega_n;
     let dtau = r.period * derived.omega_n / m as f64;
     for (j, p) in r.series.iter().enumerate() {
         let tau = tau_start + (j + 1) as f64 * dtau;
