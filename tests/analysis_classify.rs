@@ -1,5 +1,6 @@
 //! Period detection and motion classification on synthetic Poincaré sequences.
 
+use planetary_gear::analysis::classify::Forcing;
 use planetary_gear::analysis::lyapunov::{largest_lyapunov_map, DistanceMetric, MapLyapunovParams};
 use planetary_gear::analysis::poincare::{
     as_points, delay_embed, detect_period, neighbour_stretching, period_residual,
@@ -197,6 +198,38 @@ fn logistic_map_is_chaotic() {
 }
 
 #[test]
+fn under_random_forcing_a_near_zero_exponent_is_random_neutral_whatever_the_point_set() {
+    // The logistic map's points stretch (σ > 0.3) and the rotation's do not: under
+    // random forcing neither says anything (neighbouring points see different
+    // forcing), so a zero exponent within the tolerance gives RandomNeutral, a
+    // negative one RandomStable, a positive one Chaotic, for both sets.
+    let random = ClassifyParams {
+        forcing: Forcing::Random,
+        ..ClassifyParams::default()
+    };
+    for s in [logistic(1500), golden_rotation(1500)] {
+        for l in [0.0, 0.009, -0.009] {
+            assert_eq!(
+                classify_scalar(&s, Some(l), &random),
+                Motion::RandomNeutral,
+                "Λ = {l}"
+            );
+        }
+        assert_eq!(
+            classify_scalar(&s, Some(-0.02), &random),
+            Motion::RandomStable
+        );
+        assert_eq!(classify_scalar(&s, Some(0.02), &random), Motion::Chaotic);
+    }
+    // Repeating points are periodic under any forcing.
+    let periodic = cycle(&[0.1, 0.7], 400, 0.0, 3);
+    assert_eq!(
+        classify_scalar(&periodic, Some(0.0), &random),
+        Motion::Periodic(2)
+    );
+}
+
+#[test]
 fn negative_exponent_without_repetition_is_best_period() {
     // A period-3 orbit still settling (decaying deviation): not periodic to 1e-3 over
     // the window, but λ < 0 says a stable periodic orbit.
@@ -219,11 +252,14 @@ fn labels_are_stable() {
     assert_eq!(Motion::Periodic(3).label(), "period-3");
     assert_eq!(Motion::QuasiPeriodic.label(), "quasi-periodic");
     assert_eq!(Motion::Chaotic.label(), "chaotic");
+    assert_eq!(Motion::RandomNeutral.label(), "random-neutral");
     for m in [
         Motion::Periodic(1),
         Motion::Periodic(12),
         Motion::QuasiPeriodic,
         Motion::Chaotic,
+        Motion::RandomStable,
+        Motion::RandomNeutral,
     ] {
         assert_eq!(Motion::from_label(&m.to_string()), Some(m));
     }

@@ -16,7 +16,11 @@
 //! 3. If `|Λ| ≤ lyapunov_tol` (a zero exponent, as on a torus), the point set decides:
 //!    the neighbour stretching `σ` ([`neighbour_stretching`]) is ≈ 0 on the closed
 //!    invariant curve of a quasi-periodic orbit and clearly positive on a chaotic
-//!    cloud. `σ ≤ stretching_tol` ⇒ `QuasiPeriodic`, else `Chaotic`.
+//!    cloud. `σ ≤ stretching_tol` ⇒ `QuasiPeriodic`, else `Chaotic`. Not under
+//!    *random* forcing: there neighbouring section points lie at different times,
+//!    see different forcing and separate by it, so `σ` tests nothing, and the motion
+//!    is `RandomNeutral` (a random response whose exponent is zero within the
+//!    tolerance: neither contraction nor chaos shown).
 //! 4. If `Λ < −lyapunov_tol`, the attractor is stable and the [`Forcing`] decides
 //!    what a motion whose points do not repeat is:
 //!    - *periodic* forcing (one period `T`): a stable attractor of a periodically
@@ -63,17 +67,21 @@ pub enum Motion {
     /// Stable response to a random forcing: negative exponent, Poincaré points that
     /// follow the forcing instead of repeating.
     RandomStable,
+    /// Response to a random forcing whose exponent is zero within the tolerance:
+    /// neither contraction nor chaos shown.
+    RandomNeutral,
 }
 
 impl Motion {
     /// Stable text label for CSV files: `period-1`, `period-3`, `quasi-periodic`,
-    /// `chaotic`, `random-stable`.
+    /// `chaotic`, `random-stable`, `random-neutral`.
     pub fn label(&self) -> String {
         match self {
             Motion::Periodic(n) => format!("period-{n}"),
             Motion::QuasiPeriodic => "quasi-periodic".to_string(),
             Motion::Chaotic => "chaotic".to_string(),
             Motion::RandomStable => "random-stable".to_string(),
+            Motion::RandomNeutral => "random-neutral".to_string(),
         }
     }
 
@@ -83,6 +91,7 @@ impl Motion {
             "quasi-periodic" => Some(Motion::QuasiPeriodic),
             "chaotic" => Some(Motion::Chaotic),
             "random-stable" => Some(Motion::RandomStable),
+            "random-neutral" => Some(Motion::RandomNeutral),
             _ => label
                 .strip_prefix("period-")
                 .and_then(|n| n.parse().ok())
@@ -179,6 +188,7 @@ pub fn classify<const D: usize>(
             },
             Forcing::Periodic => best_period(points, params),
         },
+        Some(_) if params.forcing == Forcing::Random => Motion::RandomNeutral,
         _ => by_point_set(),
     }
 }

@@ -44,13 +44,14 @@ use super::{io_error, CliError};
 pub const PLOT_BUDGET: usize = 400_000;
 
 /// Class groups of the chart and of the summary windows.
-pub const CLASS_NAMES: [&str; 7] = [
+pub const CLASS_NAMES: [&str; 8] = [
     "period-1",
     "period-2",
     "period-n (n ≥ 3)",
     "quasi-periodic",
     "chaotic",
     "random, stable",
+    "random, neutral",
     "not converged",
 ];
 
@@ -63,6 +64,7 @@ pub fn class_group(m: Motion) -> usize {
         Motion::QuasiPeriodic => 3,
         Motion::Chaotic => 4,
         Motion::RandomStable => 5,
+        Motion::RandomNeutral => 6,
     }
 }
 
