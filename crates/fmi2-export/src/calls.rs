@@ -83,8 +83,9 @@ pub unsafe fn fmi2SetDebugLogging<M: Fmi2Model>(
 /// except the logger callback and `componentEnvironment`, which the FMU keeps and
 /// calls until fmi2FreeInstance. Returns null, with the reason logged, if
 /// `instanceName` is null or white space only, `fmuType` is not fmi2CoSimulation or
-/// `fmuGUID` is not this FMU's GUID. The returned component is owned by the FMU and released by
-/// fmi2FreeInstance. `fmuResourceLocation` and `visible` are not used.
+/// `fmuGUID` is not this FMU's GUID; a panic inside it is logged too. The returned
+/// component is owned by the FMU and released by fmi2FreeInstance.
+/// `fmuResourceLocation` and `visible` are not used.
 ///
 /// # Safety
 /// The strings are null or NUL-terminated; `functions` is null (no logging) or
