@@ -100,30 +100,13 @@ fn torque_input_follows_the_interpolated_table() {
 fn an_inputs_file_for_a_source_without_inputs_is_refused() {
     let dir = scratch("refuse");
     let path = dir.join("in.csv");
-    fs::write(&path, "time,T_in\n0,1\n").unwrap();
     let out = dir.join("out");
-    let (ok, err) = reference(&[
-        "--stop",
-        "0.1",
-        "--step",
-        "0.01",
-        "--inputs",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(!ok);
-    assert!(
-        err.contains("load source weibull_wind takes no inputs"),
-        "{err}"
-    );
-    assert!(!out.exists());
-    // Tables refused for source torque_input, with the message and no output.
-    let refused = |table: &str, message: &str| {
+    // Tables refused for the load source `source`, with the message and no output.
+    let refused = |source: &str, table: &str, message: &str| {
         fs::write(&path, table).unwrap();
         let (ok, err) = reference(&[
             "--source",
-            "torque_input",
+            source,
             "--stop",
             "0.1",
             "--step",
@@ -137,11 +120,18 @@ fn an_inputs_file_for_a_source_without_inputs_is_refused() {
         assert!(!out.exists());
     };
     refused(
+        "weibull_wind",
+        "time,T_in\n0,1\n",
+        "load source weibull_wind takes no inputs",
+    );
+    refused(
+        "torque_input",
         "time;T_in\n0;1,5\n",
         "line 2, column T_in: `1,5` is not a number (use a decimal point",
     );
     // A column that is no input: the message lists every Real input of the FMU.
     refused(
+        "torque_input",
         "time,k_sp\n0,1e9\n",
         "`k_sp` is not an input of the FMU (inputs: T_in, omega_in, v_wind, T_gen, \
          omega_rotor, T_em)",
