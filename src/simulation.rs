@@ -328,14 +328,16 @@ impl Simulation {
             Stepper::Rk4(s) => s.set_step_budget(budget),
             Stepper::Guarded(s) => s.set_step_budget(budget),
         }
-        Ok(Simulation {
+        let mut sim = Simulation {
             model,
             settings,
             origin: t0,
             stepper,
             kept: None,
             avx: true,
-        })
+        };
+        sim.set_origin(t0);
+        Ok(sim)
     }
 
     /// A simulation of `params` and `settings` continuing from `snapshot`.
@@ -446,7 +448,18 @@ impl Simulation {
         result.map_err(|e| self.absolute(e))
     }
 
-    /// The integrator's time, relative to the start [s].
+    /// Measures the integrator's time from `t0`; the RK4 grid's landing tolerance
+    /// covers the rounding of the absolute times at `|t0|` ([`crate::solver::rk4`]).
+    fn set_origin(&mut self, t0: f64) {
+        self.origin = t0;
+        match &mut self.stepper {
+            Stepper::Adaptive(_) => {}
+            Stepper::Rk4(s) => s.set_time_origin(t0),
+            Stepper::Guarded(s) => s.set_time_origin(t0),
+        }
+    }
+
+    /// The integrator's time, relative to the start \[s\].
     fn relative_time(&self) -> f64 {
         match &self.stepper {
             Stepper::Adaptive(s) => s.time(),
@@ -552,7 +565,7 @@ impl Simulation {
     /// Continues from a snapshot of a simulation with the same parameters and settings.
     pub fn restore(&mut self, snapshot: &SimulationSnapshot) {
         self.kept = None;
-        self.origin = snapshot.origin;
+        self.set_origin(snapshot.origin);
         self.model.set_inputs(snapshot.inputs);
         self.model.set_omega_ref(snapshot.omega_ref);
         match &mut self.stepper {

@@ -5,7 +5,7 @@
 use planetary_gear::analysis::classify::Motion;
 use planetary_gear::cli::params::Config;
 use planetary_gear::cli::sweep::{
-    continuation, Direction, Integration, LoadKind, OmegaGrid, SweepSetup,
+    continuation, Direction, EndState, Integration, LoadKind, OmegaGrid, SweepSetup,
 };
 
 fn setup(transient: usize, sampled: usize) -> SweepSetup {
@@ -87,4 +87,45 @@ fn check_window_reports_the_later_window() {
     // At rated torque and 1 Hz load the response is a forced torus in both windows.
     assert_eq!(checked.motion, Some(Motion::QuasiPeriodic));
     assert_eq!(checked.converged(), Some(true));
+}
+
+/// A point continued late in time (a long continuation reaches hundreds of seconds)
+/// is the trajectory of the same start early in time: with the load locked to the
+/// mesh frequency, the forcing at `kT` is the same for every `k`. The Lyapunov
+/// exponent's two trajectories take the same steps only if the sweep's times `kT`
+/// and its samples lie on the RK4 grid; when they fell off it (the integrator's
+/// time `kT − t₀` from the continued start carries `kT`'s rounding, which the
+/// landing tolerance did not cover), the sampled fiducial trajectory took shortened
+/// steps that its unsampled partner did not, and
+/// the late start measured λT = −0.05 against the early start's −0.15 here (in the
+/// light-load continuation of the reproduction, +0.2 where the motion is stable).
+#[test]
+fn late_continued_point_is_the_early_one() {
+    let omega = 0.7;
+    let mut s = setup(300, 200);
+    s.params.ki = 1.0;
+    s.params.t_mean = 1e5;
+    s.params.zeta = 0.02;
+    s.load = LoadKind::Cyclic { ratio: Some(1.0) };
+    s.lyapunov = true;
+    let first = s.run_point(omega).unwrap();
+    let period = first.period;
+    let late_start = EndState {
+        t: first.end.t + (300.0 / period).round() * period,
+        y: first.end.y,
+    };
+    let early = s.run_point_from(omega, Some(&first.end), None).unwrap();
+    let late = s.run_point_from(omega, Some(&late_start), None).unwrap();
+    let (l_early, l_late) = (
+        early.lyapunov_per_period.unwrap(),
+        late.lyapunov_per_period.unwrap(),
+    );
+    assert!(l_early < -0.05, "λT = {l_early}");
+    assert!(
+        (l_early - l_late).abs() < 1e-3,
+        "λT {l_early} early, {l_late} late"
+    );
+    for (a, b) in early.poincare.iter().zip(&late.poincare) {
+        assert!((a[0] - b[0]).abs() < 1e-6, "{a:?} vs {b:?}");
+    }
 }

@@ -362,10 +362,11 @@ pub fn validate_snapshot(
     let i = &sim.integrator;
     finite("integrator time", i.t)?;
     // The integrator ends a step on the instance's time up to rounding, or (RK4) on a
-    // grid point within its landing tolerance 1e-9·h + 16ε|τ| of it; the communication
-    // point tolerance would let a mutated state sit far from its time at large t.
+    // grid point within its landing tolerance (`solver::rk4`, at most
+    // 1e-9·h + 16ε|τ| + 2ε|t0|) of it; the communication point tolerance would let
+    // a mutated state sit far from its time at large t.
     let scale = t.abs().max(sim.origin.abs()).max(i.t.abs());
-    let mut tolerance = 16.0 * f64::EPSILON * scale;
+    let mut tolerance = 16.0 * f64::EPSILON * scale + 2.0 * f64::EPSILON * sim.origin.abs();
     if matches!(v.settings.kind, SolverKind::Rk4 | SolverKind::Rk4Guarded) {
         tolerance += 1e-9 * v.settings.rk4_step;
     }

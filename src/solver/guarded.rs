@@ -66,6 +66,8 @@ pub struct GuardedRk4<const N: usize> {
     t: f64,
     y: Vector<N>,
     h: f64,
+    /// Magnitude of the time origin in the landing tolerance ([`Rk4`]'s).
+    origin: f64,
     /// `1/atol_i` (the tolerances themselves are Dormand–Prince's).
     inverse_atol: [f64; N],
     /// Boxed: it runs only over the careful intervals (and keeps the integrator
@@ -80,7 +82,7 @@ impl<const N: usize> GuardedRk4<N> {
     /// `tol` (also RK4's) and largest step `h_max`.
     ///
     /// # Panics
-    /// As [`Rk4::new`] and [`DormandPrince::new`].
+    /// As [`Rk4::new`](super::Rk4::new) and [`DormandPrince::new`].
     pub fn new(t0: f64, y0: Vector<N>, h: f64, tol: Tolerances<N>, h_max: f64) -> Self {
         assert!(
             h > 0.0 && h.is_finite(),
@@ -90,11 +92,17 @@ impl<const N: usize> GuardedRk4<N> {
             t: t0,
             y: y0,
             h,
+            origin: 0.0,
             inverse_atol: tol.atol.map(|a| 1.0 / a),
             dp5: Box::new(DormandPrince::new(t0, y0, tol, h_max)),
             budget: u64::MAX,
             stats: SolverStats::default(),
         }
+    }
+
+    /// As [`Rk4::set_time_origin`](super::Rk4::set_time_origin).
+    pub fn set_time_origin(&mut self, t0: f64) {
+        self.origin = t0.abs();
     }
 
     /// One RK4 trial from `(self.t, self.y)`, `k1 = f(self.t, self.y)`, to `t_next`:
@@ -231,13 +239,13 @@ impl<const N: usize> Integrator<N> for GuardedRk4<N> {
 
     /// Integrates to `t_end` by RK4's grid and landing rule.
     ///
-    /// Errors: as [`Rk4`] and [`DormandPrince`] (the integrator stays at the last
+    /// Errors: as [`Rk4`](super::Rk4) and [`DormandPrince`] (the integrator stays at the last
     /// point it reached); an RK4 step that is not finite is taken again by
     /// Dormand–Prince, which reports [`SolverError::NonFinite`] if it cannot
     /// continue either.
     #[inline(always)]
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
-        let Some(span) = rk4::grid_span(self.h, self.t, &self.y, t_end)? else {
+        let Some(span) = rk4::grid_span(self.h, self.origin, self.t, &self.y, t_end)? else {
             self.t = t_end;
             return Ok(());
         };

@@ -15,7 +15,9 @@
 //! The steps run on the fixed grid `T_n = n·h` (the multiples of `h`, computed as
 //! `n·h`, never by accumulating `h`). A time `t` lies *on the grid* if
 //! `|t − T_n| ≤ τ(t)` for the nearest `n`, with the landing tolerance
-//! `τ(t) = 1e-9·h + 16·ε·|t|` (ε the machine epsilon). `advance_to(t_end)`
+//! `τ(t) = 1e-9·h + 16·ε·|t| + min(2·ε·t₀, 1e-3·h)` (ε the machine epsilon; `t₀ ≥ 0`
+//! the magnitude of the time the integrator's times are measured from, see below).
+//! `advance_to(t_end)`
 //!
 //! 1. does nothing but set the time to `t_end` if `t_end − t ≤ τ(t_end)`;
 //! 2. otherwise steps from grid point to grid point, starting from the grid point at
@@ -33,32 +35,48 @@
 //! The grid is anchored at `t = 0`, so a start time `t0` that is not a multiple of
 //! `h` makes the first step shorter; restoring a snapshot recovers the grid position
 //! from the snapshot's time alone. A step allocates nothing on the heap.
+//!
+//! A simulation runs the integrator in time relative to its start `t₀`
+//! ([`crate::simulation`]), and its targets `t_abs − t₀` carry the rounding of the
+//! absolute time `t_abs`, up to `ε·|t_abs|/2`, however small the relative time:
+//! [`Rk4::set_time_origin`] puts `2·ε·|t₀|` into the tolerance, so that
+//! communication points on the grid in absolute time stay on the integrator's (a
+//! start at 1e7 s with 10 ms steps fell off it at every call). Where that rounding
+//! exceeds a thousandth of a step (`t₀ ≳ 2e8 s` for `h = 0.1 ms`), the times cannot
+//! locate the grid better than they are rounded and are taken as they come: the
+//! term stops at `1e-3·h`, so the origin never draws a time to a grid point more
+//! than a thousandth of a step away.
 
 use super::tableau::{weighted_sum, RK4};
 use super::{all_finite, Integrator, OdeSystem, Snapshot, SolverError, SolverStats, Vector};
 
 /// Relative part `τ/h` of the landing tolerance `τ` (see the module documentation).
 const LANDING_FRACTION: f64 = 1e-9;
+/// Largest part `τ/h` of the landing tolerance that covers the origin's rounding.
+const ORIGIN_FRACTION: f64 = 1e-3;
 /// Bound of the grid index: 2⁵³, the end of the doubles' contiguous integers.
 const MAX_INDEX: f64 = 9_007_199_254_740_992.0;
 
-/// The landing tolerance `τ(t) = 1e-9·h + 16·ε·|t|` of the grid of step `h` at `t`.
-fn landing_tolerance(h: f64, t: f64) -> f64 {
-    LANDING_FRACTION * h + 16.0 * f64::EPSILON * t.abs()
+/// The landing tolerance `τ(t) = 1e-9·h + 16·ε·|t| + min(2·ε·t₀, 1e-3·h)` of the
+/// grid of step `h` at `t`, times measured from an origin of magnitude `t₀ = origin`.
+fn landing_tolerance(h: f64, t: f64, origin: f64) -> f64 {
+    LANDING_FRACTION * h
+        + 16.0 * f64::EPSILON * t.abs()
+        + (2.0 * f64::EPSILON * origin).min(ORIGIN_FRACTION * h)
 }
 
 /// The index `n` of `t` on the grid of step `h` and whether `t` is on the grid
 /// (within `τ(t)` of `n·h`); off the grid, `n` is the index of the grid point just
 /// before `t`. Indices are integers below 2⁵³ in magnitude, where `n·h` and
 /// `(n + 1)·h` are distinct doubles; beyond that the grid is refused.
-fn locate(h: f64, t: f64) -> Result<(i64, bool), SolverError> {
+fn locate(h: f64, t: f64, origin: f64) -> Result<(i64, bool), SolverError> {
     let s = t / h;
     if s.is_nan() || s.abs() >= MAX_INDEX {
         return Err(SolverError::GridTooLong { t, h });
     }
     let nearest = s.round();
     // Exact conversions: |s| < 2⁵³.
-    if (t - nearest * h).abs() <= landing_tolerance(h, t) {
+    if (t - nearest * h).abs() <= landing_tolerance(h, t, origin) {
         Ok((nearest as i64, true))
     } else {
         Ok((s.floor() as i64, false))
@@ -69,9 +87,11 @@ fn locate(h: f64, t: f64) -> Result<(i64, bool), SolverError> {
 /// indices of both ends and whether they are on the grid ([`locate`]), or `None`
 /// if `t_end` is within the landing tolerance of `t` (the call only sets the time).
 /// Refuses a target behind `t` or not finite, a non-finite `y` and a grid beyond
-/// 2⁵³ steps (for [`Rk4`] and [`super::GuardedRk4`], whose calls walk the same grid).
+/// 2⁵³ steps (for [`Rk4`] and [`super::GuardedRk4`], whose calls walk the same grid;
+/// `origin`: the magnitude `t₀` of the landing tolerance).
 pub(super) fn grid_span<const N: usize>(
     h: f64,
+    origin: f64,
     t: f64,
     y: &Vector<N>,
     t_end: f64,
@@ -82,11 +102,11 @@ pub(super) fn grid_span<const N: usize>(
     if !all_finite(y) {
         return Err(SolverError::NonFinite { t });
     }
-    if t_end - t <= landing_tolerance(h, t_end) {
+    if t_end - t <= landing_tolerance(h, t_end, origin) {
         return Ok(None);
     }
-    let (start, start_on_grid) = locate(h, t)?;
-    let (end, end_on_grid) = locate(h, t_end)?;
+    let (start, start_on_grid) = locate(h, t, origin)?;
+    let (end, end_on_grid) = locate(h, t_end, origin)?;
     Ok(Some(GridSpan {
         start,
         start_on_grid,
@@ -138,6 +158,8 @@ pub struct Rk4<const N: usize> {
     t: f64,
     y: Vector<N>,
     h: f64,
+    /// Magnitude `t₀` of the time origin in the landing tolerance (0 unless set).
+    origin: f64,
     /// Steps one `advance_to` may take.
     budget: u64,
     stats: SolverStats,
@@ -157,9 +179,16 @@ impl<const N: usize> Rk4<N> {
             t: t0,
             y: y0,
             h,
+            origin: 0.0,
             budget: u64::MAX,
             stats: SolverStats::default(),
         }
+    }
+
+    /// Takes times measured from an origin `t0` (absolute): the landing tolerance
+    /// covers their rounding at `|t0|` (see the module documentation).
+    pub fn set_time_origin(&mut self, t0: f64) {
+        self.origin = t0.abs();
     }
 
     /// One RK4 step from `(t, self.y)` to `t_next`. On a non-finite result the state
@@ -244,7 +273,7 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
     /// budget is spent (the integrator stays at the grid point reached).
     #[inline(always)]
     fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t_end: f64) -> Result<(), SolverError> {
-        let Some(span) = grid_span(self.h, self.t, &self.y, t_end)? else {
+        let Some(span) = grid_span(self.h, self.origin, self.t, &self.y, t_end)? else {
             self.t = t_end;
             return Ok(());
         };
