@@ -256,6 +256,49 @@ fn unknown_value_references_are_refused() {
 }
 
 #[test]
+fn a_refused_get_writes_nothing() {
+    let fmu = Fmu::new("get-nothing");
+    fmu.start(0.0, None);
+    fmu.steps(0.0, 1e-3, 2);
+    let sentinel = -7.25;
+    // A parameter, an output, then an unknown reference: refused as a whole.
+    let vrs = [vr::K_SP, vr::T_C, 12345];
+    let mut out = [sentinel; 3];
+    assert_eq!(
+        unsafe { fmi2GetReal(fmu.c, vrs.as_ptr(), 3, out.as_mut_ptr()) },
+        fmi2Error
+    );
+    assert!(
+        fmu.logged(&["fmi2GetReal", "12345"]),
+        "{:?}",
+        fmu.messages()
+    );
+    assert_eq!(out, [sentinel; 3]);
+    // The same beyond the values gathered on the stack.
+    let mut long: Vec<u32> = std::iter::repeat_n(vr::T_C, 100).collect();
+    long.push(12345);
+    let mut out = vec![sentinel; long.len()];
+    assert_eq!(
+        unsafe { fmi2GetReal(fmu.c, long.as_ptr(), long.len(), out.as_mut_ptr()) },
+        fmi2Error
+    );
+    assert!(out.iter().all(|&x| x == sentinel));
+    long.pop();
+    assert_eq!(fmu.reals(&long), vec![fmu.real(vr::T_C); 100]);
+    let (mut i, mut b) = ([-3; 2], [-3; 2]);
+    let (ints, bools) = ([vr::LOAD_SOURCE, 12345], [12345, 12346]);
+    assert_eq!(
+        unsafe { fmi2GetInteger(fmu.c, ints.as_ptr(), 2, i.as_mut_ptr()) },
+        fmi2Error
+    );
+    assert_eq!(
+        unsafe { fmi2GetBoolean(fmu.c, bools.as_ptr(), 2, b.as_mut_ptr()) },
+        fmi2Error
+    );
+    assert_eq!((i, b), ([-3; 2], [-3; 2]));
+}
+
+#[test]
 fn initial_unknowns_in_initialisation_mode() {
     let fmu = Fmu::new("initial");
     assert_eq!(fmu.setup(0.0, None), fmi2OK);

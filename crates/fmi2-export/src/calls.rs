@@ -192,7 +192,8 @@ pub unsafe fn fmi2Reset<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
 }
 
 /// Writes the values of the `nvr` Real variables `vr` into `value` (both arrays
-/// owned by the host, borrowed for the call).
+/// owned by the host, borrowed for the call), all or none: a refused call leaves
+/// `value` as it was (so do the other gets).
 ///
 /// # Safety
 /// `c` is a live instance; `vr` and `value` hold `nvr` elements (may be null if

@@ -208,6 +208,36 @@ fn read_result<M: Fmi2Model>(
     }
 }
 
+/// Writes `value_of(k)` into every `out[k]` only if all of them succeed: a refused
+/// get leaves the host's array as it was. Up to [`GET_ON_STACK`] values are gathered
+/// on the stack (a get of the outputs runs at every communication step), more on the
+/// heap.
+fn write_all<T: Copy>(
+    out: &mut [MaybeUninit<T>],
+    mut value_of: impl FnMut(usize) -> Result<T, Refusal>,
+) -> Outcome {
+    let n = out.len();
+    if n <= GET_ON_STACK {
+        // Not initialised: only the first `n`, each written below, are copied.
+        let mut gathered = [const { MaybeUninit::<T>::uninit() }; GET_ON_STACK];
+        for (k, x) in gathered[..n].iter_mut().enumerate() {
+            x.write(value_of(k)?);
+        }
+        out.copy_from_slice(&gathered[..n]);
+    } else {
+        let gathered = (0..out.len())
+            .map(value_of)
+            .collect::<Result<Vec<T>, Refusal>>()?;
+        for (slot, x) in out.iter_mut().zip(gathered) {
+            slot.write(x);
+        }
+    }
+    Ok(fmi2OK)
+}
+
+/// Values a get gathers on the stack before writing them (see [`write_all`]).
+const GET_ON_STACK: usize = 64;
+
 impl<M: Fmi2Model> Instance<M> {
     /// A new instance in the state instantiated, with the start values.
     pub fn new(logger: Logger) -> Instance<M> {
@@ -342,8 +372,9 @@ impl<M: Fmi2Model> Instance<M> {
         } = self;
         let current = model.as_mut().map(Running::current);
         let mut provisional = None;
-        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = match index.get(VariableType::Real, r) {
+        write_all(value, |k| {
+            let r = vr[k];
+            match index.get(VariableType::Real, r) {
                 // An output or calculated parameter is the model's, not the store's.
                 Some(real) if real.causality.is_result() => match &current {
                     Some((model, results)) => read_result(real, *model, *results),
@@ -370,10 +401,8 @@ impl<M: Fmi2Model> Instance<M> {
                 Some(real) => values.get_real_of(real).map_err(refuse_variable),
                 // The lookup names what is wrong with `r`.
                 None => values.get_real(r).map_err(refuse_variable),
-            }?;
-            slot.write(x);
-        }
-        Ok(fmi2OK)
+            }
+        })
     }
 
     /// Applies `set` to every (value reference, value) pair on a copy of the values
@@ -423,15 +452,13 @@ impl<M: Fmi2Model> Instance<M> {
         vr: &[fmi2ValueReference],
         value: &mut [MaybeUninit<fmi2Integer>],
     ) -> Outcome {
-        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = match self.index.get(VariableType::Integer, r) {
+        write_all(value, |k| {
+            match self.index.get(VariableType::Integer, vr[k]) {
                 Some(integer) => self.values.get_integer_of(integer),
-                None => self.values.get_integer(r),
+                None => self.values.get_integer(vr[k]),
             }
-            .map_err(refuse_variable)?;
-            slot.write(x);
-        }
-        Ok(fmi2OK)
+            .map_err(refuse_variable)
+        })
     }
 
     pub fn set_integer(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Integer]) -> Outcome {
@@ -449,15 +476,14 @@ impl<M: Fmi2Model> Instance<M> {
         vr: &[fmi2ValueReference],
         value: &mut [MaybeUninit<fmi2Boolean>],
     ) -> Outcome {
-        for (&r, slot) in vr.iter().zip(value.iter_mut()) {
-            let x = match self.index.get(VariableType::Boolean, r) {
+        write_all(value, |k| {
+            match self.index.get(VariableType::Boolean, vr[k]) {
                 Some(boolean) => self.values.get_boolean_of(boolean),
-                None => self.values.get_boolean(r),
+                None => self.values.get_boolean(vr[k]),
             }
-            .map_err(refuse_variable)?;
-            slot.write(if x { fmi2True } else { fmi2False });
-        }
-        Ok(fmi2OK)
+            .map(|x| if x { fmi2True } else { fmi2False })
+            .map_err(refuse_variable)
+        })
     }
 
     pub fn set_boolean(&mut self, vr: &[fmi2ValueReference], value: &[fmi2Boolean]) -> Outcome {
