@@ -10,7 +10,12 @@
 //! directories, no header-only CSVs.
 //!
 //! The rename is atomic within a directory, so a reader sees either the old or the
-//! new file. A run that is killed (not failed) may leave its `.partial` files behind.
+//! new file. The commit is all or nothing for the set too: it first keeps every
+//! existing target under a second name (a hard link, or a copy where links are not
+//! supported: `.<stem>.previous-<pid>.<ext>`), then renames; if one rename fails, the
+//! files already renamed get their old contents back (or are removed if they are
+//! new), so the outputs are never half from this run and half from the last. A run
+//! that is killed (not failed) may leave its `.partial` or `.previous` files behind.
 
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
@@ -93,6 +98,12 @@ impl OutputFiles {
             temp: self.dir.join(temp_name),
             target,
         };
+        if self.files.iter().any(|f| f.target == file.target) {
+            return Err(CliError::Usage(format!(
+                "{} is written twice by one run",
+                file.target.display()
+            )));
+        }
         self.files.push(file.clone());
         Ok(file)
     }
@@ -109,15 +120,63 @@ impl OutputFiles {
         Ok((writer, file.target))
     }
 
-    /// Renames every temporary file over its target; returns the targets in the
-    /// order they were registered.
+    /// Renames every temporary file over its target, all or none (see the module
+    /// docs); returns the targets in the order they were registered.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, CliError> {
-        for f in &self.files {
-            fs::rename(&f.temp, &f.target).map_err(io_error(&f.target))?;
+        let mut kept: Vec<Option<PathBuf>> = Vec::with_capacity(self.files.len());
+        let outcome = self.keep_previous(&mut kept).and_then(|()| {
+            for (done, f) in self.files.iter().enumerate() {
+                if let Err(e) = fs::rename(&f.temp, &f.target) {
+                    self.roll_back(&kept[..done]);
+                    return Err(io_error(&f.target)(e));
+                }
+            }
+            Ok(())
+        });
+        for previous in kept.iter().flatten() {
+            let _ = fs::remove_file(previous);
         }
+        outcome?;
         self.committed = true;
         Ok(self.files.iter().map(|f| f.target.clone()).collect())
     }
+
+    /// Keeps a second name for every existing target, in the order of the files.
+    fn keep_previous(&self, kept: &mut Vec<Option<PathBuf>>) -> Result<(), CliError> {
+        for f in &self.files {
+            if !f.target.exists() {
+                kept.push(None);
+                continue;
+            }
+            let previous = with_marker(&f.temp, ".partial-", ".previous-");
+            let _ = fs::remove_file(&previous);
+            fs::hard_link(&f.target, &previous)
+                .or_else(|_| fs::copy(&f.target, &previous).map(|_| ()))
+                .map_err(io_error(&f.target))?;
+            kept.push(Some(previous));
+        }
+        Ok(())
+    }
+
+    /// Undoes the renames of the first `kept.len()` files: each gets its previous
+    /// contents back, or is removed if it did not exist.
+    fn roll_back(&self, kept: &[Option<PathBuf>]) {
+        for (f, previous) in self.files.iter().zip(kept) {
+            let _ = match previous {
+                Some(p) => fs::rename(p, &f.target),
+                None => fs::remove_file(&f.target),
+            };
+        }
+    }
+}
+
+/// `path` with the first `from` in its file name replaced by `to`.
+fn with_marker(path: &Path, from: &str, to: &str) -> PathBuf {
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or_default();
+    path.with_file_name(name.replacen(from, to, 1))
 }
 
 impl Drop for OutputFiles {
@@ -186,6 +245,43 @@ mod tests {
             .collect();
         assert_eq!(left, [dir.join("a.csv")]);
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_commit_that_fails_halfway_keeps_every_previous_file() {
+        let dir = scratch("halfway");
+        fs::create_dir_all(&dir).unwrap();
+        fs::write(dir.join("a.csv"), "old a\n").unwrap();
+        fs::write(dir.join("c.csv"), "old c\n").unwrap();
+        let mut out = OutputFiles::begin(&dir).unwrap();
+        for name in ["a.csv", "b.csv", "c.csv", "d.csv"] {
+            let (csv, _) = out.csv(name, &["x"]).unwrap();
+            csv.finish().unwrap();
+        }
+        // Something takes d.csv's place as a directory before the commit: its
+        // rename fails after a, b and c have been renamed.
+        fs::create_dir(dir.join("d.csv")).unwrap();
+        assert!(out.commit().is_err());
+        assert_eq!(fs::read_to_string(dir.join("a.csv")).unwrap(), "old a\n");
+        assert_eq!(fs::read_to_string(dir.join("c.csv")).unwrap(), "old c\n");
+        let mut left: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(left, ["a.csv", "c.csv", "d.csv"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_file_registered_twice_is_refused() {
+        let dir = scratch("twice");
+        let mut out = OutputFiles::begin(&dir).unwrap();
+        out.file("a.csv").unwrap();
+        let e = out.file("a.csv").unwrap_err().to_string();
+        assert!(e.contains("written twice"), "{e}");
+        drop(out);
+        assert!(!dir.exists());
     }
 
     #[test]
