@@ -1,8 +1,8 @@
 //! Largest Lyapunov exponent against known references.
 
 use planetary_gear::analysis::lyapunov::{
-    largest_lyapunov, largest_lyapunov_map, largest_lyapunov_with, DistanceMetric, LyapunovParams,
-    MapLyapunovParams,
+    largest_lyapunov, largest_lyapunov_map, largest_lyapunov_with, DistanceMetric,
+    LyapunovEstimate, LyapunovParams, MapLyapunovParams,
 };
 use planetary_gear::solver::{Integrator, OdeSystem, Rk4, Vector};
 
@@ -147,6 +147,68 @@ fn logistic_map_exponent() {
         (est.exponent - std::f64::consts::LN_2).abs() < 0.02,
         "λ = {}",
         est.exponent
+    );
+}
+
+/// The standard error by batch means is the spread of the estimate when consecutive
+/// intervals are correlated, as a forced oscillator's are. A linear "map" whose
+/// log-stretch per iterate is a Gaussian AR(1) process, `a_k = μ + ρ (a_{k−1} − μ) +
+/// σ ξ_k` with ρ = 0.8: the exponent is μ exactly, and the mean of n = 2000 values
+/// has the standard deviation `σ/(1 − ρ)/√n` (to O(1/n)), three times the spread of
+/// single values over √n. Over 40 seeds, `|λ̂ − μ| ≤ 2 SE` for at least 34 (95 %
+/// expected), and the SE agrees with the true standard deviation within 30 %
+/// (the spread of single intervals would be 3 times too small).
+#[test]
+fn batch_standard_error_allows_for_correlated_intervals() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let (mu, rho, sigma, n) = (0.3, 0.8, 0.5, 2000);
+    let params = LyapunovParams {
+        d0: 1e-9,
+        renorm_interval: 1.0,
+        transient: 0.0,
+        duration: n as f64,
+        metric: DistanceMetric::all(1),
+    };
+    let exact_sd = sigma / (1.0 - rho) / (n as f64).sqrt();
+    let estimates: Vec<LyapunovEstimate> = (0..40u64)
+        .map(|seed| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let mut a = mu
+                + sigma / (1.0 - rho * rho).sqrt() * {
+                    let x: f64 = StandardNormal.sample(&mut rng);
+                    x
+                };
+            let stretch: Vec<f64> = (0..n + 1)
+                .map(|_| {
+                    let x: f64 = StandardNormal.sample(&mut rng);
+                    a = mu + rho * (a - mu) + sigma * x;
+                    a
+                })
+                .collect();
+            largest_lyapunov_with(
+                |y: &mut Vector<1>, t_from: f64, _| {
+                    y[0] *= stretch[t_from.round() as usize].exp();
+                    Ok::<(), std::convert::Infallible>(())
+                },
+                0.0,
+                // The fixed point 0: the perturbed trajectory is the linear part.
+                Vector::<1>::new(0.0),
+                &params,
+            )
+            .unwrap()
+        })
+        .collect();
+    let covered = estimates
+        .iter()
+        .filter(|e| (e.exponent - mu).abs() <= 2.0 * e.std_error)
+        .count();
+    let mean_se = estimates.iter().map(|e| e.std_error).sum::<f64>() / 40.0;
+    println!("covered {covered} of 40, mean SE {mean_se}, exact {exact_sd}");
+    assert!(covered >= 34, "covered {covered} of 40");
+    assert!(
+        (mean_se / exact_sd - 1.0).abs() < 0.3,
+        "{mean_se} vs {exact_sd}"
     );
 }
 

@@ -147,11 +147,12 @@ fn bifurcation_small_grid() {
     }
     let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
     assert_eq!(
-        header[..8],
+        header[..9],
         [
             "Omega [1]",
             "lambda_per_period [1]",
             "lambda_per_second [1/s]",
+            "lambda_se_per_period [1]",
             "class",
             "period [1]",
             "converged [1]",
@@ -159,9 +160,9 @@ fn bifurcation_small_grid() {
             "sweep"
         ]
     );
-    assert_eq!(header.len(), 8 + 6 * 6);
+    assert_eq!(header.len(), 9 + 6 * 6);
     assert_eq!(
-        header[8..14],
+        header[9..15],
         [
             "Kv_sp1 [1]",
             "dte_rms_sp1 [m]",
@@ -171,7 +172,7 @@ fn bifurcation_small_grid() {
             "regime_sp1"
         ]
     );
-    assert_eq!(header[43], "regime_rp3");
+    assert_eq!(header[44], "regime_rp3");
     let regimes: Vec<String> = ["sp1", "sp2", "sp3", "rp1", "rp2", "rp3"]
         .iter()
         .map(|m| format!("regime_{m}"))
@@ -181,14 +182,16 @@ fn bifurcation_small_grid() {
     assert_convention(&dir.join("bifurcation_summary.csv"), &text);
     assert_eq!(rows.len(), 5);
     for r in &rows {
-        assert!(Motion::from_label(&r[3]).is_some(), "{r:?}");
-        assert!(Motion::from_label(&r[6]).is_some(), "{r:?}");
-        assert!(r[5] == "0" || r[5] == "1", "{r:?}");
+        assert!(Motion::from_label(&r[4]).is_some(), "{r:?}");
+        assert!(Motion::from_label(&r[7]).is_some(), "{r:?}");
+        assert!(r[6] == "0" || r[6] == "1", "{r:?}");
         let (per_period, per_second): (f64, f64) = (r[1].parse().unwrap(), r[2].parse().unwrap());
         assert!(per_period.is_finite() && per_second.is_finite());
+        let std_error: f64 = r[3].parse().unwrap();
+        assert!(std_error > 0.0 && std_error < 0.1, "{r:?}");
         // Rated torque, every mesh loaded: K_v > 1 and the gap never entered.
         for m in 0..6 {
-            let kv: f64 = r[8 + 6 * m].parse().unwrap();
+            let kv: f64 = r[9 + 6 * m].parse().unwrap();
             assert!(kv > 1.0 && kv < 5.0, "{r:?}");
         }
     }

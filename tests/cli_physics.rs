@@ -150,6 +150,15 @@ fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
     let decay = -0.05 * 2.0 * std::f64::consts::PI * 447.3;
     for r in [&rk4, &adaptive] {
         assert!((r.lyapunov_per_second / decay - 1.0).abs() < 0.02, "{r}");
+        // The standard error covers the estimate's error (here about 5 % of |λT|,
+        // the error below 2 %: batch means are conservative where the stretch per
+        // period repeats, as on a periodic orbit, and its mean converges as 1/n).
+        let error = r.lyapunov_per_period - decay / r.f_mesh;
+        let se = r.lyapunov_std_error_per_period;
+        assert!(
+            error.abs() <= 2.0 * se && se < 0.1 * r.lyapunov_per_period.abs(),
+            "{r}"
+        );
     }
     assert_eq!(adaptive.peak_order, rk4.peak_order);
     let amplitude = adaptive.peak_amplitude / rk4.peak_amplitude;

@@ -124,7 +124,11 @@ pub struct LyapunovParams {
 pub struct LyapunovEstimate {
     /// The largest Lyapunov exponent (per time unit for flows, per iterate for maps).
     pub exponent: f64,
-    /// Standard error of the mean over intervals, assuming independent intervals.
+    /// Standard error of the exponent by batch means: the intervals in
+    /// [`BATCHES`] consecutive batches, the spread of the batch means
+    /// (`sqrt(Σ (m_j − m̄)² / (B (B − 1)))`), which allows for the correlation of
+    /// consecutive intervals that the spread of single intervals does not; with
+    /// fewer than `2B` intervals, each interval is a batch.
     pub std_error: f64,
     /// Number of averaged renormalisation intervals.
     pub intervals: usize,
@@ -156,33 +160,42 @@ impl<E: std::fmt::Display> std::fmt::Display for LyapunovError<E> {
 
 impl<E: std::fmt::Debug + std::fmt::Display> std::error::Error for LyapunovError<E> {}
 
-/// Running mean / variance of ln(d/d0).
+/// Batches of the standard error ([`LyapunovEstimate::std_error`]).
+pub const BATCHES: usize = 10;
+
+/// The values ln(d/d0) of the averaged intervals.
 #[derive(Default)]
 struct Accumulator {
-    n: usize,
-    sum: f64,
-    sum_sq: f64,
+    values: Vec<f64>,
 }
 
 impl Accumulator {
     fn push(&mut self, v: f64) {
-        self.n += 1;
-        self.sum += v;
-        self.sum_sq += v * v;
+        self.values.push(v);
     }
 
     fn finish(&self, unit: f64) -> LyapunovEstimate {
-        let n = self.n.max(1) as f64;
-        let mean = self.sum / n;
-        let var = if self.n > 1 {
-            ((self.sum_sq - n * mean * mean) / (n - 1.0)).max(0.0)
+        let n = self.values.len();
+        let mean = self.values.iter().sum::<f64>() / n.max(1) as f64;
+        let batches = if n >= 2 * BATCHES { BATCHES } else { n };
+        // Batch j holds the intervals [j n / B, (j + 1) n / B).
+        let batch_means: Vec<f64> = (0..batches)
+            .map(|j| {
+                let batch = &self.values[j * n / batches..(j + 1) * n / batches];
+                batch.iter().sum::<f64>() / batch.len() as f64
+            })
+            .collect();
+        let std_error = if batches > 1 {
+            let b = batches as f64;
+            let spread: f64 = batch_means.iter().map(|m| (m - mean).powi(2)).sum();
+            (spread / (b * (b - 1.0))).sqrt()
         } else {
             0.0
         };
         LyapunovEstimate {
             exponent: mean / unit,
-            std_error: (var / n).sqrt() / unit,
-            intervals: self.n,
+            std_error: std_error / unit,
+            intervals: n,
         }
     }
 }

@@ -6,8 +6,10 @@
 //! - `bifurcation.csv`: `Omega, k, X, dX_dtau, X_rp, dX_rp_dtau, sweep` (the numbers
 //!   dimensionless, unit `1`; see [`super::columns`]), one row per Poincaré point (`k = 0..sampled−1` of the reported window; `X_rp = x_rp1/b_c`;
 //!   `sweep` = `independent`, `up` or `down`);
-//! - `bifurcation_summary.csv`: `Omega, lambda_per_period, lambda_per_second, class,
-//!   period, converged, class_first, sweep` (`class` a [`Motion`] label of the
+//! - `bifurcation_summary.csv`: `Omega, lambda_per_period, lambda_per_second,
+//!   lambda_se_per_period, class, period, converged, class_first, sweep`
+//!   (`lambda_se_per_period` the exponent's standard error by batch means, for
+//!   judging how firm the class is; `class` a [`Motion`] label of the
 //!   reported window; `period` its `n` for period-n motion, 0 otherwise;
 //!   `converged` 1/0 whether the convergence-check window agreed with the first,
 //!   empty without a check; `class_first` the first window's class), then per mesh
@@ -256,6 +258,7 @@ fn summary_header() -> Vec<String> {
         "Omega [1]",
         "lambda_per_period [1]",
         "lambda_per_second [1/s]",
+        "lambda_se_per_period [1]",
         "class",
         "period [1]",
         "converged [1]",
@@ -339,6 +342,7 @@ impl Output {
             Field::Num(r.omega),
             Field::Num(r.lyapunov_per_period.unwrap_or(f64::NAN)),
             Field::Num(r.lyapunov_per_second().unwrap_or(f64::NAN)),
+            Field::Num(r.lyapunov_std_error_per_period.unwrap_or(f64::NAN)),
             Field::Text(&label),
             Field::Int(period),
             converged,

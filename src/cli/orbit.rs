@@ -55,13 +55,15 @@ const LOG_DECADES: f64 = 5.0;
 #[derive(Clone, Debug, PartialEq)]
 pub struct OrbitReport {
     pub omega: f64,
-    /// Carrier speed [rad/s] and mesh frequency [Hz].
+    /// Carrier speed \[rad/s\] and mesh frequency \[Hz\].
     pub omega_c: f64,
     pub f_mesh: f64,
     pub motion: Motion,
-    /// Largest Lyapunov exponent per mesh period and per second.
+    /// Largest Lyapunov exponent per mesh period and per second, and the standard
+    /// error per mesh period (batch means).
     pub lyapunov_per_period: f64,
     pub lyapunov_per_second: f64,
+    pub lyapunov_std_error_per_period: f64,
     /// Largest spectral amplitude (order > 0) and its order.
     pub peak_order: f64,
     pub peak_amplitude: f64,
@@ -72,13 +74,14 @@ impl std::fmt::Display for OrbitReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "orbit at Ω = {} (ωc = {:.4} rad/s, f_mesh = {:.2} Hz): {}, λ = {:.4} per mesh \
-             period ({:.2} 1/s), spectral peak {:.3} at {:.3} f_mesh; wrote {}",
+            "orbit at Ω = {} (ωc = {:.4} rad/s, f_mesh = {:.2} Hz): {}, λ = {:.4} ± {:.4} \
+             per mesh period ({:.2} 1/s), spectral peak {:.3} at {:.3} f_mesh; wrote {}",
             self.omega,
             self.omega_c,
             self.f_mesh,
             self.motion,
             self.lyapunov_per_period,
+            self.lyapunov_std_error_per_period,
             self.lyapunov_per_second,
             self.peak_amplitude,
             self.peak_order,
@@ -177,6 +180,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         .motion
         .expect("the sweep classifies when it estimates the exponent");
     let lyapunov = r.lyapunov_per_period.unwrap_or(f64::NAN);
+    let std_error = r.lyapunov_std_error_per_period.unwrap_or(f64::NAN);
     let what = describe(&args.common, &args.sweep, &config.params);
     let converged = match r.converged() {
         Some(false) => " (not converged)",
@@ -184,7 +188,9 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     };
     let titles = [
         format!("(a) Phase portrait of x_sp1, Ω = {}: {what}", args.omega),
-        format!("(b) Poincaré map (t = kT): {motion}{converged}, λT = {lyapunov:.3}"),
+        format!(
+            "(b) Poincaré map (t = kT): {motion}{converged}, λT = {lyapunov:.3} ± {std_error:.3}"
+        ),
         "(c) FFT spectrum of X".to_string(),
         "(d) Phase portrait of x_rp1".to_string(),
         "(e) Poincaré map of x_rp1".to_string(),
@@ -311,6 +317,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         f_mesh: 1.0 / r.period,
         motion,
         lyapunov_per_period: lyapunov,
+        lyapunov_std_error_per_period: std_error,
         lyapunov_per_second: r.lyapunov_per_second().unwrap_or(f64::NAN),
         peak_order,
         peak_amplitude,

@@ -155,6 +155,8 @@ pub struct PointResult {
     pub extent: f64,
     /// Largest Lyapunov exponent per mesh period, `λT` (if requested).
     pub lyapunov_per_period: Option<f64>,
+    /// Its standard error by batch means (if the exponent was requested).
+    pub lyapunov_std_error_per_period: Option<f64>,
     /// Motion class (if the exponent was requested).
     pub motion: Option<Motion>,
     /// `(X_rp, dX_rp/dτ)` of the first ring–planet mesh at `t = kT`.
@@ -557,14 +559,14 @@ impl SweepSetup {
         if let Some(s) = start {
             set_state(&mut point.sim, t_first, &s.y);
         }
-        let (mut rec, mut lyapunov_per_period) =
-            point.window(&derived, first, first + self.transient)?;
+        let (mut rec, mut exponent) = point.window(&derived, first, first + self.transient)?;
         let mut first_motion = None;
         if self.check > 0 {
-            first_motion = Some(self.classify(&rec, lyapunov_per_period, forcing));
+            first_motion = Some(self.classify(&rec, exponent.map(|e| e.0), forcing));
             let from = first + self.transient + self.sampled;
-            (rec, lyapunov_per_period) = point.window(&derived, from, from + self.check)?;
+            (rec, exponent) = point.window(&derived, from, from + self.check)?;
         }
+        let lyapunov_per_period = exponent.map(|e| e.0);
         let motion = lyapunov_per_period.map(|l| self.classify(&rec, Some(l), forcing));
         let measures = rec.measures(&derived);
         Ok(PointResult {
@@ -577,6 +579,7 @@ impl SweepSetup {
             series: rec.series,
             series_rp: rec.series_rp,
             lyapunov_per_period,
+            lyapunov_std_error_per_period: exponent.map(|e| e.1),
             motion,
             measures,
             first_motion: first_motion.filter(|_| lyapunov_per_period.is_some()),
@@ -587,6 +590,8 @@ impl SweepSetup {
         })
     }
 
+    /// Classifies the window `rec` with the exponent `λT` alone (its standard error is
+    /// reported beside it, see `docs/DECISIONS.md`, "Limits of the classification").
     fn classify(&self, rec: &Recorder, lyapunov: Option<f64>, forcing: Forcing) -> Motion {
         let cp = ClassifyParams {
             reference_size: rec.extent(),
@@ -600,13 +605,14 @@ impl SweepSetup {
 impl Point<'_> {
     /// From the start of period `from` (the simulation's state), runs to period
     /// `record` and records `sampled` periods from there, with the Lyapunov exponent
-    /// if requested; leaves the simulation on the fiducial trajectory at the end.
+    /// if requested (`(λT, its standard error)`); leaves the simulation on the
+    /// fiducial trajectory at the end.
     fn window(
         &mut self,
         derived: &Derived,
         from: usize,
         record: usize,
-    ) -> Result<(Recorder, Option<f64>), CliError> {
+    ) -> Result<(Recorder, Option<(f64, f64)>), CliError> {
         let setup = self.setup;
         let period = self.period;
         let align = if setup.lyapunov {
@@ -690,7 +696,10 @@ impl Point<'_> {
             e => CliError::Solver(format!("Lyapunov exponent at Ω = {omega}: {e}")),
         })?;
         set_state(&mut self.sim, fiducial_end.0, &fiducial_end.1);
-        Ok((rec, Some(estimate.exponent * period)))
+        Ok((
+            rec,
+            Some((estimate.exponent * period, estimate.std_error * period)),
+        ))
     }
 }
 
