@@ -24,7 +24,7 @@ struct Wrap {
     args: BifurcationArgs,
 }
 
-/// Peak resident set size [MiB] and user CPU time [s] of this process so far.
+/// Peak resident set size [MiB] and user CPU time \[s\] of this process so far.
 fn usage() -> (f64, f64) {
     let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
     // SAFETY: getrusage only writes into the provided struct.

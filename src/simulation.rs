@@ -90,9 +90,9 @@ pub struct SolverSettings {
     pub kind: SolverKind,
     /// Relative tolerance of the adaptive solver.
     pub rtol: f64,
-    /// Largest step of the adaptive solver [s].
+    /// Largest step of the adaptive solver \[s\].
     pub max_step: f64,
-    /// Fixed step of RK4 [s].
+    /// Fixed step of RK4 \[s\].
     pub rk4_step: f64,
     /// Budget of trial steps (accepted and rejected) of one `advance_to`, ≥ 1.
     pub max_steps_per_call: i32,
@@ -373,12 +373,12 @@ impl Simulation {
             .expect("the tolerances were checked when the simulation was built")
     }
 
-    /// Start time `t0` [s].
+    /// Start time `t0` \[s\].
     pub fn origin(&self) -> f64 {
         self.origin
     }
 
-    /// Current time [s].
+    /// Current time \[s\].
     pub fn time(&self) -> f64 {
         self.origin + self.relative_time()
     }

@@ -64,9 +64,9 @@ pub struct MeshStats {
 pub struct MeshMeasures {
     /// `max F / F_static` (NaN for a non-positive static force).
     pub dynamic_factor: f64,
-    /// RMS of `x − x̄` [m].
+    /// RMS of `x − x̄` \[m\].
     pub dte_rms: f64,
-    /// `max x − min x` [m].
+    /// `max x − min x` \[m\].
     pub dte_peak_to_peak: f64,
     /// Fraction of samples with `|x| ≤ b`.
     pub contact_loss: f64,

@@ -132,7 +132,7 @@ impl CommonArgs {
     }
 }
 
-/// Largest CSV file a command writes unless `--allow-large` is given [bytes].
+/// Largest CSV file a command writes unless `--allow-large` is given \[bytes\].
 pub const SIZE_LIMIT: f64 = 1e9;
 
 /// Bytes per CSV field assumed by the size estimate (a shortest round-trip double

@@ -10,10 +10,10 @@
 //! - the function types are those of the standard's headers (`fmi-sys` bindings);
 //!   the library stays loaded as long as the function pointers taken from it
 //!   ([`Api`] owns both);
-//! - the instance is owned by [`Instance`], which frees it exactly once (also on
+//! - the instance is owned by `Instance`, which frees it exactly once (also on
 //!   errors); no `fmi2FMUstate` is created;
 //! - the logger: `fmi2CallbackLogger` is C-variadic, which stable Rust cannot define.
-//!   [`log_message`] is a non-variadic `extern "C"` function with one extra
+//!   `log_message` is a non-variadic `extern "C"` function with one extra
 //!   `*const c_char` parameter, transmuted to the variadic type. This FMU calls its
 //!   logger with the format `"%s"` and exactly one `const char*` argument; on the
 //!   x86-64 System V ABI (linux64, the platform packaged here) a variadic pointer

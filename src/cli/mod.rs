@@ -18,7 +18,7 @@
 //! - [`package`]: `fmu`, the `.fmu` archive;
 //! - [`default_experiment`]: no subcommand, the FMU's default experiment through its
 //!   C interface;
-//! - [`reference`]: the native core driven as an FMI host drives the FMU.
+//! - [`reference`](mod@reference): the native core driven as an FMI host drives the FMU.
 //!
 //! Shared pieces: [`params`] (the one mapping of FMU parameter names to the model's
 //! parameters, for `--set name=value`), [`common`] (options shared by subcommands,
@@ -84,7 +84,7 @@ impl fmt::Display for CliError {
 
 impl std::error::Error for CliError {}
 
-/// A failure of [`package`], [`default_experiment`] or [`reference`], which meet
+/// A failure of [`package`], [`default_experiment`] or [`reference`](mod@reference), which meet
 /// errors of many kinds (zip, dynamic loading, FMI statuses, …): the message shown to
 /// the user.
 pub type BoxError = Box<dyn std::error::Error>;

@@ -73,8 +73,8 @@ pub fn binary_entry() -> Result<String, BoxError> {
 /// Options of `fmu`.
 #[derive(clap::Args, Clone, Debug, PartialEq)]
 pub struct Args {
-    /// Directory for PlanetaryGear.fmu (created if missing) [default: <target>/fmu,
-    /// where the tests and the default experiment look for it].
+    /// Directory for PlanetaryGear.fmu (created if missing; default: `<target>/fmu`,
+    /// where the tests and the default experiment look for it).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }

@@ -4,7 +4,7 @@
 //! What the FMU does, and so what this does:
 //! - variables start at the model description's start values; `--source` and `--set`
 //!   go through `ValueStore::set_integer` / `ValueStore::set_real` of [`Variables`]
-//!   and the generated [`VARIABLES`] table (no second table of names), as
+//!   and the generated [`VARIABLES`](crate::fmu::variables::VARIABLES) table (no second table of names), as
 //!   `fmi2SetXxx` before initialisation would;
 //! - the inputs that apply at the start time are set before the simulation is built
 //!   (a host sets them during initialisation mode; `fmi2ExitInitializationMode` builds
@@ -53,10 +53,10 @@ pub struct Args {
     /// the start value, weibull_wind].
     #[arg(long, value_name = "NAME")]
     pub source: Option<String>,
-    /// Stop time [s] (the start time is 0).
+    /// Stop time \[s\] (the start time is 0).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub stop: f64,
-    /// Communication step size H [s].
+    /// Communication step size H \[s\].
     #[arg(long, value_name = "H", allow_hyphen_values = true)]
     pub step: f64,
     /// Set an FMU parameter or input by name before initialisation (repeatable, each

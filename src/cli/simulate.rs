@@ -50,10 +50,10 @@ pub struct SimulateArgs {
     /// same as `--set load_source=…` [default: weibull_wind].
     #[arg(long, value_name = "NAME")]
     pub source: Option<String>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     #[arg(long, default_value_t = 120.0, allow_hyphen_values = true)]
     pub duration: f64,
-    /// Output sampling interval [s].
+    /// Output sampling interval \[s\].
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub dt: f64,
 }

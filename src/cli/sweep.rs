@@ -142,9 +142,9 @@ pub struct SweepSetup {
 pub struct PointResult {
     /// Dimensionless mesh frequency.
     pub omega: f64,
-    /// Carrier speed [rad/s].
+    /// Carrier speed \[rad/s\].
     pub omega_c: f64,
-    /// Mesh period [s].
+    /// Mesh period \[s\].
     pub period: f64,
     /// `(X, dX/dτ)` at `t = kT`, one per sampled period.
     pub poincare: Vec<[f64; 2]>,

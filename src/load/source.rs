@@ -28,17 +28,17 @@ use crate::model::sincos::sin_cos;
 /// The FMU's continuous inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoadInputs {
-    /// Carrier (rotor) torque [N·m].
+    /// Carrier (rotor) torque \[N·m\].
     pub t_in: f64,
-    /// Carrier speed [rad/s].
+    /// Carrier speed \[rad/s\].
     pub omega_in: f64,
-    /// Wind speed [m/s].
+    /// Wind speed \[m/s\].
     pub v_wind: f64,
-    /// Generator (sun) load torque [N·m].
+    /// Generator (sun) load torque \[N·m\].
     pub t_gen: f64,
-    /// Rotor speed at the rotor end of the main shaft [rad/s] (source 8).
+    /// Rotor speed at the rotor end of the main shaft \[rad/s\] (source 8).
     pub omega_rotor: f64,
-    /// The generator's electromagnetic torque on the high-speed shaft [N·m] (source 8).
+    /// The generator's electromagnetic torque on the high-speed shaft \[N·m\] (source 8).
     pub t_em: f64,
 }
 
@@ -77,13 +77,13 @@ impl Default for LoadInputs {
 /// The load at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LoadPoint {
-    /// Carrier torque Tc [N·m].
+    /// Carrier torque Tc \[N·m\].
     pub t_c: f64,
-    /// Sun load torque Ts [N·m].
+    /// Sun load torque Ts \[N·m\].
     pub t_s: f64,
-    /// Nominal carrier speed [rad/s].
+    /// Nominal carrier speed \[rad/s\].
     pub omega_c: f64,
-    /// Wind speed in use [m/s] (0 when the source has no wind).
+    /// Wind speed in use \[m/s\] (0 when the source has no wind).
     pub v: f64,
 }
 

@@ -83,7 +83,7 @@ impl TurbineCurve {
         }
     }
 
-    /// Carrier torque at wind speed `v` [N·m].
+    /// Carrier torque at wind speed `v` \[N·m\].
     #[inline]
     pub fn torque(&self, v: f64) -> f64 {
         match self.region(v) {
@@ -96,7 +96,7 @@ impl TurbineCurve {
         }
     }
 
-    /// Carrier speed at wind speed `v` [rad/s].
+    /// Carrier speed at wind speed `v` \[rad/s\].
     #[inline]
     pub fn speed(&self, v: f64) -> f64 {
         match self.region(v) {

@@ -114,7 +114,7 @@ fn check_moments(mean: f64, variance: f64) -> Result<(), String> {
 }
 
 /// Shape `k` and scale `c` whose Weibull distribution has exactly the given `mean`
-/// [m/s] and `variance` [m²/s²]: the root of the coefficient-of-variation equation
+/// \[m/s\] and `variance` [m²/s²]: the root of the coefficient-of-variation equation
 /// by bisection on `ln k` in `[0.05, 10⁴]`, then `c = mean / Γ(1 + 1/k)`.
 ///
 /// Refuses a non-positive or non-finite mean or variance, and a coefficient of
@@ -156,7 +156,7 @@ pub fn fit_moments_exact(mean: f64, variance: f64) -> Result<(f64, f64), String>
 }
 
 /// Shape `k = (σ/μ)^−1.086` and scale `c = μ / Γ(1 + 1/k)` by the empirical rule
-/// (Justus et al.), for a `mean` μ [m/s] and `variance` σ² [m²/s²].
+/// (Justus et al.), for a `mean` μ \[m/s\] and `variance` σ² [m²/s²].
 ///
 /// Refuses a non-positive or non-finite mean or variance.
 pub fn fit_moments_empirical(mean: f64, variance: f64) -> Result<(f64, f64), String> {

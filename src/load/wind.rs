@@ -62,8 +62,8 @@ pub struct WindField {
 }
 
 impl WindField {
-    /// The wind of `seed` with Weibull shape `shape_k`, scale `scale_c` [m/s] and
-    /// sample period `period` [s].
+    /// The wind of `seed` with Weibull shape `shape_k`, scale `scale_c` \[m/s\] and
+    /// sample period `period` \[s\].
     pub fn new(seed: u64, shape_k: f64, scale_c: f64, period: f64) -> Self {
         let field = WindField {
             seed,
@@ -76,12 +76,12 @@ impl WindField {
         field
     }
 
-    /// Sample `j` [m/s].
+    /// Sample `j` \[m/s\].
     pub fn sample(&self, j: u64) -> f64 {
         weibull_quantile(uniform(self.seed, j), self.shape_k, self.scale_c)
     }
 
-    /// Wind speed at time `t` [m/s].
+    /// Wind speed at time `t` \[m/s\].
     #[inline(always)]
     pub fn speed(&self, t: f64) -> f64 {
         // A NaN time counts as 0; the upper bound keeps `j + 1` in range.

@@ -32,7 +32,7 @@ pub struct Derived {
     pub r_s: f64,
     pub r_p: f64,
     pub r_r: f64,
-    /// Centre distance a = rs + rp [m].
+    /// Centre distance a = rs + rp \[m\].
     pub a: f64,
     pub rb_s: f64,
     pub rb_p: f64,
@@ -54,11 +54,11 @@ pub struct Derived {
     pub c_rp: f64,
     /// Carrier inertia including the planets' translation [kg·m²].
     pub i_c: f64,
-    /// Reference natural frequency ωn = √(k̄sp/me) [rad/s].
+    /// Reference natural frequency ωn = √(k̄sp/me) \[rad/s\].
     pub omega_n: f64,
     pub t_rated: f64,
     pub v_rated: f64,
-    /// Static mesh force at rated torque, per mesh [N].
+    /// Static mesh force at rated torque, per mesh \[N\].
     pub rated_mesh_force: f64,
 }
 

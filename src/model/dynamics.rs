@@ -83,15 +83,15 @@ pub type State = Vector<STATES>;
 /// Indices into the state vector.
 pub mod index {
     use super::PLANETS;
-    /// Nominal carrier angle θnom [rad].
+    /// Nominal carrier angle θnom \[rad\].
     pub const THETA_NOM: usize = 0;
-    /// Carrier angle deviation θdev [rad].
+    /// Carrier angle deviation θdev \[rad\].
     pub const THETA_DEV: usize = 1;
-    /// Sun elastic coordinate ws [m].
+    /// Sun elastic coordinate ws \[m\].
     pub const W_S: usize = 2;
-    /// Planet elastic coordinates wpi [m] start here.
+    /// Planet elastic coordinates wpi \[m\] start here.
     pub const W_P: usize = 3;
-    /// Rates: θ̇dev [rad/s], ẇs, ẇpi [m/s].
+    /// Rates: θ̇dev \[rad/s\], ẇs, ẇpi \[m/s\].
     pub const OMEGA_DEV: usize = W_P + PLANETS;
     pub const DW_S: usize = OMEGA_DEV + 1;
     pub const DW_P: usize = DW_S + 1;
@@ -102,26 +102,26 @@ use index::*;
 /// Everything the model reports at one instant (spec §4 outputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
-    /// Relative mesh displacements (dynamic transmission errors) [m].
+    /// Relative mesh displacements (dynamic transmission errors) \[m\].
     pub x_sp: [f64; PLANETS],
     pub x_rp: [f64; PLANETS],
-    /// Their rates [m/s].
+    /// Their rates \[m/s\].
     pub dx_sp: [f64; PLANETS],
     pub dx_rp: [f64; PLANETS],
-    /// Dynamic mesh forces [N].
+    /// Dynamic mesh forces \[N\].
     pub f_sp: [f64; PLANETS],
     pub f_rp: [f64; PLANETS],
-    /// Carrier and sun torque [N·m].
+    /// Carrier and sun torque \[N·m\].
     pub t_c: f64,
     pub t_s: f64,
-    /// Generator speed `hss_ratio × ωs` [rad/s].
+    /// Generator speed `hss_ratio × ωs` \[rad/s\].
     pub omega_gen: f64,
-    /// Carrier and sun speed [rad/s].
+    /// Carrier and sun speed \[rad/s\].
     pub omega_c: f64,
     pub omega_s: f64,
-    /// Wind speed in use [m/s].
+    /// Wind speed in use \[m/s\].
     pub v: f64,
-    /// Mesh frequency zr ωc / 2π [Hz].
+    /// Mesh frequency zr ωc / 2π \[Hz\].
     pub f_mesh: f64,
     /// Stiffness of the first sun–planet and ring–planet meshes [N/m].
     pub k_sp1: f64,
@@ -205,11 +205,11 @@ pub struct GearModel {
     inputs: LoadInputs,
     /// Reference carrier speed of the coupled source (initial `omega_in`).
     omega_ref: f64,
-    /// Planet position errors on the lines of action, `e_pos_i cos α` [m].
+    /// Planet position errors on the lines of action, `e_pos_i cos α` \[m\].
     position_offset: [f64; PLANETS],
     /// The main shaft of the shaft-coupled source (`None` for the other sources).
     shaft: Option<MainShaft>,
-    /// The rotor angle relative to the nominal motion at time `shaft_epoch` [s].
+    /// The rotor angle relative to the nominal motion at time `shaft_epoch` \[s\].
     shaft_angle: f64,
     shaft_epoch: f64,
     /// Gains of the equations of motion, multiplied instead of divided by in the
@@ -296,7 +296,7 @@ impl GearModel {
         self.inputs = inputs;
     }
 
-    /// The coupled source's reference speed [rad/s].
+    /// The coupled source's reference speed \[rad/s\].
     pub fn omega_ref(&self) -> f64 {
         self.omega_ref
     }
@@ -308,7 +308,7 @@ impl GearModel {
     }
 
     /// The main shaft's rotor angle (relative to the nominal motion, source 8) and
-    /// the time it holds at [s].
+    /// the time it holds at \[s\].
     pub fn shaft_angle(&self) -> (f64, f64) {
         (self.shaft_angle, self.shaft_epoch)
     }

@@ -114,7 +114,7 @@ pub struct MeshState {
     /// Stiffness of sun–planet i and ring–planet i [N/m].
     pub k_sp: [f64; PLANETS],
     pub k_rp: [f64; PLANETS],
-    /// Mesh errors [m] and their rates [m/s].
+    /// Mesh errors \[m\] and their rates \[m/s\].
     pub e_sp: [f64; PLANETS],
     pub e_rp: [f64; PLANETS],
     pub de_sp: [f64; PLANETS],
@@ -154,7 +154,7 @@ pub struct Meshes {
     in_phase: bool,
 }
 
-/// Most harmonics evaluated as polynomials in `cos Φ` ([`monomials`]): the monomial
+/// Most harmonics evaluated as polynomials in `cos Φ` (`monomials`): the monomial
 /// coefficients of `Tn` and `Un−1` grow like `2ⁿ⁻¹`, so that for `H ≤ 8` round-off
 /// stays within `2⁷` units of the fluctuation's last place.
 pub const MONOMIAL_HARMONICS: usize = 8;

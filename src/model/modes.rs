@@ -58,7 +58,7 @@ pub fn mass_and_stiffness(p: &Params, d: &Derived, n: usize) -> (DVector<f64>, D
 /// One mode of the linearised model.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mode {
-    /// Natural frequency [Hz].
+    /// Natural frequency \[Hz\].
     pub frequency: f64,
     /// Strain-energy share of each mesh, sun–planet 1..n then ring–planet 1..n
     /// (NaN for the rigid-body mode, which stores none).
@@ -108,7 +108,7 @@ pub fn modes(p: &Params, d: &Derived, n: usize) -> Vec<Mode> {
     modes
 }
 
-/// Natural frequencies [Hz] in ascending order, the rigid-body mode (≈ 0) first.
+/// Natural frequencies \[Hz\] in ascending order, the rigid-body mode (≈ 0) first.
 pub fn natural_frequencies(p: &Params, d: &Derived, n: usize) -> Vec<f64> {
     let (mass, stiffness) = mass_and_stiffness(p, d, n);
     let scale = mass.map(|m| 1.0 / m.sqrt());

@@ -77,15 +77,15 @@ pub struct Params {
     pub z_s: i32,
     pub z_p: i32,
     pub z_r: i32,
-    /// Module m [m].
+    /// Module m \[m\].
     pub module: f64,
-    /// Pressure angle α [rad].
+    /// Pressure angle α \[rad\].
     pub pressure_angle: f64,
     /// Moments of inertia of sun, one planet and carrier [kg·m²].
     pub j_s: f64,
     pub j_p: f64,
     pub j_c: f64,
-    /// Mass of one planet [kg] (its translation adds N m_p a² to the carrier inertia).
+    /// Mass of one planet \[kg\] (its translation adds N m_p a² to the carrier inertia).
     pub m_p: f64,
     /// Mean sun–planet mesh stiffness k̄sp [N/m].
     pub k_sp: f64,
@@ -97,30 +97,30 @@ pub struct Params {
     pub harmonics: i32,
     /// Mesh damping ratio ζ.
     pub zeta: f64,
-    /// Half backlashes [m].
+    /// Half backlashes \[m\].
     pub b_sp: f64,
     pub b_rp: f64,
-    /// Mesh error amplitudes [m].
+    /// Mesh error amplitudes \[m\].
     pub e_sp: f64,
     pub e_rp: f64,
     /// Ring–sun mesh phase γrs (fraction of a mesh cycle).
     pub gamma_rs: f64,
-    /// Weibull shape k and scale c [m/s] of the wind.
+    /// Weibull shape k and scale c \[m/s\] of the wind.
     pub weibull_k: f64,
     pub weibull_c: f64,
-    /// Time between Weibull wind samples [s].
+    /// Time between Weibull wind samples \[s\].
     pub wind_sample_period: f64,
-    /// Air density [kg/m³], rotor radius R [m], power coefficient Cp.
+    /// Air density \[kg/m³\], rotor radius R \[m\], power coefficient Cp.
     pub rho: f64,
     pub rotor_radius: f64,
     pub cp: f64,
-    /// Rated power [W] and rated rotor (carrier) speed [rad/s].
+    /// Rated power \[W\] and rated rotor (carrier) speed \[rad/s\].
     pub p_rated: f64,
     pub omega_rated: f64,
-    /// Cut-in and cut-out wind speeds [m/s].
+    /// Cut-in and cut-out wind speeds \[m/s\].
     pub v_cut_in: f64,
     pub v_cut_out: f64,
-    /// Cyclic load: mean torque [N·m], relative amplitude, frequency [Hz], speed [rad/s].
+    /// Cyclic load: mean torque \[N·m\], relative amplitude, frequency \[Hz\], speed \[rad/s\].
     pub t_mean: f64,
     pub cyclic_amplitude: f64,
     pub cyclic_frequency: f64,
@@ -129,7 +129,7 @@ pub struct Params {
     pub seed: i32,
     /// The load source.
     pub load_source: LoadSource,
-    /// Tangential position errors of the planet pins [m], positive in the direction
+    /// Tangential position errors of the planet pins \[m\], positive in the direction
     /// of carrier rotation (spec §5.1, FMU `e_pos1..3`).
     pub e_pos: [f64; PLANETS],
     /// The drivetrain of the shaft-coupled load source (8): main-shaft torsional

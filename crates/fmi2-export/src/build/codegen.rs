@@ -130,7 +130,7 @@ pub fn ranges_source(md: &ModelDescription) -> String {
         let unit = v
             .unit
             .as_deref()
-            .map_or(String::new(), |u| format!(" [{u}]"));
+            .map_or(String::new(), |u| format!(r" \[{u}\]"));
         let _ = writeln!(w, "\n/// `{}`{unit}: {}.", v.name, doc(&v.description));
         let _ = writeln!(
             w,
