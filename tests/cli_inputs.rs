@@ -8,6 +8,7 @@
 mod cli_common;
 
 use std::fs;
+use std::path::Path;
 use std::process::Command;
 
 use cli_common::{column, read_csv};
@@ -19,10 +20,17 @@ fn scratch(name: &str) -> std::path::PathBuf {
     dir
 }
 
-fn reference(args: &[&str]) -> (bool, String) {
+/// `reference` of load source `source` to `stop` in 10 ms steps, the inputs from
+/// the file `inputs`, into `out`: whether it succeeded, and its standard error.
+fn reference(source: &str, stop: &str, inputs: &Path, out: &Path) -> (bool, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
         .arg("reference")
-        .args(args)
+        .args([
+            "--source", source, "--stop", stop, "--step", "0.01", "--inputs",
+        ])
+        .arg(inputs)
+        .arg("--out")
+        .arg(out)
         .output()
         .unwrap();
     (
@@ -56,18 +64,7 @@ fn torque_input_follows_the_interpolated_table() {
     let path = dir.join("in.csv");
     fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let (ok, err) = reference(&[
-        "--source",
-        "torque_input",
-        "--stop",
-        "0.2",
-        "--step",
-        "0.01",
-        "--inputs",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (ok, err) = reference("torque_input", "0.2", &path, &out);
     assert!(ok, "{err}");
     assert!(
         err.contains("column v_wind is ignored by load source torque_input"),
@@ -104,18 +101,7 @@ fn an_inputs_file_for_a_source_without_inputs_is_refused() {
     // Tables refused for the load source `source`, with the message and no output.
     let refused = |source: &str, table: &str, message: &str| {
         fs::write(&path, table).unwrap();
-        let (ok, err) = reference(&[
-            "--source",
-            source,
-            "--stop",
-            "0.1",
-            "--step",
-            "0.01",
-            "--inputs",
-            path.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let (ok, err) = reference(source, "0.1", &path, &out);
         assert!(!ok && err.contains(message), "{err}");
         assert!(!out.exists());
     };
