@@ -2,7 +2,7 @@
 //!
 //! Prints medians (and the spread) of several repetitions, all in this process:
 //! - ns per right-hand-side call of the gear model (target ≤ 30 ns, issue 11), as
-//!   the integrators run it: in their AVX and FMA copy (`solver::avx`) where the
+//!   the integrators run it: in their AVX, AVX2 and FMA copy (`solver::avx`) where the
 //!   processor has both (outside it the model's fused multiply-adds are library
 //!   calls);
 //! - the mesh excitation (in that copy too) against a baseline that calls sin/cos
@@ -71,9 +71,9 @@ fn mesh_loop(model: &GearModel, calls: usize) -> f64 {
 /// [`mesh_loop`] compiled as the integrators' AVX copy is.
 ///
 /// # Safety
-/// The processor must support AVX and FMA.
+/// The processor must support AVX, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,fma")]
+#[target_feature(enable = "avx,avx2,fma")]
 unsafe fn mesh_loop_with_fma(model: &GearModel, calls: usize) -> f64 {
     mesh_loop(model, calls)
 }
@@ -156,7 +156,7 @@ fn main() {
     let d = model.derived().clone();
 
     let calls = 2_000_000;
-    // As the integrators run it: in their AVX and FMA copy where there is one.
+    // As the integrators run it: in their AVX, AVX2 and FMA copy where there is one.
     let rhs = report(
         "right-hand side (default wind, 11 states)",
         "ns",
@@ -167,7 +167,7 @@ fn main() {
         "ns",
         measure(|| {
             if avx::available() {
-                // SAFETY: the processor has AVX and FMA (checked just above).
+                // SAFETY: the processor has AVX, AVX2 and FMA (checked just above).
                 unsafe { mesh_loop_with_fma(&model, calls) }
             } else {
                 mesh_loop(&model, calls)

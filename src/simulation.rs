@@ -496,7 +496,7 @@ impl Simulation {
                 // it the model's fused multiply-adds are library calls.
                 #[cfg(target_arch = "x86_64")]
                 if self.avx && avx::available() {
-                    // SAFETY: the processor supports AVX and FMA (checked just above).
+                    // SAFETY: the processor supports AVX, AVX2 and FMA (checked just above).
                     return unsafe { self.evaluate_outputs_with_avx() };
                 }
                 self.evaluate_outputs()
@@ -514,9 +514,9 @@ impl Simulation {
     /// [`Simulation::evaluate_outputs`] compiled as the integrators' AVX copy is.
     ///
     /// # Safety
-    /// The processor must support AVX and FMA.
+    /// The processor must support AVX, AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx,fma")]
+    #[target_feature(enable = "avx,avx2,fma")]
     unsafe fn evaluate_outputs_with_avx(&self) -> Outputs {
         self.evaluate_outputs()
     }

@@ -2,7 +2,7 @@
 //! on their own against one version of the `planetary-gear` crate into a shared
 //! library (`scripts/bench_rhs.sh`), so that one process can time two versions'
 //! right-hand sides with the same loops. (Each function aborts the process if the
-//! default parameters are refused.) The loops run compiled for AVX and FMA where the
+//! default parameters are refused.) The loops run compiled for AVX, AVX2 and FMA where the
 //! processor has both, as the integrators run the right-hand side (`solver::avx`;
 //! outside that copy its fused multiply-adds would be library calls), else for
 //! baseline x86-64.
@@ -18,13 +18,15 @@ fn default_model() -> GearModel {
     GearModel::new(Params::default(), LoadInputs::default()).expect("default parameters")
 }
 
-/// Whether the loops run in their AVX and FMA copy: the test of
+/// Whether the loops run in their AVX, AVX2 and FMA copy: the test of
 /// `solver::avx::available`, written here because the baseline version these loops
 /// are also built against has no `solver::avx`.
 fn fma_copy() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
+        std::arch::is_x86_feature_detected!("avx")
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -46,23 +48,23 @@ pub extern "C" fn bench_rhs_chained(calls: u64) -> f64 {
     timed::<true>(calls)
 }
 
-/// [`calls_ns`] in the AVX and FMA copy where the processor has one.
+/// [`calls_ns`] in the AVX, AVX2 and FMA copy where the processor has one.
 fn timed<const CHAINED: bool>(calls: u64) -> f64 {
     let model = default_model();
     #[cfg(target_arch = "x86_64")]
     if fma_copy() {
-        // SAFETY: the processor supports AVX and FMA (checked just above).
+        // SAFETY: the processor supports AVX, AVX2 and FMA (checked just above).
         return unsafe { calls_ns_with_fma::<CHAINED>(&model, calls) };
     }
     calls_ns::<CHAINED>(&model, calls)
 }
 
-/// [`calls_ns`] compiled for AVX and FMA.
+/// [`calls_ns`] compiled for AVX, AVX2 and FMA.
 ///
 /// # Safety
-/// The processor must support AVX and FMA.
+/// The processor must support AVX, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,fma")]
+#[target_feature(enable = "avx,avx2,fma")]
 unsafe fn calls_ns_with_fma<const CHAINED: bool>(model: &GearModel, calls: u64) -> f64 {
     calls_ns::<CHAINED>(model, calls)
 }

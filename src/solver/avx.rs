@@ -1,6 +1,6 @@
 //! A second machine-code copy of an integrator (with the right-hand side inlined
-//! into it) for x86-64 processors with AVX and FMA (Intel since Haswell, AMD since
-//! Piledriver, 2012–2013), chosen at run time.
+//! into it) for x86-64 processors with AVX, AVX2 and FMA (Intel since Haswell, 2013;
+//! AMD since Excavator, 2015), chosen at run time.
 //!
 //! The baseline x86-64 instruction set (SSE2) has two-operand vector instructions:
 //! a right-hand side of the gear model spends about an eighth of its instructions
@@ -22,12 +22,14 @@
 //! unfused (measured slower fused). The simulation runs all three integrators in
 //! this copy (`docs/DECISIONS.md`, "An AVX copy of the integrators", "Fused
 //! multiply-adds in Dormand–Prince" and "Fused multiply-adds in the mesh
-//! excitation").
+//! excitation"). AVX2 adds no floating-point arithmetic, only integer vectors and
+//! broadcasts from a register (one instruction where AVX needs two): the guarded
+//! RK4's step 10 % faster ("AVX2 in the AVX copy").
 
 use super::{Integrator, OdeSystem, SolverError};
 
 /// `integrator.advance_to(system, t_end)`, through the AVX copy if `avx` and the
-/// processor supports AVX and FMA, else through the baseline copy.
+/// processor supports AVX, AVX2 and FMA, else through the baseline copy.
 #[inline(always)]
 pub fn advance<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(
     integrator: &mut I,
@@ -37,19 +39,21 @@ pub fn advance<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(
 ) -> Result<(), SolverError> {
     #[cfg(target_arch = "x86_64")]
     if avx && available() {
-        // SAFETY: the processor supports AVX and FMA (checked just above).
+        // SAFETY: the processor supports AVX, AVX2 and FMA (checked just above).
         return unsafe { advance_with_avx(integrator, system, t_end) };
     }
     let _ = avx;
     integrator.advance_to(system, t_end)
 }
 
-/// Whether this processor can run the AVX copy, which needs AVX and FMA (detected
+/// Whether this processor can run the AVX copy, which needs AVX, AVX2 and FMA (detected
 /// once, then cached by the standard library).
 pub fn available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma")
+        std::arch::is_x86_feature_detected!("avx")
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -57,12 +61,12 @@ pub fn available() -> bool {
     }
 }
 
-/// The AVX copy: `advance_to` and everything it inlines compiled for AVX and FMA.
+/// The AVX copy: `advance_to` and everything it inlines compiled for AVX, AVX2 and FMA.
 ///
 /// # Safety
-/// The processor must support AVX and FMA.
+/// The processor must support AVX, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx,fma")]
+#[target_feature(enable = "avx,avx2,fma")]
 unsafe fn advance_with_avx<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(
     integrator: &mut I,
     system: &S,
