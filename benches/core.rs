@@ -2,9 +2,9 @@
 //!
 //! Prints medians (and the spread) of several repetitions, all in this process:
 //! - ns per right-hand-side call of the gear model (target ≤ 30 ns, issue 11), as
-//!   the integrators run it: in their AVX, AVX2 and FMA copy (`solver::avx`) where the
-//!   processor has both (outside it the model's fused multiply-adds are library
-//!   calls);
+//!   the integrators run it: in their AVX, AVX2 and FMA copy (`solver::avx`) where
+//!   the processor has all three (outside it the model's fused multiply-adds are
+//!   library calls);
 //! - the mesh excitation (in that copy too) against a baseline that calls sin/cos
 //!   for every harmonic of every mesh (what evaluating the stiffness as polynomials
 //!   in cos Φ avoids);

@@ -496,7 +496,8 @@ impl Simulation {
                 // it the model's fused multiply-adds are library calls.
                 #[cfg(target_arch = "x86_64")]
                 if self.avx && avx::available() {
-                    // SAFETY: the processor supports AVX, AVX2 and FMA (checked just above).
+                    // SAFETY: the processor supports AVX, AVX2 and FMA (checked just
+                    // above).
                     return unsafe { self.evaluate_outputs_with_avx() };
                 }
                 self.evaluate_outputs()

@@ -2,10 +2,10 @@
 //! on their own against one version of the `planetary-gear` crate into a shared
 //! library (`scripts/bench_rhs.sh`), so that one process can time two versions'
 //! right-hand sides with the same loops. (Each function aborts the process if the
-//! default parameters are refused.) The loops run compiled for AVX, AVX2 and FMA where the
-//! processor has both, as the integrators run the right-hand side (`solver::avx`;
-//! outside that copy its fused multiply-adds would be library calls), else for
-//! baseline x86-64.
+//! default parameters are refused.) The loops run compiled for AVX, AVX2 and FMA
+//! where the processor has all three, as the integrators run the right-hand side
+//! (`solver::avx`; outside that copy its fused multiply-adds would be library
+//! calls), else for baseline x86-64.
 
 use std::hint::black_box;
 use std::time::Instant;

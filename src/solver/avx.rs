@@ -46,8 +46,8 @@ pub fn advance<const N: usize, I: Integrator<N>, S: OdeSystem<N>>(
     integrator.advance_to(system, t_end)
 }
 
-/// Whether this processor can run the AVX copy, which needs AVX, AVX2 and FMA (detected
-/// once, then cached by the standard library).
+/// Whether this processor can run the AVX copy, which needs AVX, AVX2 and FMA
+/// (detected once, then cached by the standard library).
 pub fn available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
@@ -61,7 +61,8 @@ pub fn available() -> bool {
     }
 }
 
-/// The AVX copy: `advance_to` and everything it inlines compiled for AVX, AVX2 and FMA.
+/// The AVX copy: `advance_to` and everything it inlines compiled for AVX, AVX2 and
+/// FMA.
 ///
 /// # Safety
 /// The processor must support AVX, AVX2 and FMA.
