@@ -10,7 +10,9 @@
 //!   (the implementation before the speed work, built by the script), that FMU at
 //!   its defaults, timed alternately (`SPEED_RUNS` runs each, default 5; medians),
 //!   and the three fast settings of the current FMU (`rtol = 1e-4` with
-//!   `max_step = 0.4 ms`; RK4 with `rk4_step = 0.25 ms`; the guarded RK4 with both);
+//!   `max_step = 0.4 ms`; RK4 with `rk4_step = 0.25 ms`; the guarded RK4 with both),
+//!   also of the baseline if `SPEED_BASELINE_FAST` is set (for a baseline that has
+//!   them, as one of this project's later commits: the guarded RK4 is `solver = 3`);
 //! - for each: wall time, real-time factor, and the largest difference of any mesh
 //!   force from the reference at any communication point, as a fraction of the
 //!   rated static mesh force `F_mesh_rated` (target ≤ 0.1 % in ≤ 0.6 s);
@@ -189,6 +191,21 @@ fn bench_wind(current: &Fmu, baseline: Option<&Fmu>, runs: usize, seed: i32, win
     let mut cases = Vec::new();
     if let Some(b) = baseline {
         cases.push(Case::new("baseline FMU, defaults", b, &[], &seed_only));
+        if std::env::var_os("SPEED_BASELINE_FAST").is_some() {
+            cases.push(Case::new(
+                "baseline FMU, rtol 1e-4, max_step 0.4 ms",
+                b,
+                &adaptive,
+                &seed_only,
+            ));
+            cases.push(Case::new("baseline FMU, RK4", b, &rk4, &rk4_solver));
+            cases.push(Case::new(
+                "baseline FMU, guarded RK4",
+                b,
+                &guarded,
+                &guarded_solver,
+            ));
+        }
     }
     cases.push(Case::new("current FMU, defaults", current, &[], &seed_only));
     cases.push(Case::new(

@@ -3,8 +3,11 @@
 # work as its baseline, in the same process: builds the baseline FMU once from the
 # commit BASELINE (default 24fb666, the last commit before it) into
 # target/baseline/PlanetaryGear-BASELINE.fmu, then runs `cargo bench --bench speed`
-# with SPEED_BASELINE_FMU pointing at it.
+# with SPEED_BASELINE_FMU pointing at it. SPEED_BASELINE_FAST=1 times the baseline
+# at the fast settings too (for a baseline that has them, e.g. an earlier commit of
+# the speed work given as BASELINE).
 #   bash scripts/bench_speed.sh [SPEED_RUNS]
+#   BASELINE=<commit> SPEED_BASELINE_FAST=1 bash scripts/bench_speed.sh [SPEED_RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # The benchmark needs the test tools (libclang for the `fmi` crate's bindings).
