@@ -73,7 +73,8 @@ use super::ordered::for_each_in_order;
 
 use crate::analysis::classify::{classify, ClassifyParams, Forcing, Motion};
 use crate::analysis::lyapunov::{
-    largest_lyapunov_tracked, DistanceMetric, LyapunovError, LyapunovParams, Trajectory,
+    largest_lyapunov_tracked, DistanceMetric, LyapunovError, LyapunovEstimate, LyapunovParams,
+    Trajectory,
 };
 use crate::analysis::response::{MeshMeasures, MeshStats};
 use crate::load::{Load, LoadInputs};
@@ -559,14 +560,16 @@ impl SweepSetup {
         if let Some(s) = start {
             set_state(&mut point.sim, t_first, &s.y);
         }
-        let (mut rec, mut exponent) = point.window(&derived, first, first + self.transient)?;
+        // Exponents per mesh period.
+        let per_period = |e: Option<LyapunovEstimate>| e.map(|e| e.exponent * period);
+        let (mut rec, mut estimate) = point.window(&derived, first, first + self.transient)?;
         let mut first_motion = None;
         if self.check > 0 {
-            first_motion = Some(self.classify(&rec, exponent.map(|e| e.0), forcing));
+            first_motion = Some(self.classify(&rec, per_period(estimate), forcing));
             let from = first + self.transient + self.sampled;
-            (rec, exponent) = point.window(&derived, from, from + self.check)?;
+            (rec, estimate) = point.window(&derived, from, from + self.check)?;
         }
-        let lyapunov_per_period = exponent.map(|e| e.0);
+        let lyapunov_per_period = per_period(estimate);
         let motion = lyapunov_per_period.map(|l| self.classify(&rec, Some(l), forcing));
         let measures = rec.measures(&derived);
         Ok(PointResult {
@@ -579,7 +582,7 @@ impl SweepSetup {
             series: rec.series,
             series_rp: rec.series_rp,
             lyapunov_per_period,
-            lyapunov_std_error_per_period: exponent.map(|e| e.1),
+            lyapunov_std_error_per_period: estimate.map(|e| e.std_error * period),
             motion,
             measures,
             first_motion: first_motion.filter(|_| lyapunov_per_period.is_some()),
@@ -605,14 +608,14 @@ impl SweepSetup {
 impl Point<'_> {
     /// From the start of period `from` (the simulation's state), runs to period
     /// `record` and records `sampled` periods from there, with the Lyapunov exponent
-    /// if requested (`(λT, its standard error)`); leaves the simulation on the
-    /// fiducial trajectory at the end.
+    /// if requested (per second); leaves the simulation on the fiducial trajectory
+    /// at the end.
     fn window(
         &mut self,
         derived: &Derived,
         from: usize,
         record: usize,
-    ) -> Result<(Recorder, Option<(f64, f64)>), CliError> {
+    ) -> Result<(Recorder, Option<LyapunovEstimate>), CliError> {
         let setup = self.setup;
         let period = self.period;
         let align = if setup.lyapunov {
@@ -696,10 +699,7 @@ impl Point<'_> {
             e => CliError::Solver(format!("Lyapunov exponent at Ω = {omega}: {e}")),
         })?;
         set_state(&mut self.sim, fiducial_end.0, &fiducial_end.1);
-        Ok((
-            rec,
-            Some((estimate.exponent * period, estimate.std_error * period)),
-        ))
+        Ok((rec, Some(estimate)))
     }
 }
 

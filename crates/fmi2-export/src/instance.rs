@@ -225,9 +225,7 @@ fn write_all<T: Copy>(
         }
         out.copy_from_slice(&gathered[..n]);
     } else {
-        let gathered = (0..out.len())
-            .map(value_of)
-            .collect::<Result<Vec<T>, Refusal>>()?;
+        let gathered = (0..n).map(value_of).collect::<Result<Vec<T>, Refusal>>()?;
         for (slot, x) in out.iter_mut().zip(gathered) {
             slot.write(x);
         }
