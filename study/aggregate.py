@@ -3,13 +3,16 @@
 Bin b = [v_lo, v_hi) of the wind speed has the probability
 ``P_b = exp(−(v_lo/c)^k) − exp(−(v_hi/c)^k)`` (two-parameter Weibull). Its runs
 (S seeds of duration T each) stand for ``T_life P_b`` of the lifetime, so every
-additive quantity q (LDD time and cycles, rainflow counts, damage sums) of a run
+additive quantity q (LDD time and cycles, rainflow counts, damage sums and load
+cycles) of a run
 enters the lifetime total with the weight
 
     w_b = T_life P_b / (S T)        Q_life = Σ_b w_b Σ_s q_{b,s}
 
-and the lifetime DEL is ``(D_m,life / N_ref)^(1/m)``. Per bin the short-term DEL is
-the 1 Hz equivalent of one run, ``(mean_s D_m / T·1 Hz)^(1/m)``. The time the wind
+and the lifetime DELs are ``(D_m,life / N_ref)^(1/m)``. Per bin, the load cycles'
+equivalent load is that over one run's mean count of them,
+``(mean_s D_m / mean_s n)^(1/m)``, and the rainflow DEL the 1 Hz equivalent of one
+run, ``(mean_s D_m / T·1 Hz)^(1/m)``. The time the wind
 spends outside [v_min, v_max] (parked or idling) is not part of the spectra; its
 share is reported.
 
@@ -27,7 +30,7 @@ from study import store, task
 from study.task import SHARING
 
 YEAR = 365.25 * 24 * 3600.0
-ADDITIVE = ("time", "cycles", "rainflow", "damage")
+ADDITIVE = ("time", "cycles", "rainflow", "damage", "load_cycle_damage", "load_cycles")
 
 
 def bin_probability(study, lo, hi):

@@ -9,7 +9,9 @@ Defaults and their sources:
 - wind: IEC 61400-1 normal turbulence model with the Kaimal spectrum, class B
   (I_ref = 0.14), see ``study.wind``;
 - climate: the Weibull distribution of the FMU's defaults (k = 4.5065,
-  c = 13.1485 m/s, the source paper's E(v) = 12 m/s, D(v) = 9 m²/s²), 20 years;
+  c = 13.1485 m/s, the source paper's E(v) = 12 m/s, D(v) = 9 m²/s²), 20 years
+  (not a design climate of IEC 61400-1, whose Rayleigh distributions a study
+  sets as k = 2: `docs/STUDY.md`, "Over the climate");
 - output interval 0.5 ms (2 kHz): 59 samples per mesh cycle at rated speed
   (f_mesh = 33.8 Hz), 12 per period of the 5th stiffness harmonic (169 Hz), and a
   Nyquist frequency (1 kHz) above the highest natural frequency (856 Hz);
@@ -30,8 +32,10 @@ an output folder belong together, only for the same description and the same FMU
 build.
 """
 
+import functools
 import hashlib
 import json
+import pkgutil
 import re
 import tomllib
 from dataclasses import asdict, dataclass, field
@@ -82,12 +86,26 @@ class Study:
         return out
 
     def digest(self, fmu_sha256):
-        """A hash of everything that determines the results: the description and the
-        FMU, given by the SHA-256 (hex) of its file (``fmu_sha256``). A task result
-        written under another description or by another FMU build is not reused."""
-        text = json.dumps({"study": asdict(self), "fmu_sha256": fmu_sha256},
-                          sort_keys=True, default=list)
+        """A hash of everything that determines the results: the description, the
+        FMU, given by the SHA-256 (hex) of its file (``fmu_sha256``), and the study
+        package's own code (``code_sha256``). A task result written under another
+        description, by another FMU build or by other study code is not reused."""
+        text = json.dumps({"study": asdict(self), "fmu_sha256": fmu_sha256,
+                           "code_sha256": code_sha256()}, sort_keys=True, default=list)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@functools.cache
+def code_sha256():
+    """The SHA-256 (hex) of the study package's sources, module by module in the
+    order of their names (read through the package's loader, so the same on a
+    worker that imports the package from the archive the client uploaded)."""
+    import study
+    h = hashlib.sha256()
+    for name in sorted(["__init__"] + [m.name for m in pkgutil.iter_modules(study.__path__)]):
+        h.update(name.encode() + b"\0")
+        h.update(pkgutil.get_data("study", f"{name}.py"))
+    return h.hexdigest()
 
 
 def fmu_sha256(path, chunk=1 << 20):

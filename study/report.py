@@ -4,15 +4,18 @@ Tables (numbers as Python ``repr``, round-trip exact, so two runs of a study can
 be compared byte for byte; every numeric column is ``name [unit]``, as the
 command line's CSV files; ``wind_bin`` is a bin centre or ``lifetime``):
 
-- ``runs.csv``: per task, mean wind, mean and maximum of each signal and its
-  short-term DEL (1 Hz equivalent) for each Wöhler exponent;
+- ``runs.csv``: per task, mean wind, mean and maximum of each signal and, for each
+  Wöhler exponent, its equivalent load over the run's load cycles (``_eq_cycles``)
+  and its rainflow DEL, 1 Hz equivalent (``_DEL1Hz``);
 - ``ldd.csv``: lifetime load-duration distribution, per variant and signal and
   load bin: time [h] and load cycles (mesh cycles; carrier revolutions for
   ``T_c``); the under- and overflow bins have an open end;
 - ``rainflow.csv``: lifetime rainflow matrix (non-zero cells) per variant and
   signal: range and mean bin, cycles;
-- ``del.csv``: DEL per variant, signal, exponent: lifetime at N_ref, and per wind
-  bin the 1 Hz equivalent of one run;
+- ``del.csv``: DEL per variant, signal, method, exponent: lifetime at N_ref, and per
+  wind bin that of one run, over its mean count of load cycles (method
+  ``load_cycles``, the gear rating's) or 1 Hz equivalent (method ``rainflow``, the
+  force's fluctuation; ``study.loads``);
 - ``load_sharing.csv``: per variant and bin and over the lifetime: mean and
   maximum of K_gamma_sp, K_gamma_rp (where defined) and the lifetime share of the
   time above 1.05, 1.1, 1.25;
@@ -74,6 +77,18 @@ def short_term_del(damage, study, exponent):
     return loads.damage_equivalent_load(damage, exponent, study.duration * 1.0)
 
 
+def bin_damage(acc, variant, bin_index, signal, damage, k, study):
+    """The mean damage sum of one run of a bin (``damage`` names the kind, ``k`` the
+    exponent) and its reference cycles: the runs' mean count of load cycles for the
+    load cycles' sums, ``T · 1 Hz`` for the rainflow's."""
+    sums, runs = acc.sums[(variant, bin_index)], acc.count[(variant, bin_index)]
+    if damage == "load_cycle_damage":
+        cycles = float(sums[f"{signal}/load_cycles"]) / runs
+    else:
+        cycles = study.duration * 1.0
+    return sums[f"{signal}/{damage}"][k] / runs, cycles
+
+
 def write(study, out, digest):
     """Aggregates the task results of ``out`` (all of ``digest``, the study's digest
     for its FMU) and writes every table and plot."""
@@ -85,6 +100,7 @@ def write(study, out, digest):
     for s in SIGNALS:
         u = unit(s)
         header += [f"{s}_mean [{u}]", f"{s}_max [{u}]"]
+        header += [f"{s}_eq_cycles_m{m:g} [{u}]" for m in exps]
         header += [f"{s}_DEL1Hz_m{m:g} [{u}]" for m in exps]
     out.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=out, prefix=".tmp-runs-")
@@ -99,6 +115,8 @@ def write(study, out, digest):
                        r["mean_wind"]]
                 for s in SIGNALS:
                     row += [r[f"{s}/mean"], r[f"{s}/max"]]
+                    row += [loads.damage_equivalent_load(d, m, r[f"{s}/load_cycles"])
+                            for d, m in zip(r[f"{s}/load_cycle_damage"], exps)]
                     row += [short_term_del(d, study, m) for d, m in zip(r[f"{s}/damage"], exps)]
                 runs.write(_csv([], [row]).lstrip("\n"))
 
@@ -138,15 +156,16 @@ def write(study, out, digest):
     rows = []
     for v, name in enumerate(variants):
         for s in SIGNALS:
-            for k, m in enumerate(exps):
-                life = loads.damage_equivalent_load(totals[v][f"{s}/damage"][k], m,
-                                                    study.reference_cycles)
-                rows.append([name, s, m, "lifetime", study.reference_cycles, life])
-                for b, (_, _, centre) in enumerate(bins):
-                    mean_damage = acc.sums[(v, b)][f"{s}/damage"][k] / acc.count[(v, b)]
-                    rows.append([name, s, m, repr(centre), study.duration,
-                                 short_term_del(mean_damage, study, m)])
-    atomic_write(out / "del.csv", _csv(["variant", "signal", "wohler_exponent [1]",
+            for method, damage in (("load_cycles", "load_cycle_damage"), ("rainflow", "damage")):
+                for k, m in enumerate(exps):
+                    life = loads.damage_equivalent_load(totals[v][f"{s}/{damage}"][k], m,
+                                                        study.reference_cycles)
+                    rows.append([name, s, method, m, "lifetime", study.reference_cycles, life])
+                    for b, (_, _, centre) in enumerate(bins):
+                        mean_damage, cycles = bin_damage(acc, v, b, s, damage, k, study)
+                        rows.append([name, s, method, m, repr(centre), cycles,
+                                     loads.damage_equivalent_load(mean_damage, m, cycles)])
+    atomic_write(out / "del.csv", _csv(["variant", "signal", "method", "wohler_exponent [1]",
                                         "wind_bin [m/s]", "reference_cycles [1]",
                                         f"DEL [{MIXED}]"], rows))
 
@@ -225,20 +244,25 @@ def plot(study, out, acc, totals):
 
     bins = study.bins()
     centres = [c for _, _, c in bins]
-    fig, axes = plt.subplots(1, len(study.wohler_exponents), figsize=(11, 4.5), squeeze=False)
-    for k, m in enumerate(study.wohler_exponents):
-        ax = axes[0][k]
-        for v, name in enumerate(variants):
-            for s in MESHES:
-                dels = [short_term_del(acc.sums[(v, b)][f"{s}/damage"][k]
-                                       / acc.count[(v, b)], study, m) / 1e3
-                        for b in range(len(bins))]
-                ax.plot(centres, dels, marker="o", markersize=4,
-                        linestyle="-" if "sp" in s else "--", label=f"{name} {s}")
-        ax.set_xlabel("wind-speed bin [m/s]")
-        ax.set_ylabel("DEL, 1 Hz equivalent of a run [kN]")
-        ax.set_title(f"Wöhler exponent m = {m:g}", fontsize=9)
-        ax.legend(fontsize=7)
+    kinds = (("load_cycle_damage", "equivalent mesh force over a run's mesh cycles [kN]"),
+             ("damage", "rainflow DEL of the force, 1 Hz equivalent of a run [kN]"))
+    fig, axes = plt.subplots(len(kinds), len(study.wohler_exponents),
+                             figsize=(11, 8.5), squeeze=False)
+    for row, (damage, label) in enumerate(kinds):
+        for k, m in enumerate(study.wohler_exponents):
+            ax = axes[row][k]
+            for v, name in enumerate(variants):
+                for s in MESHES:
+                    dels = []
+                    for b in range(len(bins)):
+                        mean_damage, cycles = bin_damage(acc, v, b, s, damage, k, study)
+                        dels.append(loads.damage_equivalent_load(mean_damage, m, cycles) / 1e3)
+                    ax.plot(centres, dels, marker="o", markersize=4,
+                            linestyle="-" if "sp" in s else "--", label=f"{name} {s}")
+            ax.set_xlabel("wind-speed bin [m/s]")
+            ax.set_ylabel(label, fontsize=8)
+            ax.set_title(f"Wöhler exponent m = {m:g}", fontsize=9)
+            ax.legend(fontsize=7)
     fig.suptitle(f"Damage-equivalent mesh force against wind speed\n{title}", fontsize=9)
     fig.tight_layout()
     _save(fig, out / "del_vs_wind.png")

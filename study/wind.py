@@ -14,10 +14,15 @@ longitudinal Kaimal spectrum
     σ = I_ref (0.75 V + 5.6),  I_ref = 0.16 / 0.14 / 0.12 (class A / B / C),
 
 synthesised by the inverse FFT with random phases: with T the run duration, Δf = 1/T,
-``a_j = √(2 S(f_j) Δf)`` at ``f_j = j Δf`` up to the Nyquist frequency of ``dt``,
+``a_j = √(2 γ S(f_j) Δf)`` at ``f_j = j Δf`` up to the Nyquist frequency of ``dt``,
 phases uniform from ``numpy.random.Generator(PCG64(SeedSequence(seed)))``, the run
 being one period of the series. The zero-frequency and Nyquist terms are left out,
 so the mean over the run is ``V`` up to rounding (and the clipping at 0 below).
+The band ``Δf … 1/(2 dt)`` holds only part of the spectrum's variance (for 600 s at
+0.05 s: 0.77 σ² at 4 m/s, 0.89 σ² at 10 m/s, 0.94 σ² at 24 m/s, the low frequencies
+below ``Δf`` missing), so the amplitudes are scaled by
+``γ = σ² / Σ_j S(f_j) Δf``: every run's standard deviation is the normal turbulence
+model's ``σ`` (as TurbSim's IEC scaling, and as the companion ``Wind`` FMU does).
 Speeds below 0 are set to 0 (the turbine curve is at standstill below cut-in).
 
 ``constant`` — ``v = V`` throughout (steady wind; isolates the gear dynamics).
@@ -52,10 +57,11 @@ def kaimal(study, v_mean, seed):
     rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed)))
     f = np.arange(m // 2 + 1) / (m * dt)
     sigma = turbulence_sigma(study, v_mean)
-    amplitude = np.zeros_like(f)
-    amplitude[1:] = np.sqrt(2.0 * kaimal_spectrum(f[1:], v_mean, sigma) / (m * dt))
+    variance = np.zeros_like(f)  # of each component, S(f_j) Δf
+    variance[1:] = kaimal_spectrum(f[1:], v_mean, sigma) / (m * dt)
     if m % 2 == 0:
-        amplitude[-1] = 0.0  # no Nyquist term: every component is a full cosine
+        variance[-1] = 0.0  # no Nyquist term: every component is a full cosine
+    amplitude = np.sqrt(2.0 * variance * (sigma**2 / np.sum(variance)))
     phase = rng.uniform(0.0, 2.0 * np.pi, size=f.size)
     u = np.fft.irfft(0.5 * m * amplitude * np.exp(1j * phase), n=m)
     # One period and its closing sample (the run's end equals its start).

@@ -1,7 +1,7 @@
 """The study's load spectra against independent references: rainflow counting
 against the ``rainflow`` package (an independent ASTM E1049-85 implementation) and
 the standard's own example, the DEL of a pure sine, the Kaimal wind signal against
-the closed-form variance of its spectrum, the LDD of a real FMU run against the
+the normal turbulence model's σ and the closed-form Kaimal spectrum, the LDD of a real FMU run against the
 simulated time, and the refusal of invalid study descriptions."""
 
 import math
@@ -54,45 +54,71 @@ def test_del_of_a_pure_sine_equals_its_range(exponent):
     assert math.isclose(got, 2 * amplitude, rel_tol=1e-12)
 
 
+@pytest.mark.parametrize("exponent", [3.0, 6.6, 8.7])
+def test_load_cycle_del_is_the_power_mean_over_the_tooth_engagements(exponent):
+    # Two load levels, 300 kN for 3 s and 100 kN for 1 s at 30 mesh cycles per
+    # second, then 1 s in the gap (force 0) and 1 s on the back flank (−50 kN), and
+    # 1 s of backward rotation at standstill: Miner over 120 cycles at 300 kN and 30
+    # at 100 kN; the gap, the back flank and the backward cycles do no damage to the
+    # drive flank, and only forward rotation counts cycles.
+    dt = 1e-3
+    t = np.arange(7000) * dt
+    force = np.select([t < 3, t < 4, t < 5, t < 6], [300e3, 100e3, 0.0, -50e3], 200e3)
+    rate = np.where(t < 6, 30.0, -2.0)
+    damage, cycles = loads.load_cycle_damage_sums(force, rate, dt, [exponent])
+    assert math.isclose(cycles, 30.0 * 6, rel_tol=1e-9)
+    expected = 90.0 * 300e3**exponent + 30.0 * 100e3**exponent
+    assert math.isclose(damage[0], expected, rel_tol=1e-9)
+    # Over its own cycles, the m-th power mean; at N_ref the constant force of the
+    # same damage in N_ref cycles.
+    own = loads.damage_equivalent_load(damage[0], exponent, cycles)
+    assert math.isclose(own, (expected / 180.0) ** (1 / exponent), rel_tol=1e-9)
+    assert 100e3 < own < 300e3
+    at_reference = loads.damage_equivalent_load(damage[0], exponent, 1e7)
+    assert math.isclose(at_reference, own * (180.0 / 1e7) ** (1 / exponent), rel_tol=1e-9)
+    assert loads.damage_equivalent_load(0.0, exponent, 0.0) == 0.0
+
+
 def test_turning_points_drop_plateaus_and_monotone_runs():
     x = [0, 1, 1, 2, 2, 1, 0, 0, 3]
     assert rainflow.turning_points(x).tolist() == [0, 2, 0, 3]
 
 
-def test_kaimal_signal_has_the_bin_mean_and_the_variance_of_its_spectrum():
+def test_kaimal_signal_has_the_bin_mean_and_the_standard_deviation_of_the_ntm():
+    # IEC 61400-1 ed. 3 normal turbulence model, class B (the default): σ1 =
+    # I_ref (0.75 V + 5.6), I_ref = 0.14. Over one period of the series (the run) the
+    # variance of a sum of full cosines is the sum of their variances whatever the
+    # phases, so every run holds σ1 to round-off (no speed is clipped at 0 here).
     study = config.Study(duration=600.0, wind_dt=0.05)
-    for v_mean in (6.0, 12.0, 20.0):
+    for v_mean in (4.0, 6.0, 12.0, 20.0, 24.0):
         dt, v = wind.signal(study, v_mean, [1, 0, 0, 7])
         assert dt == 0.05 and v.size == 12001 and v[0] == v[-1]
+        assert np.min(v) > 0.0
         assert abs(np.mean(v[:-1]) - v_mean) < 1e-12 * v_mean
-        # Closed form: ∫ S df over the resolved band, the components j Δf standing
-        # for [(j − ½)Δf, (j + ½)Δf], j = 1 … m/2 − 1:
-        # σ² [(1 + 6 f1 L/V)^(-2/3) − (1 + 6 f2 L/V)^(-2/3)].
-        sigma = wind.turbulence_sigma(study, v_mean)
-        s = 8.1 * wind.LAMBDA_1 / v_mean
-        f1, f2 = 0.5 / 600.0, 0.5 / dt - 0.5 / 600.0
-        expected = sigma**2 * ((1 + 6 * f1 * s) ** (-2 / 3) - (1 + 6 * f2 * s) ** (-2 / 3))
-        # One 600 s realisation of a spectrum dominated by its lowest frequencies
-        # scatters by tens of per cent about it (the many-seed test below is the
-        # tight check).
-        assert 0.6 * expected < np.var(v) < 1.4 * expected, (v_mean, np.var(v), expected)
+        sigma_ntm = 0.14 * (0.75 * v_mean + 5.6)
+        assert math.isclose(np.std(v[:-1]), sigma_ntm, rel_tol=1e-9), (v_mean, np.std(v))
     # Deterministic and seed-dependent.
     a = wind.signal(study, 12.0, [1, 0, 0, 7])[1]
     assert np.array_equal(a, wind.signal(study, 12.0, [1, 0, 0, 7])[1])
     assert not np.array_equal(a, wind.signal(study, 12.0, [1, 0, 0, 8])[1])
 
 
-def test_kaimal_variance_over_many_seeds_is_the_spectral_variance():
-    # The mean of 400 sample variances: a few per cent of statistical scatter; the
-    # discrete sum of S Δf is within 0.3 % of the integral.
+@pytest.mark.parametrize("v_mean", [5.0, 12.0, 22.0])
+def test_kaimal_signal_has_the_shape_of_the_kaimal_spectrum(v_mean):
+    # The periodogram of the run at f_j = j/T is γ S(f_j) with one constant γ for
+    # every j (the band's scale to σ1), S the closed-form Kaimal spectrum
+    # 4σ²(L/V)/(1 + 6fL/V)^(5/3), L = 8.1·42 m: a wrong exponent, length scale or
+    # frequency axis changes the ratio across the 5999 frequencies.
     study = config.Study(duration=600.0, wind_dt=0.05)
-    v_mean = 12.0
-    sigma = wind.turbulence_sigma(study, v_mean)
-    s = 8.1 * wind.LAMBDA_1 / v_mean
-    f1, f2 = 0.5 / 600.0, 0.5 / 0.05 - 0.5 / 600.0
-    expected = sigma**2 * ((1 + 6 * f1 * s) ** (-2 / 3) - (1 + 6 * f2 * s) ** (-2 / 3))
-    var = np.mean([np.var(wind.signal(study, v_mean, [3, 0, 0, k])[1]) for k in range(400)])
-    assert abs(var / expected - 1) < 0.03, (var, expected)
+    dt, v = wind.signal(study, v_mean, [2, 0, 0, 3])
+    m = v.size - 1
+    power = np.abs(np.fft.rfft(v[:-1] - v_mean)) ** 2 * 2.0 / m**2  # a_j² per component
+    f = np.arange(power.size) / (m * dt)
+    length = 8.1 * 42.0
+    kaimal = 4.0 * (length / v_mean) / (1.0 + 6.0 * f * length / v_mean) ** (5.0 / 3.0)
+    ratio = power[1:-1] / (2.0 * kaimal[1:-1] / (m * dt))
+    assert np.max(np.abs(ratio / np.mean(ratio) - 1.0)) < 1e-9
+    assert power[0] < 1e-20 and power[-1] < 1e-20  # no mean offset, no Nyquist term
 
 
 def test_ldd_of_an_fmu_run_sums_to_the_simulated_time(fmu_path):
@@ -118,6 +144,18 @@ def test_ldd_of_an_fmu_run_sums_to_the_simulated_time(fmu_path):
     cycles = result["F_sp1/cycles"].sum()
     assert 25.0 < cycles < 34.0, cycles
     assert math.isclose(result["T_c/cycles"].sum(), cycles / 99, rel_tol=1e-12)
+    # The tooth's load cycles are the mesh cycles (the carrier turns forward all
+    # the time), and their equivalent force, a power mean (over the cycles, which
+    # come at an almost constant rate), lies between the mean force and its maximum
+    # and grows with the exponent.
+    assert study.wohler_exponents == (6.6, 8.7)
+    for signal in task.MESHES:
+        assert math.isclose(result[f"{signal}/load_cycles"],
+                            result[f"{signal}/cycles"].sum(), rel_tol=1e-12)
+        per_cycle = [loads.damage_equivalent_load(d, m, result[f"{signal}/load_cycles"])
+                     for m, d in zip(study.wohler_exponents,
+                                     result[f"{signal}/load_cycle_damage"])]
+        assert result[f"{signal}/mean"] < per_cycle[0] < per_cycle[1] < result[f"{signal}/max"]
     # With planet 1's pin ahead the load sharing is unequal all the time.
     assert result["K_gamma_sp/max"] > 1.05
     assert math.isclose(result["K_gamma_sp/time"].sum(), 1.0, rel_tol=1e-12)

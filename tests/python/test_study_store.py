@@ -1,4 +1,5 @@
-"""The study's bookkeeping without a study run: the digest covers the FMU file, an
+"""The study's bookkeeping without a study run: the digest covers the FMU file and
+the study code, an
 output folder holding results of another digest is refused and kept, a finished
 folder is resumed, and the command reports every error as one `study: …` line
 (a refused description, a foreign folder, a failing task, an unreachable
@@ -48,6 +49,23 @@ def test_the_digest_changes_with_the_fmu_bytes(tmp_path):
     assert study.digest(a) != study.digest(b)
     assert study.digest(a) == study.digest(same), "the file's name does not count"
     assert config.parse(SMALL.replace("seeds = 2", "seeds = 3")).digest(a) != study.digest(a)
+
+
+def test_the_digest_changes_with_the_study_code(tmp_path, monkeypatch):
+    # The code hash covers every module of the package, read as a worker reads it
+    # from the uploaded archive; results of other study code are not reused.
+    package = os.path.dirname(config.__file__)
+    modules = sorted(f for f in os.listdir(package) if f.endswith(".py"))
+    h = hashlib.sha256()
+    for name in modules:
+        with open(os.path.join(package, name), "rb") as f:
+            h.update(name.removesuffix(".py").encode() + b"\0" + f.read())
+    assert config.code_sha256() == h.hexdigest()
+    study = config.parse(SMALL)
+    fmu = config.fmu_sha256(fake_fmu(tmp_path, b"build 1"))
+    before = study.digest(fmu)
+    monkeypatch.setattr(config, "code_sha256", lambda: "other study code")
+    assert study.digest(fmu) != before
 
 
 def test_a_rebuilt_fmu_does_not_reuse_the_results_of_the_old_one(tmp_path):
