@@ -1,5 +1,9 @@
-"""The packaged FMU in fmpy: validation, every load source against the native core
-bit for bit, seeds, communication-step independence and the default experiment.
+"""The packaged FMU in fmpy: validation, declared ranges, every load source (1
+`weibull_wind` to 8 `shaft_coupled`) against the native core bit for bit, the main
+shaft and generator of `shaft_coupled`, every parameter set to a non-default value,
+read back exactly and run against the native core given the same values bit for bit,
+seeds, the guarded RK4, communication-step independence, planet position errors and
+the default experiment.
 
 Inputs are piecewise constant: a step signal whose value changes exactly at the
 communication points ``t_k = k·h`` (duplicated time points, computed as fmpy computes
@@ -15,14 +19,20 @@ from fmpy.validation import validate_fmu
 import numpy as np
 import pytest
 from fmpy import read_model_description
+from every_parameter import every_parameter
 
 H = 0.01
 STOP = 3.0
 
 SOURCES = ["weibull_wind", "wind_input", "torque_input", "speed_input",
-           "torque_speed_input", "cyclic", "coupled"]
+           "torque_speed_input", "cyclic", "coupled", "shaft_coupled"]
 
 RATIO = 1 + 99 / 21  # carrier-to-sun ratio at the start values (z_r = 99, z_s = 21)
+HSS_RATIO = 15.393875  # start value of hss_ratio (generator to sun)
+# The electromagnetic torque that balances the start value of T_in (the initial
+# main-shaft torque of shaft_coupled, the rated carrier torque 700 kN·m) through both
+# ratios: the start value of T_em.
+T_EM = 700e3 / (RATIO * HSS_RATIO)
 
 
 @pytest.fixture(scope="module")
@@ -49,6 +59,12 @@ def input_values(source, t):
         # The generator load balances the carrier torque through the ratio, with a
         # small offset, so the free rigid-body motion does not run away.
         "coupled": {"T_in": torque, "T_gen": torque / RATIO - 50.0},
+        # The rotor speed starts at the start value of omega_in (the initial carrier
+        # speed) and T_em at the balance of the initial shaft torque, so the run starts
+        # at the rated operating point; the speed varies by 2 % only, as the main
+        # shaft's damping c_lss turns each step of the held speed into a torque step.
+        "shaft_coupled": {"omega_rotor": 2.1428 * (1 + 0.02 * np.sin(2 * np.pi * 0.5 * t)),
+                          "T_em": T_EM * (1 + 0.1 * np.sin(2 * np.pi * 0.8 * t))},
     }[source]
 
 
@@ -72,7 +88,7 @@ def step_signal(values, stop, h):
 
 
 def simulate(fmu_path, outputs, source, stop=STOP, h=H, values=None, start_values=None,
-             extra=()):
+             extra=(), fmu_instance=None):
     start = {"load_source": SOURCES.index(source) + 1}
     start.update(start_values or {})
     signal = None
@@ -81,7 +97,8 @@ def simulate(fmu_path, outputs, source, stop=STOP, h=H, values=None, start_value
         signal, steps = step_signal(values, stop, h)
     result = fmpy.simulate_fmu(fmu_path, start_time=0.0, stop_time=stop, output_interval=h,
                                start_values=start, input=signal,
-                               output=list(outputs) + list(values or {}) + list(extra))
+                               output=list(outputs) + list(values or {}) + list(extra),
+                               fmu_instance=fmu_instance)
     return result, steps
 
 
@@ -159,6 +176,71 @@ def test_every_load_source_matches_the_native_core_bit_for_bit(fmu_path, outputs
         assert np.array_equal(held[1:], steps[name]), f"{name} was not applied as given"
     ref = reference(source, STOP, H, inputs=steps if values else None)
     assert_bit_identical(result, ref, outputs)
+    for name in outputs:
+        assert np.all(np.isfinite(result[name])), name
+
+
+def test_shaft_coupled_carries_the_generator_through_the_main_shaft(fmu_path, outputs):
+    """Source 8 with the inputs of the comparison above: the sun carries hss_ratio·T_em
+    of the held input, the generator turns at hss_ratio·omega_s, the carrier follows
+    the rotor speed through the stiff main shaft (within 1 %), and the main-shaft
+    torque T_c, which carries the stage's mesh-frequency ripple, balances the
+    generator torque through both ratios on average (within 1 %) and stays bounded."""
+    t = np.arange(int(round(STOP / H))) * H
+    values = input_values("shaft_coupled", t)
+    result, steps = simulate(fmu_path, outputs, "shaft_coupled", values=values)
+    after = result[1:]  # after the step from t_k, which held u_k
+    np.testing.assert_allclose(after["T_s"], HSS_RATIO * steps["T_em"], rtol=1e-14)
+    np.testing.assert_allclose(result["omega_gen"], HSS_RATIO * result["omega_s"],
+                               rtol=1e-14)
+    np.testing.assert_allclose(after["omega_c"], steps["omega_rotor"], rtol=1e-2)
+    balance = RATIO * HSS_RATIO * steps["T_em"]
+    assert abs(after["T_c"].mean() / balance.mean() - 1) < 1e-2
+    assert np.all(np.abs(result["T_c"]) < 2 * 700e3)
+    assert np.all(result["F_sp1"] > 0) and np.all(result["F_rp1"] > 0)  # meshes loaded
+
+
+def test_every_parameter_set_in_fmpy_is_read_back_and_matches_the_native_core(
+        fmu_path, outputs, description, reference):
+    """Every parameter is given a non-default value as a start value (fmpy sets it
+    with fmi2SetReal/fmi2SetInteger before initialisation), the `shaft_coupled` run
+    driven by the inputs above equals the native core given the same values bit for
+    bit, and after the run every parameter reads back exactly (fmi2GetReal,
+    fmi2GetInteger)."""
+    from fmpy.fmi2 import FMU2Slave
+    parameters = every_parameter(description)
+    assert parameters["load_source"] == SOURCES.index("shaft_coupled") + 1
+    variables = {v.name: v for v in description.modelVariables}
+    t = np.arange(int(round(STOP / H))) * H
+    ratio = 1 + parameters["z_r"] / parameters["z_s"]
+    values = {"omega_rotor": 2.1428 * (1 + 0.02 * np.sin(2 * np.pi * 0.5 * t)),
+              "T_em": 700e3 / (ratio * parameters["hss_ratio"])
+              * (1 + 0.1 * np.sin(2 * np.pi * 0.8 * t))}
+    directory = fmpy.extract(fmu_path)
+    fmu = FMU2Slave(guid=description.guid, unzipDirectory=directory,
+                    modelIdentifier=description.coSimulation.modelIdentifier,
+                    instanceName="parameters")
+    fmu.instantiate()
+    try:
+        result, steps = simulate(fmu_path, outputs, "shaft_coupled", values=values,
+                                 start_values=parameters, fmu_instance=fmu)
+        read = {}
+        for name in parameters:
+            v = variables[name]
+            get = fmu.getInteger if v.type == "Integer" else fmu.getReal
+            read[name], = get([v.valueReference])
+    finally:
+        fmu.freeInstance()
+    for name, value in parameters.items():
+        assert read[name] == value and type(read[name]) is type(value), \
+            (name, read[name], value)
+    # The native core takes load_source as its --source.
+    settings = [(name, value) for name, value in parameters.items() if name != "load_source"]
+    ref = reference("shaft_coupled", STOP, H, inputs=steps, settings=settings)
+    assert_bit_identical(result, ref, outputs)
+    # The values were used: hss_ratio links the generator to the sun.
+    np.testing.assert_allclose(result["omega_gen"], parameters["hss_ratio"] * result["omega_s"],
+                               rtol=1e-14)
     for name in outputs:
         assert np.all(np.isfinite(result[name])), name
 

@@ -1,8 +1,11 @@
-"""The packaged FMU in libcosim (through libcosimpy): an execution with observers,
-every parameter settable (the coded Integers `load_source` and `solver` included),
-the `coupled` and `torque_input` sources driven through the execution and equal to
-the same runs in fmpy, and an OSP system structure that connects the FMU by its OSP
-mechanical ports."""
+"""The packaged FMU in libcosim (through libcosimpy): an execution with observers;
+the `coupled` and `torque_input` sources, selected through the coded Integer
+`load_source` (and the solver through `solver`), driven through the execution and
+equal to the same runs in fmpy; every parameter of the model description set to a
+non-default value as an initial value of the execution, read back exactly through
+the last-value observer, used by the model (calculated parameters, the generator
+ratio) and the `shaft_coupled` run equal to fmpy's with the same start values; and an
+OSP system structure that connects the FMU by its OSP mechanical ports."""
 
 import math
 import shutil
@@ -12,6 +15,7 @@ import pytest
 from lxml import etree
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from every_parameter import every_parameter
 
 from libcosimpy.CosimEnums import CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution
@@ -94,7 +98,10 @@ CASES = {
 OBSERVED = ["omega_c", "omega_s", "T_c", "T_s", "F_sp1", "F_rp2", "x_sp1"]
 
 
-def run_libcosim(fmu_path, code, signals, steps, h_ns, parameters):
+def run_libcosim(fmu_path, code, signals, steps, h_ns, parameters, observed=OBSERVED, read=()):
+    """The rows of `observed` (and load_source) after each step and, after the last,
+    the values of the variables `read` (name -> "real" or "integer") that libcosim's
+    last-value observer holds."""
     execution = CosimExecution.from_step_size(step_size=h_ns)
     index = execution.add_local_slave(
         local_slave=CosimLocalSlave(fmu_path=fmu_path, instance_name="gear"))
@@ -116,13 +123,22 @@ def run_libcosim(fmu_path, code, signals, steps, h_ns, parameters):
         assert manipulator.slave_real_values(index, [refs[n] for n in names],
                                              [signals[n](t) for n in names])
         assert execution.step()
-        rows.append(last.last_real_values(index, [refs[n] for n in OBSERVED])
+        rows.append(last.last_real_values(index, [refs[n] for n in observed])
                     + last.last_integer_values(index, [refs["load_source"]]))
-    return np.array(rows)
+    values = {}
+    for kind, get in (("real", last.last_real_values), ("integer", last.last_integer_values)):
+        names = [n for n, k in dict(read).items() if k == kind]
+        if names:
+            values.update(zip(names, get(index, [refs[n] for n in names])))
+    return np.array(rows), values
 
 
-def run_fmpy(fmu_path, code, signals, steps, h_ns, parameters):
-    """The same calls as libcosim makes, with its times (integer nanoseconds)."""
+def run_fmpy(fmu_path, code, signals, steps, h_ns, parameters, observed=OBSERVED):
+    """The same calls as libcosim makes, with its times: integer nanoseconds, a
+    communication point k·h converted to seconds, and a step size that is the
+    difference of the two converted points (libcosim's `to_double_duration`), not h in
+    seconds: the step from 0.34 s then ends at 0.35, where 0.34 + 0.01 is one ulp
+    above it."""
     description = read_model_description(fmu_path)
     vr = {v.name: v.valueReference for v in description.modelVariables}
     directory = extract(fmu_path)
@@ -145,8 +161,9 @@ def run_fmpy(fmu_path, code, signals, steps, h_ns, parameters):
         for k in range(steps):
             t = k * h_ns / NANOS
             fmu.setReal([vr[n] for n in names], [signals[n](t) for n in names])
-            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h_ns / NANOS)
-            rows.append(list(fmu.getReal([vr[n] for n in OBSERVED]))
+            size = (k + 1) * h_ns / NANOS - t
+            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=size)
+            rows.append(list(fmu.getReal([vr[n] for n in observed]))
                         + list(fmu.getInteger([vr["load_source"]])))
         fmu.terminate()
         fmu.freeInstance()
@@ -163,7 +180,7 @@ def test_driven_sources_in_libcosim_equal_fmpy(fmu_path, source):
     code, signals = CASES[source]
     parameters = {"solver": 2, "rk4_step": 1e-4, "seed": 3}
     steps = 150
-    cosim = run_libcosim(fmu_path, code, signals, steps, STEP, parameters)
+    cosim, _ = run_libcosim(fmu_path, code, signals, steps, STEP, parameters)
     reference = run_fmpy(fmu_path, code, signals, steps, STEP, parameters)
     assert np.all(cosim[:, -1] == code), "libcosim did not set load_source"
     np.testing.assert_array_equal(cosim, reference)
@@ -171,6 +188,63 @@ def test_driven_sources_in_libcosim_equal_fmpy(fmu_path, source):
     t = np.arange(steps) * STEP / NANOS
     np.testing.assert_allclose(cosim[:, OBSERVED.index("T_c")],
                                [carrier_torque(x) for x in t], rtol=1e-12)
+
+
+def test_every_parameter_set_in_libcosim_is_read_back_and_equals_fmpy(fmu_path):
+    """Every parameter is set to a non-default value as an initial value of the
+    execution (integer_initial_value, real_initial_value); after 100 steps of
+    `shaft_coupled`, its inputs driven by an override manipulator, libcosim's
+    last-value observer reads every parameter back exactly; the calculated parameters
+    follow from the set values; the generator turns at hss_ratio·omega_s and the sun
+    carries hss_ratio·T_em; and the observed outputs equal fmpy's run of the same
+    calls with the same start values bit for bit."""
+    description = read_model_description(fmu_path)
+    parameters = every_parameter(description)
+    types = {v.name: v.type.lower() for v in description.modelVariables}
+    calculated = [v.name for v in description.modelVariables
+                  if v.causality == "calculatedParameter"]
+    ratio = 1 + parameters["z_r"] / parameters["z_s"]
+    hss = parameters["hss_ratio"]
+    em = 700e3 / (ratio * hss)  # balances the initial shaft torque, T_in's start
+
+    def omega_rotor(t):  # starts at omega_in's start, the initial carrier speed
+        return 2.1428 * (1 + 0.02 * math.sin(2 * math.pi * 0.5 * t))
+
+    def t_em(t):
+        return em * (1 + 0.1 * math.sin(2 * math.pi * 0.8 * t))
+
+    signals = {"omega_rotor": omega_rotor, "T_em": t_em}
+    observed = OBSERVED + ["omega_gen", "F_sp2", "F_sp3", "K_gamma_sp"]
+    steps = 100
+    read = {name: types[name] for name in list(parameters) + calculated}
+    code = parameters["load_source"]
+    cosim, values = run_libcosim(fmu_path, code, signals, steps, STEP, parameters,
+                                 observed=observed, read=read)
+    reference = run_fmpy(fmu_path, code, signals, steps, STEP, parameters, observed=observed)
+    assert np.all(cosim[:, -1] == 8), "libcosim did not set load_source"
+    for name, value in parameters.items():
+        assert values[name] == value, (name, values[name], value)
+    np.testing.assert_array_equal(cosim, reference)
+    assert np.all(np.isfinite(cosim))
+
+    # The calculated parameters are those of the set values (specification §1, §2;
+    # I_c as its description states it).
+    p = parameters
+    a = p["module"] * (p["z_s"] + p["z_p"]) / 2  # centre distance
+    assert values["ratio"] == pytest.approx(ratio, rel=1e-14)
+    assert values["T_rated"] == pytest.approx(p["P_rated"] / p["omega_rated"], rel=1e-14)
+    assert values["v_rated"] == pytest.approx(
+        (2 * p["P_rated"] / (p["rho"] * math.pi * p["R"] ** 2 * p["Cp"])) ** (1 / 3), rel=1e-12)
+    assert values["I_c"] == pytest.approx(p["J_c"] + 3 * p["m_p"] * a ** 2, rel=1e-12)
+    # The generator ratio and the driven torque reached the model.
+    column = {name: i for i, name in enumerate(observed)}
+    np.testing.assert_allclose(cosim[:, column["omega_gen"]], hss * cosim[:, column["omega_s"]],
+                               rtol=1e-14)
+    t = np.arange(steps) * STEP / NANOS
+    np.testing.assert_allclose(cosim[:, column["T_s"]], [hss * t_em(x) for x in t], rtol=1e-14)
+    # The sequentially phased planets and their position errors share unequally
+    # (with the defaults K_gamma_sp is 1: test_fmpy.py).
+    assert np.all(cosim[:, column["K_gamma_sp"]] > 1)
 
 
 def test_osp_system_structure_connects_the_mechanical_ports(fmu_path, shaft_load_path,
