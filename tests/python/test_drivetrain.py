@@ -96,16 +96,39 @@ def turbulent_run(fmus, tmp_path_factory):
     return scenario, run(tmp_path_factory.mktemp("turbulent"), scenario)
 
 
+def start_values(model):
+    """{name: start} of the Real variables of ``model``'s packaged FMU."""
+    md = read_model_description(str(fmu_paths()[model]))
+    return {v.name: float(v.start) for v in md.modelVariables
+            if v.start is not None and v.type == "Real"}
+
+
+# The balance's limit, as a fraction of E_aero. The correct balance of the default run
+# leaves -1.0e-6 (and at most 2.6e-6 over its first 60, 120 or 300 s): the coupling's
+# error and what the gear stage stores and dissipates, a few hundred J. The smallest
+# term the balance must not lose is the generator rotor's kinetic energy change,
+# 2.8e-5 of E_aero (J_g = 53 kg m^2 at 188 -> 191 rad/s); the rotor's is 2.1e-4
+# (J_r = 2.96e6 kg m^2 at 2.143 -> 2.171 rad/s) and the converter's losses 5e-2.
+# 1e-5 passes the correct balance with a 10x margin and fails it without the
+# generator's term (2.8x), without the rotor's (21x), with the rotor's off by 10 %
+# (2.2x), without the losses (5000x) or with the losses taken as (1 - eta) E_elec in
+# place of E_conv - E_elec (2.5e-3, 250x); the former 5e-3 let all but the missing
+# losses pass.
+BALANCE_LIMIT = 1e-5
+
+
 def test_energy_balance_of_a_turbulent_run(turbulent_run):
     """Aerodynamic energy in = electrical energy out + converter losses + change of the
-    rotor's and the generator rotor's kinetic energy, within 0.5 % over 600 s (from
-    the first to the last communication point). The rotor and generator FMUs
-    integrate their energies over their own steps; what remains is the energy the gear
-    stage stores or dissipates in its meshes and main shaft (kJ) and the coupling's
-    error."""
+    rotor's and the generator rotor's kinetic energy, within 1e-5 of E_aero over 600 s
+    (from the first to the last communication point; ``BALANCE_LIMIT`` says what that
+    catches). The rotor and generator FMUs integrate their energies over their own
+    steps; what remains is the energy the gear stage stores or dissipates in its meshes
+    and main shaft and the coupling's error. The losses are E_conv - E_elec by
+    construction, so the balance cannot see the converter's efficiency: the electrical
+    energy is checked to be eta of the converted (the run generates throughout)."""
     scenario, (r, _) = turbulent_run
     span = lambda key: r[key][-1] - r[key][0]  # noqa: E731
-    j_gen = 53.036  # the gear FMU's J_gen (WindPACT GenIner)
+    j_gen = start_values("PlanetaryGear")["J_gen"]  # 53.036 kg m^2, WindPACT GenIner
     omega_gen = r["gear.omega_gen"]
     kinetic = span("rotor.E_kin") + 0.5 * j_gen * (omega_gen[-1] ** 2 - omega_gen[0] ** 2)
     e_aero = span("rotor.E_aero")
@@ -115,7 +138,13 @@ def test_energy_balance_of_a_turbulent_run(turbulent_run):
     print(f"\nenergy balance over {scenario.stop:g} s: E_aero {e_aero:.6e} J, "
           f"E_elec {span('generator.E_elec'):.6e} J, E_loss {span('generator.E_loss'):.6e} J, "
           f"dE_kin {kinetic:.4e} J, residual {residual:.3e}")
-    assert abs(residual) < 5e-3
+    assert abs(residual) < BALANCE_LIMIT, residual
+    # While generating, E_elec = eta E_conv to round-off (measured 5e-14 relative): a
+    # converter applying any other efficiency than its parameter's (0.95 against 0.96
+    # is 1e-2) or losses not proportional to the converted power fail 1e-9.
+    eta = start_values("Generator")["efficiency"]
+    assert r["generator.P_elec"].min() > 0
+    assert abs(span("generator.E_elec") / (eta * span("generator.E_conv")) - 1) < 1e-9
 
 
 def test_the_turbulent_run_stays_in_operation(turbulent_run):
@@ -220,9 +249,7 @@ def test_a_planet_position_error_shares_the_load_as_the_closed_form(fmus, tmp_pa
     scenario = Scenario(wind="steady", v_mean=12.0, stop=20.0,
                         overrides=check_overrides([("gear", "e_pos1", str(e))]))
     r, _ = run(tmp_path, scenario)
-    md = read_model_description(str(fmu_paths()["PlanetaryGear"]))
-    start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None
-             and v.type == "Real"}
+    start = start_values("PlanetaryGear")
     k_sp, k_rp = start["k_sp"], start["ki"] * start["k_sp"]
     k_eq = k_sp * k_rp / (k_sp + k_rp)
     alpha, module = start["pressure_angle"], start["module"]

@@ -1,15 +1,93 @@
-"""The drivetrain command's output folder, without a libcosim run (the system writer
-and the run are replaced by stand-ins): ``OUT/system/`` is replaced only if the
-command wrote it, by renames that always leave one whole system, a foreign
-``system`` is refused before the run and kept, and every error is one
-``drivetrain: …`` line."""
+"""The drivetrain command ``python -m drivetrain``.
 
+The real path -- the system written, the libcosim run, the CSV and the PNG -- is run
+end to end, as ``bash scripts/drivetrain.sh`` runs it, by
+``test_the_command_runs_the_system_and_writes_its_outputs``. The other tests check
+the output folder and the error paths with stand-ins for the system writer, the run
+and the PNG (no libcosim run): ``OUT/system/`` is replaced only if the command wrote
+it, by renames that always leave one whole system, a foreign ``system`` is refused
+before the run and kept, and every error is one ``drivetrain: …`` line."""
+
+import filecmp
+import os
 import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
+from lxml import etree
 
 import drivetrain.__main__ as command
+from drivetrain.run import RECORDED
+from drivetrain.system import OSP_METADATA, ROOT, fmu_paths
+
+
+def test_the_command_runs_the_system_and_writes_its_outputs(drivetrain_fmus, tmp_path):
+    """``python -m drivetrain`` in a subprocess from the repository root (as
+    scripts/drivetrain.sh runs it), 0.2 s at a 2 ms step with a 4 ms output interval:
+    the CSV has a ``name [unit]`` header of every recorded variable and a row every
+    4 ms from 4 ms to 0.2 s, every value finite, the rotor speed near the start the
+    structure gives; the PNG is a PNG; OUT/system/ holds the five FMUs (copies of the
+    packaged ones), the three OSP metadata files, the structure at the given step and
+    the command's marker, and nothing else is left in OUT."""
+    out = tmp_path / "out"
+    step, stop, interval = 2e-3, 0.2, 4e-3
+    started = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, "-m", "drivetrain", "--stop", repr(stop), "--step", repr(step),
+         "--output-interval", repr(interval), "--out", str(out)],
+        cwd=ROOT, env=dict(os.environ), capture_output=True, text=True, timeout=120)
+    wall = time.perf_counter() - started
+    print(f"\npython -m drivetrain, {stop:g} s simulated: {wall:.2f} s wall")
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr
+    assert done.stdout.startswith(f"drivetrain: {stop:g} s of turbulent wind (mean 12 m/s)")
+    assert f"wrote {out / 'drivetrain.csv'}, {out / 'drivetrain.png'} and {out / 'system'}/" \
+        in done.stdout
+    assert sorted(p.name for p in out.iterdir()) == ["drivetrain.csv", "drivetrain.png",
+                                                    "system"]
+
+    with open(out / "drivetrain.csv") as f:
+        header = f.readline().rstrip("\n").split(",")
+    names = ["time"] + [f"{i}.{v}" for i, variables in RECORDED.items() for v in variables]
+    assert [field.partition(" [")[0] for field in header] == names
+    units = dict(field[:-1].split(" [") for field in header)
+    assert all(units.values()), [n for n, u in units.items() if not u]
+    assert {n: units[n] for n in ("time", "rotor.omega_r", "gear.T_c", "gear.F_sp1",
+                                  "generator.P_elec", "rotor.E_aero",
+                                  "controller.pitch_cmd")} == {
+        "time": "s", "rotor.omega_r": "rad/s", "gear.T_c": "N.m", "gear.F_sp1": "N",
+        "generator.P_elec": "W", "rotor.E_aero": "J", "controller.pitch_cmd": "rad"}
+    table = np.loadtxt(out / "drivetrain.csv", delimiter=",", skiprows=1, ndmin=2)
+    rows = int(round(stop / interval))  # 50
+    assert table.shape == (rows, len(names))
+    assert np.isfinite(table).all()
+    # libcosim's clock counts whole nanoseconds: 1 ns passes, a row one step off fails.
+    assert np.abs(table[:, 0] - interval * np.arange(1, rows + 1)).max() < 1e-9
+    column = dict(zip(names, table.T))
+
+    system = out / "system"
+    tree = etree.parse(str(system / "OspSystemStructure.xml"))
+    ns = {"o": tree.getroot().nsmap[None]}
+    assert float(tree.findtext("o:BaseStepSize", namespaces=ns)) == step
+    omega_start = float(tree.find(
+        ".//o:Simulator[@name='rotor']//o:InitialValue[@variable='omega_start']/o:Real",
+        ns).get("value"))
+    # In 0.2 s the rotor (J = 2.96e6 kg m^2) moves by ~0.5 % at most under a 20 %
+    # torque excess; 1 % fails a column of another variable or of a stalled run.
+    assert np.abs(column["rotor.omega_r"] / omega_start - 1).max() < 0.01
+    packaged = fmu_paths()
+    assert sorted(p.name for p in system.iterdir()) == sorted(
+        [command.MARKER, "OspSystemStructure.xml"]
+        + [p.name for p in packaged.values()]
+        + [f"{model}_OspModelDescription.xml" for model in OSP_METADATA])
+    for path in packaged.values():
+        assert filecmp.cmp(path, system / path.name, shallow=False), path.name
+    assert system.stat().st_mode & 0o777 == 0o755
+
+    png = (out / "drivetrain.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png[12:16] == b"IHDR"
 
 
 def fake_run():
