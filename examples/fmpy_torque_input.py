@@ -13,6 +13,7 @@ displacements against time) to DIR (default `out/examples`).
 """
 
 import argparse
+import os
 from pathlib import Path
 
 import fmpy
@@ -23,7 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-FMU = ROOT / "target" / "fmu" / "PlanetaryGear.fmu"
+# Where the build puts it: $CARGO_TARGET_DIR (relative to the repository root) or target.
+FMU = ROOT / os.environ.get("CARGO_TARGET_DIR", "target") / "fmu" / "PlanetaryGear.fmu"
 
 
 def gust(t):

@@ -12,6 +12,7 @@ amplitude, records the sun–planet mesh force with a time-series observer and t
 torques with a last-value observer, simulates 5 s and prints what it saw.
 """
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +23,8 @@ from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
 ROOT = Path(__file__).resolve().parents[1]
-FMU = ROOT / "target" / "fmu" / "PlanetaryGear.fmu"
+# Where the build puts it: $CARGO_TARGET_DIR (relative to the repository root) or target.
+FMU = ROOT / os.environ.get("CARGO_TARGET_DIR", "target") / "fmu" / "PlanetaryGear.fmu"
 NANOS = 1_000_000_000
 
 
