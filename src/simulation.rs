@@ -51,6 +51,7 @@ use std::f64::consts::PI;
 
 use crate::load::{LoadInputs, LoadPoint};
 use crate::model::dynamics::index;
+use crate::model::modes;
 use crate::model::{GearModel, LoadSource, Outputs, ParamError, Params, State, PLANETS, STATES};
 use crate::solver::{
     avx, DormandPrince, GuardedRk4, Integrator, OdeSystem, Rk4, Snapshot, SolverError, SolverStats,
@@ -537,6 +538,32 @@ impl Simulation {
         self.kept
             .as_ref()
             .is_none_or(|kept| kept.tau.to_bits() == tau.to_bits() && same_bits(&kept.y, y))
+    }
+
+    /// What a failed [`Simulation::advance_to`] says: the solver's error and, where
+    /// the state of fixed-step RK4 became non-finite, the step against RK4's
+    /// stability limit `|h λ| ≤ 2√2` on the imaginary axis for the stiffest mode of
+    /// the linearised stage ([`crate::model::modes`]: mean mesh stiffness, no
+    /// damping; the stiffness's peaks, the damping and a stiff main shaft lower
+    /// the limit), so that the parameter to change is named with its value.
+    pub fn failure_message(&self, e: &SolverError) -> String {
+        let (SolverError::NonFinite { .. }, SolverKind::Rk4) = (e, self.settings.kind) else {
+            return e.to_string();
+        };
+        let model = &self.model;
+        let frequencies = modes::natural_frequencies(model.params(), model.derived(), PLANETS);
+        let omega = 2.0 * PI * frequencies.last().copied().unwrap_or(0.0);
+        let h = self.settings.rk4_step;
+        format!(
+            "{e}: the fixed step rk4_step = {} s may be beyond RK4's stability limit \
+             (the stiffest undamped mode of these parameters, at the mean mesh stiffness, \
+             is {} rad/s: h·ω = {} against RK4's 2.83, which the stiffness's peaks, the \
+             damping and a stiff main shaft lower); choose a smaller rk4_step or solver \
+             = 1 (adaptive) or 3 (rk4_guarded)",
+            Compact(h),
+            Compact(omega),
+            Compact(h * omega)
+        )
     }
 
     /// Integrator work counters.

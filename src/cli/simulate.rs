@@ -247,7 +247,7 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
         if n > 0 {
             sim.set_inputs(inputs((n - 1) as f64 * args.dt));
             sim.advance_to(t)
-                .map_err(|e| CliError::Solver(format!("simulate: {e}")))?;
+                .map_err(|e| CliError::Solver(format!("simulate: {}", sim.failure_message(&e))))?;
             progress.inc(1);
         }
         let o = sim.outputs();

@@ -90,7 +90,7 @@ impl Fmi2Model for PlanetaryGear {
                 reached: t,
                 reason: format!("{e} (parameter max_steps_per_call)"),
             },
-            Err(e) => StepResult::Error(e.to_string()),
+            Err(e) => StepResult::Error(self.simulation.failure_message(&e)),
         }
     }
 
