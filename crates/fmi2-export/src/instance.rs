@@ -345,7 +345,8 @@ impl<M: Fmi2Model> Instance<M> {
         self.stop_time = None;
         self.clock = Clock::at(0.0);
         self.last_successful_time = 0.0;
-        self.strings.clear();
+        // (`strings` stays: what the last fmi2GetString handed out is valid until the
+        // next one.)
         Ok(fmi2OK)
     }
 

@@ -545,7 +545,12 @@ fn the_lag_runs_through_its_c_functions() {
         assert_eq!(fmi2DoStep(c, 1.0, 1.5, fmi2True), fmi2Error);
         assert_eq!(fmi2DoStep(c, 1.0, 1e-30, fmi2True), fmi2Error);
         assert_eq!(fmi2Terminate(c), fmi2OK);
+        // A string handed out stays valid until the next fmi2GetString, across
+        // fmi2Reset too (as documented at the export).
+        let mut label: fmi2String = ptr::null();
+        assert_eq!(fmi2GetString(c, &LABEL, 1, &mut label), fmi2OK);
         assert_eq!(fmi2Reset(c), fmi2OK);
+        assert_eq!(std::ffi::CStr::from_ptr(label).to_str(), Ok("lag"));
         assert_eq!(
             fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
             fmi2OK
