@@ -192,9 +192,10 @@ fn two_instances_at_once_give_identical_results() {
 }
 
 /// Every parameter can be set through the importer (the coded Integers `load_source`
-/// and `solver` included): each is set to a value inside its declared range and read
-/// back, and the cyclic source selected this way drives the stage with its torque
-/// `T_mean (1 + a sin 2πft)`.
+/// and `solver` and the related tooth numbers included: the sequentially phased
+/// 22/38/98 stage of the same size): each is set to a value inside its declared
+/// range and read back exactly after initialisation, and the cyclic source selected
+/// this way drives the stage with its torque `T_mean (1 + a sin 2πft)`.
 #[test]
 fn every_parameter_is_settable_through_the_importer() {
     use planetary_gear::fmu::variables::{declared_range, VariableType};
@@ -204,7 +205,8 @@ fn every_parameter_is_settable_through_the_importer() {
         .expect("instantiate");
     FmiInstance::enter_initialization_mode(&mut instance, None, 0.0, None)
         .expect("enter initialization mode");
-    let mut set = 0;
+    // Every value set, to be read back: (value reference, Integer?, value).
+    let mut set = Vec::new();
     for v in VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Parameter)
@@ -212,24 +214,28 @@ fn every_parameter_is_settable_through_the_importer() {
         let (Some(lo), Some(hi)) = declared_range(v) else {
             panic!("{} declares no range", v.name)
         };
-        match (v.name, v.var_type) {
-            // Kept: the tooth numbers are related, and the cyclic source is wanted.
-            ("z_s" | "z_p" | "z_r", _) => continue,
-            ("load_source", _) => instance.set_integer(&[v.value_reference], &[6]),
-            ("solver", _) => instance.set_integer(&[v.value_reference], &[2]),
+        let integer = |x: i32| {
+            assert!((lo..=hi).contains(&(x as f64)), "{}: {x}", v.name);
+            (vec![x], vec![])
+        };
+        let (integers, reals) = match (v.name, v.var_type) {
+            // Related (z_r = z_s + 2 z_p); the cyclic source is wanted.
+            ("z_s", _) => integer(22),
+            ("z_p", _) => integer(38),
+            ("z_r", _) => integer(98),
+            ("load_source", _) => integer(6),
+            ("solver", _) => integer(2),
             (_, VariableType::Integer) => {
                 // One above the start (one below it at the top of the range).
                 let start = match v.start {
                     Some(planetary_gear::fmu::variables::Start::Integer(x)) => x,
                     other => panic!("{}: {other:?}", v.name),
                 };
-                let x = if start < hi as i32 {
+                integer(if start < hi as i32 {
                     start + 1
                 } else {
                     start - 1
-                };
-                assert!(x >= lo as i32);
-                instance.set_integer(&[v.value_reference], &[x])
+                })
             }
             _ => {
                 // A value inside the range, close to the start so the set stays sound.
@@ -242,20 +248,32 @@ fn every_parameter_is_settable_through_the_importer() {
                 } else {
                     start - (start - lo) * 1e-3
                 };
-                instance.set_real(&[v.value_reference], &[x])
+                (vec![], vec![x])
             }
-        }
-        .ok()
-        .unwrap_or_else(|| panic!("{} was refused", v.name));
-        set += 1;
+        };
+        let refused = if integers.is_empty() {
+            instance.set_real(&[v.value_reference], &reals).is_err()
+        } else {
+            instance
+                .set_integer(&[v.value_reference], &integers)
+                .is_err()
+        };
+        assert!(!refused, "{} was refused", v.name);
+        set.push((v.name, v.value_reference, integers, reals));
     }
-    assert_eq!(set, 44);
-    let mut codes = [0; 2];
-    instance
-        .get_integer(&[vr::integer::LOAD_SOURCE, vr::integer::SOLVER], &mut codes)
-        .expect("read the codes back");
-    assert_eq!(codes, [6, 2]);
+    assert_eq!(set.len(), 47);
     FmiInstance::exit_initialization_mode(&mut instance).expect("exit initialization mode");
+    for (name, vr, integers, reals) in &set {
+        if integers.is_empty() {
+            let mut x = [f64::NAN];
+            instance.get_real(&[*vr], &mut x).expect(name);
+            assert_eq!(x[0].to_bits(), reals[0].to_bits(), "{name} read back");
+        } else {
+            let mut x = [0];
+            instance.get_integer(&[*vr], &mut x).expect(name);
+            assert_eq!(x[0], integers[0], "{name} read back");
+        }
+    }
     let mut p = [0.0; 4];
     instance
         .get_real(

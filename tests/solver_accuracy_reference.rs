@@ -72,8 +72,10 @@ fn mesh_forces_of_600_s_of_wind_are_within_0_1_percent_of_a_tight_reference() {
     let error = worst(&default, &reference) / f_rated;
     println!("default settings: {error:e} of F_mesh_rated");
     // 7.8e-6 (seed 1, always loaded: 1.0e-5); 4.4e-4 before the tolerances tightened
-    // near the gaps.
-    assert!(error < 1e-3, "default settings: {error:e} of F_mesh_rated");
+    // near the gaps. The README promises the defaults keep 1e-5: the bound is a
+    // little above the measured figure, not the 0.1 % of the fast settings, so that
+    // a loss of accuracy at the defaults (a tolerance or a tightening lost) fails.
+    assert!(error < 2e-5, "default settings: {error:e} of F_mesh_rated");
     // The fast settings of the speed benchmark, and rtol 1e-5 without a cap on the
     // step below the communication step: guarded RK4 2.7e-4 (at the re-loading,
     // t = 477 s), adaptive 5.8e-4 (at the start, as for seed 1) and 2.6e-4; the

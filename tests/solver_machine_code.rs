@@ -36,7 +36,12 @@ fn trace(params: &Params, kind: SolverKind, use_avx: bool) -> Vec<Vec<u64>> {
 #[test]
 fn the_avx_copy_gives_the_bits_of_the_baseline_copy() {
     if !avx::available() {
-        eprintln!("this processor lacks AVX or FMA: there is no second copy to compare");
+        // Nothing to compare; in CI that would pass without a check, so it fails.
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI runs on a processor without AVX, AVX2 or FMA: the AVX copy is untested"
+        );
+        eprintln!("this processor lacks AVX, AVX2 or FMA: there is no second copy to compare");
         return;
     }
     let cyclic = Params {
