@@ -296,7 +296,7 @@
       <Real declaredType="Torque" start="700000"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="omega_in" valueReference="101" description="Carrier (rotor) speed; used by speed_input and torque_speed_input, and as the initial carrier speed of coupled" causality="input" variability="continuous">
+    <ScalarVariable name="omega_in" valueReference="101" description="Carrier (rotor) speed; used by speed_input and torque_speed_input, and as the initial carrier speed of coupled and shaft_coupled" causality="input" variability="continuous">
       <Real declaredType="AngularVelocity" start="2.1428"/>
     </ScalarVariable>
     <!-- index 42 -->
