@@ -81,42 +81,38 @@
       <Real unit="1" start="0.95" min="0.5" max="1.0"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="substeps" valueReference="6" description="Fixed-step RK4 steps per communication step" causality="parameter" variability="fixed">
-      <Integer start="10" min="1" max="10000"/>
-    </ScalarVariable>
-    <!-- index 4 -->
-    <ScalarVariable name="T_start" valueReference="8" description="Initial electromagnetic torque (and torque command)" causality="parameter" variability="fixed">
+    <ScalarVariable name="T_start" valueReference="8" description="Initial electromagnetic torque (the command is the input T_cmd)" causality="parameter" variability="fixed">
       <Real unit="N.m" start="0.0" min="-1000000.0" max="1000000.0"/>
     </ScalarVariable>
-    <!-- index 5 -->
+    <!-- index 4 -->
     <ScalarVariable name="omega_gen" valueReference="103" description="Generator speed (from the gear model, which holds the generator inertia)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 6 -->
+    <!-- index 5 -->
     <ScalarVariable name="T_cmd" valueReference="101" description="Generator torque command (from the controller), high-speed side" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 7 -->
+    <!-- index 6 -->
     <ScalarVariable name="T_em" valueReference="203" description="Electromagnetic generator torque (lagged command): the load on the high-speed shaft, to the gear model" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 8 -->
+    <!-- index 7 -->
     <ScalarVariable name="P_elec" valueReference="204" description="Electrical power eta T_em omega_gen (T_em omega_gen / eta when motoring)" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- index 9 -->
+    <!-- index 8 -->
     <ScalarVariable name="P_loss" valueReference="205" description="Generator losses T_em omega_gen - P_elec" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- index 10 -->
+    <!-- index 9 -->
     <ScalarVariable name="E_conv" valueReference="214" description="Cumulative mechanical energy converted (integral of T_em omega_gen)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 11 -->
+    <!-- index 10 -->
     <ScalarVariable name="E_elec" valueReference="211" description="Cumulative electrical energy" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 12 -->
+    <!-- index 11 -->
     <ScalarVariable name="E_loss" valueReference="212" description="Cumulative generator losses E_conv - E_elec" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
@@ -124,20 +120,20 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies="5"/>
-      <Unknown index="9" dependencies="5"/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies="4"/>
+      <Unknown index="8" dependencies="4"/>
+      <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
+      <Unknown index="6"/>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="12"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -31,7 +31,7 @@ def test_the_interface_is_speed_in_torque_out(generator_fmu_path):
     assert {n for n, v in variables.items() if v.causality == "output"} == {
         "T_em", "P_elec", "P_loss", "E_conv", "E_elec", "E_loss"}
     assert {n for n, v in variables.items() if v.causality == "parameter"} == {
-        "tau_conv", "efficiency", "substeps", "T_start"}
+        "tau_conv", "efficiency", "T_start"}
 
 
 def test_a_torque_command_step_gives_the_exponential_lag(generator_fmu_path):

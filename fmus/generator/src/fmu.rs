@@ -67,16 +67,12 @@ impl ValueStore for GeneratorValues {
         }
         Ok(())
     }
-    fn integer(&self, vr: u32) -> Option<i32> {
-        self.params
-            .get(parameter_name(VARIABLES, vr, VariableType::Integer)?)
-            .map(|x| x as i32)
+    // The generator has no Integer variables.
+    fn integer(&self, _vr: u32) -> Option<i32> {
+        None
     }
-    fn store_integer(&mut self, vr: u32, value: i32) -> Result<(), VariableErrorKind> {
-        match parameter_name(VARIABLES, vr, VariableType::Integer) {
-            Some(name) if self.params.set(name, f64::from(value)) => Ok(()),
-            _ => Err(VariableErrorKind::NotMapped),
-        }
+    fn store_integer(&mut self, _vr: u32, _value: i32) -> Result<(), VariableErrorKind> {
+        Err(VariableErrorKind::NotMapped)
     }
 }
 
@@ -96,14 +92,14 @@ pub struct GeneratorFmu {
 }
 
 /// The names of the parameters in the order of the FMU state.
-const STATE_PARAMETERS: [&str; 4] = ["tau_conv", "efficiency", "substeps", "T_start"];
+const STATE_PARAMETERS: [&str; 3] = ["tau_conv", "efficiency", "T_start"];
 
 impl Fmi2Model for GeneratorFmu {
     const GUID: &'static str = GUID;
     const BUILD_ID: &'static str = BUILD_ID;
     const MODEL_NAME: &'static str = MODEL_NAME;
     const STATE_MAGIC: [u8; 8] = *b"GENRSTAT";
-    const STATE_FORMAT_VERSION: u32 = 2;
+    const STATE_FORMAT_VERSION: u32 = 3;
     type Values = GeneratorValues;
     type Results = GeneratorOutputs;
     type Snapshot = GeneratorSnapshot;

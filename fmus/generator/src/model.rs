@@ -19,12 +19,21 @@
 //! `E_elec` the electrical energy delivered and `E_loss` the generator's losses, so
 //! `E_conv = E_elec + E_loss` holds by construction.
 //!
-//! The inputs (ω_g, T_cmd) are held constant over a communication step, which is
-//! divided into `substeps` classical RK4 steps; the energies are integrated by the
-//! same RK4 stages as T_em, with the held speed (they are then exact for the RK4
-//! stages of T_em: ∫ T_em(t) ω_held dt as RK4 integrates it). P_elec and P_loss are
-//! evaluated at the current speed input (direct feedthrough); T_em and the energies
-//! are states.
+//! The inputs (ω_g, T_cmd = c) are held constant over a communication step of length
+//! h, over which the lag and the energies have closed forms (so any step is exact
+//! and stable, however long against τ; a fixed-step RK4 diverged beyond h = 2.79 τ
+//! per sub-step):
+//!
+//! ```text
+//! T_em(t)      = c + (T_0 − c) e^(−t/τ)
+//! ∫₀ʰ T_em dt  = c h + (T_0 − c) τ (1 − e^(−h/τ))          (by expm1, no cancellation)
+//! ΔE_conv      = ω_g ∫₀ʰ T_em dt
+//! ΔE_elec      = P_elec's factor (η or 1/η) times ΔE_conv, split at the zero of T_em
+//!                t* = τ ln((T_0 − c)/(−c)) where T_em changes sign within the step
+//! ```
+//!
+//! P_elec and P_loss are evaluated at the current speed input (direct feedthrough);
+//! T_em and the energies are states.
 //!
 //! The generator rotor's inertia is not part of this model: it is the parameter
 //! `J_gen` of the gear model's shaft-coupled load source. Split from the gear stage
@@ -52,8 +61,6 @@ pub struct GeneratorParams {
     pub time_constant: f64,
     /// Generator efficiency η \[-\].
     pub efficiency: f64,
-    /// RK4 steps per communication step.
-    pub substeps: u32,
     /// Initial electromagnetic torque \[N·m\] (and the initial command).
     pub torque_start: f64,
 }
@@ -63,36 +70,29 @@ impl Default for GeneratorParams {
         Self {
             time_constant: 0.02,
             efficiency: 0.95,
-            substeps: 10,
             torque_start: 0.0,
         }
     }
 }
 
 impl GeneratorParams {
-    /// Value of the parameter with the given interface name (Integer parameters as
-    /// f64); `None` for an unknown name.
+    /// Value of the parameter with the given interface name; `None` for an unknown
+    /// name.
     pub fn get(&self, name: &str) -> Option<f64> {
         Some(match name {
             "tau_conv" => self.time_constant,
             "efficiency" => self.efficiency,
-            "substeps" => f64::from(self.substeps),
             "T_start" => self.torque_start,
             _ => return None,
         })
     }
 
-    /// Sets the parameter with the given interface name (Integer parameters as f64);
-    /// `false` for an unknown name or a value the parameter's type cannot hold (a
-    /// fraction or negative count for an Integer). Call [`Self::validate`] afterwards
-    /// for the ranges.
+    /// Sets the parameter with the given interface name; `false` for an unknown name.
+    /// Call [`Self::validate`] afterwards for the ranges.
     pub fn set(&mut self, name: &str, value: f64) -> bool {
         match name {
             "tau_conv" => self.time_constant = value,
             "efficiency" => self.efficiency = value,
-            "substeps" if value.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&value) => {
-                self.substeps = value as u32
-            }
             "T_start" => self.torque_start = value,
             _ => return false,
         }
@@ -102,7 +102,6 @@ impl GeneratorParams {
     pub fn validate(&self) -> Result<(), ParameterError> {
         check("tau_conv", self.time_constant, 1e-5, 10.0)?;
         check("efficiency", self.efficiency, 0.5, 1.0)?;
-        check("substeps", f64::from(self.substeps), 1.0, 10_000.0)?;
         check("T_start", self.torque_start, -1e6, 1e6)?;
         Ok(())
     }
@@ -216,41 +215,36 @@ impl Generator {
         self.inputs = inputs;
     }
 
-    /// Time derivative of \[T_em, E_conv, E_elec\] at the held speed.
-    fn derivative(&self, y: [f64; 3]) -> [f64; 3] {
-        let p = &self.params;
-        let torque = y[0];
-        let omega = self.inputs.omega;
-        [
-            (self.inputs.torque_command - torque) / p.time_constant,
-            torque * omega,
-            p.electrical_power(torque, omega),
-        ]
-    }
-
-    /// Advances the model by `dt` seconds (dt > 0) with the current inputs.
+    /// Advances the model by `dt` seconds (dt > 0) with the current inputs, by the
+    /// closed forms of the module documentation.
     pub fn step(&mut self, dt: f64) {
         assert!(
             dt > 0.0 && dt.is_finite(),
             "step size must be positive and finite"
         );
-        let n = self.params.substeps;
-        let h = dt / f64::from(n);
-        let s = self.state;
-        let mut y = [s.torque, s.energy_converted, s.energy_electrical];
-        for _ in 0..n {
-            let k1 = self.derivative(y);
-            let k2 = self.derivative(add(y, k1, 0.5 * h));
-            let k3 = self.derivative(add(y, k2, 0.5 * h));
-            let k4 = self.derivative(add(y, k3, h));
-            for i in 0..3 {
-                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
+        let (p, s) = (&self.params, self.state);
+        let (omega, command, tau) = (
+            self.inputs.omega,
+            self.inputs.torque_command,
+            p.time_constant,
+        );
+        let offset = s.torque - command;
+        // ∫ T_em over [0, t] and T_em(t), for t within the step.
+        let integral = |t: f64| command * t - offset * tau * (-t / tau).exp_m1();
+        let torque = command + offset * (-dt / tau).exp();
+        // A sign change of T_em (monotone in t) splits P_elec's factor.
+        let crossing = if s.torque * torque < 0.0 {
+            tau * (offset / -command).ln()
+        } else {
+            dt
+        };
+        let (first, whole) = (integral(crossing.clamp(0.0, dt)), integral(dt));
         self.state = GeneratorState {
-            torque: y[0],
-            energy_converted: y[1],
-            energy_electrical: y[2],
+            torque,
+            energy_converted: s.energy_converted + omega * whole,
+            energy_electrical: s.energy_electrical
+                + p.electrical_power(first, omega)
+                + p.electrical_power(whole - first, omega),
         };
         self.time += dt;
     }
@@ -270,12 +264,4 @@ impl Generator {
             energy_losses: s.energy_converted - s.energy_electrical,
         }
     }
-}
-
-fn add(y: [f64; 3], k: [f64; 3], h: f64) -> [f64; 3] {
-    let mut r = y;
-    for i in 0..3 {
-        r[i] += h * k[i];
-    }
-    r
 }

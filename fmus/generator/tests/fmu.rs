@@ -176,10 +176,6 @@ fn parameters_outside_their_ranges_are_refused_by_name() {
         assert!(said("efficiency"));
         assert_eq!(fmi2GetReal(c, &vr::real::EFFICIENCY, 1, &mut kept), fmi2OK);
         assert_eq!(kept, defaults.efficiency);
-        // substeps declares [1, 10000].
-        clear_messages();
-        assert_eq!(fmi2SetInteger(c, &vr::integer::SUBSTEPS, 1, &0), fmi2Error);
-        assert!(said("substeps"));
         assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
         assert_eq!(fmi2DoStep(c, 0.0, 0.01, fmi2True), fmi2OK);
         fmi2FreeInstance(c);

@@ -3,11 +3,6 @@
 use approx::assert_relative_eq;
 use companion_generator::{Generator, GeneratorInputs, GeneratorParams};
 
-/// RK4's amplification factor for y' = λ y over one step, z = λ h.
-fn rk4_factor(z: f64) -> f64 {
-    1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0
-}
-
 #[test]
 fn converter_lag_step_response_matches_the_closed_form() {
     // τ Ṫ_em = T_cmd − T_em: T_em(t) = T_cmd + (T_0 − T_cmd) e^(−t/τ), whatever the
@@ -27,34 +22,81 @@ fn converter_lag_step_response_matches_the_closed_form() {
         g.step(dt);
         let t = f64::from(i) * dt;
         let expected = 8000.0 + (1000.0 - 8000.0) * (-t / tau).exp();
-        assert_relative_eq!(g.outputs().torque, expected, max_relative = 1e-9);
+        assert_relative_eq!(g.outputs().torque, expected, max_relative = 1e-12);
     }
+}
 
-    // One RK4 step per communication step of τ/4: the lag is RK4's amplification
-    // factor R(−h/τ) per step to round-off, and the closed form within the difference
-    // |R(−h/τ)^n − e^(−n h/τ)| that this truncation makes.
+#[test]
+fn a_step_of_any_length_against_tau_follows_the_closed_form() {
+    // A communication step far beyond the time constant (a fixed-step RK4 of ten
+    // sub-steps diverged above 0.56 s at τ = 20 ms, and at 1 ms for τ = 1e-5 s):
+    // the torque and the converted energy stay the closed form's.
+    for (tau, dt) in [
+        (0.02, 0.6),
+        (0.02, 1.0),
+        (0.02, 100.0),
+        (1e-5, 1e-3),
+        (10.0, 0.5),
+    ] {
+        let mut g = Generator::new(GeneratorParams {
+            time_constant: tau,
+            torque_start: 1000.0,
+            ..GeneratorParams::default()
+        })
+        .unwrap();
+        g.set_inputs(GeneratorInputs {
+            omega: 150.0,
+            torque_command: 8000.0,
+        });
+        for i in 1..=5 {
+            g.step(dt);
+            let t = f64::from(i) * dt;
+            let e = (-t / tau).exp();
+            let o = g.outputs();
+            assert_relative_eq!(o.torque, 8000.0 - 7000.0 * e, max_relative = 1e-12);
+            let converted = 150.0 * (8000.0 * t - 7000.0 * tau * (1.0 - e));
+            assert_relative_eq!(o.energy_converted, converted, max_relative = 1e-12);
+        }
+    }
+}
+
+#[test]
+fn the_electrical_energy_splits_where_the_torque_changes_sign() {
+    // From generating (T_em = 5000 N·m) to motoring (command −3000 N·m) within one
+    // step: the electrical energy is η ∫ T_em ω dt while T_em > 0 and ∫ T_em ω dt / η
+    // after, against a midpoint quadrature of the closed-form torque (10⁶ points).
+    let (tau, omega, eta) = (0.02, 150.0, 0.95);
     let mut g = Generator::new(GeneratorParams {
-        substeps: 1,
-        ..params
+        time_constant: tau,
+        efficiency: eta,
+        torque_start: 5000.0,
     })
     .unwrap();
     g.set_inputs(GeneratorInputs {
-        omega: 150.0,
-        torque_command: 8000.0,
+        omega,
+        torque_command: -3000.0,
     });
-    let h = tau / 4.0;
-    let r = rk4_factor(-h / tau);
-    for i in 1..=40 {
-        g.step(h);
-        let n = f64::from(i);
-        let rk4 = 8000.0 - 7000.0 * r.powi(i);
-        let exact = 8000.0 - 7000.0 * (-n * h / tau).exp();
-        let torque = g.outputs().torque;
-        assert!((torque - rk4).abs() < 1e-11 * 8000.0, "{torque} vs {rk4}");
-        let truncation = 7000.0 * (r.powi(i) - (-n * h / tau).exp()).abs();
-        assert!((torque - exact).abs() <= truncation + 1e-11 * 8000.0);
-        assert!(truncation < 1e-3 * 7000.0);
+    let dt = 0.05; // T_em crosses zero at τ ln(8/3) = 19.6 ms
+    g.step(dt);
+    let n = 1_000_000;
+    let (mut generated, mut motored) = (0.0, 0.0);
+    for i in 0..n {
+        let t = (f64::from(i) + 0.5) * dt / f64::from(n);
+        let p = (-3000.0 + 8000.0 * (-t / tau).exp()) * omega * dt / f64::from(n);
+        if p > 0.0 {
+            generated += p;
+        } else {
+            motored += p;
+        }
     }
+    let o = g.outputs();
+    assert_relative_eq!(o.energy_converted, generated + motored, max_relative = 1e-9);
+    assert_relative_eq!(
+        o.energy_electrical,
+        eta * generated + motored / eta,
+        max_relative = 1e-8
+    );
+    assert!(o.energy_losses > 0.0);
 }
 
 #[test]
