@@ -139,7 +139,7 @@
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="pitch_min" valueReference="14" description="Minimum pitch angle" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0" min="-0.2" max="0.5"/>
+      <Real unit="rad" start="0.0" min="0.0" max="0.5"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="pitch_max" valueReference="15" description="Maximum pitch angle (90 deg; not below pitch_min)" causality="parameter" variability="fixed">

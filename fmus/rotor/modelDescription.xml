@@ -110,7 +110,7 @@
       <Real unit="m/s" start="12.0"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="pitch" valueReference="101" description="Collective blade pitch angle (positive towards feather)" causality="input" variability="continuous">
+    <ScalarVariable name="pitch" valueReference="101" description="Collective blade pitch angle (positive towards feather; the Cp surface is defined for pitch ≥ 0 and evaluates a negative pitch as 0)" causality="input" variability="continuous">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 9 -->

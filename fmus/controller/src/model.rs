@@ -237,7 +237,9 @@ impl ControllerParams {
                 ),
             });
         }
-        check("pitch_min", self.pitch_min, -0.2, 0.5)?;
+        // Not below 0: the rotor's Cp surface is defined for β ≥ 0 (it evaluates a
+        // negative pitch as 0).
+        check("pitch_min", self.pitch_min, 0.0, 0.5)?;
         check("pitch_max", self.pitch_max, self.pitch_min, 1.6)?;
         check("pitch_rate_max", self.pitch_rate_max, 1e-4, 1.0)?;
         check(
@@ -247,10 +249,24 @@ impl ControllerParams {
             self.pitch_max,
         )?;
         check("speed_start", self.speed_start, 0.0, 2.0 * self.rated_speed)?;
-        // The region-2 curve must meet the region-2½ line below rated speed.
-        let (_, s25) = self.slip_line();
-        let sync = self.sync_speed();
-        check("k_opt", self.k_opt, 0.0, s25 / (4.0 * sync))?;
+        // The region-2 curve k ω² must meet the region-2½ line below rated speed, where
+        // the line reaches the rated torque: k ω_rated² ≤ T_rated (which also gives the
+        // crossing a real root, k ≤ s/(4 ω_sync), as 4 ω_sync (ω_rated − ω_sync) ≤
+        // ω_rated²); and region 2 must begin before that crossing ω_t, or region 1½
+        // would run into region 2½ with a jump of torque.
+        let (rated_torque, _) = self.slip_line();
+        check(
+            "k_opt",
+            self.k_opt,
+            0.0,
+            rated_torque / self.rated_speed.powi(2),
+        )?;
+        check(
+            "region2_speed",
+            self.region2_speed,
+            self.cut_in_speed + 1e-6,
+            self.transition_speed(),
+        )?;
         Ok(())
     }
 

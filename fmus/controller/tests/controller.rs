@@ -376,6 +376,56 @@ fn bad_parameters_are_refused() {
 }
 
 #[test]
+fn the_torque_law_is_continuous_for_every_accepted_k_opt_and_region2_speed() {
+    // k_opt up to T_rated/ω_rated² (the region-2 curve meets the region-2½ line below
+    // rated speed) and region 2 beginning below that crossing are accepted, and the
+    // torque law is then continuous from cut-in to rated speed; beyond either bound
+    // (k_opt = 0.3 made region 2 run at the maximum torque below rated and jump 10 %
+    // at rated; region2_speed above ω_t jumped from region 1½ into 2½) it is refused.
+    let (_, _, p) = default_params();
+    let rated_torque = p.rated_power / p.rated_speed;
+    let k_limit = rated_torque / p.rated_speed.powi(2);
+    for k_opt in [0.5 * k_limit, 0.999 * k_limit] {
+        let q = ControllerParams { k_opt, ..p.clone() };
+        let region2_speed = q.region2_speed.min(0.99 * q.transition_speed());
+        let q = ControllerParams { region2_speed, ..q };
+        Controller::new(q.clone()).expect("accepted");
+        let n = 100_000;
+        let dw = (q.rated_speed - q.cut_in_speed) / f64::from(n);
+        // The steepest branch, the 2½ line, moves by its slope times Δω per step.
+        let slope = rated_torque / (q.rated_speed - q.sync_speed());
+        let mut last = q.torque_law(q.cut_in_speed, 0.0).0;
+        for i in 1..n {
+            let w = q.cut_in_speed + f64::from(i) * dw;
+            let t = q.torque_law(w, 0.0).0;
+            assert!(
+                (t - last).abs() <= 1.0001 * slope * dw,
+                "k_opt {k_opt}: jump at {w}"
+            );
+            last = t;
+        }
+    }
+    let err = Controller::new(ControllerParams {
+        k_opt: 1.001 * k_limit,
+        ..p.clone()
+    })
+    .unwrap_err();
+    assert_eq!((err.name, err.max), ("k_opt", k_limit));
+    let err = Controller::new(ControllerParams {
+        region2_speed: 1.001 * p.transition_speed(),
+        ..p.clone()
+    })
+    .unwrap_err();
+    assert_eq!((err.name, err.max), ("region2_speed", p.transition_speed()));
+    let err = Controller::new(ControllerParams {
+        pitch_min: -0.05,
+        ..p
+    })
+    .unwrap_err();
+    assert_eq!((err.name, err.min), ("pitch_min", 0.0));
+}
+
+#[test]
 fn a_restored_state_repeats_the_same_commands() {
     let (_, _, p) = default_params();
     let mut c = Controller::new(p.clone()).unwrap();
