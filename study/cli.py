@@ -9,8 +9,13 @@ result into the tables and plots (``study.report``). ``--out`` defaults to
 tables are replaced only by complete new ones (atomic writes); a refused study
 description changes nothing. Every error (a refused description, an ``--out``
 holding another study's results, a failed task, an unreachable scheduler, a disk
-error) is one ``study: …`` line on standard error and exit status 2 (refused
+error, a refused ``--workers``) is one ``study: …`` line on standard error and exit status 2 (refused
 before running) or 1 (failed while running or writing).
+
+``--workers`` sizes the embedded local cluster: an integer from 1 to
+``MAX_WORKERS_PER_CPU`` (4) times the CPU count (more worker processes than that
+only compete for the cores and each holds a run's series in memory). It is refused
+together with ``--scheduler``, whose cluster has the workers it has.
 """
 
 import argparse
@@ -21,6 +26,7 @@ from pathlib import Path
 from study import config, fmu_run, report, runner, store
 
 ROOT = Path(__file__).resolve().parents[1]
+MAX_WORKERS_PER_CPU = 4
 OWN = (config.StudyError, store.ForeignResults, runner.TaskError)  # messages of their own
 
 
@@ -36,20 +42,29 @@ def main(argv=None):
     parser.add_argument("study", help="study description (TOML)")
     parser.add_argument("--out", help="output directory (default out/study/<name>)")
     parser.add_argument("--workers", type=int, default=None,
-                        help="worker processes of the local cluster (default: CPU count)")
+                        help=f"worker processes of the local cluster (default: CPU count; "
+                             f"at most {MAX_WORKERS_PER_CPU} × the CPU count; not with "
+                             f"--scheduler)")
     parser.add_argument("--scheduler", help="address of an existing Dask scheduler")
     parser.add_argument("--fmu", default=str(ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
                                              / "fmu" / "PlanetaryGear.fmu"),
                         help="the packaged FMU")
     args = parser.parse_args(argv)
+    if args.workers is not None and args.scheduler is not None:
+        print(f"study: invalid --workers = {args.workers} with --scheduler = "
+              f"{args.scheduler}: allowed one of them (--workers sizes the local cluster, "
+              f"the scheduler's cluster has its own workers)", file=sys.stderr)
+        return 2
+    cpus = os.cpu_count() or 1
+    if args.workers is not None and not 1 <= args.workers <= MAX_WORKERS_PER_CPU * cpus:
+        print(f"study: invalid --workers = {args.workers}: allowed integer in "
+              f"[1, {MAX_WORKERS_PER_CPU * cpus}] ({MAX_WORKERS_PER_CPU} × the CPU count "
+              f"{cpus})", file=sys.stderr)
+        return 2
     try:
         study = config.load(args.study)
     except (OSError, config.StudyError) as e:
         print(f"study: {_message(e)}", file=sys.stderr)
-        return 2
-    if args.workers is not None and args.workers < 1:
-        print(f"study: invalid --workers = {args.workers}: allowed integer >= 1",
-              file=sys.stderr)
         return 2
     if not Path(args.fmu).is_file():
         print(f"study: the FMU {args.fmu} is missing (build it with "

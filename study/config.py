@@ -24,17 +24,34 @@ Defaults and their sources:
 - force bins 5 kN from −100 kN to 800 kN, torque bins 10 kN·m from −100 kN·m to
   1.2 MN·m, rainflow ranges 5 kN up to 600 kN and means 10 kN from −100 kN to 800 kN.
 
-Every refused value names its key, its value and the allowed range.
+Every refused value names its key, its value and the allowed range. Caps that keep
+a task's memory bounded (a description beyond them fails inside every task, after
+its simulation, or exhausts the worker's memory):
 
-The study's digest (``Study.digest``) covers the description and the SHA-256 of
-the FMU file it runs (``fmu_sha256``): a task result is reused, and the results of
-an output folder belong together, only for the same description and the same FMU
-build.
+- ``MAX_SAMPLES`` output samples per run (``run.duration / run.output_interval``):
+  7.2 million, an hour at 0.5 ms (the default is 1.2 million). A run holds 12
+  output series of this length (691 MB at the cap). The wind signal has
+  ``run.duration / wind.dt`` samples, at most as many (``wind.dt`` ≥
+  ``run.output_interval``) and at least ``MIN_WIND_SAMPLES`` = 3 (the Kaimal
+  synthesis needs one component below the Nyquist frequency); both counts are whole
+  numbers (the run is one period of the wind);
+- ``MAX_BINS`` bins per axis (``(high - low) / width`` of each bin key): 100 000,
+  and ``MAX_CELLS`` cells per rainflow matrix (range bins × mean bins:
+  ``range_bins`` × ``mean_bins`` for the meshes, ``torque_range_bins`` ×
+  ``torque_bins`` for the carrier torque): 1 million, 8 MB per matrix, 7 per task
+  result and per (variant, wind bin) in the aggregation (10 800 and 15 600 by
+  default).
+
+The study's digest (``Study.digest``) covers the description, the SHA-256 of the
+FMU file it runs (``fmu_sha256``) and the study package's code (``code_sha256``): a
+task result is reused, and the results of an output folder belong together, only
+for the same description, the same FMU build and the same study code.
 """
 
 import functools
 import hashlib
 import json
+import math
 import pkgutil
 import re
 import tomllib
@@ -43,6 +60,12 @@ from dataclasses import asdict, dataclass, field
 WIND_MODELS = ("kaimal", "constant")
 NAME = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9._-]*")  # a study name: one folder, not hidden
 TURBULENCE_CLASSES = {"A": 0.16, "B": 0.14, "C": 0.12}  # IEC 61400-1 ed. 3, I_ref
+MAX_SAMPLES = 7_200_000  # output samples per run: an hour at 0.5 ms
+MIN_WIND_SAMPLES = 3  # wind samples per run: one Kaimal component below Nyquist
+MAX_BINS = 100_000  # bins per axis of an LDD or a rainflow matrix
+MAX_CELLS = 1_000_000  # range bins × mean bins of a rainflow matrix
+BIN_KEYS = ("force_bins", "torque_bins", "range_bins", "mean_bins", "torque_range_bins")
+RAINFLOW_AXES = (("range_bins", "mean_bins"), ("torque_range_bins", "torque_bins"))
 
 
 class StudyError(ValueError):
@@ -131,12 +154,29 @@ def _number(section, key, value, low, high, integer=False, open_low=False):
 
 
 def _bins(section, key, value):
+    """``[low, high, width]`` as a tuple of floats and its number of bins, as
+    ``loads.edges`` makes them."""
+    name = f"{section}.{key} = {value!r}"
     if (not isinstance(value, list) or len(value) != 3
-            or not all(isinstance(v, (int, float)) for v in value)
-            or not value[0] < value[1] or not value[2] > 0):
-        raise StudyError(f"invalid {section}.{key} = {value!r}: allowed [low, high, width] "
-                         f"with low < high and width > 0")
-    return tuple(float(v) for v in value)
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                       for v in value)):
+        raise StudyError(f"invalid {name}: allowed [low, high, width], three numbers")
+    low, high, width = (float(v) for v in value)
+    if not all(math.isfinite(v) for v in (low, high, width)):
+        raise StudyError(f"invalid {name}: allowed finite numbers (no inf or nan)")
+    if not low < high:
+        raise StudyError(f"invalid {name}: allowed low < high")
+    if not width > 0:
+        raise StudyError(f"invalid {name}: allowed width > 0")
+    ratio = (high - low) / width
+    count = math.ceil(ratio - 1e-9) if ratio <= MAX_BINS + 1 else math.inf
+    if not 1 <= count <= MAX_BINS:
+        raise StudyError(f"invalid {name}: allowed 1 to {MAX_BINS} bins "
+                         f"((high - low) / width), here {ratio:.10g}")
+    if not (low < low + width and low + width * (count - 1) < low + width * count):
+        raise StudyError(f"invalid {name}: allowed a width the numbers resolve (bin edges "
+                         f"low + k·width all distinct)")
+    return (low, high, width), count
 
 
 def _table(doc, key):
@@ -198,13 +238,29 @@ def parse(text):
     kw["output_interval"] = float(_number("run", "output_interval",
                                           run.get("output_interval", d.output_interval),
                                           0.0, 0.1, open_low=True))
-    steps = kw["duration"] / kw["output_interval"]
+    duration, interval, wind_dt = kw["duration"], kw["output_interval"], kw["wind_dt"]
+    both = (f"run.duration = {duration!r} with run.output_interval = {interval!r}")
+    if interval > duration:
+        raise StudyError(f"invalid {both}: allowed run.output_interval <= run.duration")
+    steps = duration / interval
+    if not steps < MAX_SAMPLES + 0.5:
+        raise StudyError(f"invalid {both}: allowed at most {MAX_SAMPLES} samples per run "
+                         f"(run.duration / run.output_interval), here {steps:.10g}")
     if abs(steps - round(steps)) > 1e-9 * steps:
-        raise StudyError(f"invalid run.duration = {kw['duration']}: allowed a whole number of "
-                         f"output intervals ({kw['output_interval']} s)")
-    if kw["wind_dt"] < kw["output_interval"]:
-        raise StudyError(f"invalid wind.dt = {kw['wind_dt']}: allowed >= run.output_interval "
-                         f"= {kw['output_interval']}")
+        raise StudyError(f"invalid run.duration = {duration}: allowed a whole number of "
+                         f"output intervals ({interval} s)")
+    if wind_dt < interval:
+        raise StudyError(f"invalid wind.dt = {wind_dt}: allowed >= run.output_interval "
+                         f"= {interval}")
+    samples = duration / wind_dt  # at most steps, so within MAX_SAMPLES
+    if samples < MIN_WIND_SAMPLES * (1 - 1e-9):
+        raise StudyError(f"invalid wind.dt = {wind_dt!r} with run.duration = {duration!r}: "
+                         f"allowed at least {MIN_WIND_SAMPLES} wind samples per run "
+                         f"(run.duration / wind.dt), here {samples:.10g}")
+    if abs(samples - round(samples)) > 1e-9 * samples:
+        raise StudyError(f"invalid wind.dt = {wind_dt!r} with run.duration = {duration!r}: "
+                         f"allowed a whole number of wind samples per run (run.duration / "
+                         f"wind.dt), here {samples:.10g}")
     climate = _table(doc, "climate")
     _known("climate", climate, {"weibull_k", "weibull_c", "lifetime_years"})
     kw["weibull_k"] = float(_number("climate", "weibull_k",
@@ -228,9 +284,17 @@ def parse(text):
     kw["reference_cycles"] = float(_number("results", "reference_cycles",
                                            res.get("reference_cycles", d.reference_cycles),
                                            0.0, 1e15, open_low=True))
-    for key in ("force_bins", "torque_bins", "range_bins", "mean_bins", "torque_range_bins"):
-        if key in res:
-            kw[key] = _bins("results", key, res[key])
+    counts = {}
+    for key in BIN_KEYS:
+        kw[key], counts[key] = _bins("results", key, res[key] if key in res
+                                     else list(getattr(d, key)))
+    for ranges, means in RAINFLOW_AXES:
+        cells = counts[ranges] * counts[means]
+        if cells > MAX_CELLS:
+            raise StudyError(f"invalid results.{ranges} = {list(kw[ranges])!r} with "
+                             f"results.{means} = {list(kw[means])!r}: allowed at most "
+                             f"{MAX_CELLS} rainflow cells (range bins × mean bins), here "
+                             f"{counts[ranges]} × {counts[means]} = {cells}")
     fmu = _table(doc, "fmu")
     _known("fmu", fmu, {"parameters"})
     kw["parameters"] = _parameters("fmu.parameters", fmu.get("parameters", {}))

@@ -192,11 +192,117 @@ def test_ldd_of_an_fmu_run_sums_to_the_simulated_time(fmu_path):
     ("name = ''", "invalid name = ''"),
     ("name = 'a b'", "invalid name = 'a b'"),
     ("name = 3", "invalid name = 3"),
+    # Samples per run: refused before a task allocates its output series.
+    ("[run]\nduration = 36000\noutput_interval = 1e-9",
+     "invalid run.duration = 36000.0 with run.output_interval = 1e-09: allowed at most "
+     "7200000 samples per run (run.duration / run.output_interval), here 3.6e+13"),
+    ("[run]\nduration = 3600.0005",
+     "invalid run.duration = 3600.0005 with run.output_interval = 0.0005: allowed at most "
+     "7200000 samples per run (run.duration / run.output_interval), here 7200001"),
+    ("[run]\nduration = 36000\noutput_interval = 5e-324", "samples per run "
+     "(run.duration / run.output_interval), here inf"),
+    ("[run]\nduration = 0.05\noutput_interval = 0.1",
+     "invalid run.duration = 0.05 with run.output_interval = 0.1: allowed "
+     "run.output_interval <= run.duration"),
+    ("[run]\nduration = 0.1\n[wind]\ndt = 0.05",
+     "invalid wind.dt = 0.05 with run.duration = 0.1: allowed at least 3 wind samples per "
+     "run (run.duration / wind.dt), here 2"),
+    ("[run]\nduration = 0.1\noutput_interval = 0.1\n[wind]\ndt = 0.1",
+     "invalid wind.dt = 0.1 with run.duration = 0.1: allowed at least 3 wind samples"),
+    ("[run]\nduration = 1.0\n[wind]\ndt = 0.07",
+     "invalid wind.dt = 0.07 with run.duration = 1.0: allowed a whole number of wind "
+     "samples per run (run.duration / wind.dt), here 14.28571429"),
+    # Bins: refused before every task fails on them after its simulation.
+    ("[results]\nforce_bins = [0.0, inf, 5e3]",
+     "invalid results.force_bins = [0.0, inf, 5000.0]: allowed finite numbers"),
+    ("[results]\ntorque_bins = [nan, 1e6, 1e4]",
+     "invalid results.torque_bins = [nan, 1000000.0, 10000.0]: allowed finite numbers"),
+    ("[results]\nrange_bins = [0.0, 600e3, inf]",
+     "invalid results.range_bins = [0.0, 600000.0, inf]: allowed finite numbers"),
+    ("[results]\nmean_bins = [5.0, 5.0, 1.0]",
+     "invalid results.mean_bins = [5.0, 5.0, 1.0]: allowed low < high"),
+    ("[results]\nforce_bins = [10.0, -10.0, 1.0]",
+     "invalid results.force_bins = [10.0, -10.0, 1.0]: allowed low < high"),
+    ("[results]\ntorque_bins = [0.0, 1e6, 0]",
+     "invalid results.torque_bins = [0.0, 1000000.0, 0]: allowed width > 0"),
+    ("[results]\ntorque_range_bins = [0.0, 1e6, -1.0]",
+     "invalid results.torque_range_bins = [0.0, 1000000.0, -1.0]: allowed width > 0"),
+    ("[results]\nrange_bins = [0.0, 600e3, 1e-9]",
+     "invalid results.range_bins = [0.0, 600000.0, 1e-09]: allowed 1 to 100000 bins "
+     "((high - low) / width), here 6e+14"),
+    ("[results]\nforce_bins = [0.0, 100001, 1.0]",
+     "invalid results.force_bins = [0.0, 100001, 1.0]: allowed 1 to 100000 bins "
+     "((high - low) / width), here 100001"),
+    ("[results]\nmean_bins = [-1e308, 1e308, 1.0]",
+     "invalid results.mean_bins = [-1e+308, 1e+308, 1.0]: allowed 1 to 100000 bins "
+     "((high - low) / width), here inf"),
+    ("[results]\ntorque_range_bins = [0.0, 1e-300, 1.0]",
+     "invalid results.torque_range_bins = [0.0, 1e-300, 1.0]: allowed 1 to 100000 bins"),
+    ("[results]\nforce_bins = [1e20, 1.000000000000001e20, 1.0]",
+     "invalid results.force_bins = [1e+20, 1.000000000000001e+20, 1.0]: allowed a width "
+     "the numbers resolve"),
+    ("[results]\nforce_bins = [0.0, 1.0, true]",
+     "invalid results.force_bins = [0.0, 1.0, True]: allowed [low, high, width], three "
+     "numbers"),
+    ("[results]\nmean_bins = [0.0, 1.0]",
+     "invalid results.mean_bins = [0.0, 1.0]: allowed [low, high, width], three numbers"),
+    ("[results]\nrange_bins = [0.0, 600e3, 100.0]\nmean_bins = [0.0, 900e3, 100.0]",
+     "invalid results.range_bins = [0.0, 600000.0, 100.0] with results.mean_bins = "
+     "[0.0, 900000.0, 100.0]: allowed at most 1000000 rainflow cells (range bins × mean "
+     "bins), here 6000 × 9000 = 54000000"),
+    ("[results]\ntorque_range_bins = [0.0, 1.2e6, 100.0]",
+     "invalid results.torque_range_bins = [0.0, 1200000.0, 100.0] with "
+     "results.torque_bins = [-100000.0, 1200000.0, 10000.0]: allowed at most 1000000 "
+     "rainflow cells (range bins × mean bins), here 12000 × 130 = 1560000"),
 ])
 def test_invalid_study_descriptions_are_refused_naming_key_value_and_range(text, message):
     with pytest.raises(config.StudyError, match=None) as e:
         config.parse(text)
     assert message in str(e.value)
+
+
+@pytest.mark.parametrize("text, samples", [
+    ("", 1_200_000),  # the default: 600 s at 0.5 ms
+    ("[run]\nduration = 3600.0", config.MAX_SAMPLES),  # an hour at 0.5 ms: the cap
+    ("[run]\nduration = 36000.0\noutput_interval = 0.1\n[wind]\ndt = 0.1", 360_000),
+    ("[run]\nduration = 0.15\n[wind]\ndt = 0.05", 300),  # 3 wind samples
+])
+def test_run_lengths_up_to_the_sample_cap_are_accepted(text, samples):
+    study = config.parse(text)
+    assert round(study.duration / study.output_interval) == samples
+    assert wind.signal(study, 10.0, [1, 0, 0, 0])[1].size >= config.MIN_WIND_SAMPLES
+
+
+def test_the_fewest_wind_samples_allowed_give_a_finite_kaimal_signal():
+    # 2 samples per run leave only the Nyquist term, which the synthesis drops:
+    # its variance is 0 and the scaled signal nan. 3 is the least the parser allows.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        two = wind.signal(config.Study(duration=0.1, wind_dt=0.05), 10.0, [1, 0, 0, 0])[1]
+    assert np.all(np.isnan(two))
+    study = config.parse("[run]\nduration = 0.15\n[wind]\ndt = 0.05")
+    v = wind.signal(study, 10.0, [1, 0, 0, 0])[1]
+    assert v.size == 4 and np.all(np.isfinite(v))
+    assert np.std(v[:-1]) == pytest.approx(wind.turbulence_sigma(study, 10.0), rel=1e-9)
+
+
+@pytest.mark.parametrize("text, force_bins, force_cells, torque_cells", [
+    ("", 180, 120 * 90, 120 * 130),  # the defaults
+    ("[results]\nforce_bins = [0.0, 1e5, 1.0]", 100_000, 120 * 90, 120 * 130),  # bin cap
+    ("[results]\nrange_bins = [0.0, 1e6, 1e3]\nmean_bins = [0.0, 1e6, 1e3]", 180,
+     1_000_000, 120 * 130),  # cell cap
+    ("[results]\ntorque_range_bins = [0.0, 1e6, 1e4]\ntorque_bins = [0.0, 1e6, 1e2]", 180,
+     120 * 90, 1_000_000),
+])
+def test_bins_up_to_the_caps_are_accepted_and_are_the_tasks_edges(text, force_bins,
+                                                                  force_cells, torque_cells):
+    study = config.parse(text)
+    force, torque = task.signal_bins(study, "F_sp1"), task.signal_bins(study, "T_c")
+    for b in (force, torque):
+        for axis in ("load", "range", "mean"):
+            assert np.all(np.diff(b[axis]) > 0)
+    assert len(force["load"]) - 1 == force_bins
+    assert (len(force["range"]) - 1) * (len(force["mean"]) - 1) == force_cells
+    assert (len(torque["range"]) - 1) * (len(torque["mean"]) - 1) == torque_cells
 
 
 @pytest.mark.parametrize("name", ["study", "turbine-B_2024.v2", "_x", "-x", "7"])

@@ -3,7 +3,8 @@ the study code, an
 output folder holding results of another digest is refused and kept, a finished
 folder is resumed, and the command reports every error as one `study: …` line
 (a refused description, a foreign folder, a failing task, an unreachable
-scheduler, a disk error) instead of a traceback."""
+scheduler, a disk error, ``--workers`` out of range or with ``--scheduler``) instead
+of a traceback."""
 
 import hashlib
 import os
@@ -173,6 +174,76 @@ def test_errors_of_the_run_are_one_line(tmp_path, capsys, fmu_path, monkeypatch,
     code, err = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path], capsys)
     assert code == 1
     assert err == f"study: {phase} {tmp_path / 'out'} failed: {shown}"
+
+
+def stub_run(monkeypatch):
+    """Replaces the run and the report; returns the keyword arguments of each run."""
+    calls = []
+    monkeypatch.setattr(runner, "run", lambda *a, **k: calls.append(k) or (0, 2, "digest"))
+    monkeypatch.setattr(cli.report, "write", lambda *a, **k: None)
+    return calls
+
+
+@pytest.mark.parametrize("workers, shown", [
+    (0, "invalid --workers = 0: allowed integer in [1, 8] (4 × the CPU count 2)"),
+    (-3, "invalid --workers = -3: allowed integer in [1, 8] (4 × the CPU count 2)"),
+    (9, "invalid --workers = 9: allowed integer in [1, 8] (4 × the CPU count 2)"),
+    (10**6, "invalid --workers = 1000000: allowed integer in [1, 8] (4 × the CPU count 2)"),
+])
+def test_workers_out_of_range_are_refused_before_anything_runs(tmp_path, capsys, fmu_path,
+                                                               monkeypatch, workers, shown):
+    description = tmp_path / "small.toml"
+    description.write_text(SMALL)
+    calls = stub_run(monkeypatch)
+    monkeypatch.setattr(cli.os, "cpu_count", lambda: 2)
+    code, err = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path,
+                         "--workers", workers], capsys)
+    assert (code, err) == (2, f"study: {shown}")
+    assert calls == [] and not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("workers", [1, 8])
+def test_workers_within_the_range_reach_the_local_cluster(tmp_path, capsys, fmu_path,
+                                                          monkeypatch, workers):
+    description = tmp_path / "small.toml"
+    description.write_text(SMALL)
+    calls = stub_run(monkeypatch)
+    monkeypatch.setattr(cli.os, "cpu_count", lambda: 2)
+    code, _ = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path,
+                       "--workers", workers], capsys)
+    assert code == 0
+    assert calls == [{"workers": workers, "scheduler": None}]
+
+
+def test_workers_with_a_scheduler_are_refused_naming_both(tmp_path, capsys, fmu_path,
+                                                          monkeypatch):
+    # The scheduler's cluster has the workers it has: --workers would be ignored.
+    description = tmp_path / "small.toml"
+    description.write_text(SMALL)
+    calls = stub_run(monkeypatch)
+    code, err = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path,
+                         "--workers", 2, "--scheduler", "tcp://127.0.0.1:8786"], capsys)
+    assert code == 2
+    assert err == ("study: invalid --workers = 2 with --scheduler = tcp://127.0.0.1:8786: "
+                   "allowed one of them (--workers sizes the local cluster, the scheduler's "
+                   "cluster has its own workers)")
+    assert calls == [] and not (tmp_path / "out").exists()
+    code, _ = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path,
+                       "--scheduler", "tcp://127.0.0.1:8786"], capsys)
+    assert code == 0 and calls == [{"workers": None, "scheduler": "tcp://127.0.0.1:8786"}]
+
+
+def test_a_refused_description_is_one_line_naming_both_keys(tmp_path, capsys, fmu_path,
+                                                            monkeypatch):
+    description = tmp_path / "huge.toml"
+    description.write_text("[run]\nduration = 36000\noutput_interval = 1e-9\n")
+    calls = stub_run(monkeypatch)
+    code, err = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path], capsys)
+    assert code == 2
+    assert err == ("study: invalid run.duration = 36000.0 with run.output_interval = 1e-09: "
+                   "allowed at most 7200000 samples per run (run.duration / "
+                   "run.output_interval), here 3.6e+13")
+    assert calls == [] and not (tmp_path / "out").exists()
 
 
 def test_errors_of_the_report_are_one_line(tmp_path, capsys, fmu_path, monkeypatch):
