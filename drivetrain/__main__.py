@@ -5,6 +5,13 @@ the system it ran, ``OUT/system/`` (the FMUs, their OSP metadata and
 ``OspSystemStructure.xml``, to open in any OSP tool), and prints a summary: wall time, real-time factor, mean powers and mesh-force
 statistics. ``bash scripts/drivetrain.sh`` builds and packages the FMUs first.
 
+Every option and ``--set`` value is checked before anything is created or run: the
+times (finite, ``--step`` ≤ ``--output-interval`` ≤ ``--stop``, both whole numbers of
+steps, at most 4 000 000 steps), each ``--set`` against the variable's declared range,
+and the initial values as a whole by initialising each FMU once with them. The CSV,
+the PNG and the system are renamed into ``OUT`` only when all are done; a failed run
+removes what it wrote and the folders of ``--out`` it created.
+
 ``OUT/system/`` is replaced only if this command wrote it (it holds
 ``OspSystemStructure.xml`` and the marker ``.drivetrain-system``); a ``system/``
 folder of anything else is refused before the run and left as it is. The new
@@ -12,6 +19,7 @@ system replaces the old by renames: the old moved aside, the new moved in, then
 the old deleted, so no moment holds neither."""
 
 import argparse
+import math
 import shutil
 import subprocess
 import sys
@@ -22,7 +30,8 @@ import numpy as np
 
 from .output import write_csv, write_png
 from .run import run_libcosim
-from .system import Scenario, check_overrides, write_system
+from .system import (MAX_STEPS, STEP_MAX, STEP_MIN, STOP_MAX, WHOLE, Scenario,
+                     check_initialisation, check_overrides, whole_steps, write_system)
 
 
 def parse(argv):
@@ -37,9 +46,12 @@ def parse(argv):
                    help="IEC reference turbulence intensity (default %(default)s, class B)")
     p.add_argument("--step", type=float, default=d.step,
                    help="communication step [s] (default %(default)s; see docs/DRIVETRAIN.md)")
-    p.add_argument("--stop", type=float, default=d.stop, help="end time [s] (default %(default)s)")
+    p.add_argument("--stop", type=float, default=d.stop,
+                   help="end time [s], a whole number of steps, at most "
+                        f"{MAX_STEPS} steps (default %(default)s)")
     p.add_argument("--output-interval", type=float, default=0.01,
-                   help="CSV row interval [s] (default %(default)s)")
+                   help="CSV row interval [s], a whole number of steps from --step to "
+                        "--stop (default %(default)s)")
     p.add_argument("--out", default="out/drivetrain", help="output directory (default %(default)s)")
     p.add_argument("--set", action="append", default=[], metavar="INSTANCE.NAME=VALUE",
                    help="an initial value of any parameter or input, e.g. gear.e_pos1=5e-5 "
@@ -107,6 +119,70 @@ def replace_system(fresh, system):
               file=sys.stderr)
 
 
+def _g(x):
+    return f"{x:.12g}"
+
+
+def check_times(step, stop, interval):
+    """Refuses, naming the option, its value and the rule, a ``--step``, ``--stop`` or
+    ``--output-interval`` that is not finite, outside step <= interval <= stop, not a
+    whole number of steps (the step: of nanoseconds, libcosim's clock), or a run of
+    more than ``MAX_STEPS`` steps."""
+    for option, x in (("--step", step), ("--stop", stop), ("--output-interval", interval)):
+        if not math.isfinite(x):
+            raise ValueError(f"{option} {_g(x)}: allowed a finite number of seconds")
+    if not STEP_MIN <= step <= STEP_MAX:
+        raise ValueError(f"--step {_g(step)}: allowed [{_g(STEP_MIN)}, {_g(STEP_MAX)}] s")
+    if whole_steps(step, 1e-9) is None:
+        raise ValueError(f"--step {_g(step)}: allowed a whole number of nanoseconds "
+                         "(libcosim's clock)")
+    if not step * (1 - WHOLE) <= stop <= STOP_MAX:  # (within a round-off of the rule)
+        raise ValueError(f"--stop {_g(stop)}: allowed [--step {_g(step)}, {_g(STOP_MAX)}] s")
+    steps = whole_steps(stop, step)
+    if steps is None:
+        raise ValueError(f"--stop {_g(stop)}: allowed a whole number of --step {_g(step)} s "
+                         f"steps (it is {_g(stop / step)} steps)")
+    if steps > MAX_STEPS:
+        raise ValueError(f"--stop {_g(stop)} at --step {_g(step)}: {steps} steps, allowed at "
+                         f"most {MAX_STEPS} (every step is kept in memory; "
+                         f"{_g(MAX_STEPS * 1e-3)} s at a 1 ms step)")
+    if not step * (1 - WHOLE) <= interval <= stop * (1 + WHOLE):
+        raise ValueError(f"--output-interval {_g(interval)}: allowed [--step {_g(step)}, "
+                         f"--stop {_g(stop)}] s")
+    if whole_steps(interval, step) is None:
+        raise ValueError(f"--output-interval {_g(interval)}: allowed a whole number of "
+                         f"--step {_g(step)} s steps (it is {_g(interval / step)} steps)")
+
+
+def make_folders(out):
+    """Creates ``out`` and its missing parents; returns the folders created, outermost
+    first (on an error, those created are removed again)."""
+    missing = []
+    p = out
+    while not (p.exists() or p.is_symlink()):
+        missing.append(p)
+        p = p.parent
+    created = []
+    try:
+        for folder in reversed(missing):
+            folder.mkdir()
+            created.append(folder)
+    except BaseException:
+        remove_folders(created)
+        raise
+    return created
+
+
+def remove_folders(created):
+    """Removes the folders ``make_folders`` created, innermost first, each only if it
+    is empty (what else has been put in it since is kept, with its parents)."""
+    for folder in reversed(created):
+        try:
+            folder.rmdir()
+        except OSError:
+            return
+
+
 def _one_line(e):
     if isinstance(e, subprocess.CalledProcessError):
         detail = " ".join((e.stderr or "").split()) if isinstance(e.stderr, str) else ""
@@ -117,36 +193,48 @@ def _one_line(e):
         else f"{type(e).__name__}: {text}"
 
 
+OUTPUTS = ("drivetrain.csv", "drivetrain.png")
+
+
 def main(argv=None):
     a = parse(sys.argv[1:] if argv is None else argv)
     try:
+        check_times(a.step, a.stop, a.output_interval)
         scenario = Scenario(wind=a.wind, v_mean=a.v_mean, seed=a.seed, i_ref=a.i_ref,
                             step=a.step, stop=a.stop,
                             overrides=check_overrides(parse_sets(a.set)))
         scenario.check()
-        if not a.output_interval > 0:
-            raise ValueError(f"output-interval = {a.output_interval}: allowed > 0")
         out = Path(a.out)
         if out.exists() and not out.is_dir():
             raise NotADirectoryError(f"--out {out} is not a folder")
-        out.mkdir(parents=True, exist_ok=True)
         system = out / "system"
         check_replaceable(system)  # before the run, not after it
-        # The new system replaces the old one only when the run and its files are done.
-        fresh = Path(tempfile.mkdtemp(prefix=".system-", dir=out))
+        check_initialisation(scenario)  # libcosim would abort the process on these
+        created = make_folders(out)
         try:
-            write_system(fresh, scenario)
-            (fresh / MARKER).write_text("written by python -m drivetrain; this folder is "
-                                        "replaced by its next run\n")
-            run, wall = run_libcosim(fresh, scenario.stop, scenario.step)
-            write_csv(out / "drivetrain.csv", run, a.output_interval, scenario.step)
-            title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} ms): "
-                     f"{scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed {scenario.seed}")
-            write_png(out / "drivetrain.png", run, title)
-            fresh.chmod(0o755)  # mkdtemp's is 0700
-            replace_system(fresh, system)
+            # The outputs are written into the new system's folder and moved to OUT,
+            # and the new system replaces the old one, only when the run and its
+            # files are done.
+            fresh = Path(tempfile.mkdtemp(prefix=".system-", dir=out))
+            try:
+                write_system(fresh, scenario)
+                (fresh / MARKER).write_text("written by python -m drivetrain; this folder "
+                                            "is replaced by its next run\n")
+                run, wall = run_libcosim(fresh, scenario.stop, scenario.step)
+                write_csv(fresh / OUTPUTS[0], run, a.output_interval, scenario.step)
+                title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} "
+                         f"ms): {scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed "
+                         f"{scenario.seed}")
+                write_png(fresh / OUTPUTS[1], run, title)
+                fresh.chmod(0o755)  # mkdtemp's is 0700
+                for name in OUTPUTS:
+                    (fresh / name).replace(out / name)
+                replace_system(fresh, system)
+            except BaseException:
+                shutil.rmtree(fresh, ignore_errors=True)
+                raise
         except BaseException:
-            shutil.rmtree(fresh, ignore_errors=True)
+            remove_folders(created)
             raise
     except (ValueError, OSError, RuntimeError, KeyError,
             subprocess.CalledProcessError) as e:

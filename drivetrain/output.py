@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .system import whole_steps
+
 UNITS = {
     "time": "s", "wind.v": "m/s", "rotor.omega_r": "rad/s", "rotor.T_aero": "N.m",
     "rotor.P_aero": "W", "rotor.E_aero": "J", "rotor.E_kin": "J", "rotor.E_shaft": "J",
@@ -35,9 +37,18 @@ def _replace(path, write):
 
 
 def write_csv(path, run, interval, step):
-    """The signals every ``interval`` seconds (a multiple of the step)."""
-    every = max(1, int(round(interval / step)))
+    """The signals every ``interval`` seconds, a whole number of steps ``step`` (the
+    run's samples are one a step, from the first step on); refuses an interval that is
+    not one, or that leaves no row, before anything is written."""
+    every = whole_steps(interval, step)
+    if every is None:
+        raise ValueError(f"output interval {interval} s: allowed a whole number of "
+                         f"steps of {step} s")
     names = list(run)
+    rows = len(run["time"]) // every
+    if rows == 0:
+        raise ValueError(f"output interval {interval} s: longer than the run "
+                         f"({len(run['time'])} steps of {step} s), no row to write")
     table = np.column_stack([run[n][every - 1::every] for n in names])
     header = ",".join(f"{n} [{UNITS.get(n, '')}]" for n in names)
     _replace(path, lambda p: np.savetxt(p, table, delimiter=",", header=header,

@@ -20,6 +20,8 @@ from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 
+from .system import MAX_STEPS, whole_steps
+
 NANOS = 1_000_000_000
 
 # What a run records, {instance: [variables]}: the plot's panels, the mesh forces
@@ -52,16 +54,20 @@ def run_libcosim(system_dir, stop, step, recorded=None):
     """Runs the system in ``system_dir`` to ``stop`` with communication step ``step``.
 
     Returns ({"time": t, "instance.variable": samples, ...}, wall seconds of the
-    simulation alone). ``step`` must be the structure's BaseStepSize."""
+    simulation alone). ``step`` must be the structure's BaseStepSize, ``stop`` a whole
+    number of steps, at most ``MAX_STEPS`` (the observer keeps every step)."""
+    steps = whole_steps(stop, step)
+    if steps is None or steps > MAX_STEPS:
+        raise ValueError(f"stop {stop} s at step {step} s: allowed a whole number of "
+                         f"steps, from 1 to {MAX_STEPS}")
     recorded = RECORDED if recorded is None else recorded
     log_output_level(CosimLogLevel.WARNING)
     with one_cpu():
-        return _run(system_dir, stop, step, recorded)
+        return _run(system_dir, stop, steps, recorded)
 
 
-def _run(system_dir, stop, step, recorded):
+def _run(system_dir, stop, steps, recorded):
     execution = CosimExecution.from_osp_config_file(osp_path=str(system_dir))
-    steps = int(round(stop / step))
     series = CosimObserver.create_time_series(buffer_size=steps + 16)
     if not execution.add_observer(observer=series):
         raise RuntimeError("libcosim refused the time-series observer")

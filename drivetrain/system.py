@@ -24,9 +24,11 @@ and not in the stalled one that exists at high wind (docs/DRIVETRAIN.md).
 """
 
 import json
+import math
 import os
 import shutil
 import subprocess
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -77,14 +79,43 @@ class Scenario:
             raise ValueError(f"wind = {self.wind!r}: allowed 'steady' or 'turbulent'")
         if not 3.0 <= self.v_mean <= 25.0:
             raise ValueError(f"v_mean = {self.v_mean} m/s: allowed [3, 25]")
-        if not 1e-5 <= self.step <= 0.1:
-            raise ValueError(f"step = {self.step} s: allowed [1e-5, 0.1]")
-        if not self.step <= self.stop <= 1e6:
-            raise ValueError(f"stop = {self.stop} s: allowed [step, 1e6]")
+        if not STEP_MIN <= self.step <= STEP_MAX:
+            raise ValueError(f"step = {self.step} s: allowed [{STEP_MIN:g}, {STEP_MAX:g}]")
+        if not self.step * (1 - WHOLE) <= self.stop <= STOP_MAX:
+            raise ValueError(f"stop = {self.stop} s: allowed [step, {STOP_MAX:g}]")
+        n = whole_steps(self.stop, self.step)
+        if n is None:
+            raise ValueError(f"stop = {self.stop} s: allowed a whole number of steps of "
+                             f"{self.step} s ({self.stop / self.step:.12g} steps)")
+        if n > MAX_STEPS:
+            raise ValueError(f"stop / step = {n} steps: allowed at most {MAX_STEPS}")
         if not 0 <= self.seed <= 2**31 - 1:
             raise ValueError(f"seed = {self.seed}: allowed [0, 2147483647]")
         if not 0.0 <= self.i_ref <= 0.5:
             raise ValueError(f"i_ref = {self.i_ref}: allowed [0, 0.5]")
+
+
+# The communication step's and the stop time's ranges [s].
+STEP_MIN, STEP_MAX = 1e-5, 0.1
+STOP_MAX = 1e6
+# At most this many communication steps in one run: every step of every recorded
+# signal is kept in memory (libcosim's time-series observer and the arrays read from
+# it: about 2.8 kB per step for the command's 31 signals), so the cap bounds a run's
+# memory at about 11 GB. 4000 s at the default 1 ms step: an hour at 1 ms (3.6
+# million steps) and the default 600 s are inside it.
+MAX_STEPS = 4_000_000
+# How close to a whole number of steps a duration must be (relative).
+WHOLE = 1e-9
+
+
+def whole_steps(duration, step):
+    """``duration / step`` if it is a whole number (within ``WHOLE``) of at least one
+    step, else None."""
+    if not (math.isfinite(duration) and math.isfinite(step) and step > 0):
+        return None
+    k = duration / step
+    n = round(k)
+    return n if n >= 1 and abs(k - n) <= WHOLE * n else None
 
 
 def operating_point(v):
@@ -99,30 +130,144 @@ def operating_point(v):
 
 def check_overrides(overrides):
     """Refuses an override of an instance or variable the system does not have, of a
-    variable that is not a parameter or input, or with a value that is not a number of
-    the variable's type; returns them with the values converted."""
+    variable that cannot be set (not a parameter or input, a constant, or one whose
+    start value the FMU calculates), or with a value that is not a finite number of
+    the variable's type inside its declared [min, max] (the type's when the variable
+    declares none; an Integer also inside the 32 bits of fmi2Integer); returns them
+    with the values converted. Reads the model descriptions only: nothing is run."""
     from fmpy import read_model_description
 
     paths = fmu_paths()
+    described = {}
     checked = []
     for instance, name, value in overrides:
         if instance not in SIMULATORS:
             raise ValueError(f"--set {instance}.{name}: no instance {instance!r} "
                              f"(instances: {', '.join(SIMULATORS)})")
-        md = read_model_description(str(paths[SIMULATORS[instance]]))
-        found = [v for v in md.modelVariables if v.name == name]
-        if not found or found[0].causality not in ("parameter", "input"):
-            settable = sorted(v.name for v in md.modelVariables
-                              if v.causality in ("parameter", "input"))
-            raise ValueError(f"--set {instance}.{name}: {SIMULATORS[instance]} has no "
-                             f"parameter or input {name!r} (it has: {', '.join(settable)})")
+        model = SIMULATORS[instance]
+        if model not in described:
+            described[model] = read_model_description(str(paths[model])).modelVariables
+        variables = described[model]
+        settable = sorted(v.name for v in variables if _settable(v))
+        found = [v for v in variables if v.name == name]
+        if not found:
+            raise ValueError(f"--set {instance}.{name}: {model} has no parameter or input "
+                             f"{name!r} (it has: {', '.join(settable)})")
+        v = found[0]
+        if not _settable(v):
+            raise ValueError(
+                f"--set {instance}.{name}: {model}'s {name} cannot be set (causality "
+                f"{v.causality}, variability {v.variability}, initial {v.initial}); "
+                f"settable are its parameters and inputs: {', '.join(settable)}")
+        if v.type not in ("Real", "Integer"):
+            raise ValueError(f"--set {instance}.{name}: a {v.type} variable, and only "
+                             "Real and Integer ones can be set")
+        lo, hi = _declared_range(v)
         try:
-            x = int(value) if found[0].type == "Integer" else float(value)
+            x = int(value) if v.type == "Integer" else float(value)
         except ValueError:
             raise ValueError(f"--set {instance}.{name}={value}: not a number of type "
-                             f"{found[0].type}") from None
+                             f"{v.type}") from None
+        if not (math.isfinite(x) and lo[0] <= x <= hi[0]):
+            kind = "an integer" if v.type == "Integer" else "a finite number"
+            declared = (f"in the range [{lo[1]}, {hi[1]}] that {model} declares"
+                        if lo[1] or hi[1] else f"({model} declares no min or max)")
+            if v.type == "Integer" and not (lo[1] and hi[1]):
+                declared = (f"in [{lo[1] or INT32[0]}, {hi[1] or INT32[1]}] (fmi2Integer; "
+                            f"{model} declares {'min ' + lo[1] if lo[1] else 'no min'}, "
+                            f"{'max ' + hi[1] if hi[1] else 'no max'})")
+            raise ValueError(f"--set {instance}.{name}={value}: allowed {kind} {declared}")
         checked.append((instance, name, x))
     return tuple(checked)
+
+
+def _settable(v):
+    """Whether a host may set ``v``'s value before the initialisation (FMI 2.0: a
+    parameter or input that is not a constant and whose start value is not
+    calculated)."""
+    return (v.causality in ("parameter", "input") and v.variability != "constant"
+            and v.initial != "calculated")
+
+
+INT32 = (-2**31, 2**31 - 1)
+
+
+def _declared_range(v):
+    """(min, text), (max, text): the variable's declared min and max, else its
+    type's, with the text as declared; an undeclared one is unbounded (an Integer:
+    fmi2Integer's 32 bits), with the text None."""
+    def bound(attribute, default):
+        text = getattr(v, attribute)
+        if text is None and v.declaredType is not None:
+            text = getattr(v.declaredType, attribute, None)
+        if text is None:
+            return default, None
+        return (int(text) if v.type == "Integer" else float(text)), text
+
+    unbounded = INT32 if v.type == "Integer" else (-math.inf, math.inf)
+    return bound("min", unbounded[0]), bound("max", unbounded[1])
+
+
+def check_initialisation(scenario):
+    """Refuses, before anything is written or run, initial values that an FMU refuses
+    as a whole (a combination of parameters it cannot simulate, e.g. tooth numbers that
+    are not coaxial): each FMU is instantiated with fmpy in a temporary folder, given
+    the scenario's initial values and initialised, then freed. libcosim aborts the
+    process on such an error (it is thrown in a worker thread), which would skip every
+    clean-up; here it is a ``ValueError`` carrying the FMU's message."""
+    from ctypes import byref
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi1 import calloc, free
+    from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
+                           fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
+                           fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+
+    values = initial_values(scenario)
+    paths = fmu_paths()
+    with tempfile.TemporaryDirectory(prefix="drivetrain-check-") as scratch:
+        for instance, model in SIMULATORS.items():
+            messages = []
+
+            def log(component, name, status, category, message, messages=messages):
+                if status >= 3:  # fmi2Error, fmi2Fatal
+                    messages.append(message.decode("utf-8", "replace"))
+
+            callbacks = fmi2CallbackFunctions()
+            callbacks.logger = fmi2CallbackLoggerTYPE(log)
+            callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+            callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+            addLoggerProxy(byref(callbacks))
+            try:
+                md = read_model_description(str(paths[model]))
+                fmu = FMU2Slave(guid=md.guid,
+                                unzipDirectory=extract(str(paths[model]),
+                                                       unzipdir=f"{scratch}/{instance}"),
+                                modelIdentifier=md.coSimulation.modelIdentifier,
+                                instanceName=instance)
+                fmu.instantiate(callbacks=callbacks)
+            except Exception as e:  # not an FMU fmpy can load and instantiate
+                raise RuntimeError(f"{paths[model]} cannot be instantiated: "
+                                   f"{messages[-1] if messages else e}") from None
+            variables = {v.name: v for v in md.modelVariables}
+            try:
+                fmu.setupExperiment(startTime=0.0)
+                for name, x in values[instance].items():
+                    v = variables[name]
+                    if v.type == "Integer":
+                        fmu.setInteger([v.valueReference], [int(x)])
+                    else:
+                        fmu.setReal([v.valueReference], [float(x)])
+                fmu.enterInitializationMode()
+                fmu.exitInitializationMode()
+                fmu.terminate()
+            except Exception as e:  # fmpy's FMICallException: the FMU said why in the log
+                why = messages[-1] if messages else str(e)
+                raise ValueError(f"{instance} ({model}) refuses the initial values: "
+                                 f"{why}") from None
+            finally:
+                fmu.freeInstance()
 
 
 def initial_values(scenario):

@@ -6,9 +6,15 @@ end to end, as ``bash scripts/drivetrain.sh`` runs it, by
 the output folder and the error paths with stand-ins for the system writer, the run
 and the PNG (no libcosim run): ``OUT/system/`` is replaced only if the command wrote
 it, by renames that always leave one whole system, a foreign ``system`` is refused
-before the run and kept, and every error is one ``drivetrain: …`` line."""
+before the run and kept, a failed run removes only the folders it created and leaves
+an earlier result whole, and every error is one ``drivetrain: …`` line. The
+refusals of bad times (``--step``, ``--stop``, ``--output-interval``, the cap on the
+number of steps) and of bad ``--set`` values (outside the declared range, not
+settable, or initial values an FMU refuses as a whole, which libcosim would abort
+the process on) are checked to come before anything is written or run."""
 
 import filecmp
+import math
 import os
 import subprocess
 import sys
@@ -90,12 +96,12 @@ def test_the_command_runs_the_system_and_writes_its_outputs(drivetrain_fmus, tmp
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and png[12:16] == b"IHDR"
 
 
-def fake_run():
+def fake_run(level=1.0):
     t = np.arange(1, 11) * 1e-3
     run = {"time": t}
     for name in ("gear.F_sp1", "gear.F_sp2", "gear.F_sp3", "rotor.P_aero",
                  "generator.P_elec", "rotor.omega_r", "gear.K_gamma_sp"):
-        run[name] = np.ones_like(t)
+        run[name] = np.full_like(t, level)
     return run
 
 
@@ -112,9 +118,11 @@ def stand_ins(monkeypatch):
 
     def run_libcosim(directory, stop, step):
         calls["runs"] += 1
-        return fake_run(), 0.5
+        calls["times"] = (stop, step)
+        return fake_run(calls["runs"]), 0.5  # each run's signals differ
 
     monkeypatch.setattr(command, "check_overrides", lambda sets: tuple(sets))
+    monkeypatch.setattr(command, "check_initialisation", lambda scenario: None)
     monkeypatch.setattr(command, "write_system", write_system)
     monkeypatch.setattr(command, "run_libcosim", run_libcosim)
     monkeypatch.setattr(command, "write_png", lambda path, run, title: path.write_bytes(b"png"))
@@ -214,7 +222,7 @@ def test_a_failing_operating_point_tool_is_one_line(tmp_path, capsys, stand_ins,
     assert code == 1
     assert err == ("drivetrain: operating-point 12.0 exited with status 2: error: no "
                    "operating point at 12 m/s")
-    assert hidden(out) == [], "the partial system is removed"
+    assert not out.exists(), "the partial system and the folder the command made are removed"
 
 
 def test_a_permission_error_is_one_line(tmp_path, capsys, stand_ins, monkeypatch):
@@ -225,4 +233,281 @@ def test_a_permission_error_is_one_line(tmp_path, capsys, stand_ins, monkeypatch
     out = tmp_path / "out"
     code, err = main(out, capsys)
     assert code == 1 and err.startswith("drivetrain: [Errno 13] Permission denied: ")
+    assert not out.exists()
+
+
+def test_a_failed_run_removes_only_the_folders_it_created(tmp_path, capsys, stand_ins,
+                                                          monkeypatch):
+    """``--out existing/new/deep``: a failing run removes ``new/deep`` (made by the
+    command) and keeps ``existing``; a file that something else puts into ``new``
+    during the run keeps ``new`` (and the file)."""
+    existing = tmp_path / "existing"
+    existing.mkdir()
+    (existing / "notes.txt").write_text("keep")
+
+    def failing_run(directory, stop, step):
+        raise RuntimeError("libcosim stopped at 0.0 s: a slave failed")
+
+    monkeypatch.setattr(command, "run_libcosim", failing_run)
+    code, err = main(existing / "new" / "deep", capsys)
+    assert (code, err) == (1, "drivetrain: libcosim stopped at 0.0 s: a slave failed")
+    assert sorted(p.name for p in existing.iterdir()) == ["notes.txt"]
+    assert (existing / "notes.txt").read_text() == "keep"
+
+    def run_beside(directory, stop, step):
+        (existing / "new" / "theirs.txt").write_text("not the command's")
+        raise RuntimeError("failed")
+
+    monkeypatch.setattr(command, "run_libcosim", run_beside)
+    assert main(existing / "new" / "deep", capsys)[0] == 1
+    assert sorted(p.name for p in (existing / "new").iterdir()) == ["theirs.txt"]
+
+    # An --out that exists already is never removed, even empty.
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert main(empty, capsys)[0] == 1
+    assert empty.is_dir() and list(empty.iterdir()) == []
+
+
+def test_a_failing_png_leaves_the_earlier_result_whole(tmp_path, capsys, stand_ins,
+                                                       monkeypatch):
+    """The CSV, the PNG and the system are moved in only when all are written: the
+    PNG failing after the new CSV was written leaves the earlier CSV, PNG and system
+    byte for byte, and nothing hidden."""
+    out = tmp_path / "out"
+    assert main(out, capsys) == (0, "")
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+    def failing_png(path, run, title):
+        raise OSError(28, "No space left on device", str(path))
+
+    monkeypatch.setattr(command, "write_png", failing_png)
+    stand_ins["content"] = "newer"  # and the run's signals are 2, not 1
+    code, err = main(out, capsys)
+    assert stand_ins["runs"] == 2
+    assert code == 1 and err.startswith("drivetrain: [Errno 28] No space left on device")
+    after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
     assert hidden(out) == []
+
+
+@pytest.fixture
+def nothing_runs(monkeypatch):
+    """The system writer, the run and the PNG fail the test if reached; the override
+    check and the initialisation check are the real ones (on the packaged FMUs)."""
+    def reached(*args, **kwargs):
+        raise AssertionError("reached the run: the refusal must come before it")
+
+    for name in ("write_system", "run_libcosim", "write_png", "write_csv"):
+        monkeypatch.setattr(command, name, reached)
+
+
+def refused(tmp_path, capsys, *args):
+    """``main`` with ``args`` and ``--out tmp/new/deep``: its exit status and stderr,
+    after checking that nothing was created under ``tmp_path``."""
+    before = sorted(tmp_path.iterdir())
+    code = command.main([*args, "--out", str(tmp_path / "new" / "deep")])
+    captured = capsys.readouterr()
+    assert "Traceback" not in captured.err and captured.out == ""
+    assert sorted(tmp_path.iterdir()) == before, "nothing is created"
+    return code, captured.err.strip()
+
+
+@pytest.mark.parametrize("value, message", [
+    ("gear.ki=1000", "gear.ki=1000: allowed a finite number in the range [0.01, 100] that "
+                     "PlanetaryGear declares"),
+    ("gear.ki=0.0099", "gear.ki=0.0099: allowed a finite number in the range [0.01, 100] "
+                       "that PlanetaryGear declares"),
+    ("gear.e_pos1=nan", "gear.e_pos1=nan: allowed a finite number in the range [-1e-3, "
+                        "1e-3] that PlanetaryGear declares"),
+    ("rotor.v_wind=inf", "rotor.v_wind=inf: allowed a finite number (Rotor declares no min "
+                         "or max)"),
+    ("gear.seed=-1", "gear.seed=-1: allowed an integer in the range [0, 2147483647] that "
+                     "PlanetaryGear declares"),
+    ("controller.pitch_rate_max=2", "controller.pitch_rate_max=2: allowed a finite number "
+                                    "in the range [0.0001, 1.0] that Controller declares"),
+], ids=["above-max", "below-min", "nan", "inf-unbounded-input", "integer", "controller"])
+def test_a_set_value_outside_its_declared_range_is_refused_before_anything(
+        tmp_path, capsys, drivetrain_fmus, nothing_runs, value, message):
+    """libcosim aborted the process on these (SIGABRT, exit 134, a ``.system-*``
+    folder left): now one line naming instance.variable, value and the declared range
+    (read from the model description), before any folder is made."""
+    assert refused(tmp_path, capsys, "--set", value) == (1, f"drivetrain: --set {message}")
+
+
+def test_a_set_value_at_its_declared_bounds_is_accepted(drivetrain_fmus):
+    from drivetrain.system import check_overrides
+    assert check_overrides([("gear", "ki", "0.01"), ("gear", "ki", "100"),
+                            ("gear", "seed", "2147483647"), ("rotor", "v_wind", "-3")]) \
+        == (("gear", "ki", 0.01), ("gear", "ki", 100.0), ("gear", "seed", 2147483647),
+            ("rotor", "v_wind", -3.0))
+
+
+def test_a_variable_that_cannot_be_set_is_refused_by_name(tmp_path, capsys,
+                                                          drivetrain_fmus, nothing_runs):
+    code, err = refused(tmp_path, capsys, "--set", "gear.ratio=3")
+    assert code == 1
+    assert err.startswith("drivetrain: --set gear.ratio: PlanetaryGear's ratio cannot be "
+                          "set (causality calculatedParameter, variability fixed, initial "
+                          "calculated); settable are its parameters and inputs: Cp, ")
+    assert ", ratio," not in err and ", ki," in err
+    code, err = refused(tmp_path, capsys, "--set", "rotor.omega_r=2")
+    assert code == 1 and "Rotor's omega_r cannot be set (causality output" in err
+
+
+@pytest.mark.parametrize("values, message", [
+    (["gear.z_r=100"], "gear (PlanetaryGear) refuses the initial values: "
+                       "fmi2ExitInitializationMode: cannot start the simulation: invalid "
+                       "parameter z_r = 100: allowed z_r = z_s + 2 z_p = 99 (coaxial sun, "
+                       "planets and ring)"),
+    (["gear.v_cut_out=1"], "gear (PlanetaryGear) refuses the initial values: "
+                           "fmi2ExitInitializationMode: cannot start the simulation: invalid "
+                           "parameter v_cut_in = 3: allowed v_cut_in < v_cut_out = 1"),
+], ids=["tooth-numbers", "cut-out-below-cut-in"])
+def test_initial_values_an_fmu_refuses_together_are_refused_before_anything(
+        tmp_path, capsys, drivetrain_fmus, nothing_runs, values, message):
+    """Each value in its range, the combination not: each FMU is initialised once with
+    the system's initial values before anything is written, and the FMU's own message
+    is the line (libcosim aborted the process on these too)."""
+    args = [a for v in values for a in ("--set", v)]
+    assert refused(tmp_path, capsys, *args) == (1, f"drivetrain: {message}")
+
+
+def test_the_initialisation_check_passes_the_default_system(drivetrain_fmus):
+    """The check initialises every FMU: the default scenario and an override that is
+    fine pass it (so the refusals above are the values', not the check's)."""
+    from drivetrain.system import Scenario, check_initialisation, check_overrides
+    check_initialisation(Scenario())
+    check_initialisation(Scenario(wind="steady", v_mean=9.0,
+                                  overrides=check_overrides([("gear", "ki", "2")])))
+
+
+def test_an_out_of_range_set_does_not_abort_the_process(tmp_path, drivetrain_fmus):
+    """The reported command, as a process: exit 1 and one line, not SIGABRT (134)
+    with ``new/deep/.system-*`` left behind."""
+    done = subprocess.run(
+        [sys.executable, "-m", "drivetrain", "--set", "gear.ki=1000",
+         "--out", str(tmp_path / "new" / "deep")],
+        cwd=ROOT, env=dict(os.environ), capture_output=True, text=True, timeout=60)
+    assert (done.returncode, done.stderr, done.stdout) == (
+        1, "drivetrain: --set gear.ki=1000: allowed a finite number in the range "
+           "[0.01, 100] that PlanetaryGear declares\n", "")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--stop", "0.01", "--output-interval", "inf"],
+     "--output-interval inf: allowed a finite number of seconds"),
+    (["--stop", "0.01", "--output-interval", "nan"],
+     "--output-interval nan: allowed a finite number of seconds"),
+    (["--stop", "0.01", "--output-interval", "1"],
+     "--output-interval 1: allowed [--step 0.001, --stop 0.01] s"),
+    (["--stop", "0.01", "--output-interval", "0.0005"],
+     "--output-interval 0.0005: allowed [--step 0.001, --stop 0.01] s"),
+    (["--stop", "0.01", "--output-interval", "0.0015"],
+     "--output-interval 0.0015: allowed a whole number of --step 0.001 s steps (it is "
+     "1.5 steps)"),
+    (["--stop", "0.0105"],
+     "--stop 0.0105: allowed a whole number of --step 0.001 s steps (it is 10.5 steps)"),
+    (["--stop", "0.0100001"],
+     "--stop 0.0100001: allowed a whole number of --step 0.001 s steps (it is 10.0001 "
+     "steps)"),
+    (["--stop", "inf"], "--stop inf: allowed a finite number of seconds"),
+    (["--stop", "0.0005"], "--stop 0.0005: allowed [--step 0.001, 1000000] s"),
+    (["--step", "nan"], "--step nan: allowed a finite number of seconds"),
+    (["--step", "0.2"], "--step 0.2: allowed [1e-05, 0.1] s"),
+    (["--step", "1.00000001e-3", "--stop", "0.0100000001"],
+     "--step 0.00100000001: allowed a whole number of nanoseconds (libcosim's clock)"),
+], ids=["interval-inf", "interval-nan", "interval-above-stop", "interval-below-step",
+        "interval-not-whole", "stop-not-whole", "stop-just-off", "stop-inf",
+        "stop-below-step", "step-nan", "step-above-max", "step-sub-nanosecond"])
+def test_bad_times_are_refused_before_anything(tmp_path, capsys, nothing_runs, args,
+                                               message):
+    """Before, ``--output-interval inf`` gave a traceback after the whole run, an
+    interval above ``--stop`` a header-only CSV and exit 0, and a stop or interval
+    off the step grid was rounded silently."""
+    assert refused(tmp_path, capsys, *args) == (1, f"drivetrain: {message}")
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--stop", "1e6", "--step", "1e-5"],
+     "--stop 1000000 at --step 1e-05: 100000000000 steps, allowed at most 4000000 (every "
+     "step is kept in memory; 4000 s at a 1 ms step)"),
+    (["--stop", "4000.001"],
+     "--stop 4000.001 at --step 0.001: 4000001 steps, allowed at most 4000000 (every step "
+     "is kept in memory; 4000 s at a 1 ms step)"),
+], ids=["reported", "one-step-over"])
+def test_a_run_of_more_steps_than_the_cap_is_refused_before_anything(
+        tmp_path, capsys, nothing_runs, args, message):
+    assert refused(tmp_path, capsys, *args) == (1, f"drivetrain: {message}")
+
+
+@pytest.mark.parametrize("args, times", [
+    (["--stop", "3600"], (3600.0, 1e-3)),
+    (["--stop", "4000"], (4000.0, 1e-3)),
+    ([], (600.0, 1e-3)),
+    (["--stop", "0.2", "--step", "2e-3", "--output-interval", "4e-3"], (0.2, 2e-3)),
+], ids=["an-hour-at-1-ms", "at-the-cap", "default", "end-to-end-test's"])
+def test_legitimate_runs_reach_the_run(tmp_path, capsys, stand_ins, args, times):
+    out = tmp_path / "out"
+    assert command.main([*args, "--out", str(out)]) == 0, capsys.readouterr().err
+    assert stand_ins["times"] == times
+
+
+@pytest.mark.parametrize("interval, rows", [("0.001", 10), ("0.002", 5), ("0.003", 3),
+                                            ("0.01", 1), ("0.0100000000001", 1)])
+def test_the_csv_has_a_row_every_output_interval(tmp_path, capsys, stand_ins, interval,
+                                                 rows):
+    """Intervals from one step to the stop time, and one a round-off off the grid (it
+    is accepted as the whole number of steps it is within 1e-9): a row every interval,
+    the first at one interval (the stand-in's 10 samples, one every 1 ms)."""
+    out = tmp_path / "out"
+    assert command.main(["--stop", "0.01", "--output-interval", interval,
+                         "--out", str(out)]) == 0
+    table = np.loadtxt(out / "drivetrain.csv", delimiter=",", skiprows=1, ndmin=2)
+    every = round(float(interval) / 1e-3)
+    assert table.shape[0] == rows
+    assert np.allclose(table[:, 0], 1e-3 * every * np.arange(1, rows + 1), rtol=0,
+                       atol=1e-12)
+
+
+def test_write_csv_refuses_an_interval_off_the_grid_or_longer_than_the_run(tmp_path):
+    from drivetrain.output import write_csv
+    path = tmp_path / "drivetrain.csv"
+    path.write_text("earlier result")
+    with pytest.raises(ValueError, match=r"output interval 0.0015 s: allowed a whole "
+                                         r"number of steps of 0.001 s"):
+        write_csv(path, fake_run(), 0.0015, 1e-3)
+    with pytest.raises(ValueError, match=r"output interval 1 s: longer than the run "
+                                         r"\(10 steps of 0.001 s\), no row to write"):
+        write_csv(path, fake_run(), 1, 1e-3)
+    assert path.read_text() == "earlier result"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["drivetrain.csv"]
+
+
+@pytest.mark.parametrize("stop, step", [(0.0105, 1e-3), (1e6, 1e-5), (math.inf, 1e-3)])
+def test_run_libcosim_refuses_bad_times_before_libcosim(monkeypatch, tmp_path, stop, step):
+    """The run itself (used by the tests and the benchmark) refuses a stop off the
+    step grid or above the cap before it creates an execution or an observer."""
+    import drivetrain.run as run
+
+    def reached(**kwargs):
+        raise AssertionError("libcosim reached")
+
+    monkeypatch.setattr(run.CosimExecution, "from_osp_config_file", reached)
+    monkeypatch.setattr(run.CosimObserver, "create_time_series", reached)
+    with pytest.raises(ValueError, match=r"allowed a whole number of steps, from 1 to "
+                                         r"4000000"):
+        run.run_libcosim(tmp_path, stop, step)
+
+
+def test_the_scenario_refuses_a_stop_off_the_grid_or_above_the_cap():
+    from drivetrain.system import MAX_STEPS, Scenario
+    with pytest.raises(ValueError, match=r"stop = 0.0105 s: allowed a whole number of "
+                                         r"steps of 0.001 s \(10.5 steps\)"):
+        Scenario(stop=0.0105).check()
+    with pytest.raises(ValueError, match=rf"stop / step = 4000001 steps: allowed at most "
+                                         rf"{MAX_STEPS}"):
+        Scenario(stop=4000.001).check()
+    Scenario(stop=3600.0).check()
+    Scenario(stop=0.2, step=2e-3).check()
