@@ -509,3 +509,312 @@ fn fmu_refuses_a_binary_built_from_other_sources_and_keeps_the_archive() {
     );
     fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Runs a command that must fail before it creates anything, with an output
+/// directory that does not exist: returns its standard error and checks that the
+/// directory was not created.
+fn refused(args: &[&str]) -> String {
+    static RUNS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let run_number = RUNS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = scratch(&format!("refused-{run_number}"));
+    let out = dir.join("out");
+    let mut all = args.to_vec();
+    all.extend(["--out", out.to_str().unwrap()]);
+    let (ok, err) = run(&all);
+    assert!(!ok, "{args:?} succeeded");
+    assert!(err.starts_with("error: "), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert!(
+        entries(&dir).is_empty(),
+        "{args:?} left {:?}",
+        entries(&dir)
+    );
+    fs::remove_dir_all(&dir).unwrap();
+    err
+}
+
+#[test]
+fn spectrum3d_estimates_its_memory_and_bins_before_it_allocates_or_creates_anything() {
+    // A billion sampled periods: the series alone would be 1e9 × 32 samples of both
+    // meshes (the run once aborted allocating them, leaving a partial file).
+    let err = refused(&[
+        "spectrum3d",
+        "--points",
+        "1",
+        "--transient",
+        "0",
+        "--sampled",
+        "1000000000",
+        "--threads",
+        "1",
+    ]);
+    assert!(
+        err.contains("spectrum3d would hold about") && err.contains("GB in memory"),
+        "{err}"
+    );
+    assert!(
+        err.contains("--sampled") && err.contains("--allow-large"),
+        "{err}"
+    );
+    // 1e10 order bins: refused by the size estimate, before the bins are listed.
+    let err = refused(&["spectrum3d", "--max-order", "1e8", "--order-step", "1e-2"]);
+    assert!(
+        err.contains("spectrum3d.csv would have 4000000000400 rows") && err.contains("GB"),
+        "{err}"
+    );
+    // Bin counts that used to wrap to 0 bins.
+    for (args, expected) in [
+        (
+            vec!["--max-order", "inf"],
+            "--max-order inf: allowed a finite number ≥ --order-step 0.02",
+        ),
+        (
+            vec!["--max-order", "NaN"],
+            "--max-order NaN: allowed a finite number",
+        ),
+        (
+            vec!["--order-step", "inf"],
+            "--order-step inf: allowed a finite number in (0, --max-order 5]",
+        ),
+        (vec!["--max-order", "1e300"], "--allow-large"),
+        (vec!["--order-step", "1e-300"], "--allow-large"),
+        (
+            vec!["--order-step", "1e-300", "--allow-large"],
+            "more than a process can address",
+        ),
+    ] {
+        let mut all = vec!["spectrum3d"];
+        all.extend(&args);
+        let err = refused(&all);
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
+    // The sizes are quoted compactly, not as 300-digit numbers.
+    let err = refused(&["spectrum3d", "--max-order", "1e300"]);
+    assert!(
+        err.contains("would have 2.000e304 rows") && err.len() < 300,
+        "{err}"
+    );
+}
+
+#[test]
+fn orbit_estimates_its_memory_before_it_runs() {
+    // 90000 × 128 samples: the phase CSV is within its limit (0.92 GB), the samples,
+    // their spectra and charts are not.
+    let err = refused(&["orbit", "--sampled", "90000", "--samples-per-period", "128"]);
+    assert!(err.contains("orbit would hold about"), "{err}");
+    assert!(
+        err.contains("reduce --sampled or --samples-per-period, or pass --allow-large"),
+        "{err}"
+    );
+}
+
+#[test]
+fn threads_are_bounded_and_offered_only_where_they_are_used() {
+    for value in ["0", "257", "18446744073709551615", "-1", "many"] {
+        for command in ["bifurcation", "spectrum3d"] {
+            let err = refused(&[command, "--threads", value]);
+            assert!(
+                err.contains(&format!(
+                    "invalid value '{value}' for '--threads <N>': expected a whole number \
+                     from 1 to 256"
+                )),
+                "{command} {value}: {err}"
+            );
+        }
+    }
+    // orbit runs one Ω (its two trajectories in turn) and has no --threads;
+    // spectrum3d has no convergence check and no --check-periods.
+    let err = refused(&["orbit", "--threads", "2"]);
+    assert!(err.contains("unexpected argument '--threads'"), "{err}");
+    let err = refused(&["spectrum3d", "--check-periods", "0"]);
+    assert!(
+        err.contains("unexpected argument '--check-periods'"),
+        "{err}"
+    );
+    let help = |command: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+            .args([command, "--help"])
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    for command in ["bifurcation", "spectrum3d"] {
+        assert!(
+            help(command).contains("Worker threads, 1 to 256 [default: one per core]"),
+            "{command}: {}",
+            help(command)
+        );
+    }
+    assert!(!help("orbit").contains("--threads"), "{}", help("orbit"));
+    assert!(help("orbit").contains("--check-periods"));
+    assert!(help("bifurcation").contains("--check-periods"));
+    assert!(!help("spectrum3d").contains("--check-periods"));
+}
+
+#[test]
+fn simulate_runs_exactly_its_duration() {
+    for (args, expected) in [
+        (
+            ["--duration", "1", "--dt", "0.4"],
+            "--duration 1 is not a whole number of --dt 0.4 steps (2.5 steps); allowed: a \
+             multiple of --dt, e.g. 0.8 or 1.2",
+        ),
+        (
+            ["--duration", "10", "--dt", "100"],
+            "--dt 100: allowed (0, --duration 10] s",
+        ),
+        (
+            ["--duration", "1", "--dt", "0.3000001"],
+            "is not a whole number of --dt",
+        ),
+    ] {
+        let mut all = vec!["simulate"];
+        all.extend(args);
+        let err = refused(&all);
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
+    // 3 × 0.1 is 0.30000000000000004: within the tolerance, and the last row is at
+    // --duration itself.
+    let dir = scratch("duration");
+    let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .args(["simulate", "--duration", "0.3", "--dt", "0.1", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("simulate: 0.3 s of weibull_wind in 4 rows"),
+        "{stdout}"
+    );
+    let (_, rows) = cli_common::read_csv(&dir.join("simulate.csv"));
+    let time = cli_common::column(&rows, 0);
+    assert_eq!(time, [0.0, 0.1, 0.2, 0.3]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn sweeps_check_the_parameters_they_set_per_omega_before_creating_anything() {
+    for (args, expected) in [
+        // ωc = Ω ωn/z_r above omega_const's 1000 rad/s from Ω = 28.37 on.
+        (vec!["orbit", "--omega", "50"], "--omega 50: allowed ["),
+        (
+            vec![
+                "bifurcation",
+                "--omega-min",
+                "1e300",
+                "--omega-max",
+                "1e300",
+            ],
+            "--omega-min 1e300: allowed [",
+        ),
+        (
+            vec!["bifurcation", "--omega-max", "30"],
+            "--omega-max 30: allowed [",
+        ),
+        (
+            vec!["spectrum3d", "--omega-max", "30"],
+            "--omega-max 30: allowed [",
+        ),
+    ] {
+        let err = refused(&args);
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(
+            err.contains(", 28.37]; at Ω = ")
+                && err.contains("above omega_const's maximum 1000 rad/s"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("invalid parameter"), "{args:?}: {err}");
+    }
+    // The RK4 step T/1024 at Ω = 20 is below rk4_step's 1e-7 s.
+    let err = refused(&[
+        "spectrum3d",
+        "--omega-min",
+        "20",
+        "--omega-max",
+        "25",
+        "--steps-per-period",
+        "1000",
+    ]);
+    assert!(
+        err.contains("--omega-min 20: allowed [")
+            && err.contains("below rk4_step's minimum 1e-7 s")
+            && err.contains("or at most --steps-per-period 896 at this Ω"),
+        "{err}"
+    );
+    // The cyclic load at 20 f_mesh above cyclic_frequency's 10 kHz.
+    let err = refused(&["bifurcation", "--fluct-ratio", "20", "--omega-max", "2"]);
+    assert!(
+        err.contains("--omega-max 2: allowed [")
+            && err.contains("above cyclic_frequency's maximum 10000 Hz")
+            && err.contains("or at most --fluct-ratio 9.005 at this Ω"),
+        "{err}"
+    );
+    let err = refused(&[
+        "bifurcation",
+        "--load",
+        "wind",
+        "--wind-sample-periods",
+        "1e9",
+    ]);
+    assert!(
+        err.contains("--omega-min 0.1: allowed")
+            && err.contains("outside wind_sample_period's range [0.001, 10000] s"),
+        "{err}"
+    );
+    // The bound quoted is itself allowed: the orbit at Ω = 28.37 runs.
+    let err = refused(&["orbit", "--omega", "28.38"]);
+    assert!(err.contains(", 28.37]"), "{err}");
+    let dir = scratch("omega-bound");
+    let (ok, err) = run(&[
+        "orbit",
+        "--omega",
+        "28.37",
+        "--transient",
+        "20",
+        "--sampled",
+        "8",
+        "--check-periods",
+        "0",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn outputs_in_the_way_are_found_before_the_integration() {
+    // RK4 far beyond its stability limit fails while integrating; a directory in
+    // place of an output is found first, before any step.
+    let dir = scratch("in-the-way");
+    for name in ["simulate.png", "turbine.csv", "turbine.png"] {
+        fs::create_dir(dir.join(name)).unwrap();
+        let (ok, err) = run(&[
+            "simulate",
+            "--set",
+            "solver=rk4",
+            "--set",
+            "rk4_step=0.005",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(!ok);
+        assert!(
+            err.contains(&format!("{name} is a directory")) && !err.contains("NaN"),
+            "{name}: {err}"
+        );
+        assert_eq!(entries(&dir), [name], "{name}");
+        fs::remove_dir(dir.join(name)).unwrap();
+    }
+    fs::create_dir(dir.join("orbit.png")).unwrap();
+    let (ok, err) = run(&["orbit", "--out", dir.to_str().unwrap()]);
+    assert!(!ok && err.contains("orbit.png is a directory"), "{err}");
+    assert!(!err.contains("orbit: "), "the orbit ran first: {err}");
+    assert_eq!(entries(&dir), ["orbit.png"]);
+    fs::remove_dir_all(&dir).unwrap();
+}

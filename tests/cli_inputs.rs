@@ -124,3 +124,60 @@ fn an_inputs_file_for_a_source_without_inputs_is_refused() {
     );
     fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_input_given_by_set_and_by_the_inputs_file_is_refused() {
+    let dir = scratch("twice");
+    let path = dir.join("in.csv");
+    fs::write(&path, "time,T_in\n0,5e5\n1,5e5\n").unwrap();
+    let out = dir.join("out");
+    let result = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .args(["reference", "--source", "torque_input", "--set", "T_in=4e5"])
+        .args(["--stop", "0.1", "--step", "0.01", "--inputs"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    assert!(!result.status.success(), "{err}");
+    assert!(
+        err.contains("T_in is given twice (--set T_in=4e5 and column T_in of --inputs"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    // An input the file does not have may be set.
+    let result = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .args(["reference", "--source", "torque_input", "--set", "v_wind=9"])
+        .args(["--stop", "0.1", "--step", "0.01", "--inputs"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        result.status.success(),
+        "{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_byte_order_mark_before_the_header_is_ignored() {
+    let dir = scratch("bom");
+    let table = "time [s],T_in [N.m]\n0,700000\n0.05,500000\n0.1,600000\n";
+    let (plain, marked) = (dir.join("plain.csv"), dir.join("marked.csv"));
+    fs::write(&plain, table).unwrap();
+    fs::write(&marked, format!("\u{feff}{table}")).unwrap();
+    assert_eq!(&fs::read(&marked).unwrap()[..3], b"\xef\xbb\xbf");
+    let (ok, err) = reference("torque_input", "0.1", &plain, &dir.join("a"));
+    assert!(ok, "{err}");
+    let (ok, err) = reference("torque_input", "0.1", &marked, &dir.join("b"));
+    assert!(ok, "{err}");
+    assert_eq!(
+        fs::read(dir.join("a/reference.csv")).unwrap(),
+        fs::read(dir.join("b/reference.csv")).unwrap()
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}

@@ -6,7 +6,7 @@ mod cli_common;
 
 use cli_common::{column, out_dir, read_csv};
 use planetary_gear::analysis::classify::Motion;
-use planetary_gear::cli::common::{CommonArgs, LoadChoice, SolverChoice, SweepArgs};
+use planetary_gear::cli::common::{CheckArgs, CommonArgs, LoadChoice, SolverChoice, SweepArgs};
 use planetary_gear::cli::orbit::{self, OrbitArgs, OrbitReport};
 
 fn sweep_args() -> SweepArgs {
@@ -21,8 +21,6 @@ fn sweep_args() -> SweepArgs {
         solver: SolverChoice::Rk4,
         steps_per_period: 128,
         samples_per_period: Some(32),
-        check_periods: 0,
-        threads: Some(1),
     }
 }
 
@@ -37,6 +35,7 @@ fn orbit_with(name: &str, omega: f64, set: &[&str]) -> (OrbitReport, Vec<f64>, V
             allow_large: false,
         },
         sweep: sweep_args(),
+        check: CheckArgs { check_periods: 0 },
         omega,
         max_order: 5.0,
         log: false,
@@ -135,6 +134,7 @@ fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
                 solver,
                 ..sweep_args()
             },
+            check: CheckArgs { check_periods: 0 },
             omega: 2.5,
             max_order: 5.0,
             log: false,

@@ -81,3 +81,57 @@ fn help_lists_the_subcommands() {
         assert!(text.contains(cmd), "{text}");
     }
 }
+
+#[test]
+fn a_whole_number_beyond_an_integer_is_out_of_range_not_malformed() {
+    for value in [
+        "99999999999",
+        "-99999999999",
+        "2147483648",
+        "123456789012345678901234567890",
+    ] {
+        let (ok, _, err) = run(&["simulate", "--set", &format!("seed={value}")]);
+        assert!(!ok);
+        assert!(
+            err.contains(&format!(
+                "`{value}` is out of range; allowed range [0, 2147483647]"
+            )),
+            "{value}: {err}"
+        );
+        assert!(!err.contains("not a whole number"), "{value}: {err}");
+    }
+    let (ok, _, err) = run(&["simulate", "--set", "seed=1.5"]);
+    assert!(!ok && err.contains("`1.5` is not a whole number"), "{err}");
+}
+
+#[test]
+fn help_shows_units_in_plain_brackets() {
+    for (command, needles) in [
+        (
+            "simulate",
+            &["Simulated time [s]", "Output sampling interval [s]"][..],
+        ),
+        (
+            "reference",
+            &[
+                "Stop time [s] (the start time is 0)",
+                "Communication step size H [s]",
+            ],
+        ),
+        ("bifurcation", &[]),
+        ("spectrum3d", &[]),
+        ("orbit", &[]),
+        ("fmu", &[]),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+            .args([command, "--help"])
+            .output()
+            .unwrap();
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success());
+        assert!(!help.contains('\\'), "{command}: {help}");
+        for needle in needles {
+            assert!(help.contains(needle), "{command}: {help}");
+        }
+    }
+}

@@ -37,9 +37,11 @@ use crate::analysis::csv::{CsvWriter, Field};
 use crate::analysis::plot::{save_png, Labels, Panel, Points, Series};
 use crate::model::{Params, PLANETS};
 
-use super::common::{check_size, CommonArgs, GridArgs, LoadChoice, SweepArgs};
+use super::common::{
+    check_memory, check_size, CheckArgs, CommonArgs, GridArgs, LoadChoice, SweepArgs, ThreadArgs,
+};
 use super::output::OutputFiles;
-use super::sweep::{continuation, sweep, Direction, OmegaGrid, PointResult};
+use super::sweep::{continuation, sweep, workers, Direction, OmegaGrid, PointResult, SWEEP_WINDOW};
 use super::{io_error, CliError};
 
 /// Largest number of points the chart keeps.
@@ -89,6 +91,10 @@ pub struct BifurcationArgs {
     pub common: CommonArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
+    #[command(flatten)]
+    pub check: CheckArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     #[command(flatten)]
     pub grid: GridArgs,
     /// Continuation up and down in Ω (each Ω from the previous end state) instead of
@@ -393,14 +399,38 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
     let config = args
         .common
         .config("bifurcation", [], &args.sweep.reserved())?;
-    let setup = args.sweep.setup(&config, true, 32)?;
+    let setup = args
+        .sweep
+        .setup(&config, true, 32, args.check.check_periods)?;
     let grid = args.grid.grid()?;
+    setup.check_grid(&grid)?;
     let directions = if args.continuation { 2.0 } else { 1.0 };
     check_size(
         "bifurcation.csv",
         directions * grid.points as f64 * setup.sampled as f64,
         POINTS_HEADER.len(),
         "--points or --sampled",
+        args.common.allow_large,
+    )?;
+    // Held at once: the samples of the points running, and the results waiting to
+    // be written (a continuation keeps every result of both directions); per result
+    // its Poincaré points and about 1 kB of measures, per Ω about 200 bytes of plot
+    // data, and at most PLOT_BUDGET plotted points of 32 bytes per direction.
+    let result = setup.sample_bytes() + 1e3;
+    let points = grid.points as f64;
+    let (running, waiting) = if args.continuation {
+        (2.0, 2.0 * points)
+    } else {
+        let w = (workers(args.threads.threads) as f64).min(points);
+        (w, (SWEEP_WINDOW as f64 * w).min(points))
+    };
+    check_memory(
+        "bifurcation",
+        running * setup.sample_bytes()
+            + waiting * result
+            + directions * (200.0 * points + 32.0 * PLOT_BUDGET as f64),
+        "the Poincaré points of every Ω running or waiting to be written",
+        "--sampled, --threads or --points",
         args.common.allow_large,
     )?;
     let mut files = OutputFiles::begin(&args.common.out)?;
@@ -410,7 +440,7 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
     let mut plots: Vec<(&str, Plotted)> = Vec::new();
     if args.continuation {
         let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(args.sweep.threads.unwrap_or(2).min(2))
+            .num_threads(args.threads.threads.unwrap_or(2).min(2))
             .build()
             .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
         let (up, down) = pool.install(|| {
@@ -434,7 +464,7 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
         sweep(
             &setup,
             &grid,
-            args.sweep.threads,
+            args.threads.threads,
             |r: PointResult| r,
             |_, r| output.write(&r, "independent", &mut plot),
         )?;

@@ -25,7 +25,8 @@ pub struct CommonArgs {
     /// parameter at most once, counting --ki, --seed and --source).
     #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
-    /// Write CSV files larger than the size limit (about 1 GB each).
+    /// Write CSV files larger than the size limit (about 1 GB each) and hold more
+    /// samples in memory than the memory limit (about 2 GB).
     #[arg(long)]
     pub allow_large: bool,
 }
@@ -135,6 +136,10 @@ impl CommonArgs {
 /// Largest CSV file a command writes unless `--allow-large` is given \[bytes\].
 pub const SIZE_LIMIT: f64 = 1e9;
 
+/// Largest memory a command holds for its samples, spectra and charts unless
+/// `--allow-large` is given \[bytes\].
+pub const MEMORY_LIMIT: f64 = 2e9;
+
 /// Bytes per CSV field assumed by the size estimate (a shortest round-trip double
 /// such as `-1.2345678901234567e-5` and its separator).
 pub const FIELD_BYTES: f64 = 20.0;
@@ -148,24 +153,136 @@ pub fn check_size(
     reduce: &str,
     allow_large: bool,
 ) -> Result<(), CliError> {
-    let bytes = rows * columns as f64 * FIELD_BYTES;
+    check_size_of(name, rows, columns as f64, reduce, allow_large)
+}
+
+/// [`check_size`] with the number of columns as a real number (an estimate that may
+/// exceed any `usize`).
+pub fn check_size_of(
+    name: &str,
+    rows: f64,
+    columns: f64,
+    reduce: &str,
+    allow_large: bool,
+) -> Result<(), CliError> {
+    let bytes = rows * columns * FIELD_BYTES;
     if bytes > SIZE_LIMIT && !allow_large {
         return Err(CliError::Usage(format!(
-            "{name} would have {rows:.0} rows of {columns} columns, about {:.1} GB (limit \
-             {:.0} GB); reduce {reduce}, or pass --allow-large to write it anyway",
-            bytes / 1e9,
+            "{name} would have {} rows of {} columns, about {} GB (limit {:.0} GB); \
+             reduce {reduce}, or pass --allow-large to write it anyway",
+            amount(rows),
+            amount(columns),
+            gigabytes(bytes),
             SIZE_LIMIT / 1e9
         )));
     }
     Ok(())
 }
 
-/// Parses a whole number ≥ 0 (counts of steps, periods, points, threads), so that
-/// a negative value meets this message rather than clap's "unknown argument".
+/// Refuses a run of `command` estimated to hold `bytes` in memory (`what` says what
+/// it holds) above [`MEMORY_LIMIT`] unless `allow_large`, and above what a process
+/// can address at all (`isize::MAX` bytes) even with it; `reduce` names the options
+/// that set the size.
+pub fn check_memory(
+    command: &str,
+    bytes: f64,
+    what: &str,
+    reduce: &str,
+    allow_large: bool,
+) -> Result<(), CliError> {
+    // An estimate of NaN (from an infinite product) is refused too.
+    if bytes.is_nan() || bytes > isize::MAX as f64 {
+        return Err(CliError::Usage(format!(
+            "{command} would hold about {} GB in memory ({what}), more than a process can \
+             address; reduce {reduce}",
+            gigabytes(bytes)
+        )));
+    }
+    if bytes > MEMORY_LIMIT && !allow_large {
+        return Err(CliError::Usage(format!(
+            "{command} would hold about {} GB in memory ({what}; limit {:.0} GB); reduce \
+             {reduce}, or pass --allow-large to run it anyway",
+            gigabytes(bytes),
+            MEMORY_LIMIT / 1e9
+        )));
+    }
+    Ok(())
+}
+
+/// `x` to 12 significant digits, compactly (for a suggested value: `3 × 0.4` reads
+/// `1.2`, not `1.2000000000000002`).
+pub fn short(x: f64) -> String {
+    let rounded = format!("{x:.11e}").parse().unwrap_or(x);
+    fmi2_export::compact::Compact(rounded).to_string()
+}
+
+/// A whole-number estimate for a message, in exponent form when huge.
+pub fn amount(x: f64) -> String {
+    if x < 1e15 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// `bytes` in GB for a message: one decimal, in exponent form when huge.
+fn gigabytes(bytes: f64) -> String {
+    let gb = bytes / 1e9;
+    if gb < 1e6 {
+        format!("{gb:.1}")
+    } else {
+        format!("{gb:.1e}")
+    }
+}
+
+/// A vector of `n` zeros, or an error naming `what` if the memory cannot be had
+/// (instead of the abort of `vec!`).
+pub fn zeros(n: usize, what: &str) -> Result<Vec<f64>, CliError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n)
+        .map_err(|e| CliError::Usage(format!("cannot allocate {what} ({n} values): {e}")))?;
+    v.resize(n, 0.0);
+    Ok(v)
+}
+
+/// Parses a whole number ≥ 0 (counts of steps, periods, points), so that a negative
+/// value meets this message rather than clap's "unknown argument".
 pub fn count(text: &str) -> Result<usize, String> {
     text.trim()
         .parse::<usize>()
         .map_err(|_| format!("expected a whole number ≥ 0, got '{text}'"))
+}
+
+/// Most worker threads `--threads` accepts.
+pub const MAX_THREADS: usize = 256;
+
+/// Parses `--threads`: a whole number from 1 to [`MAX_THREADS`].
+pub fn thread_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number from 1 to {MAX_THREADS}, got '{text}'"
+        )),
+    }
+}
+
+/// Worker threads of the commands that run Ω values in parallel (`bifurcation`,
+/// `spectrum3d`).
+#[derive(Args, Clone, Debug, PartialEq)]
+pub struct ThreadArgs {
+    /// Worker threads, 1 to 256 [default: one per core].
+    #[arg(long, value_name = "N", value_parser = thread_count, allow_hyphen_values = true)]
+    pub threads: Option<usize>,
+}
+
+/// The convergence check of the commands that classify (`bifurcation`, `orbit`).
+#[derive(Args, Clone, Debug, PartialEq)]
+pub struct CheckArgs {
+    /// Convergence check: mesh periods between the first window and a second one of
+    /// --sampled periods, classified again; the later window is reported and points
+    /// whose classes differ are marked unconverged (0: no check).
+    #[arg(long, default_value_t = 600, value_parser = count, allow_hyphen_values = true)]
+    pub check_periods: usize,
 }
 
 /// The load of an Ω sweep.
@@ -186,7 +303,9 @@ pub enum SolverChoice {
     Adaptive,
 }
 
-/// Options of the commands that integrate at given Ω (bifurcation, spectrum3d, orbit).
+/// Options of the commands that integrate at given Ω (bifurcation, spectrum3d, orbit);
+/// the convergence check ([`CheckArgs`]) and the thread count ([`ThreadArgs`]) are
+/// options only of the commands that use them.
 #[derive(Args, Clone, Debug, PartialEq)]
 pub struct SweepArgs {
     /// Load: cyclic torque or Weibull wind torque, both at the swept carrier speed.
@@ -218,14 +337,6 @@ pub struct SweepArgs {
     /// measures; default 32, for `orbit` 128 so that its phase portrait is smooth).
     #[arg(long, value_parser = count, allow_hyphen_values = true)]
     pub samples_per_period: Option<usize>,
-    /// Convergence check: mesh periods between the first window and a second one of
-    /// --sampled periods, classified again; the later window is reported and points
-    /// whose classes differ are marked unconverged (0: no check).
-    #[arg(long, default_value_t = 600, value_parser = count, allow_hyphen_values = true)]
-    pub check_periods: usize,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_parser = count, allow_hyphen_values = true)]
-    pub threads: Option<usize>,
 }
 
 impl SweepArgs {
@@ -261,12 +372,14 @@ impl SweepArgs {
     }
 
     /// The sweep setup for the validated configuration `config`, with
-    /// `default_samples` samples per period unless --samples-per-period is given.
+    /// `default_samples` samples per period unless --samples-per-period is given and
+    /// a convergence check of `check` periods (0: none; only with `lyapunov`).
     pub fn setup(
         &self,
         config: &Config,
         lyapunov: bool,
         default_samples: usize,
+        check: usize,
     ) -> Result<SweepSetup, CliError> {
         let samples_per_period = self.samples_per_period.unwrap_or(default_samples);
         let positive = |name: &str, v: f64| {
@@ -310,6 +423,14 @@ impl SweepArgs {
                 return Err(CliError::Usage(format!("--{name} must be at least 1")));
             }
         }
+        if config.params.b_sp <= 0.0 {
+            return Err(CliError::Usage(format!(
+                "b_sp = {}: the sweeps' displacement X = x/b_sp needs b_sp > 0; allowed \
+                 (0, {}] m",
+                config.params.b_sp,
+                crate::model::ranges::B_SP.max
+            )));
+        }
         if self.sampled < 4 {
             return Err(CliError::Usage(format!(
                 "--sampled must be at least 4, got {}",
@@ -325,7 +446,7 @@ impl SweepArgs {
             samples_per_period,
             lyapunov,
             keep_series: false,
-            check: if lyapunov { self.check_periods } else { 0 },
+            check: if lyapunov { check } else { 0 },
         })
     }
 }

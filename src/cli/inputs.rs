@@ -5,7 +5,9 @@
 //! or `;` (decimal points in either case); header fields may carry their unit
 //! (`time [s]`, `T_in [N.m]`, the convention of [`super::columns`]), which must then
 //! be the FMU's unit, and may be quoted (as fmpy's `write_csv` writes them). Times
-//! must not decrease; a time given twice is a step (an "event" in fmpy).
+//! must not decrease; a time given twice is a step (an "event" in fmpy). A UTF-8
+//! byte-order mark at the start of the file (as spreadsheet programs write one) is
+//! ignored.
 //!
 //! Values: before each communication step from `t` the inputs are set to the table
 //! at `t`, computed exactly as `fmpy.simulation.Input.interpolate(t,
@@ -64,6 +66,9 @@ pub struct InputSignals {
 impl InputSignals {
     /// Parses the text of an inputs file.
     pub fn parse(text: &str) -> Result<InputSignals, BoxError> {
+        // A byte-order mark (as spreadsheet programs write UTF-8) is no part of the
+        // header.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()

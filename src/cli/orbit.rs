@@ -22,9 +22,10 @@ use crate::model::Derived;
 
 use super::bifurcation::describe;
 use super::columns::TIME;
-use super::common::{check_size, CommonArgs, SweepArgs};
+use super::common::{check_memory, check_size, CheckArgs, CommonArgs, SweepArgs};
 use super::output::OutputFiles;
 use super::progress::Progress;
+use super::spectrum3d::SPECTRUM_BYTES;
 use super::{io_error, CliError};
 
 /// Options of `orbit`.
@@ -34,6 +35,8 @@ pub struct OrbitArgs {
     pub common: CommonArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
+    #[command(flatten)]
+    pub check: CheckArgs,
     /// Dimensionless mesh frequency Ω.
     #[arg(long, default_value_t = 1.5, allow_hyphen_values = true)]
     pub omega: f64,
@@ -94,7 +97,9 @@ impl std::fmt::Display for OrbitReport {
 pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     let config = args.common.config("orbit", [], &args.sweep.reserved())?;
     let derived = Derived::new(&config.params)?;
-    let mut setup = args.sweep.setup(&config, true, ORBIT_SAMPLES)?;
+    let mut setup = args
+        .sweep
+        .setup(&config, true, ORBIT_SAMPLES, args.check.check_periods)?;
     setup.keep_series = true;
     if !(args.omega.is_finite() && args.omega > 0.0) {
         return Err(CliError::Usage(format!(
@@ -102,6 +107,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
             args.omega
         )));
     }
+    setup.check_omega(args.omega, "--omega")?;
     if !(args.max_order.is_finite() && args.max_order > 0.0) {
         return Err(CliError::Usage(format!(
             "--max-order must be positive, got {}",
@@ -110,19 +116,38 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     }
     let m = setup.samples_per_period;
     let phase_header = [TIME, "tau [1]", "X [1]", "dX_dtau [1]"];
+    let samples = setup.sampled as f64 * m as f64;
     check_size(
         "orbit_phase.csv",
-        setup.sampled as f64 * m as f64,
+        samples,
         phase_header.len(),
         "--sampled or --samples-per-period",
         args.common.allow_large,
     )?;
+    check_memory(
+        "orbit",
+        // The samples, and per sample the spectrum's working memory and 96 bytes of
+        // chart data (phase portraits and maps of both meshes).
+        setup.sample_bytes() + (SPECTRUM_BYTES + 96.0) * samples,
+        "--sampled × --samples-per-period samples of both meshes and their charts",
+        "--sampled or --samples-per-period",
+        args.common.allow_large,
+    )?;
+    // Every output is registered before the run, so that a target that cannot be
+    // written (a directory of that name) is found before the integration.
+    let mut files = OutputFiles::begin(&args.common.out)?;
+    let (mut csv, phase_path) = files.csv("orbit_phase.csv", &phase_header)?;
+    let (poincare_csv, poincare_path) =
+        files.csv("orbit_poincare.csv", &["k [1]", "X [1]", "dX_dtau [1]"])?;
+    let (spectrum_csv, spectrum_path) = files.csv(
+        "orbit_spectrum.csv",
+        &["order [1]", "amplitude [1]", "amplitude_rp [1]"],
+    )?;
+    let png = files.file("orbit.png")?;
     let progress = Progress::new("orbit", "mesh periods", setup.periods());
     let r = setup.run_point_counted(args.omega, Some(&progress))?;
     progress.finish();
 
-    let mut files = OutputFiles::begin(&args.common.out)?;
-    let (mut csv, phase_path) = files.csv("orbit_phase.csv", &phase_header)?;
     // The recorded window is the run's last `sampled` periods (after the transient,
     // and after the first window and the check window when there is one): it ends
     // where the fiducial trajectory ends.
@@ -135,8 +160,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     }
     csv.finish().map_err(io_error(&phase_path))?;
 
-    let (mut csv, poincare_path) =
-        files.csv("orbit_poincare.csv", &["k [1]", "X [1]", "dX_dtau [1]"])?;
+    let mut csv = poincare_csv;
     for (k, p) in r.poincare.iter().enumerate() {
         csv.write_values(&[k as f64, p[0], p[1]])
             .map_err(io_error(&poincare_path))?;
@@ -157,10 +181,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
     };
     let (spectrum, spectrum_rp) = (spectrum_of(&r.series), spectrum_of(&r.series_rp));
     let (orders, amplitudes) = (&spectrum.frequencies, &spectrum.amplitudes);
-    let (mut csv, spectrum_path) = files.csv(
-        "orbit_spectrum.csv",
-        &["order [1]", "amplitude [1]", "amplitude_rp [1]"],
-    )?;
+    let mut csv = spectrum_csv;
     for ((o, a), b) in orders.iter().zip(amplitudes).zip(&spectrum_rp.amplitudes) {
         csv.write_values(&[*o, *a, *b])
             .map_err(io_error(&spectrum_path))?;
@@ -309,7 +330,6 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
             series: &spectrum_series[i],
         });
     }
-    let png = files.file("orbit.png")?;
     save_png(&png.temp, (1800, 1100), (2, 3), &panels)?;
     Ok(OrbitReport {
         omega: args.omega,

@@ -91,7 +91,13 @@ pub fn set_by_name(
         VariableType::Integer => {
             let x = match code(v, text) {
                 Some(x) => x,
-                None if v.codes.is_empty() => text.parse().map_err(|_| not_a("a whole number"))?,
+                None if v.codes.is_empty() => text.parse().map_err(|_| {
+                    if is_whole_number(text) {
+                        bad(&format!("`{text}` is out of range; allowed {}", allowed(v)))
+                    } else {
+                        not_a("a whole number")
+                    }
+                })?,
                 None => text.parse().map_err(|_| not_a("a code name or value"))?,
             };
             variables
@@ -103,6 +109,13 @@ pub fn set_by_name(
         }
     }
     Ok(())
+}
+
+/// Whether `text` is a whole number in decimal digits (with an optional sign),
+/// however large.
+fn is_whole_number(text: &str) -> bool {
+    let digits = text.strip_prefix(['-', '+']).unwrap_or(text);
+    !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit())
 }
 
 /// The names of the FMU's parameters, in the model description's order.

@@ -22,7 +22,8 @@
 //! Inputs file (`--inputs`): see [`super::inputs`]; the values are those fmpy
 //! applies from the same table (linear interpolation, steps at repeated times).
 //! `--source` is the same as `--set load_source=…`; a parameter given twice is
-//! refused (the rule of every subcommand, [`super::common::assignments`]).
+//! refused (the rule of every subcommand, [`super::common::assignments`]), and so is
+//! an input given both by `--set` and as a column of the inputs file.
 //!
 //! Output: `--out DIR/reference.csv`, `time` and every output of the FMU (in the
 //! order of the model description, [`super::columns`]) at every communication
@@ -53,11 +54,21 @@ pub struct Args {
     /// the start value, weibull_wind].
     #[arg(long, value_name = "NAME")]
     pub source: Option<String>,
-    /// Stop time \[s\] (the start time is 0).
-    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    /// Stop time in s (the start time is 0).
+    #[arg(
+        long,
+        value_name = "T",
+        allow_hyphen_values = true,
+        help = "Stop time [s] (the start time is 0)"
+    )]
     pub stop: f64,
-    /// Communication step size H \[s\].
-    #[arg(long, value_name = "H", allow_hyphen_values = true)]
+    /// Communication step size H in s.
+    #[arg(
+        long,
+        value_name = "H",
+        allow_hyphen_values = true,
+        help = "Communication step size H [s]"
+    )]
     pub step: f64,
     /// Set an FMU parameter or input by name before initialisation (repeatable, each
     /// name at most once); enumerations take an item name or value.
@@ -168,8 +179,33 @@ pub fn run(args: &Args) -> Result<String, BoxError> {
         .source
         .iter()
         .map(|s| Assignment::shorthand("load_source", "--source", s));
+    let assigned = assignments("reference", &args.set, source, &[])?;
+    let inputs = match &args.inputs {
+        Some(path) => {
+            let inputs = InputSignals::parse(
+                &fs::read_to_string(path)
+                    .map_err(|e| format!("cannot read {}: {e}", path.display()))?,
+            )?;
+            // An input in the table and in --set is a value given twice.
+            if let Some(a) = assigned
+                .iter()
+                .find(|a| inputs.names().any(|n| n == a.name))
+            {
+                return Err(format!(
+                    "{} is given twice ({} and column {} of --inputs {}); give it once",
+                    a.name,
+                    a.option,
+                    a.name,
+                    path.display()
+                )
+                .into());
+            }
+            Some(inputs)
+        }
+        None => None,
+    };
     let mut variables = Variables::default();
-    for a in assignments("reference", &args.set, source, &[])? {
+    for a in assigned {
         set_by_name(&mut variables, &a.name, &a.value, Phase::Instantiated).map_err(|e| {
             if a.option.starts_with("--set") {
                 e
@@ -178,13 +214,6 @@ pub fn run(args: &Args) -> Result<String, BoxError> {
             }
         })?;
     }
-    let inputs = match &args.inputs {
-        Some(path) => Some(InputSignals::parse(
-            &fs::read_to_string(path)
-                .map_err(|e| format!("cannot read {}: {e}", path.display()))?,
-        )?),
-        None => None,
-    };
     let source = variables.params.load_source;
     let run = Run::new(variables, inputs, args.stop, args.step)?;
     let header = output_header();

@@ -22,18 +22,20 @@
 //! [`PLOT_BUCKETS`] buckets, each bucket keeps its minimum and maximum, so a long
 //! run draws its envelope.
 
+use std::fs::File;
 use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::analysis::csv::CsvWriter;
 use crate::analysis::plot::{save_png, Labels, Panel, Series};
 use crate::load::{LoadInputs, TurbineCurve, WindField};
 use crate::model::{LoadSource, Outputs};
 use crate::simulation::Simulation;
 
 use super::columns::{column, output_header, output_row};
-use super::common::{check_size, Assignment, CommonArgs};
-use super::output::OutputFiles;
+use super::common::{check_size, short, Assignment, CommonArgs};
+use super::output::{OutputFile, OutputFiles};
 use super::progress::Progress;
 use super::{io_error, CliError};
 
@@ -50,11 +52,21 @@ pub struct SimulateArgs {
     /// same as `--set load_source=…` [default: weibull_wind].
     #[arg(long, value_name = "NAME")]
     pub source: Option<String>,
-    /// Simulated time \[s\].
-    #[arg(long, default_value_t = 120.0, allow_hyphen_values = true)]
+    /// Simulated time in s, a whole number of --dt.
+    #[arg(
+        long,
+        default_value_t = 120.0,
+        allow_hyphen_values = true,
+        help = "Simulated time [s], a whole number of --dt"
+    )]
     pub duration: f64,
-    /// Output sampling interval \[s\].
-    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
+    /// Output sampling interval in s, at most --duration.
+    #[arg(
+        long,
+        default_value_t = 0.01,
+        allow_hyphen_values = true,
+        help = "Output sampling interval [s], at most --duration"
+    )]
     pub dt: f64,
 }
 
@@ -200,15 +212,8 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
     let config = args.common.config("simulate", source, &[])?;
     let source = config.params.load_source;
     let derived = config.validate()?;
-    for (name, v) in [("duration", args.duration), ("dt", args.dt)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(CliError::Usage(format!(
-                "--{name} must be a positive number of seconds, got {v}"
-            )));
-        }
-    }
+    let steps = output_steps(args.duration, args.dt)?;
     let header = output_header();
-    let steps = (args.duration / args.dt).round().max(1.0);
     check_size(
         "simulate.csv",
         steps + 1.0,
@@ -237,13 +242,25 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
     };
     let mut sim = Simulation::new(config.params.clone(), config.solver, inputs(0.0), 0.0)?;
 
+    // Every output is registered before the integration, so that a target that
+    // cannot be written (a directory of that name) is found before the run.
     let mut files = OutputFiles::begin(&args.common.out)?;
     let (mut csv, csv_path) = files.csv("simulate.csv", &header)?;
+    let png = files.file("simulate.png")?;
+    let turbine = TurbineFiles {
+        csv: files.csv("turbine.csv", &turbine_header())?,
+        png: files.file("turbine.png")?,
+    };
     let mut envelope = Envelope::new(steps + 1);
     let progress = Progress::new("simulate", "steps", steps as u64);
     let mut row = Vec::with_capacity(header.len());
     for n in 0..=steps {
-        let t = n as f64 * args.dt;
+        // The last row at --duration itself, not at a rounded multiple of --dt.
+        let t = if n == steps {
+            args.duration
+        } else {
+            n as f64 * args.dt
+        };
         if n > 0 {
             sim.set_inputs(inputs((n - 1) as f64 * args.dt));
             sim.advance_to(t)
@@ -256,11 +273,10 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
         envelope.push(t, plotted(&o));
     }
     progress.finish();
-    envelope.flush(steps as f64 * args.dt);
+    envelope.flush(args.duration);
     let rows = csv.rows();
     csv.finish().map_err(io_error(&csv_path))?;
 
-    let png = files.file("simulate.png")?;
     let e = &envelope;
     let series = |c: usize, name: &'static str| Series {
         name,
@@ -324,7 +340,7 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
     ];
     save_png(&png.temp, (1000, 900), (3, 2), &panels)?;
 
-    turbine_curves(&curve, &mut files)?;
+    turbine_curves(&curve, turbine)?;
     Ok(SimulateReport {
         source,
         rows,
@@ -333,19 +349,64 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
     })
 }
 
-/// Writes `turbine.csv` (wind speed, carrier torque, speed and power, region from 0
-/// to 30 m/s in 0.05 m/s steps) and `turbine.png` (torque and speed against wind
-/// speed, the paper's Figure 5, and the power curve `P = Tc ωc` coloured by the four
-/// operating regions, its Figure 3).
-fn turbine_curves(curve: &TurbineCurve, files: &mut OutputFiles) -> Result<(), CliError> {
-    let header = [
+/// The number of output steps of `duration` at `dt` (a whole number, as a real number
+/// for the size check): `duration` must be a whole
+/// number of `dt` (relative tolerance [`WHOLE_STEPS`]) and `dt` at most `duration`.
+pub fn output_steps(duration: f64, dt: f64) -> Result<f64, CliError> {
+    for (name, v) in [("duration", duration), ("dt", dt)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CliError::Usage(format!(
+                "--{name} must be a positive number of seconds, got {v}"
+            )));
+        }
+    }
+    if dt > duration {
+        return Err(CliError::Usage(format!(
+            "--dt {dt}: allowed (0, --duration {duration}] s (the run would end after \
+             its first step, at {dt} s)"
+        )));
+    }
+    let steps = (duration / dt).round();
+    if (steps * dt - duration).abs() > WHOLE_STEPS * duration {
+        let n = duration / dt;
+        let (lower, upper) = (n.floor().max(1.0), n.ceil());
+        return Err(CliError::Usage(format!(
+            "--duration {duration} is not a whole number of --dt {dt} steps ({} steps); \
+             allowed: a multiple of --dt, e.g. {} or {}",
+            short(duration / dt),
+            short(lower * dt),
+            short(upper * dt)
+        )));
+    }
+    Ok(steps)
+}
+
+/// Relative tolerance of `--duration` as a whole number of `--dt`.
+pub const WHOLE_STEPS: f64 = 1e-9;
+
+/// The header of `turbine.csv`.
+fn turbine_header() -> [String; 5] {
+    [
         column("v", "m/s"),
         column("T_c", "N.m"),
         column("omega_c", "rad/s"),
         column("P", "W"),
         column("region", "1"),
-    ];
-    let (mut csv, csv_path) = files.csv("turbine.csv", &header)?;
+    ]
+}
+
+/// The registered `turbine.csv` (open) and `turbine.png`.
+struct TurbineFiles {
+    csv: (CsvWriter<File>, PathBuf),
+    png: OutputFile,
+}
+
+/// Writes `turbine.csv` (wind speed, carrier torque, speed and power, region from 0
+/// to 30 m/s in 0.05 m/s steps) and `turbine.png` (torque and speed against wind
+/// speed, the paper's Figure 5, and the power curve `P = Tc ωc` coloured by the four
+/// operating regions, its Figure 3).
+fn turbine_curves(curve: &TurbineCurve, files: TurbineFiles) -> Result<(), CliError> {
+    let (mut csv, csv_path) = files.csv;
     let (mut v, mut torque, mut speed) = (Vec::new(), Vec::new(), Vec::new());
     // Power per region, NaN outside it (so each region is its own curve).
     let mut power = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
@@ -373,7 +434,7 @@ fn turbine_curves(curve: &TurbineCurve, files: &mut OutputFiles) -> Result<(), C
         speed.push(omega_c * 30.0 / std::f64::consts::PI);
     }
     csv.finish().map_err(io_error(&csv_path))?;
-    let png = files.file("turbine.png")?;
+    let png = files.png;
     let region_names = [
         "1: v < cut-in, parked",
         "2: P = ½ρACp v³",

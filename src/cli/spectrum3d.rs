@@ -37,10 +37,17 @@ use crate::model::{Derived, PLANETS};
 
 use super::bifurcation::describe;
 use super::columns::column;
-use super::common::{check_size, CommonArgs, GridArgs, SweepArgs};
+use super::common::{
+    amount, check_memory, check_size_of, zeros, CommonArgs, GridArgs, SweepArgs, ThreadArgs,
+};
 use super::output::OutputFiles;
-use super::sweep::{sweep, PointResult};
+use super::sweep::{sweep, workers, PointResult, SWEEP_WINDOW};
 use super::{io_error, CliError};
+
+/// Bytes per sample a spectrum takes while it is computed: the signal (8), the FFT
+/// buffer (16), the FFT's plan and scratch (up to 72 for lengths with large prime
+/// factors) and the spectrum (16).
+pub const SPECTRUM_BYTES: f64 = 112.0;
 
 /// Largest number of Ω columns of the heat map.
 pub const MAX_COLUMNS: usize = 1000;
@@ -61,6 +68,8 @@ pub struct Spectrum3dArgs {
     pub common: CommonArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     #[command(flatten)]
     pub grid: GridArgs,
     /// Highest order of the mesh frequency shown.
@@ -119,13 +128,19 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     let config = args
         .common
         .config("spectrum3d", [], &args.sweep.reserved())?;
-    let mut setup = args.sweep.setup(&config, false, 32)?;
+    let mut setup = args.sweep.setup(&config, false, 32, 0)?;
     setup.keep_series = true;
     let grid = args.grid.grid()?;
-    if !(args.order_step > 0.0 && args.max_order >= args.order_step) {
+    setup.check_grid(&grid)?;
+    let (max_order, step) = (args.max_order, args.order_step);
+    if !(step.is_finite() && step > 0.0) {
         return Err(CliError::Usage(format!(
-            "need 0 < --order-step <= --max-order, got {} and {}",
-            args.order_step, args.max_order
+            "--order-step {step}: allowed a finite number in (0, --max-order {max_order}]"
+        )));
+    }
+    if !(max_order.is_finite() && max_order >= step) {
+        return Err(CliError::Usage(format!(
+            "--max-order {max_order}: allowed a finite number ≥ --order-step {step}"
         )));
     }
     if !(args.decades.is_finite() && args.decades > 0.0) {
@@ -134,8 +149,54 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
             args.decades
         )));
     }
-    let bins = (args.max_order / args.order_step).round() as usize + 1;
-    let orders: Vec<f64> = (0..bins).map(|j| j as f64 * args.order_step).collect();
+    // Sizes as real numbers first: nothing is counted or allocated before they pass.
+    let bins = (max_order / step).round() + 1.0;
+    let (rows, columns) = match args.format {
+        CsvLayout::Long => (grid.points as f64 * bins, 4.0),
+        CsvLayout::Wide => (grid.points as f64, 1.0 + 2.0 * bins),
+    };
+    check_size_of(
+        "spectrum3d.csv",
+        rows,
+        columns,
+        "--points, --max-order or raise --order-step",
+        args.common.allow_large,
+    )?;
+    // Points running at once, and results waiting to be written.
+    let points = grid.points as f64;
+    let workers = (workers(args.threads.threads) as f64).min(points);
+    let waiting = (SWEEP_WINDOW as f64 * workers).min(points);
+    let samples = setup.sampled as f64 * setup.samples_per_period as f64;
+    let heat_columns = grid.points.min(MAX_COLUMNS) as f64;
+    check_memory(
+        "spectrum3d",
+        // Per worker its samples and, while a spectrum is taken, about 112 bytes per
+        // sample more (signal, FFT buffer, plan and scratch, spectrum); the binned spectra
+        // of both meshes of every result running or waiting; the four heat maps and
+        // the bin centres; the wide layout's header and row.
+        workers * (setup.sample_bytes() + SPECTRUM_BYTES * samples)
+            + (workers + waiting) * 16.0 * bins
+            + 32.0 * heat_columns * bins
+            + 16.0 * bins
+            + if args.format == CsvLayout::Wide {
+                80.0 * bins
+            } else {
+                0.0
+            },
+        &format!(
+            "--sampled × --samples-per-period samples per Ω on {workers} threads, {} order \
+             bins",
+            amount(bins)
+        ),
+        "--sampled, --samples-per-period, --threads or --max-order, or raise --order-step",
+        args.common.allow_large,
+    )?;
+    // Within the address space (check_memory), so these counts fit a usize.
+    let bins = bins as usize;
+    let mut orders = zeros(bins, "the order bins")?;
+    for (j, o) in orders.iter_mut().enumerate() {
+        *o = j as f64 * step;
+    }
     let header: Vec<String> = match args.format {
         CsvLayout::Long => vec![
             "Omega [1]".into(),
@@ -151,29 +212,20 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
             }))
             .collect(),
     };
-    let rows = match args.format {
-        CsvLayout::Long => grid.points as f64 * bins as f64,
-        CsvLayout::Wide => grid.points as f64,
-    };
-    check_size(
-        "spectrum3d.csv",
-        rows,
-        header.len(),
-        "--points, --max-order or raise --order-step",
-        args.common.allow_large,
-    )?;
     let mut files = OutputFiles::begin(&args.common.out)?;
     let (mut csv, csv_path) = files.csv("spectrum3d.csv", &header)?;
     let png = files.file("spectrum3d.png")?;
     let columns = grid.points.min(MAX_COLUMNS);
     let mut column_omega = vec![f64::NAN; columns];
-    let mut heat = [vec![0.0_f64; columns * bins], vec![0.0_f64; columns * bins]];
+    let mut heat = [
+        zeros(columns * bins, "the heat maps")?,
+        zeros(columns * bins, "the heat maps")?,
+    ];
     let per_period = setup.samples_per_period;
-    let step = args.order_step;
     sweep(
         &setup,
         &grid,
-        args.sweep.threads,
+        args.threads.threads,
         |r: PointResult| {
             let spectrum = |series: &[[f64; 2]]| {
                 let x: Vec<f64> = series.iter().map(|p| p[0]).collect();
@@ -227,7 +279,8 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     let hz_heat: Vec<Vec<f64>> = heat
         .iter()
         .map(|h| {
-            let mut out = vec![f64::NAN; columns * bins];
+            let mut out = zeros(columns * bins, "the heat maps")?;
+            out.fill(f64::NAN);
             for (c, &omega) in column_omega.iter().enumerate() {
                 if omega.is_nan() {
                     continue;
@@ -239,9 +292,9 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
                     }
                 }
             }
-            out
+            Ok(out)
         })
-        .collect();
+        .collect::<Result<_, CliError>>()?;
     let overlays = mode_overlays(&config.params, &derived, &grid, &f_mesh);
     let what = describe(&args.common, &args.sweep, &config.params);
     let titles = [

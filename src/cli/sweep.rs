@@ -36,6 +36,14 @@
 //! transmission error, contact loss, impact regime), taken from the whole
 //! trajectory, not the section.
 //!
+//! # Checks before the run
+//!
+//! The parameters a point sets (`omega_const = ωc`, the RK4 step, `cyclic_frequency`
+//! with `--fluct-ratio`, `wind_sample_period` with `--wind-sample-periods`) are
+//! monotonic in Ω, so their declared ranges bound Ω: [`SweepSetup::check_omega`]
+//! and [`SweepSetup::check_grid`] refuse an Ω outside them before any file is
+//! created, naming the option, its value and its allowed range.
+//!
 //! # Convergence check
 //!
 //! With `check > 0`, after the first window the fiducial trajectory runs on for
@@ -69,6 +77,8 @@
 
 use std::f64::consts::PI;
 
+use fmi2_export::compact::Compact;
+
 use super::ordered::for_each_in_order;
 
 use crate::analysis::classify::{classify, ClassifyParams, Forcing, Motion};
@@ -80,7 +90,7 @@ use crate::analysis::response::{MeshMeasures, MeshStats};
 use crate::load::{Load, LoadInputs};
 use crate::model::dynamics::index;
 use crate::model::dynamics::Outputs;
-use crate::model::{Derived, LoadSource, Params, State, PLANETS};
+use crate::model::{ranges, Derived, LoadSource, Params, State, PLANETS};
 use crate::simulation::{Simulation, SolverKind, SolverSettings};
 
 use super::progress::Progress;
@@ -299,23 +309,37 @@ struct Recorder {
     samples: usize,
 }
 
+/// An empty vector with room for `n` samples, or an error if the memory cannot be
+/// had (instead of the abort of `Vec::with_capacity`).
+fn samples(n: usize) -> Result<Vec<[f64; 2]>, CliError> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|e| {
+        CliError::Usage(format!(
+            "cannot allocate the samples of a window ({n} samples): {e}"
+        ))
+    })?;
+    Ok(v)
+}
+
 impl Recorder {
-    fn new(setup: &SweepSetup) -> Self {
+    fn new(setup: &SweepSetup) -> Result<Self, CliError> {
         let (sampled, per_period) = (setup.sampled, setup.samples_per_period);
         let p = &setup.params;
-        Recorder {
-            poincare: Vec::with_capacity(sampled),
-            poincare_rp: Vec::with_capacity(sampled),
-            series: Vec::with_capacity(if setup.keep_series {
-                sampled * per_period
-            } else {
-                0
-            }),
-            series_rp: Vec::with_capacity(if setup.keep_series {
-                sampled * per_period
-            } else {
-                0
-            }),
+        let series = if setup.keep_series {
+            sampled.checked_mul(per_period).ok_or_else(|| {
+                CliError::Usage(format!(
+                    "--sampled {sampled} × --samples-per-period {per_period} samples are \
+                     more than can be counted"
+                ))
+            })?
+        } else {
+            0
+        };
+        Ok(Recorder {
+            poincare: samples(sampled)?,
+            poincare_rp: samples(sampled)?,
+            series: samples(series)?,
+            series_rp: samples(series)?,
             keep_series: setup.keep_series,
             lo: [f64::INFINITY; 2],
             hi: [f64::NEG_INFINITY; 2],
@@ -324,7 +348,7 @@ impl Recorder {
             }),
             torque_sum: 0.0,
             samples: 0,
-        }
+        })
     }
 
     fn sample(&mut self, p: [f64; 2], p_rp: [f64; 2], o: &Outputs) {
@@ -498,54 +522,24 @@ impl SweepSetup {
             ));
         }
         let derived = Derived::new(&self.params)?;
-        let omega_c = omega * derived.omega_n / self.params.z_r as f64;
-        let period = 2.0 * PI / (omega * derived.omega_n);
-        let mut params = self.params.clone();
-        params.omega_const = omega_c;
+        let PointConfig {
+            params,
+            settings,
+            omega_c,
+            period,
+        } = self.point_config(&derived, omega);
         let mut inputs = LoadInputs {
             omega_in: omega_c,
             ..LoadInputs::default()
         };
         let first = start.map_or(0, |s| (s.t / period).round() as usize);
         let t_first = first as f64 * period;
-        match self.load {
-            LoadKind::Cyclic { ratio } => {
-                params.load_source = LoadSource::Cyclic;
-                if let Some(r) = ratio {
-                    params.cyclic_frequency = r / period;
-                }
-            }
-            LoadKind::Wind { sample_periods } => {
-                params.load_source = LoadSource::TorqueSpeedInput;
-                if let Some(n) = sample_periods {
-                    params.wind_sample_period = n * period;
-                }
-                // The torque of the first period, so that the start is its equilibrium.
-                let load = Load::new(&params, derived.ratio);
-                inputs.t_in = load.turbine().torque(load.wind().speed(t_first));
-            }
+        if let LoadKind::Wind { .. } = self.load {
+            // The torque of the first period, so that the start is its equilibrium.
+            let load = Load::new(&params, derived.ratio);
+            inputs.t_in = load.turbine().torque(load.wind().speed(t_first));
         }
         let forcing = self.forcing(&params, period);
-        let m = self.samples_per_period;
-        let settings = match self.integration {
-            Integration::Rk4 {
-                steps_per_period,
-                max_step,
-            } => {
-                let steps = steps_per_period.max((period / max_step).ceil() as usize);
-                SolverSettings {
-                    kind: SolverKind::Rk4,
-                    rk4_step: period / steps.div_ceil(m).saturating_mul(m) as f64,
-                    ..SolverSettings::default()
-                }
-            }
-            Integration::Adaptive { rtol, max_step } => SolverSettings {
-                kind: SolverKind::Adaptive,
-                rtol,
-                max_step,
-                ..SolverSettings::default()
-            },
-        };
         let mut point = Point {
             setup: self,
             sim: Simulation::new(params, settings, inputs, t_first)?,
@@ -605,6 +599,354 @@ impl SweepSetup {
     }
 }
 
+/// The parameters and solver settings of one point Ω, its carrier speed and mesh
+/// period.
+struct PointConfig {
+    params: Params,
+    settings: SolverSettings,
+    omega_c: f64,
+    period: f64,
+}
+
+/// A bound on Ω set by a parameter that a sweep sets per Ω: `Ω ≤ omega` if
+/// `upper`, else `Ω ≥ omega`.
+#[derive(Clone, Copy, Debug)]
+struct OmegaBound {
+    omega: f64,
+    upper: bool,
+    from: Bounded,
+}
+
+/// The parameter behind an [`OmegaBound`].
+#[derive(Clone, Copy, Debug)]
+enum Bounded {
+    /// `omega_const = ωc = Ω ωn/zr` within its declared range.
+    CarrierSpeed,
+    /// The RK4 step `T/steps` (`steps` the requested steps per period, raised to a
+    /// multiple of the samples per period) at least `rk4_step`'s minimum.
+    Rk4Step { steps: usize },
+    /// `T/max_step` RK4 steps per period within what a `usize` counts.
+    Rk4Count,
+    /// `cyclic_frequency = r/T` within its declared range.
+    CyclicFrequency { ratio: f64 },
+    /// `wind_sample_period = n T` within its declared range.
+    WindSamplePeriod { periods: f64 },
+}
+
+/// `x` to four significant digits, rounded down (`up` false) or up, so that the
+/// text given as a bound of an allowed range is itself allowed.
+pub(crate) fn bound_text(x: f64, up: bool) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return Compact(x).to_string();
+    }
+    let exponent = x.abs().log10().floor() as i32 - 3;
+    let scale = 10f64.powi(exponent);
+    let mut digits = if up {
+        (x / scale).ceil()
+    } else {
+        (x / scale).floor()
+    };
+    let value = |digits: f64| -> f64 {
+        format!("{digits}e{exponent}")
+            .parse()
+            .unwrap_or(digits * scale)
+    };
+    // Division and parsing may each round: step inside the range if they did.
+    if up && value(digits) < x {
+        digits += 1.0;
+    } else if !up && value(digits) > x {
+        digits -= 1.0;
+    }
+    Compact(value(digits)).to_string()
+}
+
+impl SweepSetup {
+    /// RK4 steps per mesh period of `period`: at least the requested number, none
+    /// longer than `max_step`, a multiple of the samples per period (None: the
+    /// adaptive solver).
+    fn rk4_steps(&self, period: f64) -> Option<usize> {
+        match self.integration {
+            Integration::Rk4 {
+                steps_per_period,
+                max_step,
+            } => {
+                let m = self.samples_per_period;
+                let steps = steps_per_period.max((period / max_step).ceil() as usize);
+                Some(steps.div_ceil(m).saturating_mul(m))
+            }
+            Integration::Adaptive { .. } => None,
+        }
+    }
+
+    /// The parameters and solver settings at `omega` (see the module docs).
+    fn point_config(&self, derived: &Derived, omega: f64) -> PointConfig {
+        let omega_c = omega * derived.omega_n / self.params.z_r as f64;
+        let period = 2.0 * PI / (omega * derived.omega_n);
+        let mut params = self.params.clone();
+        params.omega_const = omega_c;
+        match self.load {
+            LoadKind::Cyclic { ratio } => {
+                params.load_source = LoadSource::Cyclic;
+                if let Some(r) = ratio {
+                    params.cyclic_frequency = r / period;
+                }
+            }
+            LoadKind::Wind { sample_periods } => {
+                params.load_source = LoadSource::TorqueSpeedInput;
+                if let Some(n) = sample_periods {
+                    params.wind_sample_period = n * period;
+                }
+            }
+        }
+        let settings = match self.integration {
+            Integration::Rk4 { .. } => SolverSettings {
+                kind: SolverKind::Rk4,
+                rk4_step: period / self.rk4_steps(period).unwrap_or(1) as f64,
+                ..SolverSettings::default()
+            },
+            Integration::Adaptive { rtol, max_step } => SolverSettings {
+                kind: SolverKind::Adaptive,
+                rtol,
+                max_step,
+                ..SolverSettings::default()
+            },
+        };
+        PointConfig {
+            params,
+            settings,
+            omega_c,
+            period,
+        }
+    }
+
+    /// The bounds on Ω of the parameters set per Ω (each monotonic in Ω). Between
+    /// them every per-Ω parameter is in range, except the RK4 step when `rk4_step`
+    /// is below twice its minimum (see [`SweepSetup::check_grid`]).
+    fn omega_bounds(&self, d: &Derived) -> Vec<OmegaBound> {
+        // Ω = 2π/(ωn T).
+        let per_period = 2.0 * PI / d.omega_n;
+        let mut bounds = vec![OmegaBound {
+            omega: ranges::OMEGA_CONST.max * self.params.z_r as f64 / d.omega_n,
+            upper: true,
+            from: Bounded::CarrierSpeed,
+        }];
+        if let Integration::Rk4 {
+            steps_per_period,
+            max_step,
+        } = self.integration
+        {
+            let m = self.samples_per_period;
+            let steps = steps_per_period.div_ceil(m).saturating_mul(m);
+            // Up to this Ω the period needs no more than `steps` steps of `max_step`
+            // (max_step ≥ the minimum), so the step is T/steps.
+            bounds.push(OmegaBound {
+                omega: per_period / (steps as f64 * ranges::RK4_STEP.min),
+                upper: true,
+                from: Bounded::Rk4Step { steps },
+            });
+            bounds.push(OmegaBound {
+                omega: per_period / (max_step * usize::MAX as f64),
+                upper: false,
+                from: Bounded::Rk4Count,
+            });
+        }
+        match self.load {
+            LoadKind::Cyclic { ratio: Some(r) } => bounds.push(OmegaBound {
+                omega: per_period * ranges::CYCLIC_FREQUENCY.max / r,
+                upper: true,
+                from: Bounded::CyclicFrequency { ratio: r },
+            }),
+            LoadKind::Wind {
+                sample_periods: Some(n),
+            } => {
+                for (upper, seconds) in [
+                    (true, ranges::WIND_SAMPLE_PERIOD.min),
+                    (false, ranges::WIND_SAMPLE_PERIOD.max),
+                ] {
+                    bounds.push(OmegaBound {
+                        omega: per_period * n / seconds,
+                        upper,
+                        from: Bounded::WindSamplePeriod { periods: n },
+                    });
+                }
+            }
+            _ => {}
+        }
+        bounds
+    }
+
+    /// Why `omega` violates `bound`, for the message of [`SweepSetup::check_omega`].
+    fn violation(&self, d: &Derived, omega: f64, bound: &OmegaBound) -> String {
+        let c = self.point_config(d, omega);
+        match bound.from {
+            Bounded::CarrierSpeed => format!(
+                "at Ω = {} the carrier speed ωc = Ω·ωn/z_r = {} rad/s is above \
+                 omega_const's maximum {} rad/s",
+                Compact(omega),
+                bound_text(c.omega_c, false),
+                Compact(ranges::OMEGA_CONST.max)
+            ),
+            Bounded::Rk4Step { steps } => {
+                let (requested, m) = match self.integration {
+                    Integration::Rk4 {
+                        steps_per_period, ..
+                    } => (steps_per_period, self.samples_per_period),
+                    Integration::Adaptive { .. } => (steps, 1),
+                };
+                let most = (c.period / ranges::RK4_STEP.min).floor();
+                let remedy = if most >= m as f64 {
+                    format!(
+                        "or at most --steps-per-period {} at this Ω",
+                        (most / m as f64).floor() * m as f64
+                    )
+                } else {
+                    format!("or at most --samples-per-period {most} at this Ω")
+                };
+                format!(
+                    "at Ω = {} the RK4 step T/{steps} = {} s is below rk4_step's minimum \
+                     {} s ({steps} steps per mesh period: --steps-per-period {requested} \
+                     raised to a multiple of --samples-per-period {m}); {remedy}",
+                    Compact(omega),
+                    bound_text(c.period / steps as f64, false),
+                    Compact(ranges::RK4_STEP.min)
+                )
+            }
+            Bounded::Rk4Count => format!(
+                "at Ω = {} the mesh period T = {} s needs more RK4 steps of at most \
+                 rk4_step than can be counted",
+                Compact(omega),
+                Compact(c.period)
+            ),
+            Bounded::CyclicFrequency { ratio } => format!(
+                "at Ω = {} the load frequency --fluct-ratio {} × f_mesh = {} Hz is above \
+                 cyclic_frequency's maximum {} Hz; or at most --fluct-ratio {} at this Ω",
+                Compact(omega),
+                Compact(ratio),
+                bound_text(c.params.cyclic_frequency, false),
+                Compact(ranges::CYCLIC_FREQUENCY.max),
+                bound_text(ranges::CYCLIC_FREQUENCY.max * c.period, false)
+            ),
+            Bounded::WindSamplePeriod { periods } => {
+                let r = ranges::WIND_SAMPLE_PERIOD;
+                format!(
+                    "at Ω = {} the wind sample period --wind-sample-periods {} × T = {} s is \
+                     outside wind_sample_period's range [{}, {}] s; or --wind-sample-periods \
+                     in [{}, {}] at this Ω",
+                    Compact(omega),
+                    Compact(periods),
+                    Compact(c.params.wind_sample_period),
+                    Compact(r.min),
+                    Compact(r.max),
+                    bound_text(r.min / c.period, true),
+                    bound_text(r.max / c.period, false)
+                )
+            }
+        }
+    }
+
+    /// Checks the Ω given by `option` (e.g. `--omega-max`) before anything runs: the
+    /// parameters the sweep sets at that Ω (carrier speed, RK4 step, cyclic
+    /// frequency, wind sample period) must be in their ranges. A refusal names the
+    /// option, its value and its allowed range (those of the parameters translated
+    /// into Ω), and why.
+    pub fn check_omega(&self, omega: f64, option: &str) -> Result<(), CliError> {
+        let d = Derived::new(&self.params)?;
+        let bounds = self.omega_bounds(&d);
+        let violated = bounds.iter().find(|b| {
+            if b.upper {
+                omega > b.omega || omega.is_nan() || b.omega.is_nan()
+            } else {
+                omega < b.omega || omega.is_nan() || b.omega.is_nan()
+            }
+        });
+        if let Some(bound) = violated {
+            let hi = bounds
+                .iter()
+                .filter(|b| b.upper)
+                .fold(f64::INFINITY, |hi, b| hi.min(b.omega));
+            let lo = bounds
+                .iter()
+                .filter(|b| !b.upper)
+                .fold(0.0_f64, |lo, b| lo.max(b.omega));
+            let range = if lo > hi {
+                "no value with these options".to_string()
+            } else if lo > 0.0 {
+                format!("[{}, {}]", bound_text(lo, true), bound_text(hi, false))
+            } else {
+                format!("(0, {}]", bound_text(hi, false))
+            };
+            return Err(CliError::Usage(format!(
+                "{option} {}: allowed {range}; {}",
+                Compact(omega),
+                self.violation(&d, omega, bound)
+            )));
+        }
+        // The point's parameters as the run will check them.
+        let c = self.point_config(&d, omega);
+        c.settings
+            .check()
+            .and_then(|()| Derived::new(&c.params).map(|_| ()))
+            .map_err(|e| CliError::Usage(format!("{option} {}: {e}", Compact(omega))))
+    }
+
+    /// [`SweepSetup::check_omega`] for both ends of `grid` (`--omega-min`,
+    /// `--omega-max`), and the RK4 step at every Ω of it when `rk4_step` is below
+    /// twice its minimum (only then can a whole number of steps per period make the
+    /// step shorter than the minimum between the ends).
+    pub fn check_grid(&self, grid: &OmegaGrid) -> Result<(), CliError> {
+        // The values given (the last grid point may differ from --omega-max in its
+        // last bit).
+        self.check_omega(grid.min, "--omega-min")?;
+        if grid.points > 1 {
+            self.check_omega(grid.max, "--omega-max")?;
+        }
+        if let Integration::Rk4 { max_step, .. } = self.integration {
+            if max_step < 2.0 * ranges::RK4_STEP.min {
+                let d = Derived::new(&self.params)?;
+                for i in 0..grid.points {
+                    let omega = grid.at(i);
+                    let c = self.point_config(&d, omega);
+                    if c.settings.rk4_step < ranges::RK4_STEP.min {
+                        return Err(CliError::Usage(format!(
+                            "at Ω = {} of the grid the RK4 step {} s (the mesh period in \
+                             {} steps of at most rk4_step = {} s, a multiple of \
+                             --samples-per-period {}) is below rk4_step's minimum {} s; \
+                             raise rk4_step (--set rk4_step=…) or lower \
+                             --samples-per-period",
+                            Compact(omega),
+                            Compact(c.settings.rk4_step),
+                            self.rk4_steps(c.period).unwrap_or(0),
+                            Compact(max_step),
+                            self.samples_per_period,
+                            Compact(ranges::RK4_STEP.min)
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Bytes of samples one point holds while it runs: the Poincaré points of both
+    /// meshes (16 bytes each per sampled period) and, with
+    /// [`SweepSetup::keep_series`], the series of both meshes (16 bytes each per
+    /// sample).
+    pub fn sample_bytes(&self) -> f64 {
+        let sampled = self.sampled as f64;
+        let series = if self.keep_series {
+            sampled * self.samples_per_period as f64
+        } else {
+            0.0
+        };
+        32.0 * (sampled + series)
+    }
+}
+
+/// The worker threads of a sweep on `threads` (all cores if `None`).
+pub fn workers(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
 impl Point<'_> {
     /// From the start of period `from` (the simulation's state), runs to period
     /// `record` and records `sampled` periods from there, with the Lyapunov exponent
@@ -626,7 +968,7 @@ impl Point<'_> {
         for k in from..record - align {
             self.advance_period(k, None)?;
         }
-        let mut rec = Recorder::new(setup);
+        let mut rec = Recorder::new(setup)?;
         if !setup.lyapunov {
             for k in record..record + setup.sampled {
                 self.advance_period(k, Some(&mut rec))?;
@@ -717,7 +1059,7 @@ pub fn sweep<T: Send>(
     consume: impl FnMut(usize, T) -> Result<(), CliError>,
 ) -> Result<(), CliError> {
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
+        .num_threads(workers(threads))
         .build()
         .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
     let window = SWEEP_WINDOW * pool.current_num_threads();
