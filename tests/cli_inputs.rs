@@ -131,14 +131,17 @@ fn an_input_given_by_set_and_by_the_inputs_file_is_refused() {
     let path = dir.join("in.csv");
     fs::write(&path, "time,T_in\n0,5e5\n1,5e5\n").unwrap();
     let out = dir.join("out");
-    let result = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
-        .args(["reference", "--source", "torque_input", "--set", "T_in=4e5"])
-        .args(["--stop", "0.1", "--step", "0.01", "--inputs"])
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let reference_with = |set: &str| {
+        Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+            .args(["reference", "--source", "torque_input", "--set", set])
+            .args(["--stop", "0.1", "--step", "0.01", "--inputs"])
+            .arg(&path)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let result = reference_with("T_in=4e5");
     let err = String::from_utf8_lossy(&result.stderr);
     assert!(!result.status.success(), "{err}");
     assert!(
@@ -147,14 +150,7 @@ fn an_input_given_by_set_and_by_the_inputs_file_is_refused() {
     );
     assert!(!out.exists());
     // An input the file does not have may be set.
-    let result = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
-        .args(["reference", "--source", "torque_input", "--set", "v_wind=9"])
-        .args(["--stop", "0.1", "--step", "0.01", "--inputs"])
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let result = reference_with("v_wind=9");
     assert!(
         result.status.success(),
         "{}",
