@@ -1,6 +1,7 @@
 """Running the system: OSP libcosim through libcosimpy
 (``CosimExecution.from_osp_config_file``), every recorded variable sampled at every
-communication point by a time-series observer.
+communication point by a time-series observer, read out chunk by chunk into arrays
+(``CHUNK``).
 
 libcosim's fixed-step algorithm steps the slaves on a pool of worker threads, one per
 CPU. The five FMUs take 1 to 6 us per step each, less than handing a step to another
@@ -50,12 +51,21 @@ def one_cpu():
         os.sched_setaffinity(0, allowed)
 
 
-def run_libcosim(system_dir, stop, step, recorded=None):
+# Communication steps simulated and read out at a time: the observer's buffer holds
+# one chunk of every recorded variable, and the samples go into arrays of 8 bytes
+# each as they are read (the observer's samples, read all at once as Python lists,
+# took about 2.8 kB per step for the 31 variables: 1.7 GB for the default 600 s).
+CHUNK = 50_000
+
+
+def run_libcosim(system_dir, stop, step, recorded=None, chunk=CHUNK):
     """Runs the system in ``system_dir`` to ``stop`` with communication step ``step``.
 
     Returns ({"time": t, "instance.variable": samples, ...}, wall seconds of the
     simulation alone). ``step`` must be the structure's BaseStepSize, ``stop`` a whole
-    number of steps, at most ``MAX_STEPS`` (the observer keeps every step)."""
+    number of steps, at most ``MAX_STEPS``. The run goes in ``chunk`` steps at a time,
+    each read out before the next (the same steps and values as one call: libcosim's
+    fixed-step algorithm takes the same steps to every target on its grid)."""
     steps = whole_steps(stop, step)
     if steps is None or steps > MAX_STEPS:
         raise ValueError(f"stop {stop} s at step {step} s: allowed a whole number of "
@@ -63,12 +73,13 @@ def run_libcosim(system_dir, stop, step, recorded=None):
     recorded = RECORDED if recorded is None else recorded
     log_output_level(CosimLogLevel.WARNING)
     with one_cpu():
-        return _run(system_dir, stop, steps, recorded)
+        return _run(system_dir, step, steps, recorded, chunk)
 
 
-def _run(system_dir, stop, steps, recorded):
+def _run(system_dir, step, steps, recorded, chunk):
     execution = CosimExecution.from_osp_config_file(osp_path=str(system_dir))
-    series = CosimObserver.create_time_series(buffer_size=steps + 16)
+    chunk = max(1, min(chunk, steps))
+    series = CosimObserver.create_time_series(buffer_size=chunk + 16)
     if not execution.add_observer(observer=series):
         raise RuntimeError("libcosim refused the time-series observer")
     wanted = []
@@ -82,17 +93,23 @@ def _run(system_dir, stop, steps, recorded):
                                             variable_type=CosimVariableType.REAL):
                 raise RuntimeError(f"cannot record {instance}.{name}")
             wanted.append((f"{instance}.{name}", index, refs[name]))
-    start = time.perf_counter()
-    if not execution.simulate_until(target_time=int(round(stop * NANOS))):
-        raise RuntimeError(f"libcosim stopped at {execution.status().current_time / NANOS} s: "
-                           "a slave failed (see the log above)")
-    wall = time.perf_counter() - start
-    out = {}
-    for key, index, ref in wanted:
-        times, _, samples = series.time_series_real_samples(
-            index, value_reference=ref, from_step=1, sample_count=steps)
-        if len(samples) != steps:
-            raise RuntimeError(f"{key}: {len(samples)} samples of {steps}")
-        out.setdefault("time", np.asarray(times, dtype=float) / NANOS)
-        out[key] = np.asarray(samples, dtype=float)
+    step_ns = int(round(step * NANOS))
+    out = {"time": np.empty(steps)} | {key: np.empty(steps) for key, _, _ in wanted}
+    wall = 0.0
+    for first in range(0, steps, chunk):
+        count = min(chunk, steps - first)
+        start = time.perf_counter()
+        if not execution.simulate_until(target_time=(first + count) * step_ns):
+            raise RuntimeError(f"libcosim stopped at {execution.status().current_time / NANOS} "
+                               "s: a slave failed (see the log above)")
+        wall += time.perf_counter() - start
+        for key, index, ref in wanted:
+            times, _, samples = series.time_series_real_samples(
+                index, value_reference=ref, from_step=first + 1, sample_count=count)
+            if len(samples) != count:
+                raise RuntimeError(f"{key}: {len(samples)} samples of {count} from step "
+                                   f"{first + 1}")
+            out[key][first:first + count] = samples
+            out["time"][first:first + count] = times
+    out["time"] /= NANOS
     return out, wall

@@ -99,9 +99,9 @@ class Scenario:
 STEP_MIN, STEP_MAX = 1e-5, 0.1
 STOP_MAX = 1e6
 # At most this many communication steps in one run: every step of every recorded
-# signal is kept in memory (libcosim's time-series observer and the arrays read from
-# it: about 2.8 kB per step for the command's 31 signals), so the cap bounds a run's
-# memory at about 11 GB. 4000 s at the default 1 ms step: an hour at 1 ms (3.6
+# signal is kept in memory (8 bytes each, 248 per step for the command's 31 signals,
+# read out of libcosim's observer chunk by chunk, `run.CHUNK`), so the cap bounds the
+# arrays at about 1 GB. 4000 s at the default 1 ms step: an hour at 1 ms (3.6
 # million steps) and the default 600 s are inside it.
 MAX_STEPS = 4_000_000
 # How close to a whole number of steps a duration must be (relative).

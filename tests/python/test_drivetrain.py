@@ -27,6 +27,22 @@ def run(tmp_path, scenario):
     return run_libcosim(tmp_path, scenario.stop, scenario.step)
 
 
+def test_a_run_read_out_in_chunks_equals_one_read_out_at_the_end(fmus, tmp_path):
+    """The command runs the system and reads its observer chunk by chunk, which bounds
+    its memory; 0.5 s of turbulence in chunks of 7 steps (the last one short) gives
+    every recorded variable at every step bit for bit as one chunk of the whole run
+    does, at the same times."""
+    scenario = Scenario(stop=0.5)
+    write_system(tmp_path, scenario)
+    whole, _ = run_libcosim(tmp_path, scenario.stop, scenario.step, chunk=10**6)
+    chunked, _ = run_libcosim(tmp_path, scenario.stop, scenario.step, chunk=7)
+    assert whole["time"].size == 500 and whole["time"][-1] == 0.5
+    assert whole.keys() == chunked.keys()
+    for key in whole:
+        np.testing.assert_array_equal(chunked[key], whole[key], err_msg=key)
+    assert np.ptp(whole["gear.F_sp1"]) > 0, "a run that moves"
+
+
 def test_the_osp_ports_name_variables_of_the_right_causality(fmus):
     """Each joint cut by the coupling has the heavy inertia on the side that takes the
     torque: the rotor takes the main shaft's torque and gives its speed (the gear the
