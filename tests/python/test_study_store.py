@@ -192,25 +192,27 @@ def stub_run(monkeypatch):
 ])
 def test_workers_out_of_range_are_refused_before_anything_runs(tmp_path, capsys, fmu_path,
                                                                monkeypatch, workers, shown):
+    code, err, calls = run_with_workers(tmp_path, capsys, fmu_path, monkeypatch, workers)
+    assert (code, err) == (2, f"study: {shown}")
+    assert calls == [] and not (tmp_path / "out").exists()
+
+
+def run_with_workers(tmp_path, capsys, fmu_path, monkeypatch, workers):
+    """The command on a small description with ``--workers``, on 2 CPUs, the run
+    stubbed: (exit status, standard error, the runs it started)."""
     description = tmp_path / "small.toml"
     description.write_text(SMALL)
     calls = stub_run(monkeypatch)
     monkeypatch.setattr(cli.os, "cpu_count", lambda: 2)
     code, err = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path,
                          "--workers", workers], capsys)
-    assert (code, err) == (2, f"study: {shown}")
-    assert calls == [] and not (tmp_path / "out").exists()
+    return code, err, calls
 
 
 @pytest.mark.parametrize("workers", [1, 8])
 def test_workers_within_the_range_reach_the_local_cluster(tmp_path, capsys, fmu_path,
                                                           monkeypatch, workers):
-    description = tmp_path / "small.toml"
-    description.write_text(SMALL)
-    calls = stub_run(monkeypatch)
-    monkeypatch.setattr(cli.os, "cpu_count", lambda: 2)
-    code, _ = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path,
-                       "--workers", workers], capsys)
+    code, _, calls = run_with_workers(tmp_path, capsys, fmu_path, monkeypatch, workers)
     assert code == 0
     assert calls == [{"workers": workers, "scheduler": None}]
 
