@@ -235,12 +235,18 @@ fn gigabytes(bytes: f64) -> String {
     }
 }
 
-/// A vector of `n` zeros, or an error naming `what` if the memory cannot be had
-/// (instead of the abort of `vec!`).
-pub fn zeros(n: usize, what: &str) -> Result<Vec<f64>, CliError> {
+/// An empty vector with room for `n` values, or an error naming `what` if the memory
+/// cannot be had (instead of the abort of `Vec::with_capacity`).
+pub fn with_room<T>(n: usize, what: &str) -> Result<Vec<T>, CliError> {
     let mut v = Vec::new();
     v.try_reserve_exact(n)
         .map_err(|e| CliError::Usage(format!("cannot allocate {what} ({n} values): {e}")))?;
+    Ok(v)
+}
+
+/// A vector of `n` zeros, as [`with_room`] (instead of the abort of `vec!`).
+pub fn zeros(n: usize, what: &str) -> Result<Vec<f64>, CliError> {
+    let mut v = with_room(n, what)?;
     v.resize(n, 0.0);
     Ok(v)
 }

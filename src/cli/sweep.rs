@@ -79,6 +79,7 @@ use std::f64::consts::PI;
 
 use fmi2_export::compact::Compact;
 
+use super::common::with_room;
 use super::ordered::for_each_in_order;
 
 use crate::analysis::classify::{classify, ClassifyParams, Forcing, Motion};
@@ -309,17 +310,8 @@ struct Recorder {
     samples: usize,
 }
 
-/// An empty vector with room for `n` samples, or an error if the memory cannot be
-/// had (instead of the abort of `Vec::with_capacity`).
-fn samples(n: usize) -> Result<Vec<[f64; 2]>, CliError> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n).map_err(|e| {
-        CliError::Usage(format!(
-            "cannot allocate the samples of a window ({n} samples): {e}"
-        ))
-    })?;
-    Ok(v)
-}
+/// What a window's sample buffers are, for an allocation failure.
+const WINDOW_SAMPLES: &str = "the samples of a window";
 
 impl Recorder {
     fn new(setup: &SweepSetup) -> Result<Self, CliError> {
@@ -336,10 +328,10 @@ impl Recorder {
             0
         };
         Ok(Recorder {
-            poincare: samples(sampled)?,
-            poincare_rp: samples(sampled)?,
-            series: samples(series)?,
-            series_rp: samples(series)?,
+            poincare: with_room(sampled, WINDOW_SAMPLES)?,
+            poincare_rp: with_room(sampled, WINDOW_SAMPLES)?,
+            series: with_room(series, WINDOW_SAMPLES)?,
+            series_rp: with_room(series, WINDOW_SAMPLES)?,
             keep_series: setup.keep_series,
             lo: [f64::INFINITY; 2],
             hi: [f64::NEG_INFINITY; 2],
