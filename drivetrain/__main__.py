@@ -9,14 +9,16 @@ Every option and ``--set`` value is checked before anything is created or run: t
 times (finite, ``--step`` ≤ ``--output-interval`` ≤ ``--stop``, both whole numbers of
 steps, at most 4 000 000 steps), each ``--set`` against the variable's declared range,
 and the initial values as a whole by initialising each FMU once with them. The CSV,
-the PNG and the system are renamed into ``OUT`` only when all are done; a failed run
-removes what it wrote and the folders of ``--out`` it created.
+the PNG and the system are renamed into ``OUT`` together, replacing the earlier
+ones, only when all are done; a failed run (a failed rename included) leaves the
+earlier result as it was and removes what it wrote and the folders of ``--out`` it
+created.
 
 ``OUT/system/`` is replaced only if this command wrote it (it holds
 ``OspSystemStructure.xml`` and the marker ``.drivetrain-system``); a ``system/``
 folder of anything else is refused before the run and left as it is. The new
-system replaces the old by renames: the old moved aside, the new moved in, then
-the old deleted, so no moment holds neither."""
+result replaces the old by renames: the old moved aside, the new moved in, then
+the old deleted (``install``)."""
 
 import argparse
 import math
@@ -91,31 +93,34 @@ def check_replaceable(system):
             f"delete it, or give another --out")
 
 
-def replace_system(fresh, system):
-    """Moves the folder ``fresh`` to ``system``, replacing a system folder of ours:
-    the old one is renamed aside, the new one renamed in, then the old one deleted
-    (if the rename in fails, the old one is put back)."""
-    check_replaceable(system)
-    if not system.exists():
-        fresh.rename(system)
-        return
-    aside = Path(tempfile.mkdtemp(prefix=".system-old-", dir=system.parent))
-    old = aside / "system"
+def install(fresh, out, names):
+    """Moves ``names`` (the CSV, the PNG and ``system``) from the folder ``fresh``
+    into ``out``, replacing the earlier ones all together: those that exist are
+    renamed aside, the new ones renamed in, then the old ones deleted. If any rename
+    fails, everything is put back as it was (the new files stay in ``fresh``). A
+    ``system`` that exists must be a system folder of ours (``check_replaceable``)."""
+    check_replaceable(out / "system")
+    aside = Path(tempfile.mkdtemp(prefix=".drivetrain-old-", dir=out))
+    moved, placed = [], []
     try:
-        system.rename(old)
+        for name in names:
+            if (out / name).exists() or (out / name).is_symlink():
+                (out / name).rename(aside / name)
+                moved.append(name)
+        for name in names:
+            (fresh / name).rename(out / name)
+            placed.append(name)
     except BaseException:
-        aside.rmdir()
-        raise
-    try:
-        fresh.rename(system)
-    except BaseException:
-        old.rename(system)
+        for name in reversed(placed):
+            (out / name).rename(fresh / name)
+        for name in reversed(moved):
+            (aside / name).rename(out / name)
         aside.rmdir()
         raise
     try:
         shutil.rmtree(aside)
-    except OSError as e:  # the new system is in place: only the old one is left over
-        print(f"drivetrain: the old system could not be deleted ({e}): delete {aside}",
+    except OSError as e:  # the new result is in place: only the old one is left over
+        print(f"drivetrain: the earlier result could not be deleted ({e}): delete {aside}",
               file=sys.stderr)
 
 
@@ -194,6 +199,9 @@ def _one_line(e):
 
 
 OUTPUTS = ("drivetrain.csv", "drivetrain.png")
+# The options of the scenario's fields, by which its refusals name them.
+OPTIONS = {"wind": "--wind", "v_mean": "--v-mean", "seed": "--seed", "i_ref": "--i-ref",
+           "step": "--step", "stop": "--stop"}
 
 
 def main(argv=None):
@@ -203,7 +211,7 @@ def main(argv=None):
         scenario = Scenario(wind=a.wind, v_mean=a.v_mean, seed=a.seed, i_ref=a.i_ref,
                             step=a.step, stop=a.stop,
                             overrides=check_overrides(parse_sets(a.set)))
-        scenario.check()
+        scenario.check(OPTIONS)
         out = Path(a.out)
         if out.exists() and not out.is_dir():
             raise NotADirectoryError(f"--out {out} is not a folder")
@@ -212,27 +220,25 @@ def main(argv=None):
         check_initialisation(scenario)  # libcosim would abort the process on these
         created = make_folders(out)
         try:
-            # The outputs are written into the new system's folder and moved to OUT,
-            # and the new system replaces the old one, only when the run and its
-            # files are done.
-            fresh = Path(tempfile.mkdtemp(prefix=".system-", dir=out))
+            # The outputs and the new system are written into a hidden folder of
+            # OUT and moved in together, replacing the earlier ones, only when the
+            # run and its files are done.
+            staging = Path(tempfile.mkdtemp(prefix=".drivetrain-new-", dir=out))
             try:
+                fresh = staging / "system"
+                fresh.mkdir()
                 write_system(fresh, scenario)
                 (fresh / MARKER).write_text("written by python -m drivetrain; this folder "
                                             "is replaced by its next run\n")
                 run, wall = run_libcosim(fresh, scenario.stop, scenario.step)
-                write_csv(fresh / OUTPUTS[0], run, a.output_interval, scenario.step)
+                write_csv(staging / OUTPUTS[0], run, a.output_interval, scenario.step)
                 title = (f"Closed-loop drivetrain (libcosim, step {scenario.step * 1e3:g} "
                          f"ms): {scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed "
                          f"{scenario.seed}")
-                write_png(fresh / OUTPUTS[1], run, title)
-                fresh.chmod(0o755)  # mkdtemp's is 0700
-                for name in OUTPUTS:
-                    (fresh / name).replace(out / name)
-                replace_system(fresh, system)
-            except BaseException:
-                shutil.rmtree(fresh, ignore_errors=True)
-                raise
+                write_png(staging / OUTPUTS[1], run, title)
+                install(staging, out, OUTPUTS + ("system",))
+            finally:
+                shutil.rmtree(staging, ignore_errors=True)
         except BaseException:
             remove_folders(created)
             raise

@@ -14,6 +14,8 @@ depends only on the values of the last communication point."""
 import os
 import time
 from contextlib import contextmanager
+from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 from libcosimpy.CosimEnums import CosimVariableType
@@ -58,6 +60,24 @@ def one_cpu():
 CHUNK = 50_000
 
 
+def load(system_dir):
+    """The libcosim execution of the system in ``system_dir``. Its XML files are
+    parsed first (libcosim crashes the process on one that is not well-formed); an
+    execution libcosim cannot create (libcosimpy raises an ``AssertionError``, e.g.
+    for a connection to a variable no FMU has) is a ``RuntimeError`` with libcosim's
+    reason."""
+    for path in sorted(Path(system_dir).glob("*.xml")):
+        try:
+            ElementTree.parse(path)
+        except ElementTree.ParseError as e:
+            raise RuntimeError(f"{path} is not well-formed XML: {e}") from None
+    try:
+        return CosimExecution.from_osp_config_file(osp_path=str(system_dir))
+    except AssertionError as e:
+        raise RuntimeError(f"libcosim cannot load the system in {system_dir}: "
+                           f"{' '.join(str(e).split())}") from None
+
+
 def run_libcosim(system_dir, stop, step, recorded=None, chunk=CHUNK):
     """Runs the system in ``system_dir`` to ``stop`` with communication step ``step``.
 
@@ -77,7 +97,7 @@ def run_libcosim(system_dir, stop, step, recorded=None, chunk=CHUNK):
 
 
 def _run(system_dir, step, steps, recorded, chunk):
-    execution = CosimExecution.from_osp_config_file(osp_path=str(system_dir))
+    execution = load(system_dir)
     chunk = max(1, min(chunk, steps))
     series = CosimObserver.create_time_series(buffer_size=chunk + 16)
     if not execution.add_observer(observer=series):

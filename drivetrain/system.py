@@ -74,34 +74,42 @@ class Scenario:
     # operating point's (see ``check_overrides``).
     overrides: tuple = ()
 
-    def check(self):
+    def check(self, names=None):
+        """Refuses a value outside its range, naming the field (or ``names[field]``,
+        e.g. the command's option) and the range."""
+        def name(field):
+            return (names or {}).get(field, field)
+
         if self.wind not in WIND_MODES:
-            raise ValueError(f"wind = {self.wind!r}: allowed 'steady' or 'turbulent'")
+            raise ValueError(f"{name('wind')} = {self.wind!r}: allowed 'steady' or 'turbulent'")
         if not 3.0 <= self.v_mean <= 25.0:
-            raise ValueError(f"v_mean = {self.v_mean} m/s: allowed [3, 25]")
+            raise ValueError(f"{name('v_mean')} = {self.v_mean} m/s: allowed [3, 25]")
         if not STEP_MIN <= self.step <= STEP_MAX:
-            raise ValueError(f"step = {self.step} s: allowed [{STEP_MIN:g}, {STEP_MAX:g}]")
+            raise ValueError(f"{name('step')} = {self.step} s: allowed [{STEP_MIN:g}, "
+                             f"{STEP_MAX:g}]")
         if not self.step * (1 - WHOLE) <= self.stop <= STOP_MAX:
-            raise ValueError(f"stop = {self.stop} s: allowed [step, {STOP_MAX:g}]")
+            raise ValueError(f"{name('stop')} = {self.stop} s: allowed [{name('step')}, "
+                             f"{STOP_MAX:g}]")
         n = whole_steps(self.stop, self.step)
         if n is None:
-            raise ValueError(f"stop = {self.stop} s: allowed a whole number of steps of "
-                             f"{self.step} s ({self.stop / self.step:.12g} steps)")
+            raise ValueError(f"{name('stop')} = {self.stop} s: allowed a whole number of "
+                             f"steps of {self.step} s ({self.stop / self.step:.12g} steps)")
         if n > MAX_STEPS:
-            raise ValueError(f"stop / step = {n} steps: allowed at most {MAX_STEPS}")
+            raise ValueError(f"{name('stop')} / {name('step')} = {n} steps: allowed at most "
+                             f"{MAX_STEPS}")
         if not 0 <= self.seed <= 2**31 - 1:
-            raise ValueError(f"seed = {self.seed}: allowed [0, 2147483647]")
+            raise ValueError(f"{name('seed')} = {self.seed}: allowed [0, 2147483647]")
         if not 0.0 <= self.i_ref <= 0.5:
-            raise ValueError(f"i_ref = {self.i_ref}: allowed [0, 0.5]")
+            raise ValueError(f"{name('i_ref')} = {self.i_ref}: allowed [0, 0.5]")
 
 
 # The communication step's and the stop time's ranges [s].
 STEP_MIN, STEP_MAX = 1e-5, 0.1
 STOP_MAX = 1e6
 # At most this many communication steps in one run: every step of every recorded
-# signal is kept in memory (8 bytes each, 248 per step for the command's 31 signals,
-# read out of libcosim's observer chunk by chunk, `run.CHUNK`), so the cap bounds the
-# arrays at about 1 GB. 4000 s at the default 1 ms step: an hour at 1 ms (3.6
+# signal is kept in memory (8 bytes each, 256 per step for the command's 31 signals
+# and the time, read out of libcosim's observer chunk by chunk, `run.CHUNK`), so the
+# cap bounds the arrays at about 1 GB. 4000 s at the default 1 ms step: an hour at 1 ms (3.6
 # million steps) and the default 600 s are inside it.
 MAX_STEPS = 4_000_000
 # How close to a whole number of steps a duration must be (relative).

@@ -190,16 +190,29 @@ def test_a_symlink_to_a_system_of_ours_is_not_replaced(tmp_path, capsys, stand_i
     assert (out / "system").is_symlink() and (elsewhere / "system" / command.MARKER).is_file()
 
 
-def test_a_failed_rename_in_puts_the_old_system_back(tmp_path):
-    system = tmp_path / "system"
-    system.mkdir()
+def test_a_failed_rename_in_puts_the_earlier_result_back(tmp_path):
+    # The new CSV and PNG are moved in, then the new system's rename fails (it
+    # vanished): the earlier CSV, PNG and system are back, the new files where they
+    # were, and nothing else is left.
+    out = tmp_path / "out"
+    system = out / "system"
+    system.mkdir(parents=True)
     (system / "OspSystemStructure.xml").write_text("old")
     (system / command.MARKER).write_text("")
-    missing = tmp_path / ".system-gone"  # the new system vanished: its rename fails
+    for name in command.OUTPUTS:
+        (out / name).write_text(f"old {name}")
+    staging = out / ".drivetrain-new-test"
+    staging.mkdir()
+    for name in command.OUTPUTS:
+        (staging / name).write_text(f"new {name}")
     with pytest.raises(FileNotFoundError):
-        command.replace_system(missing, system)
+        command.install(staging, out, command.OUTPUTS + ("system",))
     assert (system / "OspSystemStructure.xml").read_text() == "old"
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["system"]
+    for name in command.OUTPUTS:
+        assert (out / name).read_text() == f"old {name}"
+        assert (staging / name).read_text() == f"new {name}"
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [".drivetrain-new-test", "system", *command.OUTPUTS])
 
 
 def test_an_out_that_is_a_file_is_one_line(tmp_path, capsys, stand_ins):
@@ -442,6 +455,17 @@ def test_a_run_of_more_steps_than_the_cap_is_refused_before_anything(
     assert refused(tmp_path, capsys, *args) == (1, f"drivetrain: {message}")
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--v-mean", "30"], "--v-mean = 30.0 m/s: allowed [3, 25]"),
+    (["--v-mean", "nan"], "--v-mean = nan m/s: allowed [3, 25]"),
+    (["--seed", "-3"], "--seed = -3: allowed [0, 2147483647]"),
+    (["--i-ref", "0.6"], "--i-ref = 0.6: allowed [0, 0.5]"),
+], ids=["v-mean", "v-mean-nan", "seed", "i-ref"])
+def test_bad_scenario_options_are_refused_by_their_option_names(tmp_path, capsys,
+                                                                nothing_runs, args, message):
+    assert refused(tmp_path, capsys, "--stop", "0.01", *args) == (1, f"drivetrain: {message}")
+
+
 @pytest.mark.parametrize("args, times", [
     (["--stop", "3600"], (3600.0, 1e-3)),
     (["--stop", "4000"], (4000.0, 1e-3)),
@@ -511,3 +535,26 @@ def test_the_scenario_refuses_a_stop_off_the_grid_or_above_the_cap():
         Scenario(stop=4000.001).check()
     Scenario(stop=3600.0).check()
     Scenario(stop=0.2, step=2e-3).check()
+
+
+def test_a_system_libcosim_cannot_load_is_one_error_not_a_crash(tmp_path):
+    """XML that is not well-formed is refused before libcosim (which would crash the
+    process on it); a structure libcosim refuses is a RuntimeError with its reason
+    (libcosimpy raises an AssertionError)."""
+    import drivetrain.run as run
+
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    (broken / "OspSystemStructure.xml").write_text("<OspSystemStructure")
+    with pytest.raises(RuntimeError, match=r"OspSystemStructure.xml is not well-formed XML: "
+                                           r"unclosed token"):
+        run.load(broken)
+    refused = tmp_path / "refused"
+    refused.mkdir()
+    (refused / "OspSystemStructure.xml").write_text(
+        '<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/'
+        'OSPSystemStructure" version="0.1"><Simulators><Simulator name="x" '
+        'source="missing.fmu"/></Simulators></OspSystemStructure>')
+    with pytest.raises(RuntimeError, match=r"libcosim cannot load the system in .*refused: "
+                                           r"Unable to create execution"):
+        run.load(refused)
