@@ -496,23 +496,23 @@
       <Unknown index="47" dependencies=""/>
       <Unknown index="48" dependencies=""/>
       <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies="40 41 42 84 85"/>
-      <Unknown index="51" dependencies="40 41 42 84 85"/>
-      <Unknown index="52" dependencies="40 41 42 84 85"/>
-      <Unknown index="53" dependencies="40 41 42 84 85"/>
-      <Unknown index="54" dependencies="40 41 42 84 85"/>
-      <Unknown index="55" dependencies="40 41 42 84 85"/>
-      <Unknown index="56" dependencies="40 41 42 84 85"/>
-      <Unknown index="57" dependencies="40 41 42 43 84 85"/>
-      <Unknown index="58" dependencies="40 41 42 84 85"/>
-      <Unknown index="59" dependencies="40 41 42 84 85"/>
+      <Unknown index="50" dependencies="40 41 42"/>
+      <Unknown index="51" dependencies="40 41 42"/>
+      <Unknown index="52" dependencies="40 41 42"/>
+      <Unknown index="53" dependencies="40 41 42"/>
+      <Unknown index="54" dependencies="40 41 42"/>
+      <Unknown index="55" dependencies="40 41 42"/>
+      <Unknown index="56" dependencies="40 41 42 84"/>
+      <Unknown index="57" dependencies="40 41 42 43 85"/>
+      <Unknown index="58" dependencies="40 41 42"/>
+      <Unknown index="59" dependencies="40 41 42"/>
       <Unknown index="60" dependencies="42"/>
-      <Unknown index="61" dependencies="40 41 42 84 85"/>
+      <Unknown index="61" dependencies="40 41 42"/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="77" dependencies="40 41 42 84 85"/>
-      <Unknown index="78" dependencies="40 41 42 84 85"/>
-      <Unknown index="86" dependencies="40 41 42 43 84 85"/>
+      <Unknown index="77" dependencies="40 41 42"/>
+      <Unknown index="78" dependencies="40 41 42"/>
+      <Unknown index="86" dependencies="40 41 42"/>
     </Outputs>
     <!-- Outputs start in the quasi-static equilibrium of the initial load: they depend
          on (nearly) every parameter and input, so their dependencies are left unspecified. -->

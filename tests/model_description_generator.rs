@@ -324,8 +324,8 @@ fn bad_model_structure_indices_are_refused() {
 
     let unsorted_dependencies = edit(
         SOURCE,
-        "<Unknown index=\"50\" dependencies=\"40 41 42 84 85\"/>",
-        "<Unknown index=\"50\" dependencies=\"41 40 42 84 85\"/>",
+        "<Unknown index=\"50\" dependencies=\"40 41 42\"/>",
+        "<Unknown index=\"50\" dependencies=\"41 40 42\"/>",
     );
     assert_refused(&unsorted_dependencies, &["`F_sp1`", "strictly increasing"]);
 
