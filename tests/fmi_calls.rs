@@ -542,3 +542,87 @@ fn state_table_rows() {
     assert!(Call::FreeInstance.is_allowed_in(State::Fatal));
     assert!(!Call::Reset.is_allowed_in(State::Fatal));
 }
+
+/// The forces after ten 10 ms steps of an instance prepared by `prepare` (after
+/// fmi2Instantiate, before initialisation), and the rtol it reads back.
+fn forces_after(prepare: impl FnOnce(&Fmu)) -> (Vec<u64>, f64) {
+    let fmu = Fmu::new("tolerance");
+    prepare(&fmu);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    assert_eq!(fmu.exit_init(), fmi2OK, "{:?}", fmu.messages());
+    fmu.steps(0.0, 0.01, 10);
+    (
+        fmi_support::bits(&fmu.reals(&vr::FORCES)),
+        fmu.real(vr::RTOL),
+    )
+}
+
+#[test]
+fn the_experiment_tolerance_is_rtol_unless_the_host_sets_rtol() {
+    // FMI 2.0 §2.1.6: with toleranceDefined the step size is controlled by the
+    // tolerance. It is the adaptive solver's rtol, the same run as rtol set itself.
+    let by_tolerance = forces_after(|f| assert_eq!(f.setup_with_tolerance(0.0, 1e-3), fmi2OK));
+    let by_rtol = forces_after(|f| {
+        assert_eq!(f.set_real(vr::RTOL, 1e-3), fmi2OK);
+        assert_eq!(f.setup(0.0, None), fmi2OK);
+    });
+    let default = forces_after(|f| assert_eq!(f.setup(0.0, None), fmi2OK));
+    assert_eq!(by_tolerance, by_rtol);
+    assert_eq!(by_tolerance.1, 1e-3);
+    assert_ne!(by_tolerance.0, default.0, "the tolerance changed nothing");
+    assert_eq!(default.1, 1e-6);
+    // The host's rtol wins, set before or after fmi2SetupExperiment.
+    let rtol_first = forces_after(|f| {
+        assert_eq!(f.set_real(vr::RTOL, 1e-3), fmi2OK);
+        assert_eq!(f.setup_with_tolerance(0.0, 1e-8), fmi2OK);
+    });
+    let rtol_after = forces_after(|f| {
+        assert_eq!(f.setup_with_tolerance(0.0, 1e-8), fmi2OK);
+        assert_eq!(f.set_real(vr::RTOL, 1e-3), fmi2OK);
+    });
+    assert_eq!(rtol_first, by_rtol);
+    assert_eq!(rtol_after, by_rtol);
+}
+
+#[test]
+fn a_tolerance_rtol_cannot_take_is_a_warning_naming_what_is_used() {
+    for (tolerance, message, used) in [
+        (
+            0.5,
+            "fmi2SetupExperiment: tolerance = 0.5 is outside rtol's range [1e-12, 0.01]: \
+             rtol = 0.01 is used",
+            0.01,
+        ),
+        (
+            1e-15,
+            "fmi2SetupExperiment: tolerance = 1e-15 is outside rtol's range [1e-12, 0.01]: \
+             rtol = 1e-12 is used",
+            1e-12,
+        ),
+        (
+            0.0,
+            "fmi2SetupExperiment: tolerance = 0 is not a positive number: ignored, rtol = \
+             1e-6 is used",
+            1e-6,
+        ),
+        (
+            f64::NAN,
+            "fmi2SetupExperiment: tolerance = NaN is not a positive number: ignored, rtol = \
+             1e-6 is used",
+            1e-6,
+        ),
+    ] {
+        let fmu = Fmu::new("tolerance");
+        assert_eq!(fmu.setup_with_tolerance(0.0, tolerance), fmi2Warning);
+        let logged = fmu.messages();
+        assert_eq!(logged.len(), 1, "{logged:?}");
+        assert_eq!(logged[0].text, message);
+        assert_eq!(logged[0].status, fmi2Warning);
+        assert_eq!(logged[0].category, "logStatusWarning");
+        // The times are taken all the same: the experiment starts.
+        assert_eq!(fmu.enter_init(), fmi2OK);
+        assert_eq!(fmu.exit_init(), fmi2OK);
+        assert_eq!(fmu.real(vr::RTOL), used);
+        assert_eq!(fmu.do_step(0.0, 0.01), fmi2OK);
+    }
+}

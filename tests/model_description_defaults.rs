@@ -18,6 +18,7 @@ fn rust_defaults() -> Variables {
         params: Params::default(),
         settings: SolverSettings::default(),
         inputs: LoadInputs::default(),
+        rtol_given: false,
     }
 }
 

@@ -194,7 +194,8 @@ fn documentation() -> String {
         "<p>Settings: <code>rtol</code> and <code>max_step</code> for the adaptive solver, \
          <code>rk4_step</code> for RK4, all three for <code>rk4_guarded</code> (see the \
          variable table). The experiment tolerance of \
-         <code>fmi2SetupExperiment</code> is not used; the accuracy is <code>rtol</code>.</p>\n\
+         <code>fmi2SetupExperiment</code> is <code>rtol</code> unless the host sets \
+         <code>rtol</code> itself.</p>\n\
          <p><code>max_steps_per_call</code> bounds the integrator steps (accepted and \
          rejected) of one <code>fmi2DoStep</code> (default 200,000: 50 s of adaptive steps at \
          the default <code>max_step</code>, 20 s of RK4 steps). When it is spent the step ends \

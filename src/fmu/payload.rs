@@ -250,6 +250,7 @@ pub fn read_values(r: &mut Reader<'_>) -> Result<Variables, String> {
         params,
         settings,
         inputs,
+        rtol_given: false,
     })
 }
 

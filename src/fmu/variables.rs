@@ -38,6 +38,9 @@ pub struct Variables {
     pub params: Params,
     pub settings: SolverSettings,
     pub inputs: LoadInputs,
+    /// Whether the host set `rtol` itself: then fmi2SetupExperiment's tolerance does
+    /// not replace it (in whichever order the two calls come).
+    pub rtol_given: bool,
 }
 
 impl Default for Variables {
@@ -47,8 +50,11 @@ impl Default for Variables {
             params: Params::default(),
             settings: SolverSettings::default(),
             inputs: LoadInputs::default(),
+            rtol_given: false,
         };
         fmi2_export::values::apply_start_values(&mut variables);
+        // The start values are not the host's.
+        variables.rtol_given = false;
         variables
     }
 }
@@ -283,7 +289,42 @@ impl ValueStore for Variables {
             .real_field_mut(vr)
             .ok_or(VariableErrorKind::NotMapped)?;
         *field = value;
+        self.rtol_given |= vr == vr::real::RTOL;
         Ok(())
+    }
+
+    /// The experiment's tolerance is the adaptive solver's `rtol` (and the guarded
+    /// RK4's), unless the host set `rtol` itself; one outside `rtol`'s declared range
+    /// is replaced by the nearest bound, one that is not a positive number ignored,
+    /// each with a message.
+    fn set_experiment_tolerance(&mut self, tolerance: f64) -> Result<(), String> {
+        use fmi2_export::compact::Compact;
+        if self.rtol_given {
+            return Ok(());
+        }
+        let Ok(rtol) = lookup(VariableType::Real, vr::real::RTOL) else {
+            return Ok(());
+        };
+        let (low, high) = declared_range(rtol);
+        let taken = tolerance.clamp(low.unwrap_or(f64::MIN_POSITIVE), high.unwrap_or(f64::MAX));
+        if !(tolerance > 0.0 && tolerance.is_finite()) {
+            return Err(format!(
+                "tolerance = {} is not a positive number: ignored, rtol = {} is used",
+                Compact(tolerance),
+                Compact(self.settings.rtol)
+            ));
+        }
+        self.settings.rtol = taken;
+        if taken == tolerance {
+            Ok(())
+        } else {
+            Err(format!(
+                "tolerance = {} is outside rtol's {}: rtol = {} is used",
+                Compact(tolerance),
+                allowed(rtol),
+                Compact(taken)
+            ))
+        }
     }
 
     fn integer(&self, vr: u32) -> Option<i32> {

@@ -5,7 +5,10 @@
 //! states below must be refused with fmi2Error. Inside them, every call returns
 //! fmi2OK or fmi2Error, except that fmi2DoStep may also return fmi2Discard (the step
 //! ended early: the slave is then in stepFailed) and the status inquiries
-//! fmi2Discard (the information is not available). fmi2Warning, fmi2Pending (this
+//! fmi2Discard (the information is not available), and fmi2SetupExperiment
+//! fmi2Warning where its tolerance is outside `rtol`'s range [1e-12, 0.01] or not a
+//! number (the call is accepted, the tolerance replaced or ignored, and the reason
+//! logged; `tests/fmi_fuzz/sequence.rs`). Any other fmi2Warning, fmi2Pending (this
 //! FMU steps synchronously) and fmi2Fatal are never allowed.
 //!
 //! The actual state is read from the instance's serialized FMU state (the fuzzer's

@@ -61,6 +61,9 @@ pub struct Sequence<'a> {
     /// Serialized states seen (to deserialize, possibly mutated).
     blobs: Vec<Vec<u8>>,
     guid: CString,
+    /// Whether the call being made may return fmi2Warning (fmi2SetupExperiment with a
+    /// tolerance `rtol` cannot take).
+    warning_allowed: bool,
 }
 
 fn instantiate(api: &Api, guid: &CString, logging: bool) -> Slave {
@@ -145,6 +148,7 @@ impl<'a> Sequence<'a> {
             saved: Vec::new(),
             blobs: Vec::new(),
             guid,
+            warning_allowed: false,
         }
     }
 
@@ -158,6 +162,7 @@ impl<'a> Sequence<'a> {
         let before = digest(self.api, c);
         let logged = |log: &LogCounts, s| log.count(s);
         let errors_before = logged(&self.slave.log, ERROR) + logged(&self.slave.log, DISCARD);
+        let warnings_before = logged(&self.slave.log, WARNING);
         let allowed = f.allowed_in(self.state);
         let status = watchdog::timed(self.seed, f, || call(c));
         self.stats.count(f, status);
@@ -180,8 +185,11 @@ impl<'a> Sequence<'a> {
             self.state = S::Fatal;
             return status;
         }
-        if status == WARNING || status > FATAL {
+        if (status == WARNING && !self.warning_allowed) || status > FATAL {
             self.violation(format!("{f:?} returned status {status}"));
+        }
+        if status == WARNING && logged(&self.slave.log, WARNING) == warnings_before {
+            self.violation(format!("{f:?} returned fmi2Warning without logging why"));
         }
         if !allowed && status != ERROR {
             self.violation(format!(
@@ -548,9 +556,13 @@ impl<'a> Sequence<'a> {
         let stop = start + [0.0, 1.0, 100.0, -1.0, f64::NAN][self.rng.random_range(0..5)];
         let tol = values::SPECIAL_REALS[self.rng.random_range(0..values::SPECIAL_REALS.len())];
         let tol_defined = self.rng.random_range(0..2);
+        // A tolerance outside rtol's range [1e-12, 0.01] (or not a number) is replaced
+        // or ignored with fmi2Warning, the call accepted.
+        self.warning_allowed = tol_defined != 0 && !(1e-12..=0.01).contains(&tol);
         self.call(F::SetupExperiment, |c| unsafe {
             (self.api.setup_experiment)(c, tol_defined, tol, start, stop_defined as i32, stop)
         });
+        self.warning_allowed = false;
     }
 
     fn do_step(&mut self) {

@@ -181,6 +181,11 @@ impl Fmu {
         }
     }
 
+    /// fmi2SetupExperiment with `toleranceDefined` and `tolerance`.
+    pub fn setup_with_tolerance(&self, start: f64, tolerance: f64) -> fmi2Status {
+        unsafe { fmi2SetupExperiment(self.c, fmi2True, tolerance, start, fmi2False, 0.0) }
+    }
+
     pub fn enter_init(&self) -> fmi2Status {
         unsafe { fmi2EnterInitializationMode(self.c) }
     }

@@ -289,6 +289,25 @@ def test_communication_step_1_ms_and_10_ms_agree(fmu_path, outputs):
         assert worst <= 1e-3 * rated, f"{name}: {worst} N > 0.1 % of {rated} N"
 
 
+def test_the_hosts_relative_tolerance_is_the_solvers_rtol(fmu_path, outputs):
+    # fmpy hands its relative tolerance to fmi2SetupExperiment (the DefaultExperiment's
+    # 1e-6, the default rtol, unless given): the adaptive solver then runs at it, as
+    # with the rtol parameter set, unless rtol is set too.
+    forces = [name for name in outputs if name.startswith("F_")]
+
+    def run(**kwargs):
+        return fmpy.simulate_fmu(fmu_path, stop_time=0.2, output_interval=0.01,
+                                 output=forces, **kwargs)
+
+    by_tolerance = run(relative_tolerance=1e-3)
+    by_rtol = run(start_values={"rtol": 1e-3})
+    default = run()
+    assert_bit_identical(by_tolerance, by_rtol, forces)
+    assert any(not np.array_equal(by_tolerance[n], default[n]) for n in forces)
+    assert_bit_identical(run(relative_tolerance=1e-3, start_values={"rtol": 1e-6}), default,
+                         forces)
+
+
 def test_default_experiment_with_fmpy_defaults(fmu_path, outputs, description):
     experiment = description.defaultExperiment
     began = time.perf_counter()

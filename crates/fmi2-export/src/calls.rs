@@ -122,8 +122,9 @@ pub unsafe fn fmi2FreeInstance<M: Fmi2Model>(c: fmi2Component) {
 }
 
 /// Sets the start time and, if `stopTimeDefined`, the stop time: a step that would
-/// end after it is refused. The tolerance is not used (a model that needs one
-/// declares it as a parameter).
+/// end after it is refused. If `toleranceDefined`, the tolerance goes to the model
+/// ([`crate::ValueStore::set_experiment_tolerance`]; fmi2Warning with a logged
+/// message if the model takes another value).
 ///
 /// # Safety
 /// `c` is a live instance.
@@ -143,9 +144,10 @@ pub unsafe fn fmi2SetupExperiment<M: Fmi2Model>(
         Compact(stopTime)
     );
     let stop = (stopTimeDefined != fmi2False).then_some(stopTime);
+    let tolerance = (toleranceDefined != fmi2False).then_some(tolerance);
     unsafe {
         with_instance::<M>(c, Call::SetupExperiment, args, |i| {
-            i.setup_experiment(startTime, stop)
+            i.setup_experiment(startTime, stop, tolerance)
         })
     }
 }

@@ -20,11 +20,12 @@ use std::ffi::{CStr, CString};
 use std::mem::MaybeUninit;
 
 use crate::abi::{
-    fmi2Boolean, fmi2False, fmi2Integer, fmi2OK, fmi2Real, fmi2String, fmi2True, fmi2ValueReference,
+    fmi2Boolean, fmi2False, fmi2Integer, fmi2OK, fmi2Real, fmi2String, fmi2True,
+    fmi2ValueReference, fmi2Warning,
 };
 use crate::boundary::{Outcome, Refusal};
 use crate::compact::Compact;
-use crate::logger::Logger;
+use crate::logger::{Category, Logger};
 use crate::model::Fmi2Model;
 use crate::state_handles::StateHandles;
 use crate::state_machine::State;
@@ -280,9 +281,15 @@ impl<M: Fmi2Model> Instance<M> {
         Ok(fmi2OK)
     }
 
-    /// fmi2SetupExperiment. The tolerance is not used: a model that needs one
-    /// declares it as a parameter.
-    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Outcome {
+    /// fmi2SetupExperiment. The tolerance, if defined, goes to the model's values
+    /// ([`ValueStore::set_experiment_tolerance`]) once the times are accepted; if they
+    /// took another value, their message is logged and the call returns fmi2Warning.
+    pub fn setup_experiment(
+        &mut self,
+        start_time: f64,
+        stop_time: Option<f64>,
+        tolerance: Option<f64>,
+    ) -> Outcome {
         if !start_time.is_finite() {
             return Err(Refusal::error(format!(
                 "startTime = {} is not finite",
@@ -304,7 +311,17 @@ impl<M: Fmi2Model> Instance<M> {
         self.stop_time = stop_time;
         self.clock = Clock::at(start_time);
         self.last_successful_time = start_time;
-        Ok(fmi2OK)
+        match tolerance.map(|t| self.values.set_experiment_tolerance(t)) {
+            Some(Err(message)) => {
+                self.logger.log(
+                    fmi2Warning,
+                    Category::StatusWarning,
+                    &format!("fmi2SetupExperiment: {message}"),
+                );
+                Ok(fmi2Warning)
+            }
+            _ => Ok(fmi2OK),
+        }
     }
 
     pub fn enter_initialization_mode(&mut self) -> Outcome {

@@ -52,6 +52,15 @@ pub trait ValueStore: Clone + Debug + Default {
         Err(VariableErrorKind::NotMapped)
     }
 
+    /// fmi2SetupExperiment's relative tolerance, given with `toleranceDefined`. A
+    /// model whose integrator has a relative tolerance takes it where the host has not
+    /// set that parameter itself; `Err` with a message if it took another value than
+    /// `tolerance` or none (the call then logs the message and returns fmi2Warning).
+    /// The default: the model has no tolerance, and this one is ignored.
+    fn set_experiment_tolerance(&mut self, _tolerance: f64) -> Result<(), String> {
+        Ok(())
+    }
+
     /// Sets a Real parameter or input in `phase`.
     fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), VariableError> {
         let v = lookup(Self::variables(), VariableType::Real, vr)?;
