@@ -10,7 +10,15 @@ tables are replaced only by complete new ones (atomic writes); a refused study
 description changes nothing. Every error (a refused description, an ``--out``
 holding another study's results, a failed task, an unreachable scheduler, a disk
 error, a refused ``--workers``) is one ``study: …`` line on standard error and exit status 2 (refused
-before running) or 1 (failed while running or writing).
+before running) or 1 (failed while running or writing); an interrupt (Ctrl-C) is
+one such line and exit status 130, the finished task results kept. The tables and
+plots are replaced all together, after every one of them is complete: a failure or
+an interrupt while they are written leaves the earlier ones as they were.
+
+Before anything runs, every parameter is checked against the FMU's declared range
+and every variant's parameters are initialised once in the FMU (a combination the
+FMU refuses is reported with its message), and the wind bins must lie within each
+variant's [v_cut_in, v_cut_out].
 
 ``--workers`` sizes the embedded local cluster: an integer from 1 to
 ``MAX_WORKERS_PER_CPU`` (4) times the CPU count (more worker processes than that
@@ -73,7 +81,8 @@ def main(argv=None):
         return 2
     try:
         fmu_run.check_parameters(args.fmu, study)
-    except ValueError as e:  # a refused parameter (names the key)
+        fmu_run.check_variants(args.fmu, study)
+    except ValueError as e:  # a refused parameter or variant (names it)
         print(f"study: {' '.join(str(e).split())}", file=sys.stderr)
         return 2
     except Exception as e:  # not a readable FMU
@@ -100,9 +109,14 @@ def main(argv=None):
         return 1
     try:
         report.write(study, out, digest)
+    except KeyboardInterrupt:
+        print(f"study: interrupted while writing the tables and plots; the earlier ones "
+              f"in {out} are as they were, the task results are kept, the same command "
+              f"writes them", file=sys.stderr)
+        return 130
     except Exception as e:
-        print(f"study: writing the tables and plots into {out} failed: {_message(e)}",
-              file=sys.stderr)
+        print(f"study: writing the tables and plots into {out} failed: {_message(e)} (the "
+              f"earlier ones are as they were)", file=sys.stderr)
         return 1
     print(f"study: tables and plots in {out}")
     return 0

@@ -108,6 +108,13 @@ class Study:
             out.append((lo, hi, 0.5 * (lo + hi)))
         return out
 
+    def parameters_of(self, variant):
+        """FMU parameters of variant number ``variant``: the study's, then the
+        variant's, sorted by name."""
+        merged = dict(self.parameters)
+        merged.update(dict(self.variants[variant][1]))
+        return sorted(merged.items())
+
     def digest(self, fmu_sha256):
         """A hash of everything that determines the results: the description, the
         FMU, given by the SHA-256 (hex) of its file (``fmu_sha256``), and the study
@@ -247,8 +254,8 @@ def parse(text):
         raise StudyError(f"invalid {both}: allowed at most {MAX_SAMPLES} samples per run "
                          f"(run.duration / run.output_interval), here {steps:.10g}")
     if abs(steps - round(steps)) > 1e-9 * steps:
-        raise StudyError(f"invalid run.duration = {duration}: allowed a whole number of "
-                         f"output intervals ({interval} s)")
+        raise StudyError(f"invalid {both}: allowed a whole number of output intervals "
+                         f"(run.duration / run.output_interval), here {steps:.10g}")
     if wind_dt < interval:
         raise StudyError(f"invalid wind.dt = {wind_dt}: allowed >= run.output_interval "
                          f"= {interval}")

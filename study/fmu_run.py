@@ -80,24 +80,81 @@ def _unpacked(fmu_bytes):
     return _extracted[key]
 
 
-def simulate(fmu_bytes, study, parameters, v_mean, seed):
-    """Outputs (dict of arrays, one sample per step) of one run."""
-    md, unzipped = _unpacked(fmu_bytes)
+def check_variants(fmu_path, study):
+    """Refuses, before anything runs, a variant whose runs would not be what the
+    study describes or that the FMU refuses as a whole (a ``ValueError`` naming the
+    variant): wind bins outside its [v_cut_in, v_cut_out] (its runs would be clipped
+    to them, see ``simulate``), or parameters the FMU refuses at initialisation (a
+    combination, e.g. tooth numbers that are not coaxial: inside the cluster every
+    task would fail without the FMU's reason). Each variant's FMU is initialised
+    once, in a temporary folder."""
+    md = read_model_description(fmu_path)
     variables = {v.name: v for v in md.modelVariables}
-    h = study.output_interval
-    n = int(round(study.duration / h))
-    dt, samples = wind.signal(study, v_mean, seed)
-    # Power production throughout (IEC 61400-1 DLC 1.2): gusts above cut-out and
-    # lulls below cut-in do not stop and restart the quasi-static turbine curve.
+    bins = study.bins()
+    with tempfile.TemporaryDirectory(prefix="planetary-gear-study-check-") as scratch:
+        unzipped = extract(fmu_path, unzipdir=scratch)
+        for variant, (name, _) in enumerate(study.variants):
+            parameters = study.parameters_of(variant)
+            cut_in, cut_out = _cut_in_out(variables, parameters)
+            if study.v_min < cut_in:
+                raise ValueError(f"invalid wind.v_min = {study.v_min!r} with v_cut_in = "
+                                 f"{cut_in!r} (variant {name}): allowed wind.v_min >= "
+                                 f"v_cut_in (the runs stay in power production: a bin "
+                                 f"below cut-in would run at v_cut_in)")
+            if study.v_max > cut_out:
+                raise ValueError(f"invalid wind.v_max = {study.v_max!r} with v_cut_out = "
+                                 f"{cut_out!r} (variant {name}): allowed wind.v_max <= "
+                                 f"v_cut_out (the runs stay in power production: a bin "
+                                 f"above cut-out would run at v_cut_out)")
+            messages = []
+            try:
+                fmu = _started(md, unzipped, parameters, bins[0][2], study.duration,
+                               _error_logger(messages))
+            except Exception as e:  # fmpy's FMICallException: the FMU said why in the log
+                why = messages[-1] if messages else " ".join(str(e).split())
+                raise ValueError(f"invalid variant {name}: the FMU refuses its parameters "
+                                 f"{dict(parameters)}: {why}") from None
+            fmu.terminate()
+            fmu.freeInstance()
+
+
+def _cut_in_out(variables, parameters):
     given = dict(parameters)
-    lo, hi = (float(given.get(name, variables[name].start))
-              for name in ("v_cut_in", "v_cut_out"))
-    v_in = np.clip(wind.at(dt, samples, h * np.arange(n)), lo, hi)
+    return tuple(float(given.get(name, variables[name].start))
+                 for name in ("v_cut_in", "v_cut_out"))
+
+
+def _error_logger(messages):
+    """fmpy callbacks whose logger appends the FMU's error messages to ``messages``
+    (kept alive by the instance that holds them)."""
+    from ctypes import byref
+
+    from fmpy.fmi1 import calloc, free
+    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+    from fmpy.logging import addLoggerProxy
+
+    def log(component, instance, status, category, message):
+        if status >= 3:  # fmi2Error, fmi2Fatal
+            messages.append(message.decode("utf-8", "replace"))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(log)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    return callbacks
+
+
+def _started(md, unzipped, parameters, v_wind, stop_time, callbacks=None):
+    """An initialised instance of the FMU: source ``wind_input``, ``parameters`` set,
+    the wind ``v_wind`` at the start."""
+    variables = {v.name: v for v in md.modelVariables}
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="study")
-    fmu.instantiate()
+    fmu.instantiate(callbacks=callbacks)
     try:
-        fmu.setupExperiment(startTime=0.0, stopTime=n * h)
+        fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
         fmu.setInteger([variables["load_source"].valueReference], [WIND_INPUT])
         for name, value in parameters:
             v = variables.get(name)
@@ -108,8 +165,26 @@ def simulate(fmu_bytes, study, parameters, v_mean, seed):
             else:
                 fmu.setInteger([v.valueReference], [int(value)])
         fmu.enterInitializationMode()
-        fmu.setReal([variables["v_wind"].valueReference], [float(v_in[0])])
+        fmu.setReal([variables["v_wind"].valueReference], [float(v_wind)])
         fmu.exitInitializationMode()
+    except BaseException:
+        fmu.freeInstance()
+        raise
+    return fmu
+
+
+def simulate(fmu_bytes, study, parameters, v_mean, seed):
+    """Outputs (dict of arrays, one sample per step) of one run."""
+    md, unzipped = _unpacked(fmu_bytes)
+    variables = {v.name: v for v in md.modelVariables}
+    h = study.output_interval
+    n = int(round(study.duration / h))
+    dt, samples = wind.signal(study, v_mean, seed)
+    # Power production throughout (IEC 61400-1 DLC 1.2): gusts above cut-out and
+    # lulls below cut-in do not stop and restart the quasi-static turbine curve.
+    v_in = np.clip(wind.at(dt, samples, h * np.arange(n)), *_cut_in_out(variables, parameters))
+    fmu = _started(md, unzipped, parameters, v_in[0], n * h)
+    try:
         out_vr = (fmi2ValueReference * len(OUTPUTS))(
             *[variables[name].valueReference for name in OUTPUTS])
         in_vr = (fmi2ValueReference * 1)(variables["v_wind"].valueReference)

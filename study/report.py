@@ -1,4 +1,5 @@
-"""Tables (CSV) and plots (PNG) of a study, written atomically into ``<out>``.
+"""Tables (CSV) and plots (PNG) of a study, written into ``<out>`` under temporary
+names and put in place all together once every one is complete (``Staged``).
 
 Tables (numbers as Python ``repr``, round-trip exact, so two runs of a study can
 be compared byte for byte; every numeric column is ``name [unit]``, as the
@@ -43,19 +44,38 @@ def unit(signal):
     return "N.m" if signal == "T_c" else "N"
 
 
-def atomic_write(path, data):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
-    try:
+class Staged:
+    """Files written under temporary names beside their targets (with the mode the
+    umask gives, not ``mkstemp``'s 0600) and put in place all together by
+    ``commit``, or removed by ``discard``: the tables and plots of a study are
+    replaced only by a complete new set."""
+
+    def __init__(self):
+        self.files = []  # (temporary, target)
+
+    def open(self, path, mode="wb"):
+        """A new temporary file for ``path``, open for writing."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=store.STAGED_PREFIX)
+        self.files.append((tmp, path))
         os.fchmod(fd, store.file_mode())
-        with os.fdopen(fd, "wb") as f:
+        return os.fdopen(fd, mode)
+
+    def write(self, path, data):
+        with self.open(path) as f:
             f.write(data if isinstance(data, bytes) else data.encode())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+
+    def commit(self):
+        for tmp, path in self.files:
+            os.replace(tmp, path)
+        self.files = []
+
+    def discard(self):
+        for tmp, _ in self.files:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        self.files = []
 
 
 def _csv(header, rows):
@@ -91,8 +111,18 @@ def bin_damage(acc, variant, bin_index, signal, damage, k, study):
 
 def write(study, out, digest):
     """Aggregates the task results of ``out`` (all of ``digest``, the study's digest
-    for its FMU) and writes every table and plot."""
-    out = Path(out)
+    for its FMU) and writes every table and plot, all put in place together once
+    every one is complete."""
+    staged = Staged()
+    try:
+        _write(study, Path(out), digest, staged)
+        staged.commit()
+    except BaseException:
+        staged.discard()
+        raise
+
+
+def _write(study, out, digest, staged):
     variants = [v[0] for v in study.variants]
     bins = study.bins()
     exps = study.wohler_exponents
@@ -102,30 +132,21 @@ def write(study, out, digest):
         header += [f"{s}_mean [{u}]", f"{s}_max [{u}]"]
         header += [f"{s}_eq_cycles_m{m:g} [{u}]" for m in exps]
         header += [f"{s}_DEL1Hz_m{m:g} [{u}]" for m in exps]
-    out.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out, prefix=".tmp-runs-")
-    try:
-        os.fchmod(fd, store.file_mode())
-        with os.fdopen(fd, "w") as runs:
-            runs.write(_csv(header, []))
+    with staged.open(out / "runs.csv", "w") as runs:
+        runs.write(_csv(header, []))
 
-            def each(r):
-                # One row per run, written at once: the spectra are then dropped.
-                row = [r["key"], variants[r["variant"]], bins[r["bin"]][2], r["seed"],
-                       r["mean_wind"]]
-                for s in SIGNALS:
-                    row += [r[f"{s}/mean"], r[f"{s}/max"]]
-                    row += [loads.damage_equivalent_load(d, m, r[f"{s}/load_cycles"])
-                            for d, m in zip(r[f"{s}/load_cycle_damage"], exps)]
-                    row += [short_term_del(d, study, m) for d, m in zip(r[f"{s}/damage"], exps)]
-                runs.write(_csv([], [row]).lstrip("\n"))
+        def each(r):
+            # One row per run, written at once: the spectra are then dropped.
+            row = [r["key"], variants[r["variant"]], bins[r["bin"]][2], r["seed"],
+                   r["mean_wind"]]
+            for s in SIGNALS:
+                row += [r[f"{s}/mean"], r[f"{s}/max"]]
+                row += [loads.damage_equivalent_load(d, m, r[f"{s}/load_cycles"])
+                        for d, m in zip(r[f"{s}/load_cycle_damage"], exps)]
+                row += [short_term_del(d, study, m) for d, m in zip(r[f"{s}/damage"], exps)]
+            runs.write(_csv([], [row]).lstrip("\n"))
 
-            acc = aggregate.accumulate(study, out, digest, each)
-        os.replace(tmp, out / "runs.csv")
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+        acc = aggregate.accumulate(study, out, digest, each)
     totals = aggregate.lifetime(acc)
 
     rows = []
@@ -136,7 +157,7 @@ def write(study, out, digest):
             for j, (lo, hi) in enumerate(_bounds(edges)):
                 if t[j] > 0.0:
                     rows.append([name, s, lo, hi, t[j] / HOUR, c[j]])
-    atomic_write(out / "ldd.csv", _csv(["variant", "signal", f"load_low [{MIXED}]",
+    staged.write(out / "ldd.csv", _csv(["variant", "signal", f"load_low [{MIXED}]",
                                         f"load_high [{MIXED}]", "time [h]", "cycles [1]"],
                                        rows))
 
@@ -149,7 +170,7 @@ def write(study, out, digest):
                 for j, (mlo, mhi) in enumerate(_bounds(b["mean"])):
                     if matrix[i, j] > 0.0:
                         rows.append([name, s, rlo, rhi, mlo, mhi, matrix[i, j]])
-    atomic_write(out / "rainflow.csv", _csv(["variant", "signal", f"range_low [{MIXED}]",
+    staged.write(out / "rainflow.csv", _csv(["variant", "signal", f"range_low [{MIXED}]",
                                              f"range_high [{MIXED}]", f"mean_low [{MIXED}]",
                                              f"mean_high [{MIXED}]", "cycles [1]"], rows))
 
@@ -165,7 +186,7 @@ def write(study, out, digest):
                         mean_damage, cycles = bin_damage(acc, v, b, s, damage, k, study)
                         rows.append([name, s, method, m, repr(centre), cycles,
                                      loads.damage_equivalent_load(mean_damage, m, cycles)])
-    atomic_write(out / "del.csv", _csv(["variant", "signal", "method", "wohler_exponent [1]",
+    staged.write(out / "del.csv", _csv(["variant", "signal", "method", "wohler_exponent [1]",
                                         "wind_bin [m/s]", "reference_cycles [1]",
                                         f"DEL [{MIXED}]"], rows))
 
@@ -191,7 +212,7 @@ def write(study, out, digest):
     for k in SHARING:
         header += [f"{k}_mean [1]", f"{k}_max [1]", f"{k}_share_above_1.05 [1]",
                    f"{k}_share_above_1.1 [1]", f"{k}_share_above_1.25 [1]"]
-    atomic_write(out / "load_sharing.csv", _csv(header, rows))
+    staged.write(out / "load_sharing.csv", _csv(header, rows))
 
     summary = [f"study {study.name} (digest {digest})",
                f"variants: {', '.join(variants)}",
@@ -201,11 +222,11 @@ def write(study, out, digest):
                f"climate: Weibull k = {study.weibull_k}, c = {study.weibull_c} m/s, "
                f"{study.lifetime_years} years; share of time in the bins "
                f"{aggregate.operating_share(study):.4f}"]
-    atomic_write(out / "summary.txt", "\n".join(summary) + "\n")
-    plot(study, out, acc, totals)
+    staged.write(out / "summary.txt", "\n".join(summary) + "\n")
+    plot(study, out, acc, totals, staged)
 
 
-def plot(study, out, acc, totals):
+def plot(study, out, acc, totals, staged):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -222,11 +243,11 @@ def plot(study, out, acc, totals):
                     label=f"{name} {s}", linestyle="-" if "sp" in s else "--")
     ax.set_yscale("log")
     ax.set_xlabel("mesh force [kN]")
-    ax.set_ylabel("time per 5 kN bin over the lifetime [h]")
+    ax.set_ylabel(f"time per {study.force_bins[2] / 1e3:g} kN bin over the lifetime [h]")
     ax.set_title(f"Load-duration distribution\n{title}", fontsize=9)
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    _save(fig, out / "ldd.png")
+    _save(fig, staged, out / "ldd.png")
 
     for s in ("F_sp1", "F_rp1"):
         b = task.signal_bins(study, s)
@@ -240,7 +261,7 @@ def plot(study, out, acc, totals):
         ax.set_ylabel("cycle range [kN]")
         ax.set_title(f"Rainflow matrix {s} ({variants[0]})\n{title}", fontsize=9)
         fig.tight_layout()
-        _save(fig, out / f"rainflow_{s}.png")
+        _save(fig, staged, out / f"rainflow_{s}.png")
 
     bins = study.bins()
     centres = [c for _, _, c in bins]
@@ -265,12 +286,12 @@ def plot(study, out, acc, totals):
             ax.legend(fontsize=7)
     fig.suptitle(f"Damage-equivalent mesh force against wind speed\n{title}", fontsize=9)
     fig.tight_layout()
-    _save(fig, out / "del_vs_wind.png")
+    _save(fig, staged, out / "del_vs_wind.png")
 
 
-def _save(fig, path):
+def _save(fig, staged, path):
     import matplotlib.pyplot as plt
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)
-    atomic_write(path, buf.getvalue())
+    staged.write(path, buf.getvalue())

@@ -18,6 +18,10 @@ import tempfile
 from pathlib import Path
 
 
+# Prefix of the temporary files of the tables and plots (``report.Staged``).
+STAGED_PREFIX = ".tmp-study-"
+
+
 class ForeignResults(Exception):
     """The output folder holds task results of another study digest."""
 
@@ -104,8 +108,9 @@ def size(out, key):
 
 
 def remove_partial(out):
-    """Removes the temporary files a killed study left (never a finished result)."""
-    directory = task_dir(out)
-    if directory.is_dir():
-        for tmp in directory.glob(".tmp-*.pkl"):
-            tmp.unlink()
+    """Removes the temporary files a killed study left, of task results and of the
+    tables and plots being written (never a finished result)."""
+    for directory, pattern in ((task_dir(out), ".tmp-*.pkl"), (Path(out), f"{STAGED_PREFIX}*")):
+        if directory.is_dir():
+            for tmp in directory.glob(pattern):
+                tmp.unlink()

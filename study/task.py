@@ -46,20 +46,13 @@ def signal_bins(study, signal):
             "mean": loads.edges(*means), "exponents": study.wohler_exponents}
 
 
-def parameters(study, variant):
-    """FMU parameters of a variant: the study's, then the variant's."""
-    merged = dict(study.parameters)
-    merged.update(dict(study.variants[variant][1]))
-    return sorted(merged.items())
-
-
 def compute(task, study, fmu_bytes):
     """The result of one task: a dict of numpy arrays and numbers, stamped with the
     study's digest for the FMU it ran (``fmu_bytes``)."""
     began = time.perf_counter()
     name, variant, bin_index, seed = task
     v_mean = study.bins()[bin_index][2]
-    series = fmu_run.simulate(fmu_bytes, study, parameters(study, variant), v_mean,
+    series = fmu_run.simulate(fmu_bytes, study, study.parameters_of(variant), v_mean,
                               [study.base_seed, variant, bin_index, seed])
     simulated = time.perf_counter() - began
     h = study.output_interval

@@ -166,7 +166,9 @@ def test_ldd_of_an_fmu_run_sums_to_the_simulated_time(fmu_path):
     ("[wind]\nbin_width = -2.0", "invalid wind.bin_width = -2.0"),
     ("[wind]\nmodel = 'gusty'", "invalid wind.model = 'gusty': allowed kaimal, constant"),
     ("[run]\nduration = 0", "invalid run.duration = 0: allowed number in (0.0, 36000.0]"),
-    ("[run]\nduration = 1.0001", "a whole number of output intervals"),
+    ("[run]\nduration = 1.0001", "invalid run.duration = 1.0001 with run.output_interval = "
+                                 "0.0005: allowed a whole number of output intervals "
+                                 "(run.duration / run.output_interval), here 2000.2"),
     ("[results]\nwohler_exponents = []", "invalid results.wohler_exponents"),
     ("[fmu.parameters]\nload_source = 1", "load_source wind_input"),
     ("[colour]\nx = 1", "unknown key colour"),

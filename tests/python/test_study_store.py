@@ -260,7 +260,8 @@ def test_errors_of_the_report_are_one_line(tmp_path, capsys, fmu_path, monkeypat
     code, err = run_cli([description, "--out", tmp_path / "out", "--fmu", fmu_path], capsys)
     assert code == 1
     assert err == (f"study: writing the tables and plots into {tmp_path / 'out'} failed: "
-                   f"[Errno 13] Permission denied: '{tmp_path / 'out' / 'runs.csv'}'")
+                   f"[Errno 13] Permission denied: '{tmp_path / 'out' / 'runs.csv'}' (the "
+                   f"earlier ones are as they were)")
 
 
 def test_an_out_that_is_a_file_is_one_line(tmp_path, capsys, fmu_path):
@@ -314,11 +315,13 @@ def test_a_failing_task_is_named(tmp_path, capfd):
 
 
 def test_results_and_tables_are_as_readable_as_the_umask_allows(tmp_path):
-    # mkstemp creates its files 0600; the atomic writes give them the usual mode.
+    # mkstemp creates its files 0600; the staged writes give them the usual mode.
     old = os.umask(0o022)
     try:
         store.write(tmp_path, {"key": "v000-b000-s0000", "digest": "d"})
-        report.atomic_write(tmp_path / "table.csv", "a\n")
+        staged = report.Staged()
+        staged.write(tmp_path / "table.csv", "a\n")
+        staged.commit()
     finally:
         os.umask(old)
     for p in (store.path(tmp_path, "v000-b000-s0000"), tmp_path / "table.csv"):

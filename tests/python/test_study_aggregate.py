@@ -1,0 +1,173 @@
+"""The study's aggregation and report on real task results (computed here without a
+cluster, 2 wind bins × 2 seeds × 1 s, three variants): the lifetime DELs and the
+load-duration time against a computation by hand from the Weibull distribution,
+tables replaced only by a complete new set, and variants the FMU or the wind bins
+refuse, refused before anything runs."""
+
+import math
+from pathlib import Path
+
+import pytest
+
+from study import cli, config, report, store, task
+
+DESCRIPTION = """
+name = "aggregate"
+[wind]
+v_min = 8.0
+v_max = 12.0
+seeds = 2
+[run]
+duration = 1.0
+[climate]
+weibull_k = 2.0
+weibull_c = 9.0
+lifetime_years = 20
+[[variants]]
+name = "base"
+[[variants]]
+name = "same"
+[[variants]]
+name = "ahead"
+parameters = {e_pos1 = 30e-6}
+"""
+TABLES = ("runs.csv", "ldd.csv", "rainflow.csv", "del.csv", "load_sharing.csv",
+          "summary.txt", "ldd.png", "rainflow_F_sp1.png", "rainflow_F_rp1.png",
+          "del_vs_wind.png")
+
+
+@pytest.fixture(scope="module")
+def computed(tmp_path_factory, fmu_path):
+    """(study, out, digest): every task computed into ``out`` and the report written."""
+    study = config.parse(DESCRIPTION)
+    out = tmp_path_factory.mktemp("aggregate")
+    fmu_bytes = Path(fmu_path).read_bytes()
+    for t in task.tasks(study):
+        store.write(out, task.compute(t, study, fmu_bytes))
+    digest = store.read(out, task.tasks(study)[0][0])["digest"]
+    report.write(study, out, digest)
+    return study, out, digest
+
+
+def rows(path):
+    lines = path.read_text().splitlines()
+    header = lines[0].split(",")
+    return [dict(zip(header, line.split(","))) for line in lines[1:]]
+
+
+def weibull_share(lo, hi, k, c):
+    """P(lo ≤ v < hi) of the two-parameter Weibull distribution, from its CDF."""
+    cdf = lambda v: 1.0 - math.exp(-((v / c) ** k))  # noqa: E731
+    return cdf(hi) - cdf(lo)
+
+
+def test_lifetime_dels_are_the_weibull_weighted_damage_sums(computed):
+    study, out, _ = computed
+    life = 20 * 365.25 * 86400.0  # the Julian year
+    n_ref = study.reference_cycles
+    dels = {(r["variant"], r["signal"], r["method"], float(r["wohler_exponent [1]"])):
+            float(r["DEL [N; N.m for T_c]"]) for r in rows(out / "del.csv")
+            if r["wind_bin [m/s]"] == "lifetime"}
+    checked = 0
+    for v, (name, _) in enumerate(study.variants):
+        for signal in ("F_sp1", "F_rp2", "T_c"):
+            for method, part in (("load_cycles", "load_cycle_damage"), ("rainflow", "damage")):
+                for k, m in enumerate(study.wohler_exponents):
+                    damage = 0.0
+                    for b, (lo, hi, _) in enumerate(study.bins()):
+                        weight = life * weibull_share(lo, hi, 2.0, 9.0) / (2 * 1.0)
+                        for s in range(2):
+                            result = store.read(out, task.key(v, b, s))
+                            damage += weight * result[f"{signal}/{part}"][k]
+                    by_hand = (damage / n_ref) ** (1.0 / m)
+                    got = dels[(name, signal, method, m)]
+                    assert got == pytest.approx(by_hand, rel=1e-12), (name, signal, method, m)
+                    assert got > 0.0
+                    checked += 1
+    assert checked == 3 * 3 * 2 * 2
+
+
+def test_the_load_duration_time_is_the_lifetime_share_of_the_bins(computed):
+    study, out, _ = computed
+    hours = 20 * 365.25 * 24 * weibull_share(8.0, 12.0, 2.0, 9.0)
+    for name, _ in study.variants:
+        for signal in ("F_sp1", "F_rp3", "T_c"):
+            total = sum(float(r["time [h]"]) for r in rows(out / "ldd.csv")
+                        if r["variant"] == name and r["signal"] == signal)
+            assert total == pytest.approx(hours, rel=1e-12), (name, signal)
+    summary = (out / "summary.txt").read_text()
+    assert f"share of time in the bins {weibull_share(8.0, 12.0, 2.0, 9.0):.4f}" in summary
+
+
+@pytest.mark.parametrize("failure", [OSError(28, "No space left on device"),
+                                     KeyboardInterrupt()])
+def test_a_failed_report_leaves_the_earlier_tables_as_they_were(computed, tmp_path,
+                                                               monkeypatch, failure):
+    # The plots come last: a failure there must not leave new tables beside old plots.
+    study, out, digest = computed
+    copy = tmp_path / "out"
+    (copy / "tasks").mkdir(parents=True)
+    for p in (out / "tasks").glob("*.pkl"):
+        (copy / "tasks" / p.name).write_bytes(p.read_bytes())
+    for name in TABLES:
+        (copy / name).write_text(f"earlier {name}")
+
+    def failing(*args, **kwargs):
+        raise failure
+
+    monkeypatch.setattr(report, "_save", failing)
+    with pytest.raises(type(failure)):
+        report.write(study, copy, digest)
+    for name in TABLES:
+        assert (copy / name).read_text() == f"earlier {name}", name
+    assert not list(copy.glob(".tmp*")), list(copy.glob(".tmp*"))
+    monkeypatch.undo()
+    report.write(study, copy, digest)
+    for name in TABLES:
+        assert (copy / name).read_bytes() == (out / name).read_bytes(), name
+
+
+def test_an_interrupted_report_is_one_line(computed, tmp_path, capsys, fmu_path,
+                                           monkeypatch):
+    _, _, digest = computed
+    description = tmp_path / "aggregate.toml"
+    description.write_text(DESCRIPTION)
+    monkeypatch.setattr(cli.runner, "run", lambda *a, **k: (0, 12, digest))
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli.report, "write", interrupted)
+    code = cli.main([str(description), "--out", str(tmp_path / "out"), "--fmu", fmu_path])
+    err = capsys.readouterr().err.strip()
+    assert code == 130
+    assert err == (f"study: interrupted while writing the tables and plots; the earlier ones "
+                   f"in {tmp_path / 'out'} are as they were, the task results are kept, the "
+                   f"same command writes them")
+
+
+@pytest.mark.parametrize("extra, shown", [
+    ("[fmu.parameters]\nz_r = 100\n",
+     "study: invalid variant base: the FMU refuses its parameters {'z_r': 100}: "
+     "fmi2ExitInitializationMode: cannot start the simulation: invalid parameter z_r = 100: "
+     "allowed z_r = z_s + 2 z_p = 99 (coaxial sun, planets and ring)"),
+    ("[fmu.parameters]\nv_cut_out = 11.0\n",
+     "study: invalid wind.v_max = 12.0 with v_cut_out = 11.0 (variant base): allowed "
+     "wind.v_max <= v_cut_out (the runs stay in power production: a bin above cut-out "
+     "would run at v_cut_out)"),
+    ("[[variants]]\nname = 'early'\n[[variants]]\nname = 'late'\n"
+     "parameters = {v_cut_in = 9.0}\n",
+     "study: invalid wind.v_min = 8.0 with v_cut_in = 9.0 (variant late): allowed "
+     "wind.v_min >= v_cut_in (the runs stay in power production: a bin below cut-in "
+     "would run at v_cut_in)"),
+])
+def test_variants_the_fmu_or_the_bins_refuse_are_refused_before_anything_runs(
+        tmp_path, capsys, fmu_path, monkeypatch, extra, shown):
+    description = tmp_path / "refused.toml"
+    description.write_text(DESCRIPTION.split("[[variants]]")[0] + extra)
+    calls = []
+    monkeypatch.setattr(cli.runner, "run", lambda *a, **k: calls.append(k))
+    code = cli.main([str(description), "--out", str(tmp_path / "out"), "--fmu", fmu_path])
+    err = capsys.readouterr().err.strip()
+    assert (code, err) == (2, shown)
+    assert calls == [] and not (tmp_path / "out").exists()
