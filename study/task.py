@@ -7,8 +7,10 @@ cycles = carrier revolutions ``∫ ω_c/2π dt``). Per signal: LDD (time, cycles
 rainflow matrix and damage sums (``study.loads``). Load sharing: time-weighted
 histogram of ``K_gamma_sp`` and ``K_gamma_rp`` over the samples where they are
 defined (> 0), their sums and maxima. The task's wind seed is
-``SeedSequence([base_seed, variant, bin, seed])``: every task has its own stream,
-the same in whatever process or order it runs.
+``SeedSequence([base_seed, bin, seed])``: every run of a bin has its own stream,
+the same in whatever process or order it runs, and the variants share them
+(common random numbers: two variants are compared under the same winds, so their
+difference is that of the design, not of the turbulence seeds).
 """
 
 import hashlib
@@ -53,7 +55,7 @@ def compute(task, study, fmu_bytes):
     name, variant, bin_index, seed = task
     v_mean = study.bins()[bin_index][2]
     series = fmu_run.simulate(fmu_bytes, study, study.parameters_of(variant), v_mean,
-                              [study.base_seed, variant, bin_index, seed])
+                              [study.base_seed, bin_index, seed])
     simulated = time.perf_counter() - began
     h = study.output_interval
     digest = study.digest(hashlib.sha256(fmu_bytes).hexdigest())

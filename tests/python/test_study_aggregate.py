@@ -1,8 +1,8 @@
 """The study's aggregation and report on real task results (computed here without a
 cluster, 2 wind bins × 2 seeds × 1 s, three variants): the lifetime DELs and the
 load-duration time against a computation by hand from the Weibull distribution,
-tables replaced only by a complete new set, and variants the FMU or the wind bins
-refuse, refused before anything runs."""
+variants that share their winds, tables replaced only by a complete new set, and
+variants the FMU or the wind bins refuse, refused before anything runs."""
 
 import math
 from pathlib import Path
@@ -97,6 +97,25 @@ def test_the_load_duration_time_is_the_lifetime_share_of_the_bins(computed):
             assert total == pytest.approx(hours, rel=1e-12), (name, signal)
     summary = (out / "summary.txt").read_text()
     assert f"share of time in the bins {weibull_share(8.0, 12.0, 2.0, 9.0):.4f}" in summary
+
+
+def test_variants_meet_the_same_winds(computed):
+    # Common random numbers: a variant with the base's parameters gives the base's
+    # runs bit for bit, one with a pin error differs (by its design, not its winds).
+    study, out, _ = computed
+    for b in range(len(study.bins())):
+        for s in range(2):
+            base, same, ahead = (store.read(out, task.key(v, b, s)) for v in range(3))
+            assert base["mean_wind"] == same["mean_wind"] == ahead["mean_wind"]
+            for signal in task.SIGNALS:
+                for part in ("damage", "load_cycle_damage", "time", "rainflow"):
+                    name = f"{signal}/{part}"
+                    assert (base[name] == same[name]).all(), name
+            assert not (base["F_sp1/load_cycle_damage"] == ahead["F_sp1/load_cycle_damage"]).all()
+    # And each run of a bin has its own wind.
+    first, second = (store.read(out, task.key(0, 0, s)) for s in range(2))
+    assert first["mean_wind"] == second["mean_wind"]  # the bin speed, exactly
+    assert not (first["F_sp1/time"] == second["F_sp1/time"]).all()
 
 
 @pytest.mark.parametrize("failure", [OSError(28, "No space left on device"),
