@@ -22,6 +22,7 @@
   author="PlanetaryGear developers"
   version="0.1.0"
   license="MIT OR Apache-2.0"
+  generationTool="companion-generator build script"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 

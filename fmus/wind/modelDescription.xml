@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Draft interface of the Wind companion FMU (model: fmus/wind/src/model.rs).
+  Interface of the Wind companion FMU (model: fmus/wind/src/model.rs).
   The wind is a pure function of the parameters, the seed and the time: independent of
   the communication step and of the call pattern. No inputs.
   Value references: parameters from 0, inputs from 100, outputs from 200.
@@ -16,6 +16,7 @@
   author="PlanetaryGear developers"
   version="0.1.0"
   license="MIT OR Apache-2.0"
+  generationTool="companion-wind build script"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 
