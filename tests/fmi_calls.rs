@@ -601,14 +601,20 @@ fn a_tolerance_rtol_cannot_take_is_a_warning_naming_what_is_used() {
         ),
         (
             0.0,
-            "fmi2SetupExperiment: tolerance = 0 is not a positive number: ignored, rtol = \
-             1e-6 is used",
+            "fmi2SetupExperiment: tolerance = 0 is not a finite positive number (rtol's \
+             range [1e-12, 0.01]): ignored, rtol = 1e-6 is used",
+            1e-6,
+        ),
+        (
+            f64::INFINITY,
+            "fmi2SetupExperiment: tolerance = inf is not a finite positive number (rtol's \
+             range [1e-12, 0.01]): ignored, rtol = 1e-6 is used",
             1e-6,
         ),
         (
             f64::NAN,
-            "fmi2SetupExperiment: tolerance = NaN is not a positive number: ignored, rtol = \
-             1e-6 is used",
+            "fmi2SetupExperiment: tolerance = NaN is not a finite positive number (rtol's \
+             range [1e-12, 0.01]): ignored, rtol = 1e-6 is used",
             1e-6,
         ),
     ] {

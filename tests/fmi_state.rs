@@ -116,6 +116,31 @@ fn state_saved_before_initialisation_round_trips() {
     fmu.free_state(saved);
 }
 
+#[test]
+fn a_state_keeps_whether_the_host_set_rtol() {
+    // Saved before initialisation, in memory or serialized, a state restored then
+    // set up with a tolerance: the host's rtol stays where it had set one, and the
+    // tolerance is taken where it had not.
+    for (rtol, expected) in [(Some(1e-3), 1e-3), (None, 1e-8)] {
+        let fmu = Fmu::new("early");
+        if let Some(x) = rtol {
+            assert_eq!(fmu.set_real(vr::RTOL, x), fmi2OK);
+        }
+        let saved = fmu.get_state();
+        let bytes = fmu.serialize(saved);
+        let other = Fmu::new("early-copy");
+        let state = other.deserialize(&bytes).unwrap();
+        for (instance, handle) in [(&fmu, saved), (&other, state)] {
+            assert_eq!(instance.set_state(handle), fmi2OK);
+            assert_eq!(instance.setup_with_tolerance(0.0, 1e-8), fmi2OK);
+            assert_eq!(instance.enter_init(), fmi2OK);
+            assert_eq!(instance.real(vr::RTOL), expected, "rtol set: {rtol:?}");
+        }
+        other.free_state(state);
+        fmu.free_state(saved);
+    }
+}
+
 /// FNV-1a 64, as documented for the format.
 fn fnv(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {

@@ -1,7 +1,7 @@
 //! PlanetaryGear's payload in a serialized FMU state (the envelope — magic, version,
 //! GUID, state-machine state, times, checksum — is `fmi2_export::fmu_state`'s).
 //!
-//! # Serialized format, version 4
+//! # Serialized format, version 5
 //!
 //! All numbers little-endian; `f64` as its IEEE-754 bits, `bool` as one byte 0 or 1.
 //! After the envelope's times come:
@@ -11,6 +11,7 @@
 //! | parameters, in the declaration order of `Params` (integers as i32, `load_source` as its FMU value, then `e_pos1..3`, then the drivetrain `k_lss`, `c_lss`, `J_gen`, `hss_ratio`) | 43 × i32/f64 |
 //! | solver settings: kind (FMU value), rtol, max_step, rk4_step, max_steps_per_call | i32, 3 × f64, i32 |
 //! | inputs: T_in, omega_in, v_wind, T_gen, omega_rotor, T_em | 6 × f64 |
+//! | whether the host set `rtol` (then fmi2SetupExperiment's tolerance does not replace it) | bool |
 //! | simulation present (the envelope's) | bool |
 //! | if present: start time of the simulation (origin), inputs in use (as above), omega_ref, the main shaft's rotor angle ψr | 9 × f64 |
 //! | integrator (time relative to the origin): state count N, t, y, h | u32, f64, N × f64, f64 |
@@ -18,8 +19,8 @@
 //! | step-size controller memory `err_prev` | f64 |
 //! | counters: steps, rejected, rhs_calls | 3 × u64 |
 //!
-//! Version 4 adds the drivetrain of load source 8 (parameters, inputs, angle) to
-//! version 3. Reading refuses unknown codes (`load_source`, `solver`), a state
+//! Version 5 adds whether the host set `rtol` to version 4, which added the
+//! drivetrain of load source 8 (parameters, inputs, angle) to version 3. Reading refuses unknown codes (`load_source`, `solver`), a state
 //! count other than this model's, a kept derivative and a derivative field that is
 //! not 0, so that an accepted state serializes back to the same bytes. Then
 //! [`validate_snapshot`] checks the simulation as strictly as a parameter: the
@@ -29,8 +30,8 @@
 //! `rk4_step` (RK4), a finite non-negative controller memory. fmi2SetFMUstate then rebuilds
 //! the simulation, which checks the parameters and settings as
 //! fmi2ExitInitializationMode does. Versions 1 and 2 (without the planet position
-//! errors, the origin or `max_steps_per_call`) and 3 (without the shafts) are no
-//! longer read.
+//! errors, the origin or `max_steps_per_call`), 3 (without the shafts) and 4
+//! (without the `rtol` flag) are no longer read.
 
 use fmi2_export::bytes::{Reader, Writer};
 use fmi2_export::compact::Compact;
@@ -45,7 +46,7 @@ use crate::solver::{Snapshot, SolverStats};
 /// The first bytes of a serialized state.
 pub const MAGIC: [u8; 8] = *b"PGEARFMU";
 /// The version of the serialized format written.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 
 fn write_inputs(w: &mut Writer, u: &LoadInputs) {
     for x in u.to_array() {
@@ -232,6 +233,7 @@ pub fn write_values(v: &Variables, w: &mut Writer) {
     }
     w.i32(max_steps_per_call);
     write_inputs(w, &v.inputs);
+    w.bool(v.rtol_given);
 }
 
 /// Reads what [`write_values`] wrote.
@@ -250,7 +252,7 @@ pub fn read_values(r: &mut Reader<'_>) -> Result<Variables, String> {
         params,
         settings,
         inputs,
-        rtol_given: false,
+        rtol_given: r.bool()?,
     })
 }
 

@@ -294,9 +294,10 @@ impl ValueStore for Variables {
     }
 
     /// The experiment's tolerance is the adaptive solver's `rtol` (and the guarded
-    /// RK4's), unless the host set `rtol` itself; one outside `rtol`'s declared range
-    /// is replaced by the nearest bound, one that is not a positive number ignored,
-    /// each with a message.
+    /// RK4's), unless the host set `rtol` itself (then it is not used, without a
+    /// message: the host chose its value); one outside `rtol`'s declared range is
+    /// replaced by the nearest bound, one that is not a finite positive number
+    /// ignored, each with a message.
     fn set_experiment_tolerance(&mut self, tolerance: f64) -> Result<(), String> {
         use fmi2_export::compact::Compact;
         if self.rtol_given {
@@ -309,8 +310,10 @@ impl ValueStore for Variables {
         let taken = tolerance.clamp(low.unwrap_or(f64::MIN_POSITIVE), high.unwrap_or(f64::MAX));
         if !(tolerance > 0.0 && tolerance.is_finite()) {
             return Err(format!(
-                "tolerance = {} is not a positive number: ignored, rtol = {} is used",
+                "tolerance = {} is not a finite positive number (rtol's {}): ignored, \
+                 rtol = {} is used",
                 Compact(tolerance),
+                allowed(rtol),
                 Compact(self.settings.rtol)
             ));
         }

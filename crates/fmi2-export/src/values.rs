@@ -54,9 +54,10 @@ pub trait ValueStore: Clone + Debug + Default {
 
     /// fmi2SetupExperiment's relative tolerance, given with `toleranceDefined`. A
     /// model whose integrator has a relative tolerance takes it where the host has not
-    /// set that parameter itself; `Err` with a message if it took another value than
-    /// `tolerance` or none (the call then logs the message and returns fmi2Warning).
-    /// The default: the model has no tolerance, and this one is ignored.
+    /// set that parameter itself (where it has, `Ok` without taking it); `Err` with a
+    /// message if it cannot take `tolerance` and takes another value or none (the
+    /// call then logs the message and returns fmi2Warning). The default: the model
+    /// has no tolerance, and this one is ignored.
     fn set_experiment_tolerance(&mut self, _tolerance: f64) -> Result<(), String> {
         Ok(())
     }
