@@ -15,6 +15,10 @@ one such line and exit status 130, the finished task results kept. The tables an
 plots are replaced all together, after every one of them is complete: a failure or
 an interrupt while they are written leaves the earlier ones as they were.
 
+One study command at a time writes into an output folder: it holds the lock of
+``<out>/.study.lock`` while it runs and writes, and a second command in the same
+folder is refused (exit status 2).
+
 Before anything runs, every parameter is checked against the FMU's declared range
 and every variant's parameters are initialised once in the FMU (a combination the
 FMU refuses is reported with its message), and the wind bins must lie within each
@@ -35,7 +39,7 @@ from study import config, fmu_run, report, runner, store
 
 ROOT = Path(__file__).resolve().parents[1]
 MAX_WORKERS_PER_CPU = 4
-OWN = (config.StudyError, store.ForeignResults, runner.TaskError)  # messages of their own
+OWN = (config.StudyError, store.ForeignResults, store.Busy, runner.TaskError)  # own messages
 
 
 def _message(e):
@@ -46,6 +50,14 @@ def _message(e):
 
 
 def main(argv=None):
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # before the run (the run and the report say more)
+        print("study: interrupted before the run; nothing was written", file=sys.stderr)
+        return 130
+
+
+def _main(argv):
     parser = argparse.ArgumentParser(prog="study", description=__doc__.splitlines()[0])
     parser.add_argument("study", help="study description (TOML)")
     parser.add_argument("--out", help="output directory (default out/study/<name>)")
@@ -92,6 +104,23 @@ def main(argv=None):
     if out.exists() and not out.is_dir():
         print(f"study: --out {out} is not a folder", file=sys.stderr)
         return 2
+    where = f" (scheduler {args.scheduler})" if args.scheduler else ""
+    try:
+        held = store.lock(out)
+    except store.Busy as e:
+        print(f"study: {_message(e)}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"study: running the study into {out}{where} failed: {_message(e)}",
+              file=sys.stderr)
+        return 1
+    try:
+        return _run_and_report(args, study, out, where)
+    finally:
+        os.close(held)
+
+
+def _run_and_report(args, study, out, where):
     try:
         _, _, digest = runner.run(study, out, args.fmu, workers=args.workers,
                                   scheduler=args.scheduler)
@@ -103,7 +132,6 @@ def main(argv=None):
               f"command resumes", file=sys.stderr)
         return 130
     except Exception as e:
-        where = f" (scheduler {args.scheduler})" if args.scheduler else ""
         print(f"study: running the study into {out}{where} failed: {_message(e)}",
               file=sys.stderr)
         return 1
@@ -114,6 +142,10 @@ def main(argv=None):
               f"in {out} are as they were, the task results are kept, the same command "
               f"writes them", file=sys.stderr)
         return 130
+    except report.Stranded as e:
+        print(f"study: writing the tables and plots into {out} failed: {_message(e)}",
+              file=sys.stderr)
+        return 1
     except Exception as e:
         print(f"study: writing the tables and plots into {out} failed: {_message(e)} (the "
               f"earlier ones are as they were)", file=sys.stderr)

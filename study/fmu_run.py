@@ -107,15 +107,19 @@ def check_variants(fmu_path, study):
                                  f"v_cut_out (the runs stay in power production: a bin "
                                  f"above cut-out would run at v_cut_out)")
             messages = []
+            # (An FMU that cannot be loaded or instantiated fails here, not as a
+            # refusal of the parameters.)
+            fmu = _instantiated(md, unzipped, _error_logger(messages))
             try:
-                fmu = _started(md, unzipped, parameters, bins[0][2], study.duration,
-                               _error_logger(messages))
-            except Exception as e:  # fmpy's FMICallException: the FMU said why in the log
-                why = messages[-1] if messages else " ".join(str(e).split())
-                raise ValueError(f"invalid variant {name}: the FMU refuses its parameters "
-                                 f"{dict(parameters)}: {why}") from None
-            fmu.terminate()
-            fmu.freeInstance()
+                try:
+                    _initialise(fmu, variables, parameters, bins[0][2], study.duration)
+                except Exception as e:  # fmpy's FMICallException: the FMU said why
+                    why = messages[-1] if messages else " ".join(str(e).split())
+                    raise ValueError(f"invalid variant {name}: the FMU refuses its "
+                                     f"parameters {dict(parameters)}: {why}") from None
+                fmu.terminate()
+            finally:
+                fmu.freeInstance()
 
 
 def _cut_in_out(variables, parameters):
@@ -146,31 +150,36 @@ def _error_logger(messages):
     return callbacks
 
 
-def _started(md, unzipped, parameters, v_wind, stop_time, callbacks=None):
-    """An initialised instance of the FMU: source ``wind_input``, ``parameters`` set,
-    the wind ``v_wind`` at the start."""
-    variables = {v.name: v for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="study")
-    fmu.instantiate(callbacks=callbacks)
+def _instantiated(md, unzipped, callbacks=None):
+    """An instance of the FMU unpacked in ``unzipped``. (fmpy loads the library from
+    within its folder and, if loading fails, does not return to the working
+    directory it came from: it is restored here.)"""
+    cwd = os.getcwd()
     try:
-        fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
-        fmu.setInteger([variables["load_source"].valueReference], [WIND_INPUT])
-        for name, value in parameters:
-            v = variables.get(name)
-            if v is None or v.causality != "parameter":
-                raise ValueError(f"the FMU has no parameter `{name}`")
-            if v.type == "Real":
-                fmu.setReal([v.valueReference], [float(value)])
-            else:
-                fmu.setInteger([v.valueReference], [int(value)])
-        fmu.enterInitializationMode()
-        fmu.setReal([variables["v_wind"].valueReference], [float(v_wind)])
-        fmu.exitInitializationMode()
-    except BaseException:
-        fmu.freeInstance()
-        raise
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="study")
+    finally:
+        os.chdir(cwd)
+    fmu.instantiate(callbacks=callbacks)
     return fmu
+
+
+def _initialise(fmu, variables, parameters, v_wind, stop_time):
+    """Initialises the instance ``fmu``: source ``wind_input``, ``parameters`` set,
+    the wind ``v_wind`` at the start."""
+    fmu.setupExperiment(startTime=0.0, stopTime=stop_time)
+    fmu.setInteger([variables["load_source"].valueReference], [WIND_INPUT])
+    for name, value in parameters:
+        v = variables.get(name)
+        if v is None or v.causality != "parameter":
+            raise ValueError(f"the FMU has no parameter `{name}`")
+        if v.type == "Real":
+            fmu.setReal([v.valueReference], [float(value)])
+        else:
+            fmu.setInteger([v.valueReference], [int(value)])
+    fmu.enterInitializationMode()
+    fmu.setReal([variables["v_wind"].valueReference], [float(v_wind)])
+    fmu.exitInitializationMode()
 
 
 def simulate(fmu_bytes, study, parameters, v_mean, seed):
@@ -183,8 +192,9 @@ def simulate(fmu_bytes, study, parameters, v_mean, seed):
     # Power production throughout (IEC 61400-1 DLC 1.2): gusts above cut-out and
     # lulls below cut-in do not stop and restart the quasi-static turbine curve.
     v_in = np.clip(wind.at(dt, samples, h * np.arange(n)), *_cut_in_out(variables, parameters))
-    fmu = _started(md, unzipped, parameters, v_in[0], n * h)
+    fmu = _instantiated(md, unzipped)
     try:
+        _initialise(fmu, variables, parameters, v_in[0], n * h)
         out_vr = (fmi2ValueReference * len(OUTPUTS))(
             *[variables[name].valueReference for name in OUTPUTS])
         in_vr = (fmi2ValueReference * 1)(variables["v_wind"].valueReference)

@@ -44,11 +44,17 @@ def unit(signal):
     return "N.m" if signal == "T_c" else "N"
 
 
+class Stranded(OSError):
+    """A failed replacement whose undoing failed too: names where the earlier files
+    are."""
+
+
 class Staged:
     """Files written under temporary names beside their targets (with the mode the
     umask gives, not ``mkstemp``'s 0600) and put in place all together by
     ``commit``, or removed by ``discard``: the tables and plots of a study are
-    replaced only by a complete new set."""
+    replaced only by a complete new set. A target that exists and is not a regular
+    file (a folder, a link) is refused when it is staged, and left as it is."""
 
     def __init__(self):
         self.files = []  # (temporary, target)
@@ -56,6 +62,9 @@ class Staged:
     def open(self, path, mode="wb"):
         """A new temporary file for ``path``, open for writing."""
         path = Path(path)
+        if path.is_symlink() or (path.exists() and not path.is_file()):
+            raise FileExistsError(f"{path} exists and is not a file: it is left as it is; "
+                                  f"move or delete it, or give another --out")
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=store.STAGED_PREFIX)
         self.files.append((tmp, path))
@@ -67,8 +76,33 @@ class Staged:
             f.write(data if isinstance(data, bytes) else data.encode())
 
     def commit(self):
-        for tmp, path in self.files:
-            os.replace(tmp, path)
+        """Puts every staged file in place: the earlier targets renamed aside, the new
+        files renamed in, then the earlier ones deleted. If a rename fails, those
+        done are undone, so the targets are all old or all new."""
+        aside, placed = [], []
+        try:
+            for _, path in self.files:
+                if path.exists():
+                    fd, old = tempfile.mkstemp(dir=path.parent, prefix=store.ASIDE_PREFIX)
+                    os.close(fd)
+                    os.replace(path, old)
+                    aside.append((old, path))
+            for tmp, path in self.files:
+                os.replace(tmp, path)
+                placed.append((tmp, path))
+        except BaseException:
+            stranded = []
+            for source, target in [(p, t) for t, p in reversed(placed)] + list(reversed(aside)):
+                try:
+                    os.replace(source, target)
+                except OSError:
+                    stranded.append(f"{source} (for {target})")
+            if stranded:
+                raise Stranded(f"the earlier tables could not all be put back: they are "
+                               f"in {', '.join(stranded)}")
+            raise
+        for old, _ in aside:
+            os.unlink(old)
         self.files = []
 
     def discard(self):

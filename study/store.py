@@ -18,12 +18,44 @@ import tempfile
 from pathlib import Path
 
 
-# Prefix of the temporary files of the tables and plots (``report.Staged``).
+# Prefixes of the temporary files of the tables and plots being written, and of the
+# earlier ones while they are replaced (``report.Staged``; a killed study's earlier
+# tables are kept, its new ones removed by ``remove_partial``).
 STAGED_PREFIX = ".tmp-study-"
+ASIDE_PREFIX = ".old-study-"
 
 
 class ForeignResults(Exception):
     """The output folder holds task results of another study digest."""
+
+
+class Busy(Exception):
+    """Another study command is running in the output folder."""
+
+
+LOCK = ".study.lock"
+
+
+def lock(out):
+    """Creates ``out`` if missing and takes the exclusive lock of its file
+    ``.study.lock`` (``flock``: released when the returned descriptor is closed or
+    the process ends, however it ends). ``Busy`` if another study command holds it:
+    two commands in one folder would remove each other's temporary files and
+    replace each other's tables."""
+    import fcntl
+
+    Path(out).mkdir(parents=True, exist_ok=True)
+    fd = os.open(Path(out) / LOCK, os.O_RDWR | os.O_CREAT, file_mode())
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise Busy(f"{out} is in use by another study command (it holds {Path(out) / LOCK}); "
+                   f"wait for it to end or give another --out") from None
+    except BaseException:
+        os.close(fd)
+        raise
+    return fd
 
 
 def task_dir(out):

@@ -190,3 +190,117 @@ def test_variants_the_fmu_or_the_bins_refuse_are_refused_before_anything_runs(
     err = capsys.readouterr().err.strip()
     assert (code, err) == (2, shown)
     assert calls == [] and not (tmp_path / "out").exists()
+
+
+def copy_of(out, tmp_path):
+    """A copy of the task results of ``out`` with earlier tables of known content."""
+    copy = tmp_path / "out"
+    (copy / "tasks").mkdir(parents=True)
+    for p in (out / "tasks").glob("*.pkl"):
+        (copy / "tasks" / p.name).write_bytes(p.read_bytes())
+    for name in TABLES:
+        (copy / name).write_text(f"earlier {name}")
+    return copy
+
+
+def test_a_rename_failing_while_the_tables_are_replaced_puts_the_earlier_ones_back(
+        computed, tmp_path, monkeypatch):
+    # The new runs.csv and ldd.csv are in place when moving in del.csv fails: those
+    # two are moved out again and every earlier file put back.
+    study, out, digest = computed
+    copy = copy_of(out, tmp_path)
+    real = report.os.replace
+
+    def replace(source, target):
+        if Path(target).name == "del.csv" and Path(source).name.startswith(".tmp-study-"):
+            raise OSError(5, "Input/output error", str(target))
+        return real(source, target)
+
+    monkeypatch.setattr(report.os, "replace", replace)
+    with pytest.raises(OSError, match="Input/output error"):
+        report.write(study, copy, digest)
+    for name in TABLES:
+        assert (copy / name).read_text() == f"earlier {name}", name
+    assert sorted(p.name for p in copy.iterdir() if p.name.startswith(".")) == []
+
+
+def test_a_table_that_is_a_folder_is_refused_and_kept(computed, tmp_path, capsys,
+                                                      fmu_path, monkeypatch):
+    study, out, digest = computed
+    copy = copy_of(out, tmp_path)
+    (copy / "del.csv").unlink()
+    (copy / "del.csv").mkdir()
+    (copy / "del.csv" / "mine.txt").write_text("keep me")
+    with pytest.raises(FileExistsError, match="del.csv exists and is not a file: it is "
+                                              "left as it is"):
+        report.write(study, copy, digest)
+    assert (copy / "del.csv" / "mine.txt").read_text() == "keep me"
+    for name in TABLES:
+        if name != "del.csv":
+            assert (copy / name).read_text() == f"earlier {name}", name
+    assert sorted(p.name for p in copy.iterdir() if p.name.startswith(".")) == []
+
+
+def test_a_second_command_in_the_same_folder_is_refused(tmp_path, capsys, fmu_path,
+                                                        monkeypatch):
+    # Two commands in one folder would remove each other's temporary files.
+    description = tmp_path / "aggregate.toml"
+    description.write_text(DESCRIPTION)
+    out = tmp_path / "out"
+    calls = []
+    monkeypatch.setattr(cli.runner, "run", lambda *a, **k: calls.append(k))
+    held = store.lock(out)
+    try:
+        code = cli.main([str(description), "--out", str(out), "--fmu", fmu_path])
+    finally:
+        import os
+        os.close(held)
+    err = capsys.readouterr().err.strip()
+    assert (code, err) == (2, f"study: {out} is in use by another study command (it holds "
+                              f"{out / '.study.lock'}); wait for it to end or give another "
+                              f"--out")
+    assert calls == []
+
+
+def test_a_killed_study_leaves_no_new_table_behind_but_keeps_the_earlier_ones(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / ".tmp-study-abc").write_text("a table being written")
+    (out / ".old-study-def").write_text("an earlier table moved aside")
+    (out / "del.csv").write_text("a table")
+    store.remove_partial(out)
+    assert sorted(p.name for p in out.iterdir()) == [".old-study-def", "del.csv"]
+
+
+def test_an_fmu_that_cannot_be_loaded_is_not_blamed_on_the_parameters(tmp_path, capsys,
+                                                                      fmu_path):
+    import zipfile
+    broken = tmp_path / "PlanetaryGear.fmu"
+    with zipfile.ZipFile(fmu_path) as z, zipfile.ZipFile(broken, "w") as w:
+        for item in z.infolist():
+            data = z.read(item)
+            w.writestr(item, b"not a library" if item.filename.endswith(".so") else data)
+    description = tmp_path / "aggregate.toml"
+    description.write_text(DESCRIPTION)
+    cwd = Path.cwd()
+    code = cli.main([str(description), "--out", str(tmp_path / "out"), "--fmu", str(broken)])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert err.startswith(f"study: the FMU {broken} cannot be read: ") and "\n" not in err
+    assert "refuses its parameters" not in err
+    assert not (tmp_path / "out").exists()
+    assert Path.cwd() == cwd, "the working directory moved"
+
+
+def test_an_interrupt_before_the_run_is_one_line(tmp_path, capsys, fmu_path, monkeypatch):
+    description = tmp_path / "aggregate.toml"
+    description.write_text(DESCRIPTION)
+
+    def interrupted(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli.fmu_run, "check_variants", interrupted)
+    code = cli.main([str(description), "--out", str(tmp_path / "out"), "--fmu", fmu_path])
+    err = capsys.readouterr().err.strip()
+    assert (code, err) == (130, "study: interrupted before the run; nothing was written")
+    assert not (tmp_path / "out").exists()
