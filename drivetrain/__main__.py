@@ -85,12 +85,19 @@ def ours(system):
 
 
 def check_replaceable(system):
-    """Refuses a ``system`` path that exists and is not a system folder of ours."""
+    """Refuses a ``system`` path that exists and is not a system folder of ours, and
+    a CSV or PNG path beside it that exists and is not a regular file (a folder, a
+    link): the command replaces only what it wrote."""
     if (system.exists() or system.is_symlink()) and not ours(system):
         raise FileExistsError(
             f"{system} exists and was not written by this command (no "
             f"OspSystemStructure.xml and {MARKER} in it): it is left as it is; move or "
             f"delete it, or give another --out")
+    for name in OUTPUTS:
+        path = system.parent / name
+        if path.is_symlink() or (path.exists() and not path.is_file()):
+            raise FileExistsError(f"{path} exists and is not a file: it is left as it is; "
+                                  f"move or delete it, or give another --out")
 
 
 def install(fresh, out, names):
@@ -111,10 +118,16 @@ def install(fresh, out, names):
             (fresh / name).rename(out / name)
             placed.append(name)
     except BaseException:
-        for name in reversed(placed):
-            (out / name).rename(fresh / name)
-        for name in reversed(moved):
-            (aside / name).rename(out / name)
+        stranded = []
+        for source, target in ([(out / n, fresh / n) for n in reversed(placed)]
+                               + [(aside / n, out / n) for n in reversed(moved)]):
+            try:
+                source.rename(target)
+            except OSError:
+                stranded.append(source)
+        if stranded:
+            raise OSError(f"the earlier result could not all be put back: it is in "
+                          f"{aside} (move its files into {out})") from None
         aside.rmdir()
         raise
     try:

@@ -247,6 +247,7 @@ def check_initialisation(scenario):
             callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
             callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
             addLoggerProxy(byref(callbacks))
+            cwd = os.getcwd()  # fmpy does not return to it if loading the library fails
             try:
                 md = read_model_description(str(paths[model]))
                 fmu = FMU2Slave(guid=md.guid,
@@ -258,6 +259,8 @@ def check_initialisation(scenario):
             except Exception as e:  # not an FMU fmpy can load and instantiate
                 raise RuntimeError(f"{paths[model]} cannot be instantiated: "
                                    f"{messages[-1] if messages else e}") from None
+            finally:
+                os.chdir(cwd)
             variables = {v.name: v for v in md.modelVariables}
             try:
                 fmu.setupExperiment(startTime=0.0)

@@ -180,6 +180,45 @@ def test_a_system_the_command_did_not_write_is_refused_before_the_run_and_kept(
     assert sorted(p.name for p in out.iterdir()) == ["system"]
 
 
+@pytest.mark.parametrize("name", ["drivetrain.csv", "drivetrain.png"])
+def test_an_output_that_is_a_folder_is_refused_before_the_run_and_kept(tmp_path, capsys,
+                                                                      stand_ins, name):
+    out = tmp_path / "out"
+    (out / name).mkdir(parents=True)
+    (out / name / "mine.txt").write_text("keep me")
+    code, err = main(out, capsys)
+    assert (code, err) == (1, f"drivetrain: {out / name} exists and is not a file: it is "
+                              f"left as it is; move or delete it, or give another --out")
+    assert (out / name / "mine.txt").read_text() == "keep me"
+    assert stand_ins["runs"] == 0, "refused before the run"
+    assert sorted(p.name for p in out.iterdir()) == [name]
+
+
+def test_a_failed_undo_names_where_the_earlier_result_is(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in command.OUTPUTS:
+        (out / name).write_text(f"old {name}")
+    staging = out / ".drivetrain-new-test"
+    staging.mkdir()
+    (staging / "drivetrain.csv").write_text("new")  # no PNG: its rename in fails
+    real = type(out).rename
+
+    def rename(self, target):
+        if self.name == "drivetrain.csv" and self.parent.name.startswith(".drivetrain-old-"):
+            raise OSError(5, "Input/output error")  # putting the old CSV back fails
+        return real(self, target)
+
+    monkeypatch.setattr(type(out), "rename", rename)
+    with pytest.raises(OSError, match=r"the earlier result could not all be put back: it "
+                                      r"is in .*\.drivetrain-old-"):
+        command.install(staging, out, command.OUTPUTS)
+    monkeypatch.undo()
+    aside = [p for p in out.iterdir() if p.name.startswith(".drivetrain-old-")]
+    assert len(aside) == 1 and (aside[0] / "drivetrain.csv").read_text() == "old drivetrain.csv"
+    assert (out / "drivetrain.png").read_text() == "old drivetrain.png"
+
+
 def test_a_symlink_to_a_system_of_ours_is_not_replaced(tmp_path, capsys, stand_ins):
     elsewhere = tmp_path / "elsewhere"
     assert main(elsewhere, capsys)[0] == 0
