@@ -6,9 +6,9 @@
 # OMSimulator (RHEL 8: 2.28, Ubuntu 20.04: 2.31). This build links against glibc
 # 2.17's symbols (RHEL 7 and later, the manylinux2014 baseline) with cargo-zigbuild,
 # which uses zig as the linker; the code is compiled by the same rustc with the same
-# settings, so the FMUs give the same results bit for bit (checked by
-# tests/python/test_portable.py when PORTABLE=1). Fails if any binary needs a newer
-# glibc symbol.
+# settings, so on this machine the FMUs give the same results bit for bit (checked by
+# tests/python/test_portable.py when PORTABLE=1; an older host's libm may round pow,
+# exp and log differently). Fails if any binary needs a newer glibc symbol.
 #   bash scripts/package_portable.sh
 # The tools go into target/portable-tools on the first run (zig from PyPI, the
 # `ziglang` package; cargo-zigbuild from crates.io), the build into

@@ -292,7 +292,9 @@ def test_communication_step_1_ms_and_10_ms_agree(fmu_path, outputs):
 def test_the_hosts_relative_tolerance_is_the_solvers_rtol(fmu_path, outputs):
     # fmpy hands its relative tolerance to fmi2SetupExperiment (the DefaultExperiment's
     # 1e-6, the default rtol, unless given): the adaptive solver then runs at it, as
-    # with the rtol parameter set, unless rtol is set too.
+    # with the rtol parameter set. fmpy sets start values after fmi2SetupExperiment,
+    # so the last run is the host's rtol set after the tolerance (both orders:
+    # tests/fmi_calls.rs).
     forces = [name for name in outputs if name.startswith("F_")]
 
     def run(**kwargs):

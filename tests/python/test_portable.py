@@ -1,6 +1,7 @@
 """The portable FMUs of ``scripts/package_portable.sh`` (linked against glibc 2.17)
-against the native ones: the same model descriptions and, in fmpy, the same results
-bit for bit. Behind a flag, as building them takes minutes: ``PORTABLE=1`` after
+against the native ones: the same model descriptions, binaries that need glibc 2.17
+at most, and, in fmpy on this machine (the same libm), the same results bit for
+bit. Behind a flag, as building them takes minutes: ``PORTABLE=1`` after
 ``bash scripts/package_portable.sh`` (the test fails if the FMUs are missing)."""
 
 import os
