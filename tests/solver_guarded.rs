@@ -2,8 +2,9 @@
 //! where the system is smooth and RK4's error estimate passes it is RK4 bit for bit;
 //! where the system asks for care everywhere it is Dormand–Prince stepped from grid
 //! point to grid point, bit for bit; where RK4's estimate fails it hands the step to
-//! Dormand–Prince and keeps its tolerance; calls split on the grid and snapshots
-//! continue bit-identically.
+//! Dormand–Prince and keeps its tolerance, at exactly the grid points its closed-form
+//! estimate on `y' = λy` predicts; calls split on the grid and snapshots continue
+//! bit-identically.
 
 use planetary_gear::solver::{
     DormandPrince, GuardedRk4, Integrator, OdeSystem, Rk4, Tolerances, Vector,
@@ -154,4 +155,66 @@ fn calls_split_on_the_grid_and_snapshots_continue_bit_identically() {
     second.advance_to(&system, 5.0).unwrap();
     assert!(same_bits(second.state(), first.state()));
     assert_eq!(second.stats(), first.stats());
+}
+
+/// `y' = λ y` (one component): the guarded RK4's error estimate has a closed form.
+struct Linear {
+    lambda: f64,
+}
+
+impl OdeSystem<1> for Linear {
+    fn derivatives(&self, _t: f64, y: &Vector<1>) -> Vector<1> {
+        Vector::<1>::new(self.lambda * y[0])
+    }
+}
+
+#[test]
+fn it_keeps_exactly_the_rk4_steps_whose_closed_form_estimate_is_within_the_tolerance() {
+    // For y' = λy RK4's stages give y_n + h k3 = (1 + z + z²/2 + z³/4) y_n and
+    // y_n+1 = (1 + z + z²/2 + z³/6 + z⁴/24) y_n, z = λh, so the estimate is
+    // h/6 (k4 − k5) = (z/6)(y_n + h k3 − y_n+1) = (z⁴/72 − z⁵/144) y_n. With rtol = 0
+    // the step from y_n is RK4's (bit for bit) exactly where |that| ≤ atol. A decay
+    // (the first steps refused, then all kept) and a growth (kept, then refused):
+    // the guard switches on the estimate, at the predicted grid point, both ways.
+    let h = 1e-3;
+    for (lambda, y0) in [(-1000.0, 1.0), (1000.0, 1e-4)] {
+        let system = Linear { lambda };
+        let z: f64 = lambda * h;
+        let estimate = (z.powi(4) / 72.0 - z.powi(5) / 144.0).abs();
+        let atol = estimate * 0.1; // RK4 where |y_n| ≤ 0.1
+        let tol = Tolerances {
+            rtol: 0.0,
+            atol: [atol],
+        };
+        let mut guarded = GuardedRk4::new(0.0, Vector::<1>::new(y0), h, tol, 1e-3);
+        let (mut kept, mut refused) = (0, 0);
+        for n in 0..12 {
+            let y_n = *guarded.state();
+            let margin = (estimate * y_n[0].abs() / atol - 1.0).abs();
+            assert!(
+                margin > 1e-6,
+                "grid point {n} too close to the threshold to judge"
+            );
+            let predicted = estimate * y_n[0].abs() <= atol;
+            let t_next = (n + 1) as f64 * h;
+            guarded.advance_to(&system, t_next).unwrap();
+            let mut rk4 = Rk4::new(n as f64 * h, y_n, h);
+            rk4.advance_to(&system, t_next).unwrap();
+            let is_rk4 = guarded.state()[0].to_bits() == rk4.state()[0].to_bits();
+            assert_eq!(
+                is_rk4, predicted,
+                "λ = {lambda}, grid point {n}, y = {}",
+                y_n[0]
+            );
+            if predicted {
+                kept += 1;
+            } else {
+                refused += 1;
+            }
+        }
+        assert!(
+            kept >= 3 && refused >= 3,
+            "λ = {lambda}: {kept} kept, {refused} refused"
+        );
+    }
 }
