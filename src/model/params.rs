@@ -1,6 +1,15 @@
 //! The parameter set of the gear stage and its load, with the defaults of the
 //! model specification (§3) and the validation that refuses impossible sets.
 //!
+//! Provenance of the defaults: the source paper's parameter tables are not
+//! available, and the specification takes its §3 values from published 1.5 MW
+//! drivetrain data: the WindPACT 1.5 MW rotor (R = 35 m, rated 20.46 rpm; Malcolm &
+//! Hansen 2006) and the tooth numbers 21/39/99 of the planetary stage of NREL's
+//! Gearbox Reliability Collaborative gearbox (Link et al. 2011), scaled to 700 kN·m.
+//! The inertias, the mesh stiffness, its fluctuation, the damping ratio, the
+//! backlashes and the mesh errors are the specification's values as given; they
+//! are plausible for that size but not one published geometry (`docs/REFERENCES.md`).
+//!
 //! Every field is named after its FMU variable (lower-cased: `J_s` → `j_s`,
 //! `R` → `rotor_radius`). Validation reports the first offending parameter with its
 //! value and the allowed range; the derived quantities are in [`super::derived`].

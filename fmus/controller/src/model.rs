@@ -24,7 +24,11 @@
 //! with ω_sync = ω_rated/(1 + slip/100) and ω_t the intersection of k ω² with the
 //! region-2½ line; P is the rated mechanical power. The command is limited to
 //! `max_torque` and to the rate `max_torque_rate` (baseline: 10 % above rated torque,
-//! 15 kN·m/s scaled by the rated torque).
+//! 15 kN·m/s scaled by the rated torque). One difference from the baseline: its
+//! torque law's rated speed is 99 % of the pitch controller's set-point
+//! (`VS_RtGnSp` = 0.99 `PC_RefSpd`, so ω_sync = 0.99 ω_rated/1.1 and torque region 3
+//! starts just below the speed the pitch loop holds); here both are ω_rated, so the
+//! torque law reaches its region 3 at the pitch set-point itself.
 //!
 //! Collective pitch (§7.3): gain-scheduled PI on the filtered speed error
 //! e = ω_f − ω_rated, GK = 1/(1 + θ_s/θ_K) with θ the previous pitch command and

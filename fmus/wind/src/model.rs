@@ -18,8 +18,9 @@
 //!   synthesised on the grid τ_n = n Δt (Δt = `grid_step`, N = T/Δt points) as a sum of
 //!   harmonics f_k = k/T, k = 1 … N/2 − 1, with independent normal cosine and sine
 //!   amplitudes a_k, b_k ~ N(0, s_k²), `s_k² = γ S(f_k)/T`, evaluated by one inverse FFT
-//!   (`rustfft`). The band 1/T … 1/(2Δt) carries about 89 % of the Kaimal variance at
-//!   V = 10 m/s (the rest lies below 1/T); the factor γ = σ² / Σ_k S(f_k)/T restores the
+//!   (`rustfft`). At V = 10 m/s the harmonics' variances Σ_k S(f_k)/T are 88.7 % of
+//!   the Kaimal variance (the integral over the band 1/T … 1/(2Δt) is 81.3 %, 17.7 %
+//!   lying below 1/T and 1.0 % above 5 Hz); the factor γ = σ² / Σ_k S(f_k)/T restores the
 //!   NTM standard deviation σ for the 10-minute record (as TurbSim's IEC scaling of the
 //!   hub-point record does). So E\[u²\] = σ² and the one-sided spectrum is γ S(f) on the
 //!   grid frequencies.
