@@ -124,12 +124,7 @@ def test_a_failed_report_leaves_the_earlier_tables_as_they_were(computed, tmp_pa
                                                                monkeypatch, failure):
     # The plots come last: a failure there must not leave new tables beside old plots.
     study, out, digest = computed
-    copy = tmp_path / "out"
-    (copy / "tasks").mkdir(parents=True)
-    for p in (out / "tasks").glob("*.pkl"):
-        (copy / "tasks" / p.name).write_bytes(p.read_bytes())
-    for name in TABLES:
-        (copy / name).write_text(f"earlier {name}")
+    copy = copy_of(out, tmp_path)
 
     def failing(*args, **kwargs):
         raise failure
