@@ -85,7 +85,11 @@ class Staged:
                 if path.exists():
                     fd, old = tempfile.mkstemp(dir=path.parent, prefix=store.ASIDE_PREFIX)
                     os.close(fd)
-                    os.replace(path, old)
+                    try:
+                        os.replace(path, old)
+                    except BaseException:
+                        os.unlink(old)  # the empty placeholder
+                        raise
                     aside.append((old, path))
             for tmp, path in self.files:
                 os.replace(tmp, path)
