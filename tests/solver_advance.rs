@@ -1,6 +1,6 @@
 //! The contract of `advance_to`: exact landing, no evaluation beyond the target,
 //! independence of the communication points (RK4), bit-identical snapshot/restore,
-//! work counters, and the errors.
+//! work counters, Hairer's starting step against its definition, and the errors.
 
 use std::cell::Cell;
 
@@ -491,4 +491,76 @@ fn dopri5_reports_a_step_below_the_round_off_limit() {
     assert!(h < 16.0 * f64::EPSILON * 2.0, "h = {h}");
     assert_eq!(dp.time(), t);
     assert_eq!(dp.state()[0], 0.0);
+}
+
+/// Hairer's starting step (Hairer, Nørsett & Wanner, §II.4), computed here from its
+/// definition for the Duffing oscillator from `y`: the RMS norms scaled by
+/// `atol + rtol |y_i|`, `h0` from the norms of `y` and `f(0, y)`, one explicit Euler
+/// step to estimate the second derivative, then the fifth root.
+fn starting_step_by_definition(y: Vector<2>, tol: f64, h_max: f64, t_end: f64) -> f64 {
+    let f0 = Duffing.derivatives(0.0, &y);
+    let norm = |v: &Vector<2>| {
+        let s: f64 = (0..2)
+            .map(|i| (v[i] / (tol + tol * y[i].abs())).powi(2))
+            .sum();
+        (s / 2.0).sqrt()
+    };
+    let (d0, d1) = (norm(&y), norm(&f0));
+    let h0 = if d0 <= 1e-5 || d1 <= 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    let h0 = h0.min(h_max).min(t_end);
+    let f1 = Duffing.derivatives(h0, &(y + f0 * h0));
+    let d2 = norm(&(f1 - f0)) / h0;
+    let larger = d1.max(d2);
+    let h1 = if larger <= 1e-15 {
+        (1e-3 * h0).max(1e-6)
+    } else {
+        (0.01 / larger).powf(0.2)
+    };
+    (100.0 * h0).min(h1).min(h_max)
+}
+
+#[test]
+fn dopri5_takes_hairers_starting_step_first() {
+    // One trial allowed: the integrator stops after its first step, which is the
+    // starting step when that step is accepted (it is, at these tolerances). From
+    // rest (y0 = (1, 0), where f = 0) the step would be 100 · 1e-6 at any tolerance;
+    // from a moving state the fifth root decides.
+    for (y, name) in [(y0(), "rest"), (Vector::<2>::new(1.0, 0.5), "moving")] {
+        let mut first = Vec::new();
+        for tol in [1e-3, 1e-6, 1e-9] {
+            let expected = starting_step_by_definition(y, tol, 1.0, 10.0);
+            let tolerances = Tolerances {
+                rtol: tol,
+                atol: [tol; 2],
+            };
+            let mut dp = DormandPrince::new(0.0, y, tolerances, 1.0);
+            dp.set_step_budget(1);
+            let result = dp.advance_to(&Duffing, 10.0);
+            assert!(
+                matches!(result, Err(SolverError::BudgetExhausted { .. })),
+                "{result:?}"
+            );
+            assert_eq!(dp.stats().steps, 1, "{name}, tol {tol}: {:?}", dp.stats());
+            let taken = dp.time();
+            assert!(
+                (taken / expected - 1.0).abs() < 1e-12,
+                "{name}, tol {tol}: first step {taken:e}, by definition {expected:e}"
+            );
+            first.push(taken);
+        }
+        if name == "moving" {
+            // A millionfold tighter tolerance: a step about 1e6^(1/5) = 16 times shorter.
+            let ratio = first[0] / first[2];
+            assert!((10.0..25.0).contains(&ratio), "{name}: ratio {ratio}");
+        } else {
+            assert!(
+                first.iter().all(|h| *h == 100.0 * 1e-6),
+                "{name}: {first:?}"
+            );
+        }
+    }
 }
