@@ -8,7 +8,8 @@
 # which uses zig as the linker; the code is compiled by the same rustc with the same
 # settings, so on this machine the FMUs give the same results bit for bit (checked by
 # tests/python/test_portable.py when PORTABLE=1; an older host's libm may round pow,
-# exp and log differently). Fails if any binary needs a newer glibc symbol.
+# exp and log differently). Fails, packaging nothing, if any binary needs a newer
+# glibc symbol.
 #   bash scripts/package_portable.sh
 # The tools go into target/portable-tools on the first run (zig from PyPI, the
 # `ziglang` package; cargo-zigbuild from crates.io), the build into
@@ -33,11 +34,8 @@ cargo zigbuild --release --quiet --target "$triple.$glibc" --lib --bins
 cargo zigbuild --release --quiet --target "$triple.$glibc" -p companion-wind \
     -p companion-rotor -p companion-generator -p companion-controller
 release="$CARGO_TARGET_DIR/$triple/release"
-out=target/fmu-portable
-"$release/planetary-gear" fmu --out "$out"
-for tool in wind-fmu rotor-fmu generator-fmu controller-fmu; do
-    "$release/$tool" "$out"
-done
+# Checked before anything is packaged: a binary that needs a newer glibc leaves
+# target/fmu-portable as it was.
 status=0
 for library in "$release"/lib*.so; do
     newest="$(objdump -T "$library" | grep -o 'GLIBC_[0-9.]*' | sed 's/GLIBC_//' | sort -V | tail -1)"
@@ -48,4 +46,12 @@ for library in "$release"/lib*.so; do
         echo "package_portable: $(basename "$library") needs glibc $newest at most"
     fi
 done
-exit "$status"
+if [ "$status" -ne 0 ]; then
+    echo "package_portable: nothing packaged" >&2
+    exit "$status"
+fi
+out=target/fmu-portable
+"$release/planetary-gear" fmu --out "$out"
+for tool in wind-fmu rotor-fmu generator-fmu controller-fmu; do
+    "$release/$tool" "$out"
+done
