@@ -11,7 +11,8 @@
 //! loaded for the whole 600 s; `tests/golden/wind_seed1.py 8 601` lists the samples).
 //! Seed 7 opens them once, at t = 461 s. Near the gaps the adaptive solver works at a
 //! hundredth of its tolerances (`model::CONTACT_TOLERANCE_SCALE`). The reference is
-//! itself checked against fixed-step RK4 at 5 µs over the first 360 s of seed 8.
+//! itself checked against fixed-step RK4 at 5 µs over the first 10 s of seed 8 and
+//! against `rtol = 1e-11` over its first 360 s, through the first opening of a gap.
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::{Derived, Params};

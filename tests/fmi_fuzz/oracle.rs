@@ -12,7 +12,8 @@
 //! FMU steps synchronously) and fmi2Fatal are never allowed.
 //!
 //! The actual state is read from the instance's serialized FMU state (the fuzzer's
-//! digest): byte offsets of the documented format version 2.
+//! digest): byte offsets of the format documented in `crates/fmi2-export/src/fmu_state.rs`
+//! (the envelope) and `src/fmu/payload.rs` (the model's part, format version 5).
 
 /// A state of the slave (stepInProgress and stepCanceled belong to asynchronous
 /// steps, which this FMU does not run).

@@ -24,7 +24,8 @@
 //! with ω_sync = ω_rated/(1 + slip/100) and ω_t the intersection of k ω² with the
 //! region-2½ line; P is the rated mechanical power. The command is limited to
 //! `max_torque` and to the rate `max_torque_rate` (baseline: 10 % above rated torque,
-//! 15 kN·m/s scaled by the rated torque). One difference from the baseline: its
+//! 15 kN·m/s scaled by the rated torque). One difference from the baseline's control
+//! laws (its breakpoints are re-tuned, `docs/DRIVETRAIN.md`): its
 //! torque law's rated speed is 99 % of the pitch controller's set-point
 //! (`VS_RtGnSp` = 0.99 `PC_RefSpd`, so ω_sync = 0.99 ω_rated/1.1 and torque region 3
 //! starts just below the speed the pitch loop holds); here both are ω_rated, so the
