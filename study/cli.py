@@ -16,8 +16,9 @@ plots are replaced all together, after every one of them is complete: a failure 
 an interrupt while they are written leaves the earlier ones as they were.
 
 One study command at a time writes into an output folder: it holds the lock of
-``<out>/.study.lock`` while it runs and writes, and a second command in the same
-folder is refused (exit status 2).
+``<out>/.study.lock`` (an empty file, which stays) while it runs and writes, and a
+second command in the same folder is refused (exit status 2). A folder holding
+another study's results is refused before the lock file is created.
 
 Before anything runs, every parameter is checked against the FMU's declared range
 and every variant's parameters are initialised once in the FMU (a combination the
@@ -53,7 +54,8 @@ def main(argv=None):
     try:
         return _main(argv)
     except KeyboardInterrupt:  # before the run (the run and the report say more)
-        print("study: interrupted before the run; nothing was written", file=sys.stderr)
+        print("study: interrupted before the run; no task result or table was written",
+              file=sys.stderr)
         return 130
 
 
@@ -105,6 +107,16 @@ def _main(argv):
         print(f"study: --out {out} is not a folder", file=sys.stderr)
         return 2
     where = f" (scheduler {args.scheduler})" if args.scheduler else ""
+    try:
+        # Before the lock, which creates <out>/.study.lock: a folder of another
+        # study is refused untouched (and checked again under the lock).
+        store.check_digest(out, study.digest(config.fmu_sha256(args.fmu)))
+    except store.ForeignResults as e:
+        print(f"study: {_message(e)}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"study: the FMU {args.fmu} cannot be read: {_message(e)}", file=sys.stderr)
+        return 2
     try:
         held = store.lock(out)
     except store.Busy as e:

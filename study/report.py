@@ -28,6 +28,7 @@ Plots: ``ldd.png``, ``rainflow_F_sp1.png``, ``rainflow_F_rp1.png``,
 
 import io
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -78,7 +79,9 @@ class Staged:
     def commit(self):
         """Puts every staged file in place: the earlier targets renamed aside, the new
         files renamed in, then the earlier ones deleted. If a rename fails, those
-        done are undone, so the targets are all old or all new."""
+        done are undone, so the targets are all old or all new (``Stranded`` names
+        what could not be undone). An earlier file that cannot be deleted once the
+        new ones are in place is named in a warning on standard error."""
         aside, placed = [], []
         try:
             for _, path in self.files:
@@ -95,19 +98,37 @@ class Staged:
                 os.replace(tmp, path)
                 placed.append((tmp, path))
         except BaseException:
-            stranded = []
-            for source, target in [(p, t) for t, p in reversed(placed)] + list(reversed(aside)):
+            kept_in = []  # new tables that could not be taken back out
+            for tmp, path in reversed(placed):
                 try:
-                    os.replace(source, target)
+                    os.replace(path, tmp)
                 except OSError:
-                    stranded.append(f"{source} (for {target})")
+                    kept_in.append(path)
+            stranded = []  # earlier tables that could not be put back
+            for old, path in reversed(aside):
+                try:
+                    os.replace(old, path)  # a new table left in is replaced
+                except OSError:
+                    stranded.append(f"{old} (for {path})")
             if stranded:
                 raise Stranded(f"the earlier tables could not all be put back: they are "
                                f"in {', '.join(stranded)}")
+            earlier = {path for _, path in aside}
+            if left := [str(path) for path in kept_in if path not in earlier]:
+                raise Stranded(f"new tables of the failed write could not be taken back "
+                               f"out: {', '.join(left)} (delete them); the earlier ones "
+                               f"are as they were")
             raise
-        for old, _ in aside:
-            os.unlink(old)
         self.files = []
+        leftover = []  # the new tables are in place: a failure here loses nothing
+        for old, _ in aside:
+            try:
+                os.unlink(old)
+            except OSError as e:
+                leftover.append(f"{old} ({e.strerror})")
+        if leftover:
+            print(f"study: the earlier tables could not all be deleted: delete "
+                  f"{', '.join(leftover)}", file=sys.stderr)
 
     def discard(self):
         for tmp, _ in self.files:

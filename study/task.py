@@ -61,7 +61,9 @@ def compute(task, study, fmu_bytes):
     digest = study.digest(hashlib.sha256(fmu_bytes).hexdigest())
     result = {"key": name, "digest": digest, "variant": variant, "bin": bin_index,
               "seed": seed, "duration": h * series["v"].size,
-              "mean_wind": float(np.mean(series["v"]))}
+              "mean_wind": float(np.mean(series["v"])),
+              # The wind's fingerprint: runs that met the same wind have the same.
+              "wind_sha256": hashlib.sha256(np.ascontiguousarray(series["v"])).hexdigest()}
     for signal in SIGNALS:
         per_cycle = series["f_mesh"] if signal != "T_c" else series["omega_c"] / (2 * np.pi)
         spectra = loads.spectra(series[signal], per_cycle, h, signal_bins(study, signal))

@@ -5,6 +5,7 @@ variants that share their winds, tables replaced only by a complete new set, and
 variants the FMU or the wind bins refuse, refused before anything runs."""
 
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -106,7 +107,7 @@ def test_variants_meet_the_same_winds(computed):
     for b in range(len(study.bins())):
         for s in range(2):
             base, same, ahead = (store.read(out, task.key(v, b, s)) for v in range(3))
-            assert base["mean_wind"] == same["mean_wind"] == ahead["mean_wind"]
+            assert base["wind_sha256"] == same["wind_sha256"] == ahead["wind_sha256"]
             for signal in task.SIGNALS:
                 for part in ("damage", "load_cycle_damage", "time", "rainflow"):
                     name = f"{signal}/{part}"
@@ -114,7 +115,7 @@ def test_variants_meet_the_same_winds(computed):
             assert not (base["F_sp1/load_cycle_damage"] == ahead["F_sp1/load_cycle_damage"]).all()
     # And each run of a bin has its own wind.
     first, second = (store.read(out, task.key(0, 0, s)) for s in range(2))
-    assert first["mean_wind"] == second["mean_wind"]  # the bin speed, exactly
+    assert first["wind_sha256"] != second["wind_sha256"]
     assert not (first["F_sp1/time"] == second["F_sp1/time"]).all()
 
 
@@ -219,6 +220,54 @@ def test_a_rename_failing_while_the_tables_are_replaced_puts_the_earlier_ones_ba
     assert sorted(p.name for p in copy.iterdir() if p.name.startswith(".")) == []
 
 
+def test_a_new_table_that_cannot_be_taken_back_out_is_named(computed, tmp_path,
+                                                            monkeypatch):
+    # No earlier runs.csv: the new one is in place when moving in del.csv fails, and
+    # taking it back out fails too. It is named; the earlier tables are back.
+    study, out, digest = computed
+    copy = copy_of(out, tmp_path)
+    (copy / "runs.csv").unlink()
+    real = report.os.replace
+
+    def replace(source, target):
+        if Path(target).name == "del.csv" and Path(source).name.startswith(".tmp-study-"):
+            raise OSError(5, "Input/output error", str(target))
+        if Path(source) == copy / "runs.csv":
+            raise OSError(5, "Input/output error", str(source))
+        return real(source, target)
+
+    monkeypatch.setattr(report.os, "replace", replace)
+    with pytest.raises(report.Stranded, match=(
+            rf"new tables of the failed write could not be taken back out: "
+            rf"{re.escape(str(copy / 'runs.csv'))} \(delete them\); the earlier ones "
+            rf"are as they were")):
+        report.write(study, copy, digest)
+    for name in TABLES[1:]:
+        assert (copy / name).read_text() == f"earlier {name}", name
+
+
+def test_an_earlier_table_that_cannot_be_deleted_is_named_after_the_new_ones_are_in(
+        computed, tmp_path, monkeypatch, capsys):
+    study, out, digest = computed
+    copy = copy_of(out, tmp_path)
+    real = report.os.unlink
+
+    def unlink(path):
+        if Path(path).name.startswith(store.ASIDE_PREFIX):
+            raise OSError(13, "Permission denied", str(path))
+        return real(path)
+
+    monkeypatch.setattr(report.os, "unlink", unlink)
+    report.write(study, copy, digest)  # no error: the new tables are in place
+    for name in TABLES:
+        assert (copy / name).read_bytes() == (out / name).read_bytes(), name
+    left = sorted(p for p in copy.iterdir() if p.name.startswith(store.ASIDE_PREFIX))
+    assert len(left) == len(TABLES)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("study: the earlier tables could not all be deleted: delete ")
+    assert all(f"{p} (Permission denied)" in err for p in left)
+
+
 def test_a_table_that_is_a_folder_is_refused_and_kept(computed, tmp_path, capsys,
                                                       fmu_path, monkeypatch):
     study, out, digest = computed
@@ -297,5 +346,6 @@ def test_an_interrupt_before_the_run_is_one_line(tmp_path, capsys, fmu_path, mon
     monkeypatch.setattr(cli.fmu_run, "check_variants", interrupted)
     code = cli.main([str(description), "--out", str(tmp_path / "out"), "--fmu", fmu_path])
     err = capsys.readouterr().err.strip()
-    assert (code, err) == (130, "study: interrupted before the run; nothing was written")
+    assert (code, err) == (130, "study: interrupted before the run; no task result or table "
+                           "was written")
     assert not (tmp_path / "out").exists()

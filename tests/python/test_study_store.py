@@ -142,9 +142,12 @@ def test_a_foreign_output_folder_is_refused_by_the_command(tmp_path, capsys, fmu
     description.write_text(SMALL)
     out = tmp_path / "out"
     store.write(out, fake_result(task.tasks(config.parse(SMALL))[0][0], "0123456789abcdef"))
+    before = sorted(p.relative_to(out) for p in out.rglob("*"))
     code, err = run_cli([description, "--out", out, "--fmu", fmu_path], capsys)
     assert code == 2
     assert err.startswith(f"study: {out / 'tasks'} holds 1 task result(s)") and "\n" not in err
+    # Refused before the lock: not even the lock file is written into the folder.
+    assert sorted(p.relative_to(out) for p in out.rglob("*")) == before
 
 
 def test_a_description_that_is_not_utf8_is_one_line(tmp_path, capsys, fmu_path):
