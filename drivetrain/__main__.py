@@ -118,17 +118,27 @@ def install(fresh, out, names):
             (fresh / name).rename(out / name)
             placed.append(name)
     except BaseException:
-        stranded = []
-        for source, target in ([(out / n, fresh / n) for n in reversed(placed)]
-                               + [(aside / n, out / n) for n in reversed(moved)]):
+        kept_in = []  # new entries that could not be taken back out
+        for n in reversed(placed):
             try:
-                source.rename(target)
+                (out / n).rename(fresh / n)
             except OSError:
-                stranded.append(source)
+                kept_in.append(n)
+        stranded = []  # earlier entries that could not be put back
+        for n in reversed(moved):
+            try:
+                (aside / n).rename(out / n)  # a new file left in is replaced
+            except OSError:
+                stranded.append(n)
         if stranded:
-            raise OSError(f"the earlier result could not all be put back: it is in "
-                          f"{aside} (move its files into {out})") from None
+            raise OSError(f"the earlier result could not all be put back: "
+                          f"{', '.join(str(aside / n) for n in stranded)} (move them "
+                          f"into {out})") from None
         aside.rmdir()
+        if left := [n for n in kept_in if n not in moved]:
+            raise OSError(f"the run's {', '.join(str(out / n) for n in left)} could not "
+                          f"be taken back out (delete them); the earlier result is back "
+                          f"in place") from None
         raise
     try:
         shutil.rmtree(aside)

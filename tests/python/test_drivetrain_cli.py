@@ -210,13 +210,64 @@ def test_a_failed_undo_names_where_the_earlier_result_is(tmp_path, monkeypatch):
         return real(self, target)
 
     monkeypatch.setattr(type(out), "rename", rename)
-    with pytest.raises(OSError, match=r"the earlier result could not all be put back: it "
-                                      r"is in .*\.drivetrain-old-"):
+    with pytest.raises(OSError, match=r"the earlier result could not all be put back: "
+                                      r"\S*/\.drivetrain-old-\w+/drivetrain\.csv \(move "):
         command.install(staging, out, command.OUTPUTS)
     monkeypatch.undo()
     aside = [p for p in out.iterdir() if p.name.startswith(".drivetrain-old-")]
     assert len(aside) == 1 and (aside[0] / "drivetrain.csv").read_text() == "old drivetrain.csv"
     assert (out / "drivetrain.png").read_text() == "old drivetrain.png"
+
+
+def test_a_new_file_that_cannot_be_taken_back_out_is_named(tmp_path, monkeypatch):
+    # No earlier result: the new CSV is moved in, the PNG's rename fails, and taking
+    # the CSV back out fails too. It is named; where an earlier file is put back over
+    # a new one, nothing is left to name (the next test).
+    out = tmp_path / "out"
+    out.mkdir()
+    staging = out / ".drivetrain-new-test"
+    staging.mkdir()
+    (staging / "drivetrain.csv").write_text("new")  # no PNG: its rename in fails
+    real = type(out).rename
+
+    def rename(self, target):
+        if self == out / "drivetrain.csv":
+            raise OSError(5, "Input/output error")
+        return real(self, target)
+
+    monkeypatch.setattr(type(out), "rename", rename)
+    with pytest.raises(OSError, match=r"the run's \S*/out/drivetrain\.csv could not be "
+                                      r"taken back out \(delete them\); the earlier result "
+                                      r"is back in place"):
+        command.install(staging, out, command.OUTPUTS)
+    monkeypatch.undo()
+    assert sorted(p.name for p in out.iterdir()) == [".drivetrain-new-test", "drivetrain.csv"]
+
+
+def test_an_earlier_file_put_back_over_a_new_one_leaves_nothing_to_name(tmp_path,
+                                                                        monkeypatch):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in command.OUTPUTS:
+        (out / name).write_text(f"old {name}")
+    staging = out / ".drivetrain-new-test"
+    staging.mkdir()
+    (staging / "drivetrain.csv").write_text("new")  # no PNG: its rename in fails
+    real = type(out).rename
+
+    def rename(self, target):
+        if self == out / "drivetrain.csv" and target == staging / "drivetrain.csv":
+            raise OSError(5, "Input/output error")  # taking the new CSV out fails
+        return real(self, target)
+
+    monkeypatch.setattr(type(out), "rename", rename)
+    with pytest.raises(FileNotFoundError):  # the PNG's own failure, nothing stranded
+        command.install(staging, out, command.OUTPUTS)
+    monkeypatch.undo()
+    for name in command.OUTPUTS:
+        assert (out / name).read_text() == f"old {name}"
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        [".drivetrain-new-test", *command.OUTPUTS])
 
 
 def test_a_symlink_to_a_system_of_ours_is_not_replaced(tmp_path, capsys, stand_ins):
