@@ -194,26 +194,40 @@ def test_an_output_that_is_a_folder_is_refused_before_the_run_and_kept(tmp_path,
     assert sorted(p.name for p in out.iterdir()) == [name]
 
 
-def test_a_failed_undo_names_where_the_earlier_result_is(tmp_path, monkeypatch):
+def install_failing(tmp_path, monkeypatch, earlier, fails, raises, match=None):
+    """``install`` of a run whose PNG is missing (so that its rename in fails), with
+    the earlier CSV and PNG in place if ``earlier``, and every rename for which
+    ``fails(source, target, staging)`` holds failing with EIO; returns ``out``."""
     out = tmp_path / "out"
     out.mkdir()
-    for name in command.OUTPUTS:
-        (out / name).write_text(f"old {name}")
+    if earlier:
+        for name in command.OUTPUTS:
+            (out / name).write_text(f"old {name}")
     staging = out / ".drivetrain-new-test"
     staging.mkdir()
-    (staging / "drivetrain.csv").write_text("new")  # no PNG: its rename in fails
+    (staging / "drivetrain.csv").write_text("new")
     real = type(out).rename
 
     def rename(self, target):
-        if self.name == "drivetrain.csv" and self.parent.name.startswith(".drivetrain-old-"):
-            raise OSError(5, "Input/output error")  # putting the old CSV back fails
+        if fails(self, target, staging):
+            raise OSError(5, "Input/output error")
         return real(self, target)
 
     monkeypatch.setattr(type(out), "rename", rename)
-    with pytest.raises(OSError, match=r"the earlier result could not all be put back: "
-                                      r"\S*/\.drivetrain-old-\w+/drivetrain\.csv \(move "):
+    with pytest.raises(raises, match=match):
         command.install(staging, out, command.OUTPUTS)
     monkeypatch.undo()
+    return out
+
+
+def test_a_failed_undo_names_where_the_earlier_result_is(tmp_path, monkeypatch):
+    # Putting the earlier CSV back fails.
+    out = install_failing(
+        tmp_path, monkeypatch, True,
+        lambda source, target, _: (source.name == "drivetrain.csv"
+                                   and source.parent.name.startswith(".drivetrain-old-")),
+        OSError, r"the earlier result could not all be put back: "
+                 r"\S*/\.drivetrain-old-\w+/drivetrain\.csv \(move ")
     aside = [p for p in out.iterdir() if p.name.startswith(".drivetrain-old-")]
     assert len(aside) == 1 and (aside[0] / "drivetrain.csv").read_text() == "old drivetrain.csv"
     assert (out / "drivetrain.png").read_text() == "old drivetrain.png"
@@ -223,47 +237,21 @@ def test_a_new_file_that_cannot_be_taken_back_out_is_named(tmp_path, monkeypatch
     # No earlier result: the new CSV is moved in, the PNG's rename fails, and taking
     # the CSV back out fails too. It is named; where an earlier file is put back over
     # a new one, nothing is left to name (the next test).
-    out = tmp_path / "out"
-    out.mkdir()
-    staging = out / ".drivetrain-new-test"
-    staging.mkdir()
-    (staging / "drivetrain.csv").write_text("new")  # no PNG: its rename in fails
-    real = type(out).rename
-
-    def rename(self, target):
-        if self == out / "drivetrain.csv":
-            raise OSError(5, "Input/output error")
-        return real(self, target)
-
-    monkeypatch.setattr(type(out), "rename", rename)
-    with pytest.raises(OSError, match=r"the run's \S*/out/drivetrain\.csv could not be "
-                                      r"taken back out \(delete them\); the earlier result "
-                                      r"is back in place"):
-        command.install(staging, out, command.OUTPUTS)
-    monkeypatch.undo()
+    out = install_failing(
+        tmp_path, monkeypatch, False,
+        lambda source, target, _: source == tmp_path / "out" / "drivetrain.csv",
+        OSError, r"the run's \S*/out/drivetrain\.csv could not be taken back out "
+                 r"\(delete them\); the earlier result is back in place")
     assert sorted(p.name for p in out.iterdir()) == [".drivetrain-new-test", "drivetrain.csv"]
 
 
 def test_an_earlier_file_put_back_over_a_new_one_leaves_nothing_to_name(tmp_path,
                                                                         monkeypatch):
-    out = tmp_path / "out"
-    out.mkdir()
-    for name in command.OUTPUTS:
-        (out / name).write_text(f"old {name}")
-    staging = out / ".drivetrain-new-test"
-    staging.mkdir()
-    (staging / "drivetrain.csv").write_text("new")  # no PNG: its rename in fails
-    real = type(out).rename
-
-    def rename(self, target):
-        if self == out / "drivetrain.csv" and target == staging / "drivetrain.csv":
-            raise OSError(5, "Input/output error")  # taking the new CSV out fails
-        return real(self, target)
-
-    monkeypatch.setattr(type(out), "rename", rename)
-    with pytest.raises(FileNotFoundError):  # the PNG's own failure, nothing stranded
-        command.install(staging, out, command.OUTPUTS)
-    monkeypatch.undo()
+    # Taking the new CSV out fails; the PNG's own failure is raised, nothing stranded.
+    out = install_failing(
+        tmp_path, monkeypatch, True,
+        lambda source, target, staging: target == staging / "drivetrain.csv",
+        FileNotFoundError)
     for name in command.OUTPUTS:
         assert (out / name).read_text() == f"old {name}"
     assert sorted(p.name for p in out.iterdir()) == sorted(
