@@ -22,7 +22,7 @@ pub struct CommonArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub seed: Option<i32>,
     /// Sets any FMU parameter by name, e.g. `--set zeta=0.03` (repeatable; each
-    /// parameter at most once, counting --ki, --seed and --source).
+    /// parameter at most once, counting --ki, --seed and, where offered, --source).
     #[arg(long = "set", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub set: Vec<String>,
     /// Write CSV files larger than the size limit (about 1 GB each) and hold more
