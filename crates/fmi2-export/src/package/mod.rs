@@ -166,7 +166,9 @@ pub fn write_archive(file: File, contents: &Contents<'_>) -> Result<Vec<(String,
             0o644,
         ),
     ];
-    let mut zip = ZipWriter::new(file);
+    // Built in memory, then written: a `ZipWriter` dropped after a failed write to the
+    // file itself would print its own Debug message beside ours.
+    let mut zip = ZipWriter::new(std::io::Cursor::new(Vec::new()));
     for (name, bytes, mode) in entries {
         let options = SimpleFileOptions::default()
             .compression_method(CompressionMethod::Deflated)
@@ -174,7 +176,10 @@ pub fn write_archive(file: File, contents: &Contents<'_>) -> Result<Vec<(String,
         zip.start_file(name, options)?;
         zip.write_all(bytes)?;
     }
-    zip.finish()?.sync_all()?;
+    let archive = zip.finish()?.into_inner();
+    let mut file = file;
+    file.write_all(&archive)?;
+    file.sync_all()?;
     Ok(entries
         .iter()
         .map(|(name, bytes, _)| (name.to_string(), bytes.len()))
@@ -248,7 +253,8 @@ pub fn main_with(tool: &str, fmu: &FmuFiles<'_>) -> ExitCode {
     );
     let written = match request(&args) {
         Ok(Request::Help) => {
-            println!("{usage}");
+            // (Not `println!`, which panics on a closed or full standard output.)
+            let _ = writeln!(std::io::stdout(), "{usage}");
             return ExitCode::SUCCESS;
         }
         Ok(Request::Package(Some(dir))) => write_fmu(&dir, fmu),
@@ -257,11 +263,16 @@ pub fn main_with(tool: &str, fmu: &FmuFiles<'_>) -> ExitCode {
     };
     match written {
         Ok(path) => {
-            println!("wrote {} (GUID {})", path.display(), fmu.guid);
+            let _ = writeln!(
+                std::io::stdout(),
+                "wrote {} (GUID {})",
+                path.display(),
+                fmu.guid
+            );
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("{tool}: {e}");
+            let _ = writeln!(std::io::stderr(), "{tool}: {e}");
             ExitCode::FAILURE
         }
     }
