@@ -2,6 +2,7 @@
 //! steady wind speed V \[m/s\], one JSON object per line (SI units, angles in rad),
 //! for the drivetrain system's initial values and steady-wind checks.
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use turbine_steady::Turbine;
@@ -13,18 +14,27 @@ fn main() -> ExitCode {
         match arg.parse::<f64>() {
             Ok(v) if v.is_finite() && v > 0.0 => winds.push(v),
             _ => {
-                eprintln!("operating-point: `{arg}` is not a wind speed > 0 in m/s");
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "operating-point: `{arg}` is not a wind speed > 0 in m/s"
+                );
                 return ExitCode::FAILURE;
             }
         }
     }
     if winds.is_empty() {
-        eprintln!("usage: operating-point V [V ...]   (steady wind speeds in m/s)");
+        let _ = writeln!(
+            std::io::stderr(),
+            "usage: operating-point V [V ...]   (steady wind speeds in m/s)"
+        );
         return ExitCode::FAILURE;
     }
+    // (Not `println!`, which panics on a closed or full standard output.)
+    let mut out = std::io::stdout().lock();
     for v in winds {
         let p = turbine.operating_point(v);
-        println!(
+        let written = writeln!(
+            out,
             "{{\"wind\": {:?}, \"rotor_speed\": {:?}, \"generator_speed\": {:?}, \
              \"pitch\": {:?}, \"generator_torque\": {:?}, \"aero_torque\": {:?}, \
              \"aero_power\": {:?}, \"electrical_power\": {:?}, \"tip_speed_ratio\": {:?}, \
@@ -42,6 +52,10 @@ fn main() -> ExitCode {
             p.region,
             turbine.data.gearbox_ratio,
         );
+        if let Err(e) = written.and_then(|()| out.flush()) {
+            let _ = writeln!(std::io::stderr(), "operating-point: cannot write: {e}");
+            return ExitCode::FAILURE;
+        }
     }
     ExitCode::SUCCESS
 }
