@@ -6,6 +6,8 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use planetary_gear::cli::console::{eprint_line, print_line};
+use planetary_gear::cli::interrupt;
 use planetary_gear::cli::{
     bifurcation, default_experiment, orbit, package, reference, simulate, spectrum3d, BoxError,
 };
@@ -61,18 +63,29 @@ fn run(action: &Action) -> Result<String, BoxError> {
 }
 
 fn main() -> ExitCode {
+    // First, before any other thread: an interrupt then removes the partial outputs.
+    if let Err(e) = interrupt::watch() {
+        eprint_line(&format!(
+            "warning: an interrupt will not remove partial outputs ({e})"
+        ));
+    }
     let cli = Cli::parse();
     let result = match &cli.action {
         None => default_experiment::run(),
         Some(action) => run(action),
     };
     match result {
-        Ok(summary) => {
-            println!("{summary}");
-            ExitCode::SUCCESS
-        }
+        Ok(summary) => match print_line(&summary) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprint_line(&format!(
+                    "error: the outputs are written, but the summary cannot be: {e}"
+                ));
+                ExitCode::FAILURE
+            }
+        },
         Err(e) => {
-            eprintln!("error: {e}");
+            eprint_line(&format!("error: {e}"));
             ExitCode::FAILURE
         }
     }

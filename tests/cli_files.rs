@@ -1,7 +1,9 @@
 //! The command line through the binary: a failed run never loses or truncates a
 //! file and leaves no directory or temporary file behind; negative numbers reach the
 //! range checks; outputs above the size limit are refused; a parameter given twice
-//! is refused; `--help` says what runs without a command.
+//! is refused; `--help` says what runs without a command; an interrupted run
+//! (SIGINT, SIGTERM) removes its temporary files and the directories it created; a
+//! closed or full standard output is no panic.
 
 mod cli_common;
 
@@ -816,5 +818,103 @@ fn outputs_in_the_way_are_found_before_the_integration() {
     assert!(!ok && err.contains("orbit.png is a directory"), "{err}");
     assert!(!err.contains("orbit: "), "the orbit ran first: {err}");
     assert_eq!(entries(&dir), ["orbit.png"]);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Starts a long `simulate` into `out`, sends `signal` once its temporary CSV
+/// exists, and returns the exit code and standard error.
+fn interrupted(out: &Path, signal: i32) -> (Option<i32>, String) {
+    let child = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+        .args(["simulate", "--duration", "3000", "--out"])
+        .arg(out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    let writing = || {
+        fs::read_dir(out).is_ok_and(|mut d| {
+            d.any(|e| {
+                let name = e.unwrap().file_name();
+                name.to_string_lossy().starts_with(".simulate.partial-")
+            })
+        })
+    };
+    while !writing() {
+        assert!(
+            started.elapsed().as_secs() < 60,
+            "no temporary file appeared"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // SAFETY: a plain signal to the child, which is still running (it is not waited
+    // for before this).
+    assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+    let output = child.wait_with_output().unwrap();
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn an_interrupted_run_removes_its_temporary_files_and_keeps_the_earlier_ones() {
+    let dir = scratch("interrupt");
+    fs::write(dir.join("simulate.csv"), "precious\n").unwrap();
+    let (code, err) = interrupted(&dir, libc::SIGINT);
+    assert_eq!(code, Some(130), "{err}");
+    assert!(
+        err.contains("interrupted (signal 2): the partial outputs are removed"),
+        "{err}"
+    );
+    assert_eq!(entries(&dir), ["simulate.csv"]);
+    assert_eq!(
+        fs::read_to_string(dir.join("simulate.csv")).unwrap(),
+        "precious\n"
+    );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_terminated_run_removes_the_directories_it_created() {
+    let dir = scratch("terminate");
+    let (code, err) = interrupted(&dir.join("new/deeper"), libc::SIGTERM);
+    assert_eq!(code, Some(128 + libc::SIGTERM), "{err}");
+    assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_closed_or_full_standard_output_is_no_panic() {
+    let dir = scratch("stdout");
+    let out = dir.join("out");
+    let command = || {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_planetary-gear"));
+        c.args(["reference", "--stop", "0.1", "--step", "0.01", "--out"])
+            .arg(&out)
+            .stderr(std::process::Stdio::piped());
+        c
+    };
+    // A reader that has gone (`| head`): the outputs are written, nothing to say.
+    let mut child = command()
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let gone = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&gone.stderr);
+    assert!(gone.status.success() && !err.contains("panicked"), "{err}");
+    assert!(out.join("reference.csv").is_file());
+    // A full one (`> /dev/full`): one line, and a failure.
+    let full = command()
+        .stdout(fs::File::create("/dev/full").unwrap())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&full.stderr);
+    assert_eq!(full.status.code(), Some(1), "{err}");
+    assert!(
+        err.starts_with("error: the outputs are written, but the summary cannot be: ")
+            && !err.contains("panicked"),
+        "{err}"
+    );
     fs::remove_dir_all(&dir).unwrap();
 }

@@ -48,6 +48,7 @@ use fmi2_export::abi::{
 use libloading::Library;
 
 use super::columns::{fmu_outputs, output_header};
+use super::interrupt::{self, Pending};
 use super::output::OutputFiles;
 use super::package::{self, MODEL_DESCRIPTION_ENTRY};
 use super::progress::Progress;
@@ -181,12 +182,13 @@ unsafe extern "C" fn log_message(
         } else {
             format_text
         };
-        eprintln!(
+        // Never a panic here: it would unwind into the FMU's C frames.
+        super::console::eprint_line(&format!(
             "[{}] {} ({}): {message}",
             status_name(status),
             text(instance),
             text(category)
-        );
+        ));
     }
 }
 
@@ -266,6 +268,8 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
         .and_then(|n| n.to_str())
         .unwrap_or("unpacked");
     let partial = dir.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    let pending = Pending::new();
+    pending.tree(&partial);
     let extract = || -> Result<(), BoxError> {
         let mut archive = zip::ZipArchive::new(File::open(fmu)?)?;
         archive
@@ -289,6 +293,8 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
     // old removed, so that no moment holds neither. Anything else of that name is
     // left alone.
     let aside = dir.with_file_name(format!(".{name}.old-{}", std::process::id()));
+    // Held over the renames: an interrupt waits until `dir` is back or replaced.
+    let _held = interrupt::hold();
     if dir.exists() {
         if !dir.join(MODEL_DESCRIPTION_ENTRY).is_file() {
             let _ = fs::remove_dir_all(&partial);
@@ -299,9 +305,16 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
             )
             .into());
         }
-        fs::rename(dir, &aside).map_err(|e| format!("cannot move {} aside: {e}", dir.display()))?;
+        if let Err(e) = fs::rename(dir, &aside) {
+            let _ = fs::remove_dir_all(&partial);
+            return Err(format!("cannot move {} aside: {e}", dir.display()).into());
+        }
     }
-    fs::rename(&partial, dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    if let Err(e) = fs::rename(&partial, dir) {
+        let _ = fs::remove_dir_all(&partial);
+        let _ = fs::rename(&aside, dir); // the earlier unpacking back, if there was one
+        return Err(format!("cannot create {}: {e}", dir.display()).into());
+    }
     let _ = fs::remove_dir_all(&aside);
     Ok(())
 }

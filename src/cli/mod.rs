@@ -24,8 +24,10 @@
 //! parameters, for `--set name=value`), [`common`] (options shared by subcommands,
 //! the rule for parameters given twice, the size limit), [`inputs`] (input tables
 //! of `reference`, applied as fmpy applies them), [`output`] (every file is
-//! written to a temporary file and renamed on success), [`columns`] (the CSV column
-//! convention), [`progress`] (bar or plain lines on standard error), [`ordered`]
+//! written to a temporary file and renamed on success), [`interrupt`] (an interrupted
+//! run removes its partial outputs), [`columns`] (the CSV column
+//! convention), [`console`] (lines to standard output and error that never panic),
+//! [`progress`] (bar or plain lines on standard error), [`ordered`]
 //! (jobs run in parallel, their results handed on in order) and [`sweep`] (the per-Ω
 //! integration, Lyapunov exponent and classification, run in parallel and streamed
 //! in Ω order). Dimensionless quantities are defined in
@@ -34,8 +36,10 @@
 pub mod bifurcation;
 pub mod columns;
 pub mod common;
+pub mod console;
 pub mod default_experiment;
 pub mod inputs;
+pub mod interrupt;
 pub mod orbit;
 pub mod ordered;
 pub mod output;

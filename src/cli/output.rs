@@ -14,14 +14,18 @@
 //! existing target under a second name (a hard link, or a copy where links are not
 //! supported: `.<stem>.previous-<pid>.<ext>`), then renames; if one rename fails, the
 //! files already renamed get their old contents back (or are removed if they are
-//! new), so the outputs are never half from this run and half from the last. A run
-//! that is killed (not failed) may leave its `.partial` or `.previous` files behind.
+//! new), so the outputs are never half from this run and half from the last. An
+//! interrupted run (SIGINT, SIGTERM, SIGHUP) removes its temporary files and the
+//! directories it created as a failed one does ([`super::interrupt`]; a commit in
+//! progress is finished or undone first); one killed by SIGKILL may leave its
+//! `.partial` or `.previous` files behind.
 
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 
 use crate::analysis::csv::CsvWriter;
 
+use super::interrupt::{self, Pending};
 use super::{io_error, CliError};
 
 /// One output file: where it is written and where it goes on success.
@@ -41,6 +45,8 @@ pub struct OutputFiles {
     created: Vec<PathBuf>,
     files: Vec<OutputFile>,
     committed: bool,
+    /// The temporary files and created directories, for an interrupt.
+    pending: Pending,
 }
 
 impl OutputFiles {
@@ -70,8 +76,10 @@ impl OutputFiles {
             created: Vec::new(),
             files: Vec::new(),
             committed: false,
+            pending: Pending::new(),
         };
         for d in missing.into_iter().rev() {
+            outputs.pending.dir(&d);
             fs::create_dir(&d).map_err(io_error(&d))?;
             outputs.created.push(d);
         }
@@ -104,6 +112,7 @@ impl OutputFiles {
                 file.target.display()
             )));
         }
+        self.pending.file(&file.temp);
         self.files.push(file.clone());
         Ok(file)
     }
@@ -123,6 +132,8 @@ impl OutputFiles {
     /// Renames every temporary file over its target, all or none (see the module
     /// docs); returns the targets in the order they were registered.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, CliError> {
+        // Held to the end: an interrupt waits until the renames are done or undone.
+        let mut registry = interrupt::hold();
         let mut kept: Vec<Option<PathBuf>> = Vec::with_capacity(self.files.len());
         let outcome = self.keep_previous(&mut kept).and_then(|()| {
             for (done, f) in self.files.iter().enumerate() {
@@ -138,6 +149,7 @@ impl OutputFiles {
         }
         outcome?;
         self.committed = true;
+        self.pending.done(&mut registry);
         Ok(self.files.iter().map(|f| f.target.clone()).collect())
     }
 

@@ -120,7 +120,7 @@ impl Progress {
                     .lock()
                     .map(|mut s| s.advance(n, self.started.elapsed()));
                 if let Ok(Some(line)) = line {
-                    eprintln!("{line}");
+                    super::console::eprint_line(&line);
                 }
             }
         }
@@ -135,7 +135,7 @@ impl Progress {
                     .lock()
                     .map(|mut s| s.finish(self.started.elapsed()));
                 if let Ok(Some(line)) = line {
-                    eprintln!("{line}");
+                    super::console::eprint_line(&line);
                 }
             }
         }
