@@ -2,8 +2,8 @@
 //! point are the table interpolated linearly (checked against an independent
 //! interpolation), headers with units and `;` separators are read, and the
 //! messages about the table (ignored columns, its end, sources without inputs) are
-//! given. fmpy's own handling of the same table is compared in
-//! `tests/python/test_inputs.py`.
+//! given; an inputs file that is the output is refused. fmpy's own handling of the
+//! same table is compared in `tests/python/test_inputs.py`.
 
 mod cli_common;
 
@@ -122,6 +122,26 @@ fn an_inputs_file_for_a_source_without_inputs_is_refused() {
         "`k_sp` is not an input of the FMU (inputs: T_in, omega_in, v_wind, T_gen, \
          omega_rotor, T_em)",
     );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_inputs_file_that_is_the_output_is_refused_and_kept() {
+    let dir = scratch("same");
+    let table = "time,T_in\n0,600000\n1,600000\n";
+    let path = dir.join("reference.csv");
+    fs::write(&path, table).unwrap();
+    std::os::unix::fs::symlink("reference.csv", dir.join("link.csv")).unwrap();
+    // By its own name and through a link: the run would replace it.
+    for given in [&path, &dir.join("link.csv")] {
+        let (ok, err) = reference("torque_input", "0.1", given, &dir);
+        assert!(!ok, "accepted");
+        assert!(
+            err.contains("which the run would replace; give another --out"),
+            "{err}"
+        );
+        assert_eq!(fs::read_to_string(&path).unwrap(), table);
+    }
     fs::remove_dir_all(&dir).unwrap();
 }
 

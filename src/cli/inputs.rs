@@ -237,7 +237,7 @@ impl InputSignals {
         &self,
         source: LoadSource,
         stop: f64,
-        points: &[f64],
+        points: impl Iterator<Item = f64> + Clone,
     ) -> Result<Vec<String>, BoxError> {
         let used = used_inputs(source);
         if used.is_empty() {
@@ -274,7 +274,10 @@ impl InputSignals {
                 && event > 0.0
                 && event < stop
                 && !isclose(event, stop)
-                && !points.iter().any(|&p| isclose(p, event))
+                && !points
+                    .clone()
+                    .take_while(|&p| p < event || isclose(p, event))
+                    .any(|p| isclose(p, event))
             {
                 return Err(format!(
                     "--inputs: the step at t = {event} s is not a communication point \
@@ -352,20 +355,24 @@ mod tests {
     fn checks_against_the_run() {
         let s = InputSignals::parse("time,T_in,v_wind\n0,1,1\n0.5,2,2\n").unwrap();
         let points = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
-        let e = s.check(LoadSource::Cyclic, 0.6, &points).unwrap_err();
+        let e = s
+            .check(LoadSource::Cyclic, 0.6, points.iter().copied())
+            .unwrap_err();
         assert!(e.to_string().contains("takes no inputs"), "{e}");
-        let w = s.check(LoadSource::TorqueInput, 0.6, &points).unwrap();
+        let w = s
+            .check(LoadSource::TorqueInput, 0.6, points.iter().copied())
+            .unwrap();
         assert_eq!(w.len(), 2, "{w:?}");
         assert!(w[0].contains("v_wind is ignored"), "{w:?}");
         assert!(w[1].contains("ends at t = 0.5 s"), "{w:?}");
         let step = InputSignals::parse("time,T_in\n0,1\n0.25,1\n0.25,2\n1,2\n").unwrap();
         let e = step
-            .check(LoadSource::TorqueInput, 0.6, &points)
+            .check(LoadSource::TorqueInput, 0.6, points.iter().copied())
             .unwrap_err();
         assert!(e.to_string().contains("t = 0.25 s"), "{e}");
         let on_grid = InputSignals::parse("time,T_in\n0,1\n0.3,1\n0.3,2\n1,2\n").unwrap();
         assert!(on_grid
-            .check(LoadSource::TorqueInput, 0.6, &points)
+            .check(LoadSource::TorqueInput, 0.6, points.iter().copied())
             .unwrap()
             .is_empty());
     }

@@ -31,7 +31,7 @@
 //! parsed back).
 
 use std::fs;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::fmu::variables::{Phase, Variables};
 use crate::simulation::Simulation;
@@ -39,6 +39,7 @@ use fmi2_export::time::{same_time, Clock};
 
 use super::columns::{output_header, output_row};
 use super::common::{assignments, check_size, Assignment};
+use super::console::eprint_line;
 use super::inputs::InputSignals;
 use super::output::OutputFiles;
 use super::params::set_by_name;
@@ -92,7 +93,7 @@ pub struct Args {
 /// once, i.e. `start + k·step`), the last point clamped to `stop` when it is within
 /// the FMU's time tolerance of `stop` ([`same_time`]) or beyond it, as
 /// `fmi2DoStep` ends such a step at the stop time.
-pub fn communication_points(start: f64, step: f64, stop: f64) -> impl Iterator<Item = f64> {
+pub fn communication_points(start: f64, step: f64, stop: f64) -> impl Iterator<Item = f64> + Clone {
     let mut clock = Clock::at(start);
     std::iter::from_fn(move || {
         let now = clock.now();
@@ -173,6 +174,20 @@ impl Run {
     }
 }
 
+/// Refuses an output `target` that is the input file `input` (by another name too:
+/// both resolved), which the run would replace.
+fn refuse_overwriting(input: &Path, target: &Path) -> Result<(), BoxError> {
+    match (fs::canonicalize(input), fs::canonicalize(target)) {
+        (Ok(a), Ok(b)) if a == b => Err(format!(
+            "--inputs {} is the output {}, which the run would replace; give another --out",
+            input.display(),
+            target.display()
+        )
+        .into()),
+        _ => Ok(()),
+    }
+}
+
 /// `planetary-gear reference`: runs and returns what it wrote.
 pub fn run(args: &Args) -> Result<String, BoxError> {
     let source = args
@@ -182,6 +197,7 @@ pub fn run(args: &Args) -> Result<String, BoxError> {
     let assigned = assignments("reference", &args.set, source, &[])?;
     let inputs = match &args.inputs {
         Some(path) => {
+            refuse_overwriting(path, &args.out.join("reference.csv"))?;
             let inputs = InputSignals::parse(
                 &fs::read_to_string(path)
                     .map_err(|e| format!("cannot read {}: {e}", path.display()))?,
@@ -224,19 +240,24 @@ pub fn run(args: &Args) -> Result<String, BoxError> {
         "--stop or raise --step",
         args.allow_large,
     )?;
-    let points: Vec<f64> = communication_points(0.0, args.step, args.stop).collect();
+    // Streamed, never collected: with --allow-large a run may have more points than
+    // memory holds.
+    let points = communication_points(0.0, args.step, args.stop);
     if let Some(inputs) = &run.inputs {
-        for warning in inputs.check(source, args.stop, &points)? {
-            eprintln!("warning: {warning}");
+        for warning in inputs.check(source, args.stop, points.clone())? {
+            eprint_line(&format!("warning: {warning}"));
         }
     }
     let mut files = OutputFiles::begin(&args.out)?;
     let (mut csv, path) = files.csv("reference.csv", &header)?;
-    let progress = Progress::new("reference", "steps", points.len() as u64);
+    // (The count for the progress display only, within one of the exact count.)
+    let steps = (args.stop / args.step).ceil().min(u64::MAX as f64) as u64;
+    let progress = Progress::new("reference", "steps", steps);
     let mut row = Vec::with_capacity(header.len());
-    run.execute(points.into_iter(), &progress, |t, outputs| {
+    run.execute(points, &progress, |t, outputs| {
         output_row(t, outputs, &mut row);
-        Ok(csv.write_values(&row)?)
+        csv.write_values(&row)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()).into())
     })?;
     progress.finish();
     let rows = csv.rows();
