@@ -28,8 +28,8 @@ out/default_experiment.csv and out/default_experiment.png; none of the commands 
 runs it.
 
 Every command takes --out DIR. Each validates all its options before it writes \
-anything, writes to temporary files and renames them on success (a failed run leaves \
-existing files as they were), and refuses CSV files above about 1 GB unless given \
+anything, writes to temporary files and renames them on success (a failed or interrupted \
+run leaves existing files as they were), and refuses CSV files above about 1 GB unless given \
 --allow-large. CSV columns are `name [unit]` in SI units, FMU variables under their \
 FMU names.";
 
