@@ -298,6 +298,18 @@ fn three_panel_figure_png() {
     }
     // Too many panels for the layout.
     assert!(render((400, 400), (1, 2), &panels).is_err());
+    // The file holds what was rendered, and a failed write names the file.
+    let decoded = image::open(&path).unwrap().to_rgb8().into_raw();
+    assert!(decoded == rgb, "the PNG is not the rendered picture");
+    let nowhere = out("missing-folder").join("panels.png");
+    let e = save_png(&nowhere, (1200, 400), (1, 3), &panels).unwrap_err();
+    assert!(
+        e.to_string().starts_with(&format!(
+            "plot failed: cannot write {}: ",
+            nowhere.display()
+        )),
+        "{e}"
+    );
 }
 
 #[test]

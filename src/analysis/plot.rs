@@ -675,8 +675,13 @@ pub fn save_png(
     layout: (usize, usize),
     panels: &[Panel],
 ) -> Result<(), PlotError> {
-    let root = BitMapBackend::new(path, size).into_drawing_area();
-    draw_figure(&root, layout, panels)
+    // Rendered, then encoded and written here (as plotters' file backend does, with
+    // the same encoder): a failed write is then one line that names the file.
+    let pixels = render(size, layout, panels)?;
+    image::RgbImage::from_raw(size.0, size.1, pixels)
+        .ok_or_else(|| PlotError(format!("{}: no image of {size:?} pixels", path.display())))?
+        .save_with_format(path, image::ImageFormat::Png)
+        .map_err(|e| PlotError(format!("cannot write {}: {e}", path.display())))
 }
 
 /// Renders the panels into RGB pixels (`3 · width · height` bytes, row-major).
