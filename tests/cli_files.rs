@@ -227,7 +227,7 @@ fn negative_numbers_reach_the_range_checks() {
         ),
         (
             vec!["spectrum3d", "--decades", "-4"],
-            "--decades must be positive",
+            "--decades -4: allowed a number in (0, 30]",
         ),
         (
             vec!["reference", "--stop", "-1", "--step", "0.1"],
@@ -916,5 +916,34 @@ fn a_closed_or_full_standard_output_is_no_panic() {
             && !err.contains("panicked"),
         "{err}"
     );
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn huge_values_are_refused_in_a_short_line() {
+    let dir = scratch("huge");
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    for (args, message) in [
+        (
+            vec!["simulate", "--ki", "1e308"],
+            "error: --ki 1e308: `ki=1e308`: `ki` (vr 10) refuses 1e308: allowed range",
+        ),
+        (
+            vec!["simulate", "--duration", "1e308"],
+            "error: --duration 1e308: allowed at most 9.007199254740992e15 steps of --dt 0.01",
+        ),
+        (
+            vec!["spectrum3d", "--decades", "1e308"],
+            "error: --decades 1e308: allowed a number in (0, 30]",
+        ),
+    ] {
+        let mut all = args.clone();
+        all.extend(["--out", out]);
+        let (ok, err) = run(&all);
+        assert!(!ok && err.starts_with(message), "{args:?}: {err}");
+        assert!(err.len() < 200, "{args:?}: {err}");
+    }
+    assert!(entries(&dir).is_empty());
     fs::remove_dir_all(&dir).unwrap();
 }

@@ -8,6 +8,7 @@ use clap::{Args, ValueEnum};
 use super::params::Config;
 use super::sweep::{Integration, LoadKind, OmegaGrid, SweepSetup};
 use super::CliError;
+use fmi2_export::compact::Compact;
 
 /// Output directory and parameters, for every subcommand.
 #[derive(Args, Clone, Debug, PartialEq)]
@@ -111,7 +112,7 @@ impl CommonArgs {
     ) -> Result<Config, CliError> {
         let options = self
             .ki
-            .map(|ki| Assignment::shorthand("ki", "--ki", ki))
+            .map(|ki| Assignment::shorthand("ki", "--ki", Compact(ki)))
             .into_iter()
             .chain(
                 self.seed

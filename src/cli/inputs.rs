@@ -83,6 +83,13 @@ impl InputSignals {
         };
         let fields: Vec<(&str, Option<&str>)> = header.split(separator).map(split).collect();
         match fields[0] {
+            ("time", None | Some("s")) if fields.len() == 1 => {
+                return Err(
+                    "inputs file: the header has only `time`; it sets no input: add \
+                     the input columns, separated by `,` or `;`"
+                        .into(),
+                )
+            }
             ("time", None | Some("s")) => {}
             ("time", Some(unit)) => {
                 return Err(
@@ -349,6 +356,7 @@ mod tests {
         assert!(message("time;v_wind\n0;1,5\n").contains("decimal point"));
         assert!(message("time\tv_wind\n0\t1\n").contains("separated by `,` or `;`"));
         assert!(message("time,v_wind\n").contains("no rows"));
+        assert!(message("time\n0\n1\n").contains("only `time`; it sets no input"));
     }
 
     #[test]

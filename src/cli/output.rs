@@ -65,6 +65,13 @@ impl OutputFiles {
                     d.display()
                 )));
             }
+            if d.symlink_metadata().is_ok() {
+                return Err(CliError::Usage(format!(
+                    "output directory {}: {} is a symbolic link to nothing",
+                    dir.display(),
+                    d.display()
+                )));
+            }
             missing.push(d.to_path_buf());
             match d.parent() {
                 Some(p) => d = p,
@@ -79,9 +86,15 @@ impl OutputFiles {
             pending: Pending::new(),
         };
         for d in missing.into_iter().rev() {
-            outputs.pending.dir(&d);
-            fs::create_dir(&d).map_err(io_error(&d))?;
-            outputs.created.push(d);
+            match fs::create_dir(&d) {
+                Ok(()) => {
+                    outputs.pending.dir(&d);
+                    outputs.created.push(d);
+                }
+                // `x/..` exists once `x` is created.
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && d.is_dir() => {}
+                Err(e) => return Err(io_error(&d)(e)),
+            }
         }
         Ok(outputs)
     }
@@ -294,6 +307,26 @@ mod tests {
         assert!(e.contains("written twice"), "{e}");
         drop(out);
         assert!(!dir.exists());
+    }
+
+    #[test]
+    fn a_parent_step_and_a_dangling_link_in_the_output_directory() {
+        let dir = scratch("dotdot");
+        fs::create_dir_all(&dir).unwrap();
+        // `x/../y`: `x/..` exists once `x` is created.
+        let out = OutputFiles::begin(&dir.join("x/../y")).unwrap();
+        drop(out);
+        assert_eq!(
+            fs::read_dir(&dir).unwrap().count(),
+            0,
+            "created and removed"
+        );
+        std::os::unix::fs::symlink("nowhere", dir.join("link")).unwrap();
+        let e = OutputFiles::begin(&dir.join("link"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.ends_with("link is a symbolic link to nothing"), "{e}");
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -32,6 +32,7 @@ use crate::analysis::plot::{save_png, Labels, Panel, Series};
 use crate::load::{LoadInputs, TurbineCurve, WindField};
 use crate::model::{LoadSource, Outputs};
 use crate::simulation::Simulation;
+use fmi2_export::compact::Compact;
 
 use super::columns::{column, output_header, output_row};
 use super::common::{check_size, short, Assignment, CommonArgs};
@@ -356,14 +357,24 @@ pub fn output_steps(duration: f64, dt: f64) -> Result<f64, CliError> {
     for (name, v) in [("duration", duration), ("dt", dt)] {
         if !(v.is_finite() && v > 0.0) {
             return Err(CliError::Usage(format!(
-                "--{name} must be a positive number of seconds, got {v}"
+                "--{name} must be a positive number of seconds, got {}",
+                Compact(v)
             )));
         }
     }
+    let (duration_text, dt_text) = (Compact(duration), Compact(dt));
     if dt > duration {
         return Err(CliError::Usage(format!(
-            "--dt {dt}: allowed (0, --duration {duration}] s (the run would end after \
-             its first step, at {dt} s)"
+            "--dt {dt_text}: allowed (0, --duration {duration_text}] s (the run would end \
+             after its first step, at {dt_text} s)"
+        )));
+    }
+    // Steps beyond 2⁵³ are not whole numbers a double can count (and no run's size).
+    if duration / dt > MAX_STEPS {
+        return Err(CliError::Usage(format!(
+            "--duration {duration_text}: allowed at most {MAX_STEPS:e} steps of --dt \
+             {dt_text}, {} s",
+            Compact(MAX_STEPS * dt)
         )));
     }
     let steps = (duration / dt).round();
@@ -371,8 +382,8 @@ pub fn output_steps(duration: f64, dt: f64) -> Result<f64, CliError> {
         let n = duration / dt;
         let (lower, upper) = (n.floor().max(1.0), n.ceil());
         return Err(CliError::Usage(format!(
-            "--duration {duration} is not a whole number of --dt {dt} steps ({} steps); \
-             allowed: a multiple of --dt, e.g. {} or {}",
+            "--duration {duration_text} is not a whole number of --dt {dt_text} steps ({} \
+             steps); allowed: a multiple of --dt, e.g. {} or {}",
             short(duration / dt),
             short(lower * dt),
             short(upper * dt)
@@ -380,6 +391,10 @@ pub fn output_steps(duration: f64, dt: f64) -> Result<f64, CliError> {
     }
     Ok(steps)
 }
+
+/// The most output steps a run may have: `2⁵³`, up to which a double counts whole
+/// numbers exactly.
+const MAX_STEPS: f64 = 9_007_199_254_740_992.0;
 
 /// Relative tolerance of `--duration` as a whole number of `--dt`.
 pub const WHOLE_STEPS: f64 = 1e-9;

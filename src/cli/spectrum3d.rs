@@ -43,6 +43,7 @@ use super::common::{
 use super::output::OutputFiles;
 use super::sweep::{sweep, workers, PointResult, SWEEP_WINDOW};
 use super::{io_error, CliError};
+use fmi2_export::compact::Compact;
 
 /// Bytes per sample a spectrum takes while it is computed: the signal (8), the FFT
 /// buffer (16), the FFT's plan and scratch (up to 72 for lengths with large prime
@@ -51,6 +52,9 @@ pub const SPECTRUM_BYTES: f64 = 112.0;
 
 /// Largest number of Ω columns of the heat map.
 pub const MAX_COLUMNS: usize = 1000;
+
+/// The most decades `--decades` may span.
+const MAX_DECADES: f64 = 30.0;
 
 /// Layout of `spectrum3d.csv`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -81,7 +85,7 @@ pub struct Spectrum3dArgs {
     /// CSV layout.
     #[arg(long, value_enum, default_value = "long")]
     pub format: CsvLayout,
-    /// Decades of the colour scale below the largest amplitude.
+    /// Decades of the colour scale below the largest amplitude (at most 30).
     #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     pub decades: f64,
 }
@@ -135,18 +139,23 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     let (max_order, step) = (args.max_order, args.order_step);
     if !(step.is_finite() && step > 0.0) {
         return Err(CliError::Usage(format!(
-            "--order-step {step}: allowed a finite number in (0, --max-order {max_order}]"
+            "--order-step {}: allowed a finite number in (0, --max-order {}]",
+            Compact(step),
+            Compact(max_order)
         )));
     }
     if !(max_order.is_finite() && max_order >= step) {
         return Err(CliError::Usage(format!(
-            "--max-order {max_order}: allowed a finite number ≥ --order-step {step}"
+            "--max-order {}: allowed a finite number ≥ --order-step {}",
+            Compact(max_order),
+            Compact(step)
         )));
     }
-    if !(args.decades.is_finite() && args.decades > 0.0) {
+    if !(args.decades > 0.0 && args.decades <= MAX_DECADES) {
         return Err(CliError::Usage(format!(
-            "--decades must be positive, got {}",
-            args.decades
+            "--decades {}: allowed a number in (0, {MAX_DECADES}] (below the largest \
+             amplitude a double resolves about 16 decades)",
+            Compact(args.decades)
         )));
     }
     // Sizes as real numbers first: nothing is counted or allocated before they pass.
