@@ -3,11 +3,13 @@ wind of 8 m/s, pitch 0, with the shaft torque equal to the aerodynamic torque at
 start speed (computed here from Slootweg's Cp formula and the model description's
 start values, independently of the FMU), the speed stays constant; with the
 aerodynamic torque off and a constant shaft torque the speed falls linearly at
-T_shaft / J_rotor."""
+T_shaft / J_rotor; pitched at 5°, 12° and 20°, Cp and the torque are Slootweg's
+formula's."""
 
 import math
 
 import numpy as np
+import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
@@ -62,3 +64,22 @@ def test_without_aerodynamics_a_constant_shaft_torque_brakes_linearly(rotor_fmu_
     assert np.allclose(r["omega_r"], expected, rtol=0, atol=1e-12)
     assert np.all(r["T_aero"] == 0.0)
     assert np.allclose(r["E_kin"], 0.5 * inertia * expected ** 2, rtol=1e-10)
+
+
+@pytest.mark.parametrize("beta_deg, v", [(5.0, 12.0), (12.0, 16.0), (20.0, 24.0)])
+def test_the_pitched_surface_is_slootwegs(rotor_fmu_path, beta_deg, v):
+    # Pitched, away from the optimum tip-speed ratio: the pitch terms of the formula
+    # (0.58 β, 0.002 β^2.14, −0.02 β, −0.003/(1 + β³)) all act, so each coefficient is
+    # checked against the formula typed here from the paper.
+    p = start_values(rotor_fmu_path)
+    omega0, radius, rho = p["omega_start"], p["R"], p["rho"]
+    lam = omega0 * radius / v
+    cp = cp_slootweg(lam, beta_deg)
+    assert cp > 0.0 and abs(cp / cp_slootweg(lam, 0.0) - 1.0) > 0.2  # the pitch matters
+    r = simulate_fmu(rotor_fmu_path, stop_time=H, step_size=H, output_interval=H,
+                     start_values={"v_wind": v, "pitch": math.radians(beta_deg),
+                                   "T_shaft": 0.0})
+    assert r["Cp"][0] == pytest.approx(cp, rel=1e-12, abs=0)
+    assert r["tsr"][0] == pytest.approx(lam, rel=1e-12, abs=0)
+    torque = 0.5 * rho * math.pi * radius ** 2 * v ** 3 * cp / omega0
+    assert r["T_aero"][0] == pytest.approx(torque, rel=1e-12, abs=0)
