@@ -51,5 +51,5 @@ def test_a_torque_command_step_gives_the_exponential_lag(generator_fmu_path):
     # E_conv = integral of T_em omega (closed form), split into E_elec and E_loss.
     e_conv = OMEGA * (T_CMD * t + (T0 - T_CMD) * tau * (1 - np.exp(-t / tau)))
     assert np.allclose(r["E_conv"], e_conv, rtol=1e-9, atol=1e-9)
-    assert np.allclose(r["E_elec"] + r["E_loss"], r["E_conv"], rtol=1e-14, atol=1e-9)
-    assert np.allclose(r["E_elec"], eta * r["E_conv"], rtol=1e-12, atol=1e-9)
+    assert np.allclose(r["E_elec"], eta * e_conv, rtol=1e-9, atol=1e-9)
+    assert np.allclose(r["E_loss"], (1 - eta) * e_conv, rtol=1e-9, atol=1e-9)

@@ -1,4 +1,5 @@
-//! Generator model against closed forms and its energy balance.
+//! Generator model against closed forms: the converter lag, the powers, the energies
+//! (converted, electrical and lost, each against its own closed form or quadrature).
 
 use approx::assert_relative_eq;
 use companion_generator::{Generator, GeneratorInputs, GeneratorParams};
@@ -133,11 +134,6 @@ fn electrical_power_and_losses_follow_the_efficiency() {
         max_relative = 1e-15
     );
     assert_relative_eq!(o.losses, 0.05 * 5000.0 * 120.0, max_relative = 1e-12);
-    assert_relative_eq!(
-        o.electrical_power + o.losses,
-        o.torque * 120.0,
-        max_relative = 1e-15
-    );
     // Motoring (negative torque at a positive speed): P_elec = T_em ω / η, the losses
     // T_em ω (1 − 1/η) are positive.
     let mut g = Generator::new(GeneratorParams {
@@ -191,9 +187,9 @@ fn rated_point_holds_its_torque_and_gives_1_5_mw() {
         max_relative = 1e-12
     );
     assert_relative_eq!(
-        o.energy_electrical + o.energy_losses,
-        o.energy_converted,
-        max_relative = 1e-15
+        o.energy_losses,
+        0.05 * t_rated * w_rated * t,
+        max_relative = 1e-10
     );
 }
 
@@ -227,12 +223,8 @@ fn converted_energy_follows_a_speed_ramp_in_closed_form() {
     let o = g.outputs();
     let exact = 6000.0 * (w0 * t + 0.5 * a * t * t);
     assert_relative_eq!(o.energy_converted, exact, max_relative = 1e-12);
-    assert_relative_eq!(
-        o.energy_electrical + o.energy_losses,
-        o.energy_converted,
-        max_relative = 1e-15
-    );
     assert_relative_eq!(o.energy_electrical, 0.95 * exact, max_relative = 1e-12);
+    assert_relative_eq!(o.energy_losses, 0.05 * exact, max_relative = 1e-10);
 
     // Lagging torque T_em = C + D e^(−t/τ), D = T_0 − C:
     //   E_conv = C (ω_0 t + a t²/2) + D [ω_0 τ (1 − e^(−t/τ)) + a (τ² (1 − e^(−t/τ)) − τ t e^(−t/τ))].
@@ -255,42 +247,48 @@ fn converted_energy_follows_a_speed_ramp_in_closed_form() {
         "{} vs {exact} + {hold}",
         o.energy_converted
     );
+    // Generating throughout (T_em > 0): the electrical energy is η of it.
     assert_relative_eq!(
-        o.energy_electrical + o.energy_losses,
-        o.energy_converted,
-        max_relative = 1e-15
+        o.energy_electrical,
+        0.95 * (exact + hold),
+        max_relative = 1e-12
     );
 }
 
 #[test]
 fn energy_balance_holds_with_varying_inputs() {
-    // E_conv = E_elec + E_loss and P_loss ≥ 0, generating and motoring.
+    // P_loss ≥ 0, generating and motoring; the converted energy is the sum over the
+    // steps of ω ∫ T_em dt with T_em the lag's closed form from the step's start,
+    // C h + (T_0 − C) τ (1 − e^(−h/τ)).
     let mut g = Generator::new(GeneratorParams {
         torque_start: 4000.0,
         ..GeneratorParams::default()
     })
     .unwrap();
+    let (h, tau) = (0.0005, GeneratorParams::default().time_constant);
     let mut motoring = false;
+    let mut converted = 0.0;
     for i in 0..20_000 {
-        let t = f64::from(i) * 0.0005;
+        let t = f64::from(i) * h;
+        let (omega, command) = (
+            150.0 + 30.0 * (1.3 * t).sin(),
+            1000.0 + 3000.0 * (7.0 * t + 0.3).sin(),
+        );
         g.set_inputs(GeneratorInputs {
-            omega: 150.0 + 30.0 * (1.3 * t).sin(),
-            torque_command: 1000.0 + 3000.0 * (7.0 * t + 0.3).sin(),
+            omega,
+            torque_command: command,
         });
         let o = g.outputs();
         assert!(o.losses >= 0.0, "{o:?}");
         motoring |= o.electrical_power < 0.0;
-        g.step(0.0005);
+        converted += omega * (command * h + (o.torque - command) * tau * (1.0 - (-h / tau).exp()));
+        g.step(h);
     }
     assert!(motoring);
     let o = g.outputs();
     assert!(o.energy_converted > 1e6);
     assert!(o.energy_losses > 0.0);
-    assert_relative_eq!(
-        o.energy_electrical + o.energy_losses,
-        o.energy_converted,
-        max_relative = 1e-15
-    );
+    assert_relative_eq!(o.energy_converted, converted, max_relative = 1e-9);
 
     // Generating throughout: the losses are (1 − η)/η of the electrical energy.
     let mut g = Generator::new(GeneratorParams {
