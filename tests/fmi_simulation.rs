@@ -50,7 +50,11 @@ fn communication_step_size_does_not_change_the_result() {
     let coarse = Fmu::new("coarse");
     fine.start(0.0, None);
     coarse.start(0.0, None);
-    let tolerance = 1e-3 * fine.real(vr::F_MESH_RATED);
+    // Each run is within 2e-5 of F_mesh_rated of a tight reference at the defaults
+    // (`tests/solver_accuracy_reference.rs`), so the two within twice that (measured:
+    // 1.3e-6); the 0.1 % asked of the solver would let a communication point that
+    // upsets the step control pass.
+    let tolerance = 4e-5 * fine.real(vr::F_MESH_RATED);
     let mut worst: f64 = 0.0;
     for k in 0..50 {
         fine.steps(k as f64 * 0.01, 1e-3, 10);

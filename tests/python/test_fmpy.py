@@ -286,7 +286,10 @@ def test_communication_step_1_ms_and_10_ms_agree(fmu_path, outputs):
     np.testing.assert_allclose(common["v"], coarse["v"], rtol=1e-12)
     for name in forces:
         worst = np.max(np.abs(common[name] - coarse[name]))
-        assert worst <= 1e-3 * rated, f"{name}: {worst} N > 0.1 % of {rated} N"
+        # Each within 2e-5 of a tight reference at the defaults
+        # (tests/solver_accuracy_reference.rs), so the two within twice that
+        # (measured: 1.3e-6); 0.1 % would let an upset step control pass.
+        assert worst <= 4e-5 * rated, f"{name}: {worst} N > 4e-5 of {rated} N"
 
 
 def test_the_hosts_relative_tolerance_is_the_solvers_rtol(fmu_path, outputs):
