@@ -76,7 +76,7 @@ STEADY = [6.0, 9.0, 12.0, 18.0]
 @pytest.mark.parametrize("wind", STEADY)
 def test_steady_wind_settles_at_the_static_operating_point(fmus, tmp_path, wind):
     """Started 3 % below the operating speed (every speed of the train, consistently)
-    and 1 degree off the pitch, the loop settles within 1 % of the static design
+    and 1 degree off the pitch, the loop settles within 0.1 % of the static design
     values of crates/turbine-steady: rotor speed, generator torque, electrical power,
     the main-shaft torque, and in region 3 the pitch angle the Cp surface predicts."""
     op = operating_point(wind)
@@ -101,8 +101,10 @@ def test_steady_wind_settles_at_the_static_operating_point(fmus, tmp_path, wind)
         checks.append(("controller.pitch_cmd", op["pitch"]))
     print(f"\nsteady {wind:g} m/s: " + ", ".join(
         f"{key} {mean[key] / expected - 1:+.2e}" for key, expected in checks))
+    # The slowest to settle, the shaft torque at 6 m/s, is 4e-4 off over the last
+    # 10 s of 60 (the rotor still speeding up: J dω/dt); the rest below 6e-5.
     for key, expected in checks:
-        assert abs(mean[key] / expected - 1) < 0.01, (key, mean[key], expected)
+        assert abs(mean[key] / expected - 1) < 1e-3, (key, mean[key], expected)
 
 
 @pytest.fixture(scope="module")
