@@ -3,7 +3,7 @@
 mod fmi_support;
 
 use fmi2_export::abi::*;
-use fmi_support::{bits, vr, Fmu, GUID};
+use fmi_support::{bits, vr, Fmu};
 use planetary_gear::fmu::exports::*;
 use planetary_gear::model::STATES;
 
@@ -72,6 +72,17 @@ fn restoring_recovers_from_a_failed_step() {
     assert_eq!(fmu.set_state(saved), fmi2OK);
     assert_eq!(fmu.do_step(0.005, 1e-3), fmi2OK);
     fmu.free_state(saved);
+    // Recovered: the inputs and the state are those before the runaway, so the step
+    // gives the bits of an instance that never failed.
+    let straight = Fmu::new("straight");
+    assert_eq!(straight.set_integer(vr::LOAD_SOURCE, 7), fmi2OK);
+    straight.start(0.0, None);
+    straight.steps(0.0, 1e-3, 5);
+    assert_eq!(straight.do_step(0.005, 1e-3), fmi2OK);
+    assert_eq!(
+        bits(&fmu.reals(&vr::OUTPUTS)),
+        bits(&straight.reals(&vr::OUTPUTS))
+    );
 }
 
 #[test]
@@ -236,7 +247,6 @@ fn bad_bytes_are_refused_with_a_message() {
             other.messages()
         );
     }
-    assert!(GUID.len() > 2);
 }
 
 #[test]

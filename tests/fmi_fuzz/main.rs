@@ -75,7 +75,7 @@ fn short_run() {
 }
 
 #[test]
-#[ignore = "long: 100,000 sequences; run with --ignored"]
+#[ignore = "long: 100,000 sequences, behind a flag as a heavy check; scripts/asan.sh and scripts/valgrind.sh run it, or cargo test --release --test fmi_fuzz -- --ignored"]
 fn long_run() {
     fuzz(100_000);
 }
