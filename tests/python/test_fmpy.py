@@ -2,8 +2,9 @@
 `weibull_wind` to 8 `shaft_coupled`) against the native core bit for bit, the main
 shaft and generator of `shaft_coupled`, every parameter set to a non-default value,
 read back exactly and run against the native core given the same values bit for bit,
-seeds, the guarded RK4, communication-step independence, planet position errors and
-the default experiment.
+seeds, the fixed-step and the guarded RK4 against the native core, communication-step
+independence, planet position errors and the default experiment (against the native
+core bit for bit).
 
 Inputs are piecewise constant: a step signal whose value changes exactly at the
 communication points ``t_k = k·h`` (duplicated time points, computed as fmpy computes
@@ -270,6 +271,14 @@ def test_guarded_rk4_matches_the_native_core(fmu_path, outputs, reference):
     assert_bit_identical(result, ref, outputs)
 
 
+def test_fixed_step_rk4_matches_the_native_core(fmu_path, outputs, reference):
+    """solver = 2 (rk4) in fmpy against the native core at the same settings."""
+    settings = {"solver": 2, "rk4_step": 2.5e-4}
+    result, _ = simulate(fmu_path, outputs, "weibull_wind", start_values=settings)
+    ref = reference("weibull_wind", STOP, H, settings=list(settings.items()))
+    assert_bit_identical(result, ref, outputs)
+
+
 def test_communication_step_1_ms_and_10_ms_agree(fmu_path, outputs):
     forces = [name for name in outputs if name.startswith("F_")]
     fine, _ = simulate(fmu_path, outputs, "weibull_wind", h=0.001, extra=["F_mesh_rated"])
@@ -313,7 +322,7 @@ def test_the_hosts_relative_tolerance_is_the_solvers_rtol(fmu_path, outputs):
                          forces)
 
 
-def test_default_experiment_with_fmpy_defaults(fmu_path, outputs, description):
+def test_default_experiment_with_fmpy_defaults(fmu_path, outputs, description, reference):
     experiment = description.defaultExperiment
     began = time.perf_counter()
     result = fmpy.simulate_fmu(fmu_path, output=outputs)
@@ -327,7 +336,9 @@ def test_default_experiment_with_fmpy_defaults(fmu_path, outputs, description):
     full = fmpy.simulate_fmu(fmu_path, output_interval=step, output=outputs)
     full_wall = time.perf_counter() - began
     assert len(full) == int(round(float(experiment.stopTime) / step)) + 1
-    assert np.all(np.isfinite(full["F_sp1"]))
+    # The whole default experiment is the native core's, bit for bit.
+    assert_bit_identical(full, reference("weibull_wind", float(experiment.stopTime), step),
+                         outputs)
     print(f"\nfmpy, default experiment ({experiment.stopTime} s): fmpy's defaults "
           f"(communication step {result['time'][1] - result['time'][0]:g} s, "
           f"{len(result) - 1} steps) {defaults_wall:.2f} s wall; "
