@@ -59,7 +59,30 @@ fn the_adaptive_solver_integrates_the_same_parameters_and_other_errors_say_only_
     )
     .unwrap();
     sim.advance_to(0.01).unwrap();
-    assert!(sim.state().iter().all(|x| x.is_finite()));
+    // Where RK4 diverged, the adaptive solver integrates: its mesh forces are those of
+    // a tight run (rtol 1e-10) to its tolerance.
+    let mut tight = Simulation::new(
+        light_planet(),
+        SolverSettings {
+            rtol: 1e-10,
+            ..SolverSettings::default()
+        },
+        LoadInputs::default(),
+        0.0,
+    )
+    .unwrap();
+    tight.advance_to(0.01).unwrap();
+    let (got, want) = (sim.outputs(), tight.outputs());
+    let forces = |o: &planetary_gear::model::Outputs| [o.f_sp, o.f_rp].concat();
+    let scale = forces(&want).iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    let worst = forces(&got)
+        .iter()
+        .zip(forces(&want))
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(
+        scale > 1e4 && worst < 1e-5 * scale,
+        "{worst} N of {scale} N"
+    );
     let behind = sim.advance_to(0.005).unwrap_err();
     assert_eq!(sim.failure_message(&behind), behind.to_string());
 }
