@@ -184,7 +184,7 @@ def test_every_load_source_matches_the_native_core_bit_for_bit(fmu_path, outputs
 def test_shaft_coupled_carries_the_generator_through_the_main_shaft(fmu_path, outputs):
     """Source 8 with the inputs of the comparison above: the sun carries hss_ratio·T_em
     of the held input, the generator turns at hss_ratio·omega_s, the carrier follows
-    the rotor speed through the stiff main shaft (within 1 %), and the main-shaft
+    the rotor speed through the stiff main shaft (within 0.6 %), and the main-shaft
     torque T_c, which carries the stage's mesh-frequency ripple, balances the
     generator torque through both ratios on average (within 1 %) and stays bounded."""
     t = np.arange(int(round(STOP / H))) * H
@@ -194,7 +194,9 @@ def test_shaft_coupled_carries_the_generator_through_the_main_shaft(fmu_path, ou
     np.testing.assert_allclose(after["T_s"], HSS_RATIO * steps["T_em"], rtol=1e-14)
     np.testing.assert_allclose(result["omega_gen"], HSS_RATIO * result["omega_s"],
                                rtol=1e-14)
-    np.testing.assert_allclose(after["omega_c"], steps["omega_rotor"], rtol=1e-2)
+    # The carrier lags the ±2 % speed steps through the shaft's torsion by at most
+    # 4.5e-3 (measured); a carrier that did not follow them would be 2e-2 off.
+    np.testing.assert_allclose(after["omega_c"], steps["omega_rotor"], rtol=6e-3)
     balance = RATIO * HSS_RATIO * steps["T_em"]
     assert abs(after["T_c"].mean() / balance.mean() - 1) < 1e-2
     assert np.all(np.abs(result["T_c"]) < 2 * 700e3)
