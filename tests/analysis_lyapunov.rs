@@ -60,7 +60,13 @@ fn lorenz_largest_exponent() {
     let mut perturbed = Rk4::new(0.0, y0, 0.01);
     let est = largest_lyapunov(&Lorenz, &mut fiducial, &mut perturbed, &params).unwrap();
     println!("Lorenz: {est:?}");
-    assert!((est.exponent - 0.906).abs() < 0.05, "λ₁ = {}", est.exponent);
+    // Within three of its own standard errors of the published value, which must be
+    // a small fraction of it (a fixed ±0.05 would pass an estimator six errors off).
+    assert!(est.std_error < 0.015, "{est:?}");
+    assert!(
+        (est.exponent - 0.9056).abs() < 3.0 * est.std_error,
+        "{est:?}"
+    );
     assert_eq!(est.intervals, 2000);
     assert!((fiducial.time() - 1010.0).abs() < 1e-9);
 }
@@ -212,7 +218,8 @@ fn batch_standard_error_allows_for_correlated_intervals() {
     );
 }
 
-/// Hénon map (a = 1.4, b = 0.3): λ₁ ≈ 0.419 per iterate.
+/// Hénon map (a = 1.4, b = 0.3): λ₁ ≈ 0.41922 per iterate (Sprott, Chaos and
+/// Time-Series Analysis).
 #[test]
 fn henon_map_exponent() {
     let params = MapLyapunovParams {
@@ -224,7 +231,11 @@ fn henon_map_exponent() {
     let henon = |y: &Vector<2>| Vector::<2>::new(1.0 - 1.4 * y[0] * y[0] + y[1], 0.3 * y[0]);
     let est = largest_lyapunov_map(henon, Vector::<2>::new(0.1, 0.1), &params).unwrap();
     println!("Hénon: {est:?}");
-    assert!((est.exponent - 0.419).abs() < 0.02, "λ₁ = {}", est.exponent);
+    assert!(est.std_error < 0.002, "{est:?}");
+    assert!(
+        (est.exponent - 0.41922).abs() < 3.0 * est.std_error,
+        "{est:?}"
+    );
 }
 
 #[test]
