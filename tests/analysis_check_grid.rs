@@ -23,7 +23,8 @@
 //!   2e-15, 5e-15, 1e-14 but chaotic (Λ = +0.020) at 3e-15, and the current one
 //!   chaotic at 0, 1e-15, 2e-15 but period-1 at 3e-15, 5e-15, 1e-14.
 //!
-//! At most two points of the hundred may change.
+//! At most two points of the hundred may change. Below Ω = 0.5 the exponents of both
+//! grids are checked against the decay of the slowest elastic mode.
 
 mod cli_common;
 
@@ -31,6 +32,8 @@ use clap::Parser;
 use cli_common::{out_dir, read_csv};
 use planetary_gear::analysis::classify::ClassifyParams;
 use planetary_gear::cli::bifurcation::{self, BifurcationArgs};
+use planetary_gear::model::modes::natural_frequencies;
+use planetary_gear::model::{Derived, Params, PLANETS};
 
 #[derive(Parser)]
 struct Wrap {
@@ -135,6 +138,30 @@ fn classification_on_the_check_grid_is_unchanged_where_it_is_robust() {
         "{} classes changed: {changed:?}",
         changed.len()
     );
+    // Independently of any implementation: below Ω = 0.5, far below the first
+    // resonance, the meshes stay in contact and a disturbance decays as the slowest
+    // elastic mode, λ = −ζ ω₁ (ω₁ of the mean stiffness), so per mesh period
+    // T = 2π/(Ω ωn) the exponent is Λ = −2π ζ ω₁/(Ω ωn), for the committed grid and
+    // for this one (the stiffness variation and the cyclic load shift it by up to 6 %).
+    let p = Params::default();
+    let d = Derived::new(&p).unwrap();
+    let omega_1 = 2.0 * std::f64::consts::PI * natural_frequencies(&p, &d, PLANETS)[1];
+    let decay = |w: f64| -2.0 * std::f64::consts::PI * p.zeta * omega_1 / (w * d.omega_n);
+    let mut anchored = 0;
+    for (row, (w, _, l)) in rows.iter().zip(&reference) {
+        if *w < 0.5 {
+            let l_now: f64 = row[lambda].parse().unwrap();
+            for (which, x) in [("committed", *l), ("current", l_now)] {
+                assert!(
+                    (x / decay(*w) - 1.0).abs() < 0.08,
+                    "Ω = {w}: {which} Λ = {x}, the slowest mode's decay {}",
+                    decay(*w)
+                );
+            }
+            anchored += 1;
+        }
+    }
+    assert!(anchored >= 10, "{anchored} points anchored");
     // The grid holds every kind of motion, so the check is not vacuous.
     for kind in ["period-1", "period-2", "quasi-periodic", "chaotic"] {
         assert!(reference.iter().any(|r| r.1 == kind), "{kind}");
