@@ -8,6 +8,8 @@ use cli_common::{column, out_dir, read_csv};
 use planetary_gear::analysis::classify::Motion;
 use planetary_gear::cli::common::{CheckArgs, CommonArgs, LoadChoice, SolverChoice, SweepArgs};
 use planetary_gear::cli::orbit::{self, OrbitArgs, OrbitReport};
+use planetary_gear::model::modes::natural_frequencies;
+use planetary_gear::model::{Derived, Params, PLANETS};
 
 fn sweep_args() -> SweepArgs {
     SweepArgs {
@@ -76,11 +78,24 @@ fn quasi_static_mesh_error_gives_the_mesh_frequency() {
     );
     assert_on_harmonics(&orders, &amplitudes, 1.0, 0.01);
     // Quasi-static: the gears follow the error, so the deflection x = δ − e that the
-    // spring carries hardly changes; only inertia makes it respond, at about
-    // (Ω/Ω₁)² E/b ≪ E/b = 0.2.
+    // spring carries hardly changes; only inertia makes it respond. Far below the
+    // resonances each elastic mode i adds (Ω/Ωᵢ)² of its share of E/b = 0.2
+    // (x = δ − e with δ = e/(1 − r²) for one mode), so the amplitude lies between
+    // (Ω/Ω_top)² E/b and (Ω/Ω₁)² E/b, Ωᵢ = 2π fᵢ/ωn (measured 3.9e-4 in
+    // [2.1e-4, 7.7e-4]).
+    let p = Params::default();
+    let d = Derived::new(&p).unwrap();
+    let modes = natural_frequencies(&p, &d, PLANETS);
+    let ratio = |f: f64| 0.05 * d.omega_n / (2.0 * std::f64::consts::PI * f);
+    let e_over_b = p.e_sp / p.b_sp;
+    let (low, high) = (
+        ratio(modes[modes.len() - 1]).powi(2) * e_over_b,
+        ratio(modes[1]).powi(2) * e_over_b,
+    );
     assert!(
-        report.peak_amplitude > 0.0 && report.peak_amplitude < 0.01,
-        "{report}"
+        report.peak_amplitude > low && report.peak_amplitude < high,
+        "{} not in [{low}, {high}]: {report}",
+        report.peak_amplitude
     );
 }
 
