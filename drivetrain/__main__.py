@@ -12,7 +12,7 @@ and the initial values as a whole by initialising each FMU once with them. The C
 the PNG and the system are renamed into ``OUT`` together, replacing the earlier
 ones, only when all are done; a failed run (a failed rename included) leaves the
 earlier result as it was and removes what it wrote and the folders of ``--out`` it
-created.
+created; so does an interrupted one (Ctrl-C or SIGTERM: one line, exit status 130).
 
 ``OUT/system/`` is replaced only if this command wrote it (it holds
 ``OspSystemStructure.xml`` and the marker ``.drivetrain-system``); a ``system/``
@@ -23,6 +23,7 @@ the old deleted (``install``)."""
 import argparse
 import math
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -227,8 +228,14 @@ OPTIONS = {"wind": "--wind", "v_mean": "--v-mean", "seed": "--seed", "i_ref": "-
            "step": "--step", "stop": "--stop"}
 
 
+def _terminated(signum, frame):
+    raise KeyboardInterrupt  # SIGTERM cleans up as Ctrl-C does
+
+
 def main(argv=None):
     a = parse(sys.argv[1:] if argv is None else argv)
+    if argv is None:  # the command, not a caller of main
+        signal.signal(signal.SIGTERM, _terminated)
     try:
         check_times(a.step, a.stop, a.output_interval)
         scenario = Scenario(wind=a.wind, v_mean=a.v_mean, seed=a.seed, i_ref=a.i_ref,
@@ -269,6 +276,10 @@ def main(argv=None):
             subprocess.CalledProcessError) as e:
         print(f"drivetrain: {_one_line(e)}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        print("drivetrain: interrupted; the earlier result is as it was, nothing of this "
+              "run is left", file=sys.stderr)
+        return 130
     f = np.concatenate([run[f"gear.F_sp{i}"] for i in (1, 2, 3)])
     print(f"drivetrain: {scenario.stop:g} s of {scenario.wind} wind (mean {scenario.v_mean:g} m/s) "
           f"in {wall:.2f} s wall, real-time factor {scenario.stop / wall:.1f}")

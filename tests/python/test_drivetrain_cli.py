@@ -6,8 +6,9 @@ end to end, as ``bash scripts/drivetrain.sh`` runs it, by
 the output folder and the error paths with stand-ins for the system writer, the run
 and the PNG (no libcosim run): ``OUT/system/`` is replaced only if the command wrote
 it, by renames that always leave one whole system, a foreign ``system`` is refused
-before the run and kept, a failed run removes only the folders it created and leaves
-an earlier result whole, and every error is one ``drivetrain: …`` line. The
+before the run and kept, a failed or interrupted run (SIGTERM during a real run
+too) removes only the folders it created and leaves an earlier result whole, and
+every error is one ``drivetrain: …`` line. The
 refusals of bad times (``--step``, ``--stop``, ``--output-interval``, the cap on the
 number of steps) and of bad ``--set`` values (outside the declared range, not
 settable, or initial values an FMU refuses as a whole, which libcosim would abort
@@ -27,6 +28,28 @@ from lxml import etree
 import drivetrain.__main__ as command
 from drivetrain.run import RECORDED
 from drivetrain.system import OSP_METADATA, ROOT, fmu_paths
+
+
+def test_a_terminated_command_removes_what_it_wrote(drivetrain_fmus, tmp_path):
+    """SIGTERM during a real libcosim run (600 s asked): one line, exit status 130,
+    and nothing of the run left, not even the folders of --out it created."""
+    out = tmp_path / "new" / "out"
+    child = subprocess.Popen([sys.executable, "-m", "drivetrain", "--stop", "600",
+                              "--out", str(out)], cwd=ROOT, env=dict(os.environ),
+                             stderr=subprocess.PIPE, text=True)
+    started = time.perf_counter()
+    # Running: its hidden folder holds the system libcosim loads.
+    while not (out.is_dir() and any(p.name.startswith(".drivetrain-new-")
+                                    for p in out.iterdir())):
+        assert child.poll() is None and time.perf_counter() - started < 60
+        time.sleep(0.05)
+    time.sleep(1.0)
+    child.terminate()
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == 130, err
+    assert err.strip() == ("drivetrain: interrupted; the earlier result is as it was, "
+                           "nothing of this run is left")
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_the_command_runs_the_system_and_writes_its_outputs(drivetrain_fmus, tmp_path):
@@ -380,6 +403,27 @@ def test_a_failing_png_leaves_the_earlier_result_whole(tmp_path, capsys, stand_i
     after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert after == before
     assert hidden(out) == []
+
+
+def test_an_interrupted_run_is_one_line_and_leaves_the_earlier_result_whole(
+        tmp_path, capsys, stand_ins, monkeypatch):
+    out = tmp_path / "out"
+    assert main(out, capsys) == (0, "")
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+    def interrupted(directory, stop, step):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(command, "run_libcosim", interrupted)
+    code, err = main(out, capsys)
+    assert (code, err) == (130, "drivetrain: interrupted; the earlier result is as it "
+                                "was, nothing of this run is left")
+    after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
+    assert hidden(out) == []
+    # Into a new folder: the folders it created are removed too.
+    code, _ = main(tmp_path / "new" / "deep", capsys)
+    assert code == 130 and not (tmp_path / "new").exists()
 
 
 @pytest.fixture
