@@ -11,7 +11,7 @@ description changes nothing. Every error (a refused description, an ``--out``
 holding another study's results, a failed task, an unreachable scheduler, a disk
 error, a refused ``--workers``) is one ``study: …`` line on standard error and exit status 2 (refused
 before running) or 1 (failed while running or writing); an interrupt (Ctrl-C) is
-one such line and exit status 130, the finished task results kept. The tables and
+one such line and exit status 130, the finished task results kept (SIGTERM too). The tables and
 plots are replaced all together, after every one of them is complete: a failure or
 an interrupt while they are written leaves the earlier ones as they were.
 
@@ -33,6 +33,7 @@ together with ``--scheduler``, whose cluster has the workers it has.
 
 import argparse
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -50,7 +51,13 @@ def _message(e):
     return text if isinstance(e, OWN + (OSError,)) else f"{type(e).__name__}: {text}"
 
 
+def _terminated(signum, frame):
+    raise KeyboardInterrupt  # SIGTERM ends the command as Ctrl-C does
+
+
 def main(argv=None):
+    if argv is None:  # the command, not a caller of main
+        signal.signal(signal.SIGTERM, _terminated)
     try:
         return _main(argv)
     except KeyboardInterrupt:  # before the run (the run and the report say more)

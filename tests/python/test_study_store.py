@@ -9,6 +9,7 @@ of a traceback."""
 import hashlib
 import os
 import stat
+import sys
 
 import pytest
 
@@ -329,3 +330,21 @@ def test_results_and_tables_are_as_readable_as_the_umask_allows(tmp_path):
         os.umask(old)
     for p in (store.path(tmp_path, "v000-b000-s0000"), tmp_path / "table.csv"):
         assert stat.S_IMODE(p.stat().st_mode) == 0o644, p
+
+
+def test_the_command_ends_on_sigterm_as_on_ctrl_c(tmp_path, monkeypatch, capsys):
+    # Run as the command (no argv), SIGTERM raises the interrupt that every phase
+    # turns into one line, exit status 130 and its clean-up (a SIGTERM during a real
+    # study keeps the finished tasks, as Ctrl-C does).
+    import signal
+
+    monkeypatch.setattr(sys, "argv", ["study", str(tmp_path / "missing.toml")])
+    previous = signal.getsignal(signal.SIGTERM)
+    try:
+        assert cli.main() == 2
+        assert signal.getsignal(signal.SIGTERM) is cli._terminated
+        with pytest.raises(KeyboardInterrupt):
+            cli._terminated(signal.SIGTERM, None)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert capsys.readouterr().err.startswith("study: ")
