@@ -821,15 +821,27 @@ fn outputs_in_the_way_are_found_before_the_integration() {
     fs::remove_dir_all(&dir).unwrap();
 }
 
-/// Starts a long `simulate` into `out`, sends `signal` once its temporary CSV
-/// exists, and returns the exit code and standard error.
-fn interrupted(out: &Path, signal: i32) -> (Option<i32>, String) {
-    let child = Command::new(env!("CARGO_BIN_EXE_planetary-gear"))
+/// Starts a long `simulate` into `out` (with SIGHUP ignored if `hangup_ignored`, as
+/// `nohup` starts it), sends each of `signals` once its temporary CSV exists, and
+/// returns the signal that ended it and its standard error.
+#[cfg(unix)]
+fn interrupted(out: &Path, hangup_ignored: bool, signals: &[i32]) -> (Option<i32>, String) {
+    use std::os::unix::process::{CommandExt, ExitStatusExt};
+    let mut command = Command::new(env!("CARGO_BIN_EXE_planetary-gear"));
+    command
         .args(["simulate", "--duration", "3000", "--out"])
         .arg(out)
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
+        .stderr(std::process::Stdio::piped());
+    if hangup_ignored {
+        // SAFETY: signal(2) is async-signal-safe, as pre_exec requires.
+        unsafe {
+            command.pre_exec(|| {
+                libc::signal(libc::SIGHUP, libc::SIG_IGN);
+                Ok(())
+            });
+        }
+    }
+    let mut child = command.spawn().unwrap();
     let started = std::time::Instant::now();
     let writing = || {
         fs::read_dir(out).is_ok_and(|mut d| {
@@ -840,30 +852,34 @@ fn interrupted(out: &Path, signal: i32) -> (Option<i32>, String) {
         })
     };
     while !writing() {
-        assert!(
-            started.elapsed().as_secs() < 60,
-            "no temporary file appeared"
-        );
+        if started.elapsed().as_secs() > 60 {
+            let _ = child.kill();
+            panic!("no temporary file appeared");
+        }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    // SAFETY: a plain signal to the child, which is still running (it is not waited
-    // for before this).
-    assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+    for &signal in signals {
+        // SAFETY: a plain signal to the child, which is not waited for before this.
+        assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
     let output = child.wait_with_output().unwrap();
     (
-        output.status.code(),
+        output.status.signal(),
         String::from_utf8_lossy(&output.stderr).into_owned(),
     )
 }
 
+#[cfg(unix)]
 #[test]
 fn an_interrupted_run_removes_its_temporary_files_and_keeps_the_earlier_ones() {
     let dir = scratch("interrupt");
     fs::write(dir.join("simulate.csv"), "precious\n").unwrap();
-    let (code, err) = interrupted(&dir, libc::SIGINT);
-    assert_eq!(code, Some(130), "{err}");
+    // Ended by the signal itself (a shell loop around the command stops).
+    let (signal, err) = interrupted(&dir, false, &[libc::SIGINT]);
+    assert_eq!(signal, Some(libc::SIGINT), "{err}");
     assert!(
-        err.contains("interrupted (signal 2): the partial outputs are removed"),
+        err.contains("interrupted (signal 2): the partial outputs are removed, earlier files"),
         "{err}"
     );
     assert_eq!(entries(&dir), ["simulate.csv"]);
@@ -874,15 +890,30 @@ fn an_interrupted_run_removes_its_temporary_files_and_keeps_the_earlier_ones() {
     fs::remove_dir_all(&dir).unwrap();
 }
 
+#[cfg(unix)]
 #[test]
 fn a_terminated_run_removes_the_directories_it_created() {
     let dir = scratch("terminate");
-    let (code, err) = interrupted(&dir.join("new/deeper"), libc::SIGTERM);
-    assert_eq!(code, Some(128 + libc::SIGTERM), "{err}");
+    let (signal, err) = interrupted(&dir.join("new/deeper"), false, &[libc::SIGTERM]);
+    assert_eq!(signal, Some(libc::SIGTERM), "{err}");
     assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
     fs::remove_dir_all(&dir).unwrap();
 }
 
+#[cfg(unix)]
+#[test]
+fn an_ignored_hangup_stays_ignored() {
+    // Started as nohup starts it: the hangup does nothing, the interrupt after it
+    // ends the run.
+    let dir = scratch("nohup");
+    let (signal, err) = interrupted(&dir, true, &[libc::SIGHUP, libc::SIGINT]);
+    assert_eq!(signal, Some(libc::SIGINT), "{err}");
+    assert!(err.contains("interrupted (signal 2)"), "{err}");
+    assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[cfg(target_os = "linux")]
 #[test]
 fn a_closed_or_full_standard_output_is_no_panic() {
     let dir = scratch("stdout");

@@ -125,6 +125,7 @@ fn an_inputs_file_for_a_source_without_inputs_is_refused() {
     fs::remove_dir_all(&dir).unwrap();
 }
 
+#[cfg(unix)]
 #[test]
 fn an_inputs_file_that_is_the_output_is_refused_and_kept() {
     let dir = scratch("same");

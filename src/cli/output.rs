@@ -309,6 +309,7 @@ mod tests {
         assert!(!dir.exists());
     }
 
+    #[cfg(unix)]
     #[test]
     fn a_parent_step_and_a_dangling_link_in_the_output_directory() {
         let dir = scratch("dotdot");
