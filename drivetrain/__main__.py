@@ -101,6 +101,11 @@ def check_replaceable(system):
                                   f"move or delete it, or give another --out")
 
 
+class InterruptedAfterInstall(KeyboardInterrupt):
+    """An interrupt once the new result was in place, while the earlier one was being
+    deleted."""
+
+
 def install(fresh, out, names):
     """Moves ``names`` (the CSV, the PNG and ``system``) from the folder ``fresh``
     into ``out``, replacing the earlier ones all together: those that exist are
@@ -143,6 +148,8 @@ def install(fresh, out, names):
         raise
     try:
         shutil.rmtree(aside)
+    except KeyboardInterrupt:
+        raise InterruptedAfterInstall() from None
     except OSError as e:  # the new result is in place: only the old one is left over
         print(f"drivetrain: the earlier result could not be deleted ({e}): delete {aside}",
               file=sys.stderr)
@@ -234,8 +241,10 @@ def _terminated(signum, frame):
 
 def main(argv=None):
     a = parse(sys.argv[1:] if argv is None else argv)
-    if argv is None:  # the command, not a caller of main
+    # The command, not a caller of main; an ignored SIGTERM (nohup-like) stays so.
+    if argv is None and signal.getsignal(signal.SIGTERM) is not signal.SIG_IGN:
         signal.signal(signal.SIGTERM, _terminated)
+    installed = False
     try:
         check_times(a.step, a.stop, a.output_interval)
         scenario = Scenario(wind=a.wind, v_mean=a.v_mean, seed=a.seed, i_ref=a.i_ref,
@@ -266,7 +275,12 @@ def main(argv=None):
                          f"ms): {scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed "
                          f"{scenario.seed}")
                 write_png(staging / OUTPUTS[1], run, title)
-                install(staging, out, OUTPUTS + ("system",))
+                try:
+                    install(staging, out, OUTPUTS + ("system",))
+                except InterruptedAfterInstall:
+                    installed = True
+                    raise
+                installed = True
             finally:
                 shutil.rmtree(staging, ignore_errors=True)
         except BaseException:
@@ -277,8 +291,12 @@ def main(argv=None):
         print(f"drivetrain: {_one_line(e)}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print("drivetrain: interrupted; the earlier result is as it was, nothing of this "
-              "run is left", file=sys.stderr)
+        if installed:  # interrupted while the earlier result was being deleted
+            print(f"drivetrain: interrupted; the new result is in place in {out} (delete "
+                  f"any .drivetrain-old-* folder left there)", file=sys.stderr)
+        else:
+            print("drivetrain: interrupted; the earlier result is as it was, nothing of "
+                  "this run is left", file=sys.stderr)
         return 130
     f = np.concatenate([run[f"gear.F_sp{i}"] for i in (1, 2, 3)])
     print(f"drivetrain: {scenario.stop:g} s of {scenario.wind} wind (mean {scenario.v_mean:g} m/s) "

@@ -17,8 +17,8 @@ an interrupt while they are written leaves the earlier ones as they were.
 
 One study command at a time writes into an output folder: it holds the lock of
 ``<out>/.study.lock`` (an empty file, which stays) while it runs and writes, and a
-second command in the same folder is refused (exit status 2). A folder holding
-another study's results is refused before the lock file is created.
+second command in the same folder is refused (exit status 2). A folder whose first
+task result is another study's is refused before the lock file is created.
 
 Before anything runs, every parameter is checked against the FMU's declared range
 and every variant's parameters are initialised once in the FMU (a combination the
@@ -56,7 +56,8 @@ def _terminated(signum, frame):
 
 
 def main(argv=None):
-    if argv is None:  # the command, not a caller of main
+    # The command, not a caller of main; an ignored SIGTERM (nohup-like) stays so.
+    if argv is None and signal.getsignal(signal.SIGTERM) is not signal.SIG_IGN:
         signal.signal(signal.SIGTERM, _terminated)
     try:
         return _main(argv)
@@ -116,8 +117,11 @@ def _main(argv):
     where = f" (scheduler {args.scheduler})" if args.scheduler else ""
     try:
         # Before the lock, which creates <out>/.study.lock: a folder of another
-        # study is refused untouched (and checked again under the lock).
-        store.check_digest(out, study.digest(config.fmu_sha256(args.fmu)))
+        # study is refused untouched. Its first result decides here (reading them
+        # all twice would double a large study's start); all are checked again
+        # under the lock.
+        store.check_digest(out, study.digest(config.fmu_sha256(args.fmu)),
+                           store.digests(out, limit=1))
     except store.ForeignResults as e:
         print(f"study: {_message(e)}", file=sys.stderr)
         return 2
@@ -156,6 +160,10 @@ def _run_and_report(args, study, out, where):
         return 1
     try:
         report.write(study, out, digest)
+    except report.InterruptedAfterCommit:
+        print(f"study: interrupted; the new tables and plots are in place in {out} (delete "
+              f"any {store.ASIDE_PREFIX}* file left there)", file=sys.stderr)
+        return 130
     except KeyboardInterrupt:
         print(f"study: interrupted while writing the tables and plots; the earlier ones "
               f"in {out} are as they were, the task results are kept, the same command "

@@ -50,6 +50,11 @@ class Stranded(OSError):
     are."""
 
 
+class InterruptedAfterCommit(KeyboardInterrupt):
+    """An interrupt once the new tables were in place, while the earlier ones were
+    being deleted."""
+
+
 class Staged:
     """Files written under temporary names beside their targets (with the mode the
     umask gives, not ``mkstemp``'s 0600) and put in place all together by
@@ -121,11 +126,14 @@ class Staged:
             raise
         self.files = []
         leftover = []  # the new tables are in place: a failure here loses nothing
-        for old, _ in aside:
-            try:
-                os.unlink(old)
-            except OSError as e:
-                leftover.append(f"{old} ({e.strerror})")
+        try:
+            for old, _ in aside:
+                try:
+                    os.unlink(old)
+                except OSError as e:
+                    leftover.append(f"{old} ({e.strerror})")
+        except KeyboardInterrupt:
+            raise InterruptedAfterCommit() from None
         if leftover:
             print(f"study: the earlier tables could not all be deleted: delete "
                   f"{', '.join(leftover)}", file=sys.stderr)

@@ -107,13 +107,14 @@ def _digest_of(p):
         return None
 
 
-def digests(out):
-    """{key: digest} of every result file in ``<out>/tasks`` (None: unreadable)."""
+def digests(out, limit=None):
+    """{key: digest} of every result file in ``<out>/tasks`` (None: unreadable), or
+    of the first ``limit`` of them in key order."""
     directory = task_dir(out)
     if not directory.is_dir():
         return {}
-    return {p.stem: _digest_of(p) for p in sorted(directory.glob("*.pkl"))
-            if not p.name.startswith(".tmp-")}
+    files = [p for p in sorted(directory.glob("*.pkl")) if not p.name.startswith(".tmp-")]
+    return {p.stem: _digest_of(p) for p in files[:limit]}
 
 
 def check_digest(out, digest, found=None):

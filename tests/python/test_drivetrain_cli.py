@@ -426,6 +426,25 @@ def test_an_interrupted_run_is_one_line_and_leaves_the_earlier_result_whole(
     assert code == 130 and not (tmp_path / "new").exists()
 
 
+def test_an_interrupt_after_the_new_result_is_in_says_so(tmp_path, capsys, stand_ins,
+                                                         monkeypatch):
+    out = tmp_path / "out"
+    assert main(out, capsys) == (0, "")
+    real = command.shutil.rmtree
+
+    def rmtree(path, *args, **kwargs):
+        if path.name.startswith(".drivetrain-old-"):
+            raise KeyboardInterrupt  # while the earlier result is deleted
+        return real(path, *args, **kwargs)
+
+    monkeypatch.setattr(command.shutil, "rmtree", rmtree)
+    stand_ins["content"] = "newer"
+    code, err = main(out, capsys)
+    assert (code, err) == (130, f"drivetrain: interrupted; the new result is in place in "
+                                f"{out} (delete any .drivetrain-old-* folder left there)")
+    assert (out / "system" / "Rotor.fmu").read_text() == "newer"
+
+
 @pytest.fixture
 def nothing_runs(monkeypatch):
     """The system writer, the run and the PNG fail the test if reached; the override

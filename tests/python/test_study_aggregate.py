@@ -161,6 +161,29 @@ def test_an_interrupted_report_is_one_line(computed, tmp_path, capsys, fmu_path,
                    f"same command writes them")
 
 
+def test_an_interrupt_after_the_new_tables_are_in_says_so(computed, tmp_path, capsys,
+                                                          fmu_path, monkeypatch):
+    study, out, digest = computed
+    copy = copy_of(out, tmp_path)
+    description = tmp_path / "aggregate.toml"
+    description.write_text(DESCRIPTION)
+    monkeypatch.setattr(cli.runner, "run", lambda *a, **k: (0, 12, digest))
+    real = report.os.unlink
+
+    def unlink(path, **kwargs):
+        if Path(path).name.startswith(store.ASIDE_PREFIX):
+            raise KeyboardInterrupt  # while the earlier tables are deleted
+        return real(path, **kwargs)
+
+    monkeypatch.setattr(report.os, "unlink", unlink)
+    code = cli.main([str(description), "--out", str(copy), "--fmu", fmu_path])
+    err = capsys.readouterr().err.strip()
+    assert (code, err) == (130, f"study: interrupted; the new tables and plots are in place "
+                                f"in {copy} (delete any {store.ASIDE_PREFIX}* file left there)")
+    for name in TABLES:
+        assert (copy / name).read_bytes() == (out / name).read_bytes(), name
+
+
 @pytest.mark.parametrize("extra, shown", [
     ("[fmu.parameters]\nz_r = 100\n",
      "study: invalid variant base: the FMU refuses its parameters {'z_r': 100}: "
