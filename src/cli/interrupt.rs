@@ -101,6 +101,7 @@ impl Drop for Pending {
 }
 
 /// Removes every pending run's leftovers.
+#[cfg(any(unix, test))]
 fn remove_leftovers(registry: &mut Registry) {
     for leftovers in registry.pending.values() {
         for f in &leftovers.files {
