@@ -832,14 +832,19 @@ fn interrupted(out: &Path, hangup_ignored: bool, signals: &[i32]) -> (Option<i32
         .args(["simulate", "--duration", "3000", "--out"])
         .arg(out)
         .stderr(std::process::Stdio::piped());
-    if hangup_ignored {
-        // SAFETY: signal(2) is async-signal-safe, as pre_exec requires.
-        unsafe {
-            command.pre_exec(|| {
+    // The default actions whatever this test inherited (a shell starting a job in
+    // the background ignores SIGINT in it), then SIGHUP ignored if asked.
+    // SAFETY: signal(2) is async-signal-safe, as pre_exec requires.
+    unsafe {
+        command.pre_exec(move || {
+            for signal in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+                libc::signal(signal, libc::SIG_DFL);
+            }
+            if hangup_ignored {
                 libc::signal(libc::SIGHUP, libc::SIG_IGN);
-                Ok(())
-            });
-        }
+            }
+            Ok(())
+        });
     }
     let mut child = command.spawn().unwrap();
     let started = std::time::Instant::now();
