@@ -17,6 +17,7 @@ the process on) are checked to come before anything is written or run."""
 import filecmp
 import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -34,9 +35,12 @@ def test_a_terminated_command_removes_what_it_wrote(drivetrain_fmus, tmp_path):
     """SIGTERM during a real libcosim run (600 s asked): one line, exit status 130,
     and nothing of the run left, not even the folders of --out it created."""
     out = tmp_path / "new" / "out"
+    # SIGTERM's default action whatever this test inherited (an ignored one stays
+    # ignored in the command).
     child = subprocess.Popen([sys.executable, "-m", "drivetrain", "--stop", "600",
                               "--out", str(out)], cwd=ROOT, env=dict(os.environ),
-                             stderr=subprocess.PIPE, text=True)
+                             stderr=subprocess.PIPE, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGTERM, signal.SIG_DFL))
     started = time.perf_counter()
     # Running: its hidden folder holds the system libcosim loads.
     while not (out.is_dir() and any(p.name.startswith(".drivetrain-new-")
