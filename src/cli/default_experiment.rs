@@ -268,6 +268,7 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
         .and_then(|n| n.to_str())
         .unwrap_or("unpacked");
     let partial = dir.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    // Removed when `unpack` returns, unless renamed into place by then.
     let pending = Pending::new();
     pending.tree(&partial);
     let extract = || -> Result<(), BoxError> {
@@ -285,10 +286,7 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
         }
         Ok(())
     };
-    if let Err(e) = extract() {
-        let _ = fs::remove_dir_all(&partial);
-        return Err(e);
-    }
+    extract()?;
     // An earlier unpacking is replaced: moved aside, the new one moved in, then the
     // old removed, so that no moment holds neither. Anything else of that name is
     // left alone.
@@ -297,7 +295,6 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
     let _held = interrupt::hold();
     if dir.exists() {
         if !dir.join(MODEL_DESCRIPTION_ENTRY).is_file() {
-            let _ = fs::remove_dir_all(&partial);
             return Err(format!(
                 "{} exists and is not an unpacked FMU (no {MODEL_DESCRIPTION_ENTRY}): \
                  move it away, it is where the FMU is unpacked",
@@ -305,13 +302,9 @@ fn unpack(fmu: &Path, dir: &Path) -> Result<(), BoxError> {
             )
             .into());
         }
-        if let Err(e) = fs::rename(dir, &aside) {
-            let _ = fs::remove_dir_all(&partial);
-            return Err(format!("cannot move {} aside: {e}", dir.display()).into());
-        }
+        fs::rename(dir, &aside).map_err(|e| format!("cannot move {} aside: {e}", dir.display()))?;
     }
     if let Err(e) = fs::rename(&partial, dir) {
-        let _ = fs::remove_dir_all(&partial);
         let _ = fs::rename(&aside, dir); // the earlier unpacking back, if there was one
         return Err(format!("cannot create {}: {e}", dir.display()).into());
     }

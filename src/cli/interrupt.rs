@@ -50,8 +50,9 @@ pub fn hold() -> MutexGuard<'static, Registry> {
     REGISTRY.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// The leftovers of one pending run, removed by an interrupt until [`Pending::done`]
-/// or the drop.
+/// The leftovers of one pending run: removed by an interrupt, and by the drop (a run
+/// that failed or ended early), unless [`Pending::done`] was called. The one clean-up
+/// of a failed run and of an interrupted one.
 #[derive(Debug)]
 pub struct Pending(u64);
 
@@ -96,7 +97,27 @@ impl Default for Pending {
 
 impl Drop for Pending {
     fn drop(&mut self) {
-        hold().pending.remove(&self.0);
+        // Removed within the held registry, so that an interrupt cannot end the
+        // process between forgetting the leftovers and removing them.
+        let mut registry = hold();
+        if let Some(leftovers) = registry.pending.remove(&self.0) {
+            leftovers.remove();
+        }
+    }
+}
+
+impl Leftovers {
+    fn remove(&self) {
+        for f in &self.files {
+            let _ = std::fs::remove_file(f);
+        }
+        for t in &self.trees {
+            let _ = std::fs::remove_dir_all(t);
+        }
+        // Innermost first; `remove_dir` leaves a directory that is not empty.
+        for d in self.dirs.iter().rev() {
+            let _ = std::fs::remove_dir(d);
+        }
     }
 }
 
@@ -104,16 +125,7 @@ impl Drop for Pending {
 #[cfg(any(unix, test))]
 fn remove_leftovers(registry: &mut Registry) {
     for leftovers in registry.pending.values() {
-        for f in &leftovers.files {
-            let _ = std::fs::remove_file(f);
-        }
-        for t in &leftovers.trees {
-            let _ = std::fs::remove_dir_all(t);
-        }
-        // Innermost first; `remove_dir` leaves a directory that is not empty.
-        for d in leftovers.dirs.iter().rev() {
-            let _ = std::fs::remove_dir(d);
-        }
+        leftovers.remove();
     }
     registry.pending.clear();
 }

@@ -5,7 +5,8 @@
 //! directory (`.<stem>.partial-<pid>.<ext>`, the extension kept so that the PNG
 //! encoder recognises it) and renamed over its target only by [`OutputFiles::commit`],
 //! after the whole run succeeded. Dropping [`OutputFiles`] without committing (an error,
-//! a panic) removes the temporary files and every directory `begin` created, so a
+//! a panic) removes the temporary files and every directory `begin` created (its
+//! [`Pending`] registration, which an interrupt removes the same way), so a
 //! failed run leaves the file system as it was: existing files untouched, no empty
 //! directories, no header-only CSVs.
 //!
@@ -41,11 +42,9 @@ pub struct OutputFile {
 #[derive(Debug)]
 pub struct OutputFiles {
     dir: PathBuf,
-    /// Directories created by [`OutputFiles::begin`], outermost first.
-    created: Vec<PathBuf>,
     files: Vec<OutputFile>,
-    committed: bool,
-    /// The temporary files and created directories, for an interrupt.
+    /// The temporary files and the directories `begin` created, removed unless the
+    /// run commits.
     pending: Pending,
 }
 
@@ -78,19 +77,14 @@ impl OutputFiles {
                 None => break,
             }
         }
-        let mut outputs = OutputFiles {
+        let outputs = OutputFiles {
             dir: dir.to_path_buf(),
-            created: Vec::new(),
             files: Vec::new(),
-            committed: false,
             pending: Pending::new(),
         };
         for d in missing.into_iter().rev() {
             match fs::create_dir(&d) {
-                Ok(()) => {
-                    outputs.pending.dir(&d);
-                    outputs.created.push(d);
-                }
+                Ok(()) => outputs.pending.dir(&d),
                 // `x/..` exists once `x` is created.
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && d.is_dir() => {}
                 Err(e) => return Err(io_error(&d)(e)),
@@ -144,7 +138,7 @@ impl OutputFiles {
 
     /// Renames every temporary file over its target, all or none (see the module
     /// docs); returns the targets in the order they were registered.
-    pub fn commit(mut self) -> Result<Vec<PathBuf>, CliError> {
+    pub fn commit(self) -> Result<Vec<PathBuf>, CliError> {
         // Held to the end: an interrupt waits until the renames are done or undone.
         let mut registry = interrupt::hold();
         let mut kept: Vec<Option<PathBuf>> = Vec::with_capacity(self.files.len());
@@ -161,7 +155,6 @@ impl OutputFiles {
             let _ = fs::remove_file(previous);
         }
         outcome?;
-        self.committed = true;
         self.pending.done(&mut registry);
         Ok(self.files.iter().map(|f| f.target.clone()).collect())
     }
@@ -202,21 +195,6 @@ fn with_marker(path: &Path, from: &str, to: &str) -> PathBuf {
         .and_then(|n| n.to_str())
         .unwrap_or_default();
     path.with_file_name(name.replacen(from, to, 1))
-}
-
-impl Drop for OutputFiles {
-    fn drop(&mut self) {
-        if self.committed {
-            return;
-        }
-        for f in &self.files {
-            let _ = fs::remove_file(&f.temp);
-        }
-        // Innermost first; `remove_dir` leaves a directory that is not empty.
-        for d in self.created.iter().rev() {
-            let _ = fs::remove_dir(d);
-        }
-    }
 }
 
 #[cfg(test)]
