@@ -275,11 +275,7 @@ def main(argv=None):
                          f"ms): {scenario.wind} wind, mean {scenario.v_mean:g} m/s, seed "
                          f"{scenario.seed}")
                 write_png(staging / OUTPUTS[1], run, title)
-                try:
-                    install(staging, out, OUTPUTS + ("system",))
-                except InterruptedAfterInstall:
-                    installed = True
-                    raise
+                install(staging, out, OUTPUTS + ("system",))
                 installed = True
             finally:
                 shutil.rmtree(staging, ignore_errors=True)
@@ -290,8 +286,9 @@ def main(argv=None):
             subprocess.CalledProcessError) as e:
         print(f"drivetrain: {_one_line(e)}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        if installed:  # interrupted while the earlier result was being deleted
+    except KeyboardInterrupt as e:
+        # Interrupted while the earlier result or the staging folder was deleted.
+        if installed or isinstance(e, InterruptedAfterInstall):
             print(f"drivetrain: interrupted; the new result is in place in {out} (delete "
                   f"any .drivetrain-old-* folder left there)", file=sys.stderr)
         else:
