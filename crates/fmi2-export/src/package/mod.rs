@@ -152,7 +152,10 @@ pub struct Contents<'a> {
 
 /// Writes the archive of `contents` to `file` and syncs it; returns the archive
 /// paths and uncompressed sizes, in archive order.
-pub fn write_archive(file: File, contents: &Contents<'_>) -> Result<Vec<(String, usize)>, Error> {
+pub fn write_archive(
+    mut file: File,
+    contents: &Contents<'_>,
+) -> Result<Vec<(String, usize)>, Error> {
     let entries: [(&str, &[u8], u32); 3] = [
         (
             MODEL_DESCRIPTION_ENTRY,
@@ -177,7 +180,6 @@ pub fn write_archive(file: File, contents: &Contents<'_>) -> Result<Vec<(String,
         zip.write_all(bytes)?;
     }
     let archive = zip.finish()?.into_inner();
-    let mut file = file;
     file.write_all(&archive)?;
     file.sync_all()?;
     Ok(entries
