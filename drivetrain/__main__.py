@@ -12,7 +12,8 @@ and the initial values as a whole by initialising each FMU once with them. The C
 the PNG and the system are renamed into ``OUT`` together, replacing the earlier
 ones, only when all are done; a failed run (a failed rename included) leaves the
 earlier result as it was and removes what it wrote and the folders of ``--out`` it
-created; so does an interrupted one (Ctrl-C or SIGTERM: one line, exit status 130).
+created; so does an interrupted one (Ctrl-C or SIGTERM: one line, then the process ends
+by that signal, ``pycli.interrupts``; ``main`` itself returns 130).
 
 ``OUT/system/`` is replaced only if this command wrote it (it holds
 ``OspSystemStructure.xml`` and the marker ``.drivetrain-system``); a ``system/``
@@ -23,13 +24,14 @@ the old deleted (``install``)."""
 import argparse
 import math
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from pycli import interrupts
 
 from .output import write_csv, write_png
 from .run import run_libcosim
@@ -110,10 +112,25 @@ def install(fresh, out, names):
     """Moves ``names`` (the CSV, the PNG and ``system``) from the folder ``fresh``
     into ``out``, replacing the earlier ones all together: those that exist are
     renamed aside, the new ones renamed in, then the old ones deleted. If any rename
-    fails, everything is put back as it was (the new files stay in ``fresh``). A
-    ``system`` that exists must be a system folder of ours (``check_replaceable``)."""
+    fails, everything is put back as it was (the new files stay in ``fresh``); an
+    interrupt waits for the renames and their undoing to end. A ``system`` that
+    exists must be a system folder of ours (``check_replaceable``)."""
     check_replaceable(out / "system")
-    aside = Path(tempfile.mkdtemp(prefix=".drivetrain-old-", dir=out))
+    with interrupts.shielded(InterruptedAfterInstall):
+        aside = Path(tempfile.mkdtemp(prefix=".drivetrain-old-", dir=out))
+        _replace(fresh, out, names, aside)
+    try:
+        shutil.rmtree(aside)
+    except KeyboardInterrupt:
+        raise InterruptedAfterInstall() from None
+    except OSError as e:  # the new result is in place: only the old one is left over
+        print(f"drivetrain: the earlier result could not be deleted ({e}): delete {aside}",
+              file=sys.stderr)
+
+
+def _replace(fresh, out, names, aside):
+    """The renames of ``install`` (the earlier entries into the empty folder
+    ``aside``), undone if one fails, ``aside`` removed then."""
     moved, placed = [], []
     try:
         for name in names:
@@ -146,13 +163,6 @@ def install(fresh, out, names):
                           f"be taken back out (delete them); the earlier result is back "
                           f"in place") from None
         raise
-    try:
-        shutil.rmtree(aside)
-    except KeyboardInterrupt:
-        raise InterruptedAfterInstall() from None
-    except OSError as e:  # the new result is in place: only the old one is left over
-        print(f"drivetrain: the earlier result could not be deleted ({e}): delete {aside}",
-              file=sys.stderr)
 
 
 def _g(x):
@@ -235,15 +245,10 @@ OPTIONS = {"wind": "--wind", "v_mean": "--v-mean", "seed": "--seed", "i_ref": "-
            "step": "--step", "stop": "--stop"}
 
 
-def _terminated(signum, frame):
-    raise KeyboardInterrupt  # SIGTERM cleans up as Ctrl-C does
-
-
 def main(argv=None):
     a = parse(sys.argv[1:] if argv is None else argv)
-    # The command, not a caller of main; an ignored SIGTERM (nohup-like) stays so.
-    if argv is None and signal.getsignal(signal.SIGTERM) is not signal.SIG_IGN:
-        signal.signal(signal.SIGTERM, _terminated)
+    if argv is None:  # the command, not a caller of main
+        interrupts.install()
     installed = False
     try:
         check_times(a.step, a.stop, a.output_interval)
@@ -309,4 +314,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(interrupts.exit_status(main()))

@@ -2,6 +2,7 @@
 
 import sys
 
+from pycli import interrupts
 from study.cli import main
 
-sys.exit(main())
+sys.exit(interrupts.exit_status(main()))

@@ -11,7 +11,8 @@ description changes nothing. Every error (a refused description, an ``--out``
 holding another study's results, a failed task, an unreachable scheduler, a disk
 error, a refused ``--workers``) is one ``study: …`` line on standard error and exit status 2 (refused
 before running) or 1 (failed while running or writing); an interrupt (Ctrl-C) is
-one such line and exit status 130, the finished task results kept (SIGTERM too). The tables and
+one such line, the finished task results kept (SIGTERM too), and then the process ends by
+that signal (``pycli.interrupts``; ``main`` itself returns 130). The tables and
 plots are replaced all together, after every one of them is complete: a failure or
 an interrupt while they are written leaves the earlier ones as they were.
 
@@ -33,10 +34,10 @@ together with ``--scheduler``, whose cluster has the workers it has.
 
 import argparse
 import os
-import signal
 import sys
 from pathlib import Path
 
+from pycli import interrupts
 from study import config, fmu_run, report, runner, store
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,14 +52,9 @@ def _message(e):
     return text if isinstance(e, OWN + (OSError,)) else f"{type(e).__name__}: {text}"
 
 
-def _terminated(signum, frame):
-    raise KeyboardInterrupt  # SIGTERM ends the command as Ctrl-C does
-
-
 def main(argv=None):
-    # The command, not a caller of main; an ignored SIGTERM (nohup-like) stays so.
-    if argv is None and signal.getsignal(signal.SIGTERM) is not signal.SIG_IGN:
-        signal.signal(signal.SIGTERM, _terminated)
+    if argv is None:  # the command, not a caller of main
+        interrupts.install()
     try:
         return _main(argv)
     except KeyboardInterrupt:  # before the run (the run and the report say more)

@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pycli import interrupts
 from study import aggregate, loads, store, task
 from study.task import MESHES, SHARING, SIGNALS
 
@@ -85,8 +86,28 @@ class Staged:
         """Puts every staged file in place: the earlier targets renamed aside, the new
         files renamed in, then the earlier ones deleted. If a rename fails, those
         done are undone, so the targets are all old or all new (``Stranded`` names
-        what could not be undone). An earlier file that cannot be deleted once the
-        new ones are in place is named in a warning on standard error."""
+        what could not be undone); an interrupt waits for the renames and their
+        undoing to end. An earlier file that cannot be deleted once the new ones are
+        in place is named in a warning on standard error."""
+        with interrupts.shielded(InterruptedAfterCommit):
+            aside = self._replace()
+            self.files = []
+        leftover = []  # the new tables are in place: a failure here loses nothing
+        try:
+            for old, _ in aside:
+                try:
+                    os.unlink(old)
+                except OSError as e:
+                    leftover.append(f"{old} ({e.strerror})")
+        except KeyboardInterrupt:
+            raise InterruptedAfterCommit() from None
+        if leftover:
+            print(f"study: the earlier tables could not all be deleted: delete "
+                  f"{', '.join(leftover)}", file=sys.stderr)
+
+    def _replace(self):
+        """The renames of ``commit``, undone if one fails; returns the earlier files
+        renamed aside, as (aside, target)."""
         aside, placed = [], []
         try:
             for _, path in self.files:
@@ -124,19 +145,7 @@ class Staged:
                                f"out: {', '.join(left)} (delete them); the earlier ones "
                                f"are as they were")
             raise
-        self.files = []
-        leftover = []  # the new tables are in place: a failure here loses nothing
-        try:
-            for old, _ in aside:
-                try:
-                    os.unlink(old)
-                except OSError as e:
-                    leftover.append(f"{old} ({e.strerror})")
-        except KeyboardInterrupt:
-            raise InterruptedAfterCommit() from None
-        if leftover:
-            print(f"study: the earlier tables could not all be deleted: delete "
-                  f"{', '.join(leftover)}", file=sys.stderr)
+        return aside
 
     def discard(self):
         for tmp, _ in self.files:

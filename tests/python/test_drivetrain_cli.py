@@ -32,8 +32,9 @@ from drivetrain.system import OSP_METADATA, ROOT, fmu_paths
 
 
 def test_a_terminated_command_removes_what_it_wrote(drivetrain_fmus, tmp_path):
-    """SIGTERM during a real libcosim run (600 s asked): one line, exit status 130,
-    and nothing of the run left, not even the folders of --out it created."""
+    """SIGTERM during a real libcosim run (600 s asked): one line, the process ended
+    by SIGTERM once it has cleaned up, and nothing of the run left, not even the
+    folders of --out it created."""
     out = tmp_path / "new" / "out"
     # SIGTERM's default action whatever this test inherited (an ignored one stays
     # ignored in the command).
@@ -50,7 +51,7 @@ def test_a_terminated_command_removes_what_it_wrote(drivetrain_fmus, tmp_path):
     time.sleep(1.0)
     child.terminate()
     _, err = child.communicate(timeout=60)
-    assert child.returncode == 130, err
+    assert child.returncode == -signal.SIGTERM, err
     assert err.strip() == ("drivetrain: interrupted; the earlier result is as it was, "
                            "nothing of this run is left")
     assert list(tmp_path.iterdir()) == []

@@ -1,7 +1,7 @@
 """The study command end to end on Dask, at test size (2 wind bins × 2 seeds × a
 few seconds): tables and plots, bit-identical tables with 1 and 2 workers, a
-worker process killed mid-study, and a killed study resumed without recomputing
-what had finished."""
+worker process killed mid-study, a killed study resumed without recomputing what
+had finished, and a study terminated by SIGTERM."""
 
 import os
 import signal
@@ -154,6 +154,35 @@ def test_killed_study_resumes_without_recomputing_finished_tasks(reference, tmp_
     log = run_study(study, resumed, fmu_path, 1)
     assert "4 tasks, 4 already finished, 0 to compute" in log
     assert tables(resumed) == tables(out)
+
+
+def test_a_terminated_study_keeps_its_finished_tasks_and_ends_by_sigterm(tmp_path,
+                                                                         fmu_path):
+    """SIGTERM to the study command mid-study: one line, the finished task results
+    kept and no partial file, no worker left running, and the process ended by
+    SIGTERM once it has cleaned up (so a shell loop around it stops)."""
+    study = write_study(tmp_path, 100.0)  # tasks of a second or two each
+    out = tmp_path / "out"
+    # SIGTERM's default action whatever this test inherited.
+    process = subprocess.Popen(command(study, out, fmu_path, 1), cwd=ROOT,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGTERM,
+                                                                signal.SIG_DFL))
+    workers = wait_for(lambda: worker_processes(process.pid))
+    task_dir = out / "tasks"
+    wait_for(lambda: task_dir.is_dir() and len(list(task_dir.glob("v*.pkl"))) >= 1,
+             interval=0.01)
+    process.terminate()
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == -signal.SIGTERM, stderr
+    assert stderr.strip().splitlines()[-1] == (
+        f"study: interrupted; the finished tasks are kept in {out}, the same command "
+        f"resumes")
+    finished = sorted(p.name for p in task_dir.iterdir())
+    assert 1 <= len(finished) < 4 and all(n.startswith("v") for n in finished), finished
+    assert not (out / "runs.csv").exists()
+    wait_for(lambda: not any(w.is_running() and w.status() != psutil.STATUS_ZOMBIE
+                             for w in workers), timeout=30)
 
 
 def test_an_existing_cluster_is_used_unchanged(reference, tmp_path, fmu_path):

@@ -332,19 +332,23 @@ def test_results_and_tables_are_as_readable_as_the_umask_allows(tmp_path):
         assert stat.S_IMODE(p.stat().st_mode) == 0o644, p
 
 
-def test_the_command_ends_on_sigterm_as_on_ctrl_c(tmp_path, monkeypatch, capsys):
-    # Run as the command (no argv), SIGTERM raises the interrupt that every phase
-    # turns into one line, exit status 130 and its clean-up (a SIGTERM during a real
-    # study keeps the finished tasks, as Ctrl-C does).
+def test_the_command_installs_the_interrupt_handling(tmp_path, monkeypatch, capsys):
+    # Run as the command (no argv), SIGINT and SIGTERM raise the interrupt that every
+    # phase turns into one line and its clean-up (tests/python/test_interrupts.py; a
+    # SIGTERM during a real study: test_study_run.py). A caller of main(argv) keeps
+    # its own handlers.
     import signal
 
-    monkeypatch.setattr(sys, "argv", ["study", str(tmp_path / "missing.toml")])
-    previous = signal.getsignal(signal.SIGTERM)
+    from pycli import interrupts
+
+    previous = {s: signal.getsignal(s) for s in interrupts.SIGNALS}
     try:
+        assert cli.main([str(tmp_path / "missing.toml")]) == 2
+        assert {s: signal.getsignal(s) for s in interrupts.SIGNALS} == previous
+        monkeypatch.setattr(sys, "argv", ["study", str(tmp_path / "missing.toml")])
         assert cli.main() == 2
-        assert signal.getsignal(signal.SIGTERM) is cli._terminated
-        with pytest.raises(KeyboardInterrupt):
-            cli._terminated(signal.SIGTERM, None)
+        assert all(signal.getsignal(s) is interrupts._handler for s in interrupts.SIGNALS)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for s, handler in previous.items():
+            signal.signal(s, handler)
     assert capsys.readouterr().err.startswith("study: ")

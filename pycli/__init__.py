@@ -1,0 +1,2 @@
+"""What the Python commands (``python -m study``, ``python -m drivetrain``) share:
+``pycli.interrupts``, their handling of Ctrl-C and SIGTERM."""
