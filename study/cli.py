@@ -19,7 +19,8 @@ an interrupt while they are written leaves the earlier ones as they were.
 One study command at a time writes into an output folder: it holds the lock of
 ``<out>/.study.lock`` (an empty file, which stays) while it runs and writes, and a
 second command in the same folder is refused (exit status 2). A folder whose first
-task result is another study's is refused before the lock file is created.
+task result is another study's is refused before the lock file is created (one whose
+later results are, under the lock, and the lock file it created is removed again).
 
 Before anything runs, every parameter is checked against the FMU's declared range
 and every variant's parameters are initialised once in the FMU (a combination the
@@ -124,6 +125,7 @@ def _main(argv):
     except OSError as e:
         print(f"study: the FMU {args.fmu} cannot be read: {_message(e)}", file=sys.stderr)
         return 2
+    fresh = not (out / store.LOCK).exists()
     try:
         held = store.lock(out)
     except store.Busy as e:
@@ -133,10 +135,14 @@ def _main(argv):
         print(f"study: running the study into {out}{where} failed: {_message(e)}",
               file=sys.stderr)
         return 1
+    code = None
     try:
-        return _run_and_report(args, study, out, where)
+        code = _run_and_report(args, study, out, where)
+        return code
     finally:
-        os.close(held)
+        # Refused under the lock (2: a later task result of another study): the
+        # lock file this command created goes too.
+        store.unlock(out, held, remove=fresh and code == 2)
 
 
 def _run_and_report(args, study, out, where):

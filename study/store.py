@@ -41,21 +41,42 @@ def lock(out):
     ``.study.lock`` (``flock``: released when the returned descriptor is closed or
     the process ends, however it ends). ``Busy`` if another study command holds it:
     two commands in one folder would remove each other's temporary files and
-    replace each other's tables."""
+    replace each other's tables. The lock is taken on the file that is there once
+    it is held (a command that removed its own lock file, ``unlock``, may have
+    left an opened one behind: that is taken again)."""
     import fcntl
 
     Path(out).mkdir(parents=True, exist_ok=True)
-    fd = os.open(Path(out) / LOCK, os.O_RDWR | os.O_CREAT, file_mode())
+    path = Path(out) / LOCK
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, file_mode())
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            held, there = os.fstat(fd), os.stat(path)
+        except BlockingIOError:
+            os.close(fd)
+            raise Busy(f"{out} is in use by another study command (it holds {path}); "
+                       f"wait for it to end or give another --out") from None
+        except FileNotFoundError:  # removed between the lock and the check
+            os.close(fd)
+            continue
+        except BaseException:
+            os.close(fd)
+            raise
+        if (held.st_dev, held.st_ino) == (there.st_dev, there.st_ino):
+            return fd
+        os.close(fd)
+
+
+def unlock(out, fd, remove):
+    """Releases the lock ``lock`` returned, and first removes the lock file if
+    ``remove`` (a command refused under the lock, which created the file, leaves
+    the folder as it found it)."""
     try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
+        if remove:
+            (Path(out) / LOCK).unlink(missing_ok=True)
+    finally:
         os.close(fd)
-        raise Busy(f"{out} is in use by another study command (it holds {Path(out) / LOCK}); "
-                   f"wait for it to end or give another --out") from None
-    except BaseException:
-        os.close(fd)
-        raise
-    return fd
 
 
 def task_dir(out):

@@ -151,6 +151,62 @@ def test_a_foreign_output_folder_is_refused_by_the_command(tmp_path, capsys, fmu
     assert sorted(p.relative_to(out) for p in out.rglob("*")) == before
 
 
+def test_a_folder_refused_under_the_lock_is_left_as_it_was(tmp_path, capsys, fmu_path):
+    # The first task result is this study's (the check before the lock passes), a
+    # later one another study's: refused under the lock, and the lock file the
+    # command created goes again.
+    description = tmp_path / "small.toml"
+    description.write_text(SMALL)
+    study = config.parse(SMALL)
+    mine = study.digest(config.fmu_sha256(fmu_path))
+    out = tmp_path / "out"
+    keys = [key for key, *_ in task.tasks(study)]
+    store.write(out, fake_result(keys[0], mine))
+    store.write(out, fake_result(keys[1], "0123456789abcdef"))
+    before = sorted(p.relative_to(out) for p in out.rglob("*"))
+    code, err = run_cli([description, "--out", out, "--fmu", fmu_path], capsys)
+    assert code == 2
+    assert err.startswith(f"study: {out / 'tasks'} holds 1 task result(s) of another") \
+        and "\n" not in err
+    assert sorted(p.relative_to(out) for p in out.rglob("*")) == before
+    # A lock file that was there stays.
+    (out / store.LOCK).touch()
+    assert run_cli([description, "--out", out, "--fmu", fmu_path], capsys)[0] == 2
+    assert (out / store.LOCK).is_file()
+
+
+@pytest.mark.parametrize("replaced", [False, True])
+def test_the_lock_is_taken_on_the_file_that_is_there(tmp_path, monkeypatch, replaced):
+    # The holder removes the lock file (``unlock``) after this command opened it and
+    # before it locks: the lock it then gets is on a removed file, which excludes no
+    # one, so it takes the lock again on the file at the path (created anew, or one
+    # a third command created meanwhile).
+    import fcntl
+
+    out = tmp_path / "out"
+    out.mkdir()
+    real_flock, calls = fcntl.flock, []
+
+    def flock(fd, operation):
+        calls.append(fd)
+        if len(calls) == 1:
+            (out / store.LOCK).unlink()
+            if replaced:
+                (out / store.LOCK).touch()
+        return real_flock(fd, operation)
+
+    monkeypatch.setattr(fcntl, "flock", flock)
+    held = store.lock(out)
+    monkeypatch.setattr(fcntl, "flock", real_flock)
+    try:
+        assert len(calls) == 2
+        assert os.fstat(held).st_ino == os.stat(out / store.LOCK).st_ino
+        with pytest.raises(store.Busy):
+            store.lock(out)
+    finally:
+        store.unlock(out, held, remove=False)
+
+
 def test_a_description_that_is_not_utf8_is_one_line(tmp_path, capsys, fmu_path):
     description = tmp_path / "latin1.toml"
     description.write_bytes('name = "Süd"\n'.encode("latin-1"))
