@@ -310,7 +310,28 @@ def main(argv=None):
     print(f"  sun-planet mesh force mean {f.mean() / 1e3:.1f} kN, std {f.std() / 1e3:.1f} kN, "
           f"max {f.max() / 1e3:.1f} kN; K_gamma,sp max {run['gear.K_gamma_sp'].max():.4f}")
     print(f"  wrote {out / 'drivetrain.csv'}, {out / 'drivetrain.png'} and {out / 'system'}/")
+    if stall := stalled(run):
+        print(f"drivetrain: warning: {stall}", file=sys.stderr)
     return 0
+
+
+# Below this tip-speed ratio the rotor's Cp surface has almost no torque: a rotor
+# braked there does not recover (docs/DRIVETRAIN.md, "Rotor" and "Closed loop").
+STALL_TSR = 2.0
+
+
+def stalled(run):
+    """Why the run's rotor stalled, or None: its tip-speed ratio fell below
+    ``STALL_TSR``."""
+    tsr = run["rotor.tsr"]
+    k = int(np.argmin(tsr))
+    if tsr[k] >= STALL_TSR:
+        return None
+    return (f"the rotor stalled: its tip-speed ratio fell to {tsr[k]:.2f} at "
+            f"t = {run['time'][k]:g} s, below {STALL_TSR:g}, where the Cp surface has "
+            f"almost no torque and the rotor does not recover; in turbulence the closed "
+            f"loop holds mean winds up to about 18 m/s (docs/DRIVETRAIN.md, \"Closed "
+            f"loop\")")
 
 
 if __name__ == "__main__":

@@ -130,6 +130,7 @@ def fake_run(level=1.0):
     for name in ("gear.F_sp1", "gear.F_sp2", "gear.F_sp3", "rotor.P_aero",
                  "generator.P_elec", "rotor.omega_r", "gear.K_gamma_sp"):
         run[name] = np.full_like(t, level)
+    run["rotor.tsr"] = np.full_like(t, 7.0)
     return run
 
 
@@ -408,6 +409,23 @@ def test_a_failing_png_leaves_the_earlier_result_whole(tmp_path, capsys, stand_i
     after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert after == before
     assert hidden(out) == []
+
+
+def test_a_run_whose_rotor_stalled_is_written_with_a_warning(tmp_path, capsys, stand_ins,
+                                                            monkeypatch):
+    stalling = fake_run()
+    stalling["rotor.tsr"] = np.array([7.0, 6.0, 4.0, 2.5, 1.5, 1.2, 1.3, 1.4, 1.4, 1.4])
+    monkeypatch.setattr(command, "run_libcosim", lambda directory, stop, step: (stalling, 0.5))
+    out = tmp_path / "out"
+    code, err = main(out, capsys)
+    assert code == 0 and (out / "drivetrain.csv").is_file()
+    assert err == ("drivetrain: warning: the rotor stalled: its tip-speed ratio fell to 1.20 "
+                   "at t = 0.006 s, below 2, where the Cp surface has almost no torque and "
+                   "the rotor does not recover; in turbulence the closed loop holds mean "
+                   "winds up to about 18 m/s (docs/DRIVETRAIN.md, \"Closed loop\")")
+    # At the threshold itself, no warning.
+    stalling["rotor.tsr"][4:] = command.STALL_TSR
+    assert main(out, capsys) == (0, "")
 
 
 def test_an_interrupted_run_is_one_line_and_leaves_the_earlier_result_whole(

@@ -188,6 +188,51 @@ fn closed_loop_poles_with_the_real_cp_surface_sensitivity() {
 }
 
 #[test]
+fn pitch_loop_damping_with_the_terms_the_design_neglects() {
+    // The design (Jonkman et al. 2009, §7.4) neglects the aerodynamic damping
+    // ∂T_aero/∂Ω and the constant-power generator torque's −∂T_gen/∂Ω = P/Ω0². On this
+    // Cp surface both feed the rotor speed back positively in most of region 3
+    // (∂T_aero/∂Ω > 0 on the stall side of the fit above about 14 m/s):
+    // I Ω0 s² + (N(−∂P/∂θ) GK K_P − D Ω0) s + N(−∂P/∂θ) GK K_I = 0,
+    // D = ∂T_aero/∂Ω + P/Ω0². The loop stays stable, its damping falling with the wind
+    // from near the design's 0.7 to about a third of it at cut-out
+    // (docs/DRIVETRAIN.md, "Controller").
+    let (data, tuning, p) = default_params();
+    let i_dt = data.drivetrain_inertia();
+    let omega0 = data.rated_rotor_speed();
+    let mut zetas = Vec::new();
+    for &(v, theta, sens) in &tuning.points {
+        let h = 1e-6 * omega0;
+        let dt_dw = (data.rotor.aero_torque(v, omega0 + h, theta)
+            - data.rotor.aero_torque(v, omega0 - h, theta))
+            / (2.0 * h);
+        let d = dt_dw + data.rated_mechanical_power / (omega0 * omega0);
+        let gk = p.gain_correction(theta);
+        let a1 = data.gearbox_ratio * (-sens) * gk * p.kp / (i_dt * omega0) - d / i_dt;
+        let a0 = data.gearbox_ratio * (-sens) * gk * p.ki / (i_dt * omega0);
+        let zeta = a1 / (2.0 * a0.sqrt());
+        println!(
+            "v = {v:5.2} m/s, pitch {:6.3}°: ∂T_aero/∂Ω = {dt_dw:10.4e} N·m·s/rad, ζ = {zeta:.3}",
+            theta.to_degrees()
+        );
+        zetas.push((v, dt_dw, zeta));
+    }
+    // Just above rated the rotor damps itself (∂T_aero/∂Ω < 0) and ζ is within 15 % of
+    // the design; at 25 m/s ζ is the lowest and still positive.
+    let (v_first, dt_first, z_first) = zetas[0];
+    assert!(
+        dt_first < 0.0 && (z_first / 0.7 - 1.0).abs() < 0.15,
+        "v = {v_first}: ζ = {z_first}"
+    );
+    let (v_last, dt_last, z_last) = *zetas.last().unwrap();
+    assert!(
+        dt_last > 0.0 && (0.15..0.35).contains(&z_last),
+        "v = {v_last}: ζ = {z_last}"
+    );
+    assert!(zetas.iter().all(|&(_, _, z)| z >= z_last && z > 0.0));
+}
+
+#[test]
 fn pitch_rate_and_angle_limits_are_honoured() {
     let (_, _, p) = default_params();
     let mut c = Controller::new(ControllerParams {

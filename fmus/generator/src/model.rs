@@ -48,8 +48,10 @@
 //! * η = 0.95 (GenEff = 95 %, WindPACT 1.5 MW baseline, FAST certification test 13
 //!   ServoDyn input; model properties of Malcolm & Hansen, NREL/SR-500-32495);
 //! * τ = 0.02 s: a choice — a converter's torque (current) loop is much faster; 20 ms
-//!   keeps the command lag well above the drivetrain's first torsional mode and the
-//!   controller's 0.25 Hz speed filter while smoothing a sampled command.
+//!   smooths a sampled command and keeps the lag far above the controller's 0.25 Hz
+//!   speed filter; its corner 1/(2πτ) = 8.0 Hz is near the drivetrain's first
+//!   torsional mode (9.3 Hz), which the command does not carry (the torque law reads
+//!   the filtered speed).
 
 use parameter_range::check;
 pub use parameter_range::ParameterError;

@@ -24,7 +24,7 @@
 //! turbine and has three solutions at 16 m/s; Slootweg's gives one pitch angle for
 //! every wind speed from rated to cut-out.
 //!
-//! Near standstill (λ → c8·β) the formula is singular; the torque coefficient
+//! Near standstill (λ → −c8·β = 0.02 β) the formula is singular; the torque coefficient
 //! Cq = Cp/λ is held at its value at λ_low = 1 − c8 β for smaller λ (a start-up
 //! approximation; every operating point of the turbine has λ > 2.5).
 
