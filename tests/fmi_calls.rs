@@ -458,6 +458,45 @@ fn all_categories_with_empty_list() {
 }
 
 #[test]
+fn status_categories_are_on_at_instantiation_and_can_be_switched_off() {
+    // Logging off at instantiation: the status categories are on all the same (the
+    // reason of a refused call reaches the user), and fmi2SetDebugLogging switches
+    // them like any other (FMI 2.0.4 §2.1.5: the logger only for enabled categories).
+    let fmu = Fmu::new("status");
+    let warning = [c"logStatusWarning".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(fmu.c, fmi2False, 1, warning.as_ptr()) },
+        fmi2OK
+    );
+    assert_eq!(fmu.setup_with_tolerance(0.0, 0.5), fmi2Warning);
+    assert!(fmu.messages().is_empty(), "{:?}", fmu.messages());
+    // Errors are still logged.
+    assert_eq!(fmu.set_real(12345, 1.0), fmi2Error);
+    assert!(fmu.logged(&["fmi2SetReal", "12345"]));
+    // Everything off: the refusal is silent, its status unchanged.
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(fmu.c, fmi2False, 0, ptr::null()) },
+        fmi2OK
+    );
+    fmu.clear_log();
+    assert_eq!(fmu.set_real(12345, 1.0), fmi2Error);
+    assert!(fmu.messages().is_empty(), "{:?}", fmu.messages());
+    // And on again by name.
+    let error = [c"logStatusError".as_ptr()];
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(fmu.c, fmi2True, 1, error.as_ptr()) },
+        fmi2OK
+    );
+    assert_eq!(fmu.set_real(12345, 1.0), fmi2Error);
+    let m = fmu.messages();
+    assert_eq!(m.len(), 1, "{m:?}");
+    assert_eq!(
+        (m[0].status, m[0].category.as_str()),
+        (fmi2Error, "logStatusError")
+    );
+}
+
+#[test]
 fn panic_inside_the_boundary_is_fatal() {
     let fmu = Fmu::new("panic");
     fmu.start(0.0, None);

@@ -8,20 +8,19 @@
 //! generator checks it):
 //! `logStatusError`, `logStatusWarning`, `logStatusDiscard`, `logStatusFatal`, `logCalls`,
 //! `logEvents` (the status categories those FMI 2.0 §2.2.4 recommends).
+//! A message reaches the logger only if its category is on (FMI 2.0.4 §2.1.5).
 //! `fmi2SetDebugLogging(loggingOn, n, categories)` switches the listed categories on
-//! or off (all of them when `n = 0`); the instance starts with all of them set to
-//! fmi2Instantiate's `loggingOn`.
-//!
-//! Choice: messages with a status other than fmi2OK (the reason of every refused,
-//! failed or discarded call) are always passed to the logger, whatever the
-//! debug-logging settings (the standard expects the logger to have shown the reason
-//! of an error to the user; as in the Reference FMUs). The categories filter the
-//! debug messages: calls and step statistics.
+//! or off (all of them when `n = 0`). The instance starts with the debug categories
+//! (`logCalls`, `logEvents`) set to fmi2Instantiate's `loggingOn` and the four status
+//! categories on: the reason of a refused, failed or discarded call reaches the user
+//! without debug logging (§2.1.3 expects the logger to have shown it), until the
+//! host switches its category off (the Reference FMUs, too, let
+//! fmi2SetDebugLogging switch their error messages off).
 //! A host that passes no logger (a null function pointer) gets no messages.
 
 use std::ffi::{CStr, CString};
 
-use crate::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2OK, fmi2Status};
+use crate::abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
 
 /// A log category of the FMU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,12 +69,18 @@ impl Category {
             .find(|c| c.name().as_bytes() == name.to_bytes())
     }
 
-    fn bit(self) -> u8 {
+    const fn bit(self) -> u8 {
         1 << self as u8
     }
 }
 
 const ALL_CATEGORIES: u8 = (1 << Category::ALL.len()) - 1;
+
+/// The status categories, on when an instance starts.
+const STATUS_CATEGORIES: u8 = Category::StatusError.bit()
+    | Category::StatusWarning.bit()
+    | Category::StatusDiscard.bit()
+    | Category::StatusFatal.bit();
 
 /// The host's logger of one instance and the instance's logging settings.
 #[derive(Debug)]
@@ -91,7 +96,8 @@ pub struct Logger {
 
 impl Logger {
     /// A logger calling `callback` (if any) with `environment` for the instance
-    /// `instance_name`, every category on or off as `logging_on`.
+    /// `instance_name`: the status categories on, the debug categories on or off as
+    /// `logging_on`.
     pub fn new(
         callback: fmi2CallbackLogger,
         environment: fmi2ComponentEnvironment,
@@ -103,7 +109,11 @@ impl Logger {
             environment,
             instance_name,
             category_names: Category::ALL.map(|c| CString::new(c.name()).unwrap_or_default()),
-            enabled: if logging_on { ALL_CATEGORIES } else { 0 },
+            enabled: if logging_on {
+                ALL_CATEGORIES
+            } else {
+                STATUS_CATEGORIES
+            },
         }
     }
 
@@ -140,18 +150,17 @@ impl Logger {
         Ok(())
     }
 
-    /// Whether debug messages of `category` are passed to the host.
+    /// Whether messages of `category` are passed to the host.
     pub fn is_enabled(&self, category: Category) -> bool {
         self.callback.is_some() && self.enabled & category.bit() != 0
     }
 
-    /// Passes `message` to the host if `category` is enabled or `status` is not
-    /// fmi2OK.
+    /// Passes `message`, of `status`, to the host if `category` is enabled.
     pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
         let Some(callback) = self.callback else {
             return;
         };
-        if !(status != fmi2OK || self.is_enabled(category)) {
+        if !self.is_enabled(category) {
             return;
         }
         let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
