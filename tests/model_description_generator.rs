@@ -484,6 +484,13 @@ fn forbidden_causality_variability_initial_combinations_are_refused() {
             "initial=\"exact\" is forbidden",
         ),
         (
+            // A parameter's start is its value: only exact (case A of the table).
+            "rho",
+            "initial=\"exact\"",
+            "initial=\"approx\"",
+            "initial=\"approx\" is forbidden",
+        ),
+        (
             "T_in",
             "causality=\"input\"",
             "causality=\"input\" initial=\"exact\"",

@@ -624,9 +624,11 @@ fn initial_rule(
         (C::Independent, V::Discrete) => Err("the independent variable must be continuous"),
         (C::Input | C::Independent, _) => Ok(None),
         (C::Output | C::Local, V::Constant) => Ok(Some((Exact, &[Exact]))),
-        (C::Parameter, _) => Ok(Some((Exact, &[Approx, Exact]))),
-        (C::CalculatedParameter | C::Local, _) => Ok(Some((Calculated, &[Approx, Calculated]))),
-        (C::Output, _) => Ok(Some((Calculated, &[Exact, Approx, Calculated]))),
+        (C::Parameter, _) => Ok(Some((Exact, &[Exact]))),
+        (C::CalculatedParameter, _) | (C::Local, V::Fixed | V::Tunable) => {
+            Ok(Some((Calculated, &[Approx, Calculated])))
+        }
+        (C::Output | C::Local, _) => Ok(Some((Calculated, &[Exact, Approx, Calculated]))),
     }
 }
 
@@ -1456,4 +1458,63 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
         default_experiment: default_experiment(&root)?,
         guid: guid_from_digest(&digest),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table of FMI 2.0.4 §2.2.7, written out as the standard prints it: per
+    /// variability (rows) and causality (columns parameter, calculatedParameter,
+    /// input, output, local, independent) the case of `initial`, `-` where the
+    /// combination is forbidden. A: exact only; B: approx or calculated (default
+    /// calculated); C: exact, approx or calculated (default calculated); D and E: no
+    /// `initial`.
+    const TABLE: [(Variability, [char; 6]); 5] = [
+        (Variability::Constant, ['-', '-', '-', 'A', 'A', '-']),
+        (Variability::Fixed, ['A', 'B', '-', '-', 'B', '-']),
+        (Variability::Tunable, ['A', 'B', '-', '-', 'B', '-']),
+        (Variability::Discrete, ['-', '-', 'D', 'C', 'C', '-']),
+        (Variability::Continuous, ['-', '-', 'D', 'C', 'C', 'E']),
+    ];
+    const CAUSALITIES: [Causality; 6] = [
+        Causality::Parameter,
+        Causality::CalculatedParameter,
+        Causality::Input,
+        Causality::Output,
+        Causality::Local,
+        Causality::Independent,
+    ];
+
+    #[test]
+    fn initial_rules_are_the_standards_table() {
+        use Initial::*;
+        for (variability, row) in TABLE {
+            for (causality, case) in CAUSALITIES.into_iter().zip(row) {
+                let rule = initial_rule(causality, variability);
+                let expected: Option<InitialRule> = match case {
+                    '-' => None,
+                    'A' => Some(Some((Exact, &[Exact]))),
+                    'B' => Some(Some((Calculated, &[Approx, Calculated]))),
+                    'C' => Some(Some((Calculated, &[Exact, Approx, Calculated]))),
+                    _ => Some(None),
+                };
+                let cell = format!("{} × {}", causality.name(), variability.name());
+                match expected {
+                    None => assert!(rule.is_err(), "{cell}: allowed, {rule:?}"),
+                    Some(expected) => {
+                        let rule = rule.unwrap_or_else(|e| panic!("{cell}: refused ({e})"));
+                        let sorted = |r: InitialRule| {
+                            r.map(|(d, allowed)| {
+                                let mut a = allowed.to_vec();
+                                a.sort_by_key(|i| i.name());
+                                (d, a)
+                            })
+                        };
+                        assert_eq!(sorted(rule), sorted(expected), "{cell}");
+                    }
+                }
+            }
+        }
+    }
 }
