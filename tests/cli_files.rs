@@ -536,6 +536,68 @@ fn refused(args: &[&str]) -> String {
 }
 
 #[test]
+fn runs_above_the_work_limit_are_refused_before_anything() {
+    // A transient of 2^64 − 1 mesh periods once ran for ever (its output and memory
+    // are small): the work is estimated and refused like a size.
+    for (args, expected) in [
+        // 400 Ω (the default) of about 2^64 periods each.
+        (
+            vec!["bifurcation", "--transient", "18446744073709551615"],
+            "bifurcation would integrate 7.378697629483821e21 mesh periods",
+        ),
+        // 20000 Ω, each (300 − 20) + 2 (20 + 30000) periods to the first window and
+        // (600 − 20) + 2 (20 + 30000) to the check window (20: the Lyapunov
+        // alignment; the window twice, both trajectories).
+        (
+            vec!["bifurcation", "--points", "20000", "--sampled", "30000"],
+            "bifurcation would integrate 2418800000 mesh periods",
+        ),
+        (
+            vec!["spectrum3d", "--transient", "18446744073709551615"],
+            "spectrum3d would integrate",
+        ),
+        (
+            vec!["orbit", "--omega", "1", "--transient", "2000000000"],
+            "orbit would integrate 2000001440 mesh periods",
+        ),
+        (
+            vec!["simulate", "--duration", "1e8", "--dt", "1000"],
+            "simulate would integrate 100000000 s of simulated time",
+        ),
+        (
+            vec!["reference", "--stop", "1e12", "--step", "1e6"],
+            "reference would integrate 1e12 s of simulated time",
+        ),
+    ] {
+        let err = refused(&args);
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(
+            err.contains("limit 1e") && err.contains("or pass --allow-large"),
+            "{args:?}: {err}"
+        );
+    }
+    // With --allow-large the estimate is no refusal: the run goes on to the next
+    // check (here the output folder, a file).
+    let dir = scratch("work-allowed");
+    fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("file");
+    fs::write(&file, "kept").unwrap();
+    let (ok, err) = run(&[
+        "simulate",
+        "--duration",
+        "1e8",
+        "--dt",
+        "1000",
+        "--allow-large",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert!(!ok && !err.contains("would integrate"), "{err}");
+    assert_eq!(fs::read_to_string(&file).unwrap(), "kept");
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn spectrum3d_estimates_its_memory_and_bins_before_it_allocates_or_creates_anything() {
     // A billion sampled periods: the series alone would be 1e9 × 32 samples of both
     // meshes (the run once aborted allocating them, leaving a partial file).

@@ -405,6 +405,12 @@ pub fn run(args: &BifurcationArgs) -> Result<BifurcationReport, CliError> {
     let grid = args.grid.grid()?;
     setup.check_grid(&grid)?;
     let directions = if args.continuation { 2.0 } else { 1.0 };
+    setup.check_work(
+        "bifurcation",
+        directions * grid.points as f64,
+        "--points, --transient, --sampled or --check-periods",
+        args.common.allow_large,
+    )?;
     check_size(
         "bifurcation.csv",
         directions * grid.points as f64 * setup.sampled as f64,

@@ -141,6 +141,44 @@ pub const SIZE_LIMIT: f64 = 1e9;
 /// `--allow-large` is given \[bytes\].
 pub const MEMORY_LIMIT: f64 = 2e9;
 
+/// Most mesh periods a sweep (`bifurcation`, `spectrum3d`, `orbit`) integrates over
+/// all its Ω unless `--allow-large` is given: at the defaults (128 RK4 steps per
+/// period, the Lyapunov twin) a few hours on two cores; the default diagram is
+/// 400 Ω of 1740 periods.
+pub const WORK_LIMIT_PERIODS: f64 = 1e9;
+
+/// Most simulated seconds `simulate` and `reference` integrate unless
+/// `--allow-large` is given: at the default accuracy, about 1000 times faster than
+/// real time, some three hours.
+pub const WORK_LIMIT_SECONDS: f64 = 1e7;
+
+/// Refuses a run of `command` that would integrate `amount` `unit` (`what` says of
+/// what) above `limit` unless `allow_large`; `reduce` names the options that set it.
+/// An amount that is not finite is refused whatever `allow_large`.
+pub fn check_work(
+    command: &str,
+    amount: f64,
+    unit: &str,
+    limit: f64,
+    what: &str,
+    reduce: &str,
+    allow_large: bool,
+) -> Result<(), CliError> {
+    if !amount.is_finite() || (amount > limit && !allow_large) {
+        let allowed = if amount.is_finite() {
+            ", or pass --allow-large to run it anyway"
+        } else {
+            ""
+        };
+        return Err(CliError::Usage(format!(
+            "{command} would integrate {} {unit} ({what}; limit {limit:.0e}, a few hours); \
+             reduce {reduce}{allowed}",
+            Compact(amount)
+        )));
+    }
+    Ok(())
+}
+
 /// Bytes per CSV field assumed by the size estimate (a shortest round-trip double
 /// such as `-1.2345678901234567e-5` and its separator).
 pub const FIELD_BYTES: f64 = 20.0;

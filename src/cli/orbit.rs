@@ -108,6 +108,12 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         )));
     }
     setup.check_omega(args.omega, "--omega")?;
+    setup.check_work(
+        "orbit",
+        1.0,
+        "--transient, --sampled or --check-periods",
+        args.common.allow_large,
+    )?;
     if !(args.max_order.is_finite() && args.max_order > 0.0) {
         return Err(CliError::Usage(format!(
             "--max-order must be positive, got {}",
@@ -144,7 +150,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         &["order [1]", "amplitude [1]", "amplitude_rp [1]"],
     )?;
     let png = files.file("orbit.png")?;
-    let progress = Progress::new("orbit", "mesh periods", setup.periods());
+    let progress = Progress::new("orbit", "mesh periods", setup.periods() as u64);
     let r = setup.run_point_counted(args.omega, Some(&progress))?;
     progress.finish();
 

@@ -38,7 +38,7 @@ use crate::simulation::Simulation;
 use fmi2_export::time::{same_time, Clock};
 
 use super::columns::{output_header, output_row};
-use super::common::{assignments, check_size, Assignment};
+use super::common::{assignments, check_size, check_work, Assignment, WORK_LIMIT_SECONDS};
 use super::console::eprint_line;
 use super::inputs::InputSignals;
 use super::output::OutputFiles;
@@ -238,6 +238,15 @@ pub fn run(args: &Args) -> Result<String, BoxError> {
         (args.stop / args.step).ceil() + 1.0,
         header.len(),
         "--stop or raise --step",
+        args.allow_large,
+    )?;
+    check_work(
+        "reference",
+        args.stop,
+        "s of simulated time",
+        WORK_LIMIT_SECONDS,
+        "the whole --stop",
+        "--stop",
         args.allow_large,
     )?;
     // Streamed, never collected: with --allow-large a run may have more points than

@@ -35,7 +35,7 @@ use crate::simulation::Simulation;
 use fmi2_export::compact::Compact;
 
 use super::columns::{column, output_header, output_row};
-use super::common::{check_size, short, Assignment, CommonArgs};
+use super::common::{check_size, check_work, short, Assignment, CommonArgs, WORK_LIMIT_SECONDS};
 use super::output::{OutputFile, OutputFiles};
 use super::progress::Progress;
 use super::{io_error, CliError};
@@ -220,6 +220,15 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateReport, CliError> {
         steps + 1.0,
         header.len(),
         "--duration or raise --dt",
+        args.common.allow_large,
+    )?;
+    check_work(
+        "simulate",
+        args.duration,
+        "s of simulated time",
+        WORK_LIMIT_SECONDS,
+        "the whole --duration",
+        "--duration",
         args.common.allow_large,
     )?;
     let steps = steps as usize;

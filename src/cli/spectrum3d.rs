@@ -136,6 +136,12 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
     setup.keep_series = true;
     let grid = args.grid.grid()?;
     setup.check_grid(&grid)?;
+    setup.check_work(
+        "spectrum3d",
+        grid.points as f64,
+        "--points, --transient or --sampled",
+        args.common.allow_large,
+    )?;
     let (max_order, step) = (args.max_order, args.order_step);
     if !(step.is_finite() && step > 0.0) {
         return Err(CliError::Usage(format!(

@@ -79,7 +79,7 @@ use std::f64::consts::PI;
 
 use fmi2_export::compact::Compact;
 
-use super::common::with_room;
+use super::common::{check_work, with_room, WORK_LIMIT_PERIODS};
 use super::ordered::for_each_in_order;
 
 use crate::analysis::classify::{classify, ClassifyParams, Forcing, Motion};
@@ -471,23 +471,46 @@ impl SweepSetup {
 
     /// Mesh periods [`SweepSetup::run_point`] advances: per window (the first, and
     /// the check window if any) the periods before it, the Lyapunov alignment and the
-    /// window, the last two twice (both trajectories).
-    pub fn periods(&self) -> u64 {
+    /// window, the last two twice (both trajectories). A real number, which cannot
+    /// overflow: the work a sweep is checked for before it runs.
+    pub fn periods(&self) -> f64 {
         let window = |before: usize| {
             let align = if self.lyapunov {
                 LYAPUNOV_ALIGN.min(before)
             } else {
                 0
             };
-            let twice = if self.lyapunov { 2 } else { 1 };
-            (before - align + twice * (align + self.sampled)) as u64
+            let twice = if self.lyapunov { 2.0 } else { 1.0 };
+            (before - align) as f64 + twice * (align as f64 + self.sampled as f64)
         };
         window(self.transient)
             + if self.check > 0 {
                 window(self.check)
             } else {
-                0
+                0.0
             }
+    }
+
+    /// Refuses a sweep of `runs` runs of one Ω each (`command` names it) that would
+    /// integrate more than [`WORK_LIMIT_PERIODS`] mesh periods, unless `allow_large`;
+    /// `reduce` names the options that set them.
+    pub fn check_work(
+        &self,
+        command: &str,
+        runs: f64,
+        reduce: &str,
+        allow_large: bool,
+    ) -> Result<(), CliError> {
+        check_work(
+            command,
+            runs * self.periods(),
+            "mesh periods",
+            WORK_LIMIT_PERIODS,
+            "the transient and the recorded windows of every Ω, both trajectories of a \
+             Lyapunov estimate counted",
+            reduce,
+            allow_large,
+        )
     }
 
     /// [`SweepSetup::run_point`], counting every period advanced in `progress`.
