@@ -23,8 +23,21 @@
 //!   2e-15, 5e-15, 1e-14 but chaotic (Λ = +0.020) at 3e-15, and the current one
 //!   chaotic at 0, 1e-15, 2e-15 but period-1 at 3e-15, 5e-15, 1e-14.
 //!
-//! At most two points of the hundred may change. Below Ω = 0.5 the exponents of both
-//! grids are checked against the decay of the slowest elastic mode.
+//! At most two points of the hundred may change so. Beyond them a point may change
+//! where the committed motion is planet-symmetric and unstable: the committed
+//! implementation started the Lyapunov perturbation with equal weights, which kept
+//! it inside the subspace where the three identical planets move alike, and it
+//! started every Ω with the planets alike, so its motion never left that subspace.
+//! Its exponent was that subspace's, blind to a planet mode that breaks the
+//! symmetry. The current one perturbs in a generic direction and starts the
+//! planets 1e-9 of the length scale apart; with `--symmetric` (the planets alike,
+//! the committed trajectory up to round-off) its exponent tells where the symmetric
+//! motion is unstable, `Λ_sym > lyapunov_tol`, and there the class may change, in
+//! both grids (measured: 11 points from Ω = 1.40 to 1.83, where the real motion,
+//! the symmetry broken, is chaotic or period-2 with up to twice the dynamic factor).
+//!
+//! Below Ω = 0.5 the exponents of the grids are checked against the decay of the
+//! slowest elastic mode.
 
 mod cli_common;
 
@@ -92,10 +105,15 @@ fn classes_near_the_start(omega: f64) -> Vec<String> {
         .collect()
 }
 
-#[test]
-fn classification_on_the_check_grid_is_unchanged_where_it_is_robust() {
-    let dir = out_dir("check_grid");
-    let args = Wrap::parse_from([
+/// The check grid's summary (header, rows), the planets started alike if
+/// `symmetric`.
+fn check_grid(symmetric: bool) -> (Vec<String>, Vec<Vec<String>>) {
+    let dir = out_dir(if symmetric {
+        "check_grid_symmetric"
+    } else {
+        "check_grid"
+    });
+    let mut argv = vec![
         "test",
         "--out",
         dir.to_str().unwrap(),
@@ -105,61 +123,130 @@ fn classification_on_the_check_grid_is_unchanged_where_it_is_robust() {
         "0",
         "--set",
         "T_mean=5e4",
-    ])
-    .args;
+    ];
+    if symmetric {
+        argv.push("--symmetric");
+    }
+    let args = Wrap::parse_from(argv).args;
     bifurcation::run(&args).unwrap();
-    let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
+    read_csv(&dir.join("bifurcation_summary.csv"))
+}
+
+#[test]
+fn classification_on_the_check_grid_is_unchanged_where_it_is_robust() {
+    let (header, rows) = check_grid(false);
+    let (_, symmetric) = check_grid(true);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (omega, class, lambda) = (col("Omega [1]"), col("class"), col("lambda_per_period [1]"));
     let reference = committed();
     assert_eq!(rows.len(), reference.len());
-    let band = 3.0 * ClassifyParams::default().lyapunov_tol;
+    assert_eq!(symmetric.len(), reference.len());
+    let tol = ClassifyParams::default().lyapunov_tol;
+    let band = 3.0 * tol;
     let mut changed = Vec::new();
-    for (row, (w, c, l)) in rows.iter().zip(&reference) {
+    let mut unstable_symmetric = Vec::new();
+    for ((row, sym), (w, c, l)) in rows.iter().zip(&symmetric).zip(&reference) {
         let w_now: f64 = row[omega].parse().unwrap();
         assert!((w_now - w).abs() <= 1e-12 * w, "grid Ω {w_now} vs {w}");
-        if row[class] != *c {
-            changed.push((*w, c.clone(), *l, row[class].clone(), row[lambda].clone()));
+        let l_sym: f64 = sym[lambda].parse().unwrap();
+        let kv = |r: &Vec<String>, planet: usize| -> f64 {
+            r[col(&format!("Kv_sp{planet} [1]"))].parse().unwrap()
+        };
+        // Started alike, the planets move alike, bit for bit.
+        assert_eq!(kv(sym, 1), kv(sym, 2), "Ω = {w}: symmetric start");
+        for (grid, now) in [("current", row), ("symmetric", sym)] {
+            if now[class] == *c {
+                continue;
+            }
+            if l_sym > tol {
+                if grid == "current" && l_sym > 0.1 {
+                    // The instability is the planets': the broken symmetry grows until
+                    // their motions differ.
+                    let planets = [kv(row, 1), kv(row, 2), kv(row, 3)];
+                    let (lo, hi) = planets
+                        .iter()
+                        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &k| {
+                            (lo.min(k), hi.max(k))
+                        });
+                    assert!(
+                        hi - lo > 1e-3 * hi,
+                        "Ω = {w}: K_v of the planets {planets:?}"
+                    );
+                }
+                if unstable_symmetric.last() != Some(w) {
+                    unstable_symmetric.push(*w);
+                }
+            } else {
+                changed.push((
+                    grid,
+                    *w,
+                    c.clone(),
+                    *l,
+                    now[class].clone(),
+                    now[lambda].clone(),
+                ));
+            }
         }
     }
-    for (w, c, l, now, l_now) in &changed {
+    assert!(
+        (8..=20).contains(&unstable_symmetric.len()),
+        "changes at unstable symmetric motions: {unstable_symmetric:?}"
+    );
+    for (grid, w, c, l, now, l_now) in &changed {
         if l.abs() <= band {
             continue;
         }
         let perturbed = classes_near_the_start(*w);
         assert!(
             perturbed.contains(c),
-            "Ω = {w}: class {c} (Λ = {l}) became {now} (Λ = {l_now}), |Λ| > {band}, and \
-             round-off-sized changes of the start give only {perturbed:?}"
+            "Ω = {w} ({grid}): class {c} (Λ = {l}) became {now} (Λ = {l_now}), |Λ| > \
+             {band}, and round-off-sized changes of the start give only {perturbed:?}"
         );
     }
-    assert!(
-        changed.len() <= 2,
-        "{} classes changed: {changed:?}",
-        changed.len()
-    );
-    // Independently of any implementation: below Ω = 0.5, far below the first
-    // resonance, the meshes stay in contact and a disturbance decays as the slowest
-    // elastic mode, λ = −ζ ω₁ (ω₁ of the mean stiffness), so per mesh period
-    // T = 2π/(Ω ωn) the exponent is Λ = −2π ζ ω₁/(Ω ωn), for the committed grid and
-    // for this one (the stiffness variation and the cyclic load shift it by up to 6 %).
+    for grid in ["current", "symmetric"] {
+        let n = changed.iter().filter(|c| c.0 == grid).count();
+        assert!(
+            n <= 2,
+            "{n} classes of the {grid} grid changed: {changed:?}"
+        );
+    }
+    // Independently of any implementation: far below the first resonance a
+    // disturbance of a planet-symmetric motion decays as the slowest symmetric mode,
+    // λ = −ζ ω₁ (ω₁ of the mean stiffness), so per mesh period T = 2π/(Ω ωn) the
+    // exponent is Λ = −2π ζ ω₁/(Ω ωn) (the stiffness variation and the cyclic load
+    // shift it by up to 6 %): the committed grid's, below Ω = 0.5. The current
+    // exponent sees the planet modes too; where the meshes stay in contact, below
+    // Ω = 0.4 (the ring meshes open from Ω = 0.41), those decay faster and it is the
+    // same (tests/analysis_floquet.rs checks it against the Floquet multipliers).
     let p = Params::default();
     let d = Derived::new(&p).unwrap();
     let omega_1 = 2.0 * std::f64::consts::PI * natural_frequencies(&p, &d, PLANETS)[1];
     let decay = |w: f64| -2.0 * std::f64::consts::PI * p.zeta * omega_1 / (w * d.omega_n);
+    let loss_columns: Vec<usize> = (0..header.len())
+        .filter(|&i| header[i].starts_with("contact_loss_"))
+        .collect();
     let mut anchored = 0;
     for (row, (w, _, l)) in rows.iter().zip(&reference) {
-        if *w < 0.5 {
-            let l_now: f64 = row[lambda].parse().unwrap();
-            for (which, x) in [("committed", *l), ("current", l_now)] {
-                assert!(
-                    (x / decay(*w) - 1.0).abs() < 0.08,
-                    "Ω = {w}: {which} Λ = {x}, the slowest mode's decay {}",
-                    decay(*w)
-                );
-            }
-            anchored += 1;
+        if *w >= 0.5 {
+            continue;
         }
+        let l_now: f64 = row[lambda].parse().unwrap();
+        let mut checked = vec![("committed", *l)];
+        if *w < 0.4 {
+            assert!(
+                loss_columns.iter().all(|&i| row[i] == "0"),
+                "Ω = {w}: a mesh lost contact"
+            );
+            checked.push(("current", l_now));
+        }
+        for (which, x) in checked {
+            assert!(
+                (x / decay(*w) - 1.0).abs() < 0.08,
+                "Ω = {w}: {which} Λ = {x}, the slowest symmetric mode's decay {}",
+                decay(*w)
+            );
+        }
+        anchored += 1;
     }
     assert!(anchored >= 10, "{anchored} points anchored");
     // The grid holds every kind of motion, so the check is not vacuous.

@@ -3,6 +3,7 @@
 //! check window reports the later window.
 
 use planetary_gear::analysis::classify::Motion;
+use planetary_gear::cli::common::PLANET_ASYMMETRY;
 use planetary_gear::cli::params::Config;
 use planetary_gear::cli::sweep::{
     continuation, Direction, EndState, Integration, LoadKind, OmegaGrid, SweepSetup,
@@ -24,6 +25,7 @@ fn setup(transient: usize, sampled: usize) -> SweepSetup {
         lyapunov: false,
         keep_series: false,
         check: 0,
+        asymmetry: PLANET_ASYMMETRY,
     }
 }
 
@@ -97,11 +99,14 @@ fn check_window_reports_the_later_window() {
 /// time `kT − t₀` from the continued start carries `kT`'s rounding, which the
 /// landing tolerance did not cover), the sampled fiducial trajectory took shortened
 /// steps that its unsampled partner did not, and
-/// the late start measured λT = −0.05 against the early start's −0.15 here (in the
-/// light-load continuation of the reproduction, +0.2 where the motion is stable).
+/// the late start measured λT = −0.05 against the early start's −0.15 at Ω = 0.7
+/// (in the light-load continuation of the reproduction, +0.2 where the motion is
+/// stable). That was the exponent of the planet-symmetric subspace; the full one is
+/// near zero there (a planet mode close to its instability), so the test runs at
+/// Ω = 0.6, where it is −0.15 (`docs/DECISIONS.md`, "Planet-symmetric motion").
 #[test]
 fn late_continued_point_is_the_early_one() {
-    let omega = 0.7;
+    let omega = 0.6;
     let mut s = setup(300, 200);
     s.params.ki = 1.0;
     s.params.t_mean = 1e5;

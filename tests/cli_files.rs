@@ -545,12 +545,12 @@ fn runs_above_the_work_limit_are_refused_before_anything() {
             vec!["bifurcation", "--transient", "18446744073709551615"],
             "bifurcation would integrate 7.378697629483821e21 mesh periods",
         ),
-        // 20000 Ω, each (300 − 20) + 2 (20 + 30000) periods to the first window and
-        // (600 − 20) + 2 (20 + 30000) to the check window (20: the Lyapunov
+        // 20000 Ω, each (300 − 100) + 2 (100 + 30000) periods to the first window
+        // and (600 − 100) + 2 (100 + 30000) to the check window (100: the Lyapunov
         // alignment; the window twice, both trajectories).
         (
             vec!["bifurcation", "--points", "20000", "--sampled", "30000"],
-            "bifurcation would integrate 2418800000 mesh periods",
+            "bifurcation would integrate 2422000000 mesh periods",
         ),
         (
             vec!["spectrum3d", "--transient", "18446744073709551615"],
@@ -558,7 +558,7 @@ fn runs_above_the_work_limit_are_refused_before_anything() {
         ),
         (
             vec!["orbit", "--omega", "1", "--transient", "2000000000"],
-            "orbit would integrate 2000001440 mesh periods",
+            "orbit would integrate 2000001600 mesh periods",
         ),
         (
             vec!["simulate", "--duration", "1e8", "--dt", "1000"],

@@ -57,6 +57,9 @@ pub struct DistanceMetric {
     pub components: Vec<usize>,
     /// Scale of each measured component (same length as `components`, each `> 0`).
     pub scales: Vec<f64>,
+    /// Whether the initial perturbation spreads equally over the components instead
+    /// of along the generic direction ([`DistanceMetric::initial_perturbation`]).
+    pub equal_start: bool,
 }
 
 impl DistanceMetric {
@@ -65,6 +68,7 @@ impl DistanceMetric {
         DistanceMetric {
             components: (0..n).collect(),
             scales: vec![1.0; n],
+            equal_start: false,
         }
     }
 
@@ -79,7 +83,22 @@ impl DistanceMetric {
             scales.iter().all(|s| s.is_finite() && *s > 0.0),
             "scales must be positive and finite"
         );
-        DistanceMetric { components, scales }
+        DistanceMetric {
+            components,
+            scales,
+            equal_start: false,
+        }
+    }
+
+    /// The same metric with the initial perturbation spread equally over the
+    /// components (each by `d0 sᵢ / √|C|`): for an integrator whose estimate a
+    /// generic start spoils (the gear sweeps' adaptive one, `docs/DECISIONS.md`,
+    /// "Planet-symmetric motion"), at the price of the blindness described there.
+    pub fn with_equal_start(self) -> Self {
+        DistanceMetric {
+            equal_start: true,
+            ..self
+        }
     }
 
     /// Scaled distance between two states.
@@ -92,13 +111,30 @@ impl DistanceMetric {
             .sqrt()
     }
 
-    /// An initial perturbation of scaled length `d0`, spread equally over the measured
-    /// components (each by `d0 sᵢ / √|C|`).
+    /// An initial perturbation of scaled length `d0` in a fixed generic direction: the
+    /// `k`-th measured component weighted `(−1)ᵏ (1 + k/2)` (times its scale), then
+    /// the whole scaled to `d0` (all weights 1 with [`DistanceMetric::with_equal_start`]). Equal weights would start a system of identical
+    /// subsystems (the gear's three planets, with equal equations and equal states)
+    /// inside their symmetric subspace, which it never leaves: the estimate would be
+    /// that subspace's exponent, blind to a mode that breaks the symmetry. Unequal
+    /// weights give the perturbation a part along every such mode.
     pub fn initial_perturbation<const N: usize>(&self, d0: f64) -> Vector<N> {
+        let weight = |k: usize| {
+            if self.equal_start {
+                1.0
+            } else if k.is_multiple_of(2) {
+                1.0 + 0.5 * k as f64
+            } else {
+                -(1.0 + 0.5 * k as f64)
+            }
+        };
+        let norm = (0..self.components.len())
+            .map(|k| weight(k).powi(2))
+            .sum::<f64>()
+            .sqrt();
         let mut delta = Vector::<N>::zeros();
-        let per = d0 / (self.components.len() as f64).sqrt();
-        for (&i, &s) in self.components.iter().zip(&self.scales) {
-            delta[i] = per * s;
+        for (k, (&i, &s)) in self.components.iter().zip(&self.scales).enumerate() {
+            delta[i] = d0 * weight(k) / norm * s;
         }
         delta
     }
@@ -401,6 +437,45 @@ mod tests {
         let d = m.initial_perturbation::<3>(1e-6);
         assert_eq!(d[1], 0.0);
         assert!((m.distance(&a, &d) - 1e-6).abs() < 1e-20);
+    }
+
+    #[test]
+    fn a_symmetric_start_does_not_hide_an_antisymmetric_mode() {
+        // Two identical coupled subsystems, ẋ1 = a x1 + b x2, ẋ2 = b x1 + a x2: the
+        // symmetric mode x1 = x2 has the exponent a + b = −3 and keeps x1 = x2 for
+        // ever, the antisymmetric one a − b = +1 is the largest. Started on the
+        // symmetric subspace (y0 = (1, 1)), the estimate must be +1.
+        let (a, b) = (-1.0, -2.0);
+        let params = LyapunovParams {
+            d0: 1e-6,
+            renorm_interval: 0.5,
+            transient: 5.0,
+            duration: 20.0,
+            metric: DistanceMetric::all(2),
+        };
+        let flow = |y: Vector<2>, t: f64| {
+            // The exact flow over t: the modes (1, 1) and (1, −1).
+            let (s, d) = (0.5 * (y[0] + y[1]), 0.5 * (y[0] - y[1]));
+            let (s, d) = (s * ((a + b) * t).exp(), d * ((a - b) * t).exp());
+            Vector::<2>::new(s + d, s - d)
+        };
+        let start = Vector::<2>::new(1.0, 1.0);
+        let (fiducial, perturbed) = (std::cell::Cell::new(start), std::cell::Cell::new(start));
+        let now = std::cell::Cell::new(0.0);
+        let estimate = benettin(
+            0.0,
+            &start,
+            &params,
+            |t| {
+                let dt = t - now.replace(t);
+                fiducial.set(flow(fiducial.get(), dt));
+                perturbed.set(flow(perturbed.get(), dt));
+                Ok::<_, ()>((fiducial.get(), perturbed.get()))
+            },
+            |_, y| perturbed.set(y),
+        )
+        .unwrap();
+        assert!((estimate.exponent - (a - b)).abs() < 1e-9, "{estimate:?}");
     }
 
     #[test]

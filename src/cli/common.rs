@@ -141,10 +141,20 @@ pub const SIZE_LIMIT: f64 = 1e9;
 /// `--allow-large` is given \[bytes\].
 pub const MEMORY_LIMIT: f64 = 2e9;
 
+/// How far apart the sweeps start the planets' elastic coordinates from the
+/// quasi-static equilibrium, as a fraction of the mesh length scale (planet 1 by
+/// `+`, planet 2 by `−`): with identical planets the equations and the states of the
+/// three are bit-identical, and the motion never leaves the planet-symmetric
+/// subspace, also where it is unstable there (a planet mode excited parametrically);
+/// a start this far apart leaves an unstable symmetric motion within tens of periods
+/// and changes a stable one by round-off (`docs/DECISIONS.md`, "Planet-symmetric
+/// motion").
+pub const PLANET_ASYMMETRY: f64 = 1e-9;
+
 /// Most mesh periods a sweep (`bifurcation`, `spectrum3d`, `orbit`) integrates over
 /// all its Ω unless `--allow-large` is given: at the defaults (128 RK4 steps per
 /// period, the Lyapunov twin) a few hours on two cores; the default diagram is
-/// 400 Ω of 1740 periods.
+/// 400 Ω of 1900 periods.
 pub const WORK_LIMIT_PERIODS: f64 = 1e9;
 
 /// Most simulated seconds `simulate` and `reference` integrate unless
@@ -371,6 +381,12 @@ pub struct SweepArgs {
     /// Mesh periods sampled (Poincaré points, Lyapunov window, spectrum) at each Ω.
     #[arg(long, default_value_t = 200, value_parser = count, allow_hyphen_values = true)]
     pub sampled: usize,
+    /// Start every Ω from the exact quasi-static equilibrium, the planets alike, so
+    /// that the motion stays planet-symmetric for ever, also where that motion is
+    /// unstable (by default two planets start 1e-9 of the mesh length scale apart,
+    /// as a real gear's imperfections would set them).
+    #[arg(long)]
+    pub symmetric: bool,
     /// Integrator.
     #[arg(long, value_enum, default_value = "rk4")]
     pub solver: SolverChoice,
@@ -492,6 +508,11 @@ impl SweepArgs {
             lyapunov,
             keep_series: false,
             check: if lyapunov { check } else { 0 },
+            asymmetry: if self.symmetric {
+                0.0
+            } else {
+                PLANET_ASYMMETRY
+            },
         })
     }
 }

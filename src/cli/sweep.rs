@@ -56,7 +56,8 @@
 //!
 //! The largest Lyapunov exponent is estimated by the two-trajectory (Benettin)
 //! method over the sampled window, renormalised once per mesh period, after an
-//! alignment of [`LYAPUNOV_ALIGN`] periods taken from the end of the transient. The
+//! alignment of [`LYAPUNOV_ALIGN`] periods (the adaptive solver:
+//! [`LYAPUNOV_ALIGN_ADAPTIVE`]) taken from the end of the transient. The
 //! distance is measured on the elastic coordinates `ws, wpi` (scale
 //! `ℓ = max(b_sp, F_rated/k̄sp)`) and their rates (scale `ℓ ωn`), `d₀ = 1e-8` (RK4;
 //! `max(1e-8, 100 rtol)` for the adaptive solver, whose step sequences differ between
@@ -97,8 +98,17 @@ use crate::simulation::{Simulation, SolverKind, SolverSettings};
 use super::progress::Progress;
 use super::CliError;
 
-/// Mesh periods of the Lyapunov alignment, taken from the end of the transient.
-pub const LYAPUNOV_ALIGN: usize = 20;
+/// Mesh periods of the Lyapunov alignment, taken from the end of the transient, for
+/// RK4: at Ω = 2.5, 72 ms, in which a planet mode (205 s⁻¹ at the defaults) falls to
+/// 1 % of the slowest symmetric one (140 s⁻¹) that the generic start also holds (20
+/// periods left 40 % of it, and the estimate 8 % below the slowest decay).
+pub const LYAPUNOV_ALIGN: usize = 100;
+
+/// The alignment for the adaptive solver, whose start is planet-symmetric
+/// ([`DistanceMetric::with_equal_start`]): its estimate drifts over long runs
+/// (measured at Ω = 2.5: λT −0.101 over 20 + 100 periods, −0.054 over 20 + 300,
+/// against −0.103 of the Floquet multipliers), so it keeps the short alignment.
+pub const LYAPUNOV_ALIGN_ADAPTIVE: usize = 20;
 
 /// How many Ω per worker [`sweep`] may hold ahead of the next result it hands on.
 pub const SWEEP_WINDOW: usize = 8;
@@ -147,6 +157,10 @@ pub struct SweepSetup {
     /// Mesh periods between the first and the second (convergence-check) window; 0:
     /// no check.
     pub check: usize,
+    /// How far apart the planets' elastic coordinates start from the equilibrium,
+    /// a fraction of the mesh length scale ([`super::common::PLANET_ASYMMETRY`]; 0:
+    /// the three alike, `--symmetric`).
+    pub asymmetry: f64,
 }
 
 /// The result at one Ω.
@@ -476,7 +490,7 @@ impl SweepSetup {
     pub fn periods(&self) -> f64 {
         let window = |before: usize| {
             let align = if self.lyapunov {
-                LYAPUNOV_ALIGN.min(before)
+                self.lyapunov_align().min(before)
             } else {
                 0
             };
@@ -511,6 +525,23 @@ impl SweepSetup {
             reduce,
             allow_large,
         )
+    }
+
+    /// Mesh periods of the Lyapunov alignment ([`LYAPUNOV_ALIGN`],
+    /// [`LYAPUNOV_ALIGN_ADAPTIVE`]).
+    pub fn lyapunov_align(&self) -> usize {
+        match self.integration {
+            Integration::Rk4 { .. } => LYAPUNOV_ALIGN,
+            Integration::Adaptive { .. } => LYAPUNOV_ALIGN_ADAPTIVE,
+        }
+    }
+
+    /// The mesh length scale of the Lyapunov metric and the start's asymmetry:
+    /// the sun–planet backlash or the rated static deflection, the larger.
+    pub fn length_scale(&self, derived: &Derived) -> f64 {
+        self.params
+            .b_sp
+            .max(derived.rated_mesh_force / self.params.k_sp)
     }
 
     /// [`SweepSetup::run_point`], counting every period advanced in `progress`.
@@ -568,6 +599,12 @@ impl SweepSetup {
         };
         if let Some(s) = start {
             set_state(&mut point.sim, t_first, &s.y);
+        } else if self.asymmetry != 0.0 {
+            let mut y = *point.sim.state();
+            let shift = self.asymmetry * self.length_scale(&derived);
+            y[index::W_P] += shift;
+            y[index::W_P + 1] -= shift;
+            set_state(&mut point.sim, t_first, &y);
         }
         // Exponents per mesh period.
         let per_period = |e: Option<LyapunovEstimate>| e.map(|e| e.exponent * period);
@@ -976,7 +1013,7 @@ impl Point<'_> {
         let setup = self.setup;
         let period = self.period;
         let align = if setup.lyapunov {
-            LYAPUNOV_ALIGN.min(record - from)
+            setup.lyapunov_align().min(record - from)
         } else {
             0
         };
@@ -999,10 +1036,7 @@ impl Point<'_> {
         let y0 = *self.sim.state();
         let (c0, p0) = rigid.invariants(&y0);
         let t_start = self.time(start);
-        let length = setup
-            .params
-            .b_sp
-            .max(derived.rated_mesh_force / setup.params.k_sp);
+        let length = setup.length_scale(derived);
         let mut components = vec![index::W_S];
         components.extend((0..PLANETS).map(|i| index::W_P + i));
         components.push(index::DW_S);
@@ -1027,7 +1061,15 @@ impl Point<'_> {
                 (align as f64 - 0.5) * period
             },
             duration: (setup.sampled as f64 - 0.5) * period,
-            metric: DistanceMetric::new(components, scales),
+            metric: match setup.integration {
+                Integration::Rk4 { .. } => DistanceMetric::new(components, scales),
+                // A perturbation that tells the planets apart spoils the adaptive
+                // estimate (measured λT −0.02 for −0.10 at Ω = 2.5, cause not found):
+                // it sees only the planet-symmetric subspace (docs/DECISIONS.md).
+                Integration::Adaptive { .. } => {
+                    DistanceMetric::new(components, scales).with_equal_start()
+                }
+            },
         };
         let mut fiducial_end = (t_start, y0);
         let omega = self.omega;

@@ -4,6 +4,8 @@
 
 #![allow(dead_code)]
 
+pub mod floquet;
+
 use std::path::{Path, PathBuf};
 
 /// A test's output directory: removed when it goes out of scope, unless the test

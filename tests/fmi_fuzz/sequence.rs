@@ -64,6 +64,13 @@ pub struct Sequence<'a> {
     /// Whether the call being made may return fmi2Warning (fmi2SetupExperiment with a
     /// tolerance `rtol` cannot take).
     warning_allowed: bool,
+    /// Whether the status categories `logStatusError`, `logStatusWarning` and
+    /// `logStatusDiscard` are on (all are at instantiation, whatever `loggingOn`;
+    /// fmi2SetDebugLogging switches them, fmi2Reset does not): a refusal must be
+    /// logged only under a category that is on.
+    error_logged: bool,
+    warning_logged: bool,
+    discard_logged: bool,
 }
 
 fn instantiate(api: &Api, guid: &CString, logging: bool) -> Slave {
@@ -149,6 +156,9 @@ impl<'a> Sequence<'a> {
             blobs: Vec::new(),
             guid,
             warning_allowed: false,
+            error_logged: true,
+            warning_logged: true,
+            discard_logged: true,
         }
     }
 
@@ -188,7 +198,10 @@ impl<'a> Sequence<'a> {
         if (status == WARNING && !self.warning_allowed) || status > FATAL {
             self.violation(format!("{f:?} returned status {status}"));
         }
-        if status == WARNING && logged(&self.slave.log, WARNING) == warnings_before {
+        if status == WARNING
+            && self.warning_logged
+            && logged(&self.slave.log, WARNING) == warnings_before
+        {
             self.violation(format!("{f:?} returned fmi2Warning without logging why"));
         }
         if !allowed && status != ERROR {
@@ -202,7 +215,12 @@ impl<'a> Sequence<'a> {
         }
         if refused || status == DISCARD {
             self.stats.refusals += 1;
-            if errors_after == errors_before {
+            let category_on = if status == ERROR {
+                self.error_logged
+            } else {
+                self.discard_logged
+            };
+            if category_on && errors_after == errors_before {
                 self.violation(format!("{f:?} returned {status} without logging why"));
             }
         }
@@ -680,9 +698,19 @@ impl<'a> Sequence<'a> {
             names.as_ptr()
         };
         let on = self.rng.random_range(0..2);
-        self.call(F::SetDebugLogging, |c| unsafe {
+        let status = self.call(F::SetDebugLogging, |c| unsafe {
             (self.api.set_debug_logging)(c, on, n, categories)
         });
+        if status == OK {
+            // Accepted only with no category named (all switched) or the first name
+            // alone (the others are unknown, which refuses the whole call).
+            let on = on != 0;
+            self.error_logged = on;
+            if n == 0 {
+                self.warning_logged = on;
+                self.discard_logged = on;
+            }
+        }
     }
 
     fn derivatives(&mut self) {
