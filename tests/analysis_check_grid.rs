@@ -42,6 +42,7 @@
 mod cli_common;
 
 use clap::Parser;
+use cli_common::single_omega::bifurcation_at;
 use cli_common::{out_dir, read_csv};
 use planetary_gear::analysis::classify::ClassifyParams;
 use planetary_gear::cli::bifurcation::{self, BifurcationArgs};
@@ -77,30 +78,14 @@ fn classes_near_the_start(omega: f64) -> Vec<String> {
     ["1e-15", "2e-15", "3e-15", "5e-15", "1e-14"]
         .iter()
         .map(|gamma| {
-            let dir = out_dir(&format!("check_grid_{omega}_{gamma}"));
-            let w = omega.to_string();
-            let args = Wrap::parse_from([
-                "test",
-                "--out",
-                dir.to_str().unwrap(),
-                "--omega-min",
-                &w,
-                "--omega-max",
-                &w,
-                "--points",
-                "1",
-                "--check-periods",
-                "0",
-                "--set",
-                "T_mean=5e4",
-                "--set",
-                &format!("gamma_rs={gamma}"),
-            ])
-            .args;
-            bifurcation::run(&args).unwrap();
-            let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
+            let gamma_rs = format!("gamma_rs={gamma}");
+            let (header, row) = bifurcation_at(
+                &format!("check_grid_{omega}_{gamma}"),
+                omega,
+                &["--set", "T_mean=5e4", "--set", &gamma_rs],
+            );
             let class = header.iter().position(|h| h == "class").unwrap();
-            rows[0][class].clone()
+            row[class].clone()
         })
         .collect()
 }

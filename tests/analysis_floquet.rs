@@ -16,52 +16,27 @@
 
 mod cli_common;
 
-use clap::Parser;
 use cli_common::floquet::floquet_exponents;
-use cli_common::{out_dir, read_csv};
-use planetary_gear::cli::bifurcation::{self, BifurcationArgs};
+use cli_common::single_omega::bifurcation_at;
 use planetary_gear::model::Params;
-
-#[derive(Parser)]
-struct Wrap {
-    #[command(flatten)]
-    args: BifurcationArgs,
-}
 
 /// The sweep's exponent per mesh period at `omega` with the parameters `sets`
 /// (cyclic load, 128 RK4 steps per period, 300 transient and 200 sampled periods),
 /// and the largest fraction of the time any mesh spent out of contact.
 fn sweep_exponent(omega: f64, sets: &[&str], symmetric: bool) -> (f64, f64) {
-    let dir = out_dir(&format!("floquet_{omega}_{}_{symmetric}", sets.join("_")));
-    let w = omega.to_string();
-    let mut argv = vec![
-        "test",
-        "--out",
-        dir.to_str().unwrap(),
-        "--omega-min",
-        &w,
-        "--omega-max",
-        &w,
-        "--points",
-        "1",
-        "--check-periods",
-        "0",
-    ];
-    for set in sets {
-        argv.extend(["--set", set]);
-    }
+    let mut extra: Vec<&str> = sets.iter().flat_map(|set| ["--set", set]).collect();
     if symmetric {
-        argv.push("--symmetric");
+        extra.push("--symmetric");
     }
-    bifurcation::run(&Wrap::parse_from(argv).args).unwrap();
-    let (header, rows) = read_csv(&dir.join("bifurcation_summary.csv"));
+    let name = format!("floquet_{omega}_{}_{symmetric}", sets.join("_"));
+    let (header, row) = bifurcation_at(&name, omega, &extra);
     let column = |name: &str| header.iter().position(|h| h == name).unwrap();
-    let lambda = rows[0][column("lambda_per_period [1]")].parse().unwrap();
+    let lambda = row[column("lambda_per_period [1]")].parse().unwrap();
     let contact_loss = header
         .iter()
         .enumerate()
         .filter(|(_, h)| h.starts_with("contact_loss_"))
-        .map(|(i, _)| rows[0][i].parse::<f64>().unwrap())
+        .map(|(i, _)| row[i].parse::<f64>().unwrap())
         .fold(0.0, f64::max);
     (lambda, contact_loss)
 }

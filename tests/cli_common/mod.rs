@@ -5,6 +5,7 @@
 #![allow(dead_code)]
 
 pub mod floquet;
+pub mod single_omega;
 
 use std::path::{Path, PathBuf};
 

@@ -1,0 +1,37 @@
+//! A bifurcation run at one Ω, as the analysis tests use it.
+
+use clap::Parser;
+use planetary_gear::cli::bifurcation::{self, BifurcationArgs};
+
+use super::{out_dir, read_csv};
+
+#[derive(Parser)]
+struct Wrap {
+    #[command(flatten)]
+    args: BifurcationArgs,
+}
+
+/// The summary (header, its one row) of `bifurcation` at the single Ω `omega`
+/// without the convergence check, with the further arguments `extra` (each
+/// `--set` and its value, flags); `name` names the output folder.
+pub fn bifurcation_at(name: &str, omega: f64, extra: &[&str]) -> (Vec<String>, Vec<String>) {
+    let dir = out_dir(name);
+    let w = omega.to_string();
+    let mut argv = vec![
+        "test",
+        "--out",
+        dir.to_str().unwrap(),
+        "--omega-min",
+        &w,
+        "--omega-max",
+        &w,
+        "--points",
+        "1",
+        "--check-periods",
+        "0",
+    ];
+    argv.extend(extra);
+    bifurcation::run(&Wrap::parse_from(argv).args).unwrap();
+    let (header, mut rows) = read_csv(&dir.join("bifurcation_summary.csv"));
+    (header, rows.remove(0))
+}
