@@ -29,14 +29,24 @@ fn setup(transient: usize, sampled: usize) -> SweepSetup {
     }
 }
 
+/// The planets alike (`--symmetric`): with them apart, a continued start whose
+/// asymmetry has decayed below round-off is set apart again, which a long run is
+/// not (the next test).
+fn symmetric(transient: usize, sampled: usize) -> SweepSetup {
+    SweepSetup {
+        asymmetry: 0.0,
+        ..setup(transient, sampled)
+    }
+}
+
 #[test]
 fn continued_point_is_the_long_run() {
     let omega = 1.3;
-    let first = setup(80, 40).run_point(omega).unwrap();
-    let continued = setup(0, 30)
+    let first = symmetric(80, 40).run_point(omega).unwrap();
+    let continued = symmetric(0, 30)
         .run_point_from(omega, Some(&first.end), None)
         .unwrap();
-    let long = setup(120, 30).run_point(omega).unwrap();
+    let long = symmetric(120, 30).run_point(omega).unwrap();
     assert_eq!(continued.poincare.len(), 30);
     for (a, b) in continued.poincare.iter().zip(&long.poincare) {
         assert!(
@@ -45,6 +55,33 @@ fn continued_point_is_the_long_run() {
         );
     }
     assert!((continued.end.t - long.end.t).abs() < 1e-12);
+}
+
+#[test]
+fn a_continuation_sets_the_planets_apart_again_where_they_have_become_alike() {
+    // The check grid's light load: the planet-symmetric motion is stable at Ω = 0.5
+    // (the asymmetry of the start decays below round-off, the planets alike again)
+    // and unstable at 1.45. Continued upwards, the later Ω is set apart again and
+    // leaves the symmetric motion: the planets' dynamic factors differ there.
+    let mut s = setup(300, 200);
+    s.params.t_mean = 5e4;
+    let kv = |p: &planetary_gear::cli::sweep::PointResult, i: usize| p.measures[i].dynamic_factor;
+    let up = continuation(&s, &OmegaGrid::new(0.5, 1.45, 2).unwrap(), Direction::Up).unwrap();
+    let alike = |p| (1..3).all(|i| kv(p, i) == kv(p, 0));
+    assert!(alike(&up[0]), "Ω = 0.5: {:?}", up[0].measures);
+    let (a, b) = (kv(&up[1], 0), kv(&up[1], 1));
+    assert!((a - b).abs() > 1e-3 * a, "Ω = 1.45: K_v {a} and {b}");
+    // With the planets kept alike it stays symmetric.
+    let kept = continuation(
+        &SweepSetup {
+            asymmetry: 0.0,
+            ..s.clone()
+        },
+        &OmegaGrid::new(0.5, 1.45, 2).unwrap(),
+        Direction::Up,
+    )
+    .unwrap();
+    assert!(alike(&kept[1]));
 }
 
 #[test]

@@ -141,14 +141,15 @@ pub const SIZE_LIMIT: f64 = 1e9;
 /// `--allow-large` is given \[bytes\].
 pub const MEMORY_LIMIT: f64 = 2e9;
 
-/// How far apart the sweeps start the planets' elastic coordinates from the
-/// quasi-static equilibrium, as a fraction of the mesh length scale (planet 1 by
-/// `+`, planet 2 by `−`): with identical planets the equations and the states of the
-/// three are bit-identical, and the motion never leaves the planet-symmetric
-/// subspace, also where it is unstable there (a planet mode excited parametrically);
-/// a start this far apart leaves an unstable symmetric motion within tens of periods
-/// and changes a stable one by round-off (`docs/DECISIONS.md`, "Planet-symmetric
-/// motion").
+/// How far apart the sweeps start the planets' elastic coordinates, as a fraction
+/// of the mesh length scale (planet 1 by `+`, planet 2 by `−`), at every Ω whose
+/// start has the planets alike bit for bit (the quasi-static equilibrium, or a
+/// continuation whose asymmetry decayed below round-off in a stable stretch): with
+/// identical planets the equations and the states of the three are bit-identical,
+/// and the motion never leaves the planet-symmetric subspace, also where it is
+/// unstable there (a planet mode excited parametrically); a start this far apart
+/// leaves an unstable symmetric motion within tens of periods and changes a stable
+/// one by round-off (`docs/DECISIONS.md`, "Planet-symmetric motion").
 pub const PLANET_ASYMMETRY: f64 = 1e-9;
 
 /// Most mesh periods a sweep (`bifurcation`, `spectrum3d`, `orbit`) integrates over
