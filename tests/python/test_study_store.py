@@ -403,7 +403,11 @@ def test_the_command_installs_the_interrupt_handling(tmp_path, monkeypatch, caps
         assert {s: signal.getsignal(s) for s in interrupts.SIGNALS} == previous
         monkeypatch.setattr(sys, "argv", ["study", str(tmp_path / "missing.toml")])
         assert cli.main() == 2
-        assert all(signal.getsignal(s) is interrupts._handler for s in interrupts.SIGNALS)
+        # (A signal this process inherited as ignored, as a background job's SIGINT,
+        # stays ignored.)
+        for s in interrupts.SIGNALS:
+            expected = signal.SIG_IGN if previous[s] is signal.SIG_IGN else interrupts._handler
+            assert signal.getsignal(s) is expected, s
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
