@@ -1,6 +1,7 @@
 //! Behaviour of the equations of motion against physical laws: energy
 //! conservation and dissipation, static load sharing, contact loss in the backlash,
-//! and two independent integrators agreeing on a nonlinear case.
+//! two independent integrators agreeing on a nonlinear case, and the mesh rates as
+//! the time derivatives of the mesh displacements along the flow.
 
 use planetary_gear::load::LoadInputs;
 use planetary_gear::model::dynamics::index::*;
@@ -446,4 +447,51 @@ fn tolerances_tighten_only_where_a_mesh_may_be_near_its_gap() {
     )
     .unwrap();
     assert_eq!(smooth.tolerance_scale(&smooth.initial_state(0.0)), 1.0);
+}
+
+#[test]
+fn mesh_rates_are_the_time_derivatives_of_the_displacements_with_mesh_errors() {
+    // x = δ + p − e(Φ), e = E sin(Φ + 2πγ): its rate must be d/dt of x along the
+    // flow, the mesh errors' ė = E cos(·) zr Φ̇ included. Sequentially phased tooth
+    // numbers (22/38/98, every planet and mesh at its own phase), errors on both
+    // meshes, a carrier turning fast (so that ė is as large as the elastic rates),
+    // at a displaced state: a central difference along the flow, x(t ± h, y ± h f),
+    // against the reported rates.
+    let params = Params {
+        z_s: 22,
+        z_p: 38,
+        z_r: 98,
+        e_sp: 2e-5,
+        e_rp: 3e-5,
+        ..steady(7e5, 60.0)
+    };
+    let inputs = LoadInputs {
+        omega_in: params.omega_const,
+        ..LoadInputs::default()
+    };
+    let model = GearModel::new(params, inputs).unwrap();
+    let y = displaced(&model);
+    let t = 0.0123;
+    let f = model.derivatives(t, &y);
+    let h = 1e-8;
+    let (ahead, behind) = (
+        model.outputs(t + h, &(y + f * h)),
+        model.outputs(t - h, &(y - f * h)),
+    );
+    let now = model.outputs(t, &y);
+    let error_rate = model.params().e_sp * 98.0 * 60.0; // E zr ωc, the size of ė
+    for i in 0..PLANETS {
+        for (x_ahead, x_behind, rate) in [
+            (ahead.x_sp[i], behind.x_sp[i], now.dx_sp[i]),
+            (ahead.x_rp[i], behind.x_rp[i], now.dx_rp[i]),
+        ] {
+            let difference = (x_ahead - x_behind) / (2.0 * h);
+            assert!(
+                (difference - rate).abs() < 1e-6 * (rate.abs() + error_rate),
+                "planet {i}: d/dt x = {difference}, rate {rate}"
+            );
+        }
+    }
+    // The errors' share is not negligible: without ė the rates would differ.
+    assert!(error_rate > 0.05 * now.dx_sp.iter().fold(0.0f64, |a, &b| a.max(b.abs())));
 }
