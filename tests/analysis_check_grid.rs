@@ -128,15 +128,15 @@ fn classification_on_the_check_grid_is_unchanged_where_it_is_robust() {
     assert_eq!(symmetric.len(), reference.len());
     let tol = ClassifyParams::default().lyapunov_tol;
     let band = 3.0 * tol;
+    let kv = |r: &Vec<String>, planet: usize| -> f64 {
+        r[col(&format!("Kv_sp{planet} [1]"))].parse().unwrap()
+    };
     let mut changed = Vec::new();
     let mut unstable_symmetric = Vec::new();
     for ((row, sym), (w, c, l)) in rows.iter().zip(&symmetric).zip(&reference) {
         let w_now: f64 = row[omega].parse().unwrap();
         assert!((w_now - w).abs() <= 1e-12 * w, "grid Ω {w_now} vs {w}");
         let l_sym: f64 = sym[lambda].parse().unwrap();
-        let kv = |r: &Vec<String>, planet: usize| -> f64 {
-            r[col(&format!("Kv_sp{planet} [1]"))].parse().unwrap()
-        };
         // Started alike, the planets move alike, bit for bit.
         assert_eq!(kv(sym, 1), kv(sym, 2), "Ω = {w}: symmetric start");
         for (grid, now) in [("current", row), ("symmetric", sym)] {

@@ -600,14 +600,16 @@ impl SweepSetup {
         let mut y = start.map_or(*point.sim.state(), |s| s.y);
         // Planets alike, bit for bit (the quasi-static start, or a continuation whose
         // asymmetry has decayed below round-off in a stable stretch): set apart.
-        let alike = (1..PLANETS)
-            .all(|i| y[index::W_P + i] == y[index::W_P] && y[index::DW_P + i] == y[index::DW_P]);
-        if self.asymmetry != 0.0 && alike {
+        let set_apart = self.asymmetry != 0.0
+            && (1..PLANETS).all(|i| {
+                y[index::W_P + i] == y[index::W_P] && y[index::DW_P + i] == y[index::DW_P]
+            });
+        if set_apart {
             let shift = self.asymmetry * self.length_scale(&derived);
             y[index::W_P] += shift;
             y[index::W_P + 1] -= shift;
         }
-        if start.is_some() || self.asymmetry != 0.0 {
+        if start.is_some() || set_apart {
             set_state(&mut point.sim, t_first, &y);
         }
         // Exponents per mesh period.

@@ -1466,7 +1466,8 @@ mod tests {
 
     /// The table of FMI 2.0.4 §2.2.7, written out as the standard prints it: per
     /// variability (rows) and causality (columns parameter, calculatedParameter,
-    /// input, output, local, independent) the case of `initial`, `-` where the
+    /// input, output, local, independent: the order of `Causality::ALL`) the case of
+    /// `initial`, `-` where the
     /// combination is forbidden. A: exact only; B: approx or calculated (default
     /// calculated); C: exact, approx or calculated (default calculated); D and E: no
     /// `initial`.
@@ -1477,20 +1478,11 @@ mod tests {
         (Variability::Discrete, ['-', '-', 'D', 'C', 'C', '-']),
         (Variability::Continuous, ['-', '-', 'D', 'C', 'C', 'E']),
     ];
-    const CAUSALITIES: [Causality; 6] = [
-        Causality::Parameter,
-        Causality::CalculatedParameter,
-        Causality::Input,
-        Causality::Output,
-        Causality::Local,
-        Causality::Independent,
-    ];
-
     #[test]
     fn initial_rules_are_the_standards_table() {
         use Initial::*;
         for (variability, row) in TABLE {
-            for (causality, case) in CAUSALITIES.into_iter().zip(row) {
+            for (causality, case) in Causality::ALL.into_iter().zip(row) {
                 let rule = initial_rule(causality, variability);
                 let expected: Option<InitialRule> = match case {
                     '-' => None,
