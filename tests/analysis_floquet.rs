@@ -21,14 +21,18 @@ use cli_common::single_omega::bifurcation_at;
 use planetary_gear::model::Params;
 
 /// The sweep's exponent per mesh period at `omega` with the parameters `sets`
-/// (cyclic load, 128 RK4 steps per period, 300 transient and 200 sampled periods),
-/// and the largest fraction of the time any mesh spent out of contact.
-fn sweep_exponent(omega: f64, sets: &[&str], symmetric: bool) -> (f64, f64) {
+/// (cyclic load, 300 transient and 200 sampled periods; 128 RK4 steps per period,
+/// or Dormand–Prince at the default tolerance if `adaptive`), and the largest
+/// fraction of the time any mesh spent out of contact.
+fn sweep_exponent(omega: f64, sets: &[&str], symmetric: bool, adaptive: bool) -> (f64, f64) {
     let mut extra: Vec<&str> = sets.iter().flat_map(|set| ["--set", set]).collect();
     if symmetric {
         extra.push("--symmetric");
     }
-    let name = format!("floquet_{omega}_{}_{symmetric}", sets.join("_"));
+    if adaptive {
+        extra.extend(["--solver", "adaptive"]);
+    }
+    let name = format!("floquet_{omega}_{}_{symmetric}_{adaptive}", sets.join("_"));
     let (header, row) = bifurcation_at(&name, omega, &extra);
     let column = |name: &str| header.iter().position(|h| h == name).unwrap();
     let lambda = row[column("lambda_per_period [1]")].parse().unwrap();
@@ -52,7 +56,7 @@ fn the_exponent_is_the_largest_floquet_exponent_in_contact() {
     for omega in [0.1, 0.2, 0.3, 0.35] {
         let (floquet, _) = floquet_exponents(omega, &light);
         for symmetric in [false, true] {
-            let (sweep, loss) = sweep_exponent(omega, &["T_mean=5e4"], symmetric);
+            let (sweep, loss) = sweep_exponent(omega, &["T_mean=5e4"], symmetric, false);
             assert_eq!(loss, 0.0, "Ω = {omega}: the meshes must stay in contact");
             assert!(
                 (sweep / floquet - 1.0).abs() < 0.01,
@@ -85,7 +89,7 @@ fn the_exponent_sees_the_planet_modes_that_break_the_symmetry() {
             "Ω = {omega}: Floquet {floquet}, symmetric subspace {symmetric_subspace}"
         );
         for symmetric in [false, true] {
-            let (sweep, loss) = sweep_exponent(omega, &sets, symmetric);
+            let (sweep, loss) = sweep_exponent(omega, &sets, symmetric, false);
             assert_eq!(loss, 0.0, "Ω = {omega}: the meshes must stay in contact");
             assert!(
                 (sweep - floquet).abs() < 0.1 * floquet.abs(),
@@ -95,4 +99,39 @@ fn the_exponent_sees_the_planet_modes_that_break_the_symmetry() {
         }
     }
     assert!(floquet_exponents(2.0, &heavy).0 > 0.0);
+}
+
+#[test]
+fn the_adaptive_solver_s_exponent_is_the_floquet_exponent_too() {
+    // As above, with Dormand–Prince: its two trajectories take slightly different
+    // steps, and a difference in the nominal carrier angle, neutral, once grew
+    // with every renormalisation until it pinned the estimate near 0 (λT −0.02 for
+    // −0.10 at Ω = 2.5); a start with the planets alike kept it at the symmetric
+    // subspace's value (−0.103 at Ω = 1 here, −0.052 at Ω = 2).
+    let light = Params {
+        t_mean: 5e4,
+        ..Params::default()
+    };
+    let (floquet, _) = floquet_exponents(0.3, &light);
+    let (sweep, loss) = sweep_exponent(0.3, &["T_mean=5e4"], false, true);
+    assert_eq!(loss, 0.0, "the meshes must stay in contact");
+    assert!(
+        (sweep / floquet - 1.0).abs() < 0.01,
+        "light load, Ω = 0.3: sweep Λ = {sweep}, Floquet {floquet}"
+    );
+    let heavy = Params {
+        t_mean: 1.4e6,
+        zeta: 0.02,
+        ..Params::default()
+    };
+    for omega in [1.0, 2.0] {
+        let (floquet, symmetric_subspace) = floquet_exponents(omega, &heavy);
+        let (sweep, loss) = sweep_exponent(omega, &["T_mean=1.4e6", "zeta=0.02"], false, true);
+        assert_eq!(loss, 0.0, "Ω = {omega}: the meshes must stay in contact");
+        assert!(
+            (sweep - floquet).abs() < 0.1 * floquet.abs(),
+            "heavy load, Ω = {omega}: sweep Λ = {sweep}, Floquet {floquet}, symmetric \
+             subspace {symmetric_subspace}"
+        );
+    }
 }

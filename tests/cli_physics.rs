@@ -131,33 +131,32 @@ fn heavy_load_far_from_resonance_is_period_one_and_stable() {
 /// same class, the same spectral peak, and an exponent equal to the largest
 /// Floquet exponent of the orbit (the meshes in contact: −142.9 1/s, near the decay
 /// rate ζω₁ = 0.05 · 2π · 447.3 Hz = 140.5 1/s of the lowest elastic mode of the
-/// mean stiffness), at the default tolerance. (The two trajectories take different adaptive steps, so the
-/// separation d₀ = max(1e-8, 100 rtol) must stay well above their independent
-/// integration errors: with tighter tolerances, and so smaller d₀, the adaptive
-/// estimate was measured 6 % (rtol 1e-9) to 23 % (rtol 1e-12) low; RK4 takes the
-/// same steps on both and has no such floor.)
+/// mean stiffness), at the default tolerance and at `rtol = 1e-12`. (The adaptive
+/// estimate was once 6 % (rtol 1e-9) to 23 % (rtol 1e-12) low, and drifted toward 0
+/// over long windows: a difference in the nominal carrier angle between its two
+/// trajectories, neutral, grew with every renormalisation; `src/cli/sweep.rs`.)
 #[test]
 fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
-    let run = |name: &str, solver: SolverChoice, windows: usize| {
+    let run = |name: &str, solver: SolverChoice, rtol: Option<&str>| {
         let out = out_dir(name);
+        let mut set = vec!["T_mean=1.4e6".to_string()];
+        set.extend(rtol.map(|r| format!("rtol={r}")));
         let args = OrbitArgs {
             common: CommonArgs {
                 out: out.to_path_buf(),
                 ki: None,
                 seed: None,
-                set: vec!["T_mean=1.4e6".to_string()],
+                set,
                 allow_large: false,
             },
-            // RK4's longer than the other orbits: its exponent's perturbation starts
-            // with a part along the planet modes too, whose decay is close to the
-            // lowest mode's at this load; 100 periods of alignment and 300 of window
-            // keep their trace in the estimate below 1 %. The adaptive solver's
-            // start is planet-symmetric and its estimate drifts over long windows
-            // (docs/DECISIONS.md, "Planet-symmetric motion"): 100 and 100.
+            // Longer than the other orbits: the exponent's perturbation starts with
+            // a part along the planet modes too, whose decay is close to the lowest
+            // mode's at this load; 100 periods of alignment and 300 of window keep
+            // their trace in the estimate below 1 %.
             sweep: SweepArgs {
                 solver,
-                transient: windows,
-                sampled: windows,
+                transient: 300,
+                sampled: 300,
                 ..sweep_args()
             },
             check: CheckArgs { check_periods: 0 },
@@ -167,9 +166,14 @@ fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
         };
         orbit::run(&args).unwrap()
     };
-    let (rk4, adaptive) = (
-        run("solver-rk4", SolverChoice::Rk4, 300),
-        run("solver-adaptive", SolverChoice::Adaptive, 100),
+    let (rk4, adaptive, tight) = (
+        run("solver-rk4", SolverChoice::Rk4, None),
+        run("solver-adaptive", SolverChoice::Adaptive, None),
+        run(
+            "solver-adaptive-tight",
+            SolverChoice::Adaptive,
+            Some("1e-12"),
+        ),
     );
     assert_eq!(adaptive.motion, Motion::Periodic(1), "{adaptive}");
     assert_eq!(adaptive.motion, rk4.motion);
@@ -180,11 +184,8 @@ fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
     let period = 1.0 / rk4.f_mesh;
     let decay = floquet_exponents(2.5, &heavy).0 / period;
     assert!((decay / (-0.05 * 2.0 * std::f64::consts::PI * 447.3) - 1.0).abs() < 0.03);
-    for (r, tolerance) in [(&rk4, 0.01), (&adaptive, 0.02)] {
-        assert!(
-            (r.lyapunov_per_second / decay - 1.0).abs() < tolerance,
-            "{r}"
-        );
+    for r in [&rk4, &adaptive, &tight] {
+        assert!((r.lyapunov_per_second / decay - 1.0).abs() < 0.01, "{r}");
         // The standard error covers the estimate's error (here about 5 % of |λT|,
         // the error below 2 %: batch means are conservative where the stretch per
         // period repeats, as on a periodic orbit, and its mean converges as 1/n).

@@ -57,9 +57,6 @@ pub struct DistanceMetric {
     pub components: Vec<usize>,
     /// Scale of each measured component (same length as `components`, each `> 0`).
     pub scales: Vec<f64>,
-    /// Whether the initial perturbation spreads equally over the components instead
-    /// of along the generic direction ([`DistanceMetric::initial_perturbation`]).
-    pub equal_start: bool,
 }
 
 impl DistanceMetric {
@@ -68,7 +65,6 @@ impl DistanceMetric {
         DistanceMetric {
             components: (0..n).collect(),
             scales: vec![1.0; n],
-            equal_start: false,
         }
     }
 
@@ -83,22 +79,7 @@ impl DistanceMetric {
             scales.iter().all(|s| s.is_finite() && *s > 0.0),
             "scales must be positive and finite"
         );
-        DistanceMetric {
-            components,
-            scales,
-            equal_start: false,
-        }
-    }
-
-    /// The same metric with the initial perturbation spread equally over the
-    /// components (each by `d0 sᵢ / √|C|`): for an integrator whose estimate a
-    /// generic start spoils (the gear sweeps' adaptive one, `docs/DECISIONS.md`,
-    /// "Planet-symmetric motion"), at the price of the blindness described there.
-    pub fn with_equal_start(self) -> Self {
-        DistanceMetric {
-            equal_start: true,
-            ..self
-        }
+        DistanceMetric { components, scales }
     }
 
     /// Scaled distance between two states.
@@ -113,16 +94,14 @@ impl DistanceMetric {
 
     /// An initial perturbation of scaled length `d0` in a fixed generic direction: the
     /// `k`-th measured component weighted `(−1)ᵏ (1 + k/2)` (times its scale), then
-    /// the whole scaled to `d0` (all weights 1 with [`DistanceMetric::with_equal_start`]). Equal weights would start a system of identical
+    /// the whole scaled to `d0`. Equal weights would start a system of identical
     /// subsystems (the gear's three planets, with equal equations and equal states)
     /// inside their symmetric subspace, which it never leaves: the estimate would be
     /// that subspace's exponent, blind to a mode that breaks the symmetry. Unequal
     /// weights give the perturbation a part along every such mode.
     pub fn initial_perturbation<const N: usize>(&self, d0: f64) -> Vector<N> {
         let weight = |k: usize| {
-            if self.equal_start {
-                1.0
-            } else if k.is_multiple_of(2) {
+            if k.is_multiple_of(2) {
                 1.0 + 0.5 * k as f64
             } else {
                 -(1.0 + 0.5 * k as f64)

@@ -54,21 +54,31 @@
 //! least the requested number, no step longer than `rk4_step`, and a multiple of the
 //! samples per period, so that every sample lies on the step grid.
 //!
-//! The largest Lyapunov exponent is estimated by the two-trajectory (Benettin)
-//! method over the sampled window, renormalised once per mesh period, after an
-//! alignment of [`LYAPUNOV_ALIGN`] periods (the adaptive solver:
-//! [`LYAPUNOV_ALIGN_ADAPTIVE`]) taken from the end of the transient. The
-//! distance is measured on the elastic coordinates `ws, wpi` (scale
-//! `ℓ = max(b_sp, F_rated/k̄sp)`) and their rates (scale `ℓ ωn`), `d₀ = 1e-8` (RK4;
-//! `max(1e-8, 100 rtol)` for the adaptive solver, whose step sequences differ between
-//! the two trajectories). The rigid-body rotation is excluded: for sources 1–6
-//! (`Ts = Tc/i`) the momentum `P = M θ̇dev + rbc (mp,eq Σ ẇpi + 2 ms,eq ẇs)`,
-//! `M = Ic + rbc² (N mp,eq + 4 ms,eq)`, is conserved and its conjugate
-//! `C = M θdev + rbc (mp,eq Σ wpi + 2 ms,eq ws)` grows as `C₀ + P t`; a perturbation
-//! of either is neutral (a different carrier phase or speed, not an instability) and
-//! would pin the estimate at 0. The perturbed state is therefore projected onto the
-//! fiducial's `C` and `P` at every renormalisation (its `θdev` and `θ̇dev` are set
-//! from them). The exponent is reported per mesh period (`λT`) and per second.
+//! The largest Lyapunov exponent is estimated by the two-trajectory (Benettin) method
+//! over the sampled window, renormalised once per mesh period, after an alignment of
+//! [`LYAPUNOV_ALIGN`] periods taken from the end of the transient. The distance is
+//! measured on the elastic coordinates `ws, wpi` (scale `ℓ = max(b_sp, F_rated/k̄sp)`)
+//! and their rates (scale `ℓ ωn`); the perturbation starts in the generic direction of
+//! [`DistanceMetric::initial_perturbation`] with `d₀ =` [`LYAPUNOV_D0`] `= 1e-8` (RK4)
+//! or `max(1e-8, 100 rtol)` (the adaptive solver). Both trajectories are advanced
+//! through the same communication points (in the sampled window, every sample point),
+//! so that the adaptive solver's landings are the same on both; its controller still
+//! picks slightly different steps on the two (its tabled powers, an acceptance near `E
+//! = 1`), whose difference is of the order of the local error, which `d₀` must exceed.
+//! The nominal carrier angle `θnom` is the same function of time on both trajectories
+//! (`θ̇nom` is the load's carrier speed); a difference in it, from round-off where the
+//! step sequences differ, is a carrier phase shift, neutral, which the renormalisation
+//! would otherwise enlarge by `d₀/d` at every period until it dominated the
+//! perturbation and pinned the estimate near 0. The perturbed state therefore takes the
+//! fiducial's `θnom` at every renormalisation. The rest of the rigid-body rotation is
+//! excluded too: for sources 1–6 (`Ts = Tc/i`) the momentum `P = M θ̇dev + rbc (mp,eq Σ
+//! ẇpi + 2 ms,eq ẇs)`, `M = Ic + rbc² (N mp,eq + 4 ms,eq)`, is conserved and its
+//! conjugate `C = M θdev + rbc (mp,eq Σ wpi + 2 ms,eq ws)` grows as `C₀ + P t`; a
+//! perturbation of either is neutral (a different carrier phase or speed, not an
+//! instability) and would pin the estimate at 0. The perturbed state is therefore
+//! projected onto the fiducial's `C` and `P` at every renormalisation as well (its
+//! `θdev` and `θ̇dev` are set from them). The exponent is reported per mesh period
+//! (`λT`) and per second.
 //!
 //! The motion is classified by [`classify`] from the Poincaré points `(X, dX/dτ)`
 //! and `λT`, with the orbit's extent (bounding-box diagonal of all samples in the
@@ -98,17 +108,14 @@ use crate::simulation::{Simulation, SolverKind, SolverSettings};
 use super::progress::Progress;
 use super::CliError;
 
-/// Mesh periods of the Lyapunov alignment, taken from the end of the transient, for
-/// RK4: at Ω = 2.5, 72 ms, in which a planet mode (205 s⁻¹ at the defaults) falls to
+/// Mesh periods of the Lyapunov alignment, taken from the end of the transient: at
+/// Ω = 2.5, 72 ms, in which a planet mode (205 s⁻¹ at the defaults) falls to
 /// 1 % of the slowest symmetric one (140 s⁻¹) that the generic start also holds (20
 /// periods left 40 % of it, and the estimate 8 % below the slowest decay).
 pub const LYAPUNOV_ALIGN: usize = 100;
 
-/// The alignment for the adaptive solver, whose start is planet-symmetric
-/// ([`DistanceMetric::with_equal_start`]): its estimate drifts over long runs
-/// (measured at Ω = 2.5: λT −0.101 over 20 + 100 periods, −0.054 over 20 + 300,
-/// against −0.103 of the Floquet multipliers), so it keeps the short alignment.
-pub const LYAPUNOV_ALIGN_ADAPTIVE: usize = 20;
+/// Size `d₀` of the Lyapunov perturbation in the scaled metric (module docs).
+pub const LYAPUNOV_D0: f64 = 1e-8;
 
 /// How many Ω per worker [`sweep`] may hold ahead of the next result it hands on.
 pub const SWEEP_WINDOW: usize = 8;
@@ -294,11 +301,23 @@ impl RigidBody {
         )
     }
 
-    /// Sets `θdev` and `θ̇dev` of `y` so that its invariants are `(c, p)`.
-    fn project(&self, y: &mut State, c: f64, p: f64) {
+    /// Sets the rigid-body coordinates of `y`: `θnom` to `theta_nom`, and `θdev` and
+    /// `θ̇dev` so that its invariants are `(c, p)`.
+    fn project(&self, y: &mut State, theta_nom: f64, c: f64, p: f64) {
+        y[index::THETA_NOM] = theta_nom;
         y[index::THETA_DEV] = (c - self.elastic(y, index::W_S, index::W_P)) / self.mass;
         y[index::OMEGA_DEV] = (p - self.elastic(y, index::DW_S, index::DW_P)) / self.mass;
     }
+}
+
+/// How [`Point::advance_period`] advances a period.
+enum PeriodRun<'r> {
+    /// In one call to its end.
+    Whole,
+    /// Through its sample points, recording there into the recorder if given. (The
+    /// adaptive solver lands on every sample point: its steps are those of a
+    /// recorded trajectory only on a trajectory advanced so too.)
+    Sampled(Option<&'r mut Recorder>),
 }
 
 /// Puts the simulation at `(t, y)` (keeping its step size and inputs).
@@ -424,32 +443,29 @@ impl Point<'_> {
     }
 
     /// Advances from the start of period `k` (the simulation's current state) to its
-    /// end, recording samples into `rec` if given.
-    fn advance_period(&mut self, k: usize, rec: Option<&mut Recorder>) -> Result<(), CliError> {
+    /// end, as `how` says.
+    fn advance_period(&mut self, k: usize, how: PeriodRun) -> Result<(), CliError> {
         self.set_period_inputs(k);
         let t0 = self.time(k);
-        match rec {
-            None => self
-                .sim
-                .advance_to(self.time(k + 1))
-                .map_err(|e| self.fail(e))?,
-            Some(rec) => {
-                let m = self.setup.samples_per_period;
-                for j in 1..=m {
-                    let t = if j == m {
-                        self.time(k + 1)
-                    } else {
-                        t0 + self.period * j as f64 / m as f64
-                    };
-                    self.sim.advance_to(t).map_err(|e| self.fail(e))?;
-                    let o = self.sim.outputs();
-                    let p = self.scales.point(o.x_sp[0], o.dx_sp[0]);
-                    let p_rp = self.scales.point(o.x_rp[0], o.dx_rp[0]);
-                    rec.sample(p, p_rp, &o);
-                    if j == m {
-                        rec.poincare.push(p);
-                        rec.poincare_rp.push(p_rp);
-                    }
+        let (m, mut rec) = match how {
+            PeriodRun::Whole => (1, None),
+            PeriodRun::Sampled(rec) => (self.setup.samples_per_period, rec),
+        };
+        for j in 1..=m {
+            let t = if j == m {
+                self.time(k + 1)
+            } else {
+                t0 + self.period * j as f64 / m as f64
+            };
+            self.sim.advance_to(t).map_err(|e| self.fail(e))?;
+            if let Some(rec) = rec.as_deref_mut() {
+                let o = self.sim.outputs();
+                let p = self.scales.point(o.x_sp[0], o.dx_sp[0]);
+                let p_rp = self.scales.point(o.x_rp[0], o.dx_rp[0]);
+                rec.sample(p, p_rp, &o);
+                if j == m {
+                    rec.poincare.push(p);
+                    rec.poincare_rp.push(p_rp);
                 }
             }
         }
@@ -490,7 +506,7 @@ impl SweepSetup {
     pub fn periods(&self) -> f64 {
         let window = |before: usize| {
             let align = if self.lyapunov {
-                self.lyapunov_align().min(before)
+                LYAPUNOV_ALIGN.min(before)
             } else {
                 0
             };
@@ -525,15 +541,6 @@ impl SweepSetup {
             reduce,
             allow_large,
         )
-    }
-
-    /// Mesh periods of the Lyapunov alignment ([`LYAPUNOV_ALIGN`],
-    /// [`LYAPUNOV_ALIGN_ADAPTIVE`]).
-    pub fn lyapunov_align(&self) -> usize {
-        match self.integration {
-            Integration::Rk4 { .. } => LYAPUNOV_ALIGN,
-            Integration::Adaptive { .. } => LYAPUNOV_ALIGN_ADAPTIVE,
-        }
     }
 
     /// The mesh length scale of the Lyapunov metric and the start's asymmetry:
@@ -1019,24 +1026,20 @@ impl Point<'_> {
         let setup = self.setup;
         let period = self.period;
         let align = if setup.lyapunov {
-            setup.lyapunov_align().min(record - from)
+            LYAPUNOV_ALIGN.min(record - from)
         } else {
             0
         };
         for k in from..record - align {
-            self.advance_period(k, None)?;
+            self.advance_period(k, PeriodRun::Whole)?;
         }
         let mut rec = Recorder::new(setup)?;
         if !setup.lyapunov {
             for k in record..record + setup.sampled {
-                self.advance_period(k, Some(&mut rec))?;
+                self.advance_period(k, PeriodRun::Sampled(Some(&mut rec)))?;
             }
             return Ok((rec, None));
         }
-        let d0 = match setup.integration {
-            Integration::Rk4 { .. } => 1e-8,
-            Integration::Adaptive { rtol, .. } => (100.0 * rtol).max(1e-8),
-        };
         let rigid = RigidBody::new(derived);
         let start = record - align;
         let y0 = *self.sim.state();
@@ -1057,7 +1060,10 @@ impl Point<'_> {
             })
             .collect();
         let lp = LyapunovParams {
-            d0,
+            d0: match setup.integration {
+                Integration::Rk4 { .. } => LYAPUNOV_D0,
+                Integration::Adaptive { rtol, .. } => (100.0 * rtol).max(LYAPUNOV_D0),
+            },
             renorm_interval: period,
             // Half a period short of the whole numbers, so that the helper's
             // rounding up gives exactly `align` and `sampled` intervals.
@@ -1067,28 +1073,33 @@ impl Point<'_> {
                 (align as f64 - 0.5) * period
             },
             duration: (setup.sampled as f64 - 0.5) * period,
-            metric: match setup.integration {
-                Integration::Rk4 { .. } => DistanceMetric::new(components, scales),
-                // A perturbation that tells the planets apart spoils the adaptive
-                // estimate (measured λT −0.02 for −0.10 at Ω = 2.5, cause not found):
-                // it sees only the planet-symmetric subspace (docs/DECISIONS.md).
-                Integration::Adaptive { .. } => {
-                    DistanceMetric::new(components, scales).with_equal_start()
-                }
-            },
+            metric: DistanceMetric::new(components, scales),
         };
+        // The fiducial's states at the start and the end of the interval being
+        // advanced (the fiducial goes first).
+        let mut fiducial_start = y0;
         let mut fiducial_end = (t_start, y0);
         let omega = self.omega;
         let estimate = largest_lyapunov_tracked(
             |y: &mut State, t_from, _t_to, which| {
                 let k = (t_from / period).round() as usize;
-                if which == Trajectory::Perturbed {
-                    rigid.project(y, c0 + p0 * (t_from - t_start), p0);
+                match which {
+                    Trajectory::Fiducial => fiducial_start = *y,
+                    Trajectory::Perturbed => rigid.project(
+                        y,
+                        fiducial_start[index::THETA_NOM],
+                        c0 + p0 * (t_from - t_start),
+                        p0,
+                    ),
                 }
                 let t = self.time(k);
                 set_state(&mut self.sim, t, y);
-                let recording = which == Trajectory::Fiducial && k >= record;
-                self.advance_period(k, if recording { Some(&mut rec) } else { None })?;
+                let how = match which {
+                    _ if k < record => PeriodRun::Whole,
+                    Trajectory::Fiducial => PeriodRun::Sampled(Some(&mut rec)),
+                    Trajectory::Perturbed => PeriodRun::Sampled(None),
+                };
+                self.advance_period(k, how)?;
                 *y = *self.sim.state();
                 if which == Trajectory::Fiducial {
                     fiducial_end = (self.time(k + 1), *y);
