@@ -43,7 +43,13 @@
 //! small compared with the attractor (and the gap) so that the separation stays
 //! linear over one interval, yet far above the round-off and integration-error level
 //! of the state components in the metric; `d₀ ≈ 1e-8` in scaled units, with a relative
-//! integrator tolerance well below that, is a sound default.
+//! integrator tolerance well below that, is a sound default. A neutral direction
+//! (a phase, a conserved momentum) needs care: the renormalisation rescales the
+//! whole difference by `d₀ / d_k`, so where the rest decays (`d_k < d₀`) any
+//! difference along it, even round-off, grows by that factor every interval until
+//! it dominates and the estimate reads 0. A caller holds such coordinates equal on
+//! both trajectories, as [`largest_lyapunov_tracked`]'s closure can (the gear
+//! sweeps: the carrier's angle and the rigid-body invariants).
 //!
 //! The estimate converges like `1/(K τ_r)`; the standard error reported assumes
 //! independent intervals and is therefore only indicative.
