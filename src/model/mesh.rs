@@ -3,9 +3,9 @@
 //!
 //! With the mesh phase `Φ = zr θc` each mesh `j` has its own phase
 //! `φj = Φ + 2π γj` (Parker & Lin 2004), `ψi = 2π(i−1)/N` the angle of planet i's
-//! pin from planet 1's, measured in the direction of carrier rotation (positive
-//! `θc`, the direction in which `e_pos_i` is positive too; numbered the other way
-//! round, planets 2 and 3 swap):
+//! pin from planet 1's, measured against the carrier's rotation: the planets are
+//! numbered in the order in which they pass a point fixed on the ring
+//! (`docs/LOAD_SHARING.md`, "In-phase and sequentially phased planets"):
 //!
 //! ```text
 //! γsi = frac(zs ψi / 2π)            γri = frac(−zr ψi / 2π + γrs)
