@@ -302,3 +302,88 @@ fn sequential_phasing_excites_the_planet_modes_in_phase_does_not() {
     assert_ne!(forces.f_sp[0], forces.f_sp[1]);
     assert!(forces.k_gamma_sp > 1.0);
 }
+
+/// A light load (7 % of the rated torque) and planet 1's error `e_pos1`, the others
+/// exact; the force `F = Tc/(2N rbc)` of a mesh pair on average and the series
+/// stiffness `k_eq` of a planet's two meshes.
+fn unloading(e_pos1: f64) -> (Params, f64, f64) {
+    let p = Params {
+        t_mean: 50e3,
+        ..mean_stiffness([e_pos1, 0.0, 0.0])
+    };
+    let d = Derived::new(&p).unwrap();
+    let force = p.t_mean / (2.0 * PLANETS as f64 * d.rb_c);
+    let k_eq = p.k_sp * d.k_rp / (p.k_sp + d.k_rp);
+    (p, force, k_eq)
+}
+
+/// The start is an equilibrium of the full right-hand side, which RK4 keeps for
+/// 0.2 s, with the mesh forces `expected` (`[Fsp1..3, Frp1..3]`).
+fn starts_at_rest_with(p: &Params, expected: [f64; 6]) {
+    let mut sim = Simulation::new(p.clone(), rk4(), LoadInputs::default(), 0.0).unwrap();
+    let model = sim.model();
+    let dy = model.derivatives(0.0, &model.initial_state(0.0));
+    let d = model.derived();
+    let scale = d.rated_mesh_force * d.rb_p * d.rb_p / p.j_p;
+    for i in [OMEGA_DEV, DW_S, DW_P, DW_P + 1, DW_P + 2] {
+        assert!(dy[i].abs() < 1e-9 * scale, "state {i}: {}", dy[i]);
+    }
+    for t in [0.0, 0.2] {
+        sim.advance_to(t).unwrap();
+        let got = forces_of(&sim.outputs());
+        for (g, e) in got.iter().zip(expected) {
+            assert!(
+                (g - e).abs() <= 1e-6 * expected[1],
+                "t {t}: {got:?} vs {expected:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_planet_its_error_unloads_starts_in_its_gap_and_the_others_share_the_load() {
+    // In contact, planet 1 would carry F + 2 k_eq (p1 − p̄) = F + (4/3) k_eq p1,
+    // negative for p1 < −(3/4) F/k_eq: at p1 = −(9/8) F/k_eq (e_pos1 ≈ −32 µm here)
+    // it sits in its gap instead (its deflection sum 2p1 − ws = b − (3/4) F/k_eq
+    // stays within ±b, b = bsp + brp), and planets 2 and 3 carry 3F/2 each.
+    let (p0, force, k_eq) = unloading(0.0);
+    let e_pos1 = -9.0 / 8.0 * force / k_eq / p0.pressure_angle.cos();
+    let (p, _, _) = unloading(e_pos1);
+    assert!(0.75 * force / k_eq < 2.0 * (p.b_sp + p.b_rp));
+    let share = 1.5 * force;
+    starts_at_rest_with(&p, [0.0, share, share, 0.0, share, share]);
+}
+
+#[test]
+fn a_planet_its_error_pushes_through_its_gap_starts_on_its_back_flank() {
+    // Planet 1 far behind (e_pos1 = −500 µm): through its gap onto the back flank,
+    // where it carries F1 < 0 and the others (3F − F1)/2 each. With ws from the
+    // sun's balance on that piece, k_eq[(2p1 − ws + b) + 2(−ws − b)] = 3F:
+    // ws = (2p1 − b − 3F/k_eq)/3, F1 = k_eq (2p1 − ws + b).
+    let (p, force, k_eq) = unloading(-500e-6);
+    let b = p.b_sp + p.b_rp;
+    let p1 = p.e_pos[0] * p.pressure_angle.cos();
+    let w_s = (2.0 * p1 - b - 3.0 * force / k_eq) / 3.0;
+    let f1 = k_eq * (2.0 * p1 - w_s + b);
+    assert!(
+        f1 < -0.5 * force,
+        "the case must be on the back flank: {f1}"
+    );
+    let share = 0.5 * (3.0 * force - f1);
+    starts_at_rest_with(&p, [f1, share, share, f1, share, share]);
+}
+
+#[test]
+fn unloaded_planets_with_errors_wider_than_the_sun_gap_start_inside_their_gaps() {
+    // No load, errors 2|pi − p̄| beyond bsp but within bsp + brp: the old start
+    // (every ring mesh centred) would have pressed a sun mesh; now every mesh of
+    // every planet sits in its gap, no force anywhere.
+    let p = Params {
+        t_mean: 0.0,
+        ..mean_stiffness([120e-6, 0.0, -60e-6])
+    };
+    let offset = p.e_pos.map(|e| e * p.pressure_angle.cos());
+    let mean = offset.iter().sum::<f64>() / PLANETS as f64;
+    assert!(offset.iter().any(|o| 2.0 * (o - mean).abs() > p.b_sp));
+    starts_at_rest_with(&p, [0.0; 6]);
+}

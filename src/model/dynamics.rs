@@ -35,8 +35,9 @@
 //! Kγ,sp = N max_i Fspi / Σi Fspi        Kγ,rp = N max_i Frpi / Σi Frpi
 //! ```
 //!
-//! Quasi-static initial state (mean stiffness, mesh errors ignored, no gap open,
-//! θc = 0): planet i's two meshes in series, `k_eq = k̄sp k̄rp/(k̄sp + k̄rp)`, carry
+//! Quasi-static initial state (mean stiffness, mesh errors ignored, θc = 0,
+//! [`super::statics`]): with every planet in contact, planet i's two meshes in
+//! series, `k_eq = k̄sp k̄rp/(k̄sp + k̄rp)`, carry
 //!
 //! ```text
 //! Fi = F + 2 k_eq (pi − p̄),   F = Tc/(2N rbc),   p̄ = Σi pi / N
@@ -46,6 +47,8 @@
 //! rotation and shares nothing out). With the deflections `x(F) = F/k + b sgn F`:
 //! `wpi = pi − xrp(Fi)` and `ws = 2p̄ − xsp(F) − xrp(F)`. Without load every mesh
 //! sits in its backlash: `wpi = pi`, `ws = 2p̄` (so `xrpi = 0`, `xspi = 2(pi − p̄)`).
+//! An error large enough to unload a planet (`Fi` of the other sign) leaves it in
+//! its gap, or on its back flank, and the others share the load.
 //!
 //! State vector `y = [θnom, θdev, ws, wp1, wp2, wp3, θ̇dev, ẇs, ẇp1, ẇp2, ẇp3]`.
 //!
@@ -70,6 +73,7 @@ use super::derived::Derived;
 use super::finite::all_finite;
 use super::mesh::{backlash, MeshState, Meshes};
 use super::params::{LoadSource, ParamError, Params, PLANETS};
+use super::statics::{quasi_static, MeshPair};
 use crate::load::shafts::MainShaft;
 use crate::load::{Load, LoadInputs, LoadPoint};
 use crate::solver::{OdeSystem, Vector};
@@ -334,37 +338,29 @@ impl GearModel {
         self.shaft_epoch = epoch;
     }
 
-    /// Quasi-static equilibrium of the load at `t0` under mean stiffness (see the
-    /// module docs): the meshes carry `Tc/(2N rbc)` shared out by the planet position
-    /// errors, through the mean stiffness plus the backlash, mesh errors ignored,
-    /// rates zero, θc = 0 and Φ(0) = 0. For the coupled source the carrier starts at
-    /// the reference speed.
+    /// Quasi-static equilibrium of the load at `t0` under mean stiffness
+    /// ([`super::statics`]): the meshes carry `Tc/(2N rbc)` on average, shared out by
+    /// the planet position errors, through the mean stiffness plus the backlash (a
+    /// planet an error unloads in its gap or on its back flank), mesh errors
+    /// ignored, rates zero, θc = 0 and Φ(0) = 0. For the coupled source the carrier
+    /// starts at the reference speed.
     pub fn initial_state(&self, t0: f64) -> State {
         let d = &self.derived;
         let p = &self.params;
         let load = self.load.at(t0, &self.inputs, self.omega_ref);
         let force = load.t_c / (2.0 * PLANETS as f64 * d.rb_c);
-        let deflection = |f: f64, k: f64, b: f64| {
-            if force == 0.0 {
-                0.0
-            } else {
-                f / k + b * force.signum()
-            }
+        let meshes = MeshPair {
+            k_sp: p.k_sp,
+            k_rp: d.k_rp,
+            b_sp: p.b_sp,
+            b_rp: p.b_rp,
         };
-        let offset = &self.position_offset;
-        let mean_offset = offset.iter().sum::<f64>() / PLANETS as f64;
-        let k_eq = p.k_sp * d.k_rp / (p.k_sp + d.k_rp);
+        let (w_s, w_p) = quasi_static(&meshes, &self.position_offset, force);
         let mut y = State::zeros();
-        for i in 0..PLANETS {
-            let share = if force == 0.0 {
-                0.0
-            } else {
-                force + 2.0 * k_eq * (offset[i] - mean_offset)
-            };
-            y[W_P + i] = offset[i] - deflection(share, d.k_rp, p.b_rp);
+        y[W_S] = w_s;
+        for (i, w) in w_p.iter().enumerate() {
+            y[W_P + i] = *w;
         }
-        y[W_S] = 2.0 * mean_offset
-            - (deflection(force, p.k_sp, p.b_sp) + deflection(force, d.k_rp, p.b_rp));
         y
     }
 

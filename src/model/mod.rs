@@ -9,6 +9,7 @@ pub mod modes;
 pub mod params;
 pub mod ranges;
 pub mod sincos;
+pub mod statics;
 
 pub use derived::Derived;
 pub use dynamics::{GearModel, Outputs, State, CONTACT_TOLERANCE_SCALE, STATES};
