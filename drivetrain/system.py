@@ -32,6 +32,8 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from pycli import fmpy_host
+
 ROOT = Path(__file__).resolve().parent.parent
 TARGET = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
 FMU_DIR = TARGET / "fmu"
@@ -223,44 +225,21 @@ def check_initialisation(scenario):
     the scenario's initial values and initialised, then freed. libcosim aborts the
     process on such an error (it is thrown in a worker thread), which would skip every
     clean-up; here it is a ``ValueError`` carrying the FMU's message."""
-    from ctypes import byref
-
     from fmpy import extract, read_model_description
-    from fmpy.fmi1 import calloc, free
-    from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,
-                           fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions,
-                           fmi2CallbackLoggerTYPE)
-    from fmpy.logging import addLoggerProxy
 
     values = initial_values(scenario)
     paths = fmu_paths()
     with tempfile.TemporaryDirectory(prefix="drivetrain-check-") as scratch:
         for instance, model in SIMULATORS.items():
             messages = []
-
-            def log(component, name, status, category, message, messages=messages):
-                if status >= 3:  # fmi2Error, fmi2Fatal
-                    messages.append(message.decode("utf-8", "replace"))
-
-            callbacks = fmi2CallbackFunctions()
-            callbacks.logger = fmi2CallbackLoggerTYPE(log)
-            callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-            callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-            addLoggerProxy(byref(callbacks))
-            cwd = os.getcwd()  # fmpy does not return to it if loading the library fails
+            callbacks = fmpy_host.error_logger(messages)
             try:
                 md = read_model_description(str(paths[model]))
-                fmu = FMU2Slave(guid=md.guid,
-                                unzipDirectory=extract(str(paths[model]),
-                                                       unzipdir=f"{scratch}/{instance}"),
-                                modelIdentifier=md.coSimulation.modelIdentifier,
-                                instanceName=instance)
-                fmu.instantiate(callbacks=callbacks)
+                unzipped = extract(str(paths[model]), unzipdir=f"{scratch}/{instance}")
+                fmu = fmpy_host.instantiated(md, unzipped, instance, callbacks)
             except Exception as e:  # not an FMU fmpy can load and instantiate
                 raise RuntimeError(f"{paths[model]} cannot be instantiated: "
                                    f"{messages[-1] if messages else e}") from None
-            finally:
-                os.chdir(cwd)
             variables = {v.name: v for v in md.modelVariables}
             try:
                 fmu.setupExperiment(startTime=0.0)

@@ -24,8 +24,9 @@ import tempfile
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
+from fmpy.fmi2 import fmi2Real, fmi2ValueReference
 
+from pycli import fmpy_host
 from study import wind
 
 OUTPUTS = ("F_sp1", "F_sp2", "F_sp3", "F_rp1", "F_rp2", "F_rp3", "T_c", "f_mesh",
@@ -109,7 +110,8 @@ def check_variants(fmu_path, study):
             messages = []
             # (An FMU that cannot be loaded or instantiated fails here, not as a
             # refusal of the parameters.)
-            fmu = _instantiated(md, unzipped, _error_logger(messages))
+            callbacks = fmpy_host.error_logger(messages)
+            fmu = fmpy_host.instantiated(md, unzipped, "study", callbacks)
             try:
                 try:
                     _initialise(fmu, variables, parameters, bins[0][2], study.duration)
@@ -126,42 +128,6 @@ def _cut_in_out(variables, parameters):
     given = dict(parameters)
     return tuple(float(given.get(name, variables[name].start))
                  for name in ("v_cut_in", "v_cut_out"))
-
-
-def _error_logger(messages):
-    """fmpy callbacks whose logger appends the FMU's error messages to ``messages``
-    (kept alive by the instance that holds them)."""
-    from ctypes import byref
-
-    from fmpy.fmi1 import calloc, free
-    from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
-    from fmpy.logging import addLoggerProxy
-
-    def log(component, instance, status, category, message):
-        if status >= 3:  # fmi2Error, fmi2Fatal
-            messages.append(message.decode("utf-8", "replace"))
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(log)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(byref(callbacks))
-    return callbacks
-
-
-def _instantiated(md, unzipped, callbacks=None):
-    """An instance of the FMU unpacked in ``unzipped``. (fmpy loads the library from
-    within its folder and, if loading fails, does not return to the working
-    directory it came from: it is restored here.)"""
-    cwd = os.getcwd()
-    try:
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
-                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="study")
-    finally:
-        os.chdir(cwd)
-    fmu.instantiate(callbacks=callbacks)
-    return fmu
 
 
 def _initialise(fmu, variables, parameters, v_wind, stop_time):
@@ -192,7 +158,7 @@ def simulate(fmu_bytes, study, parameters, v_mean, seed):
     # Power production throughout (IEC 61400-1 DLC 1.2): gusts above cut-out and
     # lulls below cut-in do not stop and restart the quasi-static turbine curve.
     v_in = np.clip(wind.at(dt, samples, h * np.arange(n)), *_cut_in_out(variables, parameters))
-    fmu = _instantiated(md, unzipped)
+    fmu = fmpy_host.instantiated(md, unzipped, "study")
     try:
         _initialise(fmu, variables, parameters, v_in[0], n * h)
         out_vr = (fmi2ValueReference * len(OUTPUTS))(

@@ -3,8 +3,8 @@
 One Dask task per (variant, bin, seed), submitted under the key
 ``<study digest>-<task key>``. The client is a ``LocalCluster`` (worker processes,
 one thread each; embedded, nothing to start) unless a scheduler address is given,
-in which case the existing cluster is used as it is: the ``study`` package is
-uploaded to its workers and the FMU travels as bytes (scattered once to every
+in which case the existing cluster is used as it is: the ``study`` package (with
+the ``pycli`` package it imports) is uploaded to its workers and the FMU travels as bytes (scattered once to every
 worker), so the workers need neither this repository nor a shared file system.
 
 Results come back to the client, which writes each one atomically
@@ -34,13 +34,15 @@ class TaskError(RuntimeError):
 
 
 def _upload_package(client):
-    package = Path(__file__).resolve().parent
+    """Uploads the ``study`` package and the ``pycli`` package it imports."""
+    root = Path(__file__).resolve().parent.parent
     # (The client sends the archive's bytes: the folder can go when it returns.)
     with tempfile.TemporaryDirectory(prefix="study-upload-") as directory:
         archive = os.path.join(directory, "study.zip")
         with zipfile.ZipFile(archive, "w") as z:
-            for source in sorted(package.glob("*.py")):
-                z.write(source, f"study/{source.name}")
+            for package in ("study", "pycli"):
+                for source in sorted((root / package).glob("*.py")):
+                    z.write(source, f"{package}/{source.name}")
         client.upload_file(archive)
 
 
