@@ -130,17 +130,18 @@ fn check_window_reports_the_later_window() {
 
 /// A point continued late in time (a long continuation reaches hundreds of seconds)
 /// is the trajectory of the same start early in time: with the load locked to the
-/// mesh frequency, the forcing at `kT` is the same for every `k`. The Lyapunov
-/// exponent's two trajectories take the same steps only if the sweep's times `kT`
-/// and its samples lie on the RK4 grid; when they fell off it (the integrator's
-/// time `kT − t₀` from the continued start carries `kT`'s rounding, which the
-/// landing tolerance did not cover), the sampled fiducial trajectory took shortened
-/// steps that its unsampled partner did not, and
-/// the late start measured λT = −0.05 against the early start's −0.15 at Ω = 0.7
-/// (in the light-load continuation of the reproduction, +0.2 where the motion is
-/// stable). That was the exponent of the planet-symmetric subspace; the full one is
-/// near zero there (a planet mode close to its instability), so the test runs at
-/// Ω = 0.6, where it is −0.15 (`docs/DECISIONS.md`, "Planet-symmetric motion").
+/// mesh frequency, the forcing at `kT` is the same for every `k`. When the sweep's
+/// times `kT` and its samples fell off the RK4 grid (the integrator's time `kT − t₀`
+/// from the continued start carries `kT`'s rounding, which the landing tolerance did
+/// not cover), the sampled fiducial trajectory took shortened steps that its
+/// unsampled partner did not, and the late start measured λT = −0.05 against the
+/// early start's −0.15 (at Ω = 0.7 then; here at Ω = 0.6, where the full exponent is
+/// −0.15 and not near zero, and that defect, put back, gave −0.046 against −0.149).
+/// Since the perturbed trajectory is advanced through the same sample points
+/// (`src/cli/sweep.rs`), steps off the grid no longer split the two trajectories,
+/// and this test no longer sees that defect (put back, the Poincaré points moved
+/// by 1.2e-11 instead of 2.3e-12, the exponent by 4e-7); the grid itself is tested
+/// directly by `tests/simulation_start_time.rs`, which fails with it.
 #[test]
 fn late_continued_point_is_the_early_one() {
     let omega = 0.6;
