@@ -5,6 +5,7 @@
 mod cli_common;
 
 use cli_common::floquet::floquet_exponents;
+use cli_common::single_omega::bifurcation_and_section_at;
 use cli_common::{column, out_dir, read_csv};
 use planetary_gear::analysis::classify::Motion;
 use planetary_gear::cli::common::{CheckArgs, CommonArgs, LoadChoice, SolverChoice, SweepArgs};
@@ -199,4 +200,30 @@ fn adaptive_and_rk4_sweeps_agree_on_a_periodic_orbit() {
     assert_eq!(adaptive.peak_order, rk4.peak_order);
     let amplitude = adaptive.peak_amplitude / rk4.peak_amplitude;
     assert!((amplitude - 1.0).abs() < 1e-4, "{adaptive} vs {rk4}");
+}
+
+/// A cyclic load at a rational fraction of the mesh frequency, `--fluct-ratio p/q`,
+/// makes the forcing periodic with `qT`: at Ω = 2.5 (stable) the response has that
+/// period, shows `q` points in the section at `T` (the Poincaré rows), and is
+/// period-1 of its forcing, not the period-`q` that the section at `T` alone would
+/// call it (a period doubling that is none). An integer ratio keeps the section at
+/// `T`; a ratio typed with six decimals is the fraction it stands for.
+#[test]
+fn a_rational_load_ratio_is_not_a_period_doubling() {
+    for (ratio, q) in [("0.5", 2), ("0.333333", 3), ("2", 1)] {
+        let ((header, row), mut section) =
+            bifurcation_and_section_at(&format!("fluct_{ratio}"), 2.5, &["--fluct-ratio", ratio]);
+        let at = |name: &str| row[header.iter().position(|h| h == name).unwrap()].clone();
+        assert_eq!(at("class"), "period-1", "--fluct-ratio {ratio}");
+        // The section's points in clusters: a gap above a hundredth of their spread
+        // starts a new one (1/3 typed as 0.333333 drifts by 3.3e-7 of a cycle per
+        // period, so its clusters are short arcs).
+        section.sort_by(f64::total_cmp);
+        let spread = section[section.len() - 1] - section[0];
+        let clusters = 1 + section
+            .windows(2)
+            .filter(|w| w[1] - w[0] > 0.01 * spread + 1e-12)
+            .count();
+        assert_eq!(clusters, q, "--fluct-ratio {ratio}: {section:?}");
+    }
 }

@@ -42,6 +42,12 @@
 //!      noise): `RandomStable`.
 //! 5. Without `Λ`, the point set alone decides as in 3.
 //!
+//! Under *commensurate* forcing (a second forcing of `p/q` cycles per section period,
+//! `q ≥ 2`) the forcing is periodic with `qT`, and a response of that period shows
+//! `q` points in the section at `T`: it would read as period-`q`, a period doubling
+//! that is none. So every `q`-th point (the section at `qT`) is classified as under
+//! periodic forcing with the exponent per `qT`, `qΛ`: a period counts `qT`.
+//!
 //! Default thresholds: `n_max = 16`, `period_tol = 1e-3`, `reference_size = 0`
 //! (only the Poincaré set's own extent), `lyapunov_tol = 0.01` per
 //! forcing period (about the accuracy of a Benettin estimate over a few hundred
@@ -116,6 +122,10 @@ pub enum Forcing {
     /// Two frequencies: the section's `1/T` and a second one of `ratio` cycles per
     /// section period (not an integer).
     TwoFrequency { ratio: f64 },
+    /// Two commensurate frequencies: the section's `1/T` and a second one of `p/q`
+    /// cycles per section period (`q ≥ 2`, the fraction in lowest terms), so that the
+    /// forcing is periodic with the period `qT`.
+    Commensurate { q: usize },
     /// Random (not periodic in any period).
     Random,
 }
@@ -164,6 +174,16 @@ pub fn classify<const D: usize>(
     lyapunov: Option<f64>,
     params: &ClassifyParams,
 ) -> Motion {
+    if let Forcing::Commensurate { q } = params.forcing {
+        // The section of the forcing's own period qT: every q-th point, the exponent
+        // per qT.
+        let section: Vec<[f64; D]> = points.iter().step_by(q.max(1)).copied().collect();
+        let periodic = ClassifyParams {
+            forcing: Forcing::Periodic,
+            ..*params
+        };
+        return classify(&section, lyapunov.map(|l| l * q as f64), &periodic);
+    }
     if let Some(n) = detect_period(
         points,
         params.n_max,
@@ -186,7 +206,7 @@ pub fn classify<const D: usize>(
                 Some(j) if j <= params.phase_jump_tol => Motion::QuasiPeriodic,
                 _ => best_period(points, params),
             },
-            Forcing::Periodic => best_period(points, params),
+            Forcing::Periodic | Forcing::Commensurate { .. } => best_period(points, params),
         },
         Some(_) if params.forcing == Forcing::Random => Motion::RandomNeutral,
         _ => by_point_set(),
@@ -230,6 +250,48 @@ mod tests {
             Some(Motion::RandomStable)
         );
         assert_eq!(Motion::from_label("period-x"), None);
+    }
+
+    #[test]
+    fn a_response_of_the_commensurate_forcing_s_period_is_period_1() {
+        // Under a second forcing of 1/3 cycle per section period the forcing's period
+        // is 3T: a response of that period cycles through three points at T, and one
+        // of twice that period through six.
+        let of_period = |n: usize| -> Vec<[f64; 2]> {
+            (0..240)
+                .map(|k| {
+                    let phase = (k % n) as f64 / n as f64 * std::f64::consts::TAU;
+                    [phase.cos(), phase.sin()]
+                })
+                .collect()
+        };
+        let third = ClassifyParams {
+            forcing: Forcing::Commensurate { q: 3 },
+            ..ClassifyParams::default()
+        };
+        assert_eq!(
+            classify(&of_period(3), Some(-0.3), &third),
+            Motion::Periodic(1)
+        );
+        assert_eq!(
+            classify(&of_period(6), Some(-0.3), &third),
+            Motion::Periodic(2)
+        );
+        let plain = ClassifyParams::default();
+        assert_eq!(
+            classify(&of_period(3), Some(-0.3), &plain),
+            Motion::Periodic(3)
+        );
+        // The exponent counts per 3T: +0.004 per T, within the tolerance 0.01 per
+        // period, is +0.012 per 3T, chaotic.
+        let cloud: Vec<[f64; 2]> = (0..240u64)
+            .map(|k| {
+                let x = ((k * 2_654_435_761) % 1000) as f64 / 1000.0;
+                let y = ((k * 40_503) % 997) as f64 / 997.0;
+                [x, y]
+            })
+            .collect();
+        assert_eq!(classify(&cloud, Some(0.004), &third), Motion::Chaotic);
     }
 
     #[test]

@@ -368,8 +368,9 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value = "cyclic")]
     pub load: LoadChoice,
     /// Cyclic load: fluctuation frequency as a multiple of the mesh frequency (an
-    /// integer makes the section at the mesh period a true Poincaré section; default:
-    /// the parameter cyclic_frequency, 1 Hz).
+    /// integer makes the section at the mesh period a true Poincaré section; a
+    /// fraction p/q, q ≤ 8, makes the forcing periodic with q mesh periods, which the
+    /// class's periods count; default: the parameter cyclic_frequency, 1 Hz).
     #[arg(long, value_name = "F/F_MESH", allow_hyphen_values = true)]
     pub fluct_ratio: Option<f64>,
     /// Wind load: Weibull sample period in mesh periods, so that the wind varies

@@ -17,7 +17,11 @@
 //!   the mesh frequency `1/T`: sampling at `t = kT` is the stroboscopic map of the
 //!   mesh forcing, on which a stable response to both is a closed curve (a forced
 //!   torus, [`Forcing::TwoFrequency`]); only an integer `f T` makes it a Poincaré
-//!   section of a periodically forced system ([`Forcing::Periodic`]);
+//!   section of a periodically forced system ([`Forcing::Periodic`]). A fraction
+//!   `f T = p/q` (`q ≤` [`COMMENSURATE_MAX_Q`], within [`RATIO_TOL`]) makes the
+//!   forcing periodic with `qT`: the class is that of the section at `qT`, its
+//!   periods count `qT` ([`Forcing::Commensurate`]; the Poincaré rows stay those
+//!   at `T`, `q` points per period of the forcing);
 //! - *wind*: source `torque_speed_input` with the inputs updated once per mesh
 //!   period, `T_in = curve torque of v(seed, kT)` and `omega_in = ωc`. The wind is
 //!   piecewise constant per period; as it varies on the scale of its sample period
@@ -113,6 +117,16 @@ use super::CliError;
 /// 1 % of the slowest symmetric one (140 s⁻¹) that the generic start also holds (20
 /// periods left 40 % of it, and the estimate 8 % below the slowest decay).
 pub const LYAPUNOV_ALIGN: usize = 100;
+
+/// The largest denominator `q` of a load frequency ratio `r = f T = p/q` taken as
+/// commensurate ([`Forcing::Commensurate`]): the section at `qT` keeps at least 25
+/// points of the default 200 sampled periods.
+pub const COMMENSURATE_MAX_Q: usize = 8;
+
+/// How close `r = f T` must be to `p/q`, `|r − p/q| ≤ RATIO_TOL`, to count as that
+/// fraction: a ratio typed with six decimals (`--fluct-ratio 0.333333`) is `1/3`;
+/// over 1000 periods its phase drifts by at most a thousandth of a cycle.
+pub const RATIO_TOL: f64 = 1e-6;
 
 /// Size `d₀` of the Lyapunov perturbation in the scaled metric (module docs).
 pub const LYAPUNOV_D0: f64 = 1e-8;
@@ -478,16 +492,23 @@ impl Point<'_> {
 
 impl SweepSetup {
     /// The forcing seen by the section at `t = kT` for a cyclic load at `f` Hz and a
-    /// random wind load.
+    /// random wind load: periodic for an integer `r = f T` (or no amplitude),
+    /// commensurate for `r = p/q` with `2 ≤ q ≤` [`COMMENSURATE_MAX_Q`], both within
+    /// [`RATIO_TOL`], else two-frequency.
     fn forcing(&self, params: &Params, period: f64) -> Forcing {
         match self.load {
             LoadKind::Wind { .. } => Forcing::Random,
             LoadKind::Cyclic { .. } => {
                 let r = params.cyclic_frequency * period;
-                if params.cyclic_amplitude == 0.0 || (r - r.round()).abs() < 1e-9 {
-                    Forcing::Periodic
-                } else {
-                    Forcing::TwoFrequency { ratio: r }
+                if params.cyclic_amplitude == 0.0 {
+                    return Forcing::Periodic;
+                }
+                match (1..=COMMENSURATE_MAX_Q).find(|&q| {
+                    (r * q as f64 - (r * q as f64).round()).abs() <= RATIO_TOL * q as f64
+                }) {
+                    Some(1) => Forcing::Periodic,
+                    Some(q) => Forcing::Commensurate { q },
+                    None => Forcing::TwoFrequency { ratio: r },
                 }
             }
         }

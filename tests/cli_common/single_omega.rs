@@ -15,6 +15,17 @@ struct Wrap {
 /// without the convergence check, with the further arguments `extra` (each
 /// `--set` and its value, flags); `name` names the output folder.
 pub fn bifurcation_at(name: &str, omega: f64, extra: &[&str]) -> (Vec<String>, Vec<String>) {
+    let (summary, _) = bifurcation_and_section_at(name, omega, extra);
+    summary
+}
+
+/// [`bifurcation_at`] and the Poincaré section's `X` of every sampled period.
+#[allow(dead_code)] // (not every test crate that includes this module calls it)
+pub fn bifurcation_and_section_at(
+    name: &str,
+    omega: f64,
+    extra: &[&str],
+) -> ((Vec<String>, Vec<String>), Vec<f64>) {
     let dir = out_dir(name);
     let w = omega.to_string();
     let mut argv = vec![
@@ -33,5 +44,8 @@ pub fn bifurcation_at(name: &str, omega: f64, extra: &[&str]) -> (Vec<String>, V
     argv.extend(extra);
     bifurcation::run(&Wrap::parse_from(argv).args).unwrap();
     let (header, mut rows) = read_csv(&dir.join("bifurcation_summary.csv"));
-    (header, rows.remove(0))
+    let (section_header, section_rows) = read_csv(&dir.join("bifurcation.csv"));
+    let x = section_header.iter().position(|h| h == "X [1]").unwrap();
+    let section = section_rows.iter().map(|r| r[x].parse().unwrap()).collect();
+    ((header, rows.remove(0)), section)
 }
