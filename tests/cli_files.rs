@@ -229,6 +229,23 @@ fn negative_numbers_reach_the_range_checks() {
             vec!["spectrum3d", "--decades", "-4"],
             "--decades -4: allowed a number in (0, 30]",
         ),
+        // Orders above the sampling's Nyquist order are not in the samples.
+        (
+            vec![
+                "spectrum3d",
+                "--max-order",
+                "12",
+                "--samples-per-period",
+                "16",
+            ],
+            "--max-order 12: allowed at most 8, the Nyquist order of \
+             --samples-per-period 16 (half of it); raise --samples-per-period to at \
+             least 24",
+        ),
+        (
+            vec!["orbit", "--max-order", "64.5"],
+            "--max-order 64.5: allowed at most 64",
+        ),
         (
             vec!["reference", "--stop", "-1", "--step", "0.1"],
             "--stop must be",
@@ -620,10 +637,10 @@ fn spectrum3d_estimates_its_memory_and_bins_before_it_allocates_or_creates_anyth
         err.contains("--sampled") && err.contains("--allow-large"),
         "{err}"
     );
-    // 1e10 order bins: refused by the size estimate, before the bins are listed.
-    let err = refused(&["spectrum3d", "--max-order", "1e8", "--order-step", "1e-2"]);
+    // 5e8 order bins per Ω: refused by the size estimate, before the bins are listed.
+    let err = refused(&["spectrum3d", "--order-step", "1e-8"]);
     assert!(
-        err.contains("spectrum3d.csv would have 4000000000400 rows") && err.contains("GB"),
+        err.contains("spectrum3d.csv would have 200000000400 rows") && err.contains("GB"),
         "{err}"
     );
     // Bin counts that used to wrap to 0 bins.
@@ -640,7 +657,10 @@ fn spectrum3d_estimates_its_memory_and_bins_before_it_allocates_or_creates_anyth
             vec!["--order-step", "inf"],
             "--order-step inf: allowed a finite number in (0, --max-order 5]",
         ),
-        (vec!["--max-order", "1e300"], "--allow-large"),
+        (
+            vec!["--max-order", "1e300"],
+            "--max-order 1e300: allowed at most 16, the Nyquist order",
+        ),
         (vec!["--order-step", "1e-300"], "--allow-large"),
         (
             vec!["--order-step", "1e-300", "--allow-large"],
@@ -653,11 +673,13 @@ fn spectrum3d_estimates_its_memory_and_bins_before_it_allocates_or_creates_anyth
         assert!(err.contains(expected), "{args:?}: {err}");
     }
     // The sizes are quoted compactly, not as 300-digit numbers.
-    let err = refused(&["spectrum3d", "--max-order", "1e300"]);
+    let err = refused(&["spectrum3d", "--order-step", "1e-300"]);
     assert!(
-        err.contains("would have 2.000e304 rows") && err.len() < 300,
+        err.contains("would have 2.000e303 rows") && err.len() < 300,
         "{err}"
     );
+    let err = refused(&["spectrum3d", "--max-order", "1e300"]);
+    assert!(err.contains("at least 2e300 ") && err.len() < 300, "{err}");
 }
 
 #[test]

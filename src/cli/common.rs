@@ -190,6 +190,25 @@ pub fn check_work(
     Ok(())
 }
 
+/// Refuses a spectrum up to the mesh order `max_order` from `samples_per_period`
+/// samples per mesh period above their Nyquist order `samples_per_period / 2`: the
+/// orders above it are not in the samples (a spectrum would show them empty), and
+/// what the signal has there folds back onto the orders below.
+pub fn check_max_order(max_order: f64, samples_per_period: usize) -> Result<(), CliError> {
+    let nyquist = samples_per_period as f64 / 2.0;
+    if max_order > nyquist {
+        return Err(CliError::Usage(format!(
+            "--max-order {}: allowed at most {}, the Nyquist order of --samples-per-period \
+             {samples_per_period} (half of it); raise --samples-per-period to at least {} \
+             or lower --max-order",
+            Compact(max_order),
+            Compact(nyquist),
+            Compact((2.0 * max_order).ceil())
+        )));
+    }
+    Ok(())
+}
+
 /// Bytes per CSV field assumed by the size estimate (a shortest round-trip double
 /// such as `-1.2345678901234567e-5` and its separator).
 pub const FIELD_BYTES: f64 = 20.0;

@@ -22,7 +22,7 @@ use crate::model::Derived;
 
 use super::bifurcation::describe;
 use super::columns::TIME;
-use super::common::{check_memory, check_size, CheckArgs, CommonArgs, SweepArgs};
+use super::common::{check_max_order, check_memory, check_size, CheckArgs, CommonArgs, SweepArgs};
 use super::output::OutputFiles;
 use super::progress::Progress;
 use super::spectrum3d::SPECTRUM_BYTES;
@@ -121,6 +121,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         )));
     }
     let m = setup.samples_per_period;
+    check_max_order(args.max_order, m)?;
     let phase_header = [TIME, "tau [1]", "X [1]", "dX_dtau [1]"];
     let samples = setup.sampled as f64 * m as f64;
     check_size(

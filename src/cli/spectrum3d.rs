@@ -38,7 +38,8 @@ use crate::model::{Derived, PLANETS};
 use super::bifurcation::describe;
 use super::columns::column;
 use super::common::{
-    amount, check_memory, check_size_of, zeros, CommonArgs, GridArgs, SweepArgs, ThreadArgs,
+    amount, check_max_order, check_memory, check_size_of, zeros, CommonArgs, GridArgs, SweepArgs,
+    ThreadArgs,
 };
 use super::output::OutputFiles;
 use super::sweep::{sweep, workers, PointResult, SWEEP_WINDOW};
@@ -157,6 +158,7 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
             Compact(step)
         )));
     }
+    check_max_order(max_order, setup.samples_per_period)?;
     if !(args.decades > 0.0 && args.decades <= MAX_DECADES) {
         return Err(CliError::Usage(format!(
             "--decades {}: allowed a number in (0, {MAX_DECADES}] (below the largest \
