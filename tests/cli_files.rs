@@ -247,6 +247,11 @@ fn negative_numbers_reach_the_range_checks() {
             "--max-order 64.5: allowed at most 64",
         ),
         (
+            vec!["spectrum3d", "--max-order", "16", "--order-step", "6"],
+            "--max-order 16 with --order-step 6: the top bin, at order 18, lies above \
+             the Nyquist order 16 of --samples-per-period 32",
+        ),
+        (
             vec!["reference", "--stop", "-1", "--step", "0.1"],
             "--stop must be",
         ),

@@ -46,7 +46,9 @@
 //! `q ≥ 2`) the forcing is periodic with `qT`, and a response of that period shows
 //! `q` points in the section at `T`: it would read as period-`q`, a period doubling
 //! that is none. So every `q`-th point (the section at `qT`) is classified as under
-//! periodic forcing with the exponent per `qT`, `qΛ`: a period counts `qT`.
+//! periodic forcing: a period counts `qT`. The exponent and `lyapunov_tol` stay per
+//! `T` (the estimate's accuracy is per `T`; a threshold per `qT` would be `q` times
+//! stricter).
 //!
 //! Default thresholds: `n_max = 16`, `period_tol = 1e-3`, `reference_size = 0`
 //! (only the Poincaré set's own extent), `lyapunov_tol = 0.01` per
@@ -175,14 +177,14 @@ pub fn classify<const D: usize>(
     params: &ClassifyParams,
 ) -> Motion {
     if let Forcing::Commensurate { q } = params.forcing {
-        // The section of the forcing's own period qT: every q-th point, the exponent
-        // per qT.
+        // The section of the forcing's own period qT: every q-th point. (The exponent
+        // and its tolerance stay per T, the period over which it was estimated.)
         let section: Vec<[f64; D]> = points.iter().step_by(q.max(1)).copied().collect();
         let periodic = ClassifyParams {
             forcing: Forcing::Periodic,
             ..*params
         };
-        return classify(&section, lyapunov.map(|l| l * q as f64), &periodic);
+        return classify(&section, lyapunov, &periodic);
     }
     if let Some(n) = detect_period(
         points,
@@ -282,16 +284,21 @@ mod tests {
             classify(&of_period(3), Some(-0.3), &plain),
             Motion::Periodic(3)
         );
-        // The exponent counts per 3T: +0.004 per T, within the tolerance 0.01 per
-        // period, is +0.012 per 3T, chaotic.
-        let cloud: Vec<[f64; 2]> = (0..240u64)
-            .map(|k| {
-                let x = ((k * 2_654_435_761) % 1000) as f64 / 1000.0;
-                let y = ((k * 40_503) % 997) as f64 / 997.0;
-                [x, y]
-            })
+        // A stable response of period 3T not yet settled to the repeat tolerance:
+        // the best guess counts 3T too.
+        let unsettled: Vec<[f64; 2]> = of_period(3)
+            .iter()
+            .enumerate()
+            .map(|(k, p)| [p[0] + 0.05 * (-(k as f64) / 60.0).exp(), p[1]])
             .collect();
-        assert_eq!(classify(&cloud, Some(0.004), &third), Motion::Chaotic);
+        assert_eq!(
+            classify(&unsettled, Some(-0.3), &third),
+            Motion::Periodic(1)
+        );
+        assert_eq!(
+            classify(&unsettled, Some(-0.3), &plain),
+            Motion::Periodic(3)
+        );
     }
 
     #[test]

@@ -10,7 +10,9 @@
 //!   lambda_se_per_period, class, period, converged, class_first, sweep`
 //!   (`lambda_se_per_period` the exponent's standard error by batch means, for
 //!   judging how firm the class is; `class` a [`Motion`] label of the
-//!   reported window; `period` its `n` for period-n motion, 0 otherwise;
+//!   reported window; `period` its `n` for period-n motion, 0 otherwise, counted in
+//!   periods of the forcing: `T`, or `qT` for a load at `p/q` of the mesh frequency,
+//!   while the exponent and the Poincaré rows stay per `T`;
 //!   `converged` 1/0 whether the convergence-check window agreed with the first,
 //!   empty without a check; `class_first` the first window's class), then per mesh
 //!   `m` in sp1..3, rp1..3 the response measures of

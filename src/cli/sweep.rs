@@ -68,7 +68,9 @@
 //! through the same communication points (in the sampled window, every sample point),
 //! so that the adaptive solver's landings are the same on both; its controller still
 //! picks slightly different steps on the two (its tabled powers, an acceptance near `E
-//! = 1`), whose difference is of the order of the local error, which `d₀` must exceed.
+//! = 1`, and the step proposal each trajectory takes over from the other at the start
+//! of an interval, the simulation being set to the other's state), whose difference
+//! is of the order of the local error, which `d₀` must exceed.
 //! The nominal carrier angle `θnom` is the same function of time on both trajectories
 //! (`θ̇nom` is the load's carrier speed); a difference in it, from round-off where the
 //! step sequences differ, is a carrier phase shift, neutral, which the renormalisation
@@ -88,7 +90,8 @@
 //! and `λT`, with the orbit's extent (bounding-box diagonal of all samples in the
 //! window) as the reference size and the forcing of the load: periodic for a cyclic
 //! load at an integer multiple of the mesh frequency (or without amplitude),
-//! two-frequency with `r = f T` otherwise, random for the wind.
+//! commensurate for `r = f T = p/q` (`2 ≤ q ≤` [`COMMENSURATE_MAX_Q`]), two-frequency
+//! with `r` otherwise, random for the wind.
 
 use std::f64::consts::PI;
 

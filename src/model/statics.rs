@@ -56,6 +56,10 @@ pub fn quasi_static(
     force: f64,
 ) -> (f64, [f64; PLANETS]) {
     let m = meshes;
+    if !force.is_finite() {
+        // (No equilibrium: the state says so, and the simulation refuses it.)
+        return (f64::NAN, [f64::NAN; PLANETS]);
+    }
     let mean_offset = offset.iter().sum::<f64>() / PLANETS as f64;
     let k_eq = m.k_sp * m.k_rp / (m.k_sp + m.k_rp);
     let deflection = |f: f64, k: f64, b: f64| {
@@ -199,6 +203,14 @@ mod tests {
                 (total - PLANETS as f64 * force).abs() <= 1e-9 * force.abs().max(1e3),
                 "{offset:?} {force}: {f:?}"
             );
+        }
+    }
+
+    #[test]
+    fn a_load_that_is_not_finite_gives_no_start() {
+        for force in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let (w_s, w_p) = quasi_static(&MESHES, &[1e-4, -2e-4, 0.0], force);
+            assert!(w_s.is_nan() && w_p.iter().all(|w| w.is_nan()), "{force}");
         }
     }
 
