@@ -330,7 +330,8 @@ def stalled(run):
     return (f"the rotor stalled: its tip-speed ratio fell to {tsr[k]:.2f} at "
             f"t = {run['time'][k]:g} s, below {STALL_TSR:g}, where the Cp surface has "
             f"almost no torque and the rotor does not recover; in turbulence the closed "
-            f"loop holds mean winds up to about 20 m/s (docs/DRIVETRAIN.md, \"Closed "
+            f"loop holds mean winds up to about 18 m/s, 20 m/s with "
+            f"--set controller.constant_torque_region3=1 (docs/DRIVETRAIN.md, \"Closed "
             f"loop\")")
 
 

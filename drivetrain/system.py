@@ -281,11 +281,8 @@ def _operating_point_values(scenario):
                  "omega_rotor": op["rotor_speed"], "T_em": op["generator_torque"]},
         "generator": {"T_start": op["generator_torque"], "T_cmd": op["generator_torque"],
                       "omega_gen": op["generator_speed"]},
-        # Constant torque above rated (ROSCO's default, VS_ConstPower = 0), not the
-        # baseline's constant power: it holds the loop in turbulence up to 20 m/s
-        # instead of 18 (docs/DRIVETRAIN.md, "Closed loop").
         "controller": {"speed_start": op["generator_speed"], "pitch_start": op["pitch"],
-                       "omega_gen": op["generator_speed"], "constant_torque_region3": 1},
+                       "omega_gen": op["generator_speed"]},
     }
 
 

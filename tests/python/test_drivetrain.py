@@ -179,12 +179,12 @@ def test_the_turbulent_run_stays_in_operation(turbulent_run):
 def test_the_loop_holds_20_m_s_with_constant_torque_above_rated(fmus, tmp_path):
     """Turbulence about 20 m/s, seed 1, whose gust near 180 s drives the pitch to 60
     degrees and whose lull right after makes the rotor's torque negative: with the
-    baseline's constant power above rated the generator's torque rose as the rotor
-    slowed (to its limit, 1.1 rated) and braked it to a stop and backwards by
-    192 s. The system runs the controller with constant torque above rated (ROSCO's
-    default): the rotor speed stays within 10 % of rated over the first 200 s."""
-    assert initial_values(Scenario())["controller"]["constant_torque_region3"] == 1
-    scenario = Scenario(v_mean=20.0, stop=200.0)
+    baseline's constant power above rated (the default) the generator's torque rises
+    as the rotor slows (to its limit, 1.1 rated) and brakes it to a stop and
+    backwards by 192 s. With constant torque above rated (ROSCO's default) the rotor
+    speed stays within 10 % of rated over the first 200 s."""
+    scenario = Scenario(v_mean=20.0, stop=200.0,
+                        overrides=(("controller", "constant_torque_region3", 1),))
     r, _ = run(tmp_path, scenario)
     omega = r["rotor.omega_r"]
     assert 0.9 * 2.1428 < omega.min() and omega.max() < 1.1 * 2.1428, (

@@ -422,7 +422,9 @@ def test_a_run_whose_rotor_stalled_is_written_with_a_warning(tmp_path, capsys, s
     assert err == ("drivetrain: warning: the rotor stalled: its tip-speed ratio fell to 1.20 "
                    "at t = 0.006 s, below 2, where the Cp surface has almost no torque and "
                    "the rotor does not recover; in turbulence the closed loop holds mean "
-                   "winds up to about 20 m/s (docs/DRIVETRAIN.md, \"Closed loop\")")
+                   "winds up to about 18 m/s, 20 m/s with --set "
+                   "controller.constant_torque_region3=1 (docs/DRIVETRAIN.md, \"Closed "
+                   "loop\")")
     # At the threshold itself, no warning.
     stalling["rotor.tsr"][4:] = command.STALL_TSR
     assert main(out, capsys) == (0, "")
