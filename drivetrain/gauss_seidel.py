@@ -15,7 +15,8 @@ import time
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+
+from pycli import fmpy_host
 
 from .system import SIMULATORS, fmu_paths, initial_values
 
@@ -35,9 +36,7 @@ class _Slave:
         self.name = name
         self.md = read_model_description(path)
         unzipped = extract(path, unzipdir=f"{directory}/{name}")
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=unzipped,
-                             modelIdentifier=self.md.coSimulation.modelIdentifier,
-                             instanceName=name)
+        self.fmu = fmpy_host.instantiated(self.md, unzipped, name)
         self.vars = {v.name: v for v in self.md.modelVariables}
 
     def vr(self, name):
@@ -66,7 +65,6 @@ def run_gauss_seidel(scenario, recorded, timings=None):
     try:
         for name in ORDER:
             s = _Slave(name, str(paths[SIMULATORS[name]]), tmp)
-            s.fmu.instantiate()
             s.fmu.setupExperiment(startTime=0.0)
             s.set_start(values[name])
             s.fmu.enterInitializationMode()

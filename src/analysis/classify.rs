@@ -208,6 +208,7 @@ pub fn classify<const D: usize>(
                 Some(j) if j <= params.phase_jump_tol => Motion::QuasiPeriodic,
                 _ => best_period(points, params),
             },
+            // (Commensurate forcing arrives here as periodic, see above.)
             Forcing::Periodic | Forcing::Commensurate { .. } => best_period(points, params),
         },
         Some(_) if params.forcing == Forcing::Random => Motion::RandomNeutral,

@@ -190,11 +190,17 @@ pub fn check_work(
     Ok(())
 }
 
-/// Refuses a spectrum up to the mesh order `max_order` from `samples_per_period`
-/// samples per mesh period above their Nyquist order `samples_per_period / 2`: the
-/// orders above it are not in the samples (a spectrum would show them empty), and
-/// what the signal has there folds back onto the orders below.
-pub fn check_max_order(max_order: f64, samples_per_period: usize) -> Result<(), CliError> {
+/// Refuses a spectrum up to the mesh order `max_order` (binned by `order_step`, if
+/// given: its top bin's centre `round(max_order/step)·step` may lie up to half a step
+/// above `max_order`) from `samples_per_period` samples per mesh period above their
+/// Nyquist order `samples_per_period / 2`: the orders above it are not in the samples
+/// (a spectrum would show them empty), and what the signal has there folds back onto
+/// the orders below.
+pub fn check_max_order(
+    max_order: f64,
+    order_step: Option<f64>,
+    samples_per_period: usize,
+) -> Result<(), CliError> {
     let nyquist = samples_per_period as f64 / 2.0;
     if max_order > nyquist {
         return Err(CliError::Usage(format!(
@@ -205,6 +211,20 @@ pub fn check_max_order(max_order: f64, samples_per_period: usize) -> Result<(), 
             Compact(nyquist),
             Compact((2.0 * max_order).ceil())
         )));
+    }
+    if let Some(step) = order_step {
+        let top = (max_order / step).round() * step;
+        if top > nyquist {
+            return Err(CliError::Usage(format!(
+                "--max-order {} with --order-step {}: the top bin, at order {}, lies above \
+                 the Nyquist order {} of --samples-per-period {samples_per_period}; lower \
+                 --max-order or --order-step, or raise --samples-per-period",
+                Compact(max_order),
+                Compact(step),
+                Compact(top),
+                Compact(nyquist),
+            )));
+        }
     }
     Ok(())
 }

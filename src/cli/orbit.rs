@@ -121,7 +121,7 @@ pub fn run(args: &OrbitArgs) -> Result<OrbitReport, CliError> {
         )));
     }
     let m = setup.samples_per_period;
-    check_max_order(args.max_order, m)?;
+    check_max_order(args.max_order, None, m)?;
     let phase_header = [TIME, "tau [1]", "X [1]", "dX_dtau [1]"];
     let samples = setup.sampled as f64 * m as f64;
     check_size(

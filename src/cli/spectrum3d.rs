@@ -158,22 +158,7 @@ pub fn run(args: &Spectrum3dArgs) -> Result<Spectrum3dReport, CliError> {
             Compact(step)
         )));
     }
-    check_max_order(max_order, setup.samples_per_period)?;
-    // The top bin's centre, `round(max_order/step)·step`, may lie up to half a step
-    // above `--max-order`.
-    let top = (max_order / step).round() * step;
-    if top > setup.samples_per_period as f64 / 2.0 {
-        return Err(CliError::Usage(format!(
-            "--max-order {} with --order-step {}: the top bin, at order {}, lies above \
-             the Nyquist order {} of --samples-per-period {}; lower --max-order or \
-             --order-step, or raise --samples-per-period",
-            Compact(max_order),
-            Compact(step),
-            Compact(top),
-            Compact(setup.samples_per_period as f64 / 2.0),
-            setup.samples_per_period
-        )));
-    }
+    check_max_order(max_order, Some(step), setup.samples_per_period)?;
     if !(args.decades > 0.0 && args.decades <= MAX_DECADES) {
         return Err(CliError::Usage(format!(
             "--decades {}: allowed a number in (0, {MAX_DECADES}] (below the largest \

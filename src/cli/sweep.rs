@@ -1099,22 +1099,19 @@ impl Point<'_> {
             duration: (setup.sampled as f64 - 0.5) * period,
             metric: DistanceMetric::new(components, scales),
         };
-        // The fiducial's states at the start and the end of the interval being
-        // advanced (the fiducial goes first).
-        let mut fiducial_start = y0;
+        // The fiducial's nominal carrier angle at the start of the interval being
+        // advanced (the fiducial goes first), and its state at the end.
+        let mut fiducial_theta_nom = y0[index::THETA_NOM];
         let mut fiducial_end = (t_start, y0);
         let omega = self.omega;
         let estimate = largest_lyapunov_tracked(
             |y: &mut State, t_from, _t_to, which| {
                 let k = (t_from / period).round() as usize;
                 match which {
-                    Trajectory::Fiducial => fiducial_start = *y,
-                    Trajectory::Perturbed => rigid.project(
-                        y,
-                        fiducial_start[index::THETA_NOM],
-                        c0 + p0 * (t_from - t_start),
-                        p0,
-                    ),
+                    Trajectory::Fiducial => fiducial_theta_nom = y[index::THETA_NOM],
+                    Trajectory::Perturbed => {
+                        rigid.project(y, fiducial_theta_nom, c0 + p0 * (t_from - t_start), p0)
+                    }
                 }
                 let t = self.time(k);
                 set_state(&mut self.sim, t, y);
