@@ -21,6 +21,10 @@
 //!   last, at its latency (the right-hand side chained so is measured too); and
 //!   Dormand–Prince once more with its step held, which tells what its controller,
 //!   for whose result the next step waits, costs;
+//! - Dormand–Prince's floor: the same two Dormand–Prince runs by a version written
+//!   for the test system alone with every vector in AVX registers
+//!   (`support/dp5_in_registers.rs`), checked to give the library's bits and trials,
+//!   and its own work likewise;
 //! - wall time of 600 s of the default Weibull wind at the default accuracy
 //!   (the accuracy-checked fast settings are in `benches/speed.rs`).
 
@@ -37,6 +41,10 @@ use planetary_gear::solver::{
 
 #[path = "shared/rhs_loops.rs"]
 mod rhs_loops;
+
+#[cfg(target_arch = "x86_64")]
+#[path = "support/dp5_in_registers.rs"]
+mod dp5_in_registers;
 
 const REPEATS: usize = 7;
 
@@ -147,6 +155,66 @@ fn chained_ns<S: OdeSystem<11>>(system: &S, y0: &Vector<11>, calls: usize) -> f6
     }
     black_box(y);
     start.elapsed().as_nanos() as f64 / calls as f64
+}
+
+/// Checks that the register kernel of [`dp5_in_registers`] gives the bits and
+/// trials of `library` (the library's integrator at its state after 1 ms of
+/// `system`) over the next 10 s, then returns the kernel's ns per trial over that
+/// stretch less six chained calls of `test_rhs` ns.
+#[cfg(target_arch = "x86_64")]
+fn dp5_in_registers_own_work(
+    system: &TestSystem,
+    mut library: DormandPrince<11>,
+    tol: &Tolerances<11>,
+    h_max: f64,
+    test_rhs: f64,
+) -> f64 {
+    use dp5_in_registers::{Dp5InRegisters, TestSystem as InRegisters};
+    avx::advance(&mut library, system, 1e-3, true).expect("DP5 start");
+    let start = library.snapshot();
+    avx::advance(&mut library, system, 10.0, true).expect("DP5 run");
+    let (before, after) = (start.stats, library.stats());
+    // SAFETY: the caller checked that the processor has AVX, AVX2 and FMA.
+    let kernel_system = unsafe { InRegisters::new(system.omega) };
+    let run = || {
+        // SAFETY: as above.
+        let mut kernel = unsafe { Dp5InRegisters::from_snapshot(&start, tol, h_max) };
+        let begin = Instant::now();
+        unsafe { kernel.advance_to(black_box(&kernel_system), 10.0) };
+        let ns = begin.elapsed().as_nanos() as f64;
+        (kernel, ns)
+    };
+    let (kernel, _) = run();
+    // SAFETY: as above.
+    let state = unsafe { kernel.state() };
+    assert!(
+        state
+            .iter()
+            .zip(library.state().iter())
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+            && kernel.steps == after.steps - before.steps
+            && kernel.rejected == after.rejected - before.rejected,
+        "the register kernel is not the library's Dormand-Prince: {state:?} in {} + {} \
+         trials against {:?}",
+        kernel.steps,
+        kernel.rejected,
+        library.state()
+    );
+    let (median, lo, hi) = measure(|| {
+        let (kernel, ns) = run();
+        ns / (kernel.steps + kernel.rejected) as f64
+    });
+    println!(
+        "{:<46} median {median:>10.3} ns   (min {lo:.3}, max {hi:.3}; {} steps, {} rejected)",
+        if h_max.is_finite() {
+            "  the same in registers, step held"
+        } else {
+            "  the same in registers (same bits)"
+        },
+        kernel.steps,
+        kernel.rejected
+    );
+    median - 6.0 * test_rhs
 }
 
 fn main() {
@@ -341,6 +409,30 @@ fn main() {
          {gear_chained:.0} ns chained)",
         dp5_alone - dp5_held
     );
+    // The same two runs with every vector in registers: what the method itself
+    // costs, with and without its controller on the path.
+    #[cfg(target_arch = "x86_64")]
+    if avx::available() {
+        let floor = dp5_in_registers_own_work(
+            &fast,
+            DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY),
+            &tolerances,
+            f64::INFINITY,
+            test_rhs,
+        );
+        let floor_held = dp5_in_registers_own_work(
+            &fast,
+            DormandPrince::new(0.0, y_test, loose, 1.7e-5).with_initial_step(1.7e-5),
+            &loose,
+            1.7e-5,
+            test_rhs,
+        );
+        println!(
+            "  (Dormand-Prince's floor, its vectors in registers \
+             (benches/support/dp5_in_registers.rs): {floor:.0} ns own work per trial, \
+             {floor_held:.0} ns with the step held)"
+        );
+    }
 
     let mut stats = None;
     report(

@@ -22,6 +22,7 @@
 //! returns [`SolverError::BudgetExhausted`] with that time.
 
 pub mod avx;
+pub mod controller;
 mod dopri5;
 mod guarded;
 mod rk4;
