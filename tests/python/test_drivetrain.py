@@ -16,6 +16,10 @@ from drivetrain.system import (OSP_METADATA, Scenario, fmu_paths, initial_values
                                operating_point, write_system)
 
 
+# The controller's other torque law above rated (ROSCO's default), as an override.
+CONSTANT_TORQUE = (("controller", "constant_torque_region3", 1),)
+
+
 @pytest.fixture(scope="module")
 def fmus(drivetrain_fmus):
     return drivetrain_fmus
@@ -183,8 +187,7 @@ def test_the_loop_holds_20_m_s_with_constant_torque_above_rated(fmus, tmp_path):
     as the rotor slows (to its limit, 1.1 rated) and brakes it to a stop and
     backwards by 192 s. With constant torque above rated (ROSCO's default) the rotor
     speed stays within 10 % of rated over the first 200 s."""
-    scenario = Scenario(v_mean=20.0, stop=200.0,
-                        overrides=(("controller", "constant_torque_region3", 1),))
+    scenario = Scenario(v_mean=20.0, stop=200.0, overrides=CONSTANT_TORQUE)
     r, _ = run(tmp_path, scenario)
     omega = r["rotor.omega_r"]
     assert 0.9 * 2.1428 < omega.min() and omega.max() < 1.1 * 2.1428, (
@@ -201,17 +204,28 @@ def on_grid(r, h):
     return {key: v[k - 1::k] for key, v in r.items()}
 
 
-@pytest.fixture(scope="module")
-def step_study(fmus, tmp_path_factory):
+def libcosim_study(tmp_path_factory, overrides=()):
     """10 s of the default turbulence at each communication step, sampled on the
     common 2 ms grid (so that the statistics do not depend on the sampling rate)."""
     runs = {}
     for h in STEPS:
-        scenario = Scenario(stop=10.0, step=h)
+        scenario = Scenario(stop=10.0, step=h, overrides=overrides)
         r, _ = run_libcosim(write_system(tmp_path_factory.mktemp("h"), scenario),
                             scenario.stop, h, CONVERGENCE)
         runs[h] = on_grid(r, h)
     return runs
+
+
+@pytest.fixture(scope="module")
+def step_study(fmus, tmp_path_factory):
+    """The study of the default system (constant power above rated)."""
+    return libcosim_study(tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def step_study_constant_torque(fmus, tmp_path_factory):
+    """The study with constant torque above rated."""
+    return libcosim_study(tmp_path_factory, CONSTANT_TORQUE)
 
 
 def rms(a, b):
@@ -249,26 +263,40 @@ def test_mesh_force_statistics_converge_with_the_communication_step(step_study):
         assert d[0] > d[1] > d[2], (key, d)
 
 
-def test_a_second_master_agrees_within_the_coupling_difference(fmus, step_study):
-    """The same system under a Gauss-Seidel loop over fmpy's FMU2Slave: its difference
-    to libcosim (Jacobi) shrinks with the communication step (by at least 1.8x per
-    halving, first order), and at 1 ms the two agree within 0.5 % of the rated static
-    mesh force and 1e-4 rad/s in rotor speed."""
+@pytest.mark.parametrize("study, overrides",
+                         [("step_study", ()), ("step_study_constant_torque", CONSTANT_TORQUE)],
+                         ids=["constant power", "constant torque"])
+def test_a_second_master_agrees_within_the_coupling_difference(fmus, request, study,
+                                                               overrides):
+    """The same system under a Gauss-Seidel loop over fmpy's FMU2Slave, with either
+    torque law above rated: its difference to libcosim (Jacobi) shrinks at every
+    halving of the communication step and by at least 1.8^2 from 2 to 0.5 ms (first
+    order on average; a single halving can hold the part of the difference that
+    follows an event of the controller, its region switch, which the two masters take
+    a whole number of steps apart, as with constant torque at 5.53 s:
+    docs/DECISIONS.md, "Constant power above rated, constant torque an option"), and
+    at 1 ms the two agree within 0.5 % of the rated static mesh force and 1e-4 rad/s
+    in rotor speed."""
+    libcosim = request.getfixturevalue(study)
     f_rated = 275.9e3
     previous = None
+    first = None
     for h in STEPS[:-1]:
-        scenario = Scenario(stop=10.0, step=h)
+        scenario = Scenario(stop=10.0, step=h, overrides=overrides)
         g, _ = run_gauss_seidel(scenario, CONVERGENCE)
         g = on_grid(g, h)
-        d = {key: rms(g[key], step_study[h][key]) for key in g if key != "time"}
+        d = {key: rms(g[key], libcosim[h][key]) for key in g if key != "time"}
         print(f"\nh = {h * 1e3:g} ms: Gauss-Seidel vs libcosim RMS "
               + ", ".join(f"{k} {v:.4g}" for k, v in d.items()))
         if previous is not None:
-            assert d["gear.F_sp1"] < previous["gear.F_sp1"] / 1.8, (h, d, previous)
-            assert d["rotor.omega_r"] < previous["rotor.omega_r"] / 1.8, (h, d, previous)
+            assert d["gear.F_sp1"] < previous["gear.F_sp1"], (h, d, previous)
+            assert d["rotor.omega_r"] < previous["rotor.omega_r"], (h, d, previous)
         if h == 1e-3:
             assert d["gear.F_sp1"] < 5e-3 * f_rated and d["rotor.omega_r"] < 1e-4, d
         previous = d
+        first = first or d
+    for key in ("gear.F_sp1", "rotor.omega_r"):
+        assert previous[key] < first[key] / 1.8**2, (key, first, previous)
 
 
 def test_a_planet_position_error_shares_the_load_as_the_closed_form(fmus, tmp_path):
