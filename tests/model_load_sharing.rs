@@ -247,6 +247,61 @@ fn sequentially_phased_example_is_a_valid_stage_with_unequal_mesh_phases() {
     );
 }
 
+/// The numbering's kinematics, from the layout alone (`docs/LOAD_SHARING.md`, "In-phase
+/// and sequentially phased planets"). Planet i's pin sits `ψi = 2π(i−1)/N` behind
+/// planet 1's, against the carrier's rotation, so it passes a point fixed on the ring
+/// a `ψi` turn of the carrier after planet 1 and meets the ring there as planet 1 did:
+/// `k_rp,i(θc) = k_rp,1(θc − ψi)`. The sun's teeth move forward relative to the
+/// carrier, so planet i meets each of them first; planet 1 meets it once the sun has
+/// turned `ψi` further relative to the carrier, i.e. once the carrier has turned
+/// `ψi zs/zr` further (`θs − θc = (zr/zs) θc` with the ring fixed):
+/// `k_sp,i(θc) = k_sp,1(θc + ψi zs/zr)`. The same for the mesh errors. With the
+/// sequentially phased tooth numbers the other numbering (`ψi` along the rotation)
+/// would give other values, which the test checks it tells apart.
+#[test]
+fn planets_are_numbered_in_the_order_they_pass_a_point_on_the_ring() {
+    let p = sequential();
+    let model = GearModel::new(p.clone(), LoadInputs::default()).unwrap();
+    let (z_s, z_r) = (p.z_s as f64, p.z_r as f64);
+    let meshes = model.meshes();
+    // Stiffness and error of every mesh at carrier angle θc (mesh phase Φ = zr θc).
+    let at = |theta_c: f64| meshes.at(z_r * theta_c, 0.0);
+    let scale_k = p.k_sp;
+    let scale_e = p.e_sp.max(p.e_rp);
+    assert!(scale_e > 0.0, "the check needs mesh errors");
+    let (mut worst, mut other_numbering) = (0.0f64, 0.0f64);
+    for n in 0..2000 {
+        let theta_c = 2.0 * std::f64::consts::PI * n as f64 / 2000.0;
+        let now = at(theta_c);
+        for i in 1..PLANETS {
+            let psi = 2.0 * std::f64::consts::PI * i as f64 / PLANETS as f64;
+            let ring = at(theta_c - psi);
+            let sun = at(theta_c + psi * z_s / z_r);
+            let deviations = [
+                (now.k_rp[i] - ring.k_rp[0]) / scale_k,
+                (now.e_rp[i] - ring.e_rp[0]) / scale_e,
+                (now.k_sp[i] - sun.k_sp[0]) / scale_k,
+                (now.e_sp[i] - sun.e_sp[0]) / scale_e,
+            ];
+            worst = deviations.iter().fold(worst, |w, d| w.max(d.abs()));
+            // Numbered along the rotation, planet i would be planet 1 at −ψi.
+            let ring_other = at(theta_c + psi);
+            let sun_other = at(theta_c - psi * z_s / z_r);
+            other_numbering = other_numbering.max(
+                ((now.k_rp[i] - ring_other.k_rp[0]).abs() / scale_k)
+                    .min((now.k_sp[i] - sun_other.k_sp[0]).abs() / scale_k),
+            );
+        }
+    }
+    // Round-off of sin/cos at mesh phases of a few hundred radians.
+    assert!(worst < 1e-9, "deviation from the kinematics {worst:e}");
+    // (Both mesh kinds at once: somewhere the other numbering misses both.)
+    assert!(
+        other_numbering > 1e-2,
+        "the other numbering is not told apart: {other_numbering:e}"
+    );
+}
+
 /// Planet i's elastic coordinate `wpi` over 1 s of the default wind, every 1 ms.
 fn planet_coordinates(p: Params) -> Vec<[f64; PLANETS]> {
     let mut sim = Simulation::new(p, rk4(), LoadInputs::default(), 0.0).unwrap();
