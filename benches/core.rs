@@ -160,21 +160,28 @@ fn chained_ns<S: OdeSystem<11>>(system: &S, y0: &Vector<11>, calls: usize) -> f6
 /// Checks that the register kernel of [`dp5_in_registers`] gives the bits and
 /// trials of `library` (the library's integrator at its state after 1 ms of
 /// `system`) over the next 10 s, then returns the kernel's ns per trial over that
-/// stretch less six chained calls of `test_rhs` ns.
+/// stretch less six chained calls of its own right-hand side (`kernel_rhs` ns).
+///
+/// # Panics
+/// If the processor lacks AVX, AVX2 or FMA.
 #[cfg(target_arch = "x86_64")]
 fn dp5_in_registers_own_work(
     system: &TestSystem,
     mut library: DormandPrince<11>,
     tol: &Tolerances<11>,
     h_max: f64,
-    test_rhs: f64,
+    kernel_rhs: f64,
 ) -> f64 {
     use dp5_in_registers::{Dp5InRegisters, TestSystem as InRegisters};
+    assert!(
+        avx::available(),
+        "the register kernel needs AVX, AVX2 and FMA"
+    );
     avx::advance(&mut library, system, 1e-3, true).expect("DP5 start");
     let start = library.snapshot();
     avx::advance(&mut library, system, 10.0, true).expect("DP5 run");
     let (before, after) = (start.stats, library.stats());
-    // SAFETY: the caller checked that the processor has AVX, AVX2 and FMA.
+    // SAFETY: the processor has AVX, AVX2 and FMA (asserted above).
     let kernel_system = unsafe { InRegisters::new(system.omega) };
     let run = || {
         // SAFETY: as above.
@@ -207,14 +214,14 @@ fn dp5_in_registers_own_work(
     println!(
         "{:<46} median {median:>10.3} ns   (min {lo:.3}, max {hi:.3}; {} steps, {} rejected)",
         if h_max.is_finite() {
-            "  the same in registers, step held"
+            "in registers: Dormand-Prince, step held"
         } else {
-            "  the same in registers (same bits)"
+            "in registers: Dormand-Prince (same bits)"
         },
         kernel.steps,
         kernel.rejected
     );
-    median - 6.0 * test_rhs
+    median - 6.0 * kernel_rhs
 }
 
 fn main() {
@@ -413,19 +420,29 @@ fn main() {
     // costs, with and without its controller on the path.
     #[cfg(target_arch = "x86_64")]
     if avx::available() {
+        // SAFETY: the processor has AVX, AVX2 and FMA (checked just above).
+        let kernel_rhs = report(
+            "in registers: test system's RHS, chained",
+            "ns",
+            measure(|| unsafe {
+                let system = dp5_in_registers::TestSystem::new(fast.omega);
+                let y: [f64; 11] = y_test.into();
+                system.chained_ns(&y, calls)
+            }),
+        );
         let floor = dp5_in_registers_own_work(
             &fast,
             DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY),
             &tolerances,
             f64::INFINITY,
-            test_rhs,
+            kernel_rhs,
         );
         let floor_held = dp5_in_registers_own_work(
             &fast,
             DormandPrince::new(0.0, y_test, loose, 1.7e-5).with_initial_step(1.7e-5),
             &loose,
             1.7e-5,
-            test_rhs,
+            kernel_rhs,
         );
         println!(
             "  (Dormand-Prince's floor, its vectors in registers \

@@ -250,7 +250,8 @@ fn sequentially_phased_example_is_a_valid_stage_with_unequal_mesh_phases() {
 /// The numbering's kinematics, from the layout alone (`docs/LOAD_SHARING.md`, "In-phase
 /// and sequentially phased planets"). Planet i's pin sits `ψi = 2π(i−1)/N` behind
 /// planet 1's, against the carrier's rotation, so it passes a point fixed on the ring
-/// a `ψi` turn of the carrier after planet 1 and meets the ring there as planet 1 did:
+/// once the carrier has turned `ψi` further than when planet 1 passed it, and meets
+/// the ring there as planet 1 did:
 /// `k_rp,i(θc) = k_rp,1(θc − ψi)`. The sun's teeth move forward relative to the
 /// carrier, so planet i meets each of them first; planet 1 meets it once the sun has
 /// turned `ψi` further relative to the carrier, i.e. once the carrier has turned

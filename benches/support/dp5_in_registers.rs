@@ -8,7 +8,7 @@
 //! in one lane of three 256-bit registers (the twelfth lane is 0 and stays 0), the
 //! seven stages held as local values that never pass through a buffer, and the
 //! test system's right-hand side `ẋ_i = v_i`, `v̇_i = −ω_i² x_i`, `ż = 1` as a few
-//! lane permutations and one product. What the library's trial costs beyond this
+//! lane permutations and two products. What the library's trial costs beyond this
 //! one is what its generality costs (any system, any `N`, the stages in a buffer
 //! for dense output, counters, budget and round-off checks); what this one costs
 //! beyond its six evaluations is the method itself, as fast as it can run here.
@@ -113,6 +113,30 @@ impl TestSystem {
     }
 }
 
+impl TestSystem {
+    /// ns per call of the right-hand side, each call's argument depending on the last
+    /// result (`y + 0·f`, as the core benchmark times the library's test system):
+    /// the latency a stage sees.
+    ///
+    /// # Safety
+    /// The processor must support AVX and AVX2.
+    #[target_feature(enable = "avx,avx2")]
+    pub unsafe fn chained_ns(&self, y0: &[f64; 11], calls: usize) -> f64 {
+        let y0 = load(y0, 0.0);
+        let zero = _mm256_set1_pd(std::hint::black_box(0.0));
+        let mut y = y0;
+        let start = std::time::Instant::now();
+        for _ in 0..calls {
+            let dy = self.derivatives(&y);
+            for r in 0..3 {
+                y[r] = _mm256_add_pd(y0[r], _mm256_mul_pd(dy[r], zero));
+            }
+        }
+        std::hint::black_box(store(&y));
+        start.elapsed().as_nanos() as f64 / calls as f64
+    }
+}
+
 /// `s + c·x`, lane by lane, one rounding (a fused multiply-add).
 #[inline(always)]
 unsafe fn fma(c: f64, x: &Lanes, s: Lanes) -> Lanes {
@@ -188,9 +212,11 @@ impl Dp5InRegisters {
         (s01 + s23) * (1.0 / 11.0)
     }
 
-    /// Integrates to `t_end`, as `DormandPrince::advance_to` does (a fresh `k_1`,
-    /// the landing rule, the controller, shortened steps not feeding it, the step
-    /// held at `h_max` where the factor is surely at least 1).
+    /// Integrates to `t_end` by the arithmetic of `DormandPrince::advance_to` (a
+    /// fresh `k_1`, the landing rule, the controller, shortened steps not feeding
+    /// it, the step held at `h_max` where the factor is surely at least 1), without
+    /// its guards: no budget, no round-off limit (a step that underflows panics) and
+    /// no counters beyond steps and rejections.
     ///
     /// # Safety
     /// The processor must support AVX, AVX2 and FMA.
@@ -200,6 +226,7 @@ impl Dp5InRegisters {
         let mut k1 = system.derivatives(&self.y);
         let mut after_rejection = false;
         loop {
+            assert!(self.h > 1e-300, "the step underflowed at t = {}", self.t);
             let remaining = t_end - self.t;
             let (h, lands) = if remaining <= self.h * (1.0 + 1e-9) {
                 (remaining, true)

@@ -46,10 +46,10 @@ pub fn accepted_factor(err_squared: f64, err_prev: f64) -> f64 {
     ERROR_POWER.at(err_squared) * (SAFETY * MEMORY_POWER.at(err_prev))
 }
 
-/// The proposal after an accepted step of length `h`, the proposal having been
-/// `proposal` (`h < proposal`: a step shortened to land), with error
-/// `E = sqrt(err_squared)` and controller memory `err_prev`, and the memory after
-/// it (not yet capped at `h_max`):
+/// The next proposal (not yet capped at `h_max`) and the controller memory after an
+/// accepted step of length `h` with error `E = sqrt(err_squared)`, the proposal for
+/// it having been `proposal` (`h < proposal`: a step shortened by the landing rule)
+/// and the memory `err_prev`:
 ///
 /// ```text
 /// shortened:  proposal if q ≥ 1, else q·h;                 E_prev unchanged

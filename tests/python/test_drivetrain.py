@@ -204,11 +204,12 @@ def on_grid(r, h):
     return {key: v[k - 1::k] for key, v in r.items()}
 
 
-def libcosim_study(tmp_path_factory, overrides=()):
-    """10 s of the default turbulence at each communication step, sampled on the
-    common 2 ms grid (so that the statistics do not depend on the sampling rate)."""
+def libcosim_study(tmp_path_factory, overrides=(), steps=STEPS):
+    """10 s of the default turbulence at each communication step of ``steps``, sampled
+    on the common 2 ms grid (so that the statistics do not depend on the sampling
+    rate)."""
     runs = {}
-    for h in STEPS:
+    for h in steps:
         scenario = Scenario(stop=10.0, step=h, overrides=overrides)
         r, _ = run_libcosim(write_system(tmp_path_factory.mktemp("h"), scenario),
                             scenario.stop, h, CONVERGENCE)
@@ -224,8 +225,14 @@ def step_study(fmus, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def step_study_constant_torque(fmus, tmp_path_factory):
-    """The study with constant torque above rated."""
-    return libcosim_study(tmp_path_factory, CONSTANT_TORQUE)
+    """The study with constant torque above rated, at the steps the second master
+    runs (not 0.25 ms, the reference of the default's statistics)."""
+    return libcosim_study(tmp_path_factory, CONSTANT_TORQUE, STEPS[:-1])
+
+
+# Each torque law above rated: the fixture of its libcosim study and its overrides.
+TORQUE_LAWS = {"constant_power": ("step_study", ()),
+               "constant_torque": ("step_study_constant_torque", CONSTANT_TORQUE)}
 
 
 def rms(a, b):
@@ -263,11 +270,8 @@ def test_mesh_force_statistics_converge_with_the_communication_step(step_study):
         assert d[0] > d[1] > d[2], (key, d)
 
 
-@pytest.mark.parametrize("study, overrides",
-                         [("step_study", ()), ("step_study_constant_torque", CONSTANT_TORQUE)],
-                         ids=["constant power", "constant torque"])
-def test_a_second_master_agrees_within_the_coupling_difference(fmus, request, study,
-                                                               overrides):
+@pytest.mark.parametrize("law", TORQUE_LAWS)
+def test_a_second_master_agrees_within_the_coupling_difference(fmus, request, law):
     """The same system under a Gauss-Seidel loop over fmpy's FMU2Slave, with either
     torque law above rated: its difference to libcosim (Jacobi) shrinks at every
     halving of the communication step and by at least 1.8^2 from 2 to 0.5 ms (first
@@ -277,6 +281,7 @@ def test_a_second_master_agrees_within_the_coupling_difference(fmus, request, st
     docs/DECISIONS.md, "Constant power above rated, constant torque an option"), and
     at 1 ms the two agree within 0.5 % of the rated static mesh force and 1e-4 rad/s
     in rotor speed."""
+    study, overrides = TORQUE_LAWS[law]
     libcosim = request.getfixturevalue(study)
     f_rated = 275.9e3
     previous = None
@@ -294,7 +299,8 @@ def test_a_second_master_agrees_within_the_coupling_difference(fmus, request, st
         if h == 1e-3:
             assert d["gear.F_sp1"] < 5e-3 * f_rated and d["rotor.omega_r"] < 1e-4, d
         previous = d
-        first = first or d
+        if first is None:
+            first = d
     for key in ("gear.F_sp1", "rotor.omega_r"):
         assert previous[key] < first[key] / 1.8**2, (key, first, previous)
 
