@@ -157,43 +157,64 @@ fn chained_ns<S: OdeSystem<11>>(system: &S, y0: &Vector<11>, calls: usize) -> f6
     start.elapsed().as_nanos() as f64 / calls as f64
 }
 
+/// Reports ns per step (or trial) of `run`, which returns that figure and the
+/// integrator's counters, and returns what remains after `calls_per_step` calls of
+/// `rhs_ns` each.
+fn own_work(
+    name: &str,
+    calls_per_step: f64,
+    rhs_ns: f64,
+    run: &mut dyn FnMut() -> (f64, SolverStats),
+) -> f64 {
+    let mut stats = SolverStats::default();
+    let (median, lo, hi) = measure(|| {
+        let (ns, s) = run();
+        stats = s;
+        ns
+    });
+    println!(
+        "{name:<46} median {median:>10.3} ns   (min {lo:.3}, max {hi:.3}; {} steps, {} rejected)",
+        stats.steps, stats.rejected
+    );
+    median - calls_per_step * rhs_ns
+}
+
 /// Checks that the register kernel of [`dp5_in_registers`] gives the bits and
-/// trials of `library` (the library's integrator at its state after 1 ms of
-/// `system`) over the next 10 s, then returns the kernel's ns per trial over that
+/// trials of the library's Dormand–Prince with tolerances `tol` and largest step
+/// `h_max` (a finite one also its first: the step held) over 10 s of `system` from
+/// the library's state at 1 ms, then returns the kernel's ns per trial over that
 /// stretch less six chained calls of its own right-hand side (`kernel_rhs` ns).
 ///
-/// # Panics
-/// If the processor lacks AVX, AVX2 or FMA.
+/// # Safety
+/// The processor must support AVX, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
-fn dp5_in_registers_own_work(
+unsafe fn dp5_in_registers_own_work(
     system: &TestSystem,
-    mut library: DormandPrince<11>,
+    y0: &Vector<11>,
     tol: &Tolerances<11>,
     h_max: f64,
     kernel_rhs: f64,
 ) -> f64 {
     use dp5_in_registers::{Dp5InRegisters, TestSystem as InRegisters};
-    assert!(
-        avx::available(),
-        "the register kernel needs AVX, AVX2 and FMA"
-    );
+    let held = h_max.is_finite();
+    let mut library = DormandPrince::new(0.0, *y0, *tol, h_max);
+    if held {
+        library = library.with_initial_step(h_max);
+    }
     avx::advance(&mut library, system, 1e-3, true).expect("DP5 start");
     let start = library.snapshot();
     avx::advance(&mut library, system, 10.0, true).expect("DP5 run");
     let (before, after) = (start.stats, library.stats());
-    // SAFETY: the processor has AVX, AVX2 and FMA (asserted above).
-    let kernel_system = unsafe { InRegisters::new(system.omega) };
+    let kernel_system = InRegisters::new(system.omega);
     let run = || {
-        // SAFETY: as above.
-        let mut kernel = unsafe { Dp5InRegisters::from_snapshot(&start, tol, h_max) };
+        let mut kernel = Dp5InRegisters::from_snapshot(&start, tol, h_max);
         let begin = Instant::now();
-        unsafe { kernel.advance_to(black_box(&kernel_system), 10.0) };
+        kernel.advance_to(black_box(&kernel_system), 10.0);
         let ns = begin.elapsed().as_nanos() as f64;
         (kernel, ns)
     };
     let (kernel, _) = run();
-    // SAFETY: as above.
-    let state = unsafe { kernel.state() };
+    let state = kernel.state();
     assert!(
         state
             .iter()
@@ -207,21 +228,20 @@ fn dp5_in_registers_own_work(
         kernel.rejected,
         library.state()
     );
-    let (median, lo, hi) = measure(|| {
+    let name = if held {
+        "in registers: Dormand-Prince, step held"
+    } else {
+        "in registers: Dormand-Prince (same bits)"
+    };
+    own_work(name, 6.0, kernel_rhs, &mut || {
         let (kernel, ns) = run();
-        ns / (kernel.steps + kernel.rejected) as f64
-    });
-    println!(
-        "{:<46} median {median:>10.3} ns   (min {lo:.3}, max {hi:.3}; {} steps, {} rejected)",
-        if h_max.is_finite() {
-            "in registers: Dormand-Prince, step held"
-        } else {
-            "in registers: Dormand-Prince (same bits)"
-        },
-        kernel.steps,
-        kernel.rejected
-    );
-    median - 6.0 * kernel_rhs
+        let stats = SolverStats {
+            steps: kernel.steps,
+            rejected: kernel.rejected,
+            ..SolverStats::default()
+        };
+        (ns / (kernel.steps + kernel.rejected) as f64, stats)
+    })
 }
 
 fn main() {
@@ -351,29 +371,20 @@ fn main() {
         rtol: 1e-6,
         atol: [1e-6; 11],
     };
-    // Reports ns per step (or trial) of `run` and returns what remains after
-    // `calls_per_step` test-system calls at their chained cost.
-    let own_work = |name: &str, calls_per_step: f64, run: &dyn Fn() -> (f64, SolverStats)| {
-        let mut stats = SolverStats::default();
-        let (median, lo, hi) = measure(|| {
-            let (ns, s) = run();
-            stats = s;
-            ns
-        });
-        println!(
-            "{name:<46} median {median:>10.3} ns   (min {lo:.3}, max {hi:.3}; {} steps, {} rejected)",
-            stats.steps, stats.rejected
-        );
-        median - calls_per_step * test_rhs
-    };
-    let rk4_alone = own_work("RK4 alone, per step (h = 1e-4 s)", 4.0, &|| {
+    // What remains of a step after `calls_per_step` test-system calls at their
+    // chained cost.
+    let own_work =
+        |name: &str, calls_per_step: f64, run: &mut dyn FnMut() -> (f64, SolverStats)| {
+            own_work(name, calls_per_step, test_rhs, run)
+        };
+    let rk4_alone = own_work("RK4 alone, per step (h = 1e-4 s)", 4.0, &mut || {
         let mut rk4 = Rk4::new(0.0, y_test, 1e-4);
         let start = Instant::now();
         avx::advance(&mut rk4, &test, 100.0, true).expect("RK4 run");
         let s = rk4.stats();
         (start.elapsed().as_nanos() as f64 / s.steps as f64, s)
     });
-    let guarded_alone = own_work("guarded RK4 alone, per step (rtol 1e-6)", 4.0, &|| {
+    let guarded_alone = own_work("guarded RK4 alone, per step (rtol 1e-6)", 4.0, &mut || {
         let mut guarded = GuardedRk4::new(0.0, y_test, 1e-4, tolerances, 1e-4);
         let start = Instant::now();
         avx::advance(&mut guarded, &test, 100.0, true).expect("guarded RK4 run");
@@ -394,9 +405,11 @@ fn main() {
             s,
         )
     };
-    let dp5_alone = own_work("Dormand-Prince alone, per trial (rtol 1e-6)", 6.0, &|| {
-        dp5_trials(DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY))
-    });
+    let dp5_alone = own_work(
+        "Dormand-Prince alone, per trial (rtol 1e-6)",
+        6.0,
+        &mut || dp5_trials(DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY)),
+    );
     // The same system with the step held at that length (the largest step, loose
     // tolerances): every error is far below the bound beyond which the controller's
     // powers are evaluated, so the next step waits for no error norm. The
@@ -405,7 +418,7 @@ fn main() {
         rtol: 1.0,
         atol: [1.0; 11],
     };
-    let dp5_held = own_work("Dormand-Prince, step held at 17 µs", 6.0, &|| {
+    let dp5_held = own_work("Dormand-Prince, step held at 17 µs", 6.0, &mut || {
         dp5_trials(DormandPrince::new(0.0, y_test, loose, 1.7e-5).with_initial_step(1.7e-5))
     });
     println!(
@@ -430,20 +443,13 @@ fn main() {
                 system.chained_ns(&y, calls)
             }),
         );
-        let floor = dp5_in_registers_own_work(
-            &fast,
-            DormandPrince::new(0.0, y_test, tolerances, f64::INFINITY),
-            &tolerances,
-            f64::INFINITY,
-            kernel_rhs,
-        );
-        let floor_held = dp5_in_registers_own_work(
-            &fast,
-            DormandPrince::new(0.0, y_test, loose, 1.7e-5).with_initial_step(1.7e-5),
-            &loose,
-            1.7e-5,
-            kernel_rhs,
-        );
+        // SAFETY: as above.
+        let (floor, floor_held) = unsafe {
+            (
+                dp5_in_registers_own_work(&fast, &y_test, &tolerances, f64::INFINITY, kernel_rhs),
+                dp5_in_registers_own_work(&fast, &y_test, &loose, 1.7e-5, kernel_rhs),
+            )
+        };
         println!(
             "  (Dormand-Prince's floor, its vectors in registers \
              (benches/support/dp5_in_registers.rs): {floor:.0} ns own work per trial, \

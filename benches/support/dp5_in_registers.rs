@@ -31,7 +31,7 @@ pub struct TestSystem {
 
 /// The integrator's state between trials.
 pub struct Dp5InRegisters {
-    pub t: f64,
+    t: f64,
     y: Lanes,
     h: f64,
     h_max: f64,
@@ -111,9 +111,7 @@ impl TestSystem {
         let third = _mm256_blend_pd(_mm256_blend_pd(p3, p4, 0b0010), clock, 0b1100);
         [first, second, third]
     }
-}
 
-impl TestSystem {
     /// ns per call of the right-hand side, each call's argument depending on the last
     /// result (`y + 0·f`, as the core benchmark times the library's test system):
     /// the latency a stage sees.
@@ -282,7 +280,7 @@ impl Dp5InRegisters {
             self.err_prev = err_prev;
             self.t = if lands { t_end } else { self.t + h };
             self.y = y_new;
-            self.h = h_next.min(self.h_max);
+            self.h = h_next;
             self.steps += 1;
             after_rejection = false;
             if lands {

@@ -523,17 +523,24 @@ impl SweepSetup {
         self.run_point_from(omega, None, None)
     }
 
+    /// The periods before a window in which the perturbed trajectory is aligned with
+    /// the fiducial one ([`LYAPUNOV_ALIGN`], at most the `before` there are; none
+    /// without exponents).
+    fn lyapunov_align(&self, before: usize) -> usize {
+        if self.lyapunov {
+            LYAPUNOV_ALIGN.min(before)
+        } else {
+            0
+        }
+    }
+
     /// Mesh periods [`SweepSetup::run_point`] advances: per window (the first, and
     /// the check window if any) the periods before it, the Lyapunov alignment and the
     /// window, the last two twice (both trajectories). A real number, which cannot
     /// overflow: the work a sweep is checked for before it runs.
     pub fn periods(&self) -> f64 {
         let window = |before: usize| {
-            let align = if self.lyapunov {
-                LYAPUNOV_ALIGN.min(before)
-            } else {
-                0
-            };
+            let align = self.lyapunov_align(before);
             let twice = if self.lyapunov { 2.0 } else { 1.0 };
             (before - align) as f64 + twice * (align as f64 + self.sampled as f64)
         };
@@ -1049,11 +1056,7 @@ impl Point<'_> {
     ) -> Result<(Recorder, Option<LyapunovEstimate>), CliError> {
         let setup = self.setup;
         let period = self.period;
-        let align = if setup.lyapunov {
-            LYAPUNOV_ALIGN.min(record - from)
-        } else {
-            0
-        };
+        let align = setup.lyapunov_align(record - from);
         for k in from..record - align {
             self.advance_period(k, PeriodRun::Whole)?;
         }

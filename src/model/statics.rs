@@ -62,13 +62,6 @@ pub fn quasi_static(
     }
     let mean_offset = offset.iter().sum::<f64>() / PLANETS as f64;
     let k_eq = m.k_sp * m.k_rp / (m.k_sp + m.k_rp);
-    let deflection = |f: f64, k: f64, b: f64| {
-        if force == 0.0 {
-            0.0
-        } else {
-            f / k + b * force.signum()
-        }
-    };
     // Every planet on the loaded flank (or, unloaded, every mesh in its gap).
     let mut w_p = [0.0; PLANETS];
     let mut in_contact = true;
@@ -83,11 +76,12 @@ pub fn quasi_static(
         } else {
             share * force > 0.0
         };
-        w_p[i] = offset[i] - deflection(share, m.k_rp, m.b_rp);
+        w_p[i] = offset[i] - contact_deflection(share, m.k_rp, m.b_rp);
     }
     if in_contact {
         let w_s = 2.0 * mean_offset
-            - (deflection(force, m.k_sp, m.b_sp) + deflection(force, m.k_rp, m.b_rp));
+            - (contact_deflection(force, m.k_sp, m.b_sp)
+                + contact_deflection(force, m.k_rp, m.b_rp));
         return (w_s, w_p);
     }
     let gap = m.b_sp + m.b_rp;
@@ -96,7 +90,7 @@ pub fn quasi_static(
         let u = 2.0 * offset[i] - w_s;
         let f = k_eq * backlash(u, gap);
         let x_rp = if f != 0.0 {
-            f / m.k_rp + m.b_rp * f.signum()
+            contact_deflection(f, m.k_rp, m.b_rp)
         } else if gap > 0.0 {
             u * (m.b_rp / gap)
         } else {
@@ -105,6 +99,16 @@ pub fn quasi_static(
         w_p[i] = offset[i] - x_rp;
     }
     (w_s, w_p)
+}
+
+/// The deflection `x = F/k + b sgn F` of a mesh of stiffness `k` and backlash `b`
+/// that carries `F` on a flank, and `0` without load.
+fn contact_deflection(f: f64, k: f64, b: f64) -> f64 {
+    if f == 0.0 {
+        0.0
+    } else {
+        f / k + b * f.signum()
+    }
 }
 
 /// The `ws` at which `Σi k_eq g(2 offset_i − ws; gap) = total` (module docs): on the

@@ -46,7 +46,7 @@ pub fn accepted_factor(err_squared: f64, err_prev: f64) -> f64 {
     ERROR_POWER.at(err_squared) * (SAFETY * MEMORY_POWER.at(err_prev))
 }
 
-/// The next proposal (not yet capped at `h_max`) and the controller memory after an
+/// The next proposal (at most `h_max`) and the controller memory after an
 /// accepted step of length `h` with error `E = sqrt(err_squared)`, the proposal for
 /// it having been `proposal` (`h < proposal`: a step shortened by the landing rule)
 /// and the memory `err_prev`:
@@ -80,7 +80,7 @@ pub fn after_accepted(
             accepted_factor(err_squared, err_prev)
         };
         let h_next = if factor >= 1.0 { proposal } else { h * factor };
-        (h_next, err_prev)
+        (h_next.min(h_max), err_prev)
     } else {
         let h_next = if grows && h >= h_max {
             h_max
@@ -89,7 +89,7 @@ pub fn after_accepted(
             let growth = if after_rejection { 1.0 } else { FAC_MAX };
             h * factor.clamp(FAC_MIN, growth)
         };
-        (h_next, err_squared.sqrt().max(ERR_FLOOR))
+        (h_next.min(h_max), err_squared.sqrt().max(ERR_FLOOR))
     }
 }
 

@@ -487,7 +487,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             }
             self.t = t_new;
             self.y = y_new;
-            self.h = h_next.min(self.h_max);
+            self.h = h_next;
             self.stats.steps = self.stats.steps.saturating_add(1);
             after_rejection = false;
             scale_here = scale_new;

@@ -1,9 +1,11 @@
 //! A bifurcation run at one Ω, as the analysis tests use it.
 
+use std::path::Path;
+
 use clap::Parser;
 use planetary_gear::cli::bifurcation::{self, BifurcationArgs};
 
-use super::{out_dir, read_csv};
+use super::{out_dir, read_csv, OutDir};
 
 #[derive(Parser)]
 struct Wrap {
@@ -15,8 +17,7 @@ struct Wrap {
 /// without the convergence check, with the further arguments `extra` (each
 /// `--set` and its value, flags); `name` names the output folder.
 pub fn bifurcation_at(name: &str, omega: f64, extra: &[&str]) -> (Vec<String>, Vec<String>) {
-    let (summary, _) = bifurcation_and_section_at(name, omega, extra);
-    summary
+    summary_in(&run_at(name, omega, extra))
 }
 
 /// [`bifurcation_at`] and the Poincaré section's `X` of every sampled period.
@@ -26,6 +27,16 @@ pub fn bifurcation_and_section_at(
     omega: f64,
     extra: &[&str],
 ) -> ((Vec<String>, Vec<String>), Vec<f64>) {
+    let dir = run_at(name, omega, extra);
+    let (section_header, section_rows) = read_csv(&dir.join("bifurcation.csv"));
+    let x = section_header.iter().position(|h| h == "X [1]").unwrap();
+    let section = section_rows.iter().map(|r| r[x].parse().unwrap()).collect();
+    (summary_in(&dir), section)
+}
+
+/// Runs `bifurcation` as [`bifurcation_at`] describes; returns its output folder
+/// (removed when dropped).
+fn run_at(name: &str, omega: f64, extra: &[&str]) -> OutDir {
     let dir = out_dir(name);
     let w = omega.to_string();
     let mut argv = vec![
@@ -43,9 +54,11 @@ pub fn bifurcation_and_section_at(
     ];
     argv.extend(extra);
     bifurcation::run(&Wrap::parse_from(argv).args).unwrap();
+    dir
+}
+
+/// The summary's header and its one row in the output folder `dir`.
+fn summary_in(dir: &Path) -> (Vec<String>, Vec<String>) {
     let (header, mut rows) = read_csv(&dir.join("bifurcation_summary.csv"));
-    let (section_header, section_rows) = read_csv(&dir.join("bifurcation.csv"));
-    let x = section_header.iter().position(|h| h == "X [1]").unwrap();
-    let section = section_rows.iter().map(|r| r[x].parse().unwrap()).collect();
-    ((header, rows.remove(0)), section)
+    (header, rows.remove(0))
 }

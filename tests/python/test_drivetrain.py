@@ -223,16 +223,16 @@ def step_study(fmus, tmp_path_factory):
     return libcosim_study(tmp_path_factory)
 
 
+# Each torque law above rated: the fixture of its libcosim study and its overrides.
+TORQUE_LAWS = {"constant_power": ("step_study", ()),
+               "constant_torque": ("step_study_constant_torque", CONSTANT_TORQUE)}
+
+
 @pytest.fixture(scope="module")
 def step_study_constant_torque(fmus, tmp_path_factory):
     """The study with constant torque above rated, at the steps the second master
     runs (not 0.25 ms, the reference of the default's statistics)."""
-    return libcosim_study(tmp_path_factory, CONSTANT_TORQUE, STEPS[:-1])
-
-
-# Each torque law above rated: the fixture of its libcosim study and its overrides.
-TORQUE_LAWS = {"constant_power": ("step_study", ()),
-               "constant_torque": ("step_study_constant_torque", CONSTANT_TORQUE)}
+    return libcosim_study(tmp_path_factory, TORQUE_LAWS["constant_torque"][1], STEPS[:-1])
 
 
 def rms(a, b):
@@ -284,8 +284,7 @@ def test_a_second_master_agrees_within_the_coupling_difference(fmus, request, la
     study, overrides = TORQUE_LAWS[law]
     libcosim = request.getfixturevalue(study)
     f_rated = 275.9e3
-    previous = None
-    first = None
+    ds = []  # the differences at each step, coarsest first
     for h in STEPS[:-1]:
         scenario = Scenario(stop=10.0, step=h, overrides=overrides)
         g, _ = run_gauss_seidel(scenario, CONVERGENCE)
@@ -293,16 +292,14 @@ def test_a_second_master_agrees_within_the_coupling_difference(fmus, request, la
         d = {key: rms(g[key], libcosim[h][key]) for key in g if key != "time"}
         print(f"\nh = {h * 1e3:g} ms: Gauss-Seidel vs libcosim RMS "
               + ", ".join(f"{k} {v:.4g}" for k, v in d.items()))
-        if previous is not None:
-            assert d["gear.F_sp1"] < previous["gear.F_sp1"], (h, d, previous)
-            assert d["rotor.omega_r"] < previous["rotor.omega_r"], (h, d, previous)
+        if ds:
+            assert d["gear.F_sp1"] < ds[-1]["gear.F_sp1"], (h, d, ds[-1])
+            assert d["rotor.omega_r"] < ds[-1]["rotor.omega_r"], (h, d, ds[-1])
         if h == 1e-3:
             assert d["gear.F_sp1"] < 5e-3 * f_rated and d["rotor.omega_r"] < 1e-4, d
-        previous = d
-        if first is None:
-            first = d
+        ds.append(d)
     for key in ("gear.F_sp1", "rotor.omega_r"):
-        assert previous[key] < first[key] / 1.8**2, (key, first, previous)
+        assert ds[-1][key] < ds[0][key] / 1.8**2, (key, ds[0], ds[-1])
 
 
 def test_a_planet_position_error_shares_the_load_as_the_closed_form(fmus, tmp_path):
